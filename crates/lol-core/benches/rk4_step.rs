@@ -11,7 +11,7 @@ use lol_core::test_case::dissertation_system;
 fn bench(c: &mut Criterion) {
     let sys = dissertation_system(9.81, true);
     let (x0, _) = static_state(&sys, Support::BothRopes).unwrap();
-    let mut ws = Workspace::new(0);
+    let mut ws = Workspace::new(&sys);
     // a moving state: 1 s into the coupled phase
     let mut x = x0;
     for k in 0..100 {

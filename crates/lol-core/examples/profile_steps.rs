@@ -7,7 +7,7 @@ fn main() {
     let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(100_000);
     let sys = dissertation_system(9.81, true);
     let (mut x, _) = static_state(&sys, Support::BothRopes).unwrap();
-    let mut ws = Workspace::new(0);
+    let mut ws = Workspace::new(&sys);
     let t0 = std::time::Instant::now();
     for k in 0..n {
         x = step_coupled(&sys, k as f64 * 0.001, &x, &mut [], 0.001, &mut ws).unwrap().0;

@@ -11,7 +11,7 @@
 //! part, built recursively ship -> tip -> rope -> hook -> load.
 
 use crate::error::{Error, Result};
-use crate::forces::{ShipKinematics, Wrench};
+use crate::forces::{ShipKinematics, Stage, Wrench};
 use crate::model::{System, REMAINING_ROPE};
 use crate::rotations::{quat_rate, quat_to_matrix, skew, Quat};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
@@ -161,12 +161,32 @@ pub fn velocity_product(k: &CoupledKinematics) -> SVector<f64, 12> {
     b
 }
 
+/// Where rates are evaluated: at an instant (records, Jacobians, statics), or at a
+/// stage of an RK4 step, where force models with own states (`ShipForce::n_own_states`)
+/// read them from the step's start and keep stage data in the step workspace.
+pub enum At<'a> {
+    Instant,
+    Stage { index: usize, h: f64, start: &'a [f64], scratch: &'a mut [f64] },
+}
+
 /// Ship wrench of all applied ship forces plus gravity; writes extra-state rates.
 pub fn ship_wrench(sys: &System, kin: &ShipKinematics, extra: &[f64], extra_rates: &mut [f64]) -> Result<Wrench> {
+    ship_wrench_at(sys, kin, extra, extra_rates, &mut At::Instant)
+}
+
+/// [`ship_wrench`] at an instant or at an RK4 stage.
+pub fn ship_wrench_at(sys: &System, kin: &ShipKinematics, extra: &[f64], extra_rates: &mut [f64], at: &mut At) -> Result<Wrench> {
     let mut w = Wrench { force: Vector3::new(0.0, 0.0, -sys.ship.mass * sys.gravity), moment: Vector3::zeros() };
-    for (f, &off) in sys.forces.iter().zip(&sys.state_offsets) {
+    for ((f, &off), &so) in sys.forces.iter().zip(&sys.state_offsets).zip(&sys.scratch_offsets) {
         let n = f.n_states();
-        w += f.wrench(kin, &extra[off..off + n], &mut extra_rates[off..off + n])?;
+        let (states, rates) = (&extra[off..off + n], &mut extra_rates[off..off + n]);
+        w += match at {
+            At::Instant => f.wrench(kin, states, rates)?,
+            At::Stage { index, h, start, scratch } => {
+                let stage = Stage { index: *index, h: *h, start: &start[off..off + n], scratch: &mut scratch[so..so + f.scratch_len()] };
+                f.stage_wrench(kin, states, rates, stage)?
+            }
+        };
     }
     Ok(w)
 }
@@ -201,10 +221,15 @@ pub struct CoupledRates {
 }
 
 pub fn coupled_rates(sys: &System, t: f64, x: &CoupledState, extra: &[f64], extra_rates: &mut [f64]) -> Result<CoupledRates> {
+    coupled_rates_at(sys, t, x, extra, extra_rates, &mut At::Instant)
+}
+
+/// [`coupled_rates`] at an instant or at an RK4 stage.
+pub fn coupled_rates_at(sys: &System, t: f64, x: &CoupledState, extra: &[f64], extra_rates: &mut [f64], at: &mut At) -> Result<CoupledRates> {
     use coupled::*;
     let k = coupled_kinematics(sys, x);
     let kin = ship_kinematics_coupled(t, x, &k);
-    let w = ship_wrench(sys, &kin, extra, extra_rates)?;
+    let w = ship_wrench_at(sys, &kin, extra, extra_rates, at)?;
     let (ud, tension) = solve_coupled(sys, &k, &w, t)?;
     let mut r = CoupledState::zeros();
     put3(&mut r, SHIP_POS, &v3(x, SHIP_VEL));
@@ -321,9 +346,14 @@ pub fn ship_kinematics_free(t: f64, x: &FreeState) -> ShipKinematics {
 
 /// Free phase: ship and load apart (eq. 2.63); the load feels gravity only.
 pub fn free_rates(sys: &System, t: f64, x: &FreeState, extra: &[f64], extra_rates: &mut [f64]) -> Result<FreeState> {
+    free_rates_at(sys, t, x, extra, extra_rates, &mut At::Instant)
+}
+
+/// [`free_rates`] at an instant or at an RK4 stage.
+pub fn free_rates_at(sys: &System, t: f64, x: &FreeState, extra: &[f64], extra_rates: &mut [f64], at: &mut At) -> Result<FreeState> {
     use free::*;
     let kin = ship_kinematics_free(t, x);
-    let w = ship_wrench(sys, &kin, extra, extra_rates)?;
+    let w = ship_wrench_at(sys, &kin, extra, extra_rates, at)?;
     let ws = kin.angular_velocity;
     let wl = v3(x, LOAD_OMEGA);
     let mut r = FreeState::zeros();

@@ -25,6 +25,20 @@ pub struct ShipKinematics {
     pub angular_velocity: Vector3<f64>,
 }
 
+/// One stage of an RK4 step, as a force model with states of its own sees it.
+pub struct Stage<'a> {
+    /// 0..4: the stages at t, t + h/2, t + h/2, t + h.
+    pub index: usize,
+    /// The step size.
+    pub h: f64,
+    /// The force's states at the start of the step (its own states keep these values
+    /// through the stages; see [`ShipForce::n_own_states`]).
+    pub start: &'a [f64],
+    /// The force's per-step workspace ([`ShipForce::scratch_len`]): what it keeps from
+    /// one stage to the next and to [`ShipForce::finish_step`].
+    pub scratch: &'a mut [f64],
+}
+
 /// Force (E coordinates) and moment about the ship COG (S coordinates).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Wrench {
@@ -82,6 +96,27 @@ pub trait ShipForce: Send + Sync {
     fn added_mass(&self) -> Option<Matrix6<f64>> {
         None
     }
+    /// Number of leading states `[0, n)` that the force advances itself over an RK4
+    /// step, because it knows their RK4 step in closed form (linear states driven by
+    /// the ship's velocity: the radiation state-space). RK4 neither forms stage values
+    /// nor combines rates for them; [`ShipForce::stage_wrench`] reads them from
+    /// `Stage::start` and [`ShipForce::finish_step`] advances them. The result must be
+    /// the RK4 step of the same equations (it is, in exact arithmetic).
+    fn n_own_states(&self) -> usize {
+        0
+    }
+    /// Length of the per-step workspace handed to the stage calls.
+    fn scratch_len(&self) -> usize {
+        0
+    }
+    /// The wrench at one stage of an RK4 step; writes the rates of the RK4-integrated
+    /// states (the own states' entries of `states` are stale and must not be read).
+    /// By default the instantaneous [`ShipForce::wrench`].
+    fn stage_wrench(&self, kin: &ShipKinematics, states: &[f64], state_rates: &mut [f64], _stage: Stage) -> Result<Wrench> {
+        self.wrench(kin, states, state_rates)
+    }
+    /// Advances the own states over the step whose four stages were just evaluated.
+    fn finish_step(&self, _h: f64, _states: &mut [f64], _scratch: &mut [f64]) {}
     /// Potential energy for conservative forces (None if the force has none).
     fn potential_energy(&self, _kin: &ShipKinematics) -> Option<f64> {
         None

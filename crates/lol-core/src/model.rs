@@ -67,6 +67,11 @@ pub struct System {
     /// Extra-state indices of the forces' work accumulators, in force order.
     pub work_indices: Vec<usize>,
     pub n_extra: usize,
+    /// Ranges of the extra states that RK4 integrates (the forces' own states excluded).
+    pub rk_ranges: Vec<std::ops::Range<usize>>,
+    /// Offset of each force's per-step workspace, and their total length.
+    pub scratch_offsets: Vec<usize>,
+    pub scratch_len: usize,
 }
 
 impl System {
@@ -103,7 +108,21 @@ impl System {
             ship_mass_body[(i, i)] = ship.mass;
         }
         ship_mass_body.fixed_view_mut::<3, 3>(3, 3).copy_from(&ship.inertia);
+        let mut rk_ranges: Vec<std::ops::Range<usize>> = Vec::new();
+        let mut scratch_offsets = Vec::with_capacity(forces.len());
+        let mut scratch_len = 0;
         for f in &forces {
+            if f.n_own_states() > f.n_states() {
+                return Err(Error::invalid(f.name(), "claims more own states than states"));
+            }
+            let rk = n_extra + f.n_own_states()..n_extra + f.n_states();
+            match rk_ranges.last_mut() {
+                Some(last) if last.end == rk.start => last.end = rk.end,
+                _ if rk.is_empty() => {}
+                _ => rk_ranges.push(rk),
+            }
+            scratch_offsets.push(scratch_len);
+            scratch_len += f.scratch_len();
             state_offsets.push(n_extra);
             if let Some(w) = f.work_state() {
                 work_indices.push(n_extra + w);
@@ -116,7 +135,7 @@ impl System {
         let ship_mass_body_inv = crate::radiation::invert_body_mass(&ship_mass_body)?;
         Ok(System {
             ship, load, crane_tips, eyes, hook_length, gravity, forces, ship_mass_body, ship_mass_body_inv,
-            state_offsets, work_indices, n_extra,
+            state_offsets, work_indices, n_extra, rk_ranges, scratch_offsets, scratch_len,
         })
     }
 

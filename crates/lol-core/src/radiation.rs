@@ -14,13 +14,31 @@
 //! States are stored as all real parts, then all imaginary parts (grouped by element),
 //! then one more state: the work done on the ship by the memory force,
 //! `dW/dt = -v . mu` (for the energy audit).
+//!
+//! Time stepping. The states are linear and diagonal with the ship velocity as input,
+//! so their RK4 step is known in closed form. With `z = a h` and the reference-point
+//! velocities `v_0..v_3` of the four stages, the stage values are
+//! `X_s = P_s(z) x_n + sum_{r<s} q_sr(z) v_r` (`P_1 = 1 + z/2`,
+//! `P_2 = 1 + z/2 + z^2/4`, `P_3 = 1 + z + z^2/2 + z^3/4`; `q_10 = q_21 = h/2`,
+//! `q_20 = h z/4`, `q_30 = h z^2/4`, `q_31 = h z/2`, `q_32 = h`), and the step is
+//! `x_{n+1} = sum_{m<=4} z^m x_n / m! + h sum_{m<=3} z^m U_m` with
+//! `U_0 = (v_0 + 2 v_1 + 2 v_2 + v_3)/6`, `U_1 = (v_0 + v_1 + v_2)/6`,
+//! `U_2 = (v_0 + v_1)/12`, `U_3 = v_0/24`. So the four stage outputs need only the
+//! moments `Y_m,i = Re sum_{k of DOF i} w c z^m x_n` (m = 0..3, one pass at the first
+//! stage) and per-element sums of `Re w c a^m` (constants); the update is one Horner
+//! pass. These states are the force's own (`ShipForce::n_own_states`): each step reads
+//! them twice instead of forming four stage vectors and combining four rate vectors.
+//! It is the same RK4 step; only the rounding differs (`tests/radiation_stepping.rs`
+//! compares it with the generic RK4 of the same equations). The work accumulator is
+//! integrated by RK4 like any other state.
 
 use crate::error::{Error, Result};
-use crate::forces::{ShipForce, ShipKinematics, Wrench};
+use crate::forces::{ShipForce, ShipKinematics, Stage, Wrench};
 use crate::rotations::skew;
-use nalgebra::{Matrix6, Vector3, Vector6};
+use nalgebra::{Complex, Matrix6, Vector3, Vector6};
 
-/// States of one element (i, j), contiguous in the structure-of-arrays layout.
+/// States of one element (i, j), contiguous in the structure-of-arrays layout, with
+/// the inert padding states at its end.
 #[derive(Debug, Clone, Copy)]
 struct Element {
     influenced: usize,
@@ -40,6 +58,13 @@ pub struct StateSpaceRadiation {
     a_im: Vec<f64>,
     cw_re: Vec<f64>,
     cw_im: Vec<f64>,
+    /// `E_m[i, j] = Re sum_{k of element (i, j)} w c a^m`, m = 0..2.
+    e_sums: [Matrix6<f64>; 3],
+    /// 1 for the model's states, 0 for the inert states that pad each element to
+    /// whole vectors of `LANES` (they stay zero).
+    gain: Vec<f64>,
+    /// The instructions of the step kernels (same numbers whichever).
+    simd: Simd,
     /// From the ship COG to the data's reference point, ship axes.
     cog_to_reference: Vector3<f64>,
     /// `A_inf` moved to the COG (ship axes).
@@ -98,17 +123,36 @@ impl StateSpaceRadiation {
         let mut order: Vec<usize> = (0..n).collect();
         order.sort_by_key(|&k| (influenced[k], radiating[k], k));
         let mut elements: Vec<Element> = Vec::new();
-        let (mut a_re, mut a_im, mut cw_re, mut cw_im) = (vec![], vec![], vec![], vec![]);
-        for (pos, &k) in order.iter().enumerate() {
+        let (mut a_re, mut a_im, mut cw_re, mut cw_im, mut gain) = (vec![], vec![], vec![], vec![], vec![]);
+        // inert states (no input, no output; they stay zero) fill each element up to
+        // whole vectors of LANES
+        let pad = |a_re: &mut Vec<f64>, a_im: &mut Vec<f64>, cw_re: &mut Vec<f64>, cw_im: &mut Vec<f64>, gain: &mut Vec<f64>| {
+            while !a_re.len().is_multiple_of(LANES) {
+                a_re.push(-1.0);
+                a_im.push(0.0);
+                cw_re.push(0.0);
+                cw_im.push(0.0);
+                gain.push(0.0);
+            }
+        };
+        for &k in &order {
             let (i, j) = (influenced[k], radiating[k]);
-            match elements.last_mut() {
-                Some(e) if e.influenced == i && e.radiating == j => e.end = pos + 1,
-                _ => elements.push(Element { influenced: i, radiating: j, start: pos, end: pos + 1 }),
+            if !matches!(elements.last(), Some(e) if e.influenced == i && e.radiating == j) {
+                pad(&mut a_re, &mut a_im, &mut cw_re, &mut cw_im, &mut gain);
+                if let Some(e) = elements.last_mut() {
+                    e.end = a_re.len();
+                }
+                elements.push(Element { influenced: i, radiating: j, start: a_re.len(), end: a_re.len() });
             }
             a_re.push(poles[k].0);
             a_im.push(poles[k].1);
             cw_re.push(weights[k] * residues[k].0);
             cw_im.push(weights[k] * residues[k].1);
+            gain.push(1.0);
+        }
+        pad(&mut a_re, &mut a_im, &mut cw_re, &mut cw_im, &mut gain);
+        if let Some(e) = elements.last_mut() {
+            e.end = a_re.len();
         }
         if added_mass_inf.iter().any(|v| !v.is_finite()) {
             return Err(Error::invalid("added_mass_inf", "contains NaN or infinite values"));
@@ -118,7 +162,19 @@ impl StateSpaceRadiation {
             return Err(Error::invalid("added_mass_inf", "must be symmetric"));
         }
         let sym = (added_mass_inf + added_mass_inf.transpose()) * 0.5;
+        let mut e_sums = [Matrix6::zeros(); 3];
+        for e in &elements {
+            for k in e.start..e.end {
+                let (a, cw) = (Complex::new(a_re[k], a_im[k]), Complex::new(cw_re[k], cw_im[k]));
+                e_sums[0][(e.influenced, e.radiating)] += cw.re;
+                e_sums[1][(e.influenced, e.radiating)] += (cw * a).re;
+                e_sums[2][(e.influenced, e.radiating)] += (cw * a * a).re;
+            }
+        }
         Ok(StateSpaceRadiation {
+            e_sums,
+            simd: Simd::detect(),
+            gain,
             elements,
             a_re,
             a_im,
@@ -134,12 +190,13 @@ impl StateSpaceRadiation {
         self.a_re.len()
     }
 
-    /// Velocity `[v, omega]` of the reference point, ship axes.
-    fn reference_velocity(&self, kin: &ShipKinematics) -> Vector6<f64> {
-        let w = kin.angular_velocity;
-        let v = kin.rotation.transpose() * kin.velocity + w.cross(&self.cog_to_reference);
-        Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z)
+    /// Runs the step kernels with at most these instructions (default: the widest the
+    /// CPU has). The numbers are the same to the bit whichever; tests check it.
+    pub fn with_simd(mut self, at_most: Simd) -> Self {
+        self.simd = if at_most == Simd::Portable { Simd::Portable } else { Simd::detect() };
+        self
     }
+
 }
 
 impl ShipForce for StateSpaceRadiation {
@@ -161,6 +218,62 @@ impl ShipForce for StateSpaceRadiation {
 
     fn added_mass(&self) -> Option<Matrix6<f64>> {
         Some(self.added_mass_cog)
+    }
+
+    fn n_own_states(&self) -> usize {
+        2 * self.n_poles()
+    }
+
+    fn scratch_len(&self) -> usize {
+        // the stage velocities v_r (4 x 6), the moments Y_m (4 x 6), the step size the
+        // rest is for, then R(z) and z = a h per state (re, im: 4 x n)
+        49 + 4 * self.n_poles()
+    }
+
+    fn stage_wrench(&self, kin: &ShipKinematics, _states: &[f64], rates: &mut [f64], stage: Stage) -> Result<Wrench> {
+        let v = self.reference_velocity(kin);
+        let n = self.n_poles();
+        let Stage { index, h, start, scratch: sc } = stage;
+        sc[6 * index..6 * index + 6].copy_from_slice(v.as_slice());
+        if index == 0 {
+            let y = moments(self.simd, &self.elements, (&self.cw_re, &self.cw_im), (&self.a_re, &self.a_im), h,
+                            (&start[..n], &start[n..2 * n]));
+            for (m, ym) in y.iter().enumerate() {
+                sc[24 + 6 * m..30 + 6 * m].copy_from_slice(ym);
+            }
+        }
+        let y = |m: usize| Vector6::from_column_slice(&sc[24 + 6 * m..30 + 6 * m]);
+        let vr = |r: usize| Vector6::from_column_slice(&sc[6 * r..6 * r + 6]);
+        let [e0, e1, e2] = &self.e_sums;
+        let mu = match index {
+            0 => y(0),
+            1 => y(0) + y(1) * 0.5 + e0 * vr(0) * (0.5 * h),
+            2 => y(0) + y(1) * 0.5 + y(2) * 0.25 + e1 * vr(0) * (0.25 * h * h) + e0 * vr(1) * (0.5 * h),
+            _ => y(0) + y(1) + y(2) * 0.5 + y(3) * 0.25
+                + e2 * vr(0) * (0.25 * h * h * h) + e1 * vr(1) * (0.5 * h * h) + e0 * vr(2) * h,
+        };
+        rates[2 * n] = -v.dot(&mu);
+        Ok(self.wrench_of(kin, &mu))
+    }
+
+    fn finish_step(&self, h: f64, states: &mut [f64], sc: &mut [f64]) {
+        let n = self.n_poles();
+        let (head, per_state) = sc.split_at_mut(49);
+        if head[48] != h {
+            // R(z) and z for this step size (kept while h stays; a split step changes it)
+            for k in 0..n {
+                let z = Complex::new(self.a_re[k], self.a_im[k]) * h;
+                let r = Complex::new(1.0, 0.0) + z * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z / 24.0)));
+                per_state[k] = r.re;
+                per_state[n + k] = r.im;
+                per_state[2 * n + k] = z.re;
+                per_state[3 * n + k] = z.im;
+            }
+            head[48] = h;
+        }
+        let (r, z) = per_state.split_at(2 * n);
+        let (re, rest) = states.split_at_mut(n);
+        advance(self.simd, &self.elements, (&r[..n], &r[n..]), (&z[..n], &z[n..]), &self.gain, h, &head[..24], re, &mut rest[..n]);
     }
 
     fn wrench(&self, kin: &ShipKinematics, states: &[f64], rates: &mut [f64]) -> Result<Wrench> {
@@ -185,16 +298,177 @@ impl ShipForce for StateSpaceRadiation {
         for e in &self.elements {
             let r = e.start..e.end;
             let vj = v[e.radiating];
-            d_re[r.clone()].iter_mut().for_each(|d| *d += vj);
-            let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).fold(0.0, |s, (p, q)| s + p * q);
-            mu[e.influenced] += dot(&self.cw_re[r.clone()], &re[r.clone()]) - dot(&self.cw_im[r.clone()], &im[r]);
+            d_re[r.clone()].iter_mut().zip(&self.gain[r.clone()]).for_each(|(d, g)| *d += g * vj);
+            mu[e.influenced] += dot_re(&self.cw_re[r.clone()], &self.cw_im[r.clone()], &re[r.clone()], &im[r]);
         }
         d_work[0] = -v.dot(&mu);
+        Ok(self.wrench_of(kin, &mu))
+    }
+}
+
+impl StateSpaceRadiation {
+    /// Velocity `[v, omega]` of the reference point, ship axes.
+    fn reference_velocity(&self, kin: &ShipKinematics) -> Vector6<f64> {
+        let w = kin.angular_velocity;
+        let v = kin.rotation.transpose() * kin.velocity + w.cross(&self.cog_to_reference);
+        Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z)
+    }
+
+    /// The wrench of the memory force `-mu` (reference point, ship axes) on the ship.
+    fn wrench_of(&self, kin: &ShipKinematics, mu: &Vector6<f64>) -> Wrench {
         let f_s = -Vector3::new(mu[0], mu[1], mu[2]);
         let m_ref = -Vector3::new(mu[3], mu[4], mu[5]);
         let moment = m_ref + self.cog_to_reference.cross(&f_s);
-        Ok(Wrench { force: kin.rotation * f_s, moment })
+        Wrench { force: kin.rotation * f_s, moment }
     }
+}
+
+/// Vector width of the step kernels: each element's states are padded to a multiple
+/// of it, and the moments are summed in these lanes (a fixed order, so the numbers do
+/// not depend on the CPU).
+const LANES: usize = 4;
+
+/// Which instructions the step kernels use. The kernels are written with fused
+/// multiply-adds (`f64::mul_add`, exactly rounded everywhere) and fixed lanes, so both
+/// give the same numbers to the bit; only the speed differs. Without hardware FMA,
+/// `mul_add` is a (slow) library call.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Simd {
+    Portable,
+    Avx2Fma,
+}
+
+impl Simd {
+    /// The widest this CPU supports.
+    pub fn detect() -> Simd {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+                return Simd::Avx2Fma;
+            }
+        }
+        Simd::Portable
+    }
+}
+
+/// Defines `$name(simd, args..)` that runs `$body(args..)` compiled for the chosen
+/// instruction set (the body is `#[inline(always)]`, so it takes the features on).
+macro_rules! simd_dispatch {
+    ($name:ident, $body:ident, ($($arg:ident: $ty:ty),*) -> $ret:ty) => {
+        #[allow(clippy::too_many_arguments)]
+        fn $name(simd: Simd, $($arg: $ty),*) -> $ret {
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx2,fma")]
+                #[allow(clippy::too_many_arguments)]
+                unsafe fn wide($($arg: $ty),*) -> $ret {
+                    $body($($arg),*)
+                }
+                if simd == Simd::Avx2Fma {
+                    // SAFETY: `Simd::detect` found these features on this CPU.
+                    return unsafe { wide($($arg),*) };
+                }
+            }
+            let _ = simd;
+            $body($($arg),*)
+        }
+    };
+}
+
+type Parts<'a> = (&'a [f64], &'a [f64]);
+
+/// The moments `Y[m][i] = Re sum_{k of DOF i} cw_k (a_k h)^m x_k`, m = 0..3.
+#[inline(always)]
+fn moments_body(elements: &[Element], cw: Parts, a: Parts, h: f64, x: Parts) -> [[f64; 6]; 4] {
+    // one state's four terms Re(u z^m), u = cw x
+    #[inline(always)]
+    fn terms(cr: f64, ci: f64, ar: f64, ai: f64, h: f64, xr: f64, xi: f64) -> [f64; 4] {
+        let (zr, zi) = (ar * h, ai * h);
+        let (ur, ui) = (cr.mul_add(xr, -(ci * xi)), cr.mul_add(xi, ci * xr));
+        let (u1r, u1i) = (ur.mul_add(zr, -(ui * zi)), ur.mul_add(zi, ui * zr));
+        let (u2r, u2i) = (u1r.mul_add(zr, -(u1i * zi)), u1r.mul_add(zi, u1i * zr));
+        [ur, u1r, u2r, u2r.mul_add(zr, -(u2i * zi))]
+    }
+    let mut acc = [[[0.0f64; LANES]; 4]; 6];
+    for e in elements {
+        // the element's sums in registers, then onto its DOF's (elements in a fixed order)
+        let mut sum = [[0.0f64; LANES]; 4];
+        for c in (e.start..e.end).step_by(LANES) {
+            let f = |v: &[f64]| -> [f64; LANES] { v[c..c + LANES].try_into().expect("whole vectors") };
+            let (cr, ci, ar, ai, xr, xi) = (f(cw.0), f(cw.1), f(a.0), f(a.1), f(x.0), f(x.1));
+            for l in 0..LANES {
+                let r = terms(cr[l], ci[l], ar[l], ai[l], h, xr[l], xi[l]);
+                for q in 0..4 {
+                    sum[q][l] += r[q];
+                }
+            }
+        }
+        for q in 0..4 {
+            for l in 0..LANES {
+                acc[e.influenced][q][l] += sum[q][l];
+            }
+        }
+    }
+    std::array::from_fn(|q| std::array::from_fn(|i| {
+        let v = &acc[i][q];
+        (v[0] + v[2]) + (v[1] + v[3])
+    }))
+}
+
+simd_dispatch!(moments, moments_body, (elements: &[Element], cw: Parts, a: Parts, h: f64, x: Parts) -> [[f64; 6]; 4]);
+
+/// The RK4 step of the states, `x <- R(z) x + h sum_{m<=3} z^m U_m` with z = a h,
+/// `R(z) = sum_{m<=4} z^m / m!` given, the input sum by Horner's rule, and `U_m` of
+/// the element's stage velocities (inert states: `gain` 0).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn advance_body(elements: &[Element], r: Parts, z: Parts, gain: &[f64], h: f64, v: &[f64], re: &mut [f64], im: &mut [f64]) {
+    const SIXTH: f64 = 1.0 / 6.0;
+    const TWENTY_FOURTH: f64 = 1.0 / 24.0;
+    for e in elements {
+        let vr: [f64; 4] = std::array::from_fn(|r| v[6 * r + e.radiating]);
+        let hu = [
+            h * (vr[0] + 2.0 * vr[1] + 2.0 * vr[2] + vr[3]) * SIXTH,
+            h * (vr[0] + vr[1] + vr[2]) * SIXTH,
+            h * (vr[0] + vr[1]) * (0.5 * SIXTH),
+            h * vr[0] * TWENTY_FOURTH,
+        ];
+        let rg = e.start..e.end;
+        let (rr, ri, zr, zi, g) = (&r.0[rg.clone()], &r.1[rg.clone()], &z.0[rg.clone()], &z.1[rg.clone()], &gain[rg.clone()]);
+        let (xr, xi) = (&mut re[rg.clone()], &mut im[rg]);
+        let m = xr.len().min(xi.len()).min(rr.len()).min(ri.len()).min(zr.len()).min(zi.len()).min(g.len());
+        for k in 0..m {
+            let (x, y, zr, zi) = (xr[k], xi[k], zr[k], zi[k]);
+            // q = u0 + z(u1 + z(u2 + z u3))
+            let (mut qr, mut qi) = (zr.mul_add(hu[3], hu[2]), zi * hu[3]);
+            (qr, qi) = (zr.mul_add(qr, (-zi).mul_add(qi, hu[1])), zr.mul_add(qi, zi * qr));
+            (qr, qi) = (zr.mul_add(qr, (-zi).mul_add(qi, hu[0])), zr.mul_add(qi, zi * qr));
+            xr[k] = rr[k].mul_add(x, (-ri[k]).mul_add(y, g[k] * qr));
+            xi[k] = rr[k].mul_add(y, ri[k].mul_add(x, g[k] * qi));
+        }
+    }
+}
+
+simd_dispatch!(advance, advance_body,
+    (elements: &[Element], r: Parts, z: Parts, gain: &[f64], h: f64, v: &[f64], re: &mut [f64], im: &mut [f64]) -> ());
+
+/// `Re(sum_k a_k x_k)` for complex a, x given as parts, in four lanes (so that it
+/// vectorises; the order is fixed, so results are reproducible).
+#[inline]
+fn dot_re(a_re: &[f64], a_im: &[f64], x_re: &[f64], x_im: &[f64]) -> f64 {
+    let n = a_re.len().min(a_im.len()).min(x_re.len()).min(x_im.len());
+    let m = n - n % 4;
+    let mut acc = [0.0f64; 4];
+    for c in (0..m).step_by(4) {
+        for l in 0..4 {
+            acc[l] += a_re[c + l] * x_re[c + l] - a_im[c + l] * x_im[c + l];
+        }
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for k in m..n {
+        s += a_re[k] * x_re[k] - a_im[k] * x_im[k];
+    }
+    s
 }
 
 /// Checks a 6x6 body mass matrix and returns its inverse (Cholesky).

@@ -7,7 +7,8 @@
 
 use crate::coordinates::seed_from_coupled;
 use crate::dynamics::{
-    coupled, coupled_kinematics, coupled_rates, energies, free, free_rates, q4, release_load,
+    coupled, coupled_kinematics, coupled_rates, coupled_rates_at, energies, free, free_rates, free_rates_at, q4,
+    release_load, At,
     ship_kinematics_coupled, ship_kinematics_free, v3, CoupledState, FreeState,
 };
 use crate::error::{Error, Result};
@@ -120,45 +121,72 @@ pub struct RunOutput {
     pub final_state: SimState,
 }
 
-/// Preallocated buffers for the force models' internal states.
+/// Preallocated buffers for the force models' internal states and their per-step
+/// workspaces.
 pub struct Workspace {
     k: [Vec<f64>; 4],
     tmp: Vec<f64>,
+    scratch: Vec<f64>,
 }
 
 impl Workspace {
-    pub fn new(n: usize) -> Self {
-        Workspace { k: [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]], tmp: vec![0.0; n] }
+    pub fn new(sys: &System) -> Self {
+        let n = sys.n_extra;
+        Workspace {
+            k: [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+            tmp: vec![0.0; n],
+            scratch: vec![0.0; sys.scratch_len],
+        }
     }
 }
 
 /// One classical RK4 step of `x' = f(t, x)` together with the extra states `e`.
 /// Returns the new state and what the first stage reported about the start state.
+/// The extra states in `sys.rk_ranges` are integrated here; the force models advance
+/// their own states themselves (`ShipForce::finish_step`) from the four stages.
 fn rk4<const N: usize, I>(
-    f: impl Fn(f64, &SVector<f64, N>, &[f64], &mut [f64]) -> Result<(SVector<f64, N>, I)>,
+    sys: &System,
+    f: impl Fn(f64, &SVector<f64, N>, &[f64], &mut [f64], &mut At) -> Result<(SVector<f64, N>, I)>,
     t: f64,
     x: &SVector<f64, N>,
     e: &mut [f64],
     h: f64,
     ws: &mut Workspace,
 ) -> Result<(SVector<f64, N>, I)> {
-    let Workspace { k, tmp } = ws;
+    let Workspace { k, tmp, scratch } = ws;
     let [k1e, k2e, k3e, k4e] = k;
-    let (k1, info) = f(t, x, e, k1e)?;
-    for i in 0..e.len() {
-        tmp[i] = e[i] + 0.5 * h * k1e[i];
+    let start: &[f64] = e;
+    fn stage<'a>(index: usize, h: f64, start: &'a [f64], scratch: &'a mut [f64]) -> At<'a> {
+        At::Stage { index, h, start, scratch }
     }
-    let (k2, _) = f(t + 0.5 * h, &(x + k1 * (0.5 * h)), tmp, k2e)?;
-    for i in 0..e.len() {
-        tmp[i] = e[i] + 0.5 * h * k2e[i];
+    let (k1, info) = f(t, x, start, k1e, &mut stage(0, h, start, scratch))?;
+    for r in &sys.rk_ranges {
+        for i in r.clone() {
+            tmp[i] = start[i] + 0.5 * h * k1e[i];
+        }
     }
-    let (k3, _) = f(t + 0.5 * h, &(x + k2 * (0.5 * h)), tmp, k3e)?;
-    for i in 0..e.len() {
-        tmp[i] = e[i] + h * k3e[i];
+    let (k2, _) = f(t + 0.5 * h, &(x + k1 * (0.5 * h)), tmp, k2e, &mut stage(1, h, start, scratch))?;
+    for r in &sys.rk_ranges {
+        for i in r.clone() {
+            tmp[i] = start[i] + 0.5 * h * k2e[i];
+        }
     }
-    let (k4, _) = f(t + h, &(x + k3 * h), tmp, k4e)?;
-    for i in 0..e.len() {
-        e[i] += h / 6.0 * (k1e[i] + 2.0 * k2e[i] + 2.0 * k3e[i] + k4e[i]);
+    let (k3, _) = f(t + 0.5 * h, &(x + k2 * (0.5 * h)), tmp, k3e, &mut stage(2, h, start, scratch))?;
+    for r in &sys.rk_ranges {
+        for i in r.clone() {
+            tmp[i] = start[i] + h * k3e[i];
+        }
+    }
+    let (k4, _) = f(t + h, &(x + k3 * h), tmp, k4e, &mut stage(3, h, start, scratch))?;
+    for r in &sys.rk_ranges {
+        for i in r.clone() {
+            e[i] += h / 6.0 * (k1e[i] + 2.0 * k2e[i] + 2.0 * k3e[i] + k4e[i]);
+        }
+    }
+    for ((f, &off), &so) in sys.forces.iter().zip(&sys.state_offsets).zip(&sys.scratch_offsets) {
+        if f.n_own_states() > 0 {
+            f.finish_step(h, &mut e[off..off + f.n_states()], &mut scratch[so..so + f.scratch_len()]);
+        }
     }
     Ok((x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0), info))
 }
@@ -210,7 +238,8 @@ fn after_step(sys: &System, t: f64, mech: &Mech, e: &mut [f64]) {
 /// One coupled RK4 step; returns the new state and the rope tension at the start.
 pub fn step_coupled(sys: &System, t: f64, x: &CoupledState, e: &mut [f64], h: f64, ws: &mut Workspace) -> Result<(CoupledState, f64)> {
     let (mut xn, tension) = rk4(
-        |t, x, e, de| coupled_rates(sys, t, x, e, de).map(|r| (r.rates, r.tension)),
+        sys,
+        |t, x, e, de, at| coupled_rates_at(sys, t, x, e, de, at).map(|r| (r.rates, r.tension)),
         t, x, e, h, ws,
     )?;
     quat_normalize(&mut xn.as_mut_slice()[coupled::SHIP_QUAT..]);
@@ -222,7 +251,7 @@ pub fn step_coupled(sys: &System, t: f64, x: &CoupledState, e: &mut [f64], h: f6
 
 /// One free-phase RK4 step.
 pub fn step_free(sys: &System, t: f64, x: &FreeState, e: &mut [f64], h: f64, ws: &mut Workspace) -> Result<FreeState> {
-    let (mut xn, ()) = rk4(|t, x, e, de| free_rates(sys, t, x, e, de).map(|r| (r, ())), t, x, e, h, ws)?;
+    let (mut xn, ()) = rk4(sys, |t, x, e, de, at| free_rates_at(sys, t, x, e, de, at).map(|r| (r, ())), t, x, e, h, ws)?;
     quat_normalize(&mut xn.as_mut_slice()[free::SHIP_QUAT..]);
     quat_normalize(&mut xn.as_mut_slice()[free::LOAD_QUAT..]);
     check_finite(&xn, e, t + h)?;
@@ -420,7 +449,7 @@ pub fn run(sys: &System, start: &SimState, spec: &RunSpec) -> Result<RunOutput> 
     let rs = spec.record_states;
     let mut records = Vec::with_capacity(n_records * record_width(sys, rs));
     let mut at_failure = None;
-    let mut ws = Workspace::new(sys.n_extra);
+    let mut ws = Workspace::new(sys);
     let mut e = start.extra.clone();
     let mut mech = start.mech;
     // The delay snapped to the grid when it is within rounding of a grid point.

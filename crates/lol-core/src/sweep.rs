@@ -172,7 +172,7 @@ pub fn sweep_delays(sys: &System, start: &SimState, delays: &[f64], spec: &Sweep
     let mut order: Vec<usize> = (0..delays.len()).collect();
     order.sort_by(|&a, &b| snap(delays[a]).total_cmp(&snap(delays[b])));
     let mut branches = Vec::with_capacity(delays.len());
-    let mut ws = Workspace::new(sys.n_extra);
+    let mut ws = Workspace::new(sys);
     let mut x: CoupledState = x0;
     let mut e = start.extra.clone();
     let mut e_next = e.clone();
@@ -226,7 +226,7 @@ pub fn sweep_delays(sys: &System, start: &SimState, delays: &[f64], spec: &Sweep
 }
 
 fn free_branch(sys: &System, b: Branch, t0: f64, n_steps: usize, spec: &SweepSpec) -> Result<(usize, Outcome)> {
-    let mut ws = Workspace::new(sys.n_extra);
+    let mut ws = Workspace::new(sys);
     let (mut x, mut e, mut tracker) = (b.x, b.e, b.tracker);
     let dt = spec.dt;
     let mut end = t0 + n_steps as f64 * dt;

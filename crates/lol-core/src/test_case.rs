@@ -2,13 +2,19 @@
 //! hydrostatics, for the crate's tests, benchmarks and profiling examples. The Python
 //! package's `lossofload.cases` is the user-facing copy of the same numbers.
 
-use crate::forces::{LinearHydrostatics, ShipForce};
+use crate::error::Result;
+use crate::forces::{LinearHydrostatics, ShipForce, ShipKinematics, Wrench};
 use crate::model::{RigidBody, System};
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Matrix6, Vector3};
 
 /// The test case; `with_hydrostatics = false` leaves the ship in free space.
 /// Without counter-ballast (`roll_ref = pitch_ref = 0`).
 pub fn dissertation_system(gravity: f64, with_hydrostatics: bool) -> System {
+    dissertation_system_with(gravity, with_hydrostatics, Vec::new())
+}
+
+/// The test case with more ship forces after the hydrostatics (e.g. radiation).
+pub fn dissertation_system_with(gravity: f64, with_hydrostatics: bool, more: Vec<Box<dyn ShipForce>>) -> System {
     let ship = RigidBody::new("ship", 2.21e7, Matrix3::from_diagonal(&Vector3::new(3.4e9, 3.3e10, 3.3e10)))
         .expect("valid ship");
     let k = Vector3::new(1.50_f64, 4.05, 4.24);
@@ -19,6 +25,7 @@ pub fn dissertation_system(gravity: f64, with_hydrostatics: bool) -> System {
         let buoyancy = (2.21e7 + 1.2e6) * gravity;
         forces.push(Box::new(LinearHydrostatics::new(stiffness, buoyancy, 0.0, 0.0, 0.0).expect("valid model")));
     }
+    forces.extend(more);
     System::new(
         ship,
         load,
@@ -29,4 +36,30 @@ pub fn dissertation_system(gravity: f64, with_hydrostatics: bool) -> System {
         forces,
     )
     .expect("valid system")
+}
+
+/// A force model seen only through the trait's required methods: its states, if it
+/// has any, go through the generic RK4 (stage vectors and rate combination) even when
+/// the model could advance them itself. The reference for the closed-form stepping.
+pub struct GenericRk4<F: ShipForce>(pub F);
+
+impl<F: ShipForce> ShipForce for GenericRk4<F> {
+    fn name(&self) -> &str {
+        self.0.name()
+    }
+    fn n_states(&self) -> usize {
+        self.0.n_states()
+    }
+    fn wrench(&self, kin: &ShipKinematics, states: &[f64], rates: &mut [f64]) -> Result<Wrench> {
+        self.0.wrench(kin, states, rates)
+    }
+    fn fastest_rate(&self) -> f64 {
+        self.0.fastest_rate()
+    }
+    fn work_state(&self) -> Option<usize> {
+        self.0.work_state()
+    }
+    fn added_mass(&self) -> Option<Matrix6<f64>> {
+        self.0.added_mass()
+    }
 }

@@ -1,0 +1,79 @@
+//! Free-phase RK4 steps of the test case with a demo-sized radiation model (36
+//! elements, 323 states), side by side: the closed-form stepping with and without
+//! AVX2, and the generic RK4 of the same states. For profilers and for ratios. The
+//! element sizes are the demo ship's (30 elements of 7 states, 6 of 18-19: 323).
+//!
+//!     cargo run --release -p lol-core --example profile_radiation [steps]
+use lol_core::dynamics::FreeState;
+use lol_core::forces::ShipForce;
+use lol_core::model::System;
+use lol_core::test_case::{dissertation_system_with, GenericRk4};
+use lol_core::radiation::{Simd, StateSpaceRadiation};
+use lol_core::sim::{initial_extra, step_free, Mech, Workspace};
+use nalgebra::{Matrix6, Vector3, Vector6};
+
+fn radiation() -> StateSpaceRadiation {
+    let (mut inf, mut rad, mut poles, mut res, mut w) = (vec![], vec![], vec![], vec![], vec![]);
+    for i in 0..6 {
+        for j in 0..6 {
+            let n = if i == j { 19 } else { 7 };
+            for k in 0..n {
+                inf.push(i);
+                rad.push(j);
+                let f = 1.0 + k as f64 + 0.1 * (i + j) as f64;
+                poles.push((-0.3 * f, 0.8 * f));
+                let scale = if i < 3 && j < 3 { 1e6 } else if i >= 3 && j >= 3 { 1e9 } else { 3e7 };
+                res.push((scale * (0.3 + 0.01 * k as f64), -0.2 * scale));
+                w.push(2.0);
+            }
+        }
+    }
+    let a = Matrix6::from_diagonal(&Vector6::new(2e6, 4e6, 1e7, 3e9, 5e10, 5e10));
+    StateSpaceRadiation::new(&inf, &rad, &poles, &res, &w, a, Vector3::new(-2.0, 1.5, -3.0)).unwrap()
+}
+
+fn system(rad: Box<dyn ShipForce>) -> System {
+    dissertation_system_with(9.81, true, vec![rad])
+}
+
+fn time(sys: &System, n: usize) -> (f64, f64) {
+    let mut x = FreeState::zeros();
+    x[3] = 1.0;
+    x[10] = 1.0;
+    x[17] = 0.05; // roll rate
+    x[16] = 0.3; // heave velocity
+    let mech = Mech::Free(x);
+    let mut e = initial_extra(sys, 0.0, &mech);
+    let mut ws = Workspace::new(sys);
+    let t0 = std::time::Instant::now();
+    for k in 0..n {
+        x = step_free(sys, k as f64 * 0.01, &x, &mut e, 0.01, &mut ws).unwrap();
+    }
+    (t0.elapsed().as_secs_f64() / n as f64 * 1e6, x[3] + e[0])
+}
+
+fn main() {
+    let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(20_000);
+    let variants: [(&str, System); 3] = [
+        ("closed form, AVX2+FMA", system(Box::new(radiation().with_simd(Simd::Avx2Fma)))),
+        ("closed form, portable", system(Box::new(radiation().with_simd(Simd::Portable)))),
+        ("generic RK4", system(Box::new(GenericRk4(radiation())))),
+    ];
+    // a second argument picks one variant (for a profiler)
+    let only: Option<usize> = std::env::args().nth(2).and_then(|s| s.parse().ok());
+    let mut best = [f64::INFINITY; 3];
+    let mut check = [0.0; 3];
+    for _round in 0..5 {
+        for (v, (_, sys)) in variants.iter().enumerate() {
+            if only.is_some_and(|o| o != v) {
+                continue;
+            }
+            let (us, c) = time(sys, n);
+            best[v] = best[v].min(us);
+            check[v] = c;
+        }
+    }
+    for (v, (name, _)) in variants.iter().enumerate() {
+        println!("{name:>22}: {:.3} us per free step [check {:.15e}]", best[v], check[v]);
+    }
+}
