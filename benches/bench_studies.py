@@ -3,7 +3,7 @@
 (a) one demo run, 60 s at dt = 0.01 s;
 (b) a 1000-delay sweep with branching and early stopping, with branching only, and
     as independent full runs (simulate_many, outputs every 100th step);
-(c) parallel efficiency of the branched sweep on 2 threads (RAYON_NUM_THREADS);
+(c) parallel efficiency of the branched sweep on 2 threads (RAYON_NUM_THREADS; best of two);
 (d) the same sweep with the convolution radiation baseline (a subset, scaled);
 (e) the NumPy reference of the coupled phase (tests/reference_dissertation.py), per step.
 
@@ -75,12 +75,14 @@ def main() -> None:
     print(f"(b) sweep, branching + early stop: {t_b:.2f} s; branching only: {t_b2:.2f} s; independent runs: "
           f"{t_b3 * scale:.2f} s (scaled from {len(sub)}) "
           f"[check: early stop changes phi_max by {np.degrees(same):.1e} deg]")
-    times = {}
-    for n in ("1", "2"):
-        env = dict(os.environ, RAYON_NUM_THREADS=n)
-        out = subprocess.run([sys.executable, __file__, "--case", case, "--delays", str(args.delays), "--child",
-                              "sweep"], env=env, capture_output=True, text=True, check=True).stdout.split()
-        times[n] = (float(out[0]), out[1])
+    times: dict[str, tuple[float, str]] = {}
+    for _ in range(2):  # the best of two, alternating, against the shared machine's noise
+        for n in ("1", "2"):
+            env = dict(os.environ, RAYON_NUM_THREADS=n)
+            out = subprocess.run([sys.executable, __file__, "--case", case, "--delays", str(args.delays), "--child",
+                                  "sweep"], env=env, capture_output=True, text=True, check=True).stdout.split()
+            if n not in times or float(out[0]) < times[n][0]:
+                times[n] = (float(out[0]), out[1])
     eff = times["1"][0] / (2 * times["2"][0])
     print(f"(c) branched sweep: 1 thread {times['1'][0]:.2f} s, 2 threads {times['2'][0]:.2f} s, parallel "
           f"efficiency {eff:.0%} [check: identical sums {times['1'][1] == times['2'][1]}]")

@@ -11,7 +11,7 @@
 
 use crate::error::{Error, Result};
 use crate::forces::{ShipForce, ShipKinematics, Wrench};
-use crate::rotations::{rot_x, rot_y, tait_bryan_angles};
+use crate::rotations::{rot_x, rot_y, roll_pitch};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 
@@ -168,8 +168,7 @@ impl HydrostaticTable {
     }
 
     fn pose(&self, kin: &ShipKinematics) -> (f64, f64, f64, nalgebra::Matrix3<f64>, Vector3<f64>) {
-        let a = tait_bryan_angles(&kin.rotation);
-        let (heel, trim) = (a.x, a.y);
+        let (heel, trim) = roll_pitch(&kin.rotation);
         // Attitude without yaw: yaw-aligned frame H to ship axes.
         let r_hs = rot_y(trim) * rot_x(heel);
         let arm = r_hs * self.cog_to_reference; // COG -> reference point, H axes

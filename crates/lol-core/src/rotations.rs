@@ -48,6 +48,20 @@ pub fn tait_bryan_angles(r: &Matrix3<f64>) -> Vector3<f64> {
     Vector3::new(roll, pitch, yaw)
 }
 
+/// Roll and pitch of [`tait_bryan_angles`] alone (no yaw: one atan2 less).
+#[inline]
+pub fn roll_pitch(r: &Matrix3<f64>) -> (f64, f64) {
+    (r[(2, 1)].atan2(r[(2, 2)]), -r[(2, 0)].clamp(-1.0, 1.0).asin())
+}
+
+/// Roll of [`tait_bryan_angles`] straight from a unit quaternion `[w, x, y, z]`:
+/// `atan2(R_32, R_33)` with `R_32 = 2 (y z + w x)`, `R_33 = 1 - 2 (x^2 + y^2)`.
+#[inline]
+pub fn roll_of_quat(q: &[f64]) -> f64 {
+    let (w, x, y, z) = (q[0], q[1], q[2], q[3]);
+    (2.0 * (y * z + w * x)).atan2(1.0 - 2.0 * (x * x + y * y))
+}
+
 /// Body-axes angular velocity from Tait-Bryan rates: `omega_Y = P(roll, pitch) * rates`,
 /// for `R = Rz(yaw) Ry(pitch) Rx(roll)`. It is `R^T` times eq. (2.23); singular at
 /// pitch = +-90 deg.
@@ -174,6 +188,9 @@ mod tests {
             assert!((a - Vector3::new(r, p, y)).norm() < 1e-12, "{a:?} vs {r} {p} {y}");
             let q = matrix_to_quat(&m);
             assert!((quat_to_matrix(&q) - m).norm() < 1e-14);
+            // the shortcuts give the same angles
+            assert!((roll_of_quat(&q) - r).abs() < 1e-12, "roll from the quaternion {} vs {r}", roll_of_quat(&q));
+            assert_eq!(roll_pitch(&m), (a.x, a.y));
         }
     }
 

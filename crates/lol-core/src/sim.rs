@@ -195,7 +195,8 @@ fn check_finite<const N: usize>(x: &SVector<f64, N>, e: &[f64], t: f64) -> Resul
     if !x.iter().all(|v| v.is_finite()) {
         return Err(Error::NonFinite { time: t, what: "body state".into() });
     }
-    if !e.iter().all(|v| v.is_finite()) {
+    // no early exit, so that the scan vectorises (it runs over every state each step)
+    if !e.iter().fold(true, |ok, v| ok & v.is_finite()) {
         return Err(Error::NonFinite { time: t, what: "force-model states".into() });
     }
     Ok(())

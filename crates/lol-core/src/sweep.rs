@@ -19,7 +19,7 @@
 use crate::dynamics::{coupled, release_load, CoupledState};
 use crate::error::{Error, Result};
 use crate::model::System;
-use crate::rotations::{quat_to_matrix, tait_bryan_angles};
+use crate::rotations::roll_of_quat;
 use crate::sim::{step_coupled, step_free, validate_run, Mech, RunSpec, SimState, Workspace};
 use rayon::prelude::*;
 
@@ -118,11 +118,10 @@ impl Tracker {
 }
 
 fn roll_of(mech: &Mech) -> f64 {
-    let q = match mech {
-        Mech::Coupled(x) => &x.as_slice()[coupled::SHIP_QUAT..coupled::SHIP_QUAT + 4],
-        Mech::Free(x) => &x.as_slice()[crate::dynamics::free::SHIP_QUAT..crate::dynamics::free::SHIP_QUAT + 4],
-    };
-    tait_bryan_angles(&quat_to_matrix(&[q[0], q[1], q[2], q[3]])).x
+    match mech {
+        Mech::Coupled(x) => roll_of_quat(&x.as_slice()[coupled::SHIP_QUAT..coupled::SHIP_QUAT + 4]),
+        Mech::Free(x) => roll_of_quat(&x.as_slice()[crate::dynamics::free::SHIP_QUAT..crate::dynamics::free::SHIP_QUAT + 4]),
+    }
 }
 
 /// A branch: the free state at a grid time, its force-model states, and the
