@@ -99,7 +99,7 @@ STUDY = CASE.replace("duration = 10.0", "duration = 20.0") + textwrap.dedent("""
 """)
 
 
-@pytest.mark.parametrize("verb", ["sweep", "map", "monte-carlo"])
+@pytest.mark.parametrize("verb", ["sweep", "map", "compare", "monte-carlo"])
 def test_study_verbs_give_the_api_results(tmp_path, verb, capsys):
     import scipy.stats
 
@@ -114,6 +114,10 @@ def test_study_verbs_give_the_api_results(tmp_path, verb, capsys):
         elif verb == "map":
             ref = lol.sweep_configurations(lift, [8.0, 16.0], np.radians([90.0, 270.0]), delays, run["duration"],
                                            run["dt"])
+        elif verb == "compare":
+            ref = lol.compare_configurations(lift, [8.0, 16.0], np.radians([90.0, 270.0]), delays, run["duration"],
+                                             run["dt"])
+            np.testing.assert_array_equal(saved.coupled_roll.values, ref.coupled_roll.values)
         else:
             ref = lol.monte_carlo(lift, scipy.stats.uniform(0.0, 6.0), n=12, seed=5, duration=run["duration"],
                                   dt=run["dt"])

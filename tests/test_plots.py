@@ -60,5 +60,10 @@ def test_study_plots_draw_their_data(tmp_path):
         runs[label] = (lol.simulate(config, None, 20.0, 0.01), lol.sweep_delay(config, [0.0, 2.0, 4.0], 20.0, 0.01))
     fig = plot_configurations(runs, tmp_path / "configs.png")
     np.testing.assert_allclose(fig.axes[1].lines[1].get_ydata(), np.degrees(runs["P2: e0 = 270 deg"][1].roll_max.values))
+    cmp = lol.compare_configurations(lift, [lift.hook_length] * 2, np.radians([90.0, 270.0]), [0.0, 2.0, 4.0], 20.0, 0.01)
+    fig = plot_configurations(cmp)  # the Dataset draws the same curves
+    np.testing.assert_allclose(fig.axes[1].lines[1].get_ydata(), np.degrees(runs["P2: e0 = 270 deg"][1].roll_max.values))
+    np.testing.assert_allclose(fig.axes[0].lines[0].get_ydata(),
+                               np.degrees(runs["P1: e0 = 90 deg"][0].ship_attitude.sel(angle="roll").values))
     for name in ("sweep.png", "map.png", "mc.png", "configs.png"):
         assert (tmp_path / name).stat().st_size > 10_000

@@ -43,6 +43,21 @@ def test_configuration_map_is_the_worst_delay_of_each_configuration():
     assert np.all(at90 > m.roll_max.sel(yaw=yaws[1])) and np.all(at90 > m.roll_max.sel(yaw=yaws[2]))
 
 
+def test_compared_configurations_are_their_own_runs_and_sweeps():
+    lift = damped_lift()
+    delays = [0.0, 2.5, 5.0]
+    cmp = lol.compare_configurations(lift, [8.0, 14.89], np.radians([90.0, 270.0]), delays, 20.0, 0.01)
+    assert cmp.coupled_roll.dims == ("configuration", "time") and cmp.roll_max.dims == ("configuration", "delay")
+    for k, (length, yaw) in enumerate(((8.0, 90.0), (14.89, 270.0))):
+        config = lift.replace(crane_tips=configuration_tips(lift, np.radians(yaw)), hook_length=length)
+        coupled = lol.simulate(config, None, 20.0, 0.01)
+        np.testing.assert_array_equal(cmp.coupled_roll.values[k], coupled.ship_attitude.sel(angle="roll").values)
+        np.testing.assert_array_equal(cmp.roll_max.values[k], lol.sweep_delay(config, delays, 20.0, 0.01).roll_max)
+    assert "e0 = 270 deg" in str(cmp.configuration.values[1])
+    with pytest.raises(ValueError, match="pairs"):
+        lol.compare_configurations(lift, [8.0], np.radians([90.0, 270.0]), delays, 20.0, 0.01)
+
+
 def test_clopper_pearson_interval():
     lo, hi = _binomial_interval(np.array([0, 10]), 10, 0.95)
     assert lo[0] == 0.0 and hi[0] == pytest.approx(1 - 0.025 ** (1 / 10), rel=1e-12)

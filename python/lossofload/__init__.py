@@ -17,7 +17,8 @@ from .hydrostatic_table import HydrostaticTable, TableRangeError
 from .hydrostatics import HydrostaticState, hydrostatics, hydrostatics_pose
 from . import criteria, demo, demo_ship, ikeda
 from .ikeda import BilgeKeel, demo_bilge_keels, ikeda_roll_damping
-from .studies import gm_threshold, load_yaw, monte_carlo, sweep_configurations, sweep_delay
+from .studies import (compare_configurations, gm_threshold, load_yaw, monte_carlo, sweep_configurations,
+                      sweep_delay)
 from .hydrodata import (DOF_NAMES, HydroData, HydroDataWarning, read_capytaine, read_nemoh, read_wamit,
                         read_wamit_hst, write_wamit)
 from .radiation import (ElementFit, PassivityError, RadiationModel, RadiationWarning, RetardationFunctions,
@@ -71,6 +72,7 @@ __all__ = [
     "simulate_many",
     "sweep_delay",
     "sweep_configurations",
+    "compare_configurations",
     "monte_carlo",
     "load_yaw",
     "gm_threshold",

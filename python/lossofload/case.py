@@ -31,9 +31,10 @@ linear hydrostatics)::
     # [damping]                        # optional viscous roll damping (eq. 2.115)
     # linear = 1e8; quadratic = 0.0
 
-    # [study]                          # for lossofload sweep / map / gm-threshold / monte-carlo
+    # [study]                          # for lossofload sweep / map / compare / gm-threshold / monte-carlo
     # delay_range = [0.0, 30.0, 0.5]   # start, stop (inclusive), step [s]; or delays = [..]
-    # hook_lengths = [5, 10, 15]; yaws_deg = [0, 45, 90]          (map)
+    # hook_lengths = [5, 10, 15]; yaws_deg = [0, 45, 90]          (map: the grid;
+    #                                      compare: pairs, configuration i = (hook_lengths[i], yaws_deg[i]))
     # kgs = [10.0, 11.0, 12.0]; tolerance = 0.01                 (gm-threshold; ship cog needed)
     # distribution = "uniform"; distribution_args = [0, 10]; n = 1000; seed = 1   (monte-carlo)
     # early_stop = true; capsize_angle_deg = 90

@@ -96,13 +96,14 @@ def _simulate(args: argparse.Namespace) -> int:
 
 
 def _study(args: argparse.Namespace) -> int:
-    """lossofload sweep | map | gm-threshold | monte-carlo CASE.toml"""
+    """lossofload sweep | map | compare | gm-threshold | monte-carlo CASE.toml"""
     from . import studies
     from ._netcdf import to_netcdf
     from .case import CaseError, read_case
 
     lift, run, outputs, opt = read_case(args.case)
-    need = {"sweep": ["delays"], "map": ["delays", "hook_lengths", "yaws"], "gm-threshold": ["delays", "kgs"],
+    need = {"sweep": ["delays"], "map": ["delays", "hook_lengths", "yaws"],
+            "compare": ["delays", "hook_lengths", "yaws"], "gm-threshold": ["delays", "kgs"],
             "monte-carlo": ["distribution", "n", "seed"]}[args.command]
     missing = [k for k in need if k not in opt]
     if missing:
@@ -124,6 +125,14 @@ def _study(args: argparse.Namespace) -> int:
         print(f"{res.roll_max.size} configurations: worst phi_max {np.degrees(res.roll_max.values[i, j]):.2f} deg "
               f"at l = {float(res.hook_length[i]):g} m, e0 = {np.degrees(float(res.yaw[j])):g} deg")
         plot = "plot_configuration_map"
+    elif args.command == "compare":
+        res = studies.compare_configurations(lift, opt["hook_lengths"], opt["yaws"], opt["delays"], duration, dt,
+                                             **sweep_kw)
+        for c in res.configuration.values:
+            worst = res.roll_max.sel(configuration=c)
+            print(f"{c}: worst phi_max {np.degrees(float(worst.max())):.2f} deg at "
+                  f"td = {float(res.delay[int(worst.argmax())]):g} s")
+        plot = "plot_configurations"
     elif args.command == "gm-threshold":
         ship, tips_hull = lift.ship, None
         if ship.cog is None:
@@ -177,6 +186,8 @@ def main(argv: list[str] | None = None) -> int:
     sim.add_argument("--out", default=None, help="result file (NetCDF); overrides [output] file")
     for verb, text in (("sweep", "delay-time sweep (Figs. 4.1, 4.2)"),
                        ("map", "crane-configuration map over suspended length and load yaw (Fig. 4.4)"),
+                       ("compare", "configurations side by side: coupled roll and phi_max over the delay "
+                                   "(Fig. 4.5; hook_lengths and yaws_deg in pairs)"),
                        ("gm-threshold", "phi_max over GM and the capsizing threshold (Fig. 4.8)"),
                        ("monte-carlo", "exceedance probabilities over random failure timings")):
         p = sub.add_parser(verb, help=f"{text}; options in the case file's [study] section")

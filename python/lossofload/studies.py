@@ -154,6 +154,42 @@ def sweep_delay(lift: TandemLift, delays: Sequence[float], duration: float, dt: 
     return ds
 
 
+def compare_configurations(lift: TandemLift, hook_lengths: Sequence[float], yaws: Sequence[float],
+                           delays: Sequence[float], duration: float, dt: float, **sweep_kw) -> xr.Dataset:
+    """Lifting configurations side by side (Fig. 4.5): configuration i has suspended
+    length ``hook_lengths[i]`` [m] and load yaw ``yaws[i]`` [rad] (:func:`load_yaw`),
+    tip height and load COG plan position those of ``lift`` (as in
+    :func:`sweep_configurations`). For each: the roll of the coupled phase (the second
+    rope never fails, ``duration`` long) and the delay sweep over ``delays``.
+
+    Returns a Dataset on ``configuration`` with ``coupled_roll`` (configuration, time), and
+    ``roll_max``, ``roll_at_delay``, ``capsized`` (configuration, delay)."""
+    hook_lengths = np.array([finite_scalar("hook_lengths", h, positive=True) for h in hook_lengths])
+    yaws = np.array([finite_scalar("yaws", y) for y in yaws])
+    if hook_lengths.size != yaws.size or hook_lengths.size == 0:
+        raise ValueError(f"hook_lengths and yaws are pairs: got {hook_lengths.size} lengths and {yaws.size} yaws")
+    from .simulation import simulate
+
+    rolls, sweeps = [], []
+    for length, yaw in zip(hook_lengths, yaws):
+        config = lift.replace(crane_tips=configuration_tips(lift, yaw), hook_length=length)
+        coupled = simulate(config, None, duration, dt)
+        rolls.append(coupled.ship_attitude.sel(angle="roll").values)
+        sweeps.append(sweep_delay(config, delays, duration, dt, **sweep_kw))
+    labels = [f"l = {h:g} m, e0 = {np.degrees(y):g} deg" for h, y in zip(hook_lengths, yaws)]
+    sw = xr.concat(sweeps, dim="configuration")
+    return xr.Dataset(
+        {"coupled_roll": (("configuration", "time"), np.array(rolls), {"units": "rad", "description":
+                  "roll of the coupled phase (second rope intact)"}),
+         "roll_max": sw.roll_max, "roll_at_delay": sw.roll_at_delay, "capsized": sw.capsized},
+        coords={"configuration": ("configuration", labels),
+                "hook_length": ("configuration", hook_lengths, {"units": "m"}),
+                "yaw": ("configuration", yaws, {"units": "rad", "description": "load yaw e0"}),
+                "time": ("time", coupled.time.values, {"units": "s"}),
+                "delay": sw.delay},
+        attrs={"dt": dt, "duration": duration, "conventions": "docs/conventions.md"})
+
+
 def load_yaw(crane_tips) -> float:
     """The lifting configuration's load yaw e0 [rad] (Section 4.3): the plan angle of the
     vector from the first-failing crane tip to the remaining one, from the ship's x axis

@@ -79,15 +79,26 @@ def plot_exceedance(mc: xr.Dataset, path=None):
     return _finish(fig, path)
 
 
-def plot_configurations(runs: dict, path=None):
-    """Fig. 4.5: for each named configuration, the roll before the second failure (a
-    run with ``delay=None``, left) and phi_max over the delay (a sweep, right).
-    ``runs`` maps a label to ``(coupled_result, sweep)``."""
+def plot_configurations(runs, path=None):
+    """Fig. 4.5: for each configuration, the roll before the second failure (left) and
+    phi_max over the delay (right). ``runs``: the Dataset of
+    :func:`lossofload.compare_configurations`, or a dict mapping a label to
+    ``(coupled_result, sweep)``."""
+    import xarray as xr
+
+    if isinstance(runs, xr.Dataset):
+        ds = runs
+        runs = {str(c): (ds.coupled_roll.sel(configuration=c), ds.roll_max.sel(configuration=c))
+                for c in ds.configuration.values}
+        curves = {k: ((ds.time.values, r.values), (ds.delay.values, m.values)) for k, (r, m) in runs.items()}
+    else:
+        curves = {k: ((res.time.values, res.ship_attitude.sel(angle="roll").values), (sw.delay.values, sw.roll_max.values))
+                  for k, (res, sw) in runs.items()}
     plt = _pyplot()
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
-    for label, (res, sweep) in runs.items():
-        a.plot(res.time.values, np.degrees(res.ship_attitude.sel(angle="roll").values), label=label)
-        b.plot(sweep.delay.values, np.degrees(sweep.roll_max.values), label=label)
+    for label, ((t, roll), (delay, roll_max)) in curves.items():
+        a.plot(t, np.degrees(roll), label=label)
+        b.plot(delay, np.degrees(roll_max), label=label)
     a.set(xlabel="t / s", ylabel=r"$\varphi$ / deg", title="roll before the second failure")
     b.set(xlabel="$t_d$ / s", ylabel=r"$\varphi_{max}$ / deg", title="maximum roll over the delay")
     for ax in (a, b):

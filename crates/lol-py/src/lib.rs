@@ -161,7 +161,8 @@ impl StateSpaceRadiation {
         Ok(StateSpaceRadiation { inner })
     }
 
-    /// Number of real states (two per complex state, plus the work accumulator).
+    /// Number of real states: two per complex state (each element padded to a multiple
+    /// of 4 with inert states, docs/conventions.md), plus the work accumulator.
     #[getter]
     fn n_states(&self) -> usize {
         self.inner.n_states()
