@@ -1,9 +1,9 @@
 //! Free-phase RK4 steps of the test case with a demo-sized radiation model (36
 //! elements, 323 states), side by side: the closed-form stepping with and without
-//! AVX2, and the generic RK4 of the same states. For profilers and for ratios. The
+//! AVX2 (same bits, so only speed), and the generic RK4 of the same states. For profilers and for ratios. The
 //! element sizes are the demo ship's (30 elements of 7 states, 6 of 18-19: 323).
 //!
-//!     cargo run --release -p lol-core --example profile_radiation [steps]
+//!     cargo bench -p lol-core --bench radiation_step [-- steps [variant]]
 use lol_core::dynamics::FreeState;
 use lol_core::forces::ShipForce;
 use lol_core::model::System;
@@ -53,14 +53,16 @@ fn time(sys: &System, n: usize) -> (f64, f64) {
 }
 
 fn main() {
-    let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(20_000);
+    // cargo bench passes `--bench`; the numbers are ours
+    let args: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with('-')).collect();
+    let n: usize = args.first().and_then(|s| s.parse().ok()).unwrap_or(20_000);
     let variants: [(&str, System); 3] = [
         ("closed form, AVX2+FMA", system(Box::new(radiation().with_simd(Simd::Avx2Fma)))),
         ("closed form, portable", system(Box::new(radiation().with_simd(Simd::Portable)))),
         ("generic RK4", system(Box::new(GenericRk4(radiation())))),
     ];
     // a second argument picks one variant (for a profiler)
-    let only: Option<usize> = std::env::args().nth(2).and_then(|s| s.parse().ok());
+    let only: Option<usize> = args.get(1).and_then(|s| s.parse().ok());
     let mut best = [f64::INFINITY; 3];
     let mut check = [0.0; 3];
     for _round in 0..5 {
