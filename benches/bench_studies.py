@@ -1,8 +1,8 @@
 """Studies at scale (issue 6), side by side in one run:
 
 (a) one demo run, 60 s at dt = 0.01 s;
-(b) a 1000-delay sweep with branching and early stopping, with branching only, and
-    as independent full runs (simulate_many, outputs every 100th step);
+(b) a 1000-delay sweep with branching and early stopping, with branching only (the
+    median of two each), and as independent full runs (simulate_many, outputs every 100th step);
 (c) parallel efficiency of the branched sweep on 2 threads (RAYON_NUM_THREADS; best of two);
 (d) the same sweep with the convolution radiation baseline (a subset, scaled);
 (e) the NumPy reference of the coupled phase (tests/reference_dissertation.py), per step.
@@ -66,8 +66,8 @@ def main() -> None:
     print(f"case: {name}; {args.delays} delays in 0..30 s; runs of {duration:g} s at dt = {dt:g} s")
     t_a, res = timed(lambda: lol.simulate(lift, delay=6.6, duration=duration, dt=dt), 5)
     print(f"(a) single run: {t_a * 1e3:.1f} ms [check: phi_max {np.degrees(float(res.ship_attitude.sel(angle='roll').max())):.2f} deg]")
-    t_b, fast = timed(lambda: lol.sweep_delay(lift, delays, duration, dt), 1)
-    t_b2, full = timed(lambda: lol.sweep_delay(lift, delays, duration, dt, early_stop=False), 1)
+    t_b, fast = timed(lambda: lol.sweep_delay(lift, delays, duration, dt), 2)
+    t_b2, full = timed(lambda: lol.sweep_delay(lift, delays, duration, dt, early_stop=False), 2)
     sub = delays[:: max(1, len(delays) // 50)]
     t_b3, many = timed(lambda: lol.simulate_many(lift, sub, duration, dt, output_every=100), 1)
     scale = len(delays) / len(sub)
