@@ -259,8 +259,9 @@ impl ShipForce for StateSpaceRadiation {
     fn finish_step(&self, h: f64, states: &mut [f64], sc: &mut [f64]) {
         let n = self.n_poles();
         let (head, per_state) = sc.split_at_mut(49);
-        if head[48] != h {
-            // R(z) and z for this step size (kept while h stays; a split step changes it)
+        if head[48] != h || h == 0.0 {
+            // R(z) and z for this step size (kept while h stays; a split step changes it;
+            // a fresh workspace holds 0, which is never taken for a cached step)
             for k in 0..n {
                 let z = Complex::new(self.a_re[k], self.a_im[k]) * h;
                 let r = Complex::new(1.0, 0.0) + z * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z / 24.0)));
