@@ -92,15 +92,15 @@ fn closed_form_stepping_is_the_rk4_step() {
 }
 
 #[test]
-fn a_wrong_polynomial_would_be_seen() {
-    // The comparison above can fail: one Euler step of the states instead of RK4's
-    // (what the stepping would be with a bad polynomial) differs far beyond 1e-9.
+fn one_step_from_rest_is_rk4_not_euler() {
+    // One step of the states alone against the generic RK4 of the same equations; an
+    // Euler step (what a wrong polynomial could give) lies far outside the tolerance.
     let r = radiation(1);
     let n = r.n_states();
     let mut sc = vec![0.0; r.scratch_len()];
     let h = 0.01;
-    // a state driven from rest by a unit velocity in all stages: RK4 gives
-    // x = h (1 + z/2 + z^2/6 + z^3/24), Euler gives h
+    // states driven from rest by a unit surge velocity in all stages: RK4 gives
+    // x = h (1 + z/2 + z^2/6 + z^3/24), Euler h (surge-radiating states only)
     let mut states = vec![0.0; n];
     let kin = ShipKinematics {
         time: 0.0,
@@ -135,7 +135,9 @@ fn a_wrong_polynomial_would_be_seen() {
     }
     let worst = (0..2 * np).map(|i| (states[i] - generic[i]).abs()).fold(0.0, f64::max);
     assert!(worst < 1e-15, "closed form differs from RK4 on the states by {worst:e}");
-    let euler_gap = (0..2 * np).map(|i| (h - generic[i]).abs()).fold(0.0, f64::max);
+    // Euler from rest: x = h times the rates at rest (h for surge-driven states, else 0)
+    assert!((0..2 * np).any(|i| k[0][i] == 1.0), "some states are driven by surge");
+    let euler_gap = (0..2 * np).map(|i| (h * k[0][i] - generic[i]).abs()).fold(0.0, f64::max);
     assert!(euler_gap > 1e-5, "Euler would differ by {euler_gap:e} only");
 }
 
