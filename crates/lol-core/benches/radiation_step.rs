@@ -8,8 +8,8 @@ use lol_core::dynamics::FreeState;
 use lol_core::forces::ShipForce;
 use lol_core::model::System;
 use lol_core::test_case::{dissertation_system_with, GenericRk4};
-use lol_core::radiation::{Simd, StateSpaceRadiation};
-use lol_core::sim::{initial_extra, step_free, Mech, Workspace};
+use lol_core::forces::radiation::{Simd, StateSpaceRadiation};
+use lol_core::stepper::{initial_extra, step_free, Mech, Workspace};
 use nalgebra::{Matrix6, Vector3, Vector6};
 
 fn radiation() -> StateSpaceRadiation {

@@ -4,7 +4,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use lol_core::dynamics::release_load;
-use lol_core::sim::{step_coupled, step_free, Workspace};
+use lol_core::stepper::{step_coupled, step_free, Workspace};
 use lol_core::statics::{static_state, Support};
 use lol_core::test_case::dissertation_system;
 
@@ -30,7 +30,7 @@ fn bench(c: &mut Criterion) {
 /// alone and as the ship force of an RK4 stage (pose, wrench moved to the COG).
 fn bench_table(c: &mut Criterion) {
     use lol_core::forces::{ShipForce, ShipKinematics};
-    use lol_core::hydrostatic_table::HydrostaticTable;
+    use lol_core::forces::table::HydrostaticTable;
     use nalgebra::Vector3;
     let (nz, nh, nt) = (41, 72, 21);
     let n = nz * nh * nt;

@@ -3,20 +3,23 @@
 //! Ship and load as a multibody system joined by the remaining crane rope (11 DOF),
 //! the second rope failure, and the free phase; fixed-step RK4; applied ship forces
 //! through one interface ([`forces::ShipForce`]). Conventions: `docs/conventions.md`.
+//!
+//! Rooms: [`model`] (bodies and the system), [`dynamics`] (equations of motion),
+//! [`forces`] (the ship's force models, one module each), [`stepper`] (the one time
+//! loop), [`sweep`] (delay sweeps as branches of the stepper), [`statics`] (the
+//! static start), [`rotations`] and [`coordinates`].
 
 pub mod coordinates;
-pub mod damping;
 pub mod dynamics;
 pub mod error;
 pub mod forces;
-pub mod hydrostatic_table;
 pub mod model;
-pub mod radiation;
 pub mod rotations;
-pub mod sim;
 pub mod statics;
+pub mod stepper;
 pub mod sweep;
 
 pub use error::{Error, Result};
-#[doc(hidden)]
+/// The dissertation's test case, for tests, benchmarks and examples only.
+#[cfg(feature = "test-fixtures")]
 pub mod test_case;

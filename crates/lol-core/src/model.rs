@@ -132,7 +132,7 @@ impl System {
                 ship_mass_body += a;
             }
         }
-        let ship_mass_body_inv = crate::radiation::invert_body_mass(&ship_mass_body)?;
+        let ship_mass_body_inv = crate::forces::radiation::invert_body_mass(&ship_mass_body)?;
         Ok(System {
             ship, load, crane_tips, eyes, hook_length, gravity, forces, ship_mass_body, ship_mass_body_inv,
             state_offsets, work_indices, n_extra, rk_ranges, scratch_offsets, scratch_len,

@@ -1,7 +1,7 @@
 //! Delay sweeps: the coupled phase before the second failure is the same for every
 //! delay, so it is integrated once and each run branches off it at its delay
 //! (`docs/conventions.md`, "Time"). The branches run in parallel. Every branch does
-//! exactly the arithmetic of [`crate::sim::run`] for that delay, so its outcome is
+//! exactly the arithmetic of [`crate::stepper::run`] for that delay, so its outcome is
 //! the same, bit for bit, whatever the number of threads.
 //!
 //! Outcome of a run (roll sign: `side`, +1 when heeling to starboard is away from
@@ -20,7 +20,7 @@ use crate::dynamics::{coupled, release_load, CoupledState};
 use crate::error::{Error, Result};
 use crate::model::System;
 use crate::rotations::roll_of_quat;
-use crate::sim::{step_coupled, step_free, validate_run, Mech, RunSpec, SimState, Workspace};
+use crate::stepper::{step_coupled, step_free, validate_run, Mech, RunSpec, SimState, Workspace};
 use rayon::prelude::*;
 
 #[derive(Debug, Clone, Copy)]

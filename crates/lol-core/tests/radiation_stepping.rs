@@ -1,13 +1,13 @@
 //! The radiation state-space advances its own states over an RK4 step in closed form
-//! (`radiation.rs`, "Time stepping"). These tests run the same system twice: once so,
+//! (`forces/radiation.rs`, "Time stepping"). These tests run the same system twice: once so,
 //! once with the same model behind a wrapper that hides the closed form, so the
 //! generic RK4 forms stage vectors and combines rates for every state. The two must
 //! agree to rounding, through both failures and across a step split at the delay.
 use lol_core::forces::{ShipForce, ShipKinematics};
 use lol_core::model::System;
-use lol_core::radiation::StateSpaceRadiation;
+use lol_core::forces::radiation::StateSpaceRadiation;
 use lol_core::test_case::{dissertation_system_with, GenericRk4};
-use lol_core::sim::{initial_extra, run, Mech, RunSpec, SimState};
+use lol_core::stepper::{initial_extra, run, Mech, RunSpec, SimState};
 use lol_core::statics::{static_state, Support};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 use rand::{Rng, SeedableRng};
@@ -69,7 +69,7 @@ fn closed_form_stepping_is_the_rk4_step() {
         let (a, sa) = outputs(&fast, 3.337, 0.01);
         let (b, sb) = outputs(&generic, 3.337, 0.01);
         assert_eq!(a.len(), b.len());
-        let width = lol_core::sim::record_width(&fast, true);
+        let width = lol_core::stepper::record_width(&fast, true);
         let mut worst = 0.0_f64;
         for c in 0..width {
             let scale = (0..a.len() / width).map(|r| b[r * width + c].abs()).filter(|v| v.is_finite()).fold(1e-300, f64::max);
@@ -145,7 +145,7 @@ fn one_step_from_rest_is_rk4_not_euler() {
 fn the_instruction_set_does_not_change_a_bit() {
     // The kernels use fused multiply-adds and fixed lanes: AVX2 and the portable code
     // must give the same records to the last bit (sweeps on mixed clusters rely on it).
-    use lol_core::radiation::Simd;
+    use lol_core::forces::radiation::Simd;
     let build = |simd: Simd| {
         let mut sys = system(false, 7);
         let r = radiation(7).with_simd(simd);

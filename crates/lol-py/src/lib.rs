@@ -2,12 +2,12 @@
 //! No physics here: array conversion, error mapping, GIL release, panic fencing.
 
 use lol_core::dynamics::{CoupledState, N_COUPLED, N_FREE};
-use lol_core::damping::RollDamping as CoreRollDamping;
+use lol_core::forces::damping::RollDamping as CoreRollDamping;
 use lol_core::forces::{LinearHydrostatics as CoreLinear, ShipForce};
-use lol_core::hydrostatic_table::HydrostaticTable as CoreTable;
-use lol_core::radiation::{ConvolutionRadiation as CoreConvolution, StateSpaceRadiation as CoreRadiation};
+use lol_core::forces::table::HydrostaticTable as CoreTable;
+use lol_core::forces::{ConvolutionRadiation as CoreConvolution, StateSpaceRadiation as CoreRadiation};
 use lol_core::model::{RigidBody, System as CoreSystem};
-use lol_core::sim::{self, Mech, RunOutput, RunSpec, SimState, CHANNELS};
+use lol_core::stepper::{self, Mech, RunOutput, RunSpec, SimState, CHANNELS};
 use lol_core::statics::{self, Support};
 use lol_core::sweep::{self, EarlyStop, SweepSpec};
 use nalgebra::{Matrix3, SVector, Vector3};
@@ -92,7 +92,7 @@ impl LinearHydrostatics {
     }
 }
 
-/// Non-linear hydrostatics from a table (lol_core::hydrostatic_table).
+/// Non-linear hydrostatics from a table (lol_core::forces::table).
 #[pyclass(frozen, module = "lossofload._core")]
 struct HydrostaticTable {
     inner: CoreTable,
@@ -132,7 +132,7 @@ impl HydrostaticTable {
     }
 }
 
-/// Radiation: A_inf and the complex-diagonal state-space (lol_core::radiation).
+/// Radiation: A_inf and the complex-diagonal state-space (lol_core::forces::radiation).
 #[pyclass(frozen, module = "lossofload._core")]
 struct StateSpaceRadiation {
     inner: CoreRadiation,
@@ -189,7 +189,7 @@ impl ConvolutionRadiation {
     }
 }
 
-/// Viscous roll damping (lol_core::damping).
+/// Viscous roll damping (lol_core::forces::damping).
 #[pyclass(frozen, module = "lossofload._core")]
 struct RollDamping {
     inner: CoreRollDamping,
@@ -247,7 +247,7 @@ fn state_to<'py>(py: Python<'py>, s: SimState) -> PyState<'py> {
 type PyRun<'py> = (Bound<'py, PyArray2<f64>>, Option<Bound<'py, PyArray1<f64>>>, PyState<'py>);
 
 fn output_to<'py>(py: Python<'py>, sys: &CoreSystem, record_states: bool, out: RunOutput) -> PyRun<'py> {
-    let width = sim::record_width(sys, record_states);
+    let width = stepper::record_width(sys, record_states);
     let n = out.records.len() / width;
     let rec = Array2::from_shape_vec((n, width), out.records).expect("record width");
     (
@@ -294,7 +294,7 @@ impl System {
     /// The force models' internal states for a run that starts from this state.
     fn initial_extra<'py>(&self, py: Python<'py>, kind: &str, state: PyReadonlyArray1<f64>, time: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let s = state_from(kind, state.as_slice()?, vec![], time)?;
-        Ok(sim::initial_extra(&self.inner, time, &s.mech).into_pyarray(py))
+        Ok(stepper::initial_extra(&self.inner, time, &s.mech).into_pyarray(py))
     }
 
     /// Offsets of each force model's states in the extra-state vector.
@@ -350,7 +350,7 @@ impl System {
         let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
         let spec = RunSpec { delay, duration, dt, output_every, record_states };
         let sys = self.inner.clone();
-        let out = py.detach(|| fenced(|| Ok(sim::run(&sys, &start, &spec)?)))?;
+        let out = py.detach(|| fenced(|| Ok(stepper::run(&sys, &start, &spec)?)))?;
         Ok(output_to(py, &sys, record_states, out))
     }
 
@@ -406,7 +406,7 @@ impl System {
         let sys = self.inner.clone();
         let outs = py.detach(|| {
             fenced(|| {
-                sim::run_many(&sys, &starts, &specs).into_iter().collect::<Result<Vec<_>, _>>().map_err(CoreError)
+                stepper::run_many(&sys, &starts, &specs).into_iter().collect::<Result<Vec<_>, _>>().map_err(CoreError)
             })
         })?;
         Ok(outs.into_iter().map(|o| output_to(py, &sys, record_states, o)).collect())
