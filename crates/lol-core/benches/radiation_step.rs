@@ -5,11 +5,11 @@
 //!
 //!     cargo bench -p lol-core --bench radiation_step [-- steps [variant]]
 use lol_core::dynamics::FreeState;
+use lol_core::forces::radiation::{Simd, StateSpaceRadiation};
 use lol_core::forces::ShipForce;
 use lol_core::model::System;
-use lol_core::test_case::{dissertation_system_with, GenericRk4};
-use lol_core::forces::radiation::{Simd, StateSpaceRadiation};
 use lol_core::stepper::{initial_extra, step_free, Mech, Workspace};
+use lol_core::test_case::{dissertation_system_with, GenericRk4};
 use nalgebra::{Matrix6, Vector3, Vector6};
 
 fn radiation() -> StateSpaceRadiation {
@@ -22,7 +22,13 @@ fn radiation() -> StateSpaceRadiation {
                 rad.push(j);
                 let f = 1.0 + k as f64 + 0.1 * (i + j) as f64;
                 poles.push((-0.3 * f, 0.8 * f));
-                let scale = if i < 3 && j < 3 { 1e6 } else if i >= 3 && j >= 3 { 1e9 } else { 3e7 };
+                let scale = if i < 3 && j < 3 {
+                    1e6
+                } else if i >= 3 && j >= 3 {
+                    1e9
+                } else {
+                    3e7
+                };
                 res.push((scale * (0.3 + 0.01 * k as f64), -0.2 * scale));
                 w.push(2.0);
             }

@@ -2,11 +2,11 @@
 //! dissertation's test case with linear hydrostatics. `cargo bench -p lol-core`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use std::hint::black_box;
 use lol_core::dynamics::release_load;
-use lol_core::stepper::{step_coupled, step_free, Workspace};
 use lol_core::statics::{static_state, Support};
+use lol_core::stepper::{step_coupled, step_free, Workspace};
 use lol_core::test_case::dissertation_system;
+use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
     let sys = dissertation_system(9.81, true);
@@ -29,15 +29,17 @@ fn bench(c: &mut Criterion) {
 /// One lookup of a hydrostatic table at the demo resolution (41 x 72 x 21 nodes),
 /// alone and as the ship force of an RK4 stage (pose, wrench moved to the COG).
 fn bench_table(c: &mut Criterion) {
-    use lol_core::forces::{ShipForce, ShipKinematics};
     use lol_core::forces::table::HydrostaticTable;
+    use lol_core::forces::{ShipForce, ShipKinematics};
     use nalgebra::Vector3;
     let (nz, nh, nt) = (41, 72, 21);
     let n = nz * nh * nt;
     // smooth synthetic data: the cost does not depend on the values
     let data: Vec<f64> = (0..8 * n * 3).map(|i| ((i % 97) as f64 * 0.37).sin() * 1e8).collect();
     let pot: Vec<f64> = (0..8 * n).map(|i| ((i % 89) as f64 * 0.11).cos() * 1e9).collect();
-    let table = HydrostaticTable::new(-5.0, 0.25, nz, nh, -0.2, 0.02, nt, &data, Some(&pot), Vector3::new(1.0, 0.0, -2.0)).unwrap();
+    let table =
+        HydrostaticTable::new(-5.0, 0.25, nz, nh, -0.2, 0.02, nt, &data, Some(&pot), Vector3::new(1.0, 0.0, -2.0))
+            .unwrap();
     let mut k = 0u64;
     c.bench_function("hydrostatic table lookup (fz, mx, my)", |b| {
         b.iter(|| {

@@ -134,8 +134,18 @@ pub fn coupled_kinematics(sys: &System, x: &CoupledState) -> CoupledKinematics {
     let load_position = v3(x, SHIP_POS) + r_es * hook_from_ship + r_el * r_hl;
     let load_velocity = g * u;
     CoupledKinematics {
-        r_es, r_el, r_sr, hook_from_tip, hook_from_ship, ship_omega: ws, load_omega: wl, g, bias,
-        load_position, load_velocity, u,
+        r_es,
+        r_el,
+        r_sr,
+        hook_from_tip,
+        hook_from_ship,
+        ship_omega: ws,
+        load_omega: wl,
+        g,
+        bias,
+        load_position,
+        load_velocity,
+        u,
     }
 }
 
@@ -175,7 +185,13 @@ pub fn ship_wrench(sys: &System, kin: &ShipKinematics, extra: &[f64], extra_rate
 }
 
 /// [`ship_wrench`] at an instant or at an RK4 stage.
-pub fn ship_wrench_at(sys: &System, kin: &ShipKinematics, extra: &[f64], extra_rates: &mut [f64], at: &mut At) -> Result<Wrench> {
+pub fn ship_wrench_at(
+    sys: &System,
+    kin: &ShipKinematics,
+    extra: &[f64],
+    extra_rates: &mut [f64],
+    at: &mut At,
+) -> Result<Wrench> {
     let mut w = Wrench { force: Vector3::new(0.0, 0.0, -sys.ship.mass * sys.gravity), moment: Vector3::zeros() };
     for ((f, &off), &so) in sys.forces.iter().zip(&sys.state_offsets).zip(&sys.scratch_offsets) {
         let n = f.n_states();
@@ -183,7 +199,12 @@ pub fn ship_wrench_at(sys: &System, kin: &ShipKinematics, extra: &[f64], extra_r
         w += match at {
             At::Instant => f.wrench(kin, states, rates)?,
             At::Stage { index, h, start, scratch } => {
-                let stage = Stage { index: *index, h: *h, start: &start[off..off + n], scratch: &mut scratch[so..so + f.scratch_len()] };
+                let stage = Stage {
+                    index: *index,
+                    h: *h,
+                    start: &start[off..off + n],
+                    scratch: &mut scratch[so..so + f.scratch_len()],
+                };
                 f.stage_wrench(kin, states, rates, stage)?
             }
         };
@@ -220,12 +241,25 @@ pub struct CoupledRates {
     pub tension: f64,
 }
 
-pub fn coupled_rates(sys: &System, t: f64, x: &CoupledState, extra: &[f64], extra_rates: &mut [f64]) -> Result<CoupledRates> {
+pub fn coupled_rates(
+    sys: &System,
+    t: f64,
+    x: &CoupledState,
+    extra: &[f64],
+    extra_rates: &mut [f64],
+) -> Result<CoupledRates> {
     coupled_rates_at(sys, t, x, extra, extra_rates, &mut At::Instant)
 }
 
 /// [`coupled_rates`] at an instant or at an RK4 stage.
-pub fn coupled_rates_at(sys: &System, t: f64, x: &CoupledState, extra: &[f64], extra_rates: &mut [f64], at: &mut At) -> Result<CoupledRates> {
+pub fn coupled_rates_at(
+    sys: &System,
+    t: f64,
+    x: &CoupledState,
+    extra: &[f64],
+    extra_rates: &mut [f64],
+    at: &mut At,
+) -> Result<CoupledRates> {
     use coupled::*;
     let k = coupled_kinematics(sys, x);
     let kin = ship_kinematics_coupled(t, x, &k);
@@ -254,7 +288,7 @@ pub fn solve_coupled(sys: &System, k: &CoupledKinematics, w: &Wrench, t: f64) ->
     let e = -(k.r_es * k.hook_from_tip) / sys.hook_length; // rope direction, hook -> tip, E
     let wl = k.load_omega;
     let n_load = -wl.cross(&(load.inertia * wl)); // L axes
-    // Moments of a unit rope force e about each COG (body axes): A^T e and C^T e.
+                                                  // Moments of a unit rope force e about each COG (body axes): A^T e and C^T e.
     let arm_ship = k.hook_from_ship.cross(&(k.r_es.transpose() * e));
     let arm_load = sys.r_hook_load().cross(&(k.r_el.transpose() * e));
     // Body accelerations = free part + T * per-unit-tension part.
@@ -350,7 +384,14 @@ pub fn free_rates(sys: &System, t: f64, x: &FreeState, extra: &[f64], extra_rate
 }
 
 /// [`free_rates`] at an instant or at an RK4 stage.
-pub fn free_rates_at(sys: &System, t: f64, x: &FreeState, extra: &[f64], extra_rates: &mut [f64], at: &mut At) -> Result<FreeState> {
+pub fn free_rates_at(
+    sys: &System,
+    t: f64,
+    x: &FreeState,
+    extra: &[f64],
+    extra_rates: &mut [f64],
+    at: &mut At,
+) -> Result<FreeState> {
     use free::*;
     let kin = ship_kinematics_free(t, x);
     let w = ship_wrench_at(sys, &kin, extra, extra_rates, at)?;
@@ -386,7 +427,13 @@ pub fn release_load(sys: &System, x: &CoupledState) -> FreeState {
 /// Energies `[ship kinetic, ship potential, load kinetic, load potential]`. The ship's
 /// kinetic energy includes its added mass.
 /// Ship potential: gravity plus the potentials of its conservative forces.
-pub fn energies(sys: &System, ship: &ShipKinematics, load_pos: &Vector3<f64>, load_vel: &Vector3<f64>, load_omega: &Vector3<f64>) -> [f64; 4] {
+pub fn energies(
+    sys: &System,
+    ship: &ShipKinematics,
+    load_pos: &Vector3<f64>,
+    load_vel: &Vector3<f64>,
+    load_omega: &Vector3<f64>,
+) -> [f64; 4] {
     let s = &sys.ship;
     let l = &sys.load;
     let vb = ship.rotation.transpose() * ship.velocity;

@@ -34,9 +34,13 @@ impl RigidBody {
         // A physical inertia tensor obeys the triangle inequality of its principal moments.
         let (a, b, c) = (eig[0], eig[1], eig[2]);
         if a + b < c * (1.0 - 1e-9) || a + c < b * (1.0 - 1e-9) || b + c < a * (1.0 - 1e-9) {
-            return Err(Error::invalid(&iname, format!(
-                "has principal moments {:?} that violate the triangle inequality (no mass distribution has them)",
-                eig.as_slice())));
+            return Err(Error::invalid(
+                &iname,
+                format!(
+                    "has principal moments {:?} that violate the triangle inequality (no mass distribution has them)",
+                    eig.as_slice()
+                ),
+            ));
         }
         let inertia_inv = inertia.try_inverse().ok_or_else(|| Error::invalid(&iname, "is singular"))?;
         Ok(RigidBody { mass, inertia, inertia_inv })
@@ -134,8 +138,21 @@ impl System {
         }
         let ship_mass_body_inv = crate::forces::radiation::invert_body_mass(&ship_mass_body)?;
         Ok(System {
-            ship, load, crane_tips, eyes, hook_length, gravity, forces, ship_mass_body, ship_mass_body_inv,
-            state_offsets, work_indices, n_extra, rk_ranges, scratch_offsets, scratch_len,
+            ship,
+            load,
+            crane_tips,
+            eyes,
+            hook_length,
+            gravity,
+            forces,
+            ship_mass_body,
+            ship_mass_body_inv,
+            state_offsets,
+            work_indices,
+            n_extra,
+            rk_ranges,
+            scratch_offsets,
+            scratch_len,
         })
     }
 

@@ -69,7 +69,10 @@ pub fn hang_on_both(sys: &System, ship_pos: &Vector3<f64>, r_es: &Matrix3<f64>) 
     let down = Vector3::new(0.0, 0.0, -1.0);
     let c_e = down - a_e * a_e.dot(&down);
     if c_e.norm() < 1e-9 {
-        return Err(Error::invalid("crane_tips", "are vertically above each other at the static start: the load's attitude is undetermined"));
+        return Err(Error::invalid(
+            "crane_tips",
+            "are vertically above each other at the static start: the load's attitude is undetermined",
+        ));
     }
     let c_e = c_e.normalize();
     // Perpendicular from the eye line to the COG, load axes; the COG hangs below the line.
@@ -135,7 +138,13 @@ fn residual(sys: &System, p: &Vector3<f64>, support: Support) -> Result<(Vector3
         Support::BothRopes => hang_on_both(sys, &pos, &r_es)?,
         Support::RemainingRope => hang_on_remaining(sys, &pos, &r_es)?,
     };
-    let kin = ShipKinematics { time: 0.0, position: pos, rotation: r_es, velocity: Vector3::zeros(), angular_velocity: Vector3::zeros() };
+    let kin = ShipKinematics {
+        time: 0.0,
+        position: pos,
+        rotation: r_es,
+        velocity: Vector3::zeros(),
+        angular_velocity: Vector3::zeros(),
+    };
     let zeros = vec![0.0; sys.n_extra];
     let mut rates = vec![0.0; sys.n_extra];
     let w = ship_wrench(sys, &kin, &zeros, &mut rates)?;

@@ -8,8 +8,7 @@
 use crate::coordinates::seed_from_coupled;
 use crate::dynamics::{
     coupled, coupled_kinematics, coupled_rates, coupled_rates_at, energies, free, free_rates, free_rates_at, q4,
-    release_load, At,
-    ship_kinematics_coupled, ship_kinematics_free, v3, CoupledState, FreeState,
+    release_load, ship_kinematics_coupled, ship_kinematics_free, v3, At, CoupledState, FreeState,
 };
 use crate::error::{Error, Result};
 use crate::forces::ShipKinematics;
@@ -237,11 +236,22 @@ fn after_step(sys: &System, t: f64, mech: &Mech, e: &mut [f64]) {
 }
 
 /// One coupled RK4 step; returns the new state and the rope tension at the start.
-pub fn step_coupled(sys: &System, t: f64, x: &CoupledState, e: &mut [f64], h: f64, ws: &mut Workspace) -> Result<(CoupledState, f64)> {
+pub fn step_coupled(
+    sys: &System,
+    t: f64,
+    x: &CoupledState,
+    e: &mut [f64],
+    h: f64,
+    ws: &mut Workspace,
+) -> Result<(CoupledState, f64)> {
     let (mut xn, tension) = rk4(
         sys,
         |t, x, e, de, at| coupled_rates_at(sys, t, x, e, de, at).map(|r| (r.rates, r.tension)),
-        t, x, e, h, ws,
+        t,
+        x,
+        e,
+        h,
+        ws,
     )?;
     quat_normalize(&mut xn.as_mut_slice()[coupled::SHIP_QUAT..]);
     quat_normalize(&mut xn.as_mut_slice()[coupled::LOAD_QUAT..]);
@@ -252,7 +262,8 @@ pub fn step_coupled(sys: &System, t: f64, x: &CoupledState, e: &mut [f64], h: f6
 
 /// One free-phase RK4 step.
 pub fn step_free(sys: &System, t: f64, x: &FreeState, e: &mut [f64], h: f64, ws: &mut Workspace) -> Result<FreeState> {
-    let (mut xn, ()) = rk4(sys, |t, x, e, de, at| free_rates_at(sys, t, x, e, de, at).map(|r| (r, ())), t, x, e, h, ws)?;
+    let (mut xn, ()) =
+        rk4(sys, |t, x, e, de, at| free_rates_at(sys, t, x, e, de, at).map(|r| (r, ())), t, x, e, h, ws)?;
     quat_normalize(&mut xn.as_mut_slice()[free::SHIP_QUAT..]);
     quat_normalize(&mut xn.as_mut_slice()[free::LOAD_QUAT..]);
     check_finite(&xn, e, t + h)?;
@@ -278,7 +289,15 @@ fn push_tail(sys: &System, e: &[f64], record_states: bool, out: &mut Vec<f64>) {
     }
 }
 
-pub fn record_coupled(sys: &System, t: f64, x: &CoupledState, e: &[f64], states: bool, tension: f64, out: &mut Vec<f64>) {
+pub fn record_coupled(
+    sys: &System,
+    t: f64,
+    x: &CoupledState,
+    e: &[f64],
+    states: bool,
+    tension: f64,
+    out: &mut Vec<f64>,
+) {
     use coupled::*;
     let k = coupled_kinematics(sys, x);
     let ship = ship_kinematics_coupled(t, x, &k);
@@ -360,16 +379,20 @@ pub fn validate_run(sys: &System, start: &SimState, spec: &RunSpec, check_dt: bo
             return Err(Error::invalid("delay", format!("must be finite and >= 0 (or None), got {d}")));
         }
         if matches!(start.mech, Mech::Coupled(_)) && d < start.time - 1e-9 * spec.dt {
-            return Err(Error::invalid("delay", format!(
-                "= {d} s lies before the coupled start state at t = {} s", start.time)));
+            return Err(Error::invalid(
+                "delay",
+                format!("= {d} s lies before the coupled start state at t = {} s", start.time),
+            ));
         }
     }
     if spec.output_every == 0 {
         return Err(Error::invalid("output_every", "must be >= 1"));
     }
     if start.extra.len() != sys.n_extra {
-        return Err(Error::invalid("initial", format!(
-            "has {} force-model states but the system needs {}", start.extra.len(), sys.n_extra)));
+        return Err(Error::invalid(
+            "initial",
+            format!("has {} force-model states but the system needs {}", start.extra.len(), sys.n_extra),
+        ));
     }
     if !start.time.is_finite() {
         return Err(Error::invalid("initial", "has a time that is not finite"));
@@ -382,8 +405,10 @@ pub fn validate_run(sys: &System, start: &SimState, spec: &RunSpec, check_dt: bo
     }
     let n = (spec.duration / spec.dt).round();
     if (n * spec.dt - spec.duration).abs() > 1e-9 * spec.duration.max(spec.dt) {
-        return Err(Error::invalid("duration", format!(
-            "must be a whole number of time steps dt = {} s, got {} s", spec.dt, spec.duration)));
+        return Err(Error::invalid(
+            "duration",
+            format!("must be a whole number of time steps dt = {} s, got {} s", spec.dt, spec.duration),
+        ));
     }
     Ok(n as usize)
 }
@@ -434,9 +459,15 @@ pub fn fastest_rate(sys: &System, start: &SimState) -> Result<f64> {
 fn check_time_step(sys: &System, start: &SimState, dt: f64) -> Result<()> {
     let rate = fastest_rate(sys, start)?;
     if dt * rate > MAX_DT_TIMES_RATE {
-        return Err(Error::invalid("dt", format!(
-            "= {dt} s is too large: the fastest mode at the start state has |lambda| = {rate:.4} 1/s \
-             (period {:.4} s); RK4 needs dt <= {:.4} s", 2.0 * std::f64::consts::PI / rate, MAX_DT_TIMES_RATE / rate)));
+        return Err(Error::invalid(
+            "dt",
+            format!(
+                "= {dt} s is too large: the fastest mode at the start state has |lambda| = {rate:.4} 1/s \
+             (period {:.4} s); RK4 needs dt <= {:.4} s",
+                2.0 * std::f64::consts::PI / rate,
+                MAX_DT_TIMES_RATE / rate
+            ),
+        ));
     }
     Ok(())
 }
@@ -457,7 +488,11 @@ pub fn run(sys: &System, start: &SimState, spec: &RunSpec) -> Result<RunOutput> 
     let delay = spec.delay.map(|d| {
         let k = ((d - t0) / dt).round();
         let tk = t0 + k * dt;
-        if (d - tk).abs() <= 1e-9 * dt { tk } else { d }
+        if (d - tk).abs() <= 1e-9 * dt {
+            tk
+        } else {
+            d
+        }
     });
     let mut release = |x: &CoupledState, t: f64, e: &[f64], ws: &mut Workspace| -> Result<FreeState> {
         let tension = coupled_tension(sys, t, x, e, ws)?;

@@ -120,7 +120,9 @@ impl Tracker {
 fn roll_of(mech: &Mech) -> f64 {
     match mech {
         Mech::Coupled(x) => roll_of_quat(&x.as_slice()[coupled::SHIP_QUAT..coupled::SHIP_QUAT + 4]),
-        Mech::Free(x) => roll_of_quat(&x.as_slice()[crate::dynamics::free::SHIP_QUAT..crate::dynamics::free::SHIP_QUAT + 4]),
+        Mech::Free(x) => {
+            roll_of_quat(&x.as_slice()[crate::dynamics::free::SHIP_QUAT..crate::dynamics::free::SHIP_QUAT + 4])
+        }
     }
 }
 
@@ -166,7 +168,11 @@ pub fn sweep_delays(sys: &System, start: &SimState, delays: &[f64], spec: &Sweep
     let snap = |d: f64| {
         let k = ((d - t0) / dt).round();
         let tk = t0 + k * dt;
-        if (d - tk).abs() <= 1e-9 * dt { tk } else { d }
+        if (d - tk).abs() <= 1e-9 * dt {
+            tk
+        } else {
+            d
+        }
     };
     let mut order: Vec<usize> = (0..delays.len()).collect();
     order.sort_by(|&a, &b| snap(delays[a]).total_cmp(&snap(delays[b])));
@@ -187,7 +193,15 @@ pub fn sweep_delays(sys: &System, start: &SimState, delays: &[f64], spec: &Sweep
         while next < order.len() && snap(delays[order[next]]) <= t {
             let i = order[next];
             let roll = roll_of(&Mech::Coupled(x));
-            branches.push(Branch { index: i, delay: delays[i], k, x: release_load(sys, &x), e: e.clone(), tracker, roll_at_delay: roll });
+            branches.push(Branch {
+                index: i,
+                delay: delays[i],
+                k,
+                x: release_load(sys, &x),
+                e: e.clone(),
+                tracker,
+                roll_at_delay: roll,
+            });
             next += 1;
         }
         if next == order.len() || k == n_steps {
@@ -212,10 +226,8 @@ pub fn sweep_delays(sys: &System, start: &SimState, delays: &[f64], spec: &Sweep
         x = xn;
         std::mem::swap(&mut e, &mut e_next);
     }
-    let results: Vec<Result<(usize, Outcome)>> = branches
-        .into_par_iter()
-        .map(|b| free_branch(sys, b, t0, n_steps, spec).map(|o| (o.0, o.1)))
-        .collect();
+    let results: Vec<Result<(usize, Outcome)>> =
+        branches.into_par_iter().map(|b| free_branch(sys, b, t0, n_steps, spec).map(|o| (o.0, o.1))).collect();
     let mut out = vec![None; delays.len()];
     for r in results {
         let (i, o) = r?;
@@ -241,13 +253,16 @@ fn free_branch(sys: &System, b: Branch, t0: f64, n_steps: usize, spec: &SweepSpe
         x = step_free(sys, t, &x, &mut e, dt, &mut ws)?;
     }
     let roll_max = tracker.roll_max.min(spec.capsize_angle);
-    Ok((b.index, Outcome {
-        delay: b.delay,
-        roll_max,
-        time_of_roll_max: tracker.time_of_roll_max,
-        roll_at_delay: b.roll_at_delay,
-        capsized: tracker.capsized,
-        peak_tension: tracker.peak_tension.max(0.0),
-        end_time: end,
-    }))
+    Ok((
+        b.index,
+        Outcome {
+            delay: b.delay,
+            roll_max,
+            time_of_roll_max: tracker.time_of_roll_max,
+            roll_at_delay: b.roll_at_delay,
+            capsized: tracker.capsized,
+            peak_tension: tracker.peak_tension.max(0.0),
+            end_time: end,
+        },
+    ))
 }

@@ -60,7 +60,8 @@ fn velocity_product_matches_finite_differences() {
         let x = random_state(seed, 1.0);
         let k = coupled_kinematics(&sys, &x);
         let h = 1e-5;
-        let (kp, km) = (coupled_kinematics(&sys, &advance(&sys, &x, h)), coupled_kinematics(&sys, &advance(&sys, &x, -h)));
+        let (kp, km) =
+            (coupled_kinematics(&sys, &advance(&sys, &x, h)), coupled_kinematics(&sys, &advance(&sys, &x, -h)));
         let jdot_u = (jacobian(&kp) - jacobian(&km)) * k.u / (2.0 * h);
         let b = velocity_product(&k);
         let err = (b - jdot_u).norm() / b.norm();

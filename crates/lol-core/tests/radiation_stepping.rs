@@ -3,12 +3,12 @@
 //! once with the same model behind a wrapper that hides the closed form, so the
 //! generic RK4 forms stage vectors and combines rates for every state. The two must
 //! agree to rounding, through both failures and across a step split at the delay.
+use lol_core::forces::radiation::StateSpaceRadiation;
 use lol_core::forces::{ShipForce, ShipKinematics};
 use lol_core::model::System;
-use lol_core::forces::radiation::StateSpaceRadiation;
-use lol_core::test_case::{dissertation_system_with, GenericRk4};
-use lol_core::stepper::{initial_extra, run, Mech, RunSpec, SimState};
 use lol_core::statics::{static_state, Support};
+use lol_core::stepper::{initial_extra, run, Mech, RunSpec, SimState};
+use lol_core::test_case::{dissertation_system_with, GenericRk4};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 use rand::{Rng, SeedableRng};
 
@@ -19,7 +19,13 @@ fn radiation(seed: u64) -> StateSpaceRadiation {
     let (mut inf, mut rad, mut poles, mut res, mut w) = (vec![], vec![], vec![], vec![], vec![]);
     for i in 0..6 {
         for j in 0..6 {
-            let scale = if i < 3 && j < 3 { 1e6 } else if i >= 3 && j >= 3 { 1e9 } else { 3e7 };
+            let scale = if i < 3 && j < 3 {
+                1e6
+            } else if i >= 3 && j >= 3 {
+                1e9
+            } else {
+                3e7
+            };
             for _ in 0..rng.random_range(1..6) {
                 inf.push(i);
                 rad.push(j);
@@ -72,7 +78,8 @@ fn closed_form_stepping_is_the_rk4_step() {
         let width = lol_core::stepper::record_width(&fast, true);
         let mut worst = 0.0_f64;
         for c in 0..width {
-            let scale = (0..a.len() / width).map(|r| b[r * width + c].abs()).filter(|v| v.is_finite()).fold(1e-300, f64::max);
+            let scale =
+                (0..a.len() / width).map(|r| b[r * width + c].abs()).filter(|v| v.is_finite()).fold(1e-300, f64::max);
             for r in 0..a.len() / width {
                 let (p, q) = (a[r * width + c], b[r * width + c]);
                 if p.is_nan() && q.is_nan() {
@@ -163,5 +170,11 @@ fn the_instruction_set_does_not_change_a_bit() {
     let (a, b) = (run_of(&fast), run_of(&portable));
     assert_eq!(a.len(), b.len());
     let differ = a.iter().zip(&b).filter(|(p, q)| p.to_bits() != q.to_bits() && !(p.is_nan() && q.is_nan())).count();
-    assert_eq!(differ, 0, "{differ} of {} record values differ between {:?} and portable code", a.len(), Simd::detect());
+    assert_eq!(
+        differ,
+        0,
+        "{differ} of {} record values differ between {:?} and portable code",
+        a.len(),
+        Simd::detect()
+    );
 }

@@ -3,12 +3,12 @@
 
 use lol_core::dynamics::{CoupledState, N_COUPLED, N_FREE};
 use lol_core::forces::damping::RollDamping as CoreRollDamping;
-use lol_core::forces::{LinearHydrostatics as CoreLinear, ShipForce};
 use lol_core::forces::table::HydrostaticTable as CoreTable;
 use lol_core::forces::{ConvolutionRadiation as CoreConvolution, StateSpaceRadiation as CoreRadiation};
+use lol_core::forces::{LinearHydrostatics as CoreLinear, ShipForce};
 use lol_core::model::{RigidBody, System as CoreSystem};
-use lol_core::stepper::{self, Mech, RunOutput, RunSpec, SimState, CHANNELS};
 use lol_core::statics::{self, Support};
+use lol_core::stepper::{self, Mech, RunOutput, RunSpec, SimState, CHANNELS};
 use lol_core::sweep::{self, EarlyStop, SweepSpec};
 use nalgebra::{Matrix3, SVector, Vector3};
 use numpy::ndarray::Array2;
@@ -19,7 +19,12 @@ use pyo3::prelude::*;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::Arc;
 
-create_exception!(_core, SimulationError, PyRuntimeError, "A simulation that could not go on (a force model out of range, a non-finite state, a failed solve).");
+create_exception!(
+    _core,
+    SimulationError,
+    PyRuntimeError,
+    "A simulation that could not go on (a force model out of range, a non-finite state, a failed solve)."
+);
 
 /// lol-core's error as a Python exception (orphan rule: a newtype).
 struct CoreError(lol_core::Error);
@@ -86,7 +91,13 @@ struct LinearHydrostatics {
 #[pymethods]
 impl LinearHydrostatics {
     #[new]
-    fn new(stiffness: PyReadonlyArray2<f64>, buoyancy: f64, z_ref: f64, roll_ref: f64, pitch_ref: f64) -> PyResult<Self> {
+    fn new(
+        stiffness: PyReadonlyArray2<f64>,
+        buoyancy: f64,
+        z_ref: f64,
+        roll_ref: f64,
+        pitch_ref: f64,
+    ) -> PyResult<Self> {
         let k = mat3("stiffness", stiffness)?;
         Ok(LinearHydrostatics { inner: CoreLinear::new(k, buoyancy, z_ref, roll_ref, pitch_ref).map_err(CoreError)? })
     }
@@ -116,7 +127,8 @@ impl HydrostaticTable {
     ) -> PyResult<Self> {
         let r = svec::<3>("cog_to_reference", cog_to_reference.as_slice()?)?;
         let u = potential_hermite.as_ref().map(|u| u.as_slice()).transpose()?;
-        let inner = CoreTable::new(z0, dz, nz, nheel, trim0, dtrim, ntrim, hermite.as_slice()?, u, r).map_err(CoreError)?;
+        let inner =
+            CoreTable::new(z0, dz, nz, nheel, trim0, dtrim, ntrim, hermite.as_slice()?, u, r).map_err(CoreError)?;
         Ok(HydrostaticTable { inner })
     }
 
@@ -157,7 +169,8 @@ impl StateSpaceRadiation {
         }
         let a = nalgebra::Matrix6::from_fn(|i, j| a[[i, j]]);
         let r = svec::<3>("cog_to_reference", cog_to_reference.as_slice()?)?;
-        let inner = CoreRadiation::new(&influenced, &radiating, &poles, &residues, &weights, a, r).map_err(CoreError)?;
+        let inner =
+            CoreRadiation::new(&influenced, &radiating, &poles, &residues, &weights, a, r).map_err(CoreError)?;
         Ok(StateSpaceRadiation { inner })
     }
 
@@ -178,7 +191,12 @@ struct ConvolutionRadiation {
 #[pymethods]
 impl ConvolutionRadiation {
     #[new]
-    fn new(kernel: PyReadonlyArray1<f64>, dt: f64, added_mass_inf: PyReadonlyArray2<f64>, cog_to_reference: PyReadonlyArray1<f64>) -> PyResult<Self> {
+    fn new(
+        kernel: PyReadonlyArray1<f64>,
+        dt: f64,
+        added_mass_inf: PyReadonlyArray2<f64>,
+        cog_to_reference: PyReadonlyArray1<f64>,
+    ) -> PyResult<Self> {
         let a = added_mass_inf.as_array();
         if a.shape() != [6, 6] {
             return Err(PyValueError::new_err(format!("added_mass_inf must be 6x6, got {:?}", a.shape())));
@@ -250,11 +268,7 @@ fn output_to<'py>(py: Python<'py>, sys: &CoreSystem, record_states: bool, out: R
     let width = stepper::record_width(sys, record_states);
     let n = out.records.len() / width;
     let rec = Array2::from_shape_vec((n, width), out.records).expect("record width");
-    (
-        PyArray2::from_owned_array(py, rec),
-        out.at_failure.map(|v| v.into_pyarray(py)),
-        state_to(py, out.final_state),
-    )
+    (PyArray2::from_owned_array(py, rec), out.at_failure.map(|v| v.into_pyarray(py)), state_to(py, out.final_state))
 }
 
 /// Ship, load, ropes and applied forces: the system lol-core integrates.
@@ -281,8 +295,16 @@ impl System {
         let ship = RigidBody::new("ship", ship_mass, mat3("ship inertia", ship_inertia)?).map_err(CoreError)?;
         let load = RigidBody::new("load", load_mass, mat3("load inertia", load_inertia)?).map_err(CoreError)?;
         let forces = forces.iter().map(force_model).collect::<PyResult<Vec<_>>>()?;
-        let sys = CoreSystem::new(ship, load, vec3_pair("crane_tips", crane_tips)?, vec3_pair("eyes", eyes)?, hook_length, gravity, forces)
-            .map_err(CoreError)?;
+        let sys = CoreSystem::new(
+            ship,
+            load,
+            vec3_pair("crane_tips", crane_tips)?,
+            vec3_pair("eyes", eyes)?,
+            hook_length,
+            gravity,
+            forces,
+        )
+        .map_err(CoreError)?;
         Ok(System { inner: Arc::new(sys) })
     }
 
@@ -292,7 +314,13 @@ impl System {
     }
 
     /// The force models' internal states for a run that starts from this state.
-    fn initial_extra<'py>(&self, py: Python<'py>, kind: &str, state: PyReadonlyArray1<f64>, time: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn initial_extra<'py>(
+        &self,
+        py: Python<'py>,
+        kind: &str,
+        state: PyReadonlyArray1<f64>,
+        time: f64,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let s = state_from(kind, state.as_slice()?, vec![], time)?;
         Ok(stepper::initial_extra(&self.inner, time, &s.mech).into_pyarray(py))
     }
@@ -311,7 +339,12 @@ impl System {
     /// Static equilibrium, `support` = "both" or "remaining": (coupled state, tensions).
     /// `start`: Newton's start (heave of the ship COG, roll, pitch).
     #[pyo3(signature = (support, start=(0.0, 0.0, 0.0)))]
-    fn static_state<'py>(&self, py: Python<'py>, support: &str, start: (f64, f64, f64)) -> PyResult<(Bound<'py, PyArray1<f64>>, (f64, f64))> {
+    fn static_state<'py>(
+        &self,
+        py: Python<'py>,
+        support: &str,
+        start: (f64, f64, f64),
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, (f64, f64))> {
         let support = match support {
             "both" => Support::BothRopes,
             "remaining" => Support::RemainingRope,
@@ -324,7 +357,12 @@ impl System {
     }
 
     /// Coupled state from the dissertation's 11 coordinates and their rates.
-    fn seed_state<'py>(&self, py: Python<'py>, y: PyReadonlyArray1<f64>, ydot: PyReadonlyArray1<f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn seed_state<'py>(
+        &self,
+        py: Python<'py>,
+        y: PyReadonlyArray1<f64>,
+        ydot: PyReadonlyArray1<f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let y = svec::<11>("SeedState y", y.as_slice()?)?;
         let yd = svec::<11>("SeedState ydot", ydot.as_slice()?)?;
         let x: CoupledState = fenced(|| Ok(lol_core::coordinates::coupled_from_seed(&y, &yd)?))?;
@@ -381,7 +419,10 @@ impl System {
         };
         let sys = self.inner.clone();
         let out = py.detach(|| fenced(|| Ok(sweep::sweep_delays(&sys, &start, &delays, &spec)?)))?;
-        Ok(out.iter().map(|o| (o.roll_max, o.time_of_roll_max, o.roll_at_delay, o.capsized, o.peak_tension, o.end_time)).collect())
+        Ok(out
+            .iter()
+            .map(|o| (o.roll_max, o.time_of_roll_max, o.roll_at_delay, o.capsized, o.peak_tension, o.end_time))
+            .collect())
     }
 
     /// Many runs from one start state, one per delay, in parallel (GIL released).
@@ -402,7 +443,8 @@ impl System {
     ) -> PyResult<Vec<PyRun<'py>>> {
         let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
         let starts = vec![start; delays.len()];
-        let specs: Vec<RunSpec> = delays.iter().map(|&delay| RunSpec { delay, duration, dt, output_every, record_states }).collect();
+        let specs: Vec<RunSpec> =
+            delays.iter().map(|&delay| RunSpec { delay, duration, dt, output_every, record_states }).collect();
         let sys = self.inner.clone();
         let outs = py.detach(|| {
             fenced(|| {

@@ -1,8 +1,8 @@
 //! The convolution baseline of the radiation memory force.
 
+use super::radiation::StateSpaceRadiation;
 use super::{ShipForce, ShipKinematics, Wrench};
 use crate::error::{Error, Result};
-use super::radiation::StateSpaceRadiation;
 use nalgebra::{Matrix6, Vector3, Vector6};
 
 /// The convolution baseline of the memory force: `mu(t) = int_0^T K(s) v(t - s) ds` by
@@ -53,7 +53,13 @@ impl ConvolutionRadiation {
             }
         }
         let base = StateSpaceRadiation::new(&[], &[], &[], &[], &[], added_mass_inf, cog_to_reference)?;
-        Ok(ConvolutionRadiation { elements, dt, n_memory: n - 1, cog_to_reference, added_mass_cog: base.added_mass_cog })
+        Ok(ConvolutionRadiation {
+            elements,
+            dt,
+            n_memory: n - 1,
+            cog_to_reference,
+            added_mass_cog: base.added_mass_cog,
+        })
     }
 
     fn ring_len(&self) -> usize {
@@ -86,8 +92,10 @@ impl ShipForce for ConvolutionRadiation {
 
     fn check_time_step(&self, dt: f64) -> Result<()> {
         if (dt - self.dt).abs() > 1e-12 * self.dt {
-            return Err(Error::invalid("dt", format!(
-                "= {dt} s differs from the convolution kernel's sampling step {} s", self.dt)));
+            return Err(Error::invalid(
+                "dt",
+                format!("= {dt} s differs from the convolution kernel's sampling step {} s", self.dt),
+            ));
         }
         Ok(())
     }

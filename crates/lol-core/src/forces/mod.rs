@@ -111,7 +111,13 @@ pub trait ShipForce: Send + Sync {
     /// The wrench at one stage of an RK4 step; writes the rates of the RK4-integrated
     /// states (the own states' entries of `states` are stale and must not be read).
     /// By default the instantaneous [`ShipForce::wrench`].
-    fn stage_wrench(&self, kin: &ShipKinematics, states: &[f64], state_rates: &mut [f64], _stage: Stage) -> Result<Wrench> {
+    fn stage_wrench(
+        &self,
+        kin: &ShipKinematics,
+        states: &[f64],
+        state_rates: &mut [f64],
+        _stage: Stage,
+    ) -> Result<Wrench> {
         self.wrench(kin, states, state_rates)
     }
     /// Advances the own states over the step whose four stages were just evaluated.

@@ -101,15 +101,23 @@ impl StateSpaceRadiation {
         for k in 0..n {
             let (i, j) = (influenced[k], radiating[k]);
             if i > 5 || j > 5 {
-                return Err(Error::invalid("radiation model", format!("state {k}: element ({i}, {j}) outside the 6 DOF")));
+                return Err(Error::invalid(
+                    "radiation model",
+                    format!("state {k}: element ({i}, {j}) outside the 6 DOF"),
+                ));
             }
             let (a, c, w) = (poles[k], residues[k], weights[k]);
             if ![a.0, a.1, c.0, c.1, w].iter().all(|v| v.is_finite()) {
-                return Err(Error::invalid("radiation model", format!("state {k} of element ({i}, {j}) is not finite")));
+                return Err(Error::invalid(
+                    "radiation model",
+                    format!("state {k} of element ({i}, {j}) is not finite"),
+                ));
             }
             if a.0 >= 0.0 {
-                return Err(Error::invalid("radiation model", format!(
-                    "pole {k} of element ({i}, {j}) = {} + {}i is not stable (Re a >= 0)", a.0, a.1)));
+                return Err(Error::invalid(
+                    "radiation model",
+                    format!("pole {k} of element ({i}, {j}) = {} + {}i is not stable (Re a >= 0)", a.0, a.1),
+                ));
             }
             if w != 1.0 && w != 2.0 {
                 return Err(Error::invalid("radiation model", format!("state {k}: weight must be 1 or 2, got {w}")));
@@ -126,7 +134,11 @@ impl StateSpaceRadiation {
         let (mut a_re, mut a_im, mut cw_re, mut cw_im, mut gain) = (vec![], vec![], vec![], vec![], vec![]);
         // inert states (no input, no output; they stay zero) fill each element up to
         // whole vectors of LANES
-        let pad = |a_re: &mut Vec<f64>, a_im: &mut Vec<f64>, cw_re: &mut Vec<f64>, cw_im: &mut Vec<f64>, gain: &mut Vec<f64>| {
+        let pad = |a_re: &mut Vec<f64>,
+                   a_im: &mut Vec<f64>,
+                   cw_re: &mut Vec<f64>,
+                   cw_im: &mut Vec<f64>,
+                   gain: &mut Vec<f64>| {
             while !a_re.len().is_multiple_of(LANES) {
                 a_re.push(-1.0);
                 a_im.push(0.0);
@@ -196,7 +208,6 @@ impl StateSpaceRadiation {
         self.simd = if at_most == Simd::Portable { Simd::Portable } else { Simd::detect() };
         self
     }
-
 }
 
 impl ShipForce for StateSpaceRadiation {
@@ -236,8 +247,14 @@ impl ShipForce for StateSpaceRadiation {
         let Stage { index, h, start, scratch: sc } = stage;
         sc[6 * index..6 * index + 6].copy_from_slice(v.as_slice());
         if index == 0 {
-            let y = moments(self.simd, &self.elements, (&self.cw_re, &self.cw_im), (&self.a_re, &self.a_im), h,
-                            (&start[..n], &start[n..2 * n]));
+            let y = moments(
+                self.simd,
+                &self.elements,
+                (&self.cw_re, &self.cw_im),
+                (&self.a_re, &self.a_im),
+                h,
+                (&start[..n], &start[n..2 * n]),
+            );
             for (m, ym) in y.iter().enumerate() {
                 sc[24 + 6 * m..30 + 6 * m].copy_from_slice(ym);
             }
@@ -249,8 +266,14 @@ impl ShipForce for StateSpaceRadiation {
             0 => y(0),
             1 => y(0) + y(1) * 0.5 + e0 * vr(0) * (0.5 * h),
             2 => y(0) + y(1) * 0.5 + y(2) * 0.25 + e1 * vr(0) * (0.25 * h * h) + e0 * vr(1) * (0.5 * h),
-            _ => y(0) + y(1) + y(2) * 0.5 + y(3) * 0.25
-                + e2 * vr(0) * (0.25 * h * h * h) + e1 * vr(1) * (0.5 * h * h) + e0 * vr(2) * h,
+            _ => {
+                y(0) + y(1)
+                    + y(2) * 0.5
+                    + y(3) * 0.25
+                    + e2 * vr(0) * (0.25 * h * h * h)
+                    + e1 * vr(1) * (0.5 * h * h)
+                    + e0 * vr(2) * h
+            }
         };
         rates[2 * n] = -v.dot(&mu);
         Ok(self.wrench_of(kin, &mu))
@@ -274,7 +297,17 @@ impl ShipForce for StateSpaceRadiation {
         }
         let (r, z) = per_state.split_at(2 * n);
         let (re, rest) = states.split_at_mut(n);
-        advance(self.simd, &self.elements, (&r[..n], &r[n..]), (&z[..n], &z[n..]), &self.gain, h, &head[..24], re, &mut rest[..n]);
+        advance(
+            self.simd,
+            &self.elements,
+            (&r[..n], &r[n..]),
+            (&z[..n], &z[n..]),
+            &self.gain,
+            h,
+            &head[..24],
+            re,
+            &mut rest[..n],
+        );
     }
 
     fn wrench(&self, kin: &ShipKinematics, states: &[f64], rates: &mut [f64]) -> Result<Wrench> {
@@ -284,12 +317,8 @@ impl ShipForce for StateSpaceRadiation {
         let (d_re, rest) = rates.split_at_mut(n);
         let (d_im, d_work) = rest.split_at_mut(n);
         // (a_re + i a_im)(x_re + i x_im) over all states at once (vectorises) ...
-        for ((((dr, di), (xr, xi)), ar), ai) in d_re
-            .iter_mut()
-            .zip(d_im.iter_mut())
-            .zip(re.iter().zip(im))
-            .zip(&self.a_re)
-            .zip(&self.a_im)
+        for ((((dr, di), (xr, xi)), ar), ai) in
+            d_re.iter_mut().zip(d_im.iter_mut()).zip(re.iter().zip(im)).zip(&self.a_re).zip(&self.a_im)
         {
             *dr = ar * xr - ai * xi;
             *di = ar * xi + ai * xr;
@@ -410,10 +439,12 @@ fn moments_body(elements: &[Element], cw: Parts, a: Parts, h: f64, x: Parts) -> 
             }
         }
     }
-    std::array::from_fn(|q| std::array::from_fn(|i| {
-        let v = &acc[i][q];
-        (v[0] + v[2]) + (v[1] + v[3])
-    }))
+    std::array::from_fn(|q| {
+        std::array::from_fn(|i| {
+            let v = &acc[i][q];
+            (v[0] + v[2]) + (v[1] + v[3])
+        })
+    })
 }
 
 simd_dispatch!(moments, moments_body, (elements: &[Element], cw: Parts, a: Parts, h: f64, x: Parts) -> [[f64; 6]; 4]);
@@ -423,7 +454,16 @@ simd_dispatch!(moments, moments_body, (elements: &[Element], cw: Parts, a: Parts
 /// the element's stage velocities (inert states: `gain` 0).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn advance_body(elements: &[Element], r: Parts, z: Parts, gain: &[f64], h: f64, v: &[f64], re: &mut [f64], im: &mut [f64]) {
+fn advance_body(
+    elements: &[Element],
+    r: Parts,
+    z: Parts,
+    gain: &[f64],
+    h: f64,
+    v: &[f64],
+    re: &mut [f64],
+    im: &mut [f64],
+) {
     const SIXTH: f64 = 1.0 / 6.0;
     const TWENTY_FOURTH: f64 = 1.0 / 24.0;
     for e in elements {
@@ -435,7 +475,8 @@ fn advance_body(elements: &[Element], r: Parts, z: Parts, gain: &[f64], h: f64, 
             h * vr[0] * TWENTY_FOURTH,
         ];
         let rg = e.start..e.end;
-        let (rr, ri, zr, zi, g) = (&r.0[rg.clone()], &r.1[rg.clone()], &z.0[rg.clone()], &z.1[rg.clone()], &gain[rg.clone()]);
+        let (rr, ri, zr, zi, g) =
+            (&r.0[rg.clone()], &r.1[rg.clone()], &z.0[rg.clone()], &z.1[rg.clone()], &gain[rg.clone()]);
         let (xr, xi) = (&mut re[rg.clone()], &mut im[rg]);
         let m = xr.len().min(xi.len()).min(rr.len()).min(ri.len()).min(zr.len()).min(zi.len()).min(g.len());
         for k in 0..m {

@@ -11,7 +11,7 @@
 
 use crate::error::{Error, Result};
 use crate::forces::{ShipForce, ShipKinematics, Wrench};
-use crate::rotations::{rot_x, rot_y, roll_pitch};
+use crate::rotations::{roll_pitch, rot_x, rot_y};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 
@@ -56,8 +56,10 @@ impl HydrostaticTable {
         cog_to_reference: Vector3<f64>,
     ) -> Result<Self> {
         if nz < 2 || ntrim < 2 || nheel < 4 {
-            return Err(Error::invalid("hydrostatic table", format!(
-                "needs at least 2 heave, 4 heel and 2 trim nodes, got {nz}, {nheel}, {ntrim}")));
+            return Err(Error::invalid(
+                "hydrostatic table",
+                format!("needs at least 2 heave, 4 heel and 2 trim nodes, got {nz}, {nheel}, {ntrim}"),
+            ));
         }
         for (name, v) in [("heave step", dz), ("trim step", dtrim)] {
             if !(v.is_finite() && v > 0.0) {
@@ -69,8 +71,10 @@ impl HydrostaticTable {
         }
         let n = nz * nheel * ntrim;
         if hermite.len() != 8 * n * 3 {
-            return Err(Error::invalid("hydrostatic table", format!(
-                "data has {} values, the grid needs 8 x {n} x 3", hermite.len())));
+            return Err(Error::invalid(
+                "hydrostatic table",
+                format!("data has {} values, the grid needs 8 x {n} x 3", hermite.len()),
+            ));
         }
         if let Some(bad) = hermite.iter().position(|v| !v.is_finite()) {
             return Err(Error::invalid("hydrostatic table", format!("data value {bad} is not finite")));
@@ -90,10 +94,22 @@ impl HydrostaticTable {
         let potential = match potential_hermite {
             None => None,
             Some(u) if u.len() == 8 * n && u.iter().all(|v| v.is_finite()) => Some(node_major(u, 1)),
-            Some(_) => return Err(Error::invalid("hydrostatic table potential", format!("must have 8 x {n} finite values"))),
+            Some(_) => {
+                return Err(Error::invalid("hydrostatic table potential", format!("must have 8 x {n} finite values")))
+            }
         };
         Ok(HydrostaticTable {
-            z0, dz, nz, nheel, dheel: 2.0 * PI / nheel as f64, trim0, dtrim, ntrim, nodes, potential, cog_to_reference,
+            z0,
+            dz,
+            nz,
+            nheel,
+            dheel: 2.0 * PI / nheel as f64,
+            trim0,
+            dtrim,
+            ntrim,
+            nodes,
+            potential,
+            cog_to_reference,
         })
     }
 
@@ -122,13 +138,18 @@ impl HydrostaticTable {
     ) -> std::result::Result<(), String> {
         let z_top = self.z0 + (self.nz - 1) as f64 * self.dz;
         if !(z >= self.z0 && z <= z_top) {
-            return Err(format!("heave z = {z:.6} m of the reference point is outside the table range [{:.6}, {z_top:.6}] m", self.z0));
+            return Err(format!(
+                "heave z = {z:.6} m of the reference point is outside the table range [{:.6}, {z_top:.6}] m",
+                self.z0
+            ));
         }
         let trim_top = self.trim0 + (self.ntrim - 1) as f64 * self.dtrim;
         if !(trim >= self.trim0 && trim <= trim_top) {
             return Err(format!(
                 "trim = {trim:.6} rad ({:.3} deg) is outside the table range [{:.6}, {trim_top:.6}] rad",
-                trim.to_degrees(), self.trim0));
+                trim.to_degrees(),
+                self.trim0
+            ));
         }
         if !heel.is_finite() {
             return Err("heel is not finite".into());
@@ -183,9 +204,11 @@ impl ShipForce for HydrostaticTable {
 
     fn wrench(&self, kin: &ShipKinematics, _s: &[f64], _r: &mut [f64]) -> Result<Wrench> {
         let (z_ref, heel, trim, r_hs, arm) = self.pose(kin);
-        let w = self
-            .evaluate(z_ref, heel, trim)
-            .map_err(|reason| Error::Force { time: kin.time, model: self.name().into(), reason })?;
+        let w = self.evaluate(z_ref, heel, trim).map_err(|reason| Error::Force {
+            time: kin.time,
+            model: self.name().into(),
+            reason,
+        })?;
         let force = Vector3::new(0.0, 0.0, w[0]);
         let moment_h = Vector3::new(w[1], w[2], 0.0) + arm.cross(&force);
         // Vertical force is the same in H and E; the moment goes to ship axes.
