@@ -38,7 +38,7 @@ fn radiation() -> StateSpaceRadiation {
     StateSpaceRadiation::new(&inf, &rad, &poles, &res, &w, a, Vector3::new(-2.0, 1.5, -3.0)).unwrap()
 }
 
-fn system(rad: Box<dyn ShipForce>) -> System {
+fn system(rad: std::sync::Arc<dyn ShipForce>) -> System {
     dissertation_system_with(9.81, true, vec![rad])
 }
 
@@ -63,9 +63,9 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with('-')).collect();
     let n: usize = args.first().and_then(|s| s.parse().ok()).unwrap_or(20_000);
     let variants: [(&str, System); 3] = [
-        ("closed form, AVX2+FMA", system(Box::new(radiation().with_simd(Simd::Avx2Fma)))),
-        ("closed form, portable", system(Box::new(radiation().with_simd(Simd::Portable)))),
-        ("generic RK4", system(Box::new(GenericRk4(radiation())))),
+        ("closed form, AVX2+FMA", system(std::sync::Arc::new(radiation().with_simd(Simd::Avx2Fma)))),
+        ("closed form, portable", system(std::sync::Arc::new(radiation().with_simd(Simd::Portable)))),
+        ("generic RK4", system(std::sync::Arc::new(GenericRk4(radiation())))),
     ];
     // a second argument picks one variant (for a profiler)
     let only: Option<usize> = args.get(1).and_then(|s| s.parse().ok());

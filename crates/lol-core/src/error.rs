@@ -13,6 +13,13 @@ pub enum Error {
     /// The state became non-finite: the step is too large or the model left its range.
     #[error("at t = {time:.6} s the state became non-finite ({what}); reduce dt or check the inputs")]
     NonFinite { time: f64, what: String },
+    /// A pose outside a hydrostatic table's range (heave or trim), at `time` in a run
+    /// (None outside a run).
+    #[error("{}{reason}", time.map_or(String::new(), |t| format!("at t = {t:.6} s, hydrostatic table: ")))]
+    TableRange { time: Option<f64>, reason: String },
+    /// An iterative solve stopped at its bound without converging.
+    #[error("{solve} did not converge within {iterations} iterations: {detail}")]
+    NotConverged { solve: String, iterations: usize, detail: String },
     /// A solve failed (singular mass matrix, no static equilibrium, ...).
     #[error("{0}")]
     Numerical(String),

@@ -9,11 +9,15 @@
 //! loop), [`sweep`] (delay sweeps as branches of the stepper), [`statics`] (the
 //! static start), [`rotations`] and [`coordinates`].
 
+// Numeric kernels index several arrays by one loop variable: clearer than zips.
+#![allow(clippy::needless_range_loop)]
+
 pub mod coordinates;
 pub mod dynamics;
 pub mod error;
 pub mod forces;
 pub mod model;
+pub mod records;
 pub mod rotations;
 pub mod statics;
 pub mod stepper;

@@ -4,6 +4,7 @@
 use crate::error::{Error, Result};
 use crate::forces::ShipForce;
 use nalgebra::{Matrix3, Matrix6, Vector3};
+use std::sync::Arc;
 
 /// Mass and inertia tensor about the body's COG in body axes.
 #[derive(Debug, Clone, Copy)]
@@ -61,7 +62,8 @@ pub struct System {
     /// Suspended length l from crane tip to hook (eq. 2.7).
     pub hook_length: f64,
     pub gravity: f64,
-    pub forces: Vec<Box<dyn ShipForce>>,
+    /// Shared: systems built from one another ([`System::with_geometry`]) hold the same models.
+    pub forces: Vec<Arc<dyn ShipForce>>,
     /// The ship's 6x6 mass matrix in ship axes about its COG, `[surge .. yaw]`: rigid
     /// mass and inertia plus the added mass of its force models (radiation A_inf).
     pub ship_mass_body: Matrix6<f64>,
@@ -86,7 +88,7 @@ impl System {
         eyes: [Vector3<f64>; 2],
         hook_length: f64,
         gravity: f64,
-        forces: Vec<Box<dyn ShipForce>>,
+        forces: Vec<Arc<dyn ShipForce>>,
     ) -> Result<Self> {
         for (i, p) in crane_tips.iter().enumerate() {
             if p.iter().any(|v| !v.is_finite()) {
@@ -154,6 +156,12 @@ impl System {
             scratch_offsets,
             scratch_len,
         })
+    }
+
+    /// The same ship, load and force models (shared, not copied) with other crane tips
+    /// and suspended length.
+    pub fn with_geometry(&self, crane_tips: [Vector3<f64>; 2], hook_length: f64) -> Result<Self> {
+        System::new(self.ship, self.load, crane_tips, self.eyes, hook_length, self.gravity, self.forces.clone())
     }
 
     /// Vector from the remaining eye (hook H) to the load COG, load axes (`L_r_HL`).

@@ -237,14 +237,78 @@ impl Newton<'_> {
 /// roll moment changes sign: the first stable equilibrium on that side, polished by
 /// Newton.
 pub fn static_state(sys: &System, support: Support) -> Result<(CoupledState, [f64; 2])> {
-    static_state_from(sys, support, Vector3::zeros())
+    static_state_from(sys, support, None)
 }
 
-/// [`static_state`] with Newton's start pose `(heave of the ship COG, roll, pitch)`.
-pub fn static_state_from(sys: &System, support: Support, start: Vector3<f64>) -> Result<(CoupledState, [f64; 2])> {
+/// The height of the ship COG [m] at which ship and load float level (roll and pitch
+/// zero) with the load hanging as `support` says: a bracketed bisection over the
+/// heave range of the force models that have one (a hydrostatic table), bounded by
+/// [`LEVEL_ITERATIONS`]. `None` when no model bounds the heave (linear hydrostatics).
+pub fn level_heave(sys: &System, support: Support) -> Result<Option<f64>> {
+    let range = sys
+        .forces
+        .iter()
+        .filter_map(|f| f.level_heave_range())
+        .fold(None, |acc: Option<(f64, f64)>, r| Some(acc.map_or(r, |a| (a.0.max(r.0), a.1.min(r.1)))));
+    let Some((mut lo, mut hi)) = range else { return Ok(None) };
+    let lift = |z: f64| residual(sys, &Vector3::new(z, 0.0, 0.0), support).map(|(r, _)| r.x);
+    let (f_lo, f_hi) = (lift(lo)?, lift(hi)?);
+    let weight = (sys.ship.mass + sys.load.mass) * sys.gravity;
+    if f_lo < 0.0 {
+        return Err(Error::invalid(
+            "hydrostatics",
+            format!(
+                "cannot float ship and load level: at the deepest heave of the table (ship COG at z = {lo:.3} m) \
+                 the net upward force is {f_lo:.4e} N for a weight of {weight:.4e} N; extend the table's heave range \
+                 or check the masses"
+            ),
+        ));
+    }
+    if f_hi > 0.0 {
+        return Err(Error::invalid(
+            "hydrostatics",
+            format!(
+                "cannot float ship and load level within the table: at its highest heave (ship COG at z = {hi:.3} m) \
+                 the net upward force is still {f_hi:.4e} N for a weight of {weight:.4e} N; extend the table's heave \
+                 range or check the masses"
+            ),
+        ));
+    }
+    for _ in 0..LEVEL_ITERATIONS {
+        if hi - lo <= 1e-9 * (1.0 + lo.abs()) {
+            return Ok(Some(0.5 * (lo + hi)));
+        }
+        let mid = 0.5 * (lo + hi);
+        if lift(mid)? > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Err(Error::NotConverged {
+        solve: "the level floating heave (bisection)".into(),
+        iterations: LEVEL_ITERATIONS,
+        detail: format!("bracket [{lo}, {hi}] m"),
+    })
+}
+
+/// The bound of the level-heave bisection (it halves a bracket of a table's range).
+pub const LEVEL_ITERATIONS: usize = 200;
+
+/// [`static_state`] with Newton's start pose `(heave of the ship COG, roll, pitch)`;
+/// `None`: from the level floating heave ([`level_heave`]).
+pub fn static_state_from(
+    sys: &System,
+    support: Support,
+    start: Option<Vector3<f64>>,
+) -> Result<(CoupledState, [f64; 2])> {
     if support == Support::BothRopes {
         check_tandem_geometry(sys)?;
     }
+    let start = match start {
+        Some(s) => s,
+        None => Vector3::new(level_heave(sys, support)?.unwrap_or(0.0), 0.0, 0.0),
+    };
     let total_weight = ((sys.ship.mass + sys.load.mass) * sys.gravity).max(f64::MIN_POSITIVE);
     let reach = sys.crane_tips.iter().map(|t| t.norm()).fold(1.0, f64::max);
     let newton = Newton {

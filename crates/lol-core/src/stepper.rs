@@ -1,19 +1,23 @@
-//! Time loop: fixed-step RK4 through the coupled phase, the second failure at the
-//! delay time, and the free phase; output records; many runs in one call.
+//! The one time loop: fixed-step RK4 through the coupled phase, the second failure
+//! at the delay time, and the free phase. [`run`], [`run_many`] and the delay sweep
+//! ([`crate::sweep`]) all drive a [`Stepper`]; what they keep of a run is an
+//! [`Observer`] (records, or a running outcome).
 //!
-//! The time grid is `t0 + k dt`. A delay between grid points splits that one step at
-//! the delay, so the failure happens exactly at `t_d` and the grid is kept. The
+//! The time grid is `t0 + k dt`, k = 0..=n ([`Grid`]). A delay between grid points
+//! splits that one step at the delay, so the failure happens exactly at `t_d` and the
+//! grid is kept; a delay within 1e-9 dt of a grid point is that grid point. A delay at
+//! or beyond the end of the run means the second rope does not fail within it. The
 //! hot loop allocates nothing: the extra-state buffers live in a [`Workspace`].
 
-use crate::coordinates::seed_from_coupled;
 use crate::dynamics::{
-    coupled, coupled_kinematics, coupled_rates, coupled_rates_at, energies, free, free_rates, free_rates_at, q4,
-    release_load, ship_kinematics_coupled, ship_kinematics_free, v3, At, CoupledState, FreeState,
+    coupled, coupled_rates, coupled_rates_at, free, free_rates, free_rates_at, q4, release_load, ship_kinematics_free,
+    v3, At, CoupledState, FreeState,
 };
 use crate::error::{Error, Result};
 use crate::forces::ShipKinematics;
 use crate::model::System;
-use crate::rotations::{quat_normalize, quat_to_matrix, tait_bryan_angles};
+use crate::records::Recorder;
+use crate::rotations::{quat_normalize, quat_to_matrix};
 use nalgebra::SVector;
 use rayon::prelude::*;
 
@@ -46,71 +50,6 @@ pub struct RunSpec {
     /// the work accumulators are always written.
     pub record_states: bool,
 }
-
-/// Output channels: (name, width). One record is their concatenation, in this order,
-/// followed by the force models' work accumulators (`System::work_indices`) and, with
-/// `RunSpec::record_states`, all their `System::n_extra` internal states.
-pub const CHANNELS: &[(&str, usize)] = &[
-    ("time", 1),
-    ("phase", 1),
-    ("ship_position", 3),
-    ("ship_quaternion", 4),
-    ("ship_attitude", 3),
-    ("ship_velocity", 3),
-    ("ship_angular_velocity", 3),
-    ("load_position", 3),
-    ("load_quaternion", 4),
-    ("load_attitude", 3),
-    ("load_velocity", 3),
-    ("load_angular_velocity", 3),
-    ("rope_angles", 2),
-    ("rope_angle_rates", 2),
-    ("rope_tension", 1),
-    ("generalized_coordinates", 11),
-    ("generalized_coordinate_rates", 11),
-    ("energy", 4),
-];
-
-pub const RECORD_WIDTH: usize = {
-    let mut n = 0;
-    let mut i = 0;
-    while i < CHANNELS.len() {
-        n += CHANNELS[i].1;
-        i += 1;
-    }
-    n
-};
-
-const fn same(a: &str, b: &str) -> bool {
-    let (a, b) = (a.as_bytes(), b.as_bytes());
-    if a.len() != b.len() {
-        return false;
-    }
-    let mut i = 0;
-    while i < a.len() {
-        if a[i] != b[i] {
-            return false;
-        }
-        i += 1;
-    }
-    true
-}
-
-/// Offset of a channel in a record.
-pub const fn channel_offset(name: &str) -> usize {
-    let mut n = 0;
-    let mut i = 0;
-    while i < CHANNELS.len() {
-        if same(CHANNELS[i].0, name) {
-            return n;
-        }
-        n += CHANNELS[i].1;
-        i += 1;
-    }
-    panic!("no such channel")
-}
-
-const TENSION_AT: usize = channel_offset("rope_tension");
 
 pub struct RunOutput {
     /// `n_records * record_width`, row-major (see [`record_width`]).
@@ -271,98 +210,51 @@ pub fn step_free(sys: &System, t: f64, x: &FreeState, e: &mut [f64], h: f64, ws:
     Ok(xn)
 }
 
-fn push(rec: &mut Vec<f64>, v: &[f64]) {
-    rec.extend_from_slice(v);
-}
-
-/// The output record of a coupled state; `tension` from the rates at that state.
-/// Width of a record of this system.
-pub fn record_width(sys: &System, record_states: bool) -> usize {
-    RECORD_WIDTH + sys.work_indices.len() + if record_states { sys.n_extra } else { 0 }
-}
-
-/// The record's tail: work accumulators, then (optionally) all force-model states.
-fn push_tail(sys: &System, e: &[f64], record_states: bool, out: &mut Vec<f64>) {
-    out.extend(sys.work_indices.iter().map(|&i| e[i]));
-    if record_states {
-        out.extend_from_slice(e);
-    }
-}
-
-pub fn record_coupled(
-    sys: &System,
-    t: f64,
-    x: &CoupledState,
-    e: &[f64],
-    states: bool,
-    tension: f64,
-    out: &mut Vec<f64>,
-) {
-    use coupled::*;
-    let k = coupled_kinematics(sys, x);
-    let ship = ship_kinematics_coupled(t, x, &k);
-    let (y, yd) = seed_from_coupled(x);
-    let start = out.len();
-    push(out, &[t, 0.0]);
-    push(out, ship.position.as_slice());
-    push(out, &x.as_slice()[SHIP_QUAT..SHIP_QUAT + 4]);
-    push(out, tait_bryan_angles(&k.r_es).as_slice());
-    push(out, ship.velocity.as_slice());
-    push(out, ship.angular_velocity.as_slice());
-    push(out, k.load_position.as_slice());
-    push(out, &x.as_slice()[LOAD_QUAT..LOAD_QUAT + 4]);
-    push(out, tait_bryan_angles(&k.r_el).as_slice());
-    push(out, k.load_velocity.as_slice());
-    push(out, k.load_omega.as_slice());
-    push(out, &x.as_slice()[ROPE..ROPE + 2]);
-    push(out, &x.as_slice()[ROPE_RATES..ROPE_RATES + 2]);
-    push(out, &[tension]);
-    push(out, y.as_slice());
-    push(out, yd.as_slice());
-    push(out, &energies(sys, &ship, &k.load_position, &k.load_velocity, &k.load_omega));
-    push_tail(sys, e, states, out);
-    debug_assert_eq!(out.len() - start, record_width(sys, states));
-}
-
-/// The output record of a free state. Rope quantities do not exist: NaN, and the
-/// tension is zero.
-pub fn record_free(sys: &System, t: f64, x: &FreeState, e: &[f64], states: bool, out: &mut Vec<f64>) {
-    use free::*;
-    let ship = ship_kinematics_free(t, x);
-    let r_el = quat_to_matrix(&q4(x, LOAD_QUAT));
-    let a_s = tait_bryan_angles(&ship.rotation);
-    let (lp, lv, lw) = (v3(x, LOAD_POS), v3(x, LOAD_VEL), v3(x, LOAD_OMEGA));
-    let start = out.len();
-    push(out, &[t, 1.0]);
-    push(out, ship.position.as_slice());
-    push(out, &x.as_slice()[SHIP_QUAT..SHIP_QUAT + 4]);
-    push(out, a_s.as_slice());
-    push(out, ship.velocity.as_slice());
-    push(out, ship.angular_velocity.as_slice());
-    push(out, lp.as_slice());
-    push(out, &x.as_slice()[LOAD_QUAT..LOAD_QUAT + 4]);
-    push(out, tait_bryan_angles(&r_el).as_slice());
-    push(out, lv.as_slice());
-    push(out, lw.as_slice());
-    push(out, &[f64::NAN; 4]);
-    push(out, &[0.0]);
-    // Ship coordinates stay defined; the rope and relative load angles do not.
-    let p = crate::rotations::tait_bryan_rate_matrix_body(a_s.x, a_s.y)
-        .try_inverse()
-        .map_or(nalgebra::Vector3::repeat(f64::NAN), |p| p * ship.angular_velocity);
-    push(out, ship.position.as_slice());
-    push(out, a_s.as_slice());
-    push(out, &[f64::NAN; 5]);
-    push(out, ship.velocity.as_slice());
-    push(out, p.as_slice());
-    push(out, &[f64::NAN; 5]);
-    push(out, &energies(sys, &ship, &lp, &lv, &lw));
-    push_tail(sys, e, states, out);
-    debug_assert_eq!(out.len() - start, record_width(sys, states));
-}
-
 fn coupled_tension(sys: &System, t: f64, x: &CoupledState, e: &[f64], ws: &mut Workspace) -> Result<f64> {
     Ok(coupled_rates(sys, t, x, e, &mut ws.k[0])?.tension)
+}
+
+/// How far from unit length a quaternion of a start state may be: `| |q| - 1 | <=
+/// QUATERNION_TOLERANCE`; within it the stepper normalises it, beyond it the state is refused.
+pub const QUATERNION_TOLERANCE: f64 = 1e-6;
+
+/// Checks a start state: finite, unit quaternions (within [`QUATERNION_TOLERANCE`]),
+/// force-model states of the system's length.
+pub fn validate_state(sys: &System, start: &SimState) -> Result<()> {
+    if !start.time.is_finite() {
+        return Err(Error::invalid("initial", format!("has a time that is not finite: {}", start.time)));
+    }
+    let (v, quats): (&[f64], [(usize, &str); 2]) = match &start.mech {
+        Mech::Coupled(x) => (x.as_slice(), [(coupled::SHIP_QUAT, "ship"), (coupled::LOAD_QUAT, "load")]),
+        Mech::Free(x) => (x.as_slice(), [(free::SHIP_QUAT, "ship"), (free::LOAD_QUAT, "load")]),
+    };
+    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+        return Err(Error::invalid("initial", format!("has a non-finite value {} at index {i} of its state", v[i])));
+    }
+    for (at, body) in quats {
+        let norm = v[at..at + 4].iter().map(|q| q * q).sum::<f64>().sqrt();
+        if (norm - 1.0).abs() > QUATERNION_TOLERANCE {
+            return Err(Error::invalid(
+                "initial",
+                format!(
+                    "has a {body} quaternion of length {norm:.9} (state indices {at}..{}): attitudes must be unit \
+                     quaternions to within {QUATERNION_TOLERANCE:e}; take states from a result (State.from_result) \
+                     or normalise it",
+                    at + 4
+                ),
+            ));
+        }
+    }
+    if start.extra.len() != sys.n_extra {
+        return Err(Error::invalid(
+            "initial",
+            format!("has {} force-model states but the system needs {}", start.extra.len(), sys.n_extra),
+        ));
+    }
+    if let Some(i) = start.extra.iter().position(|x| !x.is_finite()) {
+        return Err(Error::invalid("initial", format!("has a non-finite force-model state at index {i}")));
+    }
+    Ok(())
 }
 
 /// Checks a run and returns its number of steps; `check_dt` also linearises the rates
@@ -388,21 +280,7 @@ pub fn validate_run(sys: &System, start: &SimState, spec: &RunSpec, check_dt: bo
     if spec.output_every == 0 {
         return Err(Error::invalid("output_every", "must be >= 1"));
     }
-    if start.extra.len() != sys.n_extra {
-        return Err(Error::invalid(
-            "initial",
-            format!("has {} force-model states but the system needs {}", start.extra.len(), sys.n_extra),
-        ));
-    }
-    if !start.time.is_finite() {
-        return Err(Error::invalid("initial", "has a time that is not finite"));
-    }
-    for f in &sys.forces {
-        f.check_time_step(spec.dt)?;
-    }
-    if check_dt {
-        check_time_step(sys, start, spec.dt)?;
-    }
+    validate_state(sys, start)?;
     let n = (spec.duration / spec.dt).round();
     if (n * spec.dt - spec.duration).abs() > 1e-9 * spec.duration.max(spec.dt) {
         return Err(Error::invalid(
@@ -410,12 +288,33 @@ pub fn validate_run(sys: &System, start: &SimState, spec: &RunSpec, check_dt: bo
             format!("must be a whole number of time steps dt = {} s, got {} s", spec.dt, spec.duration),
         ));
     }
+    if n >= MAX_STEPS as f64 {
+        return Err(Error::invalid(
+            "duration",
+            format!(
+                "= {} s at dt = {} s is {n:.3e} steps, more than a run may take ({MAX_STEPS:.0e}): shorten the run",
+                spec.duration, spec.dt
+            ),
+        ));
+    }
+    for f in &sys.forces {
+        f.check_time_step(spec.dt)?;
+    }
+    if check_dt {
+        check_time_step(sys, start, spec.dt)?;
+    }
     Ok(n as usize)
 }
+
+/// The most steps a run may take (about 11.6 days of simulated time at dt = 0.01 s).
+pub const MAX_STEPS: usize = 100_000_000;
 
 /// RK4 is stable for `dt |lambda| < 2.78` on the imaginary axis; we ask for 2.0
 /// (a margin for the non-linearity), checked at the start state.
 pub const MAX_DT_TIMES_RATE: f64 = 2.0;
+
+/// The bound of the Schur iteration for the eigenvalues of the time-step check.
+const SCHUR_ITERATIONS: usize = 10_000;
 
 /// Central-difference Jacobian of the rates, dense, column by column.
 fn rates_jacobian<const N: usize>(
@@ -452,7 +351,20 @@ pub fn fastest_rate(sys: &System, start: &SimState) -> Result<f64> {
         })?,
     };
     scratch.clear();
-    let body = j.complex_eigenvalues().iter().map(|l| l.norm()).fold(0.0, f64::max);
+    if j.iter().any(|v| !v.is_finite()) {
+        return Err(Error::NonFinite {
+            time: t,
+            what: "rates at the start state (linearised for the time-step check)".into(),
+        });
+    }
+    // Bounded Schur iteration: never an endless loop, whatever the matrix.
+    let schur =
+        nalgebra::linalg::Schur::try_new(j, f64::EPSILON, SCHUR_ITERATIONS).ok_or_else(|| Error::NotConverged {
+            solve: "eigenvalues of the linearised rates (time-step check)".into(),
+            iterations: SCHUR_ITERATIONS,
+            detail: "the Schur iteration did not converge".into(),
+        })?;
+    let body = schur.complex_eigenvalues().iter().map(|l| l.norm()).fold(0.0, f64::max);
     Ok(sys.forces.iter().map(|f| f.fastest_rate()).fold(body, f64::max))
 }
 
@@ -463,7 +375,7 @@ fn check_time_step(sys: &System, start: &SimState, dt: f64) -> Result<()> {
             "dt",
             format!(
                 "= {dt} s is too large: the fastest mode at the start state has |lambda| = {rate:.4} 1/s \
-             (period {:.4} s); RK4 needs dt <= {:.4} s",
+             (period {:.4e} s); RK4 needs dt <= {:.4e} s",
                 2.0 * std::f64::consts::PI / rate,
                 MAX_DT_TIMES_RATE / rate
             ),
@@ -472,96 +384,191 @@ fn check_time_step(sys: &System, start: &SimState, dt: f64) -> Result<()> {
     Ok(())
 }
 
-/// Runs one simulation from `start` over `spec.duration`.
-pub fn run(sys: &System, start: &SimState, spec: &RunSpec) -> Result<RunOutput> {
-    let n_steps = validate_run(sys, start, spec, true)?;
-    let t0 = start.time;
-    let dt = spec.dt;
-    let n_records = n_steps / spec.output_every + 2;
-    let rs = spec.record_states;
-    let mut records = Vec::with_capacity(n_records * record_width(sys, rs));
-    let mut at_failure = None;
-    let mut ws = Workspace::new(sys);
-    let mut e = start.extra.clone();
-    let mut mech = start.mech;
-    // The delay snapped to the grid when it is within rounding of a grid point.
-    let delay = spec.delay.map(|d| {
-        let k = ((d - t0) / dt).round();
-        let tk = t0 + k * dt;
-        if (d - tk).abs() <= 1e-9 * dt {
-            tk
-        } else {
-            d
+/// The time grid of a run: `t_k = t0 + k dt`, k = 0..=n_steps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Grid {
+    pub t0: f64,
+    pub dt: f64,
+    pub n_steps: usize,
+}
+
+impl Grid {
+    /// Grid time `t_k`.
+    #[inline]
+    pub fn time(&self, k: usize) -> f64 {
+        self.t0 + k as f64 * self.dt
+    }
+
+    /// The end of the run, `t_n`.
+    pub fn end(&self) -> f64 {
+        self.time(self.n_steps)
+    }
+
+    /// The time the second rope fails on this grid for a requested `delay`: snapped to
+    /// a grid point within 1e-9 dt of it; `None` when it is at or beyond the end (the
+    /// rope does not fail within the run) or when there is no delay.
+    pub fn failure_time(&self, delay: Option<f64>) -> Option<f64> {
+        let d = delay?;
+        let k = ((d - self.t0) / self.dt).round();
+        let tk = self.t0 + k * self.dt;
+        let d = if (d - tk).abs() <= 1e-9 * self.dt { tk } else { d };
+        (d < self.end()).then_some(d)
+    }
+}
+
+/// Whether a run goes on after a row.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Flow {
+    Continue,
+    Stop,
+}
+
+/// What a run keeps: the stepper reports each grid row, the tension that belongs to
+/// it, and the second failure.
+pub trait Observer {
+    /// The state at grid time `t_k`, before the step from it (and at the end, k = n).
+    /// [`Flow::Stop`] ends the run there.
+    fn row(&mut self, k: usize, t: f64, mech: &Mech, extra: &[f64]) -> Result<Flow>;
+    /// The remaining rope's tension at the coupled row just reported (from the rates there).
+    fn tension(&mut self, tension: f64);
+    /// The second failure at `t`: the coupled state just before it, and its rope tension.
+    fn failure(&mut self, t: f64, x: &CoupledState, extra: &[f64], tension: f64);
+}
+
+/// A run in progress: where it is on its grid, its state, and when the remaining rope
+/// fails. Cloning it branches the run (the delay sweep).
+#[derive(Clone)]
+pub struct Stepper<'s> {
+    sys: &'s System,
+    grid: Grid,
+    k: usize,
+    mech: Mech,
+    extra: Vec<f64>,
+    failure: Option<f64>,
+    /// Where the run ended: the end of the grid, or the row an observer stopped at.
+    end: Option<f64>,
+}
+
+impl<'s> Stepper<'s> {
+    /// A run from `start` (validated by [`validate_run`]) on `grid`; the remaining rope
+    /// fails at `delay` (see [`Grid::failure_time`]). Quaternions are normalised.
+    pub fn new(sys: &'s System, start: &SimState, grid: Grid, delay: Option<f64>) -> Self {
+        let mut mech = start.mech;
+        match &mut mech {
+            Mech::Coupled(x) => {
+                quat_normalize(&mut x.as_mut_slice()[coupled::SHIP_QUAT..coupled::SHIP_QUAT + 4]);
+                quat_normalize(&mut x.as_mut_slice()[coupled::LOAD_QUAT..coupled::LOAD_QUAT + 4]);
+            }
+            Mech::Free(x) => {
+                quat_normalize(&mut x.as_mut_slice()[free::SHIP_QUAT..free::SHIP_QUAT + 4]);
+                quat_normalize(&mut x.as_mut_slice()[free::LOAD_QUAT..free::LOAD_QUAT + 4]);
+            }
         }
-    });
-    let mut release = |x: &CoupledState, t: f64, e: &[f64], ws: &mut Workspace| -> Result<FreeState> {
-        let tension = coupled_tension(sys, t, x, e, ws)?;
-        let mut r = Vec::with_capacity(record_width(sys, rs));
-        record_coupled(sys, t, x, e, rs, tension, &mut r);
-        at_failure = Some(r);
-        Ok(release_load(sys, x))
-    };
-    for k in 0..=n_steps {
-        let t = t0 + k as f64 * dt;
-        let t_next = t0 + (k + 1) as f64 * dt;
-        let write = k % spec.output_every == 0 || k == n_steps;
-        if let (Mech::Coupled(x), Some(td)) = (mech, delay) {
+        let failure = if matches!(mech, Mech::Coupled(_)) { grid.failure_time(delay) } else { None };
+        Stepper { sys, grid, k: 0, mech, extra: start.extra.clone(), failure, end: None }
+    }
+
+    /// The same run with the remaining rope failing at `delay` instead (a branch).
+    pub fn branch(&self, delay: Option<f64>) -> Self {
+        let mut b = self.clone();
+        b.failure = if matches!(b.mech, Mech::Coupled(_)) { self.grid.failure_time(delay) } else { None };
+        b
+    }
+
+    /// Index of the next grid row.
+    pub fn index(&self) -> usize {
+        self.k
+    }
+
+    /// The time the remaining rope fails within the run, if it does.
+    pub fn failure_time(&self) -> Option<f64> {
+        self.failure
+    }
+
+    /// Where the run ended (`None` while it runs).
+    pub fn end_time(&self) -> Option<f64> {
+        self.end
+    }
+
+    /// The state now: at the next row's time while running, at the end time after.
+    pub fn state(&self) -> SimState {
+        let time = self.end.unwrap_or(self.grid.time(self.k));
+        SimState { time, mech: self.mech, extra: self.extra.clone() }
+    }
+
+    fn release(&mut self, t: f64, x: &CoupledState, ws: &mut Workspace, obs: &mut impl Observer) -> Result<FreeState> {
+        let tension = coupled_tension(self.sys, t, x, &self.extra, ws)?;
+        obs.failure(t, x, &self.extra, tension);
+        self.failure = None;
+        Ok(release_load(self.sys, x))
+    }
+
+    /// Reports the row at `t_k` and steps to `t_{k+1}` (split at the failure if it
+    /// falls inside). At the last row it only reports; then the run has ended.
+    pub fn step(&mut self, ws: &mut Workspace, obs: &mut impl Observer) -> Result<Flow> {
+        if self.end.is_some() {
+            return Ok(Flow::Stop);
+        }
+        let sys = self.sys;
+        let k = self.k;
+        let t = self.grid.time(k);
+        if let (Mech::Coupled(x), Some(td)) = (self.mech, self.failure) {
             if td <= t {
-                mech = Mech::Free(release(&x, t, &e, &mut ws)?);
+                self.mech = Mech::Free(self.release(t, &x, ws, obs)?);
             }
         }
-        if k == n_steps {
-            match mech {
-                Mech::Coupled(x) => {
-                    let tension = coupled_tension(sys, t, &x, &e, &mut ws)?;
-                    record_coupled(sys, t, &x, &e, rs, tension, &mut records);
-                }
-                Mech::Free(x) => record_free(sys, t, &x, &e, rs, &mut records),
-            }
-            break;
+        let flow = obs.row(k, t, &self.mech, &self.extra)?;
+        let last = k == self.grid.n_steps;
+        if let (Mech::Coupled(x), true) = (self.mech, last) {
+            obs.tension(coupled_tension(sys, t, &x, &self.extra, ws)?);
         }
-        mech = match mech {
-            Mech::Coupled(x) => match delay {
+        if flow == Flow::Stop || last {
+            self.end = Some(t);
+            return Ok(Flow::Stop);
+        }
+        let t_next = self.grid.time(k + 1);
+        self.mech = match self.mech {
+            Mech::Coupled(x) => match self.failure {
                 Some(td) if td < t_next => {
-                    // Split the step at the failure.
-                    let row = records.len();
-                    if write {
-                        record_coupled(sys, t, &x, &e, rs, f64::NAN, &mut records);
-                    }
-                    let (xa, tension) = step_coupled(sys, t, &x, &mut e, td - t, &mut ws)?;
-                    if write {
-                        records[row + TENSION_AT] = tension;
-                    }
-                    let xf = release(&xa, td, &e, &mut ws)?;
-                    Mech::Free(step_free(sys, td, &xf, &mut e, t_next - td, &mut ws)?)
+                    let (xa, tension) = step_coupled(sys, t, &x, &mut self.extra, td - t, ws)?;
+                    obs.tension(tension);
+                    let xf = self.release(td, &xa, ws, obs)?;
+                    Mech::Free(step_free(sys, td, &xf, &mut self.extra, t_next - td, ws)?)
                 }
                 _ => {
-                    let row = records.len();
-                    if write {
-                        record_coupled(sys, t, &x, &e, rs, f64::NAN, &mut records);
-                    }
-                    let (xn, tension) = step_coupled(sys, t, &x, &mut e, dt, &mut ws)?;
-                    if write {
-                        records[row + TENSION_AT] = tension;
-                    }
+                    let (xn, tension) = step_coupled(sys, t, &x, &mut self.extra, self.grid.dt, ws)?;
+                    obs.tension(tension);
                     Mech::Coupled(xn)
                 }
             },
-            Mech::Free(x) => {
-                if write {
-                    record_free(sys, t, &x, &e, rs, &mut records);
-                }
-                Mech::Free(step_free(sys, t, &x, &mut e, dt, &mut ws)?)
-            }
+            Mech::Free(x) => Mech::Free(step_free(sys, t, &x, &mut self.extra, self.grid.dt, ws)?),
         };
+        self.k += 1;
+        Ok(Flow::Continue)
     }
-    let final_state = SimState { time: t0 + n_steps as f64 * dt, mech, extra: e };
-    Ok(RunOutput { records, at_failure, final_state })
+
+    /// Steps until the run ends (the last row, or an observer's stop).
+    pub fn finish(&mut self, ws: &mut Workspace, obs: &mut impl Observer) -> Result<()> {
+        while self.step(ws, obs)? == Flow::Continue {}
+        Ok(())
+    }
+}
+
+/// Runs one simulation from `start` over `spec.duration`.
+pub fn run(sys: &System, start: &SimState, spec: &RunSpec) -> Result<RunOutput> {
+    let n_steps = validate_run(sys, start, spec, true)?;
+    let grid = Grid { t0: start.time, dt: spec.dt, n_steps };
+    let mut recorder = Recorder::new(sys, grid, spec.output_every, spec.record_states)?;
+    let mut stepper = Stepper::new(sys, start, grid, spec.delay);
+    stepper.finish(&mut Workspace::new(sys), &mut recorder)?;
+    Ok(RunOutput { records: recorder.records, at_failure: recorder.at_failure, final_state: stepper.state() })
 }
 
 /// Many runs in one call, in parallel over rayon's threads. Each result is what
 /// [`run`] gives for that spec alone, whatever the number of threads.
-pub fn run_many(sys: &System, starts: &[SimState], specs: &[RunSpec]) -> Vec<Result<RunOutput>> {
-    assert_eq!(starts.len(), specs.len());
-    starts.par_iter().zip(specs.par_iter()).map(|(s, p)| run(sys, s, p)).collect()
+pub fn run_many(sys: &System, starts: &[SimState], specs: &[RunSpec]) -> Result<Vec<Result<RunOutput>>> {
+    if starts.len() != specs.len() {
+        return Err(Error::invalid("run_many", format!("got {} starts for {} specs", starts.len(), specs.len())));
+    }
+    Ok(starts.par_iter().zip(specs.par_iter()).map(|(s, p)| run(sys, s, p)).collect())
 }

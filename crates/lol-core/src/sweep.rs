@@ -16,11 +16,13 @@
 //! (running maximum minus the lowest `side * roll` since the failure). Damped roll
 //! decays; this rule is a heuristic, tested to leave `roll_max` unchanged.
 
-use crate::dynamics::{coupled, release_load, CoupledState};
+use crate::dynamics::{coupled, free, CoupledState};
 use crate::error::{Error, Result};
 use crate::model::System;
 use crate::rotations::roll_of_quat;
-use crate::stepper::{step_coupled, step_free, validate_run, Mech, RunSpec, SimState, Workspace};
+use crate::statics::{static_state, Support};
+use crate::stepper::{initial_extra, validate_run, Flow, Grid, Mech, Observer, RunSpec, SimState, Stepper, Workspace};
+use nalgebra::Vector3;
 use rayon::prelude::*;
 
 #[derive(Debug, Clone, Copy)]
@@ -39,25 +41,54 @@ pub struct SweepSpec {
     pub early_stop: Option<EarlyStop>,
 }
 
+impl SweepSpec {
+    fn validate(&self) -> Result<()> {
+        if !(self.side == 1.0 || self.side == -1.0) {
+            return Err(Error::invalid("side", "must be +1 or -1"));
+        }
+        if !(self.capsize_angle > 0.0 && self.capsize_angle <= std::f64::consts::PI) {
+            return Err(Error::invalid("capsize_angle", "must lie in (0, pi]"));
+        }
+        if let Some(s) = self.early_stop {
+            if !(s.fraction > 0.0 && s.fraction < 1.0) || s.decayed_peaks == 0 {
+                return Err(Error::invalid("early_stop", "needs a fraction in (0, 1) and at least one peak"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The outcome of one run of a sweep.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Outcome {
+    /// The delay asked for [s].
     pub delay: f64,
+    /// Whether the remaining rope failed within the run (false: the delay is at or
+    /// beyond its end).
+    pub failed: bool,
     pub roll_max: f64,
     pub time_of_roll_max: f64,
+    /// Roll at the second failure (NaN when it did not fail).
     pub roll_at_delay: f64,
+    /// The remaining rope's tension just before the second failure (NaN when it did not fail).
+    pub tension_at_delay: f64,
     pub capsized: bool,
     pub peak_tension: f64,
     /// Time the run ended (the duration's end, or an early stop).
     pub end_time: f64,
 }
 
-/// Running outcome over output times.
+/// The running outcome of a run: an [`Observer`] of the stepper.
 #[derive(Debug, Clone, Copy)]
 struct Tracker {
+    spec: SweepSpec,
     roll_max: f64,
     time_of_roll_max: f64,
     capsized: bool,
     peak_tension: f64,
+    failed: bool,
+    roll_at_delay: f64,
+    tension_at_delay: f64,
     // for early stopping, after the failure
     low_since_failure: f64,
     prev: [f64; 2],
@@ -66,12 +97,16 @@ struct Tracker {
 }
 
 impl Tracker {
-    fn new() -> Self {
+    fn new(spec: SweepSpec) -> Self {
         Tracker {
+            spec,
             roll_max: f64::NEG_INFINITY,
             time_of_roll_max: f64::NAN,
             capsized: false,
             peak_tension: f64::NEG_INFINITY,
+            failed: false,
+            roll_at_delay: f64::NAN,
+            tension_at_delay: f64::NAN,
             low_since_failure: f64::INFINITY,
             prev: [f64::NAN; 2],
             n_rows: 0,
@@ -79,28 +114,27 @@ impl Tracker {
         }
     }
 
-    fn row(&mut self, t: f64, roll: f64, tension: f64, spec: &SweepSpec) {
-        let r = spec.side * roll;
-        if roll.abs() >= spec.capsize_angle {
+    fn any_row(&mut self, t: f64, roll: f64) {
+        let r = self.spec.side * roll;
+        if roll.abs() >= self.spec.capsize_angle {
             self.capsized = true;
         }
         if r > self.roll_max {
             self.roll_max = r;
             self.time_of_roll_max = t;
         }
-        self.peak_tension = self.peak_tension.max(tension);
         self.prev = [self.prev[1], r];
     }
 
     /// Free-phase row: also decides whether the run may stop.
-    fn free_row(&mut self, t: f64, roll: f64, spec: &SweepSpec) -> bool {
+    fn free_row(&mut self, t: f64, roll: f64) -> bool {
         let before = self.prev[1];
         let earlier = self.prev[0];
-        self.row(t, roll, 0.0, spec);
+        self.any_row(t, roll);
         self.n_rows += 1;
-        let r = spec.side * roll;
+        let r = self.spec.side * roll;
         self.low_since_failure = self.low_since_failure.min(r);
-        let Some(stop) = spec.early_stop else { return false };
+        let Some(stop) = self.spec.early_stop else { return false };
         if self.capsized {
             return true;
         }
@@ -115,154 +149,155 @@ impl Tracker {
         }
         self.decayed >= stop.decayed_peaks
     }
+
+    fn outcome(&self, delay: f64, end_time: f64) -> Outcome {
+        Outcome {
+            delay,
+            failed: self.failed,
+            roll_max: self.roll_max.min(self.spec.capsize_angle),
+            time_of_roll_max: self.time_of_roll_max,
+            roll_at_delay: self.roll_at_delay,
+            tension_at_delay: self.tension_at_delay,
+            capsized: self.capsized,
+            peak_tension: self.peak_tension.max(0.0),
+            end_time,
+        }
+    }
 }
 
 fn roll_of(mech: &Mech) -> f64 {
     match mech {
         Mech::Coupled(x) => roll_of_quat(&x.as_slice()[coupled::SHIP_QUAT..coupled::SHIP_QUAT + 4]),
-        Mech::Free(x) => {
-            roll_of_quat(&x.as_slice()[crate::dynamics::free::SHIP_QUAT..crate::dynamics::free::SHIP_QUAT + 4])
-        }
+        Mech::Free(x) => roll_of_quat(&x.as_slice()[free::SHIP_QUAT..free::SHIP_QUAT + 4]),
     }
 }
 
-/// A branch: the free state at a grid time, its force-model states, and the
-/// coupled phase's outcome so far.
-struct Branch {
-    index: usize,
-    delay: f64,
-    k: usize,
-    x: crate::dynamics::FreeState,
-    e: Vec<f64>,
+impl Observer for Tracker {
+    fn row(&mut self, _k: usize, t: f64, mech: &Mech, _extra: &[f64]) -> Result<Flow> {
+        let roll = roll_of(mech);
+        Ok(match mech {
+            Mech::Coupled(_) => {
+                self.any_row(t, roll);
+                Flow::Continue
+            }
+            Mech::Free(_) if self.free_row(t, roll) => Flow::Stop,
+            Mech::Free(_) => Flow::Continue,
+        })
+    }
+
+    fn tension(&mut self, tension: f64) {
+        self.peak_tension = self.peak_tension.max(tension);
+    }
+
+    fn failure(&mut self, _t: f64, x: &CoupledState, _extra: &[f64], tension: f64) {
+        self.failed = true;
+        self.roll_at_delay = roll_of(&Mech::Coupled(*x));
+        self.tension_at_delay = tension;
+    }
+}
+
+/// A branch of the sweep: the delays it answers, its stepper and its outcome so far.
+struct Branch<'s> {
+    indices: Vec<usize>,
+    stepper: Stepper<'s>,
     tracker: Tracker,
-    roll_at_delay: f64,
 }
 
 /// Sweeps the delay time from one coupled start state (`start`, at rest or not).
 pub fn sweep_delays(sys: &System, start: &SimState, delays: &[f64], spec: &SweepSpec) -> Result<Vec<Outcome>> {
-    let Mech::Coupled(x0) = start.mech else {
+    if !matches!(start.mech, Mech::Coupled(_)) {
         return Err(Error::invalid("initial", "must be a coupled state for a delay sweep"));
-    };
-    if !(spec.side == 1.0 || spec.side == -1.0) {
-        return Err(Error::invalid("side", "must be +1 or -1"));
     }
-    if !(spec.capsize_angle > 0.0 && spec.capsize_angle <= std::f64::consts::PI) {
-        return Err(Error::invalid("capsize_angle", "must lie in (0, pi]"));
-    }
-    if let Some(s) = spec.early_stop {
-        if !(s.fraction > 0.0 && s.fraction < 1.0) || s.decayed_peaks == 0 {
-            return Err(Error::invalid("early_stop", "needs a fraction in (0, 1) and at least one peak"));
-        }
-    }
-    let t0 = start.time;
-    let dt = spec.dt;
+    spec.validate()?;
     if delays.is_empty() {
         return Ok(Vec::new());
     }
     let mut n_steps = 0;
     for (i, &d) in delays.iter().enumerate() {
-        let run = RunSpec { delay: Some(d), duration: spec.duration, dt, output_every: 1, record_states: false };
+        let run =
+            RunSpec { delay: Some(d), duration: spec.duration, dt: spec.dt, output_every: 1, record_states: false };
         n_steps = validate_run(sys, start, &run, i == 0)?;
     }
-    // The delays snapped to the grid as `run` snaps them, in time order.
-    let snap = |d: f64| {
-        let k = ((d - t0) / dt).round();
-        let tk = t0 + k * dt;
-        if (d - tk).abs() <= 1e-9 * dt {
-            tk
-        } else {
-            d
-        }
-    };
+    let grid = Grid { t0: start.time, dt: spec.dt, n_steps };
+    // In time order of their failures; delays beyond the run last.
+    let failure = |i: usize| grid.failure_time(Some(delays[i]));
     let mut order: Vec<usize> = (0..delays.len()).collect();
-    order.sort_by(|&a, &b| snap(delays[a]).total_cmp(&snap(delays[b])));
-    let mut branches = Vec::with_capacity(delays.len());
+    order.sort_by(|&a, &b| failure(a).unwrap_or(f64::INFINITY).total_cmp(&failure(b).unwrap_or(f64::INFINITY)));
+    let n_within = order.iter().take_while(|&&i| failure(i).is_some()).count();
+    let mut trunk = Stepper::new(sys, start, grid, None);
+    let mut tracker = Tracker::new(*spec);
     let mut ws = Workspace::new(sys);
-    let mut x: CoupledState = x0;
-    let mut e = start.extra.clone();
-    let mut e_next = e.clone();
-    let mut tracker = Tracker::new();
+    let mut branches = Vec::with_capacity(n_within + 1);
     let mut next = 0;
-    for k in 0..=n_steps {
-        if next == order.len() {
-            break;
-        }
-        let t = t0 + k as f64 * dt;
-        let t_next = t0 + (k + 1) as f64 * dt;
-        // Failures at this grid time: the row at t is already free (as in `run`).
-        while next < order.len() && snap(delays[order[next]]) <= t {
+    while next < n_within {
+        // Branch every delay that fails before the next grid row, then step the trunk.
+        let t_next = grid.time(trunk.index() + 1);
+        while next < n_within && failure(order[next]).is_some_and(|td| td < t_next) {
             let i = order[next];
-            let roll = roll_of(&Mech::Coupled(x));
-            branches.push(Branch {
-                index: i,
-                delay: delays[i],
-                k,
-                x: release_load(sys, &x),
-                e: e.clone(),
-                tracker,
-                roll_at_delay: roll,
-            });
+            branches.push(Branch { indices: vec![i], stepper: trunk.branch(Some(delays[i])), tracker });
             next += 1;
         }
-        if next == order.len() || k == n_steps {
-            break;
+        if next < n_within {
+            trunk.step(&mut ws, &mut tracker)?;
         }
-        // The row at t belongs to the coupled phase for every later delay.
-        e_next.copy_from_slice(&e);
-        let (xn, tension) = step_coupled(sys, t, &x, &mut e_next, dt, &mut ws)?;
-        tracker.row(t, roll_of(&Mech::Coupled(x)), tension, spec);
-        // Failures inside (t, t_next): split the step as `run` does.
-        while next < order.len() && snap(delays[order[next]]) < t_next {
-            let i = order[next];
-            let td = snap(delays[i]);
-            let mut eb = e.clone();
-            let (xa, _) = step_coupled(sys, t, &x, &mut eb, td - t, &mut ws)?;
-            let roll = roll_of(&Mech::Coupled(xa));
-            let xf = release_load(sys, &xa);
-            let xf = step_free(sys, td, &xf, &mut eb, t_next - td, &mut ws)?;
-            branches.push(Branch { index: i, delay: delays[i], k: k + 1, x: xf, e: eb, tracker, roll_at_delay: roll });
-            next += 1;
-        }
-        x = xn;
-        std::mem::swap(&mut e, &mut e_next);
     }
-    let results: Vec<Result<(usize, Outcome)>> =
-        branches.into_par_iter().map(|b| free_branch(sys, b, t0, n_steps, spec).map(|o| (o.0, o.1))).collect();
+    if n_within < order.len() {
+        branches.push(Branch { indices: order[n_within..].to_vec(), stepper: trunk, tracker });
+    }
+    let finished: Vec<Result<Branch>> = branches
+        .into_par_iter()
+        .map_init(
+            || Workspace::new(sys),
+            |ws, mut b| {
+                b.stepper.finish(ws, &mut b.tracker)?;
+                Ok(b)
+            },
+        )
+        .collect();
     let mut out = vec![None; delays.len()];
-    for r in results {
-        let (i, o) = r?;
-        out[i] = Some(o);
+    for b in finished {
+        let b = b?;
+        let end = b.stepper.end_time().unwrap_or(grid.end());
+        for &i in &b.indices {
+            out[i] = Some(b.tracker.outcome(delays[i], end));
+        }
     }
-    Ok(out.into_iter().map(|o| o.expect("every delay branched")).collect())
+    out.into_iter()
+        .enumerate()
+        .map(|(i, o)| o.ok_or_else(|| Error::Numerical(format!("internal: delay {i} was not branched"))))
+        .collect()
 }
 
-fn free_branch(sys: &System, b: Branch, t0: f64, n_steps: usize, spec: &SweepSpec) -> Result<(usize, Outcome)> {
-    let mut ws = Workspace::new(sys);
-    let (mut x, mut e, mut tracker) = (b.x, b.e, b.tracker);
-    let dt = spec.dt;
-    let mut end = t0 + n_steps as f64 * dt;
-    for k in b.k..=n_steps {
-        let t = t0 + k as f64 * dt;
-        if tracker.free_row(t, roll_of(&Mech::Free(x)), spec) {
-            end = t;
-            break;
-        }
-        if k == n_steps {
-            break;
-        }
-        x = step_free(sys, t, &x, &mut e, dt, &mut ws)?;
-    }
-    let roll_max = tracker.roll_max.min(spec.capsize_angle);
-    Ok((
-        b.index,
-        Outcome {
-            delay: b.delay,
-            roll_max,
-            time_of_roll_max: tracker.time_of_roll_max,
-            roll_at_delay: b.roll_at_delay,
-            capsized: tracker.capsized,
-            peak_tension: tracker.peak_tension.max(0.0),
-            end_time: end,
-        },
-    ))
+/// One sampled lifting configuration: crane tips in ship axes from the ship COG
+/// ([first to fail, remaining]), suspended length, and the delay of the second failure.
+#[derive(Debug, Clone, Copy)]
+pub struct Configuration {
+    pub crane_tips: [Vector3<f64>; 2],
+    pub hook_length: f64,
+    pub delay: f64,
+}
+
+/// Outcomes of one run per configuration, each from its own static start (both ropes
+/// vertical, ship in equilibrium), in parallel. Each equals [`sweep_delays`] of that
+/// configuration's system with its one delay. The force models are shared, not copied.
+pub fn sample_configurations(base: &System, samples: &[Configuration], spec: &SweepSpec) -> Result<Vec<Outcome>> {
+    spec.validate()?;
+    samples
+        .par_iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let with_sample = |e: Error| match e {
+                Error::InvalidInput { name, reason } => {
+                    Error::InvalidInput { name: format!("sample {i}: {name}"), reason }
+                }
+                other => Error::Numerical(format!("sample {i} (hook_length {} m): {other}", c.hook_length)),
+            };
+            let sys = base.with_geometry(c.crane_tips, c.hook_length).map_err(with_sample)?;
+            let (x, _) = static_state(&sys, Support::BothRopes).map_err(with_sample)?;
+            let mech = Mech::Coupled(x);
+            let start = SimState { time: 0.0, mech, extra: initial_extra(&sys, 0.0, &mech) };
+            let out = sweep_delays(&sys, &start, &[c.delay], spec).map_err(with_sample)?;
+            Ok(out[0])
+        })
+        .collect()
 }

@@ -14,16 +14,22 @@ pub fn dissertation_system(gravity: f64, with_hydrostatics: bool) -> System {
 }
 
 /// The test case with more ship forces after the hydrostatics (e.g. radiation).
-pub fn dissertation_system_with(gravity: f64, with_hydrostatics: bool, more: Vec<Box<dyn ShipForce>>) -> System {
+pub fn dissertation_system_with(
+    gravity: f64,
+    with_hydrostatics: bool,
+    more: Vec<std::sync::Arc<dyn ShipForce>>,
+) -> System {
     let ship = RigidBody::new("ship", 2.21e7, Matrix3::from_diagonal(&Vector3::new(3.4e9, 3.3e10, 3.3e10)))
         .expect("valid ship");
     let k = Vector3::new(1.50_f64, 4.05, 4.24);
     let load = RigidBody::new("load", 1.2e6, Matrix3::from_diagonal(&k.component_mul(&k)) * 1.2e6).expect("valid load");
-    let mut forces: Vec<Box<dyn ShipForce>> = Vec::new();
+    let mut forces: Vec<std::sync::Arc<dyn ShipForce>> = Vec::new();
     if with_hydrostatics {
         let stiffness = Matrix3::from_diagonal(&Vector3::new(3.3e7, 1.03e9, 4.6e10));
         let buoyancy = (2.21e7 + 1.2e6) * gravity;
-        forces.push(Box::new(LinearHydrostatics::new(stiffness, buoyancy, 0.0, 0.0, 0.0).expect("valid model")));
+        forces.push(std::sync::Arc::new(
+            LinearHydrostatics::new(stiffness, buoyancy, 0.0, 0.0, 0.0).expect("valid model"),
+        ));
     }
     forces.extend(more);
     System::new(

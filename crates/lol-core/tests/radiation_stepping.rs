@@ -50,7 +50,8 @@ fn radiation(seed: u64) -> StateSpaceRadiation {
 
 fn system(generic: bool, seed: u64) -> System {
     let r = radiation(seed);
-    let rad: Box<dyn ShipForce> = if generic { Box::new(GenericRk4(r)) } else { Box::new(r) };
+    let rad: std::sync::Arc<dyn ShipForce> =
+        if generic { std::sync::Arc::new(GenericRk4(r)) } else { std::sync::Arc::new(r) };
     dissertation_system_with(9.81, true, vec![rad])
 }
 
@@ -75,7 +76,7 @@ fn closed_form_stepping_is_the_rk4_step() {
         let (a, sa) = outputs(&fast, 3.337, 0.01);
         let (b, sb) = outputs(&generic, 3.337, 0.01);
         assert_eq!(a.len(), b.len());
-        let width = lol_core::stepper::record_width(&fast, true);
+        let width = lol_core::records::record_width(&fast, true);
         let mut worst = 0.0_f64;
         for c in 0..width {
             let scale =
@@ -156,7 +157,7 @@ fn the_instruction_set_does_not_change_a_bit() {
     let build = |simd: Simd| {
         let mut sys = system(false, 7);
         let r = radiation(7).with_simd(simd);
-        sys.forces[1] = Box::new(r);
+        sys.forces[1] = std::sync::Arc::new(r);
         sys
     };
     let (fast, portable) = (build(Simd::detect()), build(Simd::Portable));

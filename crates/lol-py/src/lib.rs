@@ -7,24 +7,31 @@ use lol_core::forces::table::HydrostaticTable as CoreTable;
 use lol_core::forces::{ConvolutionRadiation as CoreConvolution, StateSpaceRadiation as CoreRadiation};
 use lol_core::forces::{LinearHydrostatics as CoreLinear, ShipForce};
 use lol_core::model::{RigidBody, System as CoreSystem};
+use lol_core::records::{self, CHANNELS};
 use lol_core::statics::{self, Support};
-use lol_core::stepper::{self, Mech, RunOutput, RunSpec, SimState, CHANNELS};
-use lol_core::sweep::{self, EarlyStop, SweepSpec};
+use lol_core::stepper::{self, Mech, RunOutput, RunSpec, SimState};
+use lol_core::sweep::{self, Configuration, EarlyStop, Outcome, SweepSpec};
 use nalgebra::{Matrix3, SVector, Vector3};
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
-use pyo3::create_exception;
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::Arc;
 
-create_exception!(
-    _core,
-    SimulationError,
-    PyRuntimeError,
-    "A simulation that could not go on (a force model out of range, a non-finite state, a failed solve)."
-);
+/// An exception of the package's one hierarchy (`lossofload.errors`), raised from here.
+fn package_error(kind: &str, message: String) -> PyErr {
+    Python::attach(|py| match py.import("lossofload.errors").and_then(|m| m.getattr(kind)) {
+        Ok(cls) => {
+            PyErr::from_value(cls.call1((message,)).unwrap_or_else(|e| e.into_value(py).into_bound(py).into_any()))
+        }
+        Err(e) => e,
+    })
+}
+
+fn input_error(message: String) -> PyErr {
+    package_error("InputError", message)
+}
 
 /// lol-core's error as a Python exception (orphan rule: a newtype).
 struct CoreError(lol_core::Error);
@@ -37,10 +44,13 @@ impl From<lol_core::Error> for CoreError {
 
 impl From<CoreError> for PyErr {
     fn from(e: CoreError) -> PyErr {
-        match e.0 {
-            lol_core::Error::InvalidInput { .. } => PyValueError::new_err(e.0.to_string()),
-            other => SimulationError::new_err(other.to_string()),
-        }
+        use lol_core::Error as E;
+        let kind = match &e.0 {
+            E::InvalidInput { .. } => "InputError",
+            E::TableRange { time: None, .. } => "TableRangeError",
+            _ => "SimulationError",
+        };
+        package_error(kind, e.0.to_string())
     }
 }
 
@@ -54,7 +64,7 @@ fn fenced<T>(f: impl FnOnce() -> Result<T, CoreError>) -> PyResult<T> {
                 .cloned()
                 .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
                 .unwrap_or_else(|| "unknown".into());
-            Err(SimulationError::new_err(format!("internal error in lol-core (please report): {msg}")))
+            Err(package_error("SimulationError", format!("internal error in lol-core (please report): {msg}")))
         }
     }
 }
@@ -62,7 +72,7 @@ fn fenced<T>(f: impl FnOnce() -> Result<T, CoreError>) -> PyResult<T> {
 fn mat3(name: &str, a: PyReadonlyArray2<f64>) -> PyResult<Matrix3<f64>> {
     let a = a.as_array();
     if a.shape() != [3, 3] {
-        return Err(PyValueError::new_err(format!("{name} must be a 3x3 array, got shape {:?}", a.shape())));
+        return Err(input_error(format!("{name} must be a 3x3 array, got shape {:?}", a.shape())));
     }
     Ok(Matrix3::from_fn(|i, j| a[[i, j]]))
 }
@@ -70,14 +80,14 @@ fn mat3(name: &str, a: PyReadonlyArray2<f64>) -> PyResult<Matrix3<f64>> {
 fn vec3_pair(name: &str, a: PyReadonlyArray2<f64>) -> PyResult<[Vector3<f64>; 2]> {
     let a = a.as_array();
     if a.shape() != [2, 3] {
-        return Err(PyValueError::new_err(format!("{name} must have shape (2, 3), got {:?}", a.shape())));
+        return Err(input_error(format!("{name} must have shape (2, 3), got {:?}", a.shape())));
     }
     Ok([Vector3::new(a[[0, 0]], a[[0, 1]], a[[0, 2]]), Vector3::new(a[[1, 0]], a[[1, 1]], a[[1, 2]])])
 }
 
 fn svec<const N: usize>(name: &str, a: &[f64]) -> PyResult<SVector<f64, N>> {
     if a.len() != N {
-        return Err(PyValueError::new_err(format!("{name} must have {N} elements, got {}", a.len())));
+        return Err(input_error(format!("{name} must have {N} elements, got {}", a.len())));
     }
     Ok(SVector::<f64, N>::from_column_slice(a))
 }
@@ -85,7 +95,7 @@ fn svec<const N: usize>(name: &str, a: &[f64]) -> PyResult<SVector<f64, N>> {
 /// Linear hydrostatics `Q = [B, 0, 0] - K [z - z_ref, roll - roll_ref, pitch - pitch_ref]`.
 #[pyclass(frozen, module = "lossofload._core")]
 struct LinearHydrostatics {
-    inner: CoreLinear,
+    inner: Arc<CoreLinear>,
 }
 
 #[pymethods]
@@ -99,14 +109,16 @@ impl LinearHydrostatics {
         pitch_ref: f64,
     ) -> PyResult<Self> {
         let k = mat3("stiffness", stiffness)?;
-        Ok(LinearHydrostatics { inner: CoreLinear::new(k, buoyancy, z_ref, roll_ref, pitch_ref).map_err(CoreError)? })
+        Ok(LinearHydrostatics {
+            inner: Arc::new(CoreLinear::new(k, buoyancy, z_ref, roll_ref, pitch_ref).map_err(CoreError)?),
+        })
     }
 }
 
 /// Non-linear hydrostatics from a table (lol_core::forces::table).
 #[pyclass(frozen, module = "lossofload._core")]
 struct HydrostaticTable {
-    inner: CoreTable,
+    inner: Arc<CoreTable>,
 }
 
 #[pymethods]
@@ -129,25 +141,107 @@ impl HydrostaticTable {
         let u = potential_hermite.as_ref().map(|u| u.as_slice()).transpose()?;
         let inner =
             CoreTable::new(z0, dz, nz, nheel, trim0, dtrim, ntrim, hermite.as_slice()?, u, r).map_err(CoreError)?;
-        Ok(HydrostaticTable { inner })
+        Ok(HydrostaticTable { inner: Arc::new(inner) })
     }
 
-    /// (fz, mx, my) about the reference point, yaw-aligned frame.
-    fn evaluate(&self, z: f64, heel: f64, trim: f64) -> PyResult<(f64, f64, f64)> {
-        let w = self.inner.evaluate(z, heel, trim).map_err(PyValueError::new_err)?;
-        Ok((w[0], w[1], w[2]))
+    /// The same table data (shared, not copied) on a ship with `cog_to_reference`.
+    fn placed(&self, cog_to_reference: PyReadonlyArray1<f64>) -> PyResult<Self> {
+        let r = svec::<3>("cog_to_reference", cog_to_reference.as_slice()?)?;
+        Ok(HydrostaticTable { inner: Arc::new(self.inner.placed(r).map_err(CoreError)?) })
     }
 
-    /// The tabulated potential U [J], or None.
-    fn potential(&self, z: f64, heel: f64, trim: f64) -> PyResult<Option<f64>> {
-        self.inner.potential(z, heel, trim).transpose().map_err(PyValueError::new_err)
+    /// (fz, mx, my) about the reference point, yaw-aligned frame, at each (z, heel, trim):
+    /// arrays of one length in, an (n, 3) array out; with `gradient` also the (n, 3, 3)
+    /// derivatives d/d(z, heel, trim) (last axis the variable).
+    #[pyo3(signature = (z, heel, trim, gradient=false))]
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        z: PyReadonlyArray1<f64>,
+        heel: PyReadonlyArray1<f64>,
+        trim: PyReadonlyArray1<f64>,
+        gradient: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (z, heel, trim) = (z.as_slice()?, heel.as_slice()?, trim.as_slice()?);
+        same_lengths(&[("z", z.len()), ("heel", heel.len()), ("trim", trim.len())])?;
+        let n = z.len();
+        let (mut vals, mut grads): (Vec<f64>, Vec<f64>) =
+            (Vec::with_capacity(3 * n), Vec::with_capacity(if gradient { 9 * n } else { 0 }));
+        for i in 0..n {
+            let t = &self.inner;
+            if gradient {
+                let (v, g) = t.evaluate_with_gradient(z[i], heel[i], trim[i]).map_err(|r| table_range(i, r))?;
+                vals.extend(v);
+                grads.extend(g.iter().flatten());
+            } else {
+                vals.extend(t.evaluate(z[i], heel[i], trim[i]).map_err(|r| table_range(i, r))?);
+            }
+        }
+        let values = numpy::ndarray::Array2::from_shape_vec((n, 3), vals).map_err(internal)?.into_pyarray(py);
+        if !gradient {
+            return Ok(values.into_any());
+        }
+        let grads = numpy::ndarray::Array3::from_shape_vec((n, 3, 3), grads).map_err(internal)?.into_pyarray(py);
+        Ok((values, grads).into_pyobject(py)?.into_any())
     }
+
+    /// The tabulated potential U [J] at each (z, heel, trim), (n,), or None without one;
+    /// with `gradient` also its (n, 3) derivatives d/d(z, heel, trim).
+    #[pyo3(signature = (z, heel, trim, gradient=false))]
+    fn potential<'py>(
+        &self,
+        py: Python<'py>,
+        z: PyReadonlyArray1<f64>,
+        heel: PyReadonlyArray1<f64>,
+        trim: PyReadonlyArray1<f64>,
+        gradient: bool,
+    ) -> PyResult<Option<Bound<'py, PyAny>>> {
+        let (z, heel, trim) = (z.as_slice()?, heel.as_slice()?, trim.as_slice()?);
+        same_lengths(&[("z", z.len()), ("heel", heel.len()), ("trim", trim.len())])?;
+        let n = z.len();
+        let (mut vals, mut grads) = (Vec::with_capacity(n), Vec::with_capacity(if gradient { 3 * n } else { 0 }));
+        for i in 0..n {
+            match self.inner.potential_with_gradient(z[i], heel[i], trim[i]) {
+                None => return Ok(None),
+                Some(r) => {
+                    let (v, g) = r.map_err(|r| table_range(i, r))?;
+                    vals.push(v[0]);
+                    if gradient {
+                        grads.extend(g[0]);
+                    }
+                }
+            }
+        }
+        let values = vals.into_pyarray(py);
+        if !gradient {
+            return Ok(Some(values.into_any()));
+        }
+        let grads = numpy::ndarray::Array2::from_shape_vec((n, 3), grads).map_err(internal)?.into_pyarray(py);
+        Ok(Some((values, grads).into_pyobject(py)?.into_any()))
+    }
+}
+
+fn internal(e: impl std::fmt::Display) -> PyErr {
+    package_error("SimulationError", format!("internal error in lol-core's binding (please report): {e}"))
+}
+
+fn same_lengths(arrays: &[(&str, usize)]) -> PyResult<()> {
+    if arrays.iter().any(|a| a.1 != arrays[0].1) {
+        let desc: Vec<String> = arrays.iter().map(|(n, l)| format!("{n}: {l}")).collect();
+        return Err(input_error(format!("arrays must have one length, got {}", desc.join(", "))));
+    }
+    Ok(())
+}
+
+fn table_range(i: usize, reason: String) -> PyErr {
+    let reason = format!("point {i}: {reason}");
+    PyErr::from(CoreError(lol_core::Error::TableRange { time: None, reason }))
 }
 
 /// Radiation: A_inf and the complex-diagonal state-space (lol_core::forces::radiation).
 #[pyclass(frozen, module = "lossofload._core")]
 struct StateSpaceRadiation {
-    inner: CoreRadiation,
+    inner: Arc<CoreRadiation>,
 }
 
 #[pymethods]
@@ -165,13 +259,13 @@ impl StateSpaceRadiation {
     ) -> PyResult<Self> {
         let a = added_mass_inf.as_array();
         if a.shape() != [6, 6] {
-            return Err(PyValueError::new_err(format!("added_mass_inf must be 6x6, got {:?}", a.shape())));
+            return Err(input_error(format!("added_mass_inf must be 6x6, got {:?}", a.shape())));
         }
         let a = nalgebra::Matrix6::from_fn(|i, j| a[[i, j]]);
         let r = svec::<3>("cog_to_reference", cog_to_reference.as_slice()?)?;
         let inner =
             CoreRadiation::new(&influenced, &radiating, &poles, &residues, &weights, a, r).map_err(CoreError)?;
-        Ok(StateSpaceRadiation { inner })
+        Ok(StateSpaceRadiation { inner: Arc::new(inner) })
     }
 
     /// Number of real states: two per complex state (each element padded to a multiple
@@ -185,7 +279,7 @@ impl StateSpaceRadiation {
 /// Radiation by the convolution of the retardation function (the baseline).
 #[pyclass(frozen, module = "lossofload._core")]
 struct ConvolutionRadiation {
-    inner: CoreConvolution,
+    inner: Arc<CoreConvolution>,
 }
 
 #[pymethods]
@@ -199,56 +293,56 @@ impl ConvolutionRadiation {
     ) -> PyResult<Self> {
         let a = added_mass_inf.as_array();
         if a.shape() != [6, 6] {
-            return Err(PyValueError::new_err(format!("added_mass_inf must be 6x6, got {:?}", a.shape())));
+            return Err(input_error(format!("added_mass_inf must be 6x6, got {:?}", a.shape())));
         }
         let a = nalgebra::Matrix6::from_fn(|i, j| a[[i, j]]);
         let r = svec::<3>("cog_to_reference", cog_to_reference.as_slice()?)?;
-        Ok(ConvolutionRadiation { inner: CoreConvolution::new(kernel.as_slice()?, dt, a, r).map_err(CoreError)? })
+        Ok(ConvolutionRadiation {
+            inner: Arc::new(CoreConvolution::new(kernel.as_slice()?, dt, a, r).map_err(CoreError)?),
+        })
     }
 }
 
 /// Viscous roll damping (lol_core::forces::damping).
 #[pyclass(frozen, module = "lossofload._core")]
 struct RollDamping {
-    inner: CoreRollDamping,
+    inner: Arc<CoreRollDamping>,
 }
 
 #[pymethods]
 impl RollDamping {
     #[new]
     fn new(linear: f64, quadratic: f64) -> PyResult<Self> {
-        Ok(RollDamping { inner: CoreRollDamping::new(linear, quadratic).map_err(CoreError)? })
+        Ok(RollDamping { inner: Arc::new(CoreRollDamping::new(linear, quadratic).map_err(CoreError)?) })
     }
 }
 
-fn force_model(obj: &Bound<'_, PyAny>) -> PyResult<Box<dyn ShipForce>> {
+/// The shared core model of a binding force object (an Arc clone, no copy).
+fn force_model(obj: &Bound<'_, PyAny>) -> PyResult<Arc<dyn ShipForce>> {
     if let Ok(h) = obj.cast::<RollDamping>() {
-        return Ok(Box::new(h.get().inner.clone()));
+        return Ok(h.get().inner.clone());
     }
     if let Ok(h) = obj.cast::<ConvolutionRadiation>() {
-        return Ok(Box::new(h.get().inner.clone()));
+        return Ok(h.get().inner.clone());
     }
     if let Ok(h) = obj.cast::<StateSpaceRadiation>() {
-        return Ok(Box::new(h.get().inner.clone()));
+        return Ok(h.get().inner.clone());
     }
     if let Ok(h) = obj.cast::<LinearHydrostatics>() {
-        return Ok(Box::new(h.get().inner.clone()));
+        return Ok(h.get().inner.clone());
     }
     if let Ok(h) = obj.cast::<HydrostaticTable>() {
-        return Ok(Box::new(h.get().inner.clone()));
+        return Ok(h.get().inner.clone());
     }
-    Err(PyValueError::new_err(format!("unsupported ship force model: {}", obj.get_type().name()?)))
+    Err(input_error(format!("unsupported ship force model: {}", obj.get_type().name()?)))
 }
 
 fn state_from(kind: &str, state: &[f64], extra: Vec<f64>, time: f64) -> PyResult<SimState> {
     let mech = match kind {
         "coupled" => Mech::Coupled(svec::<N_COUPLED>("coupled state", state)?),
         "free" => Mech::Free(svec::<N_FREE>("free state", state)?),
-        _ => return Err(PyValueError::new_err(format!("state kind must be 'coupled' or 'free', got {kind:?}"))),
+        _ => return Err(input_error(format!("state kind must be 'coupled' or 'free', got {kind:?}"))),
     };
-    if state.iter().chain(extra.iter()).any(|v| !v.is_finite()) || !time.is_finite() {
-        return Err(PyValueError::new_err("initial state contains NaN or infinite values"));
-    }
     Ok(SimState { time, mech, extra })
 }
 
@@ -262,13 +356,17 @@ fn state_to<'py>(py: Python<'py>, s: SimState) -> PyState<'py> {
     (kind, v.into_pyarray(py), s.extra.into_pyarray(py), s.time)
 }
 
+/// A static state and the two rope tensions.
+type PyStatic<'py> = (Bound<'py, PyArray1<f64>>, (f64, f64));
+
 type PyRun<'py> = (Bound<'py, PyArray2<f64>>, Option<Bound<'py, PyArray1<f64>>>, PyState<'py>);
 
-fn output_to<'py>(py: Python<'py>, sys: &CoreSystem, record_states: bool, out: RunOutput) -> PyRun<'py> {
-    let width = stepper::record_width(sys, record_states);
+fn output_to<'py>(py: Python<'py>, sys: &CoreSystem, record_states: bool, out: RunOutput) -> PyResult<PyRun<'py>> {
+    let width = records::record_width(sys, record_states);
     let n = out.records.len() / width;
-    let rec = Array2::from_shape_vec((n, width), out.records).expect("record width");
-    (PyArray2::from_owned_array(py, rec), out.at_failure.map(|v| v.into_pyarray(py)), state_to(py, out.final_state))
+    let rec = Array2::from_shape_vec((n, width), out.records)
+        .map_err(|e| package_error("SimulationError", format!("internal error in lol-core (please report): {e}")))?;
+    Ok((PyArray2::from_owned_array(py, rec), out.at_failure.map(|v| v.into_pyarray(py)), state_to(py, out.final_state)))
 }
 
 /// Ship, load, ropes and applied forces: the system lol-core integrates.
@@ -337,23 +435,27 @@ impl System {
     }
 
     /// Static equilibrium, `support` = "both" or "remaining": (coupled state, tensions).
-    /// `start`: Newton's start (heave of the ship COG, roll, pitch).
-    #[pyo3(signature = (support, start=(0.0, 0.0, 0.0)))]
+    /// `start`: Newton's start (heave of the ship COG, roll, pitch); None: from the
+    /// level floating heave.
+    #[pyo3(signature = (support, start=None))]
     fn static_state<'py>(
         &self,
         py: Python<'py>,
         support: &str,
-        start: (f64, f64, f64),
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, (f64, f64))> {
-        let support = match support {
-            "both" => Support::BothRopes,
-            "remaining" => Support::RemainingRope,
-            _ => return Err(PyValueError::new_err(format!("support must be 'both' or 'remaining', got {support:?}"))),
-        };
+        start: Option<(f64, f64, f64)>,
+    ) -> PyResult<PyStatic<'py>> {
+        let support = support_from(support)?;
         let sys = self.inner.clone();
-        let p0 = Vector3::new(start.0, start.1, start.2);
+        let p0 = start.map(|s| Vector3::new(s.0, s.1, s.2));
         let (x, t) = py.detach(|| fenced(|| Ok(statics::static_state_from(&sys, support, p0)?)))?;
         Ok((x.as_slice().to_vec().into_pyarray(py), (t[0], t[1])))
+    }
+
+    /// The height of the ship COG [m] at which ship and load float level, or None
+    /// when no force model bounds the heave (linear hydrostatics).
+    fn level_heave(&self, support: &str) -> PyResult<Option<f64>> {
+        let support = support_from(support)?;
+        fenced(|| Ok(statics::level_heave(&self.inner, support)?))
     }
 
     /// Coupled state from the dissertation's 11 coordinates and their rates.
@@ -389,16 +491,16 @@ impl System {
         let spec = RunSpec { delay, duration, dt, output_every, record_states };
         let sys = self.inner.clone();
         let out = py.detach(|| fenced(|| Ok(stepper::run(&sys, &start, &spec)?)))?;
-        Ok(output_to(py, &sys, record_states, out))
+        output_to(py, &sys, record_states, out)
     }
 
-    /// Delay sweep: the coupled phase once, a branch per delay in parallel (GIL released).
-    /// Returns per delay (roll_max, time_of_roll_max, roll_at_delay, capsized, peak_tension, end_time).
+    /// Delay sweep: the coupled phase once, a branch per delay in parallel (GIL
+    /// released). Returns the outcomes as named arrays (a dict of numpy arrays).
     #[pyo3(signature = (state, extra, time, delays, duration, dt, side, capsize_angle, early_stop=None))]
     #[allow(clippy::too_many_arguments)]
-    fn sweep_delays(
+    fn sweep_delays<'py>(
         &self,
-        py: Python<'_>,
+        py: Python<'py>,
         state: PyReadonlyArray1<f64>,
         extra: PyReadonlyArray1<f64>,
         time: f64,
@@ -408,21 +510,52 @@ impl System {
         side: f64,
         capsize_angle: f64,
         early_stop: Option<(f64, usize)>,
-    ) -> PyResult<Vec<(f64, f64, f64, bool, f64, f64)>> {
+    ) -> PyResult<Bound<'py, PyDict>> {
         let start = state_from("coupled", state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
-        let spec = SweepSpec {
-            duration,
-            dt,
-            side,
-            capsize_angle,
-            early_stop: early_stop.map(|(fraction, decayed_peaks)| EarlyStop { fraction, decayed_peaks }),
-        };
+        let spec = sweep_spec(duration, dt, side, capsize_angle, early_stop);
         let sys = self.inner.clone();
         let out = py.detach(|| fenced(|| Ok(sweep::sweep_delays(&sys, &start, &delays, &spec)?)))?;
-        Ok(out
-            .iter()
-            .map(|o| (o.roll_max, o.time_of_roll_max, o.roll_at_delay, o.capsized, o.peak_tension, o.end_time))
-            .collect())
+        outcomes_to(py, &out)
+    }
+
+    /// One run per sampled configuration (crane tips (n, 2, 3), suspended lengths (n,),
+    /// delays (n,)), each from its own static start, in parallel over threads (GIL
+    /// released); the force models are shared. Outcomes as in `sweep_delays`.
+    #[pyo3(signature = (crane_tips, hook_lengths, delays, duration, dt, side, capsize_angle, early_stop=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn sample_configurations<'py>(
+        &self,
+        py: Python<'py>,
+        crane_tips: PyReadonlyArray3<f64>,
+        hook_lengths: PyReadonlyArray1<f64>,
+        delays: PyReadonlyArray1<f64>,
+        duration: f64,
+        dt: f64,
+        side: f64,
+        capsize_angle: f64,
+        early_stop: Option<(f64, usize)>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let tips = crane_tips.as_array();
+        let (lengths, delays) = (hook_lengths.as_slice()?, delays.as_slice()?);
+        let n = lengths.len();
+        if tips.shape() != [n, 2, 3] || delays.len() != n {
+            return Err(input_error(format!(
+                "crane_tips must have shape (n, 2, 3) and hook_lengths, delays n values; got {:?}, {n}, {}",
+                tips.shape(),
+                delays.len()
+            )));
+        }
+        let samples: Vec<Configuration> = (0..n)
+            .map(|i| Configuration {
+                crane_tips: [0, 1].map(|r| Vector3::new(tips[[i, r, 0]], tips[[i, r, 1]], tips[[i, r, 2]])),
+                hook_length: lengths[i],
+                delay: delays[i],
+            })
+            .collect();
+        let spec = sweep_spec(duration, dt, side, capsize_angle, early_stop);
+        let sys = self.inner.clone();
+        let out = py.detach(|| fenced(|| Ok(sweep::sample_configurations(&sys, &samples, &spec)?)))?;
+        outcomes_to(py, &out)
     }
 
     /// Many runs from one start state, one per delay, in parallel (GIL released).
@@ -448,11 +581,46 @@ impl System {
         let sys = self.inner.clone();
         let outs = py.detach(|| {
             fenced(|| {
-                stepper::run_many(&sys, &starts, &specs).into_iter().collect::<Result<Vec<_>, _>>().map_err(CoreError)
+                stepper::run_many(&sys, &starts, &specs)?.into_iter().collect::<Result<Vec<_>, _>>().map_err(CoreError)
             })
         })?;
-        Ok(outs.into_iter().map(|o| output_to(py, &sys, record_states, o)).collect())
+        outs.into_iter().map(|o| output_to(py, &sys, record_states, o)).collect()
     }
+}
+
+fn support_from(support: &str) -> PyResult<Support> {
+    match support {
+        "both" => Ok(Support::BothRopes),
+        "remaining" => Ok(Support::RemainingRope),
+        _ => Err(input_error(format!("support must be 'both' or 'remaining', got {support:?}"))),
+    }
+}
+
+fn sweep_spec(duration: f64, dt: f64, side: f64, capsize_angle: f64, early_stop: Option<(f64, usize)>) -> SweepSpec {
+    SweepSpec {
+        duration,
+        dt,
+        side,
+        capsize_angle,
+        early_stop: early_stop.map(|(fraction, decayed_peaks)| EarlyStop { fraction, decayed_peaks }),
+    }
+}
+
+/// Sweep outcomes as named arrays: the field names of `lol_core::sweep::Outcome`.
+fn outcomes_to<'py>(py: Python<'py>, out: &[Outcome]) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let col = |f: fn(&Outcome) -> f64| out.iter().map(f).collect::<Vec<f64>>().into_pyarray(py);
+    let flag = |f: fn(&Outcome) -> bool| out.iter().map(f).collect::<Vec<bool>>().into_pyarray(py);
+    d.set_item("delay", col(|o| o.delay))?;
+    d.set_item("failed", flag(|o| o.failed))?;
+    d.set_item("roll_max", col(|o| o.roll_max))?;
+    d.set_item("time_of_roll_max", col(|o| o.time_of_roll_max))?;
+    d.set_item("roll_at_delay", col(|o| o.roll_at_delay))?;
+    d.set_item("tension_at_delay", col(|o| o.tension_at_delay))?;
+    d.set_item("capsized", flag(|o| o.capsized))?;
+    d.set_item("peak_tension", col(|o| o.peak_tension))?;
+    d.set_item("end_time", col(|o| o.end_time))?;
+    Ok(d)
 }
 
 /// The output channels of a record: [(name, width)], in record order.
@@ -464,7 +632,6 @@ fn channels() -> Vec<(&'static str, usize)> {
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add("SimulationError", m.py().get_type::<SimulationError>())?;
     m.add_class::<LinearHydrostatics>()?;
     m.add_class::<HydrostaticTable>()?;
     m.add_class::<StateSpaceRadiation>()?;

@@ -36,7 +36,7 @@ impl ConvolutionRadiation {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(Error::invalid("convolution dt", format!("must be positive, got {dt}")));
         }
-        if kernel.len() < 72 || kernel.len() % 36 != 0 {
+        if kernel.len() < 72 || !kernel.len().is_multiple_of(36) {
             return Err(Error::invalid("convolution kernel", "must have shape (n >= 2, 6, 6)"));
         }
         if let Some(k) = kernel.iter().position(|v| !v.is_finite()) {

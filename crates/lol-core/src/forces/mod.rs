@@ -122,6 +122,12 @@ pub trait ShipForce: Send + Sync {
     }
     /// Advances the own states over the step whose four stages were just evaluated.
     fn finish_step(&self, _h: f64, _states: &mut [f64], _scratch: &mut [f64]) {}
+    /// For a model valid over a range of heave only (a table): the heights of the ship
+    /// COG [m] it covers with the ship level, which bracket the static start's search.
+    fn level_heave_range(&self) -> Option<(f64, f64)> {
+        None
+    }
+
     /// Potential energy for conservative forces (None if the force has none).
     fn potential_energy(&self, _kin: &ShipKinematics) -> Option<f64> {
         None

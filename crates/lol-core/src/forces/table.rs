@@ -14,9 +14,21 @@ use crate::forces::{ShipForce, ShipKinematics, Wrench};
 use crate::rotations::{roll_pitch, rot_x, rot_y};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
+use std::sync::Arc;
 
+/// A hydrostatic table placed on a ship: the shared grid and node data, and the
+/// vector from the ship COG to the table's reference point. Cloning or placing it
+/// anew ([`HydrostaticTable::placed`]) shares the data.
 #[derive(Debug, Clone)]
 pub struct HydrostaticTable {
+    data: Arc<TableData>,
+    /// From the ship COG to the table's reference point, ship axes [m].
+    cog_to_reference: Vector3<f64>,
+}
+
+/// The grid and node data of a table (shared between placements).
+#[derive(Debug)]
+pub struct TableData {
     z0: f64,
     dz: f64,
     nz: usize,
@@ -29,8 +41,22 @@ pub struct HydrostaticTable {
     nodes: Vec<f64>,
     /// The potential `U = -rho g int_V z dV` in the same layout with one component, if tabulated.
     potential: Option<Vec<f64>>,
-    /// From the ship COG to the table's reference point, ship axes [m].
-    cog_to_reference: Vector3<f64>,
+}
+
+impl std::ops::Deref for HydrostaticTable {
+    type Target = TableData;
+    fn deref(&self) -> &TableData {
+        &self.data
+    }
+}
+
+/// Values and their derivatives `d/d(z, heel, trim)` (`grad[c][v]`).
+pub type Valued<const NC: usize> = ([f64; NC], [[f64; 3]; NC]);
+
+/// d/dx of [`hermite_basis`] (x = t h).
+fn hermite_slope(t: f64, h: f64) -> [[f64; 2]; 2] {
+    let t2 = t * t;
+    [[(6.0 * t2 - 6.0 * t) / h, 3.0 * t2 - 4.0 * t + 1.0], [(-6.0 * t2 + 6.0 * t) / h, 3.0 * t2 - 2.0 * t]]
 }
 
 fn hermite_basis(t: f64, h: f64) -> [[f64; 2]; 2] {
@@ -98,36 +124,68 @@ impl HydrostaticTable {
                 return Err(Error::invalid("hydrostatic table potential", format!("must have 8 x {n} finite values")))
             }
         };
-        Ok(HydrostaticTable {
-            z0,
-            dz,
-            nz,
-            nheel,
-            dheel: 2.0 * PI / nheel as f64,
-            trim0,
-            dtrim,
-            ntrim,
-            nodes,
-            potential,
-            cog_to_reference,
-        })
+        let data =
+            TableData { z0, dz, nz, nheel, dheel: 2.0 * PI / nheel as f64, trim0, dtrim, ntrim, nodes, potential };
+        Ok(HydrostaticTable { data: Arc::new(data), cog_to_reference })
+    }
+
+    /// The same table (shared data) on a ship whose COG is `cog_to_reference` from the
+    /// reference point's opposite: reference point minus ship COG, ship axes [m].
+    pub fn placed(&self, cog_to_reference: Vector3<f64>) -> Result<Self> {
+        if cog_to_reference.iter().any(|v| !v.is_finite()) {
+            return Err(Error::invalid("hydrostatic table", "has a non-finite reference point"));
+        }
+        Ok(HydrostaticTable { data: self.data.clone(), cog_to_reference })
+    }
+
+    /// The heave nodes' range `(first, last)` of the reference point [m].
+    pub fn heave_range(&self) -> (f64, f64) {
+        (self.z0, self.z0 + (self.nz - 1) as f64 * self.dz)
+    }
+
+    /// The trim nodes' range `(first, last)` [rad].
+    pub fn trim_range(&self) -> (f64, f64) {
+        (self.trim0, self.trim0 + (self.ntrim - 1) as f64 * self.dtrim)
     }
 
     /// `(fz, mx, my)` about the reference point, yaw-aligned frame; `Err(reason)` out of range.
     pub fn evaluate(&self, z: f64, heel: f64, trim: f64) -> std::result::Result<[f64; 3], String> {
         let mut out = [0.0; 3];
-        self.interpolate::<3>(&self.nodes, z, heel, trim, &mut out)?;
+        self.interpolate::<3>(&self.nodes, z, heel, trim, &mut out, None)?;
         Ok(out)
+    }
+
+    /// `(fz, mx, my)` and their derivatives `d/d(z, heel, trim)` (`grad[c][v]`).
+    pub fn evaluate_with_gradient(&self, z: f64, heel: f64, trim: f64) -> std::result::Result<Valued<3>, String> {
+        let (mut out, mut grad) = ([0.0; 3], [[0.0; 3]; 3]);
+        self.interpolate::<3>(&self.nodes, z, heel, trim, &mut out, Some(&mut grad))?;
+        Ok((out, grad))
     }
 
     /// The hydrostatic potential U [J], if the table has it.
     pub fn potential(&self, z: f64, heel: f64, trim: f64) -> Option<std::result::Result<f64, String>> {
         self.potential.as_ref().map(|u| {
             let mut out = [0.0; 1];
-            self.interpolate::<1>(u, z, heel, trim, &mut out).map(|_| out[0])
+            self.interpolate::<1>(u, z, heel, trim, &mut out, None).map(|_| out[0])
         })
     }
 
+    /// The potential and its derivatives `d/d(z, heel, trim)`, if the table has it.
+    pub fn potential_with_gradient(
+        &self,
+        z: f64,
+        heel: f64,
+        trim: f64,
+    ) -> Option<std::result::Result<Valued<1>, String>> {
+        self.potential.as_ref().map(|u| {
+            let (mut out, mut grad) = ([0.0; 1], [[0.0; 3]; 1]);
+            self.interpolate::<1>(u, z, heel, trim, &mut out, Some(&mut grad)).map(|_| (out, grad))
+        })
+    }
+
+    /// Tricubic Hermite interpolation of `NC` components; with `grad`, also their
+    /// derivatives. Heave and trim may lie up to 1e-9 of a step beyond the end nodes
+    /// (the rounding of a grid's last node); further out is an error.
     fn interpolate<const NC: usize>(
         &self,
         nodes: &[f64],
@@ -135,16 +193,19 @@ impl HydrostaticTable {
         heel: f64,
         trim: f64,
         out: &mut [f64; NC],
+        mut grad: Option<&mut [[f64; 3]; NC]>,
     ) -> std::result::Result<(), String> {
         let z_top = self.z0 + (self.nz - 1) as f64 * self.dz;
-        if !(z >= self.z0 && z <= z_top) {
+        let slack_z = 1e-9 * self.dz;
+        if !(z >= self.z0 - slack_z && z <= z_top + slack_z) {
             return Err(format!(
                 "heave z = {z:.6} m of the reference point is outside the table range [{:.6}, {z_top:.6}] m",
                 self.z0
             ));
         }
         let trim_top = self.trim0 + (self.ntrim - 1) as f64 * self.dtrim;
-        if !(trim >= self.trim0 && trim <= trim_top) {
+        let slack_t = 1e-9 * self.dtrim;
+        if !(trim >= self.trim0 - slack_t && trim <= trim_top + slack_t) {
             return Err(format!(
                 "trim = {trim:.6} rad ({:.3} deg) is outside the table range [{:.6}, {trim_top:.6}] rad",
                 trim.to_degrees(),
@@ -154,16 +215,22 @@ impl HydrostaticTable {
         if !heel.is_finite() {
             return Err("heel is not finite".into());
         }
-        let fz = (z - self.z0) / self.dz;
+        let fz = ((z - self.z0) / self.dz).max(0.0);
         let i = (fz.floor() as usize).min(self.nz - 2);
         let fh = (heel + PI).rem_euclid(2.0 * PI) / self.dheel;
         let j = (fh.floor() as usize).min(self.nheel - 1);
-        let ft = (trim - self.trim0) / self.dtrim;
+        let ft = ((trim - self.trim0) / self.dtrim).max(0.0);
         let k = (ft.floor() as usize).min(self.ntrim - 2);
-        let bz = hermite_basis(fz - i as f64, self.dz);
-        let bh = hermite_basis(fh - j as f64, self.dheel);
-        let bt = hermite_basis(ft - k as f64, self.dtrim);
+        let (tz, th, tt) = (fz - i as f64, fh - j as f64, ft - k as f64);
+        let bz = hermite_basis(tz, self.dz);
+        let bh = hermite_basis(th, self.dheel);
+        let bt = hermite_basis(tt, self.dtrim);
+        let (dbz, dbh, dbt) =
+            (hermite_slope(tz, self.dz), hermite_slope(th, self.dheel), hermite_slope(tt, self.dtrim));
         *out = [0.0; NC];
+        if let Some(g) = grad.as_deref_mut() {
+            *g = [[0.0; 3]; NC];
+        }
         for a in 0..2 {
             for b in 0..2 {
                 let jj = (j + b) % self.nheel;
@@ -178,6 +245,18 @@ impl HydrostaticTable {
                                 let v = &node[(p * 4 + q * 2 + r) * NC..];
                                 for c in 0..NC {
                                     out[c] += wgt * v[c];
+                                }
+                                if let Some(g) = grad.as_deref_mut() {
+                                    let w = [
+                                        dbz[a][p] * bh[b][q] * bt[e][r],
+                                        bz[a][p] * dbh[b][q] * bt[e][r],
+                                        bz[a][p] * bh[b][q] * dbt[e][r],
+                                    ];
+                                    for c in 0..NC {
+                                        for (d, wd) in w.iter().enumerate() {
+                                            g[c][d] += wd * v[c];
+                                        }
+                                    }
                                 }
                             }
                         }
@@ -204,15 +283,17 @@ impl ShipForce for HydrostaticTable {
 
     fn wrench(&self, kin: &ShipKinematics, _s: &[f64], _r: &mut [f64]) -> Result<Wrench> {
         let (z_ref, heel, trim, r_hs, arm) = self.pose(kin);
-        let w = self.evaluate(z_ref, heel, trim).map_err(|reason| Error::Force {
-            time: kin.time,
-            model: self.name().into(),
-            reason,
-        })?;
+        let w =
+            self.evaluate(z_ref, heel, trim).map_err(|reason| Error::TableRange { time: Some(kin.time), reason })?;
         let force = Vector3::new(0.0, 0.0, w[0]);
         let moment_h = Vector3::new(w[1], w[2], 0.0) + arm.cross(&force);
         // Vertical force is the same in H and E; the moment goes to ship axes.
         Ok(Wrench { force, moment: r_hs.transpose() * moment_h })
+    }
+
+    fn level_heave_range(&self) -> Option<(f64, f64)> {
+        let (a, b) = self.heave_range();
+        Some((a - self.cog_to_reference.z, b - self.cog_to_reference.z))
     }
 
     /// The tabulated potential (consistent with the wrench to the interpolation error);

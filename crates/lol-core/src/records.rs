@@ -1,0 +1,258 @@
+//! Output records of a run: the channels, one row per output time, and the
+//! [`Recorder`] that writes them as the stepper reports rows.
+//!
+//! The record buffer is sized once, with checked arithmetic and a fallible
+//! reservation: a run that would record more than [`MAX_RECORD_BYTES`] is an input
+//! error, never an abort.
+
+use crate::coordinates::seed_from_coupled;
+use crate::dynamics::{
+    coupled, coupled_kinematics, energies, free, q4, ship_kinematics_coupled, ship_kinematics_free, v3,
+};
+use crate::dynamics::{CoupledState, FreeState};
+use crate::error::{Error, Result};
+use crate::model::System;
+use crate::rotations::{quat_to_matrix, tait_bryan_angles};
+use crate::stepper::{Flow, Grid, Mech, Observer};
+
+/// Output channels: (name, width). One record is their concatenation, in this order,
+/// followed by the force models' work accumulators (`System::work_indices`) and, with
+/// `RunSpec::record_states`, all their `System::n_extra` internal states.
+pub const CHANNELS: &[(&str, usize)] = &[
+    ("time", 1),
+    ("phase", 1),
+    ("ship_position", 3),
+    ("ship_quaternion", 4),
+    ("ship_attitude", 3),
+    ("ship_velocity", 3),
+    ("ship_angular_velocity", 3),
+    ("load_position", 3),
+    ("load_quaternion", 4),
+    ("load_attitude", 3),
+    ("load_velocity", 3),
+    ("load_angular_velocity", 3),
+    ("rope_angles", 2),
+    ("rope_angle_rates", 2),
+    ("rope_tension", 1),
+    ("generalized_coordinates", 11),
+    ("generalized_coordinate_rates", 11),
+    ("energy", 4),
+];
+
+pub const RECORD_WIDTH: usize = {
+    let mut n = 0;
+    let mut i = 0;
+    while i < CHANNELS.len() {
+        n += CHANNELS[i].1;
+        i += 1;
+    }
+    n
+};
+
+const fn same(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+/// Offset of a channel in a record.
+pub const fn channel_offset(name: &str) -> usize {
+    let mut n = 0;
+    let mut i = 0;
+    while i < CHANNELS.len() {
+        if same(CHANNELS[i].0, name) {
+            return n;
+        }
+        n += CHANNELS[i].1;
+        i += 1;
+    }
+    panic!("no such channel")
+}
+
+const TENSION_AT: usize = channel_offset("rope_tension");
+
+fn push(rec: &mut Vec<f64>, v: &[f64]) {
+    rec.extend_from_slice(v);
+}
+
+/// Width of a record of this system.
+pub fn record_width(sys: &System, record_states: bool) -> usize {
+    RECORD_WIDTH + sys.work_indices.len() + if record_states { sys.n_extra } else { 0 }
+}
+
+/// The record's tail: work accumulators, then (optionally) all force-model states.
+fn push_tail(sys: &System, e: &[f64], record_states: bool, out: &mut Vec<f64>) {
+    out.extend(sys.work_indices.iter().map(|&i| e[i]));
+    if record_states {
+        out.extend_from_slice(e);
+    }
+}
+
+/// The output record of a coupled state; `tension` from the rates at that state.
+pub fn record_coupled(
+    sys: &System,
+    t: f64,
+    x: &CoupledState,
+    e: &[f64],
+    states: bool,
+    tension: f64,
+    out: &mut Vec<f64>,
+) {
+    use coupled::*;
+    let k = coupled_kinematics(sys, x);
+    let ship = ship_kinematics_coupled(t, x, &k);
+    let (y, yd) = seed_from_coupled(x);
+    let start = out.len();
+    push(out, &[t, 0.0]);
+    push(out, ship.position.as_slice());
+    push(out, &x.as_slice()[SHIP_QUAT..SHIP_QUAT + 4]);
+    push(out, tait_bryan_angles(&k.r_es).as_slice());
+    push(out, ship.velocity.as_slice());
+    push(out, ship.angular_velocity.as_slice());
+    push(out, k.load_position.as_slice());
+    push(out, &x.as_slice()[LOAD_QUAT..LOAD_QUAT + 4]);
+    push(out, tait_bryan_angles(&k.r_el).as_slice());
+    push(out, k.load_velocity.as_slice());
+    push(out, k.load_omega.as_slice());
+    push(out, &x.as_slice()[ROPE..ROPE + 2]);
+    push(out, &x.as_slice()[ROPE_RATES..ROPE_RATES + 2]);
+    push(out, &[tension]);
+    push(out, y.as_slice());
+    push(out, yd.as_slice());
+    push(out, &energies(sys, &ship, &k.load_position, &k.load_velocity, &k.load_omega));
+    push_tail(sys, e, states, out);
+    debug_assert_eq!(out.len() - start, record_width(sys, states));
+}
+
+/// The output record of a free state. Rope quantities do not exist: NaN, and the
+/// tension is zero.
+pub fn record_free(sys: &System, t: f64, x: &FreeState, e: &[f64], states: bool, out: &mut Vec<f64>) {
+    use free::*;
+    let ship = ship_kinematics_free(t, x);
+    let r_el = quat_to_matrix(&q4(x, LOAD_QUAT));
+    let a_s = tait_bryan_angles(&ship.rotation);
+    let (lp, lv, lw) = (v3(x, LOAD_POS), v3(x, LOAD_VEL), v3(x, LOAD_OMEGA));
+    let start = out.len();
+    push(out, &[t, 1.0]);
+    push(out, ship.position.as_slice());
+    push(out, &x.as_slice()[SHIP_QUAT..SHIP_QUAT + 4]);
+    push(out, a_s.as_slice());
+    push(out, ship.velocity.as_slice());
+    push(out, ship.angular_velocity.as_slice());
+    push(out, lp.as_slice());
+    push(out, &x.as_slice()[LOAD_QUAT..LOAD_QUAT + 4]);
+    push(out, tait_bryan_angles(&r_el).as_slice());
+    push(out, lv.as_slice());
+    push(out, lw.as_slice());
+    push(out, &[f64::NAN; 4]);
+    push(out, &[0.0]);
+    // Ship coordinates stay defined; the rope and relative load angles do not.
+    let p = crate::rotations::tait_bryan_rate_matrix_body(a_s.x, a_s.y)
+        .try_inverse()
+        .map_or(nalgebra::Vector3::repeat(f64::NAN), |p| p * ship.angular_velocity);
+    push(out, ship.position.as_slice());
+    push(out, a_s.as_slice());
+    push(out, &[f64::NAN; 5]);
+    push(out, ship.velocity.as_slice());
+    push(out, p.as_slice());
+    push(out, &[f64::NAN; 5]);
+    push(out, &energies(sys, &ship, &lp, &lv, &lw));
+    push_tail(sys, e, states, out);
+    debug_assert_eq!(out.len() - start, record_width(sys, states));
+}
+
+/// The most a single run may record [bytes]: 8 GiB.
+pub const MAX_RECORD_BYTES: usize = 8 << 30;
+
+/// Writes every `output_every`-th row (and the last) and the record at the failure.
+pub struct Recorder<'s> {
+    sys: &'s System,
+    grid: Grid,
+    output_every: usize,
+    record_states: bool,
+    /// Row-major, [`record_width`] values a row.
+    pub records: Vec<f64>,
+    /// The coupled-side record at the second failure, if it happened.
+    pub at_failure: Option<Vec<f64>>,
+    /// Where the tension of the last written coupled row goes.
+    pending_tension: Option<usize>,
+}
+
+impl<'s> Recorder<'s> {
+    /// A recorder for a run on `grid`; reserves its whole buffer up front.
+    pub fn new(sys: &'s System, grid: Grid, output_every: usize, record_states: bool) -> Result<Self> {
+        let width = record_width(sys, record_states);
+        let rows = (grid.n_steps / output_every).checked_add(2);
+        let values = rows.and_then(|r| r.checked_mul(width));
+        let bytes = values.and_then(|v| v.checked_mul(std::mem::size_of::<f64>()));
+        let too_many = |what: String| {
+            Error::invalid(
+                "duration",
+                format!(
+                    "= {} s at dt = {} s gives {} output rows of {width} values ({what}), more than a run may \
+                     record ({} GiB): record every k-th step (output_every), or shorten the run",
+                    grid.n_steps as f64 * grid.dt,
+                    grid.dt,
+                    grid.n_steps / output_every + 1,
+                    MAX_RECORD_BYTES >> 30
+                ),
+            )
+        };
+        let bytes = match bytes {
+            Some(b) if b <= MAX_RECORD_BYTES => b,
+            Some(b) => return Err(too_many(format!("{:.3e} bytes", b as f64))),
+            None => return Err(too_many("more bytes than the address space".into())),
+        };
+        let mut records = Vec::new();
+        records.try_reserve_exact(bytes / std::mem::size_of::<f64>()).map_err(|_| {
+            Error::invalid(
+                "duration",
+                format!(
+                    "= {} s at dt = {} s needs {:.3e} bytes of records, which this machine cannot allocate: \
+                     record every k-th step (output_every), or shorten the run",
+                    grid.n_steps as f64 * grid.dt,
+                    grid.dt,
+                    bytes as f64
+                ),
+            )
+        })?;
+        Ok(Recorder { sys, grid, output_every, record_states, records, at_failure: None, pending_tension: None })
+    }
+}
+
+impl Observer for Recorder<'_> {
+    fn row(&mut self, k: usize, t: f64, mech: &Mech, extra: &[f64]) -> Result<Flow> {
+        self.pending_tension = None;
+        if k.is_multiple_of(self.output_every) || k == self.grid.n_steps {
+            match mech {
+                Mech::Coupled(x) => {
+                    self.pending_tension = Some(self.records.len() + TENSION_AT);
+                    record_coupled(self.sys, t, x, extra, self.record_states, f64::NAN, &mut self.records);
+                }
+                Mech::Free(x) => record_free(self.sys, t, x, extra, self.record_states, &mut self.records),
+            }
+        }
+        Ok(Flow::Continue)
+    }
+
+    fn tension(&mut self, tension: f64) {
+        if let Some(i) = self.pending_tension.take() {
+            self.records[i] = tension;
+        }
+    }
+
+    fn failure(&mut self, t: f64, x: &CoupledState, extra: &[f64], tension: f64) {
+        let mut r = Vec::with_capacity(record_width(self.sys, self.record_states));
+        record_coupled(self.sys, t, x, extra, self.record_states, tension, &mut r);
+        self.at_failure = Some(r);
+    }
+}

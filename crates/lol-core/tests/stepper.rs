@@ -1,0 +1,160 @@
+//! The one stepper: the delay sweep is branches of `run`, so each of its outcomes is
+//! what `run` records for that delay, for random delays on and off the grid, at and
+//! beyond the end of the run. And bad input is an error, never a panic, an abort or
+//! a hang.
+
+use lol_core::dynamics::{coupled, CoupledState};
+use lol_core::records::channel_offset;
+use lol_core::records::record_width;
+use lol_core::statics::{static_state, Support};
+use lol_core::stepper::{initial_extra, run, Mech, RunSpec, SimState, QUATERNION_TOLERANCE};
+use lol_core::sweep::{sweep_delays, EarlyStop, SweepSpec};
+use lol_core::test_case::dissertation_system;
+use lol_core::Error;
+use rand::{Rng, SeedableRng};
+
+const DT: f64 = 0.02;
+const DURATION: f64 = 6.0;
+
+fn start(sys: &lol_core::model::System) -> SimState {
+    let (x, _) = static_state(sys, Support::BothRopes).expect("static start");
+    let mech = Mech::Coupled(x);
+    SimState { time: 0.0, mech, extra: initial_extra(sys, 0.0, &mech) }
+}
+
+/// The outcome of one run as `run` records it: (roll_max, time_of_roll_max,
+/// roll_at_delay, capsized, peak tension, failed).
+fn from_records(
+    sys: &lol_core::model::System,
+    s: &SimState,
+    delay: f64,
+    side: f64,
+) -> (f64, f64, f64, bool, f64, bool) {
+    let spec = RunSpec { delay: Some(delay), duration: DURATION, dt: DT, output_every: 1, record_states: false };
+    let out = run(sys, s, &spec).expect("run");
+    let w = record_width(sys, false);
+    let (roll_at, tension_at, phase_at) =
+        (channel_offset("ship_attitude"), channel_offset("rope_tension"), channel_offset("phase"));
+    let (mut roll_max, mut t_max, mut peak, mut capsized) = (f64::NEG_INFINITY, f64::NAN, 0.0_f64, false);
+    for row in out.records.chunks(w) {
+        let r = side * row[roll_at];
+        if r > roll_max {
+            roll_max = r;
+            t_max = row[0];
+        }
+        capsized |= row[roll_at].abs() >= std::f64::consts::FRAC_PI_2;
+        if row[phase_at] == 0.0 {
+            peak = peak.max(row[tension_at]);
+        }
+    }
+    let roll_at_delay = out.at_failure.as_ref().map_or(f64::NAN, |r| r[roll_at]);
+    (roll_max.min(std::f64::consts::FRAC_PI_2), t_max, roll_at_delay, capsized, peak, out.at_failure.is_some())
+}
+
+#[test]
+fn sweep_equals_run_for_random_delays_on_and_off_the_grid_and_beyond_the_run() {
+    let sys = dissertation_system(9.81, true);
+    let s = start(&sys);
+    let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+    let mut delays: Vec<f64> = (0..12).map(|_| rng.random_range(0.0..DURATION)).collect();
+    // exactly on a step, at t = 0, at the end, beyond it, and within rounding of a step
+    delays.extend([0.0, 37.0 * DT, DURATION, DURATION + 3.7, 1.5 + 1e-12, 2.0 * DURATION]);
+    let side = 1.0;
+    let spec =
+        SweepSpec { duration: DURATION, dt: DT, side, capsize_angle: std::f64::consts::FRAC_PI_2, early_stop: None };
+    let outcomes = sweep_delays(&sys, &s, &delays, &spec).expect("sweep");
+    assert_eq!(outcomes.len(), delays.len());
+    for (o, &d) in outcomes.iter().zip(&delays) {
+        let (roll_max, t_max, roll_at_delay, capsized, peak, failed) = from_records(&sys, &s, d, side);
+        assert_eq!(o.delay, d);
+        assert_eq!(o.failed, failed, "delay {d}");
+        assert_eq!(o.failed, d < DURATION - 1e-9 * DT, "delay {d}: fails within the run iff before its end");
+        // roll from the quaternion (sweep) vs from the rotation matrix (records): rounding only
+        assert!((o.roll_max - roll_max).abs() <= 1e-13, "delay {d}: {} vs {roll_max}", o.roll_max);
+        assert_eq!(o.time_of_roll_max, t_max, "delay {d}");
+        assert_eq!(o.capsized, capsized, "delay {d}");
+        assert_eq!(o.peak_tension, peak, "delay {d}: tensions are the same numbers");
+        assert_eq!(o.end_time, DURATION);
+        if failed {
+            assert!((o.roll_at_delay - roll_at_delay).abs() <= 1e-13, "delay {d}");
+        } else {
+            assert!(o.roll_at_delay.is_nan() && o.tension_at_delay.is_nan());
+        }
+    }
+    // the roll really differs between delays: the comparison is not between constants
+    let spread = outcomes.iter().map(|o| o.roll_max).fold(f64::NEG_INFINITY, f64::max)
+        - outcomes.iter().map(|o| o.roll_max).fold(f64::INFINITY, f64::min);
+    assert!(spread > 1e-3, "roll_max spread {spread}");
+}
+
+#[test]
+fn early_stop_ends_runs_without_changing_the_failure_outcome() {
+    let sys = dissertation_system(9.81, true);
+    let s = start(&sys);
+    let delays = [0.3, 1.0, 2.5, DURATION + 1.0];
+    let base = SweepSpec { duration: DURATION, dt: DT, side: 1.0, capsize_angle: 1.5, early_stop: None };
+    let stop = SweepSpec { early_stop: Some(EarlyStop { fraction: 0.25, decayed_peaks: 2 }), ..base };
+    let a = sweep_delays(&sys, &s, &delays, &base).unwrap();
+    let b = sweep_delays(&sys, &s, &delays, &stop).unwrap();
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(x.roll_at_delay.to_bits(), y.roll_at_delay.to_bits());
+        assert!(y.end_time <= x.end_time);
+    }
+    // a run whose rope never fails is never stopped early
+    assert_eq!(b[3].end_time, DURATION);
+}
+
+#[test]
+fn a_huge_duration_is_an_input_error_naming_duration() {
+    let sys = dissertation_system(9.81, true);
+    let s = start(&sys);
+    for duration in [1e9, 5e5] {
+        let spec = RunSpec { delay: None, duration, dt: 0.01, output_every: 1, record_states: false };
+        match run(&sys, &s, &spec) {
+            Err(Error::InvalidInput { name, reason }) => {
+                assert_eq!(name, "duration");
+                assert!(reason.contains("shorten"), "{reason}");
+            }
+            Err(e) => panic!("duration {duration}: wrong error {e}"),
+            Ok(_) => panic!("duration {duration}: accepted"),
+        }
+    }
+    let spec = RunSpec { delay: None, duration: 5e5, dt: 0.01, output_every: 1, record_states: false };
+    let Err(Error::InvalidInput { reason, .. }) = run(&sys, &s, &spec) else { panic!() };
+    assert!(reason.contains("output_every"), "the way out is named: {reason}");
+}
+
+#[test]
+fn a_state_without_unit_quaternions_is_refused_at_once() {
+    let sys = dissertation_system(9.81, true);
+    let spec = RunSpec { delay: Some(1.0), duration: 2.0, dt: DT, output_every: 1, record_states: false };
+    let good = start(&sys);
+    let Mech::Coupled(x0) = good.mech else { unreachable!() };
+    let mut zero = CoupledState::zeros();
+    zero[coupled::SHIP_POS + 2] = x0[coupled::SHIP_POS + 2];
+    let mut off = x0;
+    off[coupled::LOAD_QUAT] *= 1.0 + 10.0 * QUATERNION_TOLERANCE;
+    for (what, x) in [("zero", zero), ("off unit", off)] {
+        let s = SimState { mech: Mech::Coupled(x), ..good.clone() };
+        match run(&sys, &s, &spec) {
+            Err(Error::InvalidInput { name, reason }) => {
+                assert_eq!(name, "initial");
+                assert!(reason.contains("quaternion"), "{what}: {reason}");
+            }
+            other => panic!("{what}: {:?}", other.map(|_| ())),
+        }
+    }
+    // within the tolerance: accepted and normalised
+    let mut near = x0;
+    near[coupled::SHIP_QUAT] *= 1.0 + 0.1 * QUATERNION_TOLERANCE;
+    let out = run(&sys, &SimState { mech: Mech::Coupled(near), ..good.clone() }, &spec).expect("near-unit accepted");
+    let q = &out.records[channel_offset("ship_quaternion")..channel_offset("ship_quaternion") + 4];
+    assert!((q.iter().map(|v| v * v).sum::<f64>().sqrt() - 1.0).abs() < 1e-15);
+    // non-finite
+    let mut nan = x0;
+    nan[coupled::ROPE] = f64::NAN;
+    assert!(matches!(
+        run(&sys, &SimState { mech: Mech::Coupled(nan), ..good }, &spec),
+        Err(Error::InvalidInput { .. })
+    ));
+}
