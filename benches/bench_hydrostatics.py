@@ -11,9 +11,9 @@ import time
 
 import numpy as np
 
-from lossofload.hull import Hull
-from lossofload.hydrostatic_table import HydrostaticTable
-from lossofload.hydrostatics import hydrostatics, rotation_heel_trim
+from lossofload.hydrostatics.hull import Hull
+from lossofload.hydrostatics.table import HydrostaticTable
+from lossofload.hydrostatics.exact import hydrostatics, rotation_heel_trim
 
 
 def main():

@@ -22,9 +22,10 @@ import lossofload as lol
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _timing import timed  # noqa: E402
-from lossofload.convolution import ConvolutionRadiation
-from lossofload.hydrodata import read_capytaine
-from lossofload.radiation import fit_radiation, retardation_functions
+from lossofload.radiation.convolution import ConvolutionRadiation
+from lossofload.io.bem import read_capytaine
+from lossofload.radiation.fit import fit_radiation
+from lossofload.radiation.retardation import retardation_functions
 
 DATA = Path(__file__).resolve().parents[1] / "tests" / "data"
 
@@ -53,7 +54,7 @@ def table(name, hydro, lift_of, y0, orders, duration=60.0, dt=0.01, memory=30.0,
     print("  order  complex states  state-space [ms]  convolution [ms]  ratio  max difference of the motion")
     run = runner(lift_of, y0, duration, dt)
     t_cv, b = timed(lambda: run(conv), 1)
-    from lossofload.radiation import PassivityError
+    from lossofload.radiation.passivity import PassivityError
 
     for order in orders:
         try:

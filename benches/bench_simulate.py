@@ -19,9 +19,9 @@ import lossofload as lol
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _timing import timed  # noqa: E402
-from lossofload import cases
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+import cases  # noqa: E402
 from reference_dissertation import DissertationModel  # noqa: E402
 
 

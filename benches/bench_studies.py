@@ -36,7 +36,8 @@ def make_lift(case: str):
         from lossofload import demo
 
         return demo.demo_lift(), "demo ship (order-14 radiation, table hydrostatics, Ikeda damping)"
-    from lossofload import cases
+    sys.path.insert(0, str(ROOT / "tests"))
+    import cases
 
     return cases.dissertation_lift().replace(damping=lol.RollDamping(6e8, 2e9)), "test case, linear hydrostatics"
 
@@ -87,8 +88,8 @@ def main() -> None:
     print(f"(c) branched sweep: 1 thread {times['1'][0]:.2f} s, 2 threads {times['2'][0]:.2f} s, parallel "
           f"efficiency {eff:.0%} [check: identical sums {times['1'][1] == times['2'][1]}]")
     if lift.radiation is not None and hasattr(lift.radiation, "state_arrays"):
-        from lossofload.convolution import ConvolutionRadiation
-        from lossofload import demo_ship
+        from lossofload.radiation.convolution import ConvolutionRadiation
+        from lossofload.demo import ship as demo_ship
 
         conv = ConvolutionRadiation.from_hydro(demo_ship.demo_hydrodata(), dt=dt, memory=30.0)
         lift_c = lift.replace(radiation=conv)
@@ -104,7 +105,7 @@ def main() -> None:
     from reference_dissertation import DissertationModel
 
     seed = lol.SeedState(np.r_[0, 0, 0.1, 0.05, 0.01, 0, 0.1, -0.1, 0.1, np.arctan2(6.32, 2.92), 0.1], np.zeros(11))
-    from lossofload import cases
+    import cases
 
     ref_lift = cases.dissertation_lift()
     model = DissertationModel.from_lift(ref_lift)

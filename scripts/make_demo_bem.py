@@ -1,8 +1,8 @@
 """Six-DOF radiation coefficients of the demo ship (Capytaine), package data of lossofload.
 
-Writes python/lossofload/data/demo_ship_bem.nc (NetCDF3, readable with scipy alone):
+Writes python/lossofload/demo/data/demo_ship_bem.nc (NetCDF3, readable with scipy alone):
 added mass and radiation damping, 6 x 6, at omega = 0.05 .. 3.00 rad/s (step 0.05) and
-omega = inf, of the demo hull (lossofload.demo_ship) upright at its design draught
+omega = inf, of the demo hull (lossofload.demo.ship) upright at its design draught
 9.00 m, deep water, sea water (1025 kg/m^3, g = 9.80665 m/s^2).
 
 Frame: Capytaine's, z = 0 on the design waterline, x and y as hull coordinates (x from
@@ -10,7 +10,7 @@ AP, y to port); the mesh is the hull translated by -9.00 m in z (attribute
 ``mesh_z_shift`` = 9.0 turns Capytaine's z into hull coordinates). The rotation centre
 (reference point of the moments and rotations) is the hull's reference point, midship
 on the centre line at the waterline: (74.69, 0, 0) here, (74.69, 0, 9.00) in hull
-coordinates. lossofload.demo_ship.demo_hydrodata() returns it in hull coordinates.
+coordinates. lossofload.demo.ship.demo_hydrodata() returns it in hull coordinates.
 
 Mesh: the same parametric generator as the hydrostatic mesh at a coarser resolution
 (stations every 4.5 m in the midbody, 3 m at the ends), the whole closed hull with the
@@ -24,7 +24,7 @@ maximum over frequency) and of A_inf is printed and stored in the attributes.
 Frequencies: a step of 0.05 rad/s resolves memory to 2 pi / 0.05 = 125 s; 3 rad/s is
 where the damping of every DOF has fallen to a few per cent of its peak or less.
 
-    python scripts/make_demo_bem.py [--out python/lossofload/data] [--coarse]
+    python scripts/make_demo_bem.py [--out python/lossofload/demo/data] [--coarse]
 """
 from __future__ import annotations
 
@@ -37,7 +37,7 @@ import numpy as np
 import xarray as xr
 from _bem_netcdf import write_netcdf3
 
-from lossofload import demo_ship
+from lossofload.demo import ship as demo_ship
 
 RHO, G = demo_ship.RHO, 9.80665
 OMEGA = np.round(np.arange(1, 61) * 0.05, 10)  # 0.05 .. 3.00 rad/s
@@ -84,7 +84,7 @@ def main() -> None:
     import capytaine as cpt
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", default="python/lossofload/data")
+    parser.add_argument("--out", default="python/lossofload/demo/data")
     parser.add_argument("--coarse", action="store_true", help="also solve a coarser mesh and report the change")
     args = parser.parse_args()
     out = Path(args.out)

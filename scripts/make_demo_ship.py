@@ -1,19 +1,19 @@
 """The demo ship's hull mesh and hydrostatic table (package data of lossofload).
 
-Writes into python/lossofload/data/ (or --out):
+Writes into python/lossofload/demo/data/ (or --out):
 
     demo_ship_hull.npz           the mesh: vertices (float64), faces (int32), reference
                                  point, the solved fullness exponent, the parameters
     demo_ship_hydrostatics.nc    the hydrostatic table's wrench values (NetCDF3, scipy);
-                                 lossofload.demo_ship.demo_table() rebuilds the spline
+                                 lossofload.demo.ship.demo_table() rebuilds the spline
 
-Steps: solve the fullness exponent of lossofload.demo_ship for 23,300 t at 9.00 m in sea
+Steps: solve the fullness exponent of lossofload.demo.ship for 23,300 t at 9.00 m in sea
 water (brentq on the exact hydrostatics of the mesh), build the mesh, integrate the table
 on the grid below. With --study the script also measures, for several grids, the table
 error against exact integration at random off-grid poses (printed; the numbers in
 data/README.md come from it). Deterministic (fixed seed); about a minute, the study a few.
 
-    python scripts/make_demo_ship.py [--out python/lossofload/data] [--study]
+    python scripts/make_demo_ship.py [--out python/lossofload/demo/data] [--study]
 """
 from __future__ import annotations
 
@@ -25,10 +25,10 @@ from pathlib import Path
 
 import numpy as np
 
-from lossofload import demo_ship
-from lossofload.equilibrium import righting_lever
-from lossofload.hydrostatic_table import HydrostaticTable
-from lossofload.hydrostatics import hydrostatics
+from lossofload.demo import ship as demo_ship
+from lossofload.hydrostatics.equilibrium import righting_lever
+from lossofload.hydrostatics.table import HydrostaticTable
+from lossofload.hydrostatics.exact import hydrostatics
 
 # Table grid: heave of the reference point (midship, CL, design waterline) above water,
 # full circle of heel, trim. The free-floating ship (23,300 t, KG 11.61 m) keeps the
@@ -89,7 +89,7 @@ def floating(hull):
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", default="python/lossofload/data")
+    parser.add_argument("--out", default="python/lossofload/demo/data")
     parser.add_argument("--study", action="store_true", help="measure the table error on several grids")
     args = parser.parse_args()
     out = Path(args.out)

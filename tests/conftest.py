@@ -1,5 +1,5 @@
 """Shared fixtures: the dissertation's test case (Chapter 3, MODEL.md) with the
-linear hydrostatics of issue 2 as stand-in (lossofload.cases)."""
+linear hydrostatics of issue 2 as stand-in (tests/cases.py)."""
 import os
 import subprocess
 import sys
@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from lossofload import cases
-from lossofload.cases import CRANE_TIPS as TIPS, EYES, LINEAR_STIFFNESS as STIFFNESS, LOAD_MASS, SHIP_MASS  # noqa: F401 (re-exported to tests)
+import cases
+from cases import CRANE_TIPS as TIPS, EYES, LINEAR_STIFFNESS as STIFFNESS, LOAD_MASS, SHIP_MASS  # noqa: F401 (re-exported to tests)
 
 
 def make_lift(gravity=9.81, hydrostatics=True, upright=False, **kw):
@@ -35,7 +35,8 @@ def cylinder():
     """Capytaine heave data of the floating cylinder of Section 2.5.5 (tests/data)."""
     import warnings
 
-    from lossofload.hydrodata import HydroDataWarning, read_capytaine
+    from lossofload.io.bem import read_capytaine
+    from lossofload.radiation.hydrodata import HydroDataWarning
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", HydroDataWarning)

@@ -7,8 +7,8 @@ import pytest
 import xarray as xr
 
 import lossofload as lol
-from lossofload import cases
-from lossofload.case import CaseError, load_case
+import cases
+from lossofload.io.case import CaseError, load_case
 from lossofload.cli import main
 
 CASE = textwrap.dedent("""

@@ -1,4 +1,4 @@
-"""Loss-of-load stability criteria (lossofload.criteria): areas and angles of a box barge
+"""Loss-of-load stability criteria (lossofload.stability.criteria): areas and angles of a box barge
 against an independent 2-D computation, the pass/fail logic at and around each limit,
 and the sign of the tandem adjustment (Section 4.4) on a case computed by hand."""
 import math
@@ -8,8 +8,8 @@ import pytest
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-from lossofload.criteria import TABLE_1_1, Criterion, assess, loss_of_load, tandem_phi_x
-from lossofload.hull import Hull
+from lossofload.stability.criteria import TABLE_1_1, Criterion, assess, loss_of_load, tandem_phi_x
+from lossofload.hydrostatics.hull import Hull
 
 RHO, G = 1025.0, 9.81
 L, B, D, T = 100.0, 20.0, 10.0, 4.0

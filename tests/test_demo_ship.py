@@ -12,10 +12,10 @@ from importlib import resources
 import numpy as np
 import pytest
 
-from lossofload import demo_ship
-from lossofload.equilibrium import equilibrium, linearize, righting_lever
-from lossofload.hydrodata import DOF_NAMES
-from lossofload.hydrostatics import hydrostatics
+from lossofload.demo import ship as demo_ship
+from lossofload.hydrostatics.equilibrium import equilibrium, linearize, righting_lever
+from lossofload.radiation.hydrodata import DOF_NAMES
+from lossofload.hydrostatics.exact import hydrostatics
 
 KG = 11.61  # m, Table 3.3, with the load
 GM_DISSERTATION = 4.49  # m, free trim

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 import lossofload as lol
-import lossofload.studies as studies
-from lossofload import cases
+import lossofload.studies.sweep as studies
+import cases
 
 distributed = pytest.importorskip("distributed")
 

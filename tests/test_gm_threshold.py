@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 import lossofload as lol
-from lossofload.hull import Hull
-from lossofload.hydrostatic_table import HydrostaticTable
+from lossofload.hydrostatics.hull import Hull
+from lossofload.hydrostatics.table import HydrostaticTable
 
 L, B, D, T, RHO = 120.0, 20.0, 12.0, 5.0, 1025.0
 FRACTION = 0.08  # load / displacement

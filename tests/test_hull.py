@@ -4,7 +4,8 @@ import warnings
 import numpy as np
 import pytest
 
-from lossofload.hull import Hull, MeshRepairWarning, read_gdf_mesh, write_gdf_mesh, write_nemoh_mesh
+from lossofload.hydrostatics.hull import Hull, MeshRepairWarning
+from lossofload.io.mesh import read_gdf_mesh, write_gdf_mesh, write_nemoh_mesh
 
 L, B, D = 12.0, 5.0, 3.0
 

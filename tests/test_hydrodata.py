@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from lossofload.hydrodata import (DOF_NAMES, HydroData, HydroDataWarning, read_capytaine, read_nemoh,
-                                  read_wamit, read_wamit_hst, write_wamit)
+from lossofload.io.bem import read_capytaine, read_nemoh, read_wamit, read_wamit_hst, write_wamit
+from lossofload.radiation.hydrodata import DOF_NAMES, HydroData, HydroDataWarning
 
 DATA = Path(__file__).parent / "data"
 CYL_NC = DATA / "cylinder_heave.nc"
@@ -268,7 +268,7 @@ def test_spike_detection(cylinder):
     b[k, 0, 0] += 0.1 * b.max()
     spiky = replace(cylinder, radiation_damping=b)
     assert spiky.spikes() == [(pytest.approx(cylinder.omega[k]), "radiation_damping", "(Heave, Heave)")]
-    from lossofload.radiation import RadiationWarning, retardation_functions
+    from lossofload.radiation.retardation import RadiationWarning, retardation_functions
 
     with pytest.warns(RadiationWarning, match="bad BEM points"):
         retardation_functions(spiky)

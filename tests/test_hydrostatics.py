@@ -3,8 +3,8 @@ and an independent 2-D polygon clipping written here."""
 import numpy as np
 import pytest
 
-from lossofload.hull import Hull
-from lossofload.hydrostatics import hydrostatics, hydrostatics_pose, rotation_heel_trim
+from lossofload.hydrostatics.hull import Hull
+from lossofload.hydrostatics.exact import hydrostatics, hydrostatics_pose, rotation_heel_trim
 from polygon_reference import rect_clip_reference
 
 L, B, D, T = 120.0, 20.0, 12.0, 5.0
@@ -233,7 +233,7 @@ def test_random_convex_body_in_random_poses_against_qhull():
     ch = ConvexHull(pts)
     import warnings
 
-    from lossofload.hull import MeshRepairWarning
+    from lossofload.hydrostatics.hull import MeshRepairWarning
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", MeshRepairWarning)  # Qhull's facet orientation varies
         body = Hull(pts, ch.simplices, reference_point=(18.0, 0.0, 3.0))

@@ -5,9 +5,9 @@ import pytest
 from polygon_reference import rect_clip_reference
 from scipy.optimize import brentq
 
-from lossofload.equilibrium import equilibrium, linearize, righting_lever
-from lossofload.hull import Hull
-from lossofload.hydrostatic_table import HydrostaticTable
+from lossofload.hydrostatics.equilibrium import equilibrium, linearize, righting_lever
+from lossofload.hydrostatics.hull import Hull
+from lossofload.hydrostatics.table import HydrostaticTable
 
 L, B, D = 120.0, 20.0, 12.0
 RHO, G = 1025.0, 9.80665
@@ -199,7 +199,7 @@ def test_linearize_with_balanced_load_reports_the_balancing_moment():
     """Counter-ballasted ship: load to port, ship COG to starboard, combined G on the
     centre line: upright, and the hydrostatic moment about the ship COG balances the load.
     In LinearHydrostatics' form the balance shows as a roll_ref to starboard (positive)."""
-    from lossofload.linear import LinearHydrostatics
+    from lossofload.model.linear import LinearHydrostatics
 
     t0, kg = 5.0, 7.0
     m = mass_for(t0)
@@ -236,7 +236,7 @@ def test_analytic_jacobian_matches_finite_differences():
     """The Newton solver's Jacobian (Reynolds transport over the submerged volume)
     against central differences of the exact net wrench, on a box and an off-centre
     sphere, with a point load, at random poses."""
-    from lossofload.equilibrium import _Floating
+    from lossofload.hydrostatics.equilibrium import _Floating
 
     hulls = [Hull.box(L, B, D, reference_point=(30.0, 3.0, 2.0), divisions=2),
              Hull.sphere(10.0, centre=(1.0, 2.0, 3.0), reference_point=(0.0, 0.0, 1.0), subdivisions=4)]

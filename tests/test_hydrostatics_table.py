@@ -7,9 +7,9 @@ a ship hull."""
 import numpy as np
 import pytest
 
-from lossofload.hull import Hull
-from lossofload.hydrostatic_table import HydrostaticTable, TableRangeError
-from lossofload.hydrostatics import hydrostatics
+from lossofload.hydrostatics.hull import Hull
+from lossofload.hydrostatics.table import HydrostaticTable, TableRangeError
+from lossofload.hydrostatics.exact import hydrostatics
 
 L, B, D, T, KG = 120.0, 20.0, 12.0, 5.0, 6.0
 Z_EQ = KG - T  # reference point (midship, CL, KG) above water when upright
@@ -178,7 +178,7 @@ def test_default_heave_range_spans_dry_to_submerged(barge):
 
 
 def test_righting_lever_from_the_table_follows_the_exact_curve(barge, table):
-    from lossofload.equilibrium import righting_lever
+    from lossofload.hydrostatics.equilibrium import righting_lever
 
     mass = table.rho * L * B * T
     heel = np.radians(np.arange(0.0, 181.0, 7.5))
@@ -194,7 +194,7 @@ def test_righting_lever_from_the_table_follows_the_exact_curve(barge, table):
 def test_potential_is_the_potential_of_the_wrench(barge):
     """U = -rho g int_V z dV: -dU/dz = fz, -dU/dheel = cos(trim) mx, -dU/dtrim = my,
     checked by central differences of the exact integration at random poses."""
-    from lossofload.hydrostatics import _raw_integrals
+    from lossofload.hydrostatics.exact import _raw_integrals
 
     rho, g = 1025.0, 9.80665
     rng = np.random.default_rng(2)

@@ -1,4 +1,4 @@
-"""Ikeda's simplified roll damping without the wave component (lossofload.ikeda):
+"""Ikeda's simplified roll damping without the wave component (lossofload.stability.ikeda):
 the published check of IKEDA.md, the amplitude and frequency scaling each formula
 implies, the range checks and the clip, the quadratic equivalence."""
 import math
@@ -6,7 +6,7 @@ import warnings
 
 import pytest
 
-from lossofload.ikeda import VALIDITY, BilgeKeel, IkedaRangeWarning, demo_bilge_keels, ikeda_roll_damping
+from lossofload.stability.ikeda import VALIDITY, BilgeKeel, IkedaRangeWarning, demo_bilge_keels, ikeda_roll_damping
 
 # IKEDA.md's example ship: L/B = 6, B/d = 4, Cb = 0.65, Cm = 0.98, OG/d = -0.2, Lpp 300 m
 LPP, BEAM, DRAUGHT = 300.0, 50.0, 12.5
@@ -106,7 +106,7 @@ def test_quadratic_equivalence():
 
 
 def test_roll_damping_object():
-    damping = pytest.importorskip("lossofload.damping")
+    damping = pytest.importorskip("lossofload.model.damping")
     r = paper()
     lin = r.roll_damping()
     assert isinstance(lin, damping.RollDamping) and lin.linear == pytest.approx(r.d44) and lin.quadratic == 0

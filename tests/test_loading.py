@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import lossofload as lol
-from lossofload.loading import loading_condition
+from lossofload.stability.loading import loading_condition
 from lossofload.rotations import tait_bryan_angles
 
 L, B, D, T = 120.0, 20.0, 12.0, 5.0

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 
 import lossofload as lol
-from lossofload import cases
-from lossofload.plots import energy_split, plot_energies, plot_roll, plot_rope_tension
+import cases
+from lossofload.plot.results import energy_split, plot_energies, plot_roll, plot_rope_tension
 
 pytest.importorskip("matplotlib")
 
@@ -41,7 +41,7 @@ def test_energy_split_closes(result):
 def test_study_plots_draw_their_data(tmp_path):
     import scipy.stats as st
 
-    from lossofload.study_plots import plot_configuration_map, plot_delay_sweep, plot_exceedance
+    from lossofload.plot.studies import plot_configuration_map, plot_delay_sweep, plot_exceedance
 
     lift = cases.dissertation_lift().replace(damping=lol.RollDamping(6e8))
     sw = lol.sweep_delay(lift, np.arange(0.0, 7.1, 0.5), 20.0, 0.01)
@@ -51,8 +51,8 @@ def test_study_plots_draw_their_data(tmp_path):
     plot_configuration_map(m, tmp_path / "map.png")
     mc = lol.monte_carlo(lift, st.uniform(0, 7), n=20, seed=1, duration=20.0, dt=0.01)
     fig = plot_exceedance(mc, tmp_path / "mc.png")
-    from lossofload.studies import configuration_tips
-    from lossofload.study_plots import plot_configurations
+    from lossofload.studies.configurations import configuration_tips
+    from lossofload.plot.studies import plot_configurations
 
     runs = {}
     for label, yaw in (("P1: e0 = 90 deg", 90.0), ("P2: e0 = 270 deg", 270.0)):

@@ -10,10 +10,12 @@ import math
 import numpy as np
 import pytest
 
-from lossofload.hydrodata import HydroData
-from lossofload.radiation import (PassivityError, RadiationWarning, check_ogilvie, enforce_passivity,
-                                  estimate_added_mass_inf, fit_radiation, flip_unstable, prony,
-                                  retardation_functions)
+from lossofload.radiation.fit import fit_radiation
+from lossofload.radiation.hydrodata import HydroData
+from lossofload.radiation.passivity import PassivityError, enforce_passivity
+from lossofload.radiation.prony import flip_unstable, prony
+from lossofload.radiation.retardation import (RadiationWarning, check_ogilvie, estimate_added_mass_inf,
+                                              retardation_functions)
 
 RHO, G, R, MASS = 1000.0, 9.81, 0.35, 242.0
 
@@ -91,7 +93,7 @@ def test_flipping_keeps_the_damping():
     poles = rng.normal(size=6) + 1j * rng.uniform(0.5, 4, size=6)
     residues = rng.normal(size=6) + 1j * rng.normal(size=6)
     pair = np.ones(6, bool)
-    from lossofload.radiation import _transfer
+    from lossofload.radiation.model import _transfer
 
     w = np.linspace(0, 10, 101)
     before = _transfer(poles, residues, pair, w).real
@@ -153,7 +155,7 @@ def test_state_arrays_reproduce_the_kernel(fits):
 # -- heave decay (Fig. 2.7) --------------------------------------------------------
 
 def test_heave_decay_state_space_converges_to_convolution(cylinder, kernel, fits):
-    from lossofload.cummins_reference import simulate_convolution, simulate_state_space
+    from cummins_reference import simulate_convolution, simulate_state_space
 
     stiffness = RHO * G * math.pi * R ** 2
     t_end = 200.0 * math.sqrt(R / G)  # non-dimensional time 200
@@ -175,8 +177,8 @@ def test_heave_decay_state_space_converges_to_convolution(cylinder, kernel, fits
 def test_convolution_reference_against_analytic_damper():
     """K(t) = 2 b delta(t) is not samplable; instead K = k0 exp(-t/tau): the convolution is then
     exactly one extra state, so simulate_convolution must match simulate_state_space."""
-    from lossofload.cummins_reference import simulate_convolution, simulate_state_space
-    from lossofload.radiation import ElementFit, RadiationModel
+    from cummins_reference import simulate_convolution, simulate_state_space
+    from lossofload.radiation.model import ElementFit, RadiationModel
 
     k0, tau = 50.0, 0.4
     fit = ElementFit(0, 0, np.array([-1 / tau + 0j]), np.array([k0 + 0j]), np.array([False]),
@@ -230,7 +232,7 @@ def test_impossible_enforcement_raises():
 # -- writers -----------------------------------------------------------------------
 
 def test_real_state_space_has_the_same_transfer(fits):
-    from lossofload.radiation import real_state_space
+    from lossofload.radiation.model import real_state_space
 
     model = fits[6]
     a, b, c, per_dof = real_state_space(model)
@@ -243,7 +245,7 @@ def test_real_state_space_has_the_same_transfer(fits):
 
 
 def test_hydrodyn_ss_file(fits, tmp_path):
-    from lossofload.radiation import real_state_space, write_hydrodyn_ss
+    from lossofload.radiation.model import real_state_space, write_hydrodyn_ss
 
     model = fits[4]
     path = tmp_path / "cylinder.ss"
@@ -284,7 +286,7 @@ def test_plots(cylinder, kernel, fits, tmp_path):
     import matplotlib
 
     matplotlib.use("Agg")
-    from lossofload.radiation_plots import plot_damping, plot_fit, plot_kernel
+    from lossofload.plot.radiation import plot_damping, plot_fit, plot_kernel
 
     ax = plot_kernel(kernel, [fits[2], fits[6]])
     assert len(ax.get_lines()) == 3
@@ -298,7 +300,7 @@ def test_plots(cylinder, kernel, fits, tmp_path):
 def test_zero_frequency_limit_and_wamit_with_both_limits(fits, cylinder, tmp_path):
     """The model's A(0) limit agrees with A_fit at a tiny frequency, and with the trend of the
     BEM points towards zero (A rises as w falls in 3 m of water); it fills the PER = -1 line."""
-    from lossofload.hydrodata import read_wamit, write_wamit
+    from lossofload.io.bem import read_wamit, write_wamit
 
     model = fits[14]
     a0 = model.added_mass_zero()

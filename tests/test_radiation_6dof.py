@@ -14,8 +14,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from lossofload.hydrodata import HydroDataWarning, read_capytaine
-from lossofload.radiation import PassivityError, enforce_passivity, fit_radiation, retardation_functions
+from lossofload.io.bem import read_capytaine
+from lossofload.radiation.fit import fit_radiation
+from lossofload.radiation.hydrodata import HydroDataWarning
+from lossofload.radiation.passivity import PassivityError, enforce_passivity
+from lossofload.radiation.retardation import retardation_functions
 
 DATA = Path(__file__).parent / "data"
 POINT = np.array([0.3, 0.1, 0.02])  # "COG" of the barge in the data's axes [m]
@@ -104,7 +107,7 @@ def test_enforcement_refuses_a_coupling_too_large_to_repair(raw):
 def test_roll_decay_state_space_against_convolution(barge, kernel, model):
     """Free roll decay with linear hydrostatics, all six DOFs coupled: order-14 state space
     against the convolution of the data's K (memory = the kernel length)."""
-    from lossofload.cummins_reference import simulate_convolution, simulate_state_space
+    from cummins_reference import simulate_convolution, simulate_state_space
 
     rho, g = barge.rho, barge.g
     length, beam, draught = 5.4, 1.0, 0.32

@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 
 import lossofload as lol
-from lossofload.cummins_reference import simulate_convolution, simulate_state_space
-from lossofload.radiation import fit_radiation, retardation_functions
+from cummins_reference import simulate_convolution, simulate_state_space
+from lossofload.radiation.fit import fit_radiation
+from lossofload.radiation.retardation import retardation_functions
 
 RHO, G, R, MASS = 1000.0, 9.81, 0.35, 242.0
 STIFFNESS = RHO * G * math.pi * R**2
@@ -94,8 +95,8 @@ def test_convolution_in_the_time_loop_matches_the_state_space_of_an_exponential_
     # lol-core must converge to it at second order in dt (trapezoidal rule).
     from dataclasses import replace
 
-    from lossofload.convolution import ConvolutionRadiation
-    from lossofload.radiation import ElementFit
+    from lossofload.radiation.convolution import ConvolutionRadiation
+    from lossofload.radiation.model import ElementFit
 
     k0, tau = 50.0, 0.4
     one = replace(model, elements=[ElementFit(0, 0, np.array([-1 / tau + 0j]), np.array([k0 + 0j]),
@@ -113,7 +114,7 @@ def test_convolution_in_the_time_loop_matches_the_state_space_of_an_exponential_
 
 
 def test_convolution_in_the_time_loop_follows_the_numpy_convolution(cylinder):
-    from lossofload.convolution import ConvolutionRadiation
+    from lossofload.radiation.convolution import ConvolutionRadiation
 
     dt = 0.005
     conv = ConvolutionRadiation.from_hydro(cylinder, dt=dt, memory=20.0)
@@ -127,7 +128,7 @@ def test_convolution_in_the_time_loop_follows_the_numpy_convolution(cylinder):
 
 
 def test_convolution_refuses_another_time_step(cylinder):
-    from lossofload.convolution import ConvolutionRadiation
+    from lossofload.radiation.convolution import ConvolutionRadiation
 
     conv = ConvolutionRadiation.from_hydro(cylinder, dt=0.01, memory=5.0)
     with pytest.raises(ValueError, match="differs from the convolution kernel's sampling step"):

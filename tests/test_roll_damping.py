@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import lossofload as lol
-from lossofload import cases
+import cases
 
 
 def released(damping):

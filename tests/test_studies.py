@@ -5,8 +5,9 @@ import scipy.stats as st
 
 import lossofload as lol
 from conftest import output_with_threads
-from lossofload import cases
-from lossofload.studies import _binomial_interval, configuration_tips
+import cases
+from lossofload.studies.monte_carlo import _binomial_interval
+from lossofload.studies.configurations import configuration_tips
 
 
 def damped_lift():

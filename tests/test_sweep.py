@@ -6,7 +6,7 @@ import pytest
 
 import lossofload as lol
 from conftest import output_with_threads
-from lossofload import cases
+import cases
 from test_table_simulation import barge_lift
 
 DELAYS = [0.0, 0.5, 1.234, 2.0, 3.3, 4.005, 5.0, 6.6]

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 import lossofload as lol
-from lossofload.equilibrium import equilibrium
-from lossofload.hull import Hull
-from lossofload.hydrostatic_table import HydrostaticTable
+from lossofload.hydrostatics.equilibrium import equilibrium
+from lossofload.hydrostatics.hull import Hull
+from lossofload.hydrostatics.table import HydrostaticTable
 
 L, B, D, T = 120.0, 20.0, 12.0, 5.0
 RHO = 1025.0
@@ -36,7 +36,7 @@ def barge():
 
 def test_core_interpolation_equals_the_python_evaluator(barge):
     lift, table, _ = barge
-    core = lol.lift._hydrostatics_model(table, lift.ship, lift.gravity)
+    core = lol.model.lift._hydrostatics_model(table, lift.ship, lift.gravity)
     rng = np.random.default_rng(5)
     z = rng.uniform(table.z[0], table.z[-1], 300)
     heel = rng.uniform(-4, 4, 300)
@@ -115,7 +115,7 @@ def test_energy_is_conserved_with_the_tabulated_potential(args):
     # interpolation error, which bounds the drift (the helper measured 9e-6 of the
     # potential change along an 80 deg path at a similar resolution).
     lift, table, _ = barge_lift(**args)
-    core = lol.lift._hydrostatics_model(table, lift.ship, lift.gravity)
+    core = lol.model.lift._hydrostatics_model(table, lift.ship, lift.gravity)
     assert core.potential(0.3, 1.0, 0.01) == pytest.approx(float(table.evaluate_potential(0.3, 1.0, 0.01)), rel=1e-13)
     res = lol.simulate(lift, delay=0.0, duration=60.0, dt=0.01)
     e = res.total_energy.values

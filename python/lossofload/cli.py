@@ -11,9 +11,9 @@ import numpy as np
 
 def _demo(args: argparse.Namespace) -> int:
     from . import demo, simulate
-    from ._netcdf import to_netcdf
-    from .criteria import assess
-    from .plots import energy_split
+    from .io.netcdf import to_netcdf
+    from .stability.criteria import assess
+    from .plot.results import energy_split
 
     def step(text):
         print(f"[{time.perf_counter() - t_start:6.1f} s] {text}", flush=True)
@@ -26,7 +26,7 @@ def _demo(args: argparse.Namespace) -> int:
     import warnings
 
     with warnings.catch_warnings():
-        # the demo data's known fit warnings are documented in lossofload/data/README.md
+        # the demo data's known fit warnings are documented in lossofload/demo/data/README.md
         warnings.simplefilter("ignore")
         lc = demo.demo_condition()
     step(f"{lc}  (dissertation: GM 4.49 m)")
@@ -57,7 +57,7 @@ def _demo(args: argparse.Namespace) -> int:
     to_netcdf(res, out / "demo.nc")
     written = ["demo.nc"]
     try:
-        from .plots import plot_energies, plot_roll, plot_rope_tension
+        from .plot.results import plot_energies, plot_roll, plot_rope_tension
 
         plot_roll(res, out / "roll.png")
         plot_rope_tension(res, out / "rope_tension.png")
@@ -73,8 +73,8 @@ def _demo(args: argparse.Namespace) -> int:
 
 def _simulate(args: argparse.Namespace) -> int:
     from . import simulate
-    from ._netcdf import to_netcdf
-    from .case import load_case
+    from .io.netcdf import to_netcdf
+    from .io.case import load_case
 
     lift, kwargs, output = load_case(args.case)
     t0 = time.perf_counter()
@@ -98,8 +98,8 @@ def _simulate(args: argparse.Namespace) -> int:
 def _study(args: argparse.Namespace) -> int:
     """lossofload sweep | map | compare | gm-threshold | monte-carlo CASE.toml"""
     from . import studies
-    from ._netcdf import to_netcdf
-    from .case import CaseError, read_case
+    from .io.netcdf import to_netcdf
+    from .io.case import CaseError, read_case
 
     lift, run, outputs, opt = read_case(args.case)
     need = {"sweep": ["delays"], "map": ["delays", "hook_lengths", "yaws"],
@@ -138,7 +138,7 @@ def _study(args: argparse.Namespace) -> int:
         if ship.cog is None:
             raise CaseError("[ship] cog is needed for lossofload gm-threshold (KG is varied)")
         tips_hull = ship.cog + lift.crane_tips
-        from .bodies import RigidBody
+        from .model.bodies import RigidBody
 
         def make(kg):
             cog = np.array([ship.cog[0], ship.cog[1], kg])
@@ -165,7 +165,7 @@ def _study(args: argparse.Namespace) -> int:
         to_netcdf(res, out)
         print(f"  result written to {out}")
     if "plot" in outputs:
-        from . import study_plots
+        from .plot import studies as study_plots
 
         getattr(study_plots, plot)(res, outputs["plot"])
         print(f"  plot written to {outputs['plot']}")
@@ -181,7 +181,7 @@ def main(argv: list[str] | None = None) -> int:
     demo.add_argument("--delay", type=float, default=6.6, help="delay of the second failure [s] (default 6.6)")
     demo.add_argument("--duration", type=float, default=60.0, help="simulated time [s] (default 60)")
     demo.add_argument("--dt", type=float, default=0.01, help="time step [s] (default 0.01)")
-    sim = sub.add_parser("simulate", help="run a case file (TOML; see lossofload.case for every key)")
+    sim = sub.add_parser("simulate", help="run a case file (TOML; see lossofload.io.case for every key)")
     sim.add_argument("case", help="the case file")
     sim.add_argument("--out", default=None, help="result file (NetCDF); overrides [output] file")
     for verb, text in (("sweep", "delay-time sweep (Figs. 4.1, 4.2)"),

@@ -1,0 +1,113 @@
+"""The built-in demo: the synthetic heavy-lift ship (lossofload.demo.ship) in the
+dissertation's tandem lift (MODEL.md "Test case"), assembled into a loading condition:
+the 1200 t load on the two crane tips swung to port, counter-ballast for upright and
+level, KG such that the IMO area ratio A2/A1 is 1.00 (sheltered waters), order-14
+passive radiation, and Ikeda roll damping with the demo bilge keels.
+"""
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+
+from ..model.bodies import RigidBody
+from ..model.damping import RollDamping
+
+LOAD_MASS = 1.2e6  # kg
+LOAD_RADII = (1.50, 4.05, 4.24)  # m
+EYES = ((6.32, 0.0, 2.92), (-6.32, 0.0, 2.92))  # load axes from the load COG: first to fail, remaining
+CRANE_TIPS = ((68.66, 31.22, 51.05), (56.02, 31.22, 51.05))  # hull coordinates (from AP, CL, BL)
+HOOK_LENGTH = 14.89  # m
+ROLL_RADIUS = 12.43  # m, ship's roll radius of gyration
+PITCH_RADIUS_FRACTION = 0.25  # pitch and yaw radii of gyration / Lpp (a usual value)
+DAMPING_AMPLITUDE = math.radians(15.0)  # roll amplitude for Ikeda's equivalent linear d44
+DELAY = 6.6  # s, the validated delay time of the model tests
+# The ship's KG [m] at which A2/A1 = 1.00 for the shipped demo data, found by
+# demo_condition(search_kg=True) (about 15 s); tests/test_demo.py checks that the
+# search still gives it, so a change of the data cannot leave it stale.
+DEMO_KG = 11.5564
+
+
+@functools.lru_cache(maxsize=None)
+def demo_condition(order: int = 14, damping: bool = True, search_kg: bool = False):
+    """The demo loading condition (:class:`lossofload.stability.loading.LoadingCondition`), built
+    at the first call and cached. KG is ``DEMO_KG`` (A2/A1 = 1.00), or searched
+    again with ``search_kg`` (about 15 s more)."""
+    from . import ship as demo_ship
+    from ..stability.ikeda import demo_bilge_keels, ikeda_roll_damping
+    from ..stability.loading import loading_condition
+
+    table = demo_ship.demo_table()
+    radiation = demo_ship.demo_radiation(order)
+    load = RigidBody(LOAD_MASS, LOAD_MASS * np.diag(LOAD_RADII) ** 2)
+    ship_mass = demo_ship.DISPLACEMENT - LOAD_MASS
+    lpp = demo_ship.LPP
+    radii = (ROLL_RADIUS, PITCH_RADIUS_FRACTION * lpp, PITCH_RADIUS_FRACTION * lpp)
+    lc = loading_condition(table, ship_mass, radii, load, np.array(CRANE_TIPS), np.array(EYES), HOOK_LENGTH,
+                           kg=None if search_kg else DEMO_KG, kg_bracket=(6.0, 16.0), radiation=radiation)
+    if not damping:
+        return lc
+    # Ikeda at the natural roll frequency of the ship after the loss, 15 deg amplitude
+    weight = ship_mass * table.g
+    draught, volume = _draught_and_volume(table, ship_mass)
+    gm = _gm_without_load(lc)
+    i44 = ship_mass * ROLL_RADIUS**2 + _roll_added_mass(radiation)
+    frequency = math.sqrt(weight * gm / i44)
+    p = demo_ship.demo_parameters()
+    cb = volume / (lpp * p.beam * draught)
+    cm = 1.0 - (4.0 - math.pi) * p.bilge_radius**2 / (4.0 * p.beam / 2 * draught)
+    ikeda = ikeda_roll_damping(length_pp=lpp, beam=p.beam, draught=draught, block_coefficient=cb,
+                               midship_coefficient=cm, kg=float(lc.cog[2]), roll_amplitude=DAMPING_AMPLITUDE,
+                               frequency=frequency, bilge_keels=demo_bilge_keels(lpp), clip=True)
+    lift = lc.lift.replace(damping=RollDamping(linear=ikeda.d44))
+    from ..stability.loading import LoadingCondition
+
+    out = LoadingCondition(lift=lift, cog=lc.cog, kg=lc.kg, gm=lc.gm, report=lc.report)
+    object.__setattr__(out, "ikeda", ikeda)
+    return out
+
+
+def demo_lift(order: int = 14):
+    """The demo's TandemLift."""
+    return demo_condition(order).lift
+
+
+def _draught_and_volume(table, mass: float) -> tuple[float, float]:
+    from scipy.optimize import brentq
+
+    z = brentq(lambda z: table.evaluate(z, 0.0, 0.0)[0] - mass * table.g, table.z[0], table.z[-1])
+    ref_height = float(table.reference_point[2])  # reference point height above the base line
+    return ref_height - z, mass / table.rho
+
+
+def _gm_without_load(lc) -> float:
+    from ..hydrostatics.equilibrium import linearize
+
+    ship = lc.lift.ship
+    k = np.asarray(linearize(lc.lift.hydrostatics, ship.mass, ship.cog)[0], float)
+    free = [0, 2]
+    k44 = k[1, 1] - k[1, free] @ np.linalg.solve(k[np.ix_(free, free)], k[free, 1])
+    return float(k44 / (ship.mass * lc.lift.gravity))
+
+
+def _roll_added_mass(radiation) -> float:
+    dofs = [str(d).lower() for d in radiation.dofs]
+    i = dofs.index("roll")
+    return float(radiation.added_mass_inf[i, i])
+
+
+def lift_at_kg(kg: float, order: int = 14):
+    """The demo's loading condition with the ship's KG set to ``kg`` [m] (the COG's plan
+    position and everything else as in :func:`demo_condition`): the ``make_lift`` of
+    :func:`lossofload.gm_threshold` for the direct assessment of Fig. 4.8."""
+    from . import ship as demo_ship
+    from ..stability.loading import loading_condition
+
+    base = demo_condition(order)
+    lpp = demo_ship.LPP
+    radii = (ROLL_RADIUS, PITCH_RADIUS_FRACTION * lpp, PITCH_RADIUS_FRACTION * lpp)
+    lc = loading_condition(demo_ship.demo_table(), demo_ship.DISPLACEMENT - LOAD_MASS, radii, base.lift.load,
+                           np.array(CRANE_TIPS), np.array(EYES), HOOK_LENGTH, kg=kg,
+                           radiation=base.lift.radiation, damping=base.lift.damping)
+    return lc.lift

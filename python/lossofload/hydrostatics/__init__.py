@@ -1,0 +1,14 @@
+"""Hydrostatics of a hull mesh: the checked mesh (`Hull`), exact clipped integration
+(:mod:`.exact`), the interpolated table for simulation (:mod:`.table`) and the free-floating
+equilibrium and its linearisation (:mod:`.equilibrium`); docs/hydrostatics.md.
+
+Note: the functions `hydrostatics` and `equilibrium` shadow the submodules of the same
+name as attributes; import from the submodules with ``from ... import``."""
+from .hull import Hull, MeshRepairWarning
+from .exact import GRAVITY, RHO_SEAWATER, HydrostaticState, hydrostatics, hydrostatics_pose, rotation_heel_trim
+from .table import HydrostaticTable, TableRangeError
+from .equilibrium import Equilibrium, Linearization, equilibrium, linearize, righting_lever
+
+__all__ = ["Hull", "MeshRepairWarning", "GRAVITY", "RHO_SEAWATER", "HydrostaticState", "hydrostatics",
+           "hydrostatics_pose", "rotation_heel_trim", "HydrostaticTable", "TableRangeError", "Equilibrium",
+           "Linearization", "equilibrium", "linearize", "righting_lever"]

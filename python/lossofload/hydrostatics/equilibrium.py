@@ -1,0 +1,520 @@
+"""Static floating positions of a hull: equilibrium, lever-arm curves, linearisation.
+
+All three work on either a :class:`~lossofload.hydrostatics.Hull` (exact hydrostatics, clipped
+mesh) or a :class:`~lossofload.hydrostatics.HydrostaticTable` (interpolated).
+Conventions (docs/conventions.md): hull coordinates for the mesh, the ship COG and every
+load or opening point (x forward, y to port, z up); the pose is (z of the hull reference
+point above calm water, heel, trim) with attitude R = Ry(trim) Rx(heel): positive heel
+lifts port, positive trim puts the bow down. SI units, radians.
+
+Point loads are vertical and given as ``[(point, force), ...]``: ``point`` in hull
+coordinates [m], ``force`` [N] **positive downwards** (a weight; a load hanging from a
+crane tip acts at the tip). A negative value is an upward pull.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+import xarray as xr
+from scipy.optimize import brentq
+
+from .hull import Hull
+from .table import HydrostaticTable
+from .exact import GRAVITY, RHO_SEAWATER, _raw_integrals, rotation_heel_trim
+
+__all__ = ["Equilibrium", "Linearization", "equilibrium", "righting_lever", "linearize"]
+
+
+# ---------------------------------------------------------------------- the problem
+class _Floating:
+    """Net vertical force and moments (about the reference point, yaw-aligned axes) of
+    hydrostatics + ship weight + point loads, vectorised over poses."""
+
+    def __init__(self, source, mass, cog, loads, rho, g):
+        if isinstance(source, HydrostaticTable):
+            self.table, self.hull = source, None
+            self.rho, self.g = source.rho, source.g
+            for name, given, own in (("rho", rho, source.rho), ("g", g, source.g)):
+                if given is not None and abs(float(given) - own) > 1e-12 * own:
+                    raise ValueError(f"{name} = {given} differs from the hydrostatic table's {name} = {own}: "
+                                     "build the table with the water and gravity wanted")
+            self.ref = source.reference_point
+            self.size = max(float(np.ptp(source.z)), 1.0)
+            self.buoyancy_max = np.inf
+        elif isinstance(source, Hull):
+            self.table, self.hull = None, source
+            self.rho = RHO_SEAWATER if rho is None else float(rho)
+            self.g = GRAVITY if g is None else float(g)
+            self.ref = source.reference_point
+            self.size = float(np.linalg.norm(np.ptp(source.vertices, axis=0)))
+            self.buoyancy_max = self.rho * self.g * source.volume
+        else:
+            raise TypeError(f"expected a Hull or a HydrostaticTable, got {type(source).__name__}")
+        mass = float(mass)
+        if not (np.isfinite(mass) and mass > 0):
+            raise ValueError(f"ship mass must be positive, got {mass!r} kg")
+        cog = np.asarray(cog, float).reshape(-1)
+        if cog.shape != (3,) or not np.all(np.isfinite(cog)):
+            raise ValueError(f"cog must be 3 finite hull coordinates, got {cog!r}")
+        pts, forces = _parse_loads(loads)
+        # all weights as one list: ship first
+        self.points = np.concatenate([cog[None, :], pts]) - self.ref  # relative to the reference point
+        self.weights = np.concatenate([[mass * self.g], forces])  # N, downwards
+        self.mass, self.cog = mass, cog
+        self.total_weight = float(self.weights.sum())
+        if self.total_weight <= 0:
+            raise ValueError(f"total weight {self.total_weight:g} N is not positive: nothing to float")
+        if self.total_weight >= self.buoyancy_max:
+            raise ValueError(f"the ship sinks: weight {self.total_weight:.6g} N exceeds the buoyancy of the "
+                             f"whole hull {self.buoyancy_max:.6g} N")
+        self.r_max = (float(np.max(np.linalg.norm(self.hull.vertices - self.ref, axis=1)))
+                      if self.hull is not None else None)
+
+    def hydro(self, z, heel, trim, jacobian=False):
+        """(..., 3): fz, mx, my about the reference point; with ``jacobian`` also
+        d/d(z, heel, trim), (..., 3, 3).
+
+        For the exact hull the derivatives are analytic (Reynolds transport over the
+        submerged volume, the water plane moving relative to the hull): for a rigid
+        motion with velocity u(r) of the hull, d/dt int_V f dV = int_V grad f . u dV
+        - int_WP f u_z dA. Heave: u = e_z. Heel and trim: rotations about the reference
+        point with axes R e_x = (cos trim, 0, -sin trim) and e_y."""
+        if self.table is not None:
+            return self.table.evaluate(z, heel, trim, gradient=jacobian)
+        z, heel, trim = np.broadcast_arrays(*(np.asarray(a, float) for a in (z, heel, trim)))
+        v, vx, vy, vz, a, sx, sy, ixx, iyy, ixy, _ = _raw_integrals(self.hull, z, heel, trim)
+        k = self.rho * self.g
+        h = k * np.stack([v, vy, -vx], -1)
+        if not jacobian:
+            return h
+        c, s = np.cos(trim), np.sin(trim)
+        vz_r = vz - z * v  # int (z - z_ref) dV
+        # columns: heave, heel (axis (c, 0, -s)), trim (axis e_y); rows: V, int x dV, int y dV
+        d_v = np.stack([-a, -c * sy, sx], -1)
+        d_vx = np.stack([-sx, s * vy - c * ixy, vz_r + ixx], -1)
+        d_vy = np.stack([-sy, -s * vx - c * vz_r - c * iyy, ixy], -1)
+        return h, k * np.stack([d_v, d_vy, -d_vx], -2)
+
+    def weight_positions(self, heel, trim):
+        """(..., n_weights, 3) positions relative to the reference point in the
+        yaw-aligned axes."""
+        rot = rotation_heel_trim(heel, trim)
+        return np.einsum("...ij,wj->...wi", rot, self.points)
+
+    def net(self, z, heel, trim, jacobian=False):
+        """(..., 3) net (Fz, Mx, My): hydrostatics minus weights, moments about the
+        reference point; with ``jacobian`` also d/d(z, heel, trim), (..., 3, 3)."""
+        z, heel, trim = np.broadcast_arrays(*(np.asarray(a, float) for a in (z, heel, trim)))
+        out = self.hydro(z, heel, trim, jacobian)
+        h, dh = out if jacobian else (out, None)
+        d = self.weight_positions(heel, trim)
+        w = self.weights
+        fz = h[..., 0] - self.total_weight
+        mx = h[..., 1] - np.einsum("...w,w->...", d[..., 1], w)  # d x (0, 0, -w)
+        my = h[..., 2] + np.einsum("...w,w->...", d[..., 0], w)
+        r = np.stack([fz, mx, my], -1)
+        if not jacobian:
+            return r
+        # weights: d moves with omega x d for heel and trim, not with heave
+        c, s = np.cos(trim), np.sin(trim)
+        dx, dy, dz = d[..., 0], d[..., 1], d[..., 2]
+        # heel axis (c, 0, -s): (omega x d)_x = s dy, (omega x d)_y = -s dx - c dz
+        # trim axis e_y:        (omega x d)_x = dz,   (omega x d)_y = 0
+        jac = dh.copy()
+        jac[..., 1, 1] -= np.einsum("...w,w->...", -s[..., None] * dx - c[..., None] * dz, w)
+        jac[..., 2, 1] += np.einsum("...w,w->...", s[..., None] * dy, w)
+        jac[..., 2, 2] += np.einsum("...w,w->...", dz, w)
+        return r, jac
+
+    @property
+    def scale(self):
+        return np.array([self.total_weight, self.total_weight * self.size, self.total_weight * self.size])
+
+    def scaled(self, z, heel, trim, jacobian=False):
+        if jacobian:
+            r, j = self.net(z, heel, trim, True)
+            return r / self.scale, j / self.scale[:, None]
+        return self.net(z, heel, trim) / self.scale
+
+    def sinkage(self, heel, trim, tol=1e-13, max_iter=200, guess=None):
+        """z at which buoyancy equals the total weight, for each (heel, trim) (vectorised;
+        safeguarded Newton-bisection from ``guess``, buoyancy decreases monotonically
+        with z)."""
+        heel, trim = np.broadcast_arrays(np.asarray(heel, float), np.asarray(trim, float))
+        shape = heel.shape
+        heel, trim = heel.reshape(-1), trim.reshape(-1)
+        if self.table is not None:  # the table's own heave range
+            lo = np.full(heel.shape, self.table.z[0])
+            hi = np.full(heel.shape, self.table.z[-1])
+        else:
+            lo = np.full(heel.shape, -self.r_max * 1.01)  # fully submerged: f > 0
+            hi = np.full(heel.shape, self.r_max * 1.01)   # dry: f < 0
+        W = self.total_weight
+
+        def f(zz, slope=False):
+            if slope:
+                h, j = self.hydro(zz, heel, trim, jacobian=True)
+                return h[..., 0] / W - 1.0, j[..., 0, 0] / W
+            return self.hydro(zz, heel, trim)[..., 0] / W - 1.0
+
+        flo, fhi = f(lo), f(hi)
+        if np.any(flo < 0) or np.any(fhi > 0):
+            raise ValueError("no sinkage in range: the weight cannot be carried at some heel/trim "
+                             "(table heave range too small?)")
+        z = 0.5 * (lo + hi) if guess is None else np.clip(np.broadcast_to(guess, heel.shape), lo, hi)
+        for _ in range(max_iter):
+            fz, slope = f(z, slope=True)
+            pos = fz > 0
+            lo = np.where(pos, z, lo)
+            hi = np.where(pos, hi, z)
+            done = np.abs(fz) < tol
+            if done.all():
+                break
+            with np.errstate(divide="ignore", invalid="ignore"):
+                zn = z - fz / slope
+            bad = ~np.isfinite(zn) | (zn <= lo) | (zn >= hi) | (slope >= 0)
+            zn = np.where(bad, 0.5 * (lo + hi), zn)
+            z = np.where(done, z, zn)
+        return z.reshape(shape)
+
+
+def _parse_loads(loads):
+    if loads is None or len(loads) == 0:
+        return np.zeros((0, 3)), np.zeros(0)
+    pts, forces = [], []
+    for item in loads:
+        try:
+            p, f = item
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"a point load must be (point, force_N_down), got {item!r}") from exc
+        p = np.asarray(p, float).reshape(-1)
+        if p.shape != (3,) or not np.all(np.isfinite(p)) or not np.isfinite(f):
+            raise ValueError(f"a point load must be (3 finite hull coordinates, finite force), got {item!r}")
+        pts.append(p)
+        forces.append(float(f))
+    return np.array(pts), np.array(forces)
+
+
+def _newton(problem: _Floating, x0, free, tol, max_iter, max_step):
+    """Vectorised damped Newton on the scaled residual for the unknown columns ``free``
+    of (z, heel, trim); ``x0`` (n, 3). Equations used: (Fz, Mx, My)[free]. The Jacobian
+    is analytic (exact hull) or the spline's own (table)."""
+    x = np.array(x0, float)
+    n = x.shape[0]
+    eq = list(free)  # equation index: Fz <-> z, Mx <-> heel, My <-> trim
+
+    def resid(xx, jacobian=False):
+        if jacobian:
+            r, j = problem.scaled(xx[..., 0], xx[..., 1], xx[..., 2], True)
+            return r[..., eq], j[..., eq, :][..., :, eq]
+        return problem.scaled(xx[..., 0], xx[..., 1], xx[..., 2])[..., eq]
+
+    r, jac = resid(x, True)
+    it = np.zeros(n, int)
+    lim = np.array([max_step[c] for c in free])
+    for _ in range(max_iter):
+        norm = np.max(np.abs(r), axis=-1)
+        active = norm > tol
+        if not active.any():
+            break
+        xa, ja, ra = x[active], jac[active], r[active]
+        try:
+            dx = -np.linalg.solve(ja, ra[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            dx = -np.einsum("nij,nj->ni", np.linalg.pinv(ja), ra)
+        scale = np.minimum(1.0, np.min(lim / np.maximum(np.abs(dx), 1e-300), axis=-1))
+        dx *= scale[:, None]
+        # backtracking on the residual norm; the accepted point's residual and Jacobian
+        # are the next iteration's
+        alpha = np.ones(len(xa))
+        old = norm[active]
+        for _ls in range(8):
+            trial = xa.copy()
+            trial[:, free] += alpha[:, None] * dx
+            rt, jt = resid(trial, True)
+            better = np.max(np.abs(rt), -1) < old
+            if better.all():
+                break
+            alpha = np.where(better, alpha, alpha * 0.5)
+        x[active] = trial
+        r[active] = rt
+        jac[active] = jt
+        it[active] += 1
+    return x, r, it
+
+
+# ---------------------------------------------------------------------- equilibrium
+@dataclass(frozen=True)
+class Equilibrium:
+    """A static floating position.
+
+    z : height of the hull reference point above calm water [m]
+    heel, trim : [rad]
+    z_cog : height of the ship COG above calm water [m]
+    residual : net (Fz [N], Mx [N m], My [N m]) left at the solution
+    relative_residual : residual / (total weight, total weight * hull size)
+    total_weight : ship weight plus point loads [N]
+    iterations : Newton iterations
+    """
+
+    z: float
+    heel: float
+    trim: float
+    z_cog: float
+    residual: np.ndarray
+    relative_residual: float
+    total_weight: float
+    iterations: int
+
+
+def equilibrium(source, mass, cog, loads=None, *, heel=0.0, trim=0.0, rho=None, g=None,
+                tol=1e-12, max_iter=60) -> Equilibrium:
+    """Free-floating equilibrium (heave, heel, trim) of a ship in calm water.
+
+    Parameters
+    ----------
+    source : Hull or HydrostaticTable
+    mass : ship mass [kg] (without the point loads)
+    cog : ship COG, hull coordinates [m]
+    loads : list of (point, force) vertical point loads, force [N] positive downwards
+    heel, trim : starting attitude [rad]; Newton finds the equilibrium nearest to it
+        (start at a loll angle to find a loll equilibrium)
+    rho, g : water density and gravity (ignored for a table, which carries its own)
+    tol : convergence on the relative residual (forces / total weight, moments /
+        (total weight * hull size))
+    """
+    p = _Floating(source, mass, cog, loads, rho, g)
+    # Newton from the given attitude; where it stalls (a ship unstable upright, lolling),
+    # again from heels on both sides of it, keeping the converged pose nearest the start.
+    starts = [heel] + [heel + s * np.radians(d) for d in (5, 10, 20, 30, 45, 60) for s in (1, -1)]
+    best = None
+    for h0 in starts:
+        z0 = float(p.sinkage(h0, trim, tol=1e-6))
+        xs, rs, its = _newton(p, np.array([[z0, h0, trim]]), [0, 1, 2], tol, max_iter,
+                              max_step=[0.1 * p.size, 0.2, 0.1])
+        if float(np.max(np.abs(rs))) <= tol * 10:
+            x, r, it = xs, rs, its
+            break
+        if best is None:
+            best = (xs, rs, its)
+    else:
+        x, r, it = best
+    x = x[0]
+    rel = float(np.max(np.abs(r)))
+    if not rel <= tol * 10:
+        raise RuntimeError(f"equilibrium not found: relative residual {rel:.3g} after {max_iter} Newton "
+                           f"iterations, at z = {x[0]:.6g} m, heel = {np.degrees(x[1]):.4g} deg, "
+                           f"trim = {np.degrees(x[2]):.4g} deg")
+    x[1] = (x[1] + np.pi) % (2 * np.pi) - np.pi
+    d = p.weight_positions(x[1], x[2])[0]
+    return Equilibrium(z=float(x[0]), heel=float(x[1]), trim=float(x[2]), z_cog=float(x[0] + d[2]),
+                       residual=p.net(x[0], x[1], x[2]), relative_residual=rel,
+                       total_weight=p.total_weight, iterations=int(it[0]))
+
+
+# ---------------------------------------------------------------------- lever arms
+def _crossings(x, y, downward):
+    """x where y crosses zero between grid points (linear estimate); downward: + to -."""
+    s = np.sign(y)
+    # a zero on a node counts once: on the side it is left from
+    idx = np.flatnonzero((s[:-1] >= 0) & (s[1:] < 0) if downward else (s[:-1] <= 0) & (s[1:] > 0))
+    return [(i, x[i] - y[i] * (x[i + 1] - x[i]) / (y[i + 1] - y[i])) for i in idx]
+
+
+def righting_lever(source, mass, cog, heel=None, *, free_trim=True, heeling_loads=None,
+                   openings=None, rho=None, g=None, tol=1e-11) -> xr.Dataset:
+    """Lever-arm curve GZ(heel) with free sinkage and (by default) free trim.
+
+    The lever is that of all forces about the common centre of gravity of ship and
+    ``heeling_loads``: h(heel) = -Mx_net / W_total [m], with Mx_net the net moment of
+    buoyancy, ship weight and loads about the horizontal longitudinal axis (the net force
+    is zero, so any point serves). Positive h rights the ship towards smaller heel. With
+    loads this is the curve h1 of the loss-of-load criteria (righting lever minus heeling
+    lever); without, the plain GZ.
+
+    Parameters
+    ----------
+    source : Hull or HydrostaticTable
+    mass, cog : ship mass [kg] and COG (hull coordinates [m])
+    heel : array of heel angles [rad]; default 0..90 deg every degree
+    free_trim : solve trim for zero trimming moment at every heel; else keep the trim of
+        the upright equilibrium (with loads)
+    heeling_loads : list of (point, force [N, down positive]) loads at points
+    openings : (k, 3) points in hull coordinates whose first immersion is downflooding
+
+    Returns
+    -------
+    xarray.Dataset with dims ``heel`` (and ``opening``): ``righting_lever`` [m], ``z``
+    (reference point), ``trim``, ``z_cog``, ``opening_height`` [m] (height above water,
+    negative when immersed); attributes ``equilibrium_heel``,
+    ``angle_of_vanishing_stability`` (first + to - zero crossing above the equilibrium),
+    ``angle_of_vanishing_stability_negative`` (below it), ``downflooding_angle`` and
+    ``downflooding_angle_negative`` (first immersion of any opening going up / down from
+    the equilibrium), each in rad and with a ``_deg`` twin; NaN where not reached on the
+    heel range.
+    """
+    p = _Floating(source, mass, cog, heeling_loads, rho, g)
+    heel = np.radians(np.arange(0.0, 91.0)) if heel is None else np.asarray(heel, float).reshape(-1)
+    if heel.size < 2 or not np.all(np.diff(heel) > 0):
+        raise ValueError("heel must be an increasing array of at least 2 angles [rad]")
+    upright = equilibrium(source, mass, cog, heeling_loads, rho=rho, g=g)
+
+    def solve(h):
+        h = np.atleast_1d(np.asarray(h, float))
+        t0 = np.full(h.shape, upright.trim)
+        z0 = p.sinkage(h, t0, tol=1e-6, guess=upright.z)  # a start; Newton polishes z
+        free = [0, 2] if free_trim else [0]
+        x, r, _ = _newton(p, np.stack([z0, h, t0], -1), free, tol, 60,
+                          max_step=[0.1 * p.size, 0.2, 0.1])
+        if np.max(np.abs(r)) > 10 * tol:
+            bad = np.argmax(np.max(np.abs(r), -1))
+            raise RuntimeError(f"no floating position at heel {np.degrees(h[bad]):.3f} deg "
+                               f"(relative residual {np.max(np.abs(r)):.3g})")
+        net = p.net(x[:, 0], x[:, 1], x[:, 2])
+        return x, -net[:, 1] / p.total_weight
+
+    x, gz = solve(heel)
+    ds = xr.Dataset(
+        {"righting_lever": ("heel", gz, {"units": "m", "long_name": "net righting lever about the common COG"}),
+         "z": ("heel", x[:, 0], {"units": "m", "long_name": "height of the hull reference point above water"}),
+         "trim": ("heel", x[:, 2], {"units": "rad"}),
+         "z_cog": ("heel", x[:, 0] + p.weight_positions(x[:, 1], x[:, 2])[:, 0, 2], {"units": "m"})},
+        coords={"heel": ("heel", heel, {"units": "rad"})})
+
+    def gz_at(h):
+        return float(solve([h])[1][0])
+
+    # equilibrium: the - to + crossing nearest to zero heel; vanishing: + to - beyond it
+    up = _crossings(heel, gz, downward=False)
+    if up:
+        i, est = min(up, key=lambda c: abs(c[1]))
+        phi_e = brentq(gz_at, heel[i], heel[i + 1], xtol=1e-12) if gz[i] * gz[i + 1] < 0 else est
+    else:
+        phi_e = np.nan
+    down = _crossings(heel, gz, downward=True)
+    above = [c for c in down if not np.isfinite(phi_e) or c[1] > phi_e]
+    below = [c for c in down if np.isfinite(phi_e) and c[1] < phi_e]
+
+    def refine(c, f):
+        i = c[0]
+        fa, fb = f(heel[i]), f(heel[i + 1])
+        return brentq(f, heel[i], heel[i + 1], xtol=1e-12) if fa * fb < 0 else c[1]
+
+    attrs = {"equilibrium_heel": phi_e,
+             "angle_of_vanishing_stability": refine(above[0], gz_at) if above else np.nan,
+             "angle_of_vanishing_stability_negative": refine(below[-1], gz_at) if below else np.nan}
+    if openings is not None:
+        op = np.asarray(openings, float).reshape(-1, 3)
+        rel = op - p.ref
+
+        def heights(xx):
+            rot = rotation_heel_trim(xx[:, 1], xx[:, 2])
+            return xx[:, 0][:, None] + np.einsum("nj,kj->nk", rot[:, 2, :], rel)
+
+        hgt = heights(x)
+        ds["opening_height"] = (("heel", "opening"), hgt, {"units": "m", "long_name": "height of opening above water"})
+        lowest = hgt.min(1)
+
+        def low_at(h):
+            return float(heights(solve([h])[0]).min())
+
+        ref_phi = phi_e if np.isfinite(phi_e) else 0.0
+        dn = _crossings(heel, lowest, downward=True)  # going up in heel, emerging -> immersed
+        upc = _crossings(heel, lowest, downward=False)  # immersed -> emerging (seen going up)
+        pos = [c for c in dn if c[1] > ref_phi]
+        neg = [c for c in upc if c[1] < ref_phi]
+        attrs["downflooding_angle"] = refine(pos[0], low_at) if pos else np.nan
+        attrs["downflooding_angle_negative"] = refine(neg[-1], low_at) if neg else np.nan
+    for k in list(attrs):
+        attrs[k + "_deg"] = float(np.degrees(attrs[k]))
+    ds.attrs.update({k: float(v) for k, v in attrs.items()})
+    ds.attrs.update({"displacement": p.total_weight / p.g, "rho": p.rho, "g": p.g,
+                     "free_trim": int(bool(free_trim)), "upright_trim": upright.trim,
+                     "conventions": "docs/conventions.md; positive heel lifts port"})
+    return ds
+
+
+# ---------------------------------------------------------------------- linearisation
+class Linearization(NamedTuple):
+    """Linear hydrostatics about an equilibrium, in the form of
+    ``lol.LinearHydrostatics(stiffness, buoyancy, z_ref, roll_ref, pitch_ref)`` (the first
+    five fields, in that order): generalized hydrostatic forces on (z of the ship COG,
+    roll, pitch)
+
+        Q = [buoyancy, 0, 0] - stiffness @ [z - z_ref, roll - roll_ref, pitch - pitch_ref]
+
+    stiffness : (3, 3) symmetric, [N/m, N, N m], rows/columns (z, roll, pitch)
+    buoyancy : rho g V at the equilibrium [N]
+    z_ref, roll_ref, pitch_ref : where this linear model's moments vanish. Without point
+        loads that is the equilibrium itself. With loads the hydrostatic moment about the
+        ship COG at the equilibrium balances the loads, M_eq = moment_at_equilibrium, and
+        the reference is shifted, q_ref = q_eq + stiffness^-1 [0, M_eq], so that Q equals
+        the exact [buoyancy, M_eq] at the equilibrium (a counter-ballasted ship has a
+        non-zero roll_ref).
+    z_equilibrium, roll_equilibrium, pitch_equilibrium : the equilibrium of ship + loads
+    moment_at_equilibrium : (2,) hydrostatic generalized moments (roll, pitch) about the
+        ship COG there [N m]
+    asymmetry : max |K - K^T| / max |K| of the differenced stiffness before symmetrising
+    """
+
+    stiffness: np.ndarray
+    buoyancy: float
+    z_ref: float
+    roll_ref: float
+    pitch_ref: float
+    z_equilibrium: float
+    roll_equilibrium: float
+    pitch_equilibrium: float
+    moment_at_equilibrium: np.ndarray
+    asymmetry: float
+
+
+def linearize(source, mass, cog, loads=None, *, rho=None, g=None, heel=0.0, trim=0.0,
+              step=None) -> Linearization:
+    """Hydrostatic stiffness at the equilibrium of ship + loads (central differences of
+    the exact or tabulated hydrostatics), in the form ``LinearHydrostatics`` takes.
+
+    The generalized forces are those of the hydrostatic wrench alone (gravity stays in the
+    multibody model): Q_z = Fz, Q_roll = cos(pitch) M_x^G, Q_pitch = M_y^G with M^G the
+    hydrostatic moment about the ship COG (for R = Ry(pitch) Rx(roll) the roll axis is
+    Ry(pitch) e_x and M_z^G = 0). They derive from a potential, so the stiffness is
+    symmetric; it is symmetrised, and an asymmetry above 1e-6 (a table too coarse where
+    the wrench is not smooth) is warned about.
+    """
+    p = _Floating(source, mass, cog, loads, rho, g)
+    eq = equilibrium(source, mass, cog, loads, heel=heel, trim=trim, rho=rho, g=g)
+    d_ref = p.ref - p.cog  # reference point relative to COG, hull axes
+
+    def q(zc, roll, pitch):
+        rot = rotation_heel_trim(roll, pitch)
+        d = np.einsum("...ij,j->...i", rot, d_ref)
+        h = p.hydro(zc + d[..., 2], roll, pitch)
+        fz = h[..., 0]
+        mx = h[..., 1] + d[..., 1] * fz  # M_G = M_ref + (r_ref - r_G) x F
+        my = h[..., 2] - d[..., 0] * fz
+        return np.stack([fz, np.cos(pitch) * mx, my], -1)
+
+    x0 = np.array([eq.z_cog, eq.heel, eq.trim])
+    hs = np.array([1e-4 * p.size, 1e-5, 1e-5]) if step is None else np.asarray(step, float)
+    pert = np.repeat(x0[None, :], 6, 0)
+    for c in range(3):
+        pert[2 * c, c] += hs[c]
+        pert[2 * c + 1, c] -= hs[c]
+    qp = q(pert[:, 0], pert[:, 1], pert[:, 2])
+    k = -np.stack([(qp[2 * c] - qp[2 * c + 1]) / (2 * hs[c]) for c in range(3)], -1)
+    asym = float(np.abs(k - k.T).max() / max(np.abs(k).max(), np.finfo(float).tiny))
+    if asym > 1e-6:
+        import warnings
+
+        warnings.warn(f"hydrostatic stiffness is asymmetric by {asym:.2g} (relative) before "
+                      "symmetrising: the hydrostatics are not smooth at this equilibrium", RuntimeWarning,
+                      stacklevel=2)
+    k = 0.5 * (k + k.T)
+    q0 = q(*x0)
+    shift = np.linalg.solve(k, np.array([0.0, q0[1], q0[2]]))
+    ref = x0 + shift
+    return Linearization(stiffness=k, buoyancy=float(q0[0]), z_ref=float(ref[0]), roll_ref=float(ref[1]),
+                         pitch_ref=float(ref[2]), z_equilibrium=eq.z_cog, roll_equilibrium=eq.heel,
+                         pitch_equilibrium=eq.trim, moment_at_equilibrium=q0[1:].copy(), asymmetry=asym)

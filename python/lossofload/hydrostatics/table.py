@@ -1,0 +1,371 @@
+"""Pre-computed non-linear hydrostatic wrench over (heave, heel, trim) and its interpolation.
+
+Dissertation Section 2.4: the hydrostatic wrench (eqs. 2.74, 2.75) is tabulated before the
+time loop and interpolated in it. Conventions: docs/conventions.md.
+
+What the table holds
+--------------------
+The still-water wrench on the hull, about the hull reference point, in the yaw-aligned
+frame (x_h horizontal forward, y_h horizontal to port, z up), as a function of
+
+* ``z``     height of the hull reference point above calm water [m] (z_E of that point),
+* ``heel``  roll angle phi [rad], the full circle, periodic,
+* ``trim``  pitch angle theta [rad],
+
+with the hull attitude R = Ry(trim) Rx(heel) (R_ES = Rz(yaw) Ry(pitch) Rx(roll) with yaw
+taken out; yaw and horizontal position do not change the still-water wrench, the core
+rotates the table's force and moment by Rz(yaw)). Components stored:
+
+* ``fz`` = rho g V [N], the buoyancy (the force is exactly (0, 0, fz): fx = fy = 0),
+* ``mx``, ``my`` [N m]: moment (r_B - r_ref) x (0, 0, fz) about the reference point
+  (mz = 0 exactly).
+
+To get the moment about the ship COG: M_G = M_ref + (r_ref - r_G) x F, all in the
+yaw-aligned frame.
+
+Optionally (tables from :meth:`HydrostaticTable.from_hull` have it) the hydrostatic
+potential U = -rho g int_V z dV [J] on the same grid, ``potential_hermite[p, q, r, i, j,
+k]``, same scheme: -dU/dz = fz, -dU/dheel = cos(trim) mx, -dU/dtrim = my. It is for
+energy bookkeeping (the interpolated wrench is the gradient of the interpolated
+potential only to the interpolation error); the wrench stays the interpolated one.
+
+Grid layout (exactly what ``lol-core`` must reproduce)
+------------------------------------------------------
+Three uniform axes, C order ``(z, heel, trim)``:
+
+* ``z[i]    = z0 + i * dz``,        i = 0 .. nz - 1, nz >= 4;
+* ``heel[j] = -pi + j * dheel``,    j = 0 .. nheel - 1, ``dheel = 2 pi / nheel``
+  (periodic: node nheel is node 0 again, so heel covers [-pi, pi));
+* ``trim[k] = trim0 + k * dtrim``,  k = 0 .. ntrim - 1, ntrim >= 4.
+
+``hermite[p, q, r, i, j, k, c]`` (shape ``(2, 2, 2, nz, nheel, ntrim, 3)``, float64) holds
+``d^(p+q+r) W_c / (dz^p dheel^q dtrim^r)`` at node (i, j, k) for component c in
+(fz, mx, my), in SI units per m and per rad. ``hermite[0, 0, 0]`` are the wrench values.
+
+Interpolation scheme (C2; a tensor-product cubic spline written in Hermite form)
+-------------------------------------------------------------------------------
+The node derivatives are those of the tensor-product interpolating cubic spline: along
+heel a periodic cubic spline, along z and trim a not-a-knot cubic spline; mixed
+derivatives by applying the 1-D operators in turn. Inside a cell the spline is the
+tricubic Hermite polynomial of those 64 numbers per component:
+
+    u = (z - z[i]) / dz,  v = (heel_w - heel[j]) / dheel,  w = (trim - trim[k]) / dtrim,
+    i = min(floor((z - z0) / dz), nz - 2),  likewise k;  j = floor((heel_w + pi) / dheel),
+    heel_w = heel wrapped into [-pi, pi), j+1 taken modulo nheel;
+    H0(t) = 2t^3 - 3t^2 + 1,  H1(t) = t^3 - 2t^2 + t,  H2(t) = -2t^3 + 3t^2,  H3(t) = t^3 - t^2;
+    basis(a, p; t, h) = [H0, h H1] [p] for corner a = 0, [H2, h H3] [p] for corner a = 1;
+    W_c = sum over a, b, e in {0, 1} and p, q, r in {0, 1} of
+          basis(a, p; u, dz) basis(b, q; v, dheel) basis(e, r; w, dtrim)
+          * hermite[p, q, r, i + a, (j + b) mod nheel, k + e, c].
+
+Out of range: z outside [z[0], z[-1]] or trim outside [trim[0], trim[-1]] raises
+(``TableRangeError``, a ``ValueError``) naming the value and the range: never
+extrapolated.
+"""
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+from scipy.interpolate import make_interp_spline
+
+from .hull import Hull
+from .exact import GRAVITY, RHO_SEAWATER, _integrate, rotation_heel_trim
+
+__all__ = ["HydrostaticTable", "TableRangeError"]
+
+COMPONENTS = ("fz", "mx", "my")
+
+
+class TableRangeError(ValueError):
+    """A pose lies outside the heave or trim range of a hydrostatic table."""
+
+
+def _uniform(name, values, minimum):
+    a = np.asarray(values, float)
+    if a.ndim != 1 or len(a) < minimum:
+        raise ValueError(f"{name} grid needs at least {minimum} points, got {a.shape}")
+    d = np.diff(a)
+    if not np.all(d > 0) or not np.allclose(d, d[0], rtol=1e-9, atol=0):
+        raise ValueError(f"{name} grid must be uniform and increasing")
+    return a
+
+
+def _derivative_operator(x, periodic) -> np.ndarray:
+    """Matrix D with (D f)_i = S'(x_i), S the interpolating cubic spline of f on x:
+    periodic (uniform x, period n h: m_{i-1} + 4 m_i + m_{i+1} = 3 (f_{i+1} - f_{i-1}) / h)
+    or not-a-knot."""
+    n = len(x)
+    if periodic:
+        h = x[1] - x[0]
+        eye = np.eye(n)
+        m = 4 * eye + np.roll(eye, 1, axis=1) + np.roll(eye, -1, axis=1)
+        c = (np.roll(eye, 1, axis=1) - np.roll(eye, -1, axis=1)) * 3.0 / h
+        return np.linalg.solve(m, c)
+    return make_interp_spline(x, np.eye(n), k=3, axis=0).derivative()(x)
+
+
+def _node_derivatives(values, axis, x, periodic):
+    """First derivatives at the nodes of the interpolating cubic spline along ``axis``."""
+    d = _derivative_operator(x, periodic)
+    return np.moveaxis(np.tensordot(d, values, axes=([1], [axis])), 0, axis)
+
+
+def _hermite_basis(t, h):
+    """(2 corners, 2 orders, ...) basis values and their derivatives d/dx."""
+    t2, t3 = t * t, t * t * t
+    b = np.stack([np.stack([2 * t3 - 3 * t2 + 1, h * (t3 - 2 * t2 + t)]),
+                  np.stack([-2 * t3 + 3 * t2, h * (t3 - t2)])])
+    db = np.stack([np.stack([(6 * t2 - 6 * t) / h, 3 * t2 - 4 * t + 1]),
+                   np.stack([(-6 * t2 + 6 * t) / h, 3 * t2 - 2 * t])])
+    return b, db
+
+
+def _netcdf_engine() -> str:
+    try:
+        import netCDF4  # noqa: F401
+        return "netcdf4"
+    except ImportError:
+        return "scipy"
+
+
+class HydrostaticTable:
+    """Tabulated still-water wrench W(z, heel, trim) = (fz, mx, my) about the hull
+    reference point, yaw-aligned frame; see the module docstring for the exact layout and
+    scheme. Build with :meth:`from_hull`."""
+
+    def __init__(self, z, heel, trim, wrench, *, reference_point=(0.0, 0.0, 0.0),
+                 rho=RHO_SEAWATER, g=GRAVITY, hermite=None, potential=None,
+                 potential_hermite=None, attrs=None):
+        self.z = _uniform("z", z, 4)
+        self.heel = np.asarray(heel, float)
+        n = len(self.heel)
+        if n < 4 or not np.allclose(self.heel, -np.pi + 2 * np.pi * np.arange(n) / n, rtol=0, atol=1e-12):
+            raise ValueError("heel grid must be -pi + 2 pi j / n, j = 0..n-1, n >= 4")
+        self.trim = _uniform("trim", trim, 4)
+        w = np.asarray(wrench, float)
+        if w.shape != (len(self.z), n, len(self.trim), 3):
+            raise ValueError(f"wrench must have shape (nz, nheel, ntrim, 3), got {w.shape}")
+        self.wrench = w
+        self.reference_point = np.asarray(reference_point, float)
+        self.rho, self.g = float(rho), float(g)
+        self.attrs = dict(attrs or {})
+        self.hermite = self._hermite(self.wrench) if hermite is None else np.asarray(hermite, float)
+        # optional hydrostatic potential U = -rho g int_V z dV [J] (energy bookkeeping)
+        if potential is None:
+            self.potential = self.potential_hermite = None
+        else:
+            self.potential = np.asarray(potential, float)
+            if self.potential.shape != w.shape[:3]:
+                raise ValueError(f"potential must have shape (nz, nheel, ntrim), got {self.potential.shape}")
+            self.potential_hermite = (self._hermite(self.potential[..., None])[..., 0]
+                                      if potential_hermite is None else np.asarray(potential_hermite, float))
+        self._dz = self.z[1] - self.z[0]
+        self._dh = 2 * np.pi / n
+        self._dt = self.trim[1] - self.trim[0]
+
+    # ------------------------------------------------------------------ build
+    @classmethod
+    def from_hull(cls, hull: Hull, z=None, n_heel: int = 72, trim=(-0.2, 0.2, 21), *,
+                  n_z: int = 41, rho: float = RHO_SEAWATER, g: float = GRAVITY,
+                  workers: int = 1) -> "HydrostaticTable":
+        """Integrate the exact hydrostatics of ``hull`` on the grid.
+
+        Parameters
+        ----------
+        z : array_like or (min, max, n), optional
+            Heave grid of the reference point [m]. Default: ``n_z`` points spanning every
+            height at which the hull, at some heel and trim of the grid, is partly
+            immersed.
+        n_heel : int
+            Number of heel nodes on [-pi, pi) (72: every 5 deg).
+        trim : array_like or (min, max, n)
+            Trim grid [rad].
+        workers : int
+            Threads integrating attitudes in parallel (NumPy releases the GIL in the
+            kernel's array work; 2 threads gave 1.3x on a busy 2-core machine).
+        """
+        trim = np.linspace(*trim) if isinstance(trim, tuple) else np.asarray(trim, float)
+        heel = -np.pi + 2 * np.pi * np.arange(int(n_heel)) / int(n_heel)
+        hh, tt = np.meshgrid(heel, trim, indexing="ij")
+        rot = rotation_heel_trim(hh.reshape(-1), tt.reshape(-1))  # (nheel * ntrim, 3, 3)
+        pts = hull.vertices - hull.reference_point
+        if z is None:
+            zr = np.einsum("pj,nj->pn", rot[:, 2, :], pts)
+            z = np.linspace(-zr.max(), -zr.min(), int(n_z))
+        elif isinstance(z, tuple):
+            z = np.linspace(*z)
+        z = np.asarray(z, float)
+        nz, nr = len(z), rot.shape[0]
+        rot_all = np.repeat(rot, nz, axis=0)  # pose order: (rotation, z)
+        trans = np.zeros((nr * nz, 3))
+        trans[:, 2] = np.tile(z, nr)
+        if workers > 1:
+            from concurrent.futures import ThreadPoolExecutor
+
+            step = nz * max(1, nr // (4 * workers))  # whole attitudes per chunk
+            chunks = [slice(i, min(nr * nz, i + step)) for i in range(0, nr * nz, step)]
+            with ThreadPoolExecutor(int(workers)) as pool:
+                parts = list(pool.map(lambda sl: _integrate(pts, hull.faces, rot_all[sl], trans[sl]), chunks))
+            raw = np.concatenate(parts, axis=1)
+        else:
+            raw = _integrate(pts, hull.faces, rot_all, trans)
+        vol, vx, vy, vz = raw[0], raw[1], raw[2], raw[3]
+        fz = rho * g * vol
+        w = np.stack([fz, rho * g * vy, -rho * g * vx], -1)  # (r_B - r_ref) x (0, 0, fz)
+        w = w.reshape(len(heel), len(trim), nz, 3).transpose(2, 0, 1, 3)
+        u = (-rho * g * vz).reshape(len(heel), len(trim), nz).transpose(2, 0, 1)
+        return cls(z, heel, trim, w, reference_point=hull.reference_point, rho=rho, g=g, potential=u,
+                   attrs={"hull": hull.name, "hull_faces": hull.n_faces})
+
+    def _hermite(self, values) -> np.ndarray:
+        out = np.empty((2, 2, 2) + values.shape)
+        axes = [(0, self.z, False), (1, self.heel, True), (2, self.trim, False)]
+        for p in (0, 1):
+            for q in (0, 1):
+                for r in (0, 1):
+                    a = values
+                    for (ax, x, per), order in zip(axes, (p, q, r)):
+                        if order:
+                            a = _node_derivatives(a, ax, x, per)
+                    out[p, q, r] = a
+        return out
+
+    # ------------------------------------------------------------------ evaluate
+    def _locate(self, z, heel, trim):
+        z, heel, trim = np.broadcast_arrays(*(np.asarray(a, float) for a in (z, heel, trim)))
+        bad = ~((z >= self.z[0]) & (z <= self.z[-1]))
+        if bad.any():
+            v = float(z[bad].flat[0])
+            raise TableRangeError(f"heave z = {v:.6g} m is outside the hydrostatic table range "
+                                  f"[{self.z[0]:g}, {self.z[-1]:g}] m")
+        bad = ~((trim >= self.trim[0]) & (trim <= self.trim[-1]))
+        if bad.any():
+            v = float(trim[bad].flat[0])
+            raise TableRangeError(f"trim = {v:.6g} rad ({np.degrees(v):.3f} deg) is outside the hydrostatic "
+                                  f"table range [{self.trim[0]:g}, {self.trim[-1]:g}] rad")
+        if not np.all(np.isfinite(heel)):
+            raise TableRangeError("heel is not finite")
+        n = len(self.heel)
+        fz_ = (z - self.z[0]) / self._dz
+        i = np.minimum(np.floor(fz_).astype(np.int64), len(self.z) - 2)
+        fh = (np.mod(heel + np.pi, 2 * np.pi)) / self._dh
+        j = np.minimum(np.floor(fh).astype(np.int64), n - 1)
+        ft = (trim - self.trim[0]) / self._dt
+        k = np.minimum(np.floor(ft).astype(np.int64), len(self.trim) - 2)
+        return z.shape, (i, fz_ - i), (j, fh - j), (k, ft - k)
+
+    def evaluate(self, z, heel, trim, *, gradient: bool = False):
+        """Interpolated (fz, mx, my), shape (..., 3), about the reference point.
+
+        With ``gradient=True`` also returns d/d(z, heel, trim), shape (..., 3, 3) with the
+        last axis the variable."""
+        return self._interpolate(self.hermite, z, heel, trim, gradient)
+
+    def evaluate_potential(self, z, heel, trim, *, gradient: bool = False):
+        """Interpolated hydrostatic potential U = -rho g int_V z dV [J] (same scheme).
+
+        U is the potential of the wrench: -dU/dz = fz, -dU/dheel = cos(trim) mx (the
+        moment about the heel axis Ry(trim) e_x), -dU/dtrim = my. The interpolated wrench
+        and potential agree to the interpolation error, which bounds the energy drift of
+        a simulation with table hydrostatics. With ``gradient`` also d/d(z, heel, trim)."""
+        if self.potential_hermite is None:
+            raise ValueError("this table has no potential (built without it); rebuild with from_hull")
+        out = self._interpolate(self.potential_hermite[..., None], z, heel, trim, gradient)
+        if gradient:
+            return out[0][..., 0], out[1][..., 0, :]
+        return out[..., 0]
+
+    def _interpolate(self, H, z, heel, trim, gradient):
+        shape, (i, u), (j, v), (k, w) = self._locate(z, heel, trim)
+        i, u, j, v, k, w = (a.reshape(-1) for a in (i, u, j, v, k, w))
+        bz, dbz = _hermite_basis(u, self._dz)
+        bh, dbh = _hermite_basis(v, self._dh)
+        bt, dbt = _hermite_basis(w, self._dt)
+        n = len(self.heel)
+        nc = H.shape[-1]
+        out = np.zeros((len(i), nc))
+        grad = np.zeros((len(i), nc, 3)) if gradient else None
+        for a in (0, 1):
+            for b in (0, 1):
+                jj = (j + b) % n
+                for e in (0, 1):
+                    node = H[:, :, :, i + a, jj, k + e, :]  # (2, 2, 2, q, nc)
+                    for p in (0, 1):
+                        for q in (0, 1):
+                            for r in (0, 1):
+                                val = node[p, q, r]
+                                wgt = bz[a, p] * bh[b, q] * bt[e, r]
+                                out += wgt[:, None] * val
+                                if gradient:
+                                    grad[:, :, 0] += (dbz[a, p] * bh[b, q] * bt[e, r])[:, None] * val
+                                    grad[:, :, 1] += (bz[a, p] * dbh[b, q] * bt[e, r])[:, None] * val
+                                    grad[:, :, 2] += (bz[a, p] * bh[b, q] * dbt[e, r])[:, None] * val
+        out = out.reshape(shape + (nc,))
+        if gradient:
+            return out, grad.reshape(shape + (nc, 3))
+        return out
+
+    def force_moment(self, z, heel, trim):
+        """Full force (..., 3) and moment (..., 3) about the reference point, yaw-aligned
+        frame (fx = fy = mz = 0 in still water)."""
+        w = self.evaluate(z, heel, trim)
+        f = np.zeros_like(w)
+        m = np.zeros_like(w)
+        f[..., 2] = w[..., 0]
+        m[..., 0] = w[..., 1]
+        m[..., 1] = w[..., 2]
+        return f, m
+
+    # ------------------------------------------------------------------ storage
+    def to_dataset(self) -> xr.Dataset:
+        """xarray Dataset (dims z, heel, trim, component, d_z, d_heel, d_trim)."""
+        coords = {"z": ("z", self.z, {"units": "m", "long_name": "height of the hull reference point above calm water"}),
+                  "heel": ("heel", self.heel, {"units": "rad", "long_name": "roll angle, periodic on [-pi, pi)"}),
+                  "trim": ("trim", self.trim, {"units": "rad", "long_name": "pitch angle, positive bow down"}),
+                  "component": ("component", list(COMPONENTS)),
+                  "d_z": ("d_z", [0, 1]), "d_heel": ("d_heel", [0, 1]), "d_trim": ("d_trim", [0, 1])}
+        ds = xr.Dataset(
+            {"wrench": (("z", "heel", "trim", "component"), self.wrench,
+                        {"units": "N for fz, N m for mx, my",
+                         "description": "still-water wrench about the hull reference point, yaw-aligned frame"}),
+             "hermite": (("d_z", "d_heel", "d_trim", "z", "heel", "trim", "component"), self.hermite,
+                         {"description": "node derivatives of the tensor-product cubic spline, SI per m and per rad"})},
+            coords=coords)
+        if self.potential is not None:
+            ds["potential"] = (("z", "heel", "trim"), self.potential,
+                               {"units": "J", "description": "hydrostatic potential -rho g int_V z dV"})
+            ds["potential_hermite"] = (("d_z", "d_heel", "d_trim", "z", "heel", "trim"), self.potential_hermite,
+                                       {"description": "node derivatives of the potential, same scheme"})
+        ds.attrs.update({k: v for k, v in self.attrs.items() if isinstance(v, (str, int, float))})
+        ds.attrs.update({"reference_point": self.reference_point, "rho": self.rho, "g": self.g,
+                         "frame": "yaw-aligned (x_h forward horizontal, y_h port, z up); docs/conventions.md",
+                         "scheme": "tricubic Hermite of the tensor-product cubic spline: periodic in heel, "
+                                   "not-a-knot in z and trim; see lossofload.hydrostatic_table"})
+        return ds
+
+    @classmethod
+    def from_dataset(cls, ds: xr.Dataset) -> "HydrostaticTable":
+        return cls(ds["z"].values, ds["heel"].values, ds["trim"].values,
+                   ds["wrench"].transpose("z", "heel", "trim", "component").values,
+                   reference_point=np.asarray(ds.attrs["reference_point"], float),
+                   rho=ds.attrs["rho"], g=ds.attrs["g"],
+                   hermite=ds["hermite"].transpose("d_z", "d_heel", "d_trim", "z", "heel", "trim", "component").values,
+                   potential=ds["potential"].transpose("z", "heel", "trim").values if "potential" in ds else None,
+                   potential_hermite=(ds["potential_hermite"].transpose("d_z", "d_heel", "d_trim", "z", "heel", "trim").values
+                                      if "potential_hermite" in ds else None),
+                   attrs={k: v for k, v in ds.attrs.items() if k in ("hull", "hull_faces")})
+
+    def save(self, path, engine=None) -> None:
+        """Write to NetCDF. ``engine`` as in xarray; default netCDF4 if installed, else
+        scipy (NetCDF3, which needs nothing beyond the hard dependencies)."""
+        self.to_dataset().to_netcdf(path, engine=engine or _netcdf_engine())
+
+    @classmethod
+    def load(cls, path, engine=None) -> "HydrostaticTable":
+        with xr.open_dataset(path, engine=engine or _netcdf_engine()) as ds:
+            return cls.from_dataset(ds.load())
+
+    def __repr__(self) -> str:
+        return (f"HydrostaticTable(z: {len(self.z)} in [{self.z[0]:g}, {self.z[-1]:g}] m, "
+                f"heel: {len(self.heel)} on [-pi, pi), trim: {len(self.trim)} in "
+                f"[{self.trim[0]:g}, {self.trim[-1]:g}] rad)")

@@ -1,0 +1,443 @@
+"""Readers and writers of the files BEM codes write, filling `HydroData`
+(:mod:`lossofload.radiation.hydrodata`):
+
+- `read_capytaine`: a Capytaine dataset, or a NetCDF file written by
+  ``capytaine.export_dataset`` (3.x: complex arrays split along a ``complex``
+  dimension, DOF coordinates as strings, NaN rows where the Green function failed,
+  a row at ``omega = inf``);
+- `read_wamit`: a WAMIT ``.1`` file (+ optional ``.hst``), non-dimensional;
+- `read_nemoh`: a Nemoh ``RadiationCoefficients.tec`` file, dimensional;
+- `write_wamit`: a WAMIT ``.1`` file.
+
+Conventions: those of `HydroData` (docs/conventions.md).
+
+Rows where every coefficient is NaN are dropped with a warning (Capytaine returns
+them in finite depth for k h below about 0.1).  A NaN or inf among finite values,
+an asymmetric matrix or a malformed line raises ``ValueError`` naming the file, the
+frequency and the element.  When a file carries no infinite-frequency added mass,
+the readers estimate it by Ogilvie's relation and warn (see
+`lossofload.radiation.estimate_added_mass_inf`).
+"""
+from __future__ import annotations
+
+import math
+import re
+import warnings
+from dataclasses import replace
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from ..radiation.hydrodata import _DOF_INDEX, DOF_NAMES, SYMMETRY_RTOL, HydroData, HydroDataWarning, _dof_name
+
+
+# -- shared helpers of the readers -------------------------------------------------
+
+def _assemble(source: str, omega: np.ndarray, a: np.ndarray, b: np.ndarray, *,
+              a_inf: np.ndarray | None, a_zero: np.ndarray | None, dofs, rho, g, water_depth,
+              reference_point, hydrostatic_stiffness=None, estimate_inf: bool = True,
+              symmetry_rtol: float = SYMMETRY_RTOL) -> HydroData:
+    """Sort, drop all-NaN rows (warn), build, and estimate A_inf if missing (warn)."""
+    omega = np.asarray(omega, dtype=float)
+    order = np.argsort(omega, kind="stable")
+    omega, a, b = omega[order], a[order], b[order]
+    if np.any(np.diff(omega) == 0):
+        k = int(np.nonzero(np.diff(omega) == 0)[0][0])
+        raise ValueError(f"{source}: frequency omega = {omega[k]:.6g} rad/s appears twice")
+    empty = np.all(np.isnan(a), axis=(1, 2)) & np.all(np.isnan(b), axis=(1, 2))
+    if np.any(empty):
+        warnings.warn(f"{source}: dropped {int(empty.sum())} frequencies without data (all NaN): "
+                      f"omega = {', '.join(f'{w:.4g}' for w in omega[empty])} rad/s",
+                      HydroDataWarning, stacklevel=3)
+        omega, a, b = omega[~empty], a[~empty], b[~empty]
+    hydro = HydroData(omega=omega, added_mass=a, radiation_damping=b, added_mass_inf=a_inf,
+                      added_mass_zero=a_zero, dofs=tuple(dofs), rho=float(rho), g=float(g),
+                      water_depth=float(water_depth), reference_point=reference_point,
+                      hydrostatic_stiffness=hydrostatic_stiffness, source=source,
+                      symmetry_rtol=symmetry_rtol)
+    if hydro.added_mass_inf is None and estimate_inf:
+        from ..radiation.retardation import estimate_added_mass_inf
+
+        estimate = estimate_added_mass_inf(hydro)
+        warnings.warn(f"{source}: no infinite-frequency added mass in the data; estimated by "
+                      "Ogilvie's relation from A(omega) and B(omega)", HydroDataWarning, stacklevel=3)
+        hydro = replace(hydro, added_mass_inf=estimate)
+    return hydro
+
+
+def _as_float(token: str, source: str, line_no: int) -> float:
+    try:
+        return float(token.replace("D", "E").replace("d", "e"))
+    except ValueError:
+        raise ValueError(f"{source}, line {line_no}: {token!r} is not a number") from None
+
+
+# -- Capytaine ---------------------------------------------------------------------
+
+def read_capytaine(data, *, reference_point: Sequence[float] | None = None,
+                   estimate_inf: bool = True, symmetry_rtol: float = SYMMETRY_RTOL) -> HydroData:
+    """Read a Capytaine dataset (`xarray.Dataset`) or a NetCDF file it wrote.
+
+    Handles Capytaine 2.x/3.x output: dims ``(omega, influenced_dof, radiating_dof)``;
+    complex variables split along a ``complex`` dimension (ignored here, only the real
+    A and B are read); DOF coordinates as strings or bytes; all-NaN rows (dropped
+    with a warning); rows at omega = inf (A_inf) and omega = 0 (A_0). The rho, g,
+    water depth and rotation centre come from the dataset's coordinates. Only
+    rigid-body DOFs of one body are supported; when the radiating DOFs are a subset of
+    the influenced ones, the square block of the radiating DOFs is kept.
+
+    Reading a NetCDF4 file (Capytaine's default) needs an HDF5 backend of xarray
+    (``h5netcdf`` or ``netCDF4``); NetCDF3 files need only scipy.
+    """
+    import xarray as xr
+
+    if isinstance(data, (str, Path)):
+        source = Path(data).name
+        try:
+            opened = xr.open_dataset(data)
+        except (ValueError, ImportError) as exc:
+            raise ValueError(f"{source}: xarray cannot open it ({exc}). Capytaine writes NetCDF4 (HDF5) "
+                             "by default; reading that needs an HDF5 backend: pip install 'h5netcdf[h5py]' "
+                             "(or netCDF4)") from exc
+        with opened:
+            ds = opened.load()
+    elif isinstance(data, xr.Dataset):
+        source = data.attrs.get("source", "<capytaine dataset>")
+        ds = data
+    else:
+        raise TypeError(f"read_capytaine takes a path or an xarray.Dataset, not {type(data).__name__}")
+    for name in ("added_mass", "radiation_damping"):
+        if name not in ds:
+            raise ValueError(f"{source}: no variable {name!r}; is this a Capytaine radiation dataset?")
+    if "omega" not in ds.dims:
+        if "omega" in ds.coords and ds["omega"].ndim == 1:
+            ds = ds.swap_dims({ds["omega"].dims[0]: "omega"})
+        else:
+            raise ValueError(f"{source}: no 'omega' coordinate")
+    # Scalar parameters: one value each (select beforehand otherwise).
+    extra = {}
+    for name in ("rho", "g", "water_depth", "forward_speed", "wave_direction"):
+        if name in ds.coords or name in ds:
+            values = np.atleast_1d(np.asarray(ds[name].values, dtype=float))
+            if np.unique(values).size != 1:
+                raise ValueError(f"{source}: several values of {name} ({values}); select one first, "
+                                 f"e.g. ds.sel({name}={values[0]})")
+            extra[name] = float(values.ravel()[0])
+    if extra.get("forward_speed", 0.0) != 0.0:
+        raise ValueError(f"{source}: forward speed {extra['forward_speed']} m/s; only zero speed is supported")
+    a_da, b_da = ds["added_mass"], ds["radiation_damping"]
+    for name, da in (("added_mass", a_da), ("radiation_damping", b_da)):
+        if "complex" in da.dims:
+            raise ValueError(f"{source}: {name} has a 'complex' dimension; radiation coefficients are real")
+    keep = {"omega", "influenced_dof", "radiating_dof"}
+    squeeze = [d for d in a_da.dims if d not in keep]
+    for d in squeeze:
+        if a_da.sizes[d] != 1:
+            raise ValueError(f"{source}: dimension {d!r} has {a_da.sizes[d]} values; select one first")
+    a_da, b_da = a_da.squeeze(squeeze, drop=True), b_da.squeeze(squeeze, drop=True)
+
+    def names(coord):
+        return [v.decode() if isinstance(v, bytes) else str(v) for v in np.asarray(ds[coord].values)]
+
+    radiating, influenced = names("radiating_dof"), names("influenced_dof")
+    dofs = sorted({_dof_name(d) for d in radiating}, key=lambda d: _DOF_INDEX[d.lower()])
+    rad_pos = {_dof_name(d): k for k, d in enumerate(radiating)}
+    inf_pos = {_dof_name(d): k for k, d in enumerate(influenced)}
+    missing = [d for d in dofs if d not in inf_pos]
+    if missing:
+        raise ValueError(f"{source}: radiating DOFs {missing} are not among the influenced DOFs {influenced}")
+    ii = [inf_pos[d] for d in dofs]
+    jj = [rad_pos[d] for d in dofs]
+    a_da = a_da.transpose("omega", "influenced_dof", "radiating_dof")
+    b_da = b_da.transpose("omega", "influenced_dof", "radiating_dof")
+    a_all = np.asarray(a_da.values, dtype=float)[:, ii][:, :, jj]
+    b_all = np.asarray(b_da.values, dtype=float)[:, ii][:, :, jj]
+    omega = np.asarray(ds["omega"].values, dtype=float)
+
+    a_inf = a_zero = None
+    is_inf, is_zero = np.isinf(omega), omega == 0
+    if np.any(is_inf):
+        a_inf = a_all[np.nonzero(is_inf)[0][0]]
+    if np.any(is_zero):
+        a_zero = a_all[np.nonzero(is_zero)[0][0]]
+    finite = ~(is_inf | is_zero)
+    if reference_point is None:
+        if "rotation_center" in ds.coords or "rotation_center" in ds:
+            reference_point = np.asarray(ds["rotation_center"].values, dtype=float).reshape(3)
+        else:
+            reference_point = np.zeros(3)
+            if any(_DOF_INDEX[d.lower()] >= 3 for d in dofs):  # irrelevant for translations only
+                warnings.warn(f"{source}: no rotation_center in the dataset; the reference point is "
+                              "taken as the origin of the mesh", HydroDataWarning, stacklevel=2)
+    return _assemble(source, omega[finite], a_all[finite], b_all[finite], a_inf=a_inf, a_zero=a_zero,
+                     dofs=dofs, rho=extra.get("rho", 1000.0), g=extra.get("g", 9.81),
+                     water_depth=extra.get("water_depth", math.inf), reference_point=reference_point,
+                     estimate_inf=estimate_inf, symmetry_rtol=symmetry_rtol)
+
+
+# -- WAMIT -------------------------------------------------------------------------
+
+def _wamit_k(i: int, j: int) -> int:
+    """Exponent of the length scale in WAMIT's normalisation of A and B (and C + ...)."""
+    return 3 + (i >= 3) + (j >= 3)
+
+
+def read_wamit_hst(path, *, rho: float, g: float = 9.81, ulen: float = 1.0, body: int = 1) -> np.ndarray:
+    """The 6x6 hydrostatic stiffness from a WAMIT ``.hst`` file (``I J Cbar`` lines).
+
+    ``C = Cbar rho g L^k`` with k = 2 (two translations), 3 (mixed), 4 (two rotations).
+    """
+    path = Path(path)
+    c = np.zeros((6, 6))
+    for line_no, line in enumerate(path.read_text().splitlines(), start=1):
+        tokens = line.split()
+        if not tokens:
+            continue
+        try:
+            first = int(tokens[0])
+        except ValueError:
+            continue  # a header line
+        if len(tokens) != 3:
+            raise ValueError(f"{path.name}, line {line_no}: expected 'I J C', got {line.strip()!r}")
+        i, j = first, int(tokens[1])
+        i0, j0 = i - 1 - 6 * (body - 1), j - 1 - 6 * (body - 1)
+        if not (0 <= i0 < 6 and 0 <= j0 < 6):
+            continue  # another body
+        value = _as_float(tokens[2], path.name, line_no)
+        if not math.isfinite(value):
+            raise ValueError(f"{path.name}, line {line_no}: stiffness ({i}, {j}) is not finite")
+        c[i0, j0] = value * rho * g * ulen ** (_wamit_k(i0, j0) - 1)
+    return c
+
+
+def read_wamit(path, *, rho: float, g: float = 9.81, ulen: float = 1.0,
+               water_depth: float = math.inf, reference_point: Sequence[float] = (0.0, 0.0, 0.0),
+               hst=None, body: int = 1, hams_limits: bool = False,
+               estimate_inf: bool = True, symmetry_rtol: float = SYMMETRY_RTOL) -> HydroData:
+    """Read a WAMIT ``.1`` file: lines ``PER I J Abar [Bbar]``.
+
+    ``A = Abar rho L^k``, ``B = Bbar rho L^k omega`` with omega = 2 pi / PER, k = 3, 4, 5
+    for two translations, one of each, two rotations; ``ulen`` is WAMIT's length scale
+    ULEN. ``PER < 0`` is zero frequency, ``PER = 0`` infinite frequency (both carry
+    Abar only); with ``hams_limits=True`` the two are swapped, as HAMS writes them.
+    Missing lines are zeros; periods may come in any order; lines that do not start
+    with a number are skipped as headers. The DOFs are those that occur in the file.
+    The file does not state rho, the depth or the reference point (WAMIT's body
+    origin): pass them. ``hst``: path of a ``.hst`` file to read alongside.
+    """
+    path = Path(path)
+    source = path.name
+    records: dict[float, dict[tuple[int, int], tuple[float, float]]] = {}
+    limits: dict[str, dict[tuple[int, int], float]] = {"zero": {}, "inf": {}}
+    used = set()
+    for line_no, line in enumerate(path.read_text().splitlines(), start=1):
+        tokens = line.split()
+        if not tokens:
+            continue
+        try:
+            period = float(tokens[0].replace("D", "E"))
+        except ValueError:
+            continue  # header
+        if len(tokens) not in (4, 5):
+            raise ValueError(f"{source}, line {line_no}: expected 'PER I J A [B]', got {line.strip()!r}")
+        try:
+            i, j = int(tokens[1]), int(tokens[2])
+        except ValueError:
+            raise ValueError(f"{source}, line {line_no}: mode indices {tokens[1]!r}, {tokens[2]!r} "
+                             "are not integers") from None
+        i0, j0 = i - 1 - 6 * (body - 1), j - 1 - 6 * (body - 1)
+        if i < 1 or j < 1:
+            raise ValueError(f"{source}, line {line_no}: mode indices must be >= 1, got ({i}, {j})")
+        if not (0 <= i0 < 6 and 0 <= j0 < 6):
+            continue  # another body, or a body-body coupling
+        abar = _as_float(tokens[3], source, line_no)
+        if not math.isfinite(period):
+            raise ValueError(f"{source}, line {line_no}: period {tokens[0]!r} is not finite")
+        if period <= 0:
+            zero_frequency = (period < 0) != hams_limits  # HAMS swaps the two limits
+            limits["zero" if zero_frequency else "inf"][(i0, j0)] = abar
+            used.update((i0, j0))
+            continue
+        if len(tokens) != 5:
+            raise ValueError(f"{source}, line {line_no}: period {period} s has no damping value")
+        bbar = _as_float(tokens[4], source, line_no)
+        records.setdefault(period, {})[(i0, j0)] = (abar, bbar)
+        used.update((i0, j0))
+    if not records:
+        raise ValueError(f"{source}: no finite-period lines (PER I J A B) found")
+    index = sorted(used)
+    pos = {k: n for n, k in enumerate(index)}
+    n = len(index)
+    periods = np.array(sorted(records))
+    omega = 2.0 * np.pi / periods
+    a = np.zeros((periods.size, n, n))
+    b = np.zeros((periods.size, n, n))
+    for m, period in enumerate(periods):
+        w = 2.0 * np.pi / period
+        for (i0, j0), (abar, bbar) in records[period].items():
+            scale = rho * ulen ** _wamit_k(i0, j0)
+            a[m, pos[i0], pos[j0]] = abar * scale
+            b[m, pos[i0], pos[j0]] = bbar * scale * w
+    # A literal 'nan' in some elements of a row is an error below (HydroData checks);
+    # a row that is NaN throughout is dropped as in Capytaine data.
+    a_lim = {}
+    for kind, entries in limits.items():
+        if entries:
+            m = np.zeros((n, n))
+            for (i0, j0), abar in entries.items():
+                m[pos[i0], pos[j0]] = abar * rho * ulen ** _wamit_k(i0, j0)
+            a_lim[kind] = m
+    stiffness = None
+    if hst is not None:
+        c6 = read_wamit_hst(hst, rho=rho, g=g, ulen=ulen, body=body)
+        stiffness = c6[np.ix_(index, index)]
+    return _assemble(source, omega, a, b, a_inf=a_lim.get("inf"), a_zero=a_lim.get("zero"),
+                     dofs=[DOF_NAMES[k] for k in index], rho=rho, g=g, water_depth=water_depth,
+                     reference_point=reference_point, hydrostatic_stiffness=stiffness,
+                     estimate_inf=estimate_inf, symmetry_rtol=symmetry_rtol)
+
+
+def write_wamit(hydro: HydroData, path, *, ulen: float = 1.0, added_mass_zero=None) -> None:
+    """Write A and B as a WAMIT ``.1`` file with both limits (PER = -1 and PER = 0).
+
+    The zero-frequency A is `added_mass_zero` if given -- e.g. the limit of a fitted
+    model, ``RadiationModel.added_mass_zero()``, where the BEM could not reach zero
+    frequency (finite depth) -- else the data's own; without either, no PER = -1
+    lines. The infinite-frequency line is always written (A_inf is required).
+    Elements keep their (influenced, radiating) order as (I, J).
+    """
+    if hydro.added_mass_inf is None:
+        raise ValueError(f"{hydro.source}: no added_mass_inf to write")
+    a_zero = hydro.added_mass_zero if added_mass_zero is None else np.asarray(added_mass_zero, dtype=float)
+    idx = [_DOF_INDEX[d.lower()] for d in hydro.dofs]
+    lines = []
+
+    def scale(i, j):
+        return hydro.rho * ulen ** _wamit_k(idx[i], idx[j])
+
+    n = hydro.n_dofs
+    for label, matrix in ((-1.0, a_zero), (0.0, hydro.added_mass_inf)):
+        if matrix is None:
+            continue
+        for i in range(n):
+            for j in range(n):
+                lines.append(f"{label:14.6e} {idx[i] + 1:5d} {idx[j] + 1:5d} {matrix[i, j] / scale(i, j):14.7e}")
+    for m in np.argsort(2 * np.pi / hydro.omega):
+        w = hydro.omega[m]
+        for i in range(n):
+            for j in range(n):
+                s = scale(i, j)
+                lines.append(f"{2 * np.pi / w:14.7e} {idx[i] + 1:5d} {idx[j] + 1:5d} "
+                             f"{hydro.added_mass[m, i, j] / s:14.7e} "
+                             f"{hydro.radiation_damping[m, i, j] / (s * w):14.7e}")
+    Path(path).write_text("\n".join(lines) + "\n")
+
+
+# -- Nemoh -------------------------------------------------------------------------
+
+_ZONE_DOF = re.compile(r"dof\s*(\d+)", re.IGNORECASE)
+_ZONE_BODY = re.compile(r"body\s*(\d+)", re.IGNORECASE)
+
+
+def _nemoh_frequency_to_omega(variables_line: str | None, values: np.ndarray, source: str) -> np.ndarray:
+    if variables_line is None:
+        return values
+    head = variables_line.split("=", 1)[-1].split('"')
+    label = head[1] if len(head) > 1 else head[0]
+    label = label.lower()
+    if "rad/s" in label:
+        return values
+    if "hz" in label:
+        return 2.0 * np.pi * values
+    if label.strip().startswith("t") or "(s)" in label:
+        return 2.0 * np.pi / values
+    raise ValueError(f"{source}: cannot tell the frequency unit from {variables_line.strip()!r}")
+
+
+def read_nemoh(path, *, rho: float, g: float = 9.81, water_depth: float = math.inf,
+               reference_point: Sequence[float] = (0.0, 0.0, 0.0),
+               dofs: Sequence[str] | None = None, estimate_inf: bool = True,
+               symmetry_rtol: float = SYMMETRY_RTOL) -> HydroData:
+    """Read a Nemoh ``RadiationCoefficients.tec`` file (dimensional, single body).
+
+    Layout: a ``VARIABLES=`` line (its first entry names the frequency and its unit:
+    rad/s, Hz or a period in s), header lines, then one zone per radiating DOF
+    (``Zone t="Motion of body 1 in DoF j"``), each line ``w  A(1,j) B(1,j)  A(2,j)
+    B(2,j) ...`` over the influenced DOFs. Capytaine's export writes ``...``
+    placeholders instead of the headers and a DOF name instead of each zone line;
+    both are accepted. The file states neither rho nor the depth: pass them. Nemoh
+    writes no infinite-frequency added mass here, so it is estimated (warning).
+    ``dofs``: names of the influenced DOFs when the file does not say (default: the
+    first n of surge .. yaw, n the number of (A, B) pairs per line).
+    """
+    path = Path(path)
+    source = path.name
+    variables = None
+    zones: list[tuple[int | None, list[list[float]]]] = []
+    for line_no, line in enumerate(path.read_text().splitlines(), start=1):
+        text = line.strip()
+        if not text:
+            continue
+        if text.upper().startswith("VARIABLES"):
+            variables = text
+            continue
+        tokens = text.split()
+        try:
+            values = [float(t.replace("D", "E")) for t in tokens]
+        except ValueError:
+            values = None
+        if values is not None:
+            if not zones:
+                raise ValueError(f"{source}, line {line_no}: data before the first zone")
+            if len(values) < 3 or len(values) % 2 != 1:
+                raise ValueError(f"{source}, line {line_no}: expected 'w' and (A, B) pairs, "
+                                 f"got {len(values)} numbers")
+            zones[-1][1].append(values)
+            continue
+        if text.lower().startswith("zone"):
+            match_body = _ZONE_BODY.search(text)
+            if match_body and int(match_body.group(1)) != 1:
+                raise ValueError(f"{source}, line {line_no}: only single-body files are supported ({text!r})")
+            match = _ZONE_DOF.search(text)
+            zones.append((int(match.group(1)) - 1 if match else None, []))
+        elif text.strip('"').strip().lower() in _DOF_INDEX:
+            zones.append((_DOF_INDEX[text.strip('"').strip().lower()], []))
+        # anything else ("...", '"A 1 1" "B 1 1"') is a header line
+    zones = [z for z in zones if z[1]]
+    if not zones:
+        raise ValueError(f"{source}: no zones with data")
+    widths = {len(row) for _, rows in zones for row in rows}
+    if len(widths) != 1:
+        raise ValueError(f"{source}: lines have different lengths {sorted(widths)}")
+    n_infl = (widths.pop() - 1) // 2
+    if dofs is None:
+        if all(z[0] is not None for z in zones) and n_infl == len(zones):
+            infl_idx = sorted(z[0] for z in zones)
+        else:
+            infl_idx = list(range(n_infl))
+        dofs = [DOF_NAMES[k] for k in infl_idx]
+    dofs = [_dof_name(d) for d in dofs]
+    if len(dofs) != n_infl:
+        raise ValueError(f"{source}: {n_infl} influenced DOFs per line but dofs = {dofs}")
+    rad_idx = [z[0] if z[0] is not None else k for k, z in enumerate(zones)]
+    rad_names = [DOF_NAMES[k] for k in rad_idx]
+    if sorted(rad_names, key=lambda d: _DOF_INDEX[d.lower()]) != dofs:
+        raise ValueError(f"{source}: radiating DOFs {rad_names} and influenced DOFs {dofs} differ; "
+                         "only square data are supported")
+    first = np.array(zones[0][1])
+    w_raw = first[:, 0]
+    n = len(dofs)
+    a = np.zeros((w_raw.size, n, n))
+    b = np.zeros((w_raw.size, n, n))
+    for (k, rows), name in zip(zones, rad_names):
+        table = np.array(rows)
+        if table.shape[0] != w_raw.size or not np.allclose(table[:, 0], w_raw, rtol=1e-9, atol=0):
+            raise ValueError(f"{source}: zone of DOF {name} has other frequencies than the first zone")
+        j = dofs.index(name)
+        a[:, :, j] = table[:, 1::2]
+        b[:, :, j] = table[:, 2::2]
+    omega = _nemoh_frequency_to_omega(variables, w_raw, source)
+    return _assemble(source, omega, a, b, a_inf=None, a_zero=None, dofs=dofs, rho=rho, g=g,
+                     water_depth=water_depth, reference_point=reference_point,
+                     estimate_inf=estimate_inf, symmetry_rtol=symmetry_rtol)

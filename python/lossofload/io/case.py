@@ -1,0 +1,272 @@
+"""Case files: a whole loss-of-load simulation described in TOML.
+
+Every key is checked; an unknown key is refused with the list of known ones. Paths
+are relative to the case file. Units SI, angles in radians unless the key ends in
+``_deg``. Frames: docs/conventions.md. Example (the dissertation's test case with
+linear hydrostatics)::
+
+    [ship]
+    mass = 2.21e7                      # kg, without the load
+    inertia = [3.4e9, 3.3e10, 3.3e10]  # kg m^2, diagonal (or a 3x3 list); or radii_of_gyration = [..]
+    # cog = [x, y, z]                  # hull coordinates; needed with a hull, table or BEM data
+
+    [load]
+    mass = 1.2e6
+    radii_of_gyration = [1.50, 4.05, 4.24]
+    eyes = [[6.32, 0.0, 2.92], [-6.32, 0.0, 2.92]]   # load axes from its COG: first to fail, remaining
+
+    [cranes]
+    tips = [[-3.34, 32.92, 41.58], [-15.98, 32.92, 41.58]]  # ship axes from the ship COG, same order
+    hook_length = 14.89
+
+    [hydrostatics]
+    kind = "linear"                    # "linear" | "table" (file = "table.nc") | "hull" (file = "hull.stl")
+    stiffness = [3.3e7, 1.03e9, 4.6e10]
+    buoyancy = 2.286e8
+    # z_ref, roll_ref, pitch_ref (linear); heel_nodes, z = [lo, hi, n], trim = [lo, hi, n] (hull)
+
+    # [radiation]                      # optional: BEM data -> fitted state-space (or "convolution")
+    # file = "bem.nc"; order = 14; kind = "state-space"; memory = 30.0
+
+    # [damping]                        # optional viscous roll damping (eq. 2.115)
+    # linear = 1e8; quadratic = 0.0
+
+    # [study]                          # for lossofload sweep / map / compare / gm-threshold / monte-carlo
+    # delay_range = [0.0, 30.0, 0.5]   # start, stop (inclusive), step [s]; or delays = [..]
+    # hook_lengths = [5, 10, 15]; yaws_deg = [0, 45, 90]          (map: the grid;
+    #                                      compare: pairs, configuration i = (hook_lengths[i], yaws_deg[i]))
+    # kgs = [10.0, 11.0, 12.0]; tolerance = 0.01                 (gm-threshold; ship cog needed)
+    # distribution = "uniform"; distribution_args = [0, 10]; n = 1000; seed = 1   (monte-carlo)
+    # early_stop = true; capsize_angle_deg = 90
+
+    [run]
+    delay = 6.6                        # s; omit for "never"
+    duration = 60.0
+    dt = 0.01
+    gravity = 9.81
+
+    [output]
+    file = "result.nc"                 # plot = "figure.png" (needs matplotlib)
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib  # type: ignore[no-redef]
+
+from ..model.bodies import RigidBody
+from ..model.lift import TandemLift
+from ..model.linear import LinearHydrostatics
+
+_SCHEMA: dict[str, dict[str, str]] = {
+    "ship": {"mass": "number", "inertia": "vector3|matrix3", "radii_of_gyration": "vector3", "cog": "vector3"},
+    "load": {"mass": "number", "inertia": "vector3|matrix3", "radii_of_gyration": "vector3", "eyes": "matrix2x3"},
+    "cranes": {"tips": "matrix2x3", "hook_length": "number"},
+    "hydrostatics": {"kind": "string", "stiffness": "vector3|matrix3", "buoyancy": "number", "z_ref": "number",
+                     "roll_ref": "number", "pitch_ref": "number", "file": "string", "heel_nodes": "integer",
+                     "z": "range", "trim": "range", "rho": "number"},
+    "radiation": {"file": "string", "order": "integer", "kind": "string", "memory": "number"},
+    "damping": {"linear": "number", "quadratic": "number"},
+    "run": {"delay": "number", "duration": "number", "dt": "number", "gravity": "number"},
+    "output": {"file": "string", "plot": "string"},
+    "study": {"delays": "list", "delay_range": "range", "hook_lengths": "list", "yaws_deg": "list",
+              "kgs": "list", "distribution": "string", "distribution_args": "list", "n": "integer",
+              "seed": "integer", "early_stop": "boolean", "capsize_angle_deg": "number", "tolerance": "number"},
+}
+_REQUIRED = {"ship": ["mass"], "load": ["mass", "eyes"], "cranes": ["tips", "hook_length"],
+             "hydrostatics": ["kind"], "run": ["duration", "dt"]}
+
+
+class CaseError(ValueError):
+    """A case file that cannot be run: the message names the key."""
+
+
+def _check(table: dict[str, Any], where: str, known: dict[str, str]) -> None:
+    for key in table:
+        if key not in known:
+            raise CaseError(f"{where}: unknown key {key!r}; known keys: {', '.join(sorted(known))}")
+
+
+def _get(section: dict, name: str, key: str, kind: str, default=None, required=False):
+    if key not in section:
+        if required:
+            raise CaseError(f"[{name}] {key} is required")
+        return default
+    v = section[key]
+    try:
+        if kind == "number":
+            if isinstance(v, bool) or not isinstance(v, (int, float)):
+                raise TypeError
+            return float(v)
+        if kind == "integer":
+            if isinstance(v, bool) or not isinstance(v, int):
+                raise TypeError
+            return int(v)
+        if kind == "string":
+            if not isinstance(v, str):
+                raise TypeError
+            return v
+        if kind == "boolean":
+            if not isinstance(v, bool):
+                raise TypeError
+            return v
+        if kind == "list":
+            a = np.array(v, dtype=float)
+            if a.ndim != 1 or a.size == 0:
+                raise TypeError
+            return a
+        a = np.array(v, dtype=float)
+        ok = {"vector3": a.shape == (3,), "matrix2x3": a.shape == (2, 3), "range": a.shape == (3,),
+              "vector3|matrix3": a.shape in ((3,), (3, 3))}[kind]
+        if not ok:
+            raise TypeError
+        return np.diag(a) if kind == "vector3|matrix3" and a.shape == (3,) else a
+    except (TypeError, ValueError):
+        raise CaseError(f"[{name}] {key} must be {kind.replace('|', ' or ')}, got {v!r}") from None
+
+
+def _body(section: dict, name: str) -> RigidBody:
+    mass = _get(section, name, "mass", "number", required=True)
+    inertia = _get(section, name, "inertia", "vector3|matrix3")
+    radii = _get(section, name, "radii_of_gyration", "vector3")
+    if (inertia is None) == (radii is None):
+        raise CaseError(f"[{name}] give exactly one of inertia and radii_of_gyration")
+    if radii is not None:
+        inertia = mass * np.diag(radii) ** 2
+    try:
+        return RigidBody(mass, inertia, cog=_get(section, name, "cog", "vector3"))
+    except ValueError as exc:
+        raise CaseError(f"[{name}] {exc}") from None
+
+
+def load_case(path: str | Path) -> tuple[TandemLift, dict[str, Any], Path | None]:
+    """Reads a case file: returns (lift, simulate keyword arguments, output path or None)."""
+    lift, kwargs, outputs, _ = read_case(path)
+    return lift, kwargs, outputs.get("file")
+
+
+def study_options(case: dict) -> dict[str, Any]:
+    """The [study] section, checked, with delays expanded."""
+    st = case.get("study", {})
+    out: dict[str, Any] = {}
+    if "delays" in st and "delay_range" in st:
+        raise CaseError("[study] give delays or delay_range, not both")
+    if "delay_range" in st:
+        a, b, step = _get(st, "study", "delay_range", "range")
+        if not step > 0 or b < a:
+            raise CaseError("[study] delay_range must be [start, stop >= start, step > 0]")
+        out["delays"] = a + step * np.arange(int(np.floor((b - a) / step + 1e-9)) + 1)
+    elif "delays" in st:
+        out["delays"] = _get(st, "study", "delays", "list")
+    for key in ("hook_lengths", "kgs", "distribution_args"):
+        if key in st:
+            out[key] = _get(st, "study", key, "list")
+    if "yaws_deg" in st:
+        out["yaws"] = np.radians(_get(st, "study", "yaws_deg", "list"))
+    for key, kind in (("distribution", "string"), ("n", "integer"), ("seed", "integer"),
+                      ("early_stop", "boolean"), ("tolerance", "number")):
+        if key in st:
+            out[key] = _get(st, "study", key, kind)
+    if "capsize_angle_deg" in st:
+        out["capsize_angle"] = np.radians(_get(st, "study", "capsize_angle_deg", "number"))
+    return out
+
+
+def read_case(path: str | Path):
+    """Reads a case file: (lift, simulate keyword arguments, {"file", "plot"} output
+    paths, the [study] options)."""
+    path = Path(path)
+    try:
+        case = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise CaseError(f"case file {path} not found") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(f"{path}: not valid TOML: {exc}") from None
+    _check(case, str(path), {k: "table" for k in _SCHEMA})
+    for name, section in case.items():
+        if not isinstance(section, dict):
+            raise CaseError(f"{path}: {name} must be a table ([{name}])")
+        _check(section, f"[{name}]", _SCHEMA[name])
+    for name, keys in _REQUIRED.items():
+        if name not in case:
+            raise CaseError(f"{path}: section [{name}] is required")
+        for key in keys:
+            _get(case[name], name, key, _SCHEMA[name][key], required=True)
+    base = path.parent
+    run = case["run"]
+    gravity = _get(run, "run", "gravity", "number", 9.81)
+    ship = _body(case["ship"], "ship")
+    load = _body(case["load"], "load")
+    h = case["hydrostatics"]
+    kind = _get(h, "hydrostatics", "kind", "string")
+    if kind == "linear":
+        for key in ("stiffness", "buoyancy"):
+            _get(h, "hydrostatics", key, _SCHEMA["hydrostatics"][key], required=True)
+        hydro = LinearHydrostatics(_get(h, "hydrostatics", "stiffness", "vector3|matrix3"),
+                                   _get(h, "hydrostatics", "buoyancy", "number"),
+                                   _get(h, "hydrostatics", "z_ref", "number", 0.0),
+                                   _get(h, "hydrostatics", "roll_ref", "number", 0.0),
+                                   _get(h, "hydrostatics", "pitch_ref", "number", 0.0))
+    elif kind in ("table", "hull"):
+        from ..hydrostatics.hull import Hull
+        from ..hydrostatics.table import HydrostaticTable
+
+        file = base / _get(h, "hydrostatics", "file", "string", required=True)
+        if kind == "table":
+            hydro = HydrostaticTable.load(file)
+        else:
+            z = _get(h, "hydrostatics", "z", "range")
+            trim = _get(h, "hydrostatics", "trim", "range")
+            kw = {"n_heel": _get(h, "hydrostatics", "heel_nodes", "integer", 72)}
+            if z is not None:
+                kw["z"] = (z[0], z[1], int(z[2]))
+            if trim is not None:
+                kw["trim"] = (trim[0], trim[1], int(trim[2]))
+            if "rho" in h:
+                kw["rho"] = _get(h, "hydrostatics", "rho", "number")
+            hydro = HydrostaticTable.from_hull(Hull.from_file(file), g=gravity, **kw)
+    else:
+        raise CaseError(f"[hydrostatics] kind must be 'linear', 'table' or 'hull', got {kind!r}")
+    radiation = None
+    if "radiation" in case:
+        r = case["radiation"]
+        from .bem import read_capytaine
+
+        hydro_data = read_capytaine(base / _get(r, "radiation", "file", "string", required=True))
+        rkind = _get(r, "radiation", "kind", "string", "state-space")
+        if rkind == "state-space":
+            from ..radiation.fit import fit_radiation
+
+            radiation = fit_radiation(hydro_data, order=_get(r, "radiation", "order", "integer", 14))
+        elif rkind == "convolution":
+            from ..radiation.convolution import ConvolutionRadiation
+
+            radiation = ConvolutionRadiation.from_hydro(hydro_data, dt=_get(run, "run", "dt", "number"),
+                                                        memory=_get(r, "radiation", "memory", "number", 30.0))
+        else:
+            raise CaseError(f"[radiation] kind must be 'state-space' or 'convolution', got {rkind!r}")
+    damping = None
+    if "damping" in case:
+        from ..model.damping import RollDamping
+
+        d = case["damping"]
+        damping = RollDamping(_get(d, "damping", "linear", "number", 0.0), _get(d, "damping", "quadratic", "number", 0.0))
+    cranes = case["cranes"]
+    try:
+        lift = TandemLift(ship, load, _get(cranes, "cranes", "tips", "matrix2x3"),
+                          _get(case["load"], "load", "eyes", "matrix2x3"),
+                          _get(cranes, "cranes", "hook_length", "number"), hydrostatics=hydro, gravity=gravity,
+                          radiation=radiation, damping=damping)
+    except ValueError as exc:
+        raise CaseError(f"{path}: {exc}") from None
+    kwargs = {"delay": _get(run, "run", "delay", "number"), "duration": _get(run, "run", "duration", "number"),
+              "dt": _get(run, "run", "dt", "number")}
+    out = case.get("output", {})
+    outputs = {k: base / _get(out, "output", k, "string") for k in ("file", "plot") if k in out}
+    return lift, kwargs, outputs, study_options(case)

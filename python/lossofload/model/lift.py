@@ -1,0 +1,224 @@
+"""The tandem lift: ship, load, the two crane ropes and the ship's applied forces.
+
+Conventions (frames, DOF order, which rope fails first): docs/conventions.md.
+"""
+from __future__ import annotations
+
+from functools import cached_property
+
+import numpy as np
+
+from .. import _core
+from .._validate import finite_array, finite_scalar
+from .bodies import RigidBody
+from .linear import LinearHydrostatics
+from .state import SeedState, State
+
+
+def load_cog_plan(crane_tips, eyes) -> np.ndarray:
+    """Plan position (x, y) of the load COG, in the crane tips' frame, when the load hangs
+    level on both vertical ropes (tips at one height, eyes at one height): the eye line
+    lies along the tip line, so the load's yaw turns the eye offsets onto it."""
+    tips, eyes = np.asarray(crane_tips, float), np.asarray(eyes, float)
+    dt, de = tips[1, :2] - tips[0, :2], eyes[1, :2] - eyes[0, :2]
+    psi = np.arctan2(dt[1], dt[0]) - np.arctan2(de[1], de[0])
+    c, s = np.cos(psi), np.sin(psi)
+    return tips[0, :2] - np.array([[c, -s], [s, c]]) @ eyes[0, :2]
+
+
+def _hydrostatics_model(hydrostatics, ship: RigidBody, gravity: float):
+    """The lol-core force model of a hydrostatics object."""
+    from ..hydrostatics.table import HydrostaticTable
+
+    if isinstance(hydrostatics, LinearHydrostatics):
+        return hydrostatics._core
+    if isinstance(hydrostatics, HydrostaticTable):
+        if ship.cog is None:
+            raise ValueError("ship.cog is needed with a HydrostaticTable: give the ship's COG in hull coordinates")
+        if abs(hydrostatics.g - gravity) > 1e-12 * gravity:
+            raise ValueError(f"gravity = {gravity} m/s^2 differs from the hydrostatic table's g = {hydrostatics.g}")
+        t = hydrostatics
+        return _core.HydrostaticTable(float(t.z[0]), float(t.z[1] - t.z[0]), len(t.z), len(t.heel),
+                                      float(t.trim[0]), float(t.trim[1] - t.trim[0]), len(t.trim),
+                                      np.ascontiguousarray(t.hermite, dtype=float).ravel(),
+                                      None if t.potential_hermite is None
+                                      else np.ascontiguousarray(t.potential_hermite, dtype=float).ravel(),
+                                      np.asarray(t.reference_point, float) - ship.cog)
+    raise ValueError("hydrostatics must be a HydrostaticTable, a LinearHydrostatics or None, "
+                     f"got {type(hydrostatics).__name__}")
+
+
+_DOF_INDEX = {"surge": 0, "sway": 1, "heave": 2, "roll": 3, "pitch": 4, "yaw": 5}
+
+
+def _radiation_model(model, ship: RigidBody):
+    """The lol-core force model of a fitted :class:`~lossofload.radiation.RadiationModel`
+    (A_inf joins the ship's inertia, the state-space gives the memory force) or of a
+    :class:`~lossofload.radiation.ConvolutionRadiation` (the baseline)."""
+    from ..radiation.convolution import ConvolutionRadiation
+    from ..radiation.model import RadiationModel
+
+    if not isinstance(model, (RadiationModel, ConvolutionRadiation)):
+        raise ValueError("radiation must be a RadiationModel (lol.fit_radiation), a ConvolutionRadiation or None, "
+                         f"got {type(model).__name__}")
+    try:
+        index = [_DOF_INDEX[str(d).lower()] for d in model.dofs]
+    except KeyError as exc:
+        raise ValueError(f"radiation model DOF {exc.args[0]!r} is not one of {list(_DOF_INDEX)}") from None
+    if ship.cog is None:
+        raise ValueError("ship.cog is needed with a radiation model: give the ship's COG in the coordinates "
+                         "of the hydrodynamic data's reference point")
+    a6 = np.zeros((6, 6))
+    a6[np.ix_(index, index)] = model.added_mass_inf
+    arm = np.asarray(model.reference_point, float) - ship.cog
+    if isinstance(model, ConvolutionRadiation):
+        k6 = np.zeros((model.kernel.shape[0], 6, 6))
+        k6[np.ix_(np.arange(k6.shape[0]), index, index)] = model.kernel
+        return _core.ConvolutionRadiation(k6.ravel(), model.dt, a6, arm)
+    arrays = model.state_arrays()
+    return _core.StateSpaceRadiation([index[i] for i in arrays["influenced"]], [index[j] for j in arrays["radiating"]],
+                                     [(p.real, p.imag) for p in arrays["pole"]],
+                                     [(c.real, c.imag) for c in arrays["residue"]],
+                                     [float(w) for w in arrays["weight"]], a6, arm)
+
+
+class TandemLift:
+    """Ship and load in a tandem lift, ready to simulate the loss of load.
+
+    Parameters
+    ----------
+    ship, load : RigidBody
+        The ship without the load (with cranes and ballast), and the load.
+    crane_tips : (2, 3) array
+        Crane tips in ship axes from the ship COG [m]: ``[first to fail, remaining]``.
+    eyes : (2, 3) array
+        Lifting eyes in load axes from the load COG [m], same order.
+    hook_length : float
+        Suspended length from crane tip to hook [m], the same for both ropes.
+    hydrostatics : HydrostaticTable, LinearHydrostatics or None
+        The ship's hydrostatic model: a :class:`~lossofload.HydrostaticTable` of its hull
+        (non-linear, any heel; needs ``ship.cog`` in hull coordinates), or
+        :class:`LinearHydrostatics` (the comparison model that cannot capsize).
+        ``None`` (no water) needs an explicit start state.
+    gravity : float
+        [m/s^2].
+    radiation : RadiationModel or None
+        Radiation forces of the ship (``lol.fit_radiation``): its A_inf joins the
+        ship's inertia and its state-space gives the memory force (Cummins, eq. 2.76).
+        Needs ``ship.cog`` in the coordinates of the data's reference point.
+    damping : RollDamping or None
+        Viscous roll damping (eq. 2.115).
+
+    The static start (both ropes vertical, at rest, ship in equilibrium) is derived
+    from these inputs; the ropes must be able to hang vertically, i.e. the crane tips
+    must be as far apart as the eyes.
+    """
+
+    def __init__(self, ship: RigidBody, load: RigidBody, crane_tips, eyes, hook_length: float,
+                 hydrostatics: LinearHydrostatics | None = None, gravity: float = 9.81, radiation=None,
+                 damping=None) -> None:
+        if not isinstance(ship, RigidBody):
+            raise ValueError(f"ship must be a RigidBody, got {type(ship).__name__}")
+        if not isinstance(load, RigidBody):
+            raise ValueError(f"load must be a RigidBody, got {type(load).__name__}")
+        self.ship = ship
+        self.load = load
+        self.crane_tips = finite_array("crane_tips", crane_tips, (2, 3))
+        self.eyes = finite_array("eyes", eyes, (2, 3))
+        self.hook_length = finite_scalar("hook_length", hook_length, positive=True)
+        self.gravity = finite_scalar("gravity", gravity, nonnegative=True)
+        self.hydrostatics = hydrostatics
+        forces = [] if hydrostatics is None else [_hydrostatics_model(hydrostatics, ship, self.gravity)]
+        # force models whose last state accumulates their work on the ship: result name
+        working = []
+        self.radiation = radiation
+        if radiation is not None:
+            working.append((len(forces), "radiation_work"))
+            forces.append(_radiation_model(radiation, ship))
+        from .damping import RollDamping
+
+        if damping is not None and not isinstance(damping, RollDamping):
+            raise ValueError(f"damping must be a RollDamping or None, got {type(damping).__name__}")
+        self.damping = damping
+        if damping is not None:
+            working.append((len(forces), "viscous_work"))
+            forces.append(damping._core)
+        self._system = _core.System(ship.mass, ship.inertia, load.mass, load.inertia, self.crane_tips,
+                                    self.eyes, self.hook_length, self.gravity, forces)
+        self._system.check_tandem_geometry()
+        # the records carry the forces' work accumulators in force order
+        self._work_names = [name for _, name in sorted(working)]
+
+    def _arguments(self) -> dict:
+        return dict(ship=self.ship, load=self.load, crane_tips=self.crane_tips, eyes=self.eyes,
+                    hook_length=self.hook_length, hydrostatics=self.hydrostatics, gravity=self.gravity,
+                    radiation=self.radiation, damping=self.damping)
+
+    def __reduce__(self):
+        # rebuilt from its arguments: the lol-core system is made again (pickling for Dask)
+        return (_rebuild_lift, (self._arguments(),))
+
+    def replace(self, **changes) -> "TandemLift":
+        """A new TandemLift with some constructor arguments changed (``crane_tips``,
+        ``hook_length``, ``hydrostatics``, ``damping``, ...)."""
+        args = self._arguments()
+        unknown = set(changes) - set(args)
+        if unknown:
+            raise ValueError(f"unknown TandemLift arguments {sorted(unknown)}; known: {sorted(args)}")
+        args.update(changes)
+        return TandemLift(**args)
+
+    @cached_property
+    def _static(self) -> tuple[np.ndarray, tuple[float, float]]:
+        if self.hydrostatics is None:
+            raise ValueError("hydrostatics is None: there is no static start without water; pass initial=")
+        return self._system.static_state("both", self._newton_start())
+
+    def static_state(self, support: str = "both") -> State:
+        """The ship and load at rest in static equilibrium, as a coupled state at t = 0.
+
+        ``support="both"``: the tandem lift just before the first failure (both ropes
+        vertical): the start of every simulation without ``initial``.
+        ``support="remaining"``: the load hanging plumb below the remaining eye, with
+        the ship in equilibrium under it: a state of rest of the coupled phase.
+        """
+        if support == "both":
+            x, _ = self._static
+        else:
+            if self.hydrostatics is None:
+                raise ValueError("hydrostatics is None: there is no static state without water")
+            x, _ = self._system.static_state(support, self._newton_start())
+        return State("coupled", x, 0.0, self._system.initial_extra("coupled", x, 0.0))
+
+    def _newton_start(self) -> tuple[float, float, float]:
+        """A start for the static Newton solve: the level floating heave of ship and load."""
+        from scipy.optimize import brentq
+
+        from ..hydrostatics.table import HydrostaticTable
+
+        h = self.hydrostatics
+        if isinstance(h, HydrostaticTable):
+            weight = (self.ship.mass + self.load.mass) * self.gravity
+            f = lambda z: h.evaluate(z, 0.0, 0.0)[0] - weight  # noqa: E731
+            if f(h.z[0]) * f(h.z[-1]) < 0:
+                z_ref = brentq(f, h.z[0], h.z[-1], xtol=1e-9)
+                return (float(z_ref - (h.reference_point[2] - self.ship.cog[2])), 0.0, 0.0)
+        return (0.0, 0.0, 0.0)
+
+    @property
+    def static_rope_tensions(self) -> np.ndarray:
+        """Tensions in [first, remaining] rope in the static start [N]."""
+        return np.array(self._static[1])
+
+    def seed(self, seed: SeedState) -> State:
+        """The exact state of a :class:`SeedState`."""
+        x = self._system.seed_state(seed.y, seed.ydot)
+        return State("coupled", x, seed.time, self._system.initial_extra("coupled", x, seed.time))
+
+    def __repr__(self) -> str:
+        return (f"TandemLift(ship mass {self.ship.mass:g} kg, load mass {self.load.mass:g} kg, "
+                f"hook_length {self.hook_length} m, hydrostatics {self.hydrostatics!r})")
+
+
+def _rebuild_lift(arguments: dict) -> TandemLift:
+    return TandemLift(**arguments)

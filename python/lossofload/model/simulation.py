@@ -1,0 +1,183 @@
+"""Run the loss of load: the first rope fails at t = 0, the second at t = delay.
+
+Python prepares the start state and hands it to lol-core, which runs the whole time
+loop (RK4, both phases) without Python; results come back as ``xarray.Dataset``.
+"""
+from __future__ import annotations
+
+import warnings
+from typing import Sequence
+
+import numpy as np
+import xarray as xr
+
+from .. import _core
+from .._validate import finite_scalar
+from .state import COORDINATES, SeedState, State
+from .lift import TandemLift
+
+SimulationError = _core.SimulationError
+
+_CHANNELS = _core.channels()
+
+_DIMS = {
+    "ship_position": ("axis", "m", "ship COG in E"),
+    "ship_quaternion": ("quaternion_component", "1", "unit quaternion [w, x, y, z] of R_ES"),
+    "ship_attitude": ("angle", "rad", "Tait-Bryan angles of R_ES (DIN ISO 8855)"),
+    "ship_velocity": ("axis", "m/s", "velocity of the ship COG, E axes"),
+    "ship_angular_velocity": ("axis", "rad/s", "angular velocity of the ship, ship axes (S_omega_ES)"),
+    "load_position": ("axis", "m", "load COG in E"),
+    "load_quaternion": ("quaternion_component", "1", "unit quaternion [w, x, y, z] of R_EL"),
+    "load_attitude": ("angle", "rad", "Tait-Bryan angles of R_EL (DIN ISO 8855)"),
+    "load_velocity": ("axis", "m/s", "velocity of the load COG, E axes"),
+    "load_angular_velocity": ("axis", "rad/s", "angular velocity of the load, load axes (L_omega_EL)"),
+    "rope_angles": ("rope_angle", "rad", "alpha, beta of R_SR = Ry(beta) Rx(alpha) (eq. 2.9); NaN after the second failure"),
+    "rope_angle_rates": ("rope_angle", "rad/s", "time derivatives of alpha, beta; NaN after the second failure"),
+    "generalized_coordinates": ("coordinate", "m or rad",
+                                "the dissertation's 11 coordinates (eq. 2.16); rope and relative load angles NaN after the second failure"),
+    "generalized_coordinate_rates": ("coordinate", "m/s or rad/s",
+                                     "their time derivatives; singular where a Tait-Bryan middle angle is +-90 deg"),
+}
+_COORDS = {
+    "axis": ["x", "y", "z"],
+    "angle": ["roll", "pitch", "yaw"],
+    "quaternion_component": ["w", "x", "y", "z"],
+    "rope_angle": ["alpha", "beta"],
+    "coordinate": list(COORDINATES),
+}
+_ENERGIES = ("kinetic_energy_ship", "potential_energy_ship", "kinetic_energy_load", "potential_energy_load")
+
+
+def _split(records: np.ndarray, n_works: int = 0) -> dict[str, np.ndarray]:
+    out, i = {}, 0
+    for name, width in _CHANNELS:
+        out[name] = records[..., i:i + width]
+        i += width
+    out["works"] = records[..., i:i + n_works]
+    out["force_model_states"] = records[..., i + n_works:]
+    return out
+
+
+def _dataset(records: np.ndarray, lift: TandemLift, lead_dims: tuple[str, ...] = ()) -> xr.Dataset:
+    ch = _split(records, len(lift._work_names))
+    time = ch["time"][(0,) * len(lead_dims) + (slice(None), 0)] if lead_dims else ch["time"][:, 0]
+    dims = lead_dims + ("time",)
+    data = {}
+    for name, (dim, units, description) in _DIMS.items():
+        data[name] = xr.Variable(dims + (dim,), ch[name], {"units": units, "description": description})
+    data["rope_tension"] = xr.Variable(dims, ch["rope_tension"][..., 0], {
+        "units": "N", "description": "tension in the remaining rope from the load's Newton equation; "
+                                     "0 after the second failure; negative means the rigid rod pushes (model invalid)"})
+    data["phase"] = xr.Variable(dims, ch["phase"][..., 0].astype(np.int32), {
+        "units": "1", "flag_values": np.array([0, 1], dtype=np.int32),
+        "flag_meanings": "coupled free", "description": "0: load on the remaining rope, 1: after the second failure"})
+    for k, name in enumerate(_ENERGIES):
+        data[name] = xr.Variable(dims, ch["energy"][..., k], {"units": "J"})
+    data["kinetic_energy_ship"].attrs["description"] = "translational and rotational kinetic energy of the ship"
+    data["potential_energy_ship"].attrs["description"] = "ship gravity (datum z = 0) plus hydrostatic potential"
+    data["kinetic_energy_load"].attrs["description"] = "kinetic energy of the load"
+    data["potential_energy_load"].attrs["description"] = "load gravity (datum z = 0)"
+    data["total_energy"] = xr.Variable(dims, ch["energy"].sum(axis=-1), {
+        "units": "J", "description": "sum of the four energies: constant for conservative applied forces"})
+    if ch["force_model_states"].shape[-1]:
+        data["force_model_states"] = xr.Variable(dims + ("force_state",), ch["force_model_states"], {
+            "units": "mixed", "description": "internal states of the ship's force models (radiation), for resuming"})
+    works = {"radiation_work": "the radiation memory force", "viscous_work": "the viscous roll damping"}
+    for index, name in enumerate(lift._work_names):
+        data[name] = xr.Variable(dims, ch["works"][..., index], {
+            "units": "J", "description": f"work done on the ship by {works[name]} since the start (negative: "
+                                         "energy taken out)"})
+    budget = ch["energy"].sum(axis=-1) - sum(data[n].values for n in lift._work_names)
+    data["energy_budget"] = xr.Variable(dims, budget, {
+        "units": "J", "description": "total_energy minus the work of the non-conservative ship forces: constant "
+                                     "up to the integration error (the energy audit, Fig. 4.6)"})
+    coords = dict(_COORDS)
+    coords["time"] = xr.Variable("time", time, {"units": "s", "description": "time since the first rope failure"})
+    return xr.Dataset(data, coords=coords)
+
+
+def _start(lift: TandemLift, initial) -> State:
+    if initial is None:
+        return lift.static_state("both")
+    if isinstance(initial, SeedState):
+        return lift.seed(initial)
+    if isinstance(initial, State):
+        return initial
+    raise ValueError(f"initial must be None, a SeedState or a State, got {type(initial).__name__}")
+
+
+def _check_run(lift, delay, duration, dt, output_every):
+    if not isinstance(lift, TandemLift):
+        raise ValueError(f"lift must be a TandemLift, got {type(lift).__name__}")
+    dt = finite_scalar("dt", dt, positive=True)
+    duration = finite_scalar("duration", duration, nonnegative=True)
+    if delay is not None:
+        delay = finite_scalar("delay", delay, nonnegative=True)
+    if int(output_every) != output_every or output_every < 1:
+        raise ValueError(f"output_every must be a positive integer, got {output_every}")
+    return delay, duration, dt, int(output_every)
+
+
+def _finish(ds: xr.Dataset, lift, delay, dt, at_failure) -> xr.Dataset:
+    ds.attrs.update({
+        "delay": np.nan if delay is None else delay,
+        "dt": dt,
+        "hook_length": lift.hook_length,
+        "gravity": lift.gravity,
+        "hydrostatics": repr(lift.hydrostatics),
+        "conventions": "docs/conventions.md",
+    })
+    if at_failure is not None:
+        ch = _split(at_failure[None, :])
+        ds.attrs["roll_at_delay"] = float(ch["ship_attitude"][0, 0])
+        ds.attrs["rope_tension_at_delay"] = float(ch["rope_tension"][0, 0])
+    tension = ds["rope_tension"].where(ds["phase"] == 0)
+    min_tension = float(tension.min()) if bool((ds["phase"] == 0).any()) else np.nan
+    ds.attrs["min_rope_tension"] = min_tension
+    ds.attrs["rope_slack"] = int(min_tension < 0)
+    return ds
+
+
+def simulate(lift: TandemLift, delay: float | None, duration: float, dt: float, initial=None,
+             output_every: int = 1, save_states: bool = False) -> xr.Dataset:
+    """Simulate the loss of the tandem load.
+
+    The first rope fails at t = 0; the second at ``delay`` [s] (``0``: both at once,
+    ``None``: never). The start is the static tandem lift unless ``initial`` is a
+    :class:`SeedState` or a :class:`State` (e.g. from :meth:`State.from_result`).
+    ``duration`` must be a whole number of steps ``dt``. Returns an
+    ``xarray.Dataset`` on dimension ``time`` (every ``output_every``-th step).
+    ``save_states`` also keeps the force models' internal states (radiation) at every
+    output time, which :meth:`State.from_result` needs to resume a run that has them.
+    """
+    delay, duration, dt, output_every = _check_run(lift, delay, duration, dt, output_every)
+    start = _start(lift, initial)
+    records, at_failure, _final = lift._system.run(start.phase, start.vector, start.extra, start.time, delay,
+                                                   duration, dt, output_every, bool(save_states))
+    ds = _finish(_dataset(records, lift), lift, delay, dt, at_failure)
+    if ds.attrs["rope_slack"]:
+        warnings.warn(f"the rope tension fell to {ds.attrs['min_rope_tension']:.4g} N: the rope would go slack, "
+                      "which the rigid-rope model cannot represent; results after that are outside its validity",
+                      RuntimeWarning, stacklevel=2)
+    return ds
+
+
+def simulate_many(lift: TandemLift, delays: Sequence[float], duration: float, dt: float, initial=None,
+                  output_every: int = 1) -> xr.Dataset:
+    """Many runs that differ in the delay, in one call: lol-core runs them in parallel
+    threads without Python in the loop. Returns a Dataset on ``(delay, time)``; each
+    run is the same as ``simulate`` with that delay."""
+    delays = [finite_scalar("delays", d, nonnegative=True) for d in delays]
+    if not delays:
+        raise ValueError("delays is empty")
+    _, duration, dt, output_every = _check_run(lift, None, duration, dt, output_every)
+    start = _start(lift, initial)
+    outs = lift._system.run_many(start.phase, start.vector, start.extra, start.time, delays, duration, dt,
+                                 output_every)
+    ds = _dataset(np.stack([o[0] for o in outs]), lift, ("delay",))
+    ds = ds.assign_coords(delay=xr.Variable("delay", np.array(delays), {"units": "s"}))
+    roll = [float(_split(o[1][None, :])["ship_attitude"][0, 0]) if o[1] is not None else np.nan for o in outs]
+    ds["roll_at_delay"] = xr.Variable("delay", np.array(roll), {"units": "rad", "description": "roll at the second failure"})
+    ds.attrs.update({"dt": dt, "hook_length": lift.hook_length, "gravity": lift.gravity,
+                     "conventions": "docs/conventions.md"})
+    return ds

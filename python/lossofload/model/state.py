@@ -1,0 +1,78 @@
+"""Simulation states: the dissertation's coordinates (`SeedState`) and lol-core's exact
+state (`State`). Conventions: docs/conventions.md.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .._validate import finite_array, finite_scalar
+
+#: The dissertation's 11 generalized coordinates of the coupled phase (eqs. 2.2-2.16).
+COORDINATES = ("x", "y", "z", "roll", "pitch", "yaw", "alpha", "beta", "gamma", "delta", "eps")
+
+
+@dataclass(frozen=True)
+class SeedState:
+    """A coupled start state in the dissertation's coordinates
+    ``y = [x, y, z, roll, pitch, yaw, alpha, beta, gamma, delta, eps]`` [m, rad] and
+    their time derivatives ``ydot`` [m/s, rad/s], at ``time`` [s] (0: the first
+    failure). ``alpha, beta`` are the rope angles relative to the ship (eq. 2.9),
+    ``gamma, delta, eps`` the load's Tait-Bryan angles relative to the rope (eq. 2.14).
+    """
+
+    y: np.ndarray
+    ydot: np.ndarray
+    time: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "y", finite_array("SeedState y", self.y, (11,)))
+        object.__setattr__(self, "ydot", finite_array("SeedState ydot", self.ydot, (11,)))
+        object.__setattr__(self, "time", finite_scalar("SeedState time", self.time))
+
+
+@dataclass(frozen=True)
+class State:
+    """An exact simulation state, to resume or branch a run.
+
+    ``phase`` is ``"coupled"`` (load on the remaining rope) or ``"free"`` (after the
+    second failure); ``vector`` is lol-core's state in the layout of
+    docs/conventions.md ("State and generalized speeds"); ``extra`` holds the internal
+    states of the ship's force models. Get one from a result with
+    :meth:`State.from_result`.
+    """
+
+    phase: str
+    vector: np.ndarray
+    time: float = 0.0
+    extra: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    _COUPLED = ("ship_position", "ship_quaternion", "rope_angles", "load_quaternion", "ship_velocity",
+                "ship_angular_velocity", "rope_angle_rates", "load_angular_velocity")
+    _FREE = ("ship_position", "ship_quaternion", "load_position", "load_quaternion", "ship_velocity",
+             "ship_angular_velocity", "load_velocity", "load_angular_velocity")
+
+    def __post_init__(self) -> None:
+        if self.phase not in ("coupled", "free"):
+            raise ValueError(f"State phase must be 'coupled' or 'free', got {self.phase!r}")
+        n = 24 if self.phase == "coupled" else 26
+        object.__setattr__(self, "vector", finite_array("State vector", self.vector, (n,)))
+        extra = np.asarray(self.extra, dtype=float).ravel()
+        object.__setattr__(self, "extra", finite_array("State extra", extra, extra.shape))
+        object.__setattr__(self, "time", finite_scalar("State time", self.time))
+
+    @classmethod
+    def from_result(cls, result, time: float | None = None) -> "State":
+        """The state at an output time of a ``simulate`` result (default: the last)."""
+        if time is None:
+            row = result.isel(time=-1)
+        else:
+            row = result.sel(time=time, method="nearest")
+            if abs(float(row.time) - time) > 1e-9 * max(1.0, abs(time)):
+                raise ValueError(f"time {time} s is not an output time of this result")
+        phase = "coupled" if int(row.phase) == 0 else "free"
+        names = cls._COUPLED if phase == "coupled" else cls._FREE
+        vector = np.concatenate([np.atleast_1d(row[n].values) for n in names])
+        extra = row["force_model_states"].values if "force_model_states" in row else np.zeros(0)
+        return cls(phase, vector, float(row.time), extra)

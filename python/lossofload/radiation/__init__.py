@@ -1,0 +1,45 @@
+"""Radiation forces in the time domain: BEM data, retardation functions and their
+state-space fit.
+
+Cummins' equation (eq. 2.76) with the memory force
+
+    mu(t) = int_0^t K(tau) v(t - tau) dtau,   K(t) = (2/pi) int_0^inf B(w) cos(w t) dw  (2.78)
+
+(B_inf = 0: zero speed, potential flow), entering the equations of motion as -mu, in
+body axes about the data's reference point (docs/conventions.md).
+
+This package
+
+1. holds the frequency-domain data (`HydroData`, :mod:`.hydrodata`; the BEM file
+   readers are in :mod:`lossofload.io.bem`);
+2. computes K(t) from B(omega) (`retardation_functions`, :mod:`.retardation`, with the
+   spectrum used for it);
+3. checks A_inf against Ogilvie's relation (`check_ogilvie`) and estimates it when the
+   data lack it (`estimate_added_mass_inf`), also in :mod:`.retardation`;
+4. fits every element K_ij(t) by Prony's method (eqs. 2.89-2.92, :mod:`.prony`), flips
+   unstable poles (2.93-2.94), enforces passivity of the coupled system (2.96-2.113 and
+   the iterative policy of Section 2.5.4, :mod:`.passivity`) and checks it
+   (`fit_radiation`, :mod:`.fit`), returning a `RadiationModel` (:mod:`.model`, with
+   the state-space layout handed to the Rust core);
+5. offers the direct convolution of K(t) as a force model (`ConvolutionRadiation`,
+   :mod:`.convolution`).
+"""
+from .hydrodata import DOF_NAMES, SYMMETRY_RTOL, HydroData, HydroDataWarning
+from .retardation import (DampingSpectrum, OgilvieCheck, RadiationWarning, RetardationFunctions, check_ogilvie,
+                          damping_spectrum, estimate_added_mass_inf, ogilvie_added_mass_inf, retardation_functions)
+from .prony import flip_unstable, prony, prony_step
+from .model import ElementFit, RadiationModel, real_state_space, write_hydrodyn_ss
+from .passivity import PassivityError, enforce_passivity
+from .fit import fit_radiation
+from .convolution import ConvolutionRadiation
+
+__all__ = [
+    "DOF_NAMES", "SYMMETRY_RTOL", "HydroData", "HydroDataWarning",
+    "DampingSpectrum", "OgilvieCheck", "RadiationWarning", "RetardationFunctions", "check_ogilvie",
+    "damping_spectrum", "estimate_added_mass_inf", "ogilvie_added_mass_inf", "retardation_functions",
+    "flip_unstable", "prony", "prony_step",
+    "ElementFit", "RadiationModel", "real_state_space", "write_hydrodyn_ss",
+    "PassivityError", "enforce_passivity",
+    "fit_radiation",
+    "ConvolutionRadiation",
+]

@@ -1,0 +1,110 @@
+"""The fit of the radiation model (`fit_radiation`): Prony's method per element,
+flipped unstable poles, passivity enforced and checked (see :mod:`lossofload.radiation`).
+"""
+from __future__ import annotations
+
+import math
+from typing import Sequence
+
+import numpy as np
+
+from .hydrodata import HydroData
+from .model import ElementFit, RadiationModel
+from .passivity import enforce_passivity
+from .prony import flip_unstable, prony, prony_step
+from .retardation import RetardationFunctions, _significant, retardation_functions
+
+
+def fit_radiation(hydro: HydroData, order: int | Sequence[Sequence[int]] = 14, *,
+                  t_max: float | None = None, n_samples: int | None = None, drop_tol: float = 1e-3,
+                  n_check: int = 4000, check_range: tuple[float, float] | None = None,
+                  passivity: bool = True, max_iter: int = 40, max_damping_change: float = 0.1,
+                  zero_slope: bool = True, kernel: RetardationFunctions | None = None) -> RadiationModel:
+    """Identify a stable, passive state-space model of the radiation memory force.
+
+    Parameters
+    ----------
+    hydro : HydroData with A_inf.
+    order : Prony order per element (number of poles, a pair counting two), one int for
+        all or an (n, n) array. The seed uses 14 for all 36 elements.
+    t_max : length of the fitted kernel [s]; default that of `retardation_functions`.
+    n_samples : equally spaced kernel samples on [0, t_max] fitted by Prony; default
+        from the step of `prony_step` (denser sampling makes Prony's linear
+        prediction worse conditioned and biases the poles: on the cylinder, order 6,
+        40 samples over 5.4 s fit K to 0.6 % of its peak, 300 samples to 1.5 %).
+    drop_tol : elements with max |K_ij| below drop_tol * sqrt(max|K_ii| max|K_jj|) are
+        dropped (zero).
+    n_check, check_range : the passivity check grid, logarithmic, default from 1e-3
+        rad/s to 10 x the last BEM frequency, n_check points, plus w = 0.
+    passivity : enforce passivity (Section 2.5.4). Without it the model is returned as
+        fitted and flipped (is_passive() tells).
+    max_iter, max_damping_change : limits of the enforcement (`enforce_passivity`).
+    zero_slope : constrain every element's fit to K'(0) = 0, as the exact kernel (see
+        `prony`); False gives the plain least-squares residues of eq. (2.92).
+
+    Symmetric data give symmetric fits: K_ij is fitted for i <= j and the (j, i)
+    element copies it. Raises PassivityError if the model cannot be made passive.
+    """
+    if hydro.added_mass_inf is None:
+        raise ValueError(f"{hydro.source}: added_mass_inf is needed (read_* estimate it when missing)")
+    n = hydro.n_dofs
+    orders = np.full((n, n), int(order)) if np.isscalar(order) else np.asarray(order, dtype=int)
+    if orders.shape != (n, n):
+        raise ValueError(f"order must be an int or an ({n}, {n}) array, got shape {orders.shape}")
+    if kernel is None:
+        kernel = retardation_functions(hydro, t_max=t_max, drop_tol=drop_tol)
+    if n_samples is None:
+        dt_fit = prony_step(hydro)
+        n_samples = int(math.ceil(kernel.time[-1] / dt_fit)) + 1
+    n_samples = max(int(n_samples), 2 * int(np.max(orders)) + 2)
+    t_fit = np.linspace(0.0, kernel.time[-1], n_samples)
+    dt_fit = float(t_fit[1] - t_fit[0])
+    k_fit = kernel.at(t_fit)
+    peak = np.max(np.abs(k_fit), axis=0)
+    keep = _significant(np.diagonal(peak), peak, drop_tol)
+    lo, hi = check_range if check_range is not None else (1e-3, 10.0 * float(hydro.omega[-1]))
+    omega_check = np.concatenate([[0.0], np.geomspace(lo, hi, n_check)])
+    b_diag = np.max(np.abs(np.diagonal(hydro.radiation_damping, axis1=1, axis2=2)), axis=0)
+    if np.max(b_diag) <= 0:
+        raise ValueError(f"{hydro.source}: no radiation damping at all")
+    # A DOF without radiation damping (yaw of an axisymmetric body) has no memory: none of
+    # its elements is fitted, and it is left out of the scaling of the passivity check.
+    undamped = b_diag <= 1e-9 * np.max(b_diag)
+    keep &= ~undamped[:, None] & ~undamped[None, :]
+    b_diag = np.where(undamped, 1.0, b_diag)
+    elements = []
+    for i in range(n):
+        for j in range(i, n):
+            if not keep[i, j] or orders[i, j] == 0:
+                continue
+            poles, residues, pair = prony(k_fit[:, i, j], dt_fit, orders[i, j], zero_slope=zero_slope)
+            poles, residues, flipped = flip_unstable(poles, residues)
+            origin = np.where(flipped, "flipped", "prony").astype(object)
+            fit = ElementFit(i, j, poles, residues, pair, origin)
+            elements.append(fit)
+            if j != i:
+                elements.append(ElementFit(j, i, poles.copy(), residues.copy(), pair.copy(), origin.copy()))
+    elements.sort(key=lambda e: (e.influenced, e.radiating))
+    model = RadiationModel(dofs=hydro.dofs, elements=elements, added_mass_inf=hydro.added_mass_inf.copy(),
+                           reference_point=hydro.reference_point.copy(), omega_check=omega_check,
+                           damping_scale=np.sqrt(b_diag), omega_data=hydro.omega.copy(), source=hydro.source)
+    model.passivity_margin = float(min(np.min(model.passivity()), model.asymptotic_margin()))
+    _measure(model, hydro, t_fit, k_fit, prony=True)
+    if passivity:
+        model = enforce_passivity(model, max_iter=max_iter, max_damping_change=max_damping_change)
+    _measure(model, hydro, t_fit, k_fit, prony=False)
+    return model
+
+
+def _measure(model: RadiationModel, hydro: HydroData, t: np.ndarray, k: np.ndarray, prony: bool) -> None:
+    """Kernel error (max over t of |K_fit - K| / max |K|, on the fitted samples) and damping
+    error (max over the BEM frequencies of |B_fit - B| / max |B|) of every element."""
+    peak = np.max(np.abs(k), axis=0)
+    b_peak = np.max(np.abs(hydro.radiation_damping), axis=0)
+    for e in model.elements:
+        i, j = e.influenced, e.radiating
+        ke = float(np.max(np.abs(e.impulse_response(t) - k[:, i, j])) / peak[i, j])
+        de = float(np.max(np.abs(e.transfer(hydro.omega).real - hydro.radiation_damping[:, i, j])) / b_peak[i, j])
+        if prony:
+            e.prony_kernel_error, e.prony_damping_error = ke, de
+        e.kernel_error, e.damping_error = ke, de

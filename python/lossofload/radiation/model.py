@@ -1,0 +1,288 @@
+"""The state-space model of the radiation memory force: `RadiationModel`, one
+`ElementFit` per element, its real realization (`real_state_space`) and OpenFAST
+HydroDyn output (`write_hydrodyn_ss`). Fitted by :func:`lossofload.radiation.fit_radiation`.
+
+State-space layout (what the Rust core receives, `RadiationModel.state_arrays`)
+-----------------------------------------------------------------------------
+One entry per carried state k, all elements concatenated in row-major element order
+(i influenced, j radiating):
+
+    influenced[k], radiating[k]  : int     element (i, j) of the state
+    pole[k]                      : complex a_k, Re a_k < 0
+    residue[k]                   : complex c_k
+    weight[k]                    : 2.0 for a conjugate pair carried as one state
+                                   (the one with Im a_k > 0), 1.0 for a real pole
+                                   (then Im a_k = Im c_k = 0)
+
+    dx_k/dt = a_k x_k + v[radiating[k]]           (complex x_k, x_k(0) = 0)
+    mu[i]   = sum_{k: influenced[k] = i} weight[k] * Re(c_k x_k)
+    force on the body = -mu
+
+so the kernel is K_ij(t) = sum_k weight_k Re(c_k exp(a_k t)) and the transfer function
+(eq. 2.82) H_ij(w) = sum_k [c_k / (i w - a_k) + (pair) conj(c_k) / (i w - conj(a_k))],
+with Re H = B(w) and Im H = w (A(w) - A_inf) of the fit (eq. 2.83).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+def _transfer(poles, residues, pair, omega):
+    iw = 1j * np.asarray(omega, dtype=float)[:, None]
+    h = residues / (iw - poles)
+    h = h + np.where(pair, np.conj(residues) / (iw - np.conj(poles)), 0.0)
+    return h.sum(axis=1)
+
+
+def _impulse(poles, residues, pair, t):
+    t = np.asarray(t, dtype=float)[:, None]
+    weight = np.where(pair, 2.0, 1.0)
+    return (weight * (residues * np.exp(poles * t)).real).sum(axis=1)
+
+
+@dataclass
+class ElementFit:
+    """The fit of one element K_ij: states in the module's layout, plus its report."""
+
+    influenced: int
+    radiating: int
+    poles: np.ndarray
+    residues: np.ndarray
+    pair: np.ndarray
+    origin: np.ndarray  # per state: "prony", "flipped", "low-frequency", "high-frequency", "coupled"
+    kernel_error: float = math.nan  # max |K_fit - K| / max |K| over the fitted samples
+    damping_error: float = math.nan  # max |B_fit - B| / max |B| over the BEM frequencies
+    prony_kernel_error: float = math.nan  # the same before the passivity corrections
+    prony_damping_error: float = math.nan
+
+    @property
+    def n_states(self) -> int:
+        return int(self.poles.size)
+
+    @property
+    def order(self) -> int:
+        """Number of poles, a conjugate pair counting two (the dissertation's order)."""
+        return int(self.poles.size + self.pair.sum())
+
+    def transfer(self, omega) -> np.ndarray:
+        return _transfer(self.poles, self.residues, self.pair, omega)
+
+    def impulse_response(self, t) -> np.ndarray:
+        return _impulse(self.poles, self.residues, self.pair, t)
+
+    def high_frequency_slope(self) -> float:
+        """s = sum Re(a_k c_k) over all poles (eq. 2.112): Re H ~ -s / w^2 as w -> inf."""
+        weight = np.where(self.pair, 2.0, 1.0)
+        return float(np.sum(weight * (self.poles * self.residues).real))
+
+    def with_states(self, poles, residues, pair, origin) -> "ElementFit":
+        return ElementFit(self.influenced, self.radiating,
+                          np.concatenate([self.poles, np.asarray(poles, complex)]),
+                          np.concatenate([self.residues, np.asarray(residues, complex)]),
+                          np.concatenate([self.pair, np.asarray(pair, bool)]),
+                          np.concatenate([self.origin, np.asarray(origin, dtype=object)]),
+                          self.kernel_error, self.damping_error,
+                          self.prony_kernel_error, self.prony_damping_error)
+
+
+@dataclass
+class RadiationModel:
+    """A stable state-space model of the radiation memory force, one block per element.
+
+    Elements not listed are zero (dropped as negligible). See the module docstring for
+    the state layout handed to the Rust core (`state_arrays`).
+    """
+
+    dofs: tuple[str, ...]
+    elements: list[ElementFit]
+    added_mass_inf: np.ndarray
+    reference_point: np.ndarray
+    omega_check: np.ndarray  # the grid of the passivity check
+    damping_scale: np.ndarray  # (n,) sqrt of the peak diagonal BEM damping, for the check
+    passivity_margin: float = math.nan  # min eigenvalue of D Re H D over omega_check
+    passivity_iterations: int = 0
+    diagonal_shift: np.ndarray = field(default_factory=lambda: np.zeros(0))  # damping added by step 6 per DOF
+    damping_change: float = 0.0  # max change of B_ii by the enforcement over omega_data / peak B_ii
+    omega_data: np.ndarray = field(default_factory=lambda: np.zeros(0))  # the BEM frequencies
+    source: str = ""
+
+    @property
+    def n_dofs(self) -> int:
+        return len(self.dofs)
+
+    @property
+    def n_states(self) -> int:
+        """Complex states carried (a conjugate pair is one state)."""
+        return int(sum(e.n_states for e in self.elements))
+
+    def element(self, i: int, j: int) -> ElementFit | None:
+        for e in self.elements:
+            if e.influenced == i and e.radiating == j:
+                return e
+        return None
+
+    def transfer(self, omega) -> np.ndarray:
+        """H(w), shape (n_omega, n, n), eq. (2.82); Re H = B_fit, Im H = w (A_fit - A_inf)."""
+        omega = np.atleast_1d(np.asarray(omega, dtype=float))
+        h = np.zeros((omega.size, self.n_dofs, self.n_dofs), dtype=complex)
+        for e in self.elements:
+            h[:, e.influenced, e.radiating] = e.transfer(omega)
+        return h
+
+    def damping(self, omega) -> np.ndarray:
+        return self.transfer(omega).real
+
+    def added_mass(self, omega) -> np.ndarray:
+        omega = np.atleast_1d(np.asarray(omega, dtype=float))
+        return self.added_mass_inf + self.transfer(omega).imag / omega[:, None, None]
+
+    def added_mass_zero(self) -> np.ndarray:
+        """lim A_fit(w), w -> 0: A_inf - sum over all poles of Re(c / a^2) per element
+        (Im H(w) = w sum Re(-c / a^2) + O(w^3) near zero)."""
+        a0 = self.added_mass_inf.copy()
+        for e in self.elements:
+            weight = np.where(e.pair, 2.0, 1.0)
+            a0[e.influenced, e.radiating] -= float(np.sum(weight * (e.residues / e.poles ** 2).real))
+        return a0
+
+    def impulse_response(self, t) -> np.ndarray:
+        """K_fit(t), shape (n_t, n, n)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        k = np.zeros((t.size, self.n_dofs, self.n_dofs))
+        for e in self.elements:
+            k[:, e.influenced, e.radiating] = e.impulse_response(t)
+        return k
+
+    def fastest_pole(self) -> float:
+        """max |a_k| [1/s]: an explicit integrator needs dt well below 2.8 / this for RK4."""
+        return float(max((np.max(np.abs(e.poles)) for e in self.elements if e.n_states), default=0.0))
+
+    def passivity(self, omega=None) -> np.ndarray:
+        """Smallest eigenvalue of the symmetric part of D Re H(w) D per frequency, with
+        D = diag(1 / damping_scale) so that mixed units do not weigh in."""
+        omega = self.omega_check if omega is None else np.asarray(omega, dtype=float)
+        return _min_eig(self.damping(omega), self.damping_scale)
+
+    def asymptotic_margin(self) -> float:
+        """Smallest eigenvalue of -D S D, S_ij = sum Re(a c) of element ij: Re H ~ -S/w^2."""
+        s = np.zeros((self.n_dofs, self.n_dofs))
+        for e in self.elements:
+            s[e.influenced, e.radiating] = e.high_frequency_slope()
+        return float(_min_eig(-s[None], self.damping_scale)[0])
+
+    def is_passive(self, tol: float = 1e-9) -> bool:
+        """Re H(w) positive semi-definite on the check grid (dense, logarithmic, from 1e-3 to
+        10 x the BEM range, plus w = 0), and as w -> inf; all poles stable."""
+        stable = all(np.all(e.poles.real < 0) for e in self.elements)
+        return bool(stable and np.min(self.passivity()) >= -tol and self.asymptotic_margin() >= -tol)
+
+    def fit_report(self) -> list[dict]:
+        """One row per element: DOFs, order, states, kernel and damping error, corrections."""
+        rows = []
+        for e in self.elements:
+            origins = list(e.origin)
+            rows.append({
+                "element": (self.dofs[e.influenced], self.dofs[e.radiating]),
+                "order": e.order, "n_states": e.n_states,
+                "kernel_error": e.kernel_error, "damping_error": e.damping_error,
+                "prony_kernel_error": e.prony_kernel_error, "prony_damping_error": e.prony_damping_error,
+                "flipped": origins.count("flipped"),
+                "corrections": sum(o in ("low-frequency", "high-frequency", "coupled") for o in origins),
+            })
+        return rows
+
+    def state_arrays(self) -> dict[str, np.ndarray]:
+        """Flat per-state arrays for the Rust core (layout: module docstring)."""
+        inf_, rad, pole, res, weight = [], [], [], [], []
+        for e in sorted(self.elements, key=lambda e: (e.influenced, e.radiating)):
+            inf_ += [e.influenced] * e.n_states
+            rad += [e.radiating] * e.n_states
+            pole.append(e.poles)
+            res.append(e.residues)
+            weight.append(np.where(e.pair, 2.0, 1.0))
+        cat = (lambda x, dt: np.concatenate(x).astype(dt) if x else np.zeros(0, dt))
+        return {"influenced": np.asarray(inf_, dtype=np.int64), "radiating": np.asarray(rad, dtype=np.int64),
+                "pole": cat(pole, complex), "residue": cat(res, complex), "weight": cat(weight, float)}
+
+
+def real_state_space(model: RadiationModel) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The model as a real LTI system x' = A x + B v, mu = C x (no D term).
+
+    A real pole is one real state; a conjugate pair carried as one complex state
+    x = x_r + i x_i becomes two real states with
+    ``[x_r, x_i]' = [[Re a, -Im a], [Im a, Re a]] [x_r, x_i] + [v_j, 0]`` and
+    ``mu_i += 2 (Re c x_r - Im c x_i)``. States are grouped by radiating DOF j (the
+    input they integrate), in DOF order; returns (A, B, C, states_per_dof) with B of
+    shape (n_states, n_dofs) and C (n_dofs, n_states).
+    """
+    blocks, rows_b, rows_c, per_dof = [], [], [], np.zeros(model.n_dofs, dtype=int)
+    for e in sorted(model.elements, key=lambda e: (e.radiating, e.influenced)):
+        for a, c, is_pair in zip(e.poles, e.residues, e.pair):
+            b_row = np.zeros(model.n_dofs)
+            b_row[e.radiating] = 1.0
+            if is_pair:
+                blocks.append(np.array([[a.real, -a.imag], [a.imag, a.real]]))
+                rows_b += [b_row, np.zeros(model.n_dofs)]
+                c_col = np.zeros((model.n_dofs, 2))
+                c_col[e.influenced] = [2.0 * c.real, -2.0 * c.imag]
+                per_dof[e.radiating] += 2
+            else:
+                blocks.append(np.array([[a.real]]))
+                rows_b.append(b_row)
+                c_col = np.zeros((model.n_dofs, 1))
+                c_col[e.influenced] = [c.real]
+                per_dof[e.radiating] += 1
+            rows_c.append(c_col)
+    from scipy.linalg import block_diag
+
+    n_states = int(per_dof.sum())
+    a_mat = block_diag(*blocks) if blocks else np.zeros((0, 0))
+    b_mat = np.array(rows_b).reshape(n_states, model.n_dofs)
+    c_mat = np.hstack(rows_c) if rows_c else np.zeros((model.n_dofs, 0))
+    return a_mat, b_mat, c_mat, per_dof
+
+
+def write_hydrodyn_ss(model: RadiationModel, path) -> None:
+    """Write the model as an OpenFAST HydroDyn state-space file (``.ss``, RdtnMod = 2).
+
+    Layout as HydroDyn's SS_Radiation reads it: a title line; the six enabled-DOF
+    flags; the number of states; the states per DOF; then A (n x n), B (n x 6) and C
+    (6 x n) row by row. The realization is `real_state_space`, states grouped by the
+    radiating DOF; DOFs the model lacks are written as disabled with no states. SI
+    units, body axes about the model's reference point (the file cannot say which:
+    keep it with the model). HydroDyn adds its output y = C x to the platform load as
+    it is (SS_Radiation's CalcOutput, WAMIT_CalcOutput: F_Rdtn = y, no scaling), so
+    the file's C is the negative of ours: y = -mu, the radiation force.
+    """
+    from pathlib import Path
+
+    from .hydrodata import DOF_NAMES
+
+    a_mat, b_mat, c_mat, per_dof = real_state_space(model)
+    index = [DOF_NAMES.index(d) for d in model.dofs]
+    n = a_mat.shape[0]
+    b6 = np.zeros((n, 6))
+    c6 = np.zeros((6, n))
+    spdof = np.zeros(6, dtype=int)
+    enabled = np.zeros(6, dtype=int)
+    for k, dof in enumerate(index):
+        b6[:, dof] = b_mat[:, k]
+        c6[dof, :] = -c_mat[k, :]  # HydroDyn: force = C x
+        spdof[dof] = per_dof[k]
+        enabled[dof] = 1
+    lines = [f"lossofload radiation state space (Prony fit, Hatecke 2016 Section 2.5) from {model.source}",
+             " ".join(str(v) for v in enabled) + "   %Enabled DoFs",
+             f"{n}   %Radiation states",
+             " ".join(str(v) for v in spdof) + "   %Radiation states per DOFs"]
+    for matrix in (a_mat, b6, c6):
+        lines += [" ".join(f"{v: .10e}" for v in row) for row in matrix]
+    Path(path).write_text("\n".join(lines) + "\n")
+
+
+def _min_eig(re_h: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    d = 1.0 / scale
+    m = re_h * d[None, :, None] * d[None, None, :]
+    return np.linalg.eigvalsh(0.5 * (m + np.swapaxes(m, 1, 2)))[:, 0]

@@ -1,0 +1,99 @@
+"""Loading condition of a tandem lift (issue 5, item 4): the load on the two crane tips,
+the ship's COG in plan set so that ship and load float upright on even keel
+(counter-ballast), and its KG set so that the IMO area ratio A2/A1 takes a target
+value (1.00 for sheltered waters), the way the dissertation chose its test condition.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .._validate import finite_array, finite_scalar
+from ..model.bodies import RigidBody
+from ..model.lift import TandemLift, load_cog_plan
+
+
+@dataclass(frozen=True)
+class LoadingCondition:
+    """The lift, the ship COG (hull coordinates), KG [m], GM with the load [m], and the
+    criteria report of the condition (``lossofload.stability.criteria``)."""
+
+    lift: TandemLift
+    cog: np.ndarray
+    kg: float
+    gm: float
+    report: object
+
+    def __str__(self) -> str:
+        return (f"loading condition: ship COG ({self.cog[0]:.3f}, {self.cog[1]:.3f}, {self.cog[2]:.3f}) m, "
+                f"KG {self.kg:.3f} m, GM {self.gm:.3f} m, A2/A1 {self.report.ratio:.3f}")
+
+
+def _level_buoyancy_centre(table, weight: float) -> tuple[float, np.ndarray]:
+    """Heave of the reference point and the plan position (hull coordinates) of the
+    centre of buoyancy when floating level (heel = trim = 0) with buoyancy = weight."""
+    f = lambda z: table.evaluate(z, 0.0, 0.0)[0] - weight  # noqa: E731
+    z = brentq(f, table.z[0], table.z[-1], xtol=1e-12)
+    fz, mx, my = table.evaluate(z, 0.0, 0.0)
+    # M = (r_B - r_ref) x (0, 0, F): mx = dy F, my = -dx F
+    return z, np.asarray(table.reference_point, float)[:2] + np.array([-my / fz, mx / fz])
+
+
+def loading_condition(table, ship_mass: float, ship_radii_of_gyration, load: RigidBody, crane_tips_hull, eyes,
+                      hook_length: float, *, kg: float | None = None, target_ratio: float = 1.0,
+                      kg_bracket=(5.0, 20.0), openings=None, radiation=None, damping=None) -> LoadingCondition:
+    """Builds the tandem-lift loading condition on a hull's :class:`HydrostaticTable`.
+
+    ``crane_tips_hull`` (2, 3): ``[first to fail, remaining]`` in hull coordinates;
+    ``eyes`` in load axes. The ship COG's x and y put the centre of gravity of ship
+    plus load above the level-keel centre of buoyancy (upright, no trim). Its height:
+    ``kg`` if given, else the KG at which A2/A1 = ``target_ratio`` (brentq in
+    ``kg_bracket``). The ship's inertia comes from ``ship_radii_of_gyration`` (3).
+    """
+    ms = finite_scalar("ship_mass", ship_mass, positive=True)
+    radii = finite_array("ship_radii_of_gyration", ship_radii_of_gyration, (3,))
+    tips = finite_array("crane_tips_hull", crane_tips_hull, (2, 3))
+    eyes = finite_array("eyes", eyes, (2, 3))
+    if abs(eyes[0, 2] - eyes[1, 2]) > 1e-9:
+        raise ValueError("the loading condition builder needs both eyes at one height")
+    g = table.g
+    m = ms + load.mass
+    _, plan_b = _level_buoyancy_centre(table, m * g)
+    plan_g = (m * plan_b - load.mass * load_cog_plan(tips, eyes)) / ms
+
+    def condition(kg_value: float) -> tuple[TandemLift, np.ndarray]:
+        cog = np.array([plan_g[0], plan_g[1], kg_value])
+        ship = RigidBody(ms, ms * np.diag(radii) ** 2, cog=cog)
+        return TandemLift(ship, load, tips - cog, eyes, hook_length, hydrostatics=table, gravity=g,
+                          radiation=radiation, damping=damping), cog
+
+    def report(kg_value: float):
+        from .criteria import loss_of_load
+
+        lift, cog = condition(kg_value)
+        hook = [(tip, t) for tip, t in zip(tips, lift.static_rope_tensions)]
+        return loss_of_load(table, ms, cog, hook, remaining_tip=tips[1], openings=openings)
+
+    if kg is None:
+        lo, hi = (finite_scalar("kg_bracket", v) for v in kg_bracket)
+        f = lambda k: report(k).ratio - target_ratio  # noqa: E731
+        if np.sign(f(lo)) == np.sign(f(hi)):
+            raise ValueError(f"A2/A1 = {target_ratio} is not bracketed by KG in [{lo}, {hi}] m "
+                             f"(ratios {f(lo) + target_ratio:.3f}, {f(hi) + target_ratio:.3f})")
+        kg = brentq(f, lo, hi, xtol=1e-5)
+        # stay on the side that meets the target (the ratio falls as KG rises)
+        for _ in range(20):
+            if f(kg) >= 0:
+                break
+            kg -= 1e-5
+    kg = finite_scalar("kg", kg)
+    lift, cog = condition(kg)
+    from ..studies.gm import _gm
+
+    gm = _gm(lift)
+    if not gm > 0:
+        raise ValueError(f"at KG = {kg:.3f} m the ship is unstable upright with the load (GM = {gm:.3f} m): "
+                         "no tandem lift starts from there")
+    return LoadingCondition(lift=lift, cog=cog, kg=kg, gm=gm, report=report(kg))

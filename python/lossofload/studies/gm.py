@@ -1,0 +1,115 @@
+"""Direct assessment of the required stability (Fig. 4.8): the capsizing threshold in
+KG and GM (`gm_threshold`), and the GM of a lift at its static start.
+"""
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+import xarray as xr
+
+from .._validate import finite_scalar
+from ..model.lift import TandemLift
+from .sweep import sweep_delay
+
+
+def _static_loads(lift: TandemLift):
+    """Crane-tip loads of the static start (hull coordinates, N down) and its heel, trim."""
+    from ..rotations import tait_bryan_angles
+
+    x = lift.static_state().vector
+    roll, pitch, _ = tait_bryan_angles(x[3:7])
+    loads = [(lift.ship.cog + tip, t) for tip, t in zip(lift.crane_tips, lift.static_rope_tensions)]
+    return loads, float(roll), float(pitch)
+
+
+def _gm(lift: TandemLift) -> float:
+    """Transverse metacentric height [m] of ship and load at the static start, with free
+    sinkage and trim (the seed's "GM, free trim"): the roll stiffness about the ship
+    COG with heave and pitch free (Schur complement of the 3x3 hydrostatic stiffness),
+    minus the upsetting moment of the suspended load, whose weight acts at the crane
+    tips, over the total weight. For an upright ship this is KM - KG with the load's
+    weight at the tip height."""
+    from ..hydrostatics.table import HydrostaticTable
+    from ..model.linear import LinearHydrostatics
+
+    h = lift.hydrostatics
+    weight = (lift.ship.mass + lift.load.mass) * lift.gravity
+    upsetting = float(np.dot(lift.static_rope_tensions, lift.crane_tips[:, 2]))
+    if isinstance(h, LinearHydrostatics):
+        k = np.asarray(h.stiffness, float)
+    elif isinstance(h, HydrostaticTable):
+        from ..hydrostatics.equilibrium import linearize
+
+        loads, heel, trim = _static_loads(lift)
+        k = np.asarray(linearize(h, lift.ship.mass, lift.ship.cog, loads, heel=heel, trim=trim)[0], float)
+    else:
+        raise ValueError(f"cannot compute GM for hydrostatics {type(h).__name__}")
+    free = [0, 2]  # heave and pitch
+    k44 = k[1, 1] - k[1, free] @ np.linalg.solve(k[np.ix_(free, free)], k[free, 1])
+    return float((k44 - upsetting) / weight)
+
+
+def _linear_twin(lift: TandemLift) -> TandemLift:
+    from ..model.linear import LinearHydrostatics
+
+    loads, heel, trim = _static_loads(lift)
+    lin = LinearHydrostatics.from_hull(lift.hydrostatics, lift.ship.mass, lift.ship.cog, loads, heel=heel, trim=trim)
+    return lift.replace(hydrostatics=lin)
+
+
+def gm_threshold(make_lift, kgs: Sequence[float], delays: Sequence[float], duration: float, dt: float, *,
+                 tolerance: float = 0.01, linear: bool = True, **sweep_kw) -> xr.Dataset:
+    """Direct assessment of the required stability (Fig. 4.8).
+
+    ``make_lift(kg)`` returns the TandemLift of the loading condition with the ship's
+    COG at height ``kg`` [m] (hull coordinates) and hydrostatics from a
+    :class:`~lossofload.HydrostaticTable`. For each KG of ``kgs`` the worst phi_max
+    over ``delays`` is found (branched sweep), with GM from the hull's stiffness at the
+    static start; then the capsizing threshold is bracketed between the highest
+    non-capsizing and the lowest capsizing KG of the scan and bisected to
+    ``tolerance`` [m] in KG: ``gm_cap`` is the GM there. With ``linear`` the same
+    loading condition with its linearised hydrostatics (``LinearHydrostatics.from_hull``)
+    is swept beside it: it shows no jump. The result is on dimension ``gm``, with
+    ``kg`` as a coordinate beside it.
+    """
+    kgs = np.sort(np.array([finite_scalar("kgs", k) for k in kgs]))
+    tolerance = finite_scalar("tolerance", tolerance, positive=True)
+
+    def outcome(kg, lin=False):
+        lift = make_lift(float(kg))
+        if lin:
+            lift = _linear_twin(lift)
+        sw = sweep_delay(lift, delays, duration, dt, **sweep_kw)
+        return float(sw.roll_max.max()), bool(sw.capsized.any()), _gm(lift), lift
+
+    rows = [outcome(k) for k in kgs]
+    roll = np.array([r[0] for r in rows])
+    capsized = np.array([r[1] for r in rows])
+    gm = np.array([r[2] for r in rows])
+    data = {"roll_max": ("kg", roll, {"units": "rad", "description": "worst phi_max over the delays"}),
+            "capsized": ("kg", capsized), "gm": ("kg", gm, {"units": "m"})}
+    if linear:
+        lin_rows = [outcome(k, lin=True) for k in kgs]
+        data["roll_max_linear"] = ("kg", np.array([r[0] for r in lin_rows]), {
+            "units": "rad", "description": "the same with linearised hydrostatics"})
+        data["capsized_linear"] = ("kg", np.array([r[1] for r in lin_rows]))
+    attrs = {"tolerance": tolerance, "kg_cap": np.nan, "gm_cap": np.nan, "dt": float(dt), "duration": float(duration)}
+    safe = np.flatnonzero(~capsized)
+    bad = np.flatnonzero(capsized)
+    if safe.size and bad.size and bad.min() == safe.max() + 1:
+        lo, hi = kgs[safe.max()], kgs[bad.min()]
+        while hi - lo > tolerance:
+            mid = 0.5 * (lo + hi)
+            if outcome(mid)[1]:
+                hi = mid
+            else:
+                lo = mid
+        kg_cap = 0.5 * (lo + hi)
+        attrs.update(kg_cap=kg_cap, gm_cap=_gm(make_lift(kg_cap)), kg_bracket=np.array([lo, hi]))
+    elif safe.size and bad.size:
+        attrs["note"] = "capsizing is not monotonic in KG over the scan: no single threshold"
+    ds = xr.Dataset(data, coords={"kg": ("kg", kgs, {"units": "m", "description": "height of the ship COG"})},
+                    attrs=attrs)
+    # on dimension gm (GM with the load at the tips), KG beside it
+    return ds.set_coords("gm").swap_dims(kg="gm")

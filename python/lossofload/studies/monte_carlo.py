@@ -1,0 +1,101 @@
+"""Monte Carlo over the timing of the second failure (and the configuration), with
+Clopper-Pearson intervals of the exceedance and capsize probabilities.
+"""
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import xarray as xr
+
+from ..model.lift import TandemLift
+from .configurations import configuration_tips
+from .sweep import sweep_delay
+
+
+def _sample_configurations(lift, delays, drawn, duration, dt, **sweep_kw) -> xr.Dataset:
+    """One configuration per sample: each its own one-delay sweep, run on a thread pool
+    (lol-core releases the GIL), in sample order."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    def one(k):
+        changes = {}
+        if "hook_length" in drawn:
+            changes["hook_length"] = float(drawn["hook_length"][k])
+        if "yaw" in drawn:
+            changes["crane_tips"] = configuration_tips(lift, float(drawn["yaw"][k]))
+        return sweep_delay(lift.replace(**changes), [delays[k]], duration, dt, **sweep_kw)
+
+    with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+        parts = list(pool.map(one, range(len(delays))))
+    return xr.concat(parts, dim="delay")
+
+
+def _binomial_interval(k: np.ndarray, n: int, confidence: float) -> tuple[np.ndarray, np.ndarray]:
+    """Clopper-Pearson (exact) interval of a binomial proportion."""
+    from scipy.stats import beta
+
+    a = 1.0 - confidence
+    lo = np.where(k > 0, beta.ppf(a / 2, k, n - k + 1), 0.0)
+    hi = np.where(k < n, beta.ppf(1 - a / 2, k + 1, n - k), 1.0)
+    return lo, hi
+
+
+def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duration: float, dt: float, *,
+                roll_levels=None, confidence: float = 0.95, inputs: dict | None = None, **sweep_kw) -> xr.Dataset:
+    """Monte Carlo over the timing of the second failure (and other inputs).
+
+    ``delay_distribution`` is a frozen scipy.stats distribution of the delay [s]; ``n``
+    samples are drawn with ``numpy.random.default_rng(seed)`` (reproducible, and the
+    outcomes do not depend on the number of threads). ``inputs`` optionally maps
+    ``"hook_length"`` [m] and/or ``"yaw"`` (load yaw e0 [rad], :func:`load_yaw`) to
+    frozen distributions, drawn after the delays in that order; each sample is then its
+    own configuration (no shared coupled phase). Returns the samples on dimension
+    ``sample`` and, on ``roll_level`` [rad], the exceedance probability
+    P(phi_max > level) with its Clopper-Pearson ``confidence`` interval, and the capsize
+    probability with its interval.
+    """
+    n = int(n)
+    if n < 1:
+        raise ValueError(f"n must be >= 1, got {n}")
+    if not hasattr(delay_distribution, "rvs"):
+        raise ValueError("delay_distribution must be a frozen scipy.stats distribution (with .rvs)")
+    inputs = dict(inputs or {})
+    unknown = set(inputs) - {"hook_length", "yaw"}
+    if unknown:
+        raise ValueError(f"inputs can be 'hook_length' and 'yaw', got {sorted(unknown)}")
+    rng = np.random.default_rng(seed)
+    delays = np.asarray(delay_distribution.rvs(size=n, random_state=rng), float)
+    if np.any(~np.isfinite(delays)) or np.any(delays < 0):
+        raise ValueError("delay_distribution gave negative or non-finite delays: truncate it at 0 "
+                         "(e.g. scipy.stats.truncnorm)")
+    drawn = {}
+    for name in ("hook_length", "yaw"):
+        if name in inputs:
+            drawn[name] = np.asarray(inputs[name].rvs(size=n, random_state=rng), float)
+    if "hook_length" in drawn and np.any(~(drawn["hook_length"] > 0)):
+        raise ValueError("the hook_length distribution gave non-positive lengths: truncate it")
+    if drawn:
+        sw = _sample_configurations(lift, delays, drawn, duration, dt, **sweep_kw)
+    else:
+        sw = sweep_delay(lift, delays, duration, dt, **sweep_kw)
+    roll = sw.roll_max.values
+    levels = np.radians(np.arange(0.0, 91.0, 1.0)) if roll_levels is None else np.asarray(roll_levels, float)
+    k = (roll[None, :] > levels[:, None]).sum(axis=1)
+    lo, hi = _binomial_interval(k, n, confidence)
+    kc = int(sw.capsized.values.sum())
+    clo, chi = _binomial_interval(np.array(kc), n, confidence)
+    extra = {name: ("sample", values, {"units": "m" if name == "hook_length" else "rad"})
+             for name, values in drawn.items()}
+    ds = xr.Dataset(
+        {"delay": ("sample", delays, {"units": "s"}), **extra,
+         "roll_max": ("sample", roll, {"units": "rad"}),
+         "capsized": ("sample", sw.capsized.values),
+         "exceedance": ("roll_level", k / n, {"description": "P(phi_max > roll_level)"}),
+         "exceedance_lower": ("roll_level", lo), "exceedance_upper": ("roll_level", hi),
+         "capsize_probability": ((), kc / n),
+         "capsize_probability_lower": ((), float(clo)), "capsize_probability_upper": ((), float(chi))},
+        coords={"sample": np.arange(n), "roll_level": ("roll_level", levels, {"units": "rad"})},
+        attrs={"seed": int(seed), "n": n, "confidence": float(confidence), "distribution": repr(delay_distribution),
+               "dt": float(dt), "duration": float(duration)})
+    return ds
