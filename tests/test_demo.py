@@ -9,7 +9,7 @@ import xarray as xr
 import lossofload as lol
 from lossofload import demo
 from lossofload.cli import main
-from lossofload.rotations import tait_bryan_angles
+from scipy.spatial.transform import Rotation
 
 
 @pytest.fixture(scope="module")
@@ -28,7 +28,7 @@ def test_the_demo_kg_is_what_the_area_ratio_search_gives():
 
 
 def test_loading_condition_is_upright_level_and_meets_the_area_ratio(condition):
-    roll, pitch, _ = tait_bryan_angles(condition.lift.static_state().vector[3:7])
+    roll, pitch, _ = _angles(condition.lift.static_state().vector[3:7])
     assert abs(np.degrees(roll)) < 0.01 and abs(np.degrees(pitch)) < 0.01
     assert condition.report.ratio == pytest.approx(1.0, abs=2e-4) and condition.report.ratio >= 1.0
     assert condition.gm > 0
@@ -73,3 +73,10 @@ def test_lossofload_demo_writes_results_and_plots(tmp_path, capsys):
         assert saved.attrs["delay"] == 6.6 and "radiation_work" in saved
     for name in ("roll.png", "rope_tension.png", "energies.png", "lever_arms.png"):
         assert (tmp_path / name).stat().st_size > 10_000
+
+
+def _angles(q):
+    """Roll, pitch, yaw of a quaternion [w, x, y, z] (z-y'-x'', DIN ISO 8855), by scipy."""
+    w, x, y, z = q
+    yaw, pitch, roll = Rotation.from_quat([x, y, z, w]).as_euler("ZYX")
+    return roll, pitch, yaw

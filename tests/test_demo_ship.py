@@ -10,6 +10,8 @@ from dataclasses import replace
 from importlib import resources
 
 import numpy as np
+
+from lossofload.constants import GRAVITY
 import pytest
 
 from lossofload.demo import ship as demo_ship
@@ -121,7 +123,7 @@ def test_form_coefficients_and_stability_are_plausible(hull, upright, cog):
     def schur(free):
         return k[1, 1] - k[1, free] @ np.linalg.solve(k[np.ix_(free, free)], k[free, 1])
 
-    weight = demo_ship.DISPLACEMENT * 9.80665
+    weight = demo_ship.DISPLACEMENT * GRAVITY  # linearize's default g
     gm_fixed, gm_free = schur([0]) / weight, schur([0, 2]) / weight
     print(f"\nCb hull {cb:.4f} (with pontoon {cb_total:.4f}), Cwp hull {cwp:.3f}, LCB {lcb:.2f} m from AP, "
           f"KB {kb:.3f} m, BM {bm:.3f} m, KM {kb + bm:.3f} m; GM at KG {KG}: {gm_fixed:.3f} m fixed trim, "

@@ -33,7 +33,7 @@ def client():
 def test_dask_gives_the_local_outcomes_bit_for_bit(client):
     local = lol.sweep_delay(lift(), DELAYS, 30.0, 0.01)
     remote = lol.sweep_delay(lift(), DELAYS, 30.0, 0.01, executor=client, chunk_size=7)
-    for name in studies._OUTCOME:
+    for name in local.data_vars:
         np.testing.assert_array_equal(remote[name].values, local[name].values)
 
 

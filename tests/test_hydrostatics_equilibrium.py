@@ -10,7 +10,9 @@ from lossofload.hydrostatics.hull import Hull
 from lossofload.hydrostatics.table import HydrostaticTable
 
 L, B, D = 120.0, 20.0, 12.0
-RHO, G = 1025.0, 9.80665
+from lossofload.constants import GRAVITY, RHO_SEAWATER
+
+RHO, G = RHO_SEAWATER, GRAVITY
 
 
 def barge(divisions=2):

@@ -93,9 +93,9 @@ def test_nodes_are_reproduced_and_gradient_is_consistent(table):
 
 
 def test_out_of_range_raises_with_the_value(table):
-    with pytest.raises(TableRangeError, match=r"heave z = 12.5 m is outside"):
+    with pytest.raises(TableRangeError, match=r"heave z = 12.50* m of the reference point is outside"):
         table.evaluate(12.5, 0.0, 0.0)
-    with pytest.raises(TableRangeError, match=r"trim = 0.2 rad \(11.459 deg\)"):
+    with pytest.raises(TableRangeError, match=r"trim = 0.20* rad \(11.459 deg\)"):
         table.evaluate(Z_EQ, 0.0, 0.2)
     with pytest.raises(ValueError):
         table.evaluate(Z_EQ, np.nan, 0.0)
@@ -196,7 +196,7 @@ def test_potential_is_the_potential_of_the_wrench(barge):
     checked by central differences of the exact integration at random poses."""
     from lossofload.hydrostatics.exact import _raw_integrals
 
-    rho, g = 1025.0, 9.80665
+    rho, g = 1025.0, 9.81  # the table's defaults (lossofload.constants)
     rng = np.random.default_rng(2)
     z, h, t = Z_EQ + rng.uniform(-2, 2, 6), rng.uniform(-3, 3, 6), rng.uniform(-0.08, 0.08, 6)
 

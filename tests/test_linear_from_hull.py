@@ -5,7 +5,9 @@ import pytest
 import lossofload as lol
 from test_table_simulation import barge_lift
 
-L, B, T, KG, RHO, G = 120.0, 20.0, 5.0, 6.0, 1025.0, 9.80665
+from lossofload.constants import GRAVITY, RHO_SEAWATER
+
+L, B, T, KG, RHO, G = 120.0, 20.0, 5.0, 6.0, RHO_SEAWATER, GRAVITY
 
 
 def test_stiffness_of_a_box_barge_is_the_textbook_one():

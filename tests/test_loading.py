@@ -5,7 +5,7 @@ import pytest
 
 import lossofload as lol
 from lossofload.stability.loading import loading_condition
-from lossofload.rotations import tait_bryan_angles
+from scipy.spatial.transform import Rotation
 
 L, B, D, T = 120.0, 20.0, 12.0, 5.0
 
@@ -22,7 +22,7 @@ def test_condition_floats_upright_on_even_keel_and_meets_the_area_ratio(table):
     tips = [[70.0, 20.0, 16.0], [50.0, 20.0, 16.0]]  # hull coordinates, 10 m outboard of the port side
     eyes = [[10.0, 0.0, 1.0], [-10.0, 0.0, 1.0]]
     lc = loading_condition(table, 0.95 * m_total, [8.0, 30.0, 30.0], load, tips, eyes, 6.0, kg_bracket=(3.0, 9.5))
-    roll, pitch, _ = tait_bryan_angles(lc.lift.static_state().vector[3:7])
+    roll, pitch, _ = _angles(lc.lift.static_state().vector[3:7])
     assert abs(np.degrees(roll)) < 0.01 and abs(np.degrees(pitch)) < 0.01
     assert lc.report.ratio == pytest.approx(1.0, abs=1e-3)
     # counter-ballast: the ship's COG lies to starboard of the centre line by the load's moment
@@ -41,3 +41,10 @@ def test_an_unstable_condition_is_refused(table):
     with pytest.raises(ValueError, match="unstable upright with the load"):
         loading_condition(table, 0.95 * m_total, [8.0, 30.0, 30.0], load, [[70.0, 20.0, 16.0], [50.0, 20.0, 16.0]],
                           [[10.0, 0.0, 1.0], [-10.0, 0.0, 1.0]], 6.0, kg=9.5)
+
+
+def _angles(q):
+    """Roll, pitch, yaw of a quaternion [w, x, y, z] (z-y'-x'', DIN ISO 8855), by scipy."""
+    w, x, y, z = q
+    yaw, pitch, roll = Rotation.from_quat([x, y, z, w]).as_euler("ZYX")
+    return roll, pitch, yaw

@@ -34,18 +34,6 @@ def barge():
     return barge_lift()
 
 
-def test_core_interpolation_equals_the_python_evaluator(barge):
-    lift, table, _ = barge
-    core = lol.model.lift._hydrostatics_model(table, lift.ship, lift.gravity)
-    rng = np.random.default_rng(5)
-    z = rng.uniform(table.z[0], table.z[-1], 300)
-    heel = rng.uniform(-4, 4, 300)
-    trim = rng.uniform(table.trim[0], table.trim[-1], 300)
-    ref = table.evaluate(z, heel, trim)
-    ours = np.array([core.evaluate(*p) for p in zip(z, heel, trim)])
-    np.testing.assert_allclose(ours, ref, rtol=1e-12, atol=1e-9 * np.abs(ref).max())
-
-
 def test_static_start_matches_the_equilibrium_solver(barge):
     lift, table, hull = barge
     s = lift.static_state()
@@ -115,8 +103,6 @@ def test_energy_is_conserved_with_the_tabulated_potential(args):
     # interpolation error, which bounds the drift (the helper measured 9e-6 of the
     # potential change along an 80 deg path at a similar resolution).
     lift, table, _ = barge_lift(**args)
-    core = lol.model.lift._hydrostatics_model(table, lift.ship, lift.gravity)
-    assert core.potential(0.3, 1.0, 0.01) == pytest.approx(float(table.evaluate_potential(0.3, 1.0, 0.01)), rel=1e-13)
     res = lol.simulate(lift, delay=0.0, duration=60.0, dt=0.01)
     e = res.total_energy.values
     assert np.abs(e - e[0]).max() < 2e-4 * res.kinetic_energy_ship.max()

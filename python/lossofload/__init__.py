@@ -5,7 +5,9 @@ first rope fails; the second fails after a delay. lol-core (Rust) integrates the
 fully non-linear equations of motion. Conventions: docs/conventions.md.
 """
 from ._core import __version__
-from .model import (COORDINATES, LinearHydrostatics, RigidBody, RollDamping, SeedState, SimulationError, State,
+from . import constants
+from .errors import InputError, LossOfLoadError, PassivityError, SimulationError, TableRangeError
+from .model import (COORDINATES, LinearHydrostatics, Phase, Support, RigidBody, RollDamping, SeedState, SimulationError, State,
                     TandemLift, simulate, simulate_many)
 from .radiation import (DOF_NAMES, ConvolutionRadiation, ElementFit, HydroData, HydroDataWarning, PassivityError,
                         RadiationModel, RadiationWarning, RetardationFunctions, check_ogilvie, enforce_passivity,
@@ -22,6 +24,9 @@ from . import demo
 from .demo import ship as demo_ship
 
 __all__ = [
+    "constants",
+    "InputError",
+    "LossOfLoadError",
     "__version__",
     "ConvolutionRadiation",
     "Equilibrium",
@@ -57,6 +62,8 @@ __all__ = [
     "write_hydrodyn_ss",
     "write_wamit",
     "COORDINATES",
+    "Phase",
+    "Support",
     "LinearHydrostatics",
     "RigidBody",
     "RollDamping",

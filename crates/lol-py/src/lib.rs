@@ -623,6 +623,29 @@ fn outcomes_to<'py>(py: Python<'py>, out: &[Outcome]) -> PyResult<Bound<'py, PyD
     Ok(d)
 }
 
+/// Tait-Bryan angles (roll, pitch, yaw) [rad] of unit quaternions [w, x, y, z]:
+/// (n, 4) in, (n, 3) out (lol_core::rotations, DIN ISO 8855).
+#[pyfunction]
+fn tait_bryan_angles<'py>(py: Python<'py>, quaternions: PyReadonlyArray2<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let q = quaternions.as_array();
+    if q.ncols() != 4 {
+        return Err(input_error(format!("quaternions must have shape (n, 4), got {:?}", q.shape())));
+    }
+    let mut out = Array2::<f64>::zeros((q.nrows(), 3));
+    for (i, row) in q.rows().into_iter().enumerate() {
+        let quat = [row[0], row[1], row[2], row[3]];
+        let norm = quat.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if !(norm.is_finite() && norm > 0.0) {
+            return Err(input_error(format!("quaternion {i} has length {norm}: it is no attitude")));
+        }
+        let a = lol_core::rotations::tait_bryan_angles(&lol_core::rotations::quat_to_matrix(&quat));
+        for c in 0..3 {
+            out[[i, c]] = a[c];
+        }
+    }
+    Ok(PyArray2::from_owned_array(py, out))
+}
+
 /// The output channels of a record: [(name, width)], in record order.
 #[pyfunction]
 fn channels() -> Vec<(&'static str, usize)> {
@@ -639,5 +662,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<RollDamping>()?;
     m.add_class::<System>()?;
     m.add_function(wrap_pyfunction!(channels, m)?)?;
+    m.add_function(wrap_pyfunction!(tait_bryan_angles, m)?)?;
     Ok(())
 }

@@ -84,7 +84,7 @@ BEAM = 27.50  # m
 DEPTH = 16.70  # m
 DRAUGHT = 9.00  # m, design draught
 DISPLACEMENT = 23.3e6  # kg, ship with the 1200 t load (Table 3.3)
-RHO = 1025.0  # kg/m^3, sea water
+from ..constants import RHO_SEAWATER as RHO  # noqa: E402  sea water
 REFERENCE_POINT = (LPP / 2, 0.0, DRAUGHT)  # midship, centre line, design waterline
 
 MESH_FILE = "demo_ship_hull.npz"

@@ -36,8 +36,7 @@ from .hull import Hull
 __all__ = ["HydrostaticState", "hydrostatics", "hydrostatics_pose", "rotation_heel_trim",
            "RHO_SEAWATER", "GRAVITY"]
 
-RHO_SEAWATER = 1025.0  # kg/m^3
-GRAVITY = 9.80665  # m/s^2
+from ..constants import GRAVITY, RHO_SEAWATER  # noqa: E402  (one home: constants.py)
 
 # Clipping table: for the 3-bit code of which corners are submerged (bit i: corner i has
 # z <= 0) the submerged polygon as up to 4 ids among 6 candidates: corners 0, 1, 2 and the

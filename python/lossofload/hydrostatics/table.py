@@ -64,20 +64,22 @@ extrapolated.
 """
 from __future__ import annotations
 
+from functools import cached_property
+
 import numpy as np
 import xarray as xr
 from scipy.interpolate import make_interp_spline
 
 from .hull import Hull
 from .exact import GRAVITY, RHO_SEAWATER, _integrate, rotation_heel_trim
+from .. import _core as _core_module
+from ..errors import InputError, TableRangeError
 
 __all__ = ["HydrostaticTable", "TableRangeError"]
 
 COMPONENTS = ("fz", "mx", "my")
 
 
-class TableRangeError(ValueError):
-    """A pose lies outside the heave or trim range of a hydrostatic table."""
 
 
 def _uniform(name, values, minimum):
@@ -108,16 +110,6 @@ def _node_derivatives(values, axis, x, periodic):
     """First derivatives at the nodes of the interpolating cubic spline along ``axis``."""
     d = _derivative_operator(x, periodic)
     return np.moveaxis(np.tensordot(d, values, axes=([1], [axis])), 0, axis)
-
-
-def _hermite_basis(t, h):
-    """(2 corners, 2 orders, ...) basis values and their derivatives d/dx."""
-    t2, t3 = t * t, t * t * t
-    b = np.stack([np.stack([2 * t3 - 3 * t2 + 1, h * (t3 - 2 * t2 + t)]),
-                  np.stack([-2 * t3 + 3 * t2, h * (t3 - t2)])])
-    db = np.stack([np.stack([(6 * t2 - 6 * t) / h, 3 * t2 - 4 * t + 1]),
-                   np.stack([(-6 * t2 + 6 * t) / h, 3 * t2 - 2 * t])])
-    return b, db
 
 
 def _netcdf_engine() -> str:
@@ -231,35 +223,38 @@ class HydrostaticTable:
         return out
 
     # ------------------------------------------------------------------ evaluate
-    def _locate(self, z, heel, trim):
+    @cached_property
+    def _core(self) -> _core_module.HydrostaticTable:
+        """The table in lol-core (converted once, shared by every lift built on it),
+        placed at the reference point; lol-core evaluates it, here and in the time loop."""
+        return _core_module.HydrostaticTable(
+            float(self.z[0]), float(self._dz), len(self.z), len(self.heel), float(self.trim[0]), float(self._dt),
+            len(self.trim), np.ascontiguousarray(self.hermite, dtype=float).ravel(),
+            None if self.potential_hermite is None else np.ascontiguousarray(self.potential_hermite, dtype=float).ravel(),
+            np.zeros(3))
+
+    def __getstate__(self) -> dict:
+        # the lol-core copy is rebuilt where the table is unpickled (Dask workers)
+        state = self.__dict__.copy()
+        state.pop("_core", None)
+        return state
+
+    @staticmethod
+    def _points(z, heel, trim):
         z, heel, trim = np.broadcast_arrays(*(np.asarray(a, float) for a in (z, heel, trim)))
-        bad = ~((z >= self.z[0]) & (z <= self.z[-1]))
-        if bad.any():
-            v = float(z[bad].flat[0])
-            raise TableRangeError(f"heave z = {v:.6g} m is outside the hydrostatic table range "
-                                  f"[{self.z[0]:g}, {self.z[-1]:g}] m")
-        bad = ~((trim >= self.trim[0]) & (trim <= self.trim[-1]))
-        if bad.any():
-            v = float(trim[bad].flat[0])
-            raise TableRangeError(f"trim = {v:.6g} rad ({np.degrees(v):.3f} deg) is outside the hydrostatic "
-                                  f"table range [{self.trim[0]:g}, {self.trim[-1]:g}] rad")
-        if not np.all(np.isfinite(heel)):
-            raise TableRangeError("heel is not finite")
-        n = len(self.heel)
-        fz_ = (z - self.z[0]) / self._dz
-        i = np.minimum(np.floor(fz_).astype(np.int64), len(self.z) - 2)
-        fh = (np.mod(heel + np.pi, 2 * np.pi)) / self._dh
-        j = np.minimum(np.floor(fh).astype(np.int64), n - 1)
-        ft = (trim - self.trim[0]) / self._dt
-        k = np.minimum(np.floor(ft).astype(np.int64), len(self.trim) - 2)
-        return z.shape, (i, fz_ - i), (j, fh - j), (k, ft - k)
+        return z.shape, [np.ascontiguousarray(a.ravel()) for a in (z, heel, trim)]
 
     def evaluate(self, z, heel, trim, *, gradient: bool = False):
-        """Interpolated (fz, mx, my), shape (..., 3), about the reference point.
+        """Interpolated (fz, mx, my), shape (..., 3), about the reference point (lol-core's
+        interpolation, the one the time loop uses). Out of range: TableRangeError.
 
         With ``gradient=True`` also returns d/d(z, heel, trim), shape (..., 3, 3) with the
         last axis the variable."""
-        return self._interpolate(self.hermite, z, heel, trim, gradient)
+        shape, pts = self._points(z, heel, trim)
+        if gradient:
+            w, g = self._core.evaluate(*pts, gradient=True)
+            return w.reshape(shape + (3,)), g.reshape(shape + (3, 3))
+        return self._core.evaluate(*pts).reshape(shape + (3,))
 
     def evaluate_potential(self, z, heel, trim, *, gradient: bool = False):
         """Interpolated hydrostatic potential U = -rho g int_V z dV [J] (same scheme).
@@ -269,41 +264,12 @@ class HydrostaticTable:
         and potential agree to the interpolation error, which bounds the energy drift of
         a simulation with table hydrostatics. With ``gradient`` also d/d(z, heel, trim)."""
         if self.potential_hermite is None:
-            raise ValueError("this table has no potential (built without it); rebuild with from_hull")
-        out = self._interpolate(self.potential_hermite[..., None], z, heel, trim, gradient)
+            raise InputError("this table has no potential (built without it); rebuild with from_hull")
+        shape, pts = self._points(z, heel, trim)
+        out = self._core.potential(*pts, gradient=gradient)
         if gradient:
-            return out[0][..., 0], out[1][..., 0, :]
-        return out[..., 0]
-
-    def _interpolate(self, H, z, heel, trim, gradient):
-        shape, (i, u), (j, v), (k, w) = self._locate(z, heel, trim)
-        i, u, j, v, k, w = (a.reshape(-1) for a in (i, u, j, v, k, w))
-        bz, dbz = _hermite_basis(u, self._dz)
-        bh, dbh = _hermite_basis(v, self._dh)
-        bt, dbt = _hermite_basis(w, self._dt)
-        n = len(self.heel)
-        nc = H.shape[-1]
-        out = np.zeros((len(i), nc))
-        grad = np.zeros((len(i), nc, 3)) if gradient else None
-        for a in (0, 1):
-            for b in (0, 1):
-                jj = (j + b) % n
-                for e in (0, 1):
-                    node = H[:, :, :, i + a, jj, k + e, :]  # (2, 2, 2, q, nc)
-                    for p in (0, 1):
-                        for q in (0, 1):
-                            for r in (0, 1):
-                                val = node[p, q, r]
-                                wgt = bz[a, p] * bh[b, q] * bt[e, r]
-                                out += wgt[:, None] * val
-                                if gradient:
-                                    grad[:, :, 0] += (dbz[a, p] * bh[b, q] * bt[e, r])[:, None] * val
-                                    grad[:, :, 1] += (bz[a, p] * dbh[b, q] * bt[e, r])[:, None] * val
-                                    grad[:, :, 2] += (bz[a, p] * bh[b, q] * dbt[e, r])[:, None] * val
-        out = out.reshape(shape + (nc,))
-        if gradient:
-            return out, grad.reshape(shape + (nc, 3))
-        return out
+            return out[0].reshape(shape), out[1].reshape(shape + (3,))
+        return out.reshape(shape)
 
     def force_moment(self, z, heel, trim):
         """Full force (..., 3) and moment (..., 3) about the reference point, yaw-aligned

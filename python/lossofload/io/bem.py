@@ -30,6 +30,7 @@ from typing import Sequence
 import numpy as np
 
 from ..radiation.hydrodata import _DOF_INDEX, DOF_NAMES, SYMMETRY_RTOL, HydroData, HydroDataWarning, _dof_name
+from ..constants import GRAVITY
 
 
 # -- shared helpers of the readers -------------------------------------------------
@@ -171,7 +172,7 @@ def read_capytaine(data, *, reference_point: Sequence[float] | None = None,
                 warnings.warn(f"{source}: no rotation_center in the dataset; the reference point is "
                               "taken as the origin of the mesh", HydroDataWarning, stacklevel=2)
     return _assemble(source, omega[finite], a_all[finite], b_all[finite], a_inf=a_inf, a_zero=a_zero,
-                     dofs=dofs, rho=extra.get("rho", 1000.0), g=extra.get("g", 9.81),
+                     dofs=dofs, rho=extra.get("rho", 1000.0), g=extra.get("g", GRAVITY),
                      water_depth=extra.get("water_depth", math.inf), reference_point=reference_point,
                      estimate_inf=estimate_inf, symmetry_rtol=symmetry_rtol)
 
@@ -183,7 +184,7 @@ def _wamit_k(i: int, j: int) -> int:
     return 3 + (i >= 3) + (j >= 3)
 
 
-def read_wamit_hst(path, *, rho: float, g: float = 9.81, ulen: float = 1.0, body: int = 1) -> np.ndarray:
+def read_wamit_hst(path, *, rho: float, g: float = GRAVITY, ulen: float = 1.0, body: int = 1) -> np.ndarray:
     """The 6x6 hydrostatic stiffness from a WAMIT ``.hst`` file (``I J Cbar`` lines).
 
     ``C = Cbar rho g L^k`` with k = 2 (two translations), 3 (mixed), 4 (two rotations).
@@ -211,7 +212,7 @@ def read_wamit_hst(path, *, rho: float, g: float = 9.81, ulen: float = 1.0, body
     return c
 
 
-def read_wamit(path, *, rho: float, g: float = 9.81, ulen: float = 1.0,
+def read_wamit(path, *, rho: float, g: float = GRAVITY, ulen: float = 1.0,
                water_depth: float = math.inf, reference_point: Sequence[float] = (0.0, 0.0, 0.0),
                hst=None, body: int = 1, hams_limits: bool = False,
                estimate_inf: bool = True, symmetry_rtol: float = SYMMETRY_RTOL) -> HydroData:
@@ -355,7 +356,7 @@ def _nemoh_frequency_to_omega(variables_line: str | None, values: np.ndarray, so
     raise ValueError(f"{source}: cannot tell the frequency unit from {variables_line.strip()!r}")
 
 
-def read_nemoh(path, *, rho: float, g: float = 9.81, water_depth: float = math.inf,
+def read_nemoh(path, *, rho: float, g: float = GRAVITY, water_depth: float = math.inf,
                reference_point: Sequence[float] = (0.0, 0.0, 0.0),
                dofs: Sequence[str] | None = None, estimate_inf: bool = True,
                symmetry_rtol: float = SYMMETRY_RTOL) -> HydroData:

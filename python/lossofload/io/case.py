@@ -54,6 +54,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from ..errors import InputError
 
 try:
     import tomllib
@@ -83,7 +84,7 @@ _REQUIRED = {"ship": ["mass"], "load": ["mass", "eyes"], "cranes": ["tips", "hoo
              "hydrostatics": ["kind"], "run": ["duration", "dt"]}
 
 
-class CaseError(ValueError):
+class CaseError(InputError):
     """A case file that cannot be run: the message names the key."""
 
 

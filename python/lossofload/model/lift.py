@@ -12,7 +12,9 @@ from .. import _core
 from .._validate import finite_array, finite_scalar
 from .bodies import RigidBody
 from .linear import LinearHydrostatics
-from .state import SeedState, State
+from .state import Phase, SeedState, State, Support
+from ..errors import InputError
+from ..constants import GRAVITY
 
 
 def load_cog_plan(crane_tips, eyes) -> np.ndarray:
@@ -37,13 +39,8 @@ def _hydrostatics_model(hydrostatics, ship: RigidBody, gravity: float):
             raise ValueError("ship.cog is needed with a HydrostaticTable: give the ship's COG in hull coordinates")
         if abs(hydrostatics.g - gravity) > 1e-12 * gravity:
             raise ValueError(f"gravity = {gravity} m/s^2 differs from the hydrostatic table's g = {hydrostatics.g}")
-        t = hydrostatics
-        return _core.HydrostaticTable(float(t.z[0]), float(t.z[1] - t.z[0]), len(t.z), len(t.heel),
-                                      float(t.trim[0]), float(t.trim[1] - t.trim[0]), len(t.trim),
-                                      np.ascontiguousarray(t.hermite, dtype=float).ravel(),
-                                      None if t.potential_hermite is None
-                                      else np.ascontiguousarray(t.potential_hermite, dtype=float).ravel(),
-                                      np.asarray(t.reference_point, float) - ship.cog)
+        # the table's data are converted once and shared; only the placement is new
+        return hydrostatics._core.placed(np.asarray(hydrostatics.reference_point, float) - ship.cog)
     raise ValueError("hydrostatics must be a HydrostaticTable, a LinearHydrostatics or None, "
                      f"got {type(hydrostatics).__name__}")
 
@@ -115,7 +112,7 @@ class TandemLift:
     """
 
     def __init__(self, ship: RigidBody, load: RigidBody, crane_tips, eyes, hook_length: float,
-                 hydrostatics: LinearHydrostatics | None = None, gravity: float = 9.81, radiation=None,
+                 hydrostatics: LinearHydrostatics | None = None, gravity: float = GRAVITY, radiation=None,
                  damping=None) -> None:
         if not isinstance(ship, RigidBody):
             raise ValueError(f"ship must be a RigidBody, got {type(ship).__name__}")
@@ -172,9 +169,9 @@ class TandemLift:
     def _static(self) -> tuple[np.ndarray, tuple[float, float]]:
         if self.hydrostatics is None:
             raise ValueError("hydrostatics is None: there is no static start without water; pass initial=")
-        return self._system.static_state("both", self._newton_start())
+        return self._system.static_state("both")
 
-    def static_state(self, support: str = "both") -> State:
+    def static_state(self, support: Support | str = Support.BOTH) -> State:
         """The ship and load at rest in static equilibrium, as a coupled state at t = 0.
 
         ``support="both"``: the tandem lift just before the first failure (both ropes
@@ -182,28 +179,17 @@ class TandemLift:
         ``support="remaining"``: the load hanging plumb below the remaining eye, with
         the ship in equilibrium under it: a state of rest of the coupled phase.
         """
-        if support == "both":
+        try:
+            support = Support(support)
+        except ValueError:
+            raise InputError(f"support must be Support.BOTH or Support.REMAINING, got {support!r}") from None
+        if support is Support.BOTH:
             x, _ = self._static
         else:
             if self.hydrostatics is None:
                 raise ValueError("hydrostatics is None: there is no static state without water")
-            x, _ = self._system.static_state(support, self._newton_start())
-        return State("coupled", x, 0.0, self._system.initial_extra("coupled", x, 0.0))
-
-    def _newton_start(self) -> tuple[float, float, float]:
-        """A start for the static Newton solve: the level floating heave of ship and load."""
-        from scipy.optimize import brentq
-
-        from ..hydrostatics.table import HydrostaticTable
-
-        h = self.hydrostatics
-        if isinstance(h, HydrostaticTable):
-            weight = (self.ship.mass + self.load.mass) * self.gravity
-            f = lambda z: h.evaluate(z, 0.0, 0.0)[0] - weight  # noqa: E731
-            if f(h.z[0]) * f(h.z[-1]) < 0:
-                z_ref = brentq(f, h.z[0], h.z[-1], xtol=1e-9)
-                return (float(z_ref - (h.reference_point[2] - self.ship.cog[2])), 0.0, 0.0)
-        return (0.0, 0.0, 0.0)
+            x, _ = self._system.static_state(support.value)
+        return State(Phase.COUPLED, x, 0.0, self._system.initial_extra("coupled", x, 0.0))
 
     @property
     def static_rope_tensions(self) -> np.ndarray:
@@ -213,7 +199,7 @@ class TandemLift:
     def seed(self, seed: SeedState) -> State:
         """The exact state of a :class:`SeedState`."""
         x = self._system.seed_state(seed.y, seed.ydot)
-        return State("coupled", x, seed.time, self._system.initial_extra("coupled", x, seed.time))
+        return State(Phase.COUPLED, x, seed.time, self._system.initial_extra("coupled", x, seed.time))
 
     def __repr__(self) -> str:
         return (f"TandemLift(ship mass {self.ship.mass:g} kg, load mass {self.load.mass:g} kg, "

@@ -16,7 +16,6 @@ from .._validate import finite_scalar
 from .state import COORDINATES, SeedState, State
 from .lift import TandemLift
 
-SimulationError = _core.SimulationError
 
 _CHANNELS = _core.channels()
 
@@ -152,7 +151,7 @@ def simulate(lift: TandemLift, delay: float | None, duration: float, dt: float, 
     """
     delay, duration, dt, output_every = _check_run(lift, delay, duration, dt, output_every)
     start = _start(lift, initial)
-    records, at_failure, _final = lift._system.run(start.phase, start.vector, start.extra, start.time, delay,
+    records, at_failure, _final = lift._system.run(start.phase.value, start.vector, start.extra, start.time, delay,
                                                    duration, dt, output_every, bool(save_states))
     ds = _finish(_dataset(records, lift), lift, delay, dt, at_failure)
     if ds.attrs["rope_slack"]:
@@ -172,7 +171,7 @@ def simulate_many(lift: TandemLift, delays: Sequence[float], duration: float, dt
         raise ValueError("delays is empty")
     _, duration, dt, output_every = _check_run(lift, None, duration, dt, output_every)
     start = _start(lift, initial)
-    outs = lift._system.run_many(start.phase, start.vector, start.extra, start.time, delays, duration, dt,
+    outs = lift._system.run_many(start.phase.value, start.vector, start.extra, start.time, delays, duration, dt,
                                  output_every)
     ds = _dataset(np.stack([o[0] for o in outs]), lift, ("delay",))
     ds = ds.assign_coords(delay=xr.Variable("delay", np.array(delays), {"units": "s"}))

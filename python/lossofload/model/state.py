@@ -4,10 +4,28 @@ state (`State`). Conventions: docs/conventions.md.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import Enum
 
 import numpy as np
 
 from .._validate import finite_array, finite_scalar
+from ..errors import InputError
+
+class Phase(str, Enum):
+    """The phase of a state: the load on the remaining rope, or after the second failure.
+    A ``str`` enum: ``Phase.COUPLED == "coupled"``, and ``Phase("free")`` works."""
+
+    COUPLED = "coupled"
+    FREE = "free"
+
+
+class Support(str, Enum):
+    """How the load hangs in a static state: on both ropes (the tandem lift before the
+    first failure) or on the remaining rope alone."""
+
+    BOTH = "both"
+    REMAINING = "remaining"
+
 
 #: The dissertation's 11 generalized coordinates of the coupled phase (eqs. 2.2-2.16).
 COORDINATES = ("x", "y", "z", "roll", "pitch", "yaw", "alpha", "beta", "gamma", "delta", "eps")
@@ -43,7 +61,7 @@ class State:
     :meth:`State.from_result`.
     """
 
-    phase: str
+    phase: Phase
     vector: np.ndarray
     time: float = 0.0
     extra: np.ndarray = field(default_factory=lambda: np.zeros(0))
@@ -54,9 +72,12 @@ class State:
              "ship_angular_velocity", "load_velocity", "load_angular_velocity")
 
     def __post_init__(self) -> None:
-        if self.phase not in ("coupled", "free"):
-            raise ValueError(f"State phase must be 'coupled' or 'free', got {self.phase!r}")
-        n = 24 if self.phase == "coupled" else 26
+        try:
+            object.__setattr__(self, "phase", Phase(self.phase))
+        except ValueError:
+            raise InputError(f"State phase must be Phase.COUPLED or Phase.FREE ('coupled' or 'free'), "
+                             f"got {self.phase!r}") from None
+        n = 24 if self.phase is Phase.COUPLED else 26
         object.__setattr__(self, "vector", finite_array("State vector", self.vector, (n,)))
         extra = np.asarray(self.extra, dtype=float).ravel()
         object.__setattr__(self, "extra", finite_array("State extra", extra, extra.shape))
@@ -71,8 +92,8 @@ class State:
             row = result.sel(time=time, method="nearest")
             if abs(float(row.time) - time) > 1e-9 * max(1.0, abs(time)):
                 raise ValueError(f"time {time} s is not an output time of this result")
-        phase = "coupled" if int(row.phase) == 0 else "free"
-        names = cls._COUPLED if phase == "coupled" else cls._FREE
+        phase = Phase.COUPLED if int(row.phase) == 0 else Phase.FREE
+        names = cls._COUPLED if phase is Phase.COUPLED else cls._FREE
         vector = np.concatenate([np.atleast_1d(row[n].values) for n in names])
         extra = row["force_model_states"].values if "force_model_states" in row else np.zeros(0)
         return cls(phase, vector, float(row.time), extra)

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field, replace
 from typing import Iterable, Sequence
 
 import numpy as np
+from ..constants import GRAVITY, RHO_SEAWATER
 
 DOF_NAMES = ("Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw")
 _DOF_INDEX = {name.lower(): k for k, name in enumerate(DOF_NAMES)}
@@ -70,8 +71,8 @@ class HydroData:
     radiation_damping: np.ndarray
     added_mass_inf: np.ndarray | None
     dofs: tuple[str, ...] = DOF_NAMES
-    rho: float = 1025.0
-    g: float = 9.81
+    rho: float = RHO_SEAWATER
+    g: float = GRAVITY
     water_depth: float = math.inf
     reference_point: np.ndarray = field(default_factory=lambda: np.zeros(3))
     added_mass_zero: np.ndarray | None = None

@@ -8,10 +8,8 @@ import math
 import numpy as np
 
 from .model import ElementFit, RadiationModel
+from ..errors import PassivityError
 
-
-class PassivityError(RuntimeError):
-    """The fitted radiation model could not be made passive."""
 
 
 def _lorentz_pair(sigma: float, omega0: float, omega: np.ndarray) -> np.ndarray:

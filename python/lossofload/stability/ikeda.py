@@ -59,8 +59,8 @@ __all__ = ["BilgeKeel", "IkedaDamping", "IkedaRangeWarning", "VALIDITY", "demo_b
 
 #: kinematic viscosity and gravity of the original program (IKEDA.md)
 NU = 1.14e-6
-GRAVITY = 9.81
-RHO = 1025.0
+from ..constants import GRAVITY  # noqa: E402
+from ..constants import RHO_SEAWATER as RHO  # noqa: E402
 
 #: validity ranges of the regressions (IKEDA.md): name -> (low, high); None = unbounded
 VALIDITY = {

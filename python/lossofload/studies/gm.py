@@ -8,6 +8,7 @@ from typing import Sequence
 import numpy as np
 import xarray as xr
 
+from .. import _core
 from .._validate import finite_scalar
 from ..model.lift import TandemLift
 from .sweep import sweep_delay
@@ -15,10 +16,8 @@ from .sweep import sweep_delay
 
 def _static_loads(lift: TandemLift):
     """Crane-tip loads of the static start (hull coordinates, N down) and its heel, trim."""
-    from ..rotations import tait_bryan_angles
-
     x = lift.static_state().vector
-    roll, pitch, _ = tait_bryan_angles(x[3:7])
+    roll, pitch, _ = _core.tait_bryan_angles(x[None, 3:7])[0]
     loads = [(lift.ship.cog + tip, t) for tip, t in zip(lift.crane_tips, lift.static_rope_tensions)]
     return loads, float(roll), float(pitch)
 

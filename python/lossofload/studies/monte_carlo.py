@@ -3,32 +3,31 @@ Clopper-Pearson intervals of the exceedance and capsize probabilities.
 """
 from __future__ import annotations
 
-import os
+
 
 import numpy as np
 import xarray as xr
 
 from ..model.lift import TandemLift
 from .configurations import configuration_tips
-from .sweep import sweep_delay
+from .sweep import outcome_columns, outcome_variables, sweep_delay
 
 
-def _sample_configurations(lift, delays, drawn, duration, dt, **sweep_kw) -> xr.Dataset:
-    """One configuration per sample: each its own one-delay sweep, run on a thread pool
-    (lol-core releases the GIL), in sample order."""
-    from concurrent.futures import ThreadPoolExecutor
-
-    def one(k):
-        changes = {}
-        if "hook_length" in drawn:
-            changes["hook_length"] = float(drawn["hook_length"][k])
-        if "yaw" in drawn:
-            changes["crane_tips"] = configuration_tips(lift, float(drawn["yaw"][k]))
-        return sweep_delay(lift.replace(**changes), [delays[k]], duration, dt, **sweep_kw)
-
-    with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
-        parts = list(pool.map(one, range(len(delays))))
-    return xr.concat(parts, dim="delay")
+def _sample_configurations(lift, delays, drawn, duration, dt, *, capsize_angle: float = np.pi / 2,
+                           early_stop: bool = True, stop_fraction: float = 0.25, stop_peaks: int = 2) -> xr.Dataset:
+    """One configuration per sample, each from its own static start: one lol-core call
+    over threads (the force models shared, not copied), in sample order."""
+    n = len(delays)
+    lengths = np.asarray(drawn.get("hook_length", np.full(n, lift.hook_length)), float)
+    tips = np.stack([configuration_tips(lift, float(y)) for y in drawn["yaw"]]) if "yaw" in drawn \
+        else np.broadcast_to(lift.crane_tips, (n, 2, 3))
+    side = 1.0 if np.mean(lift.crane_tips[:, 1]) >= 0 else -1.0
+    stop = (float(stop_fraction), int(stop_peaks)) if early_stop else None
+    out = lift._system.sample_configurations(np.ascontiguousarray(tips, dtype=float), lengths,
+                                             np.ascontiguousarray(delays, dtype=float), float(duration), float(dt),
+                                             side, float(capsize_angle), stop)
+    return xr.Dataset(outcome_variables(outcome_columns(out), "delay", capsize_angle),
+                      coords={"delay": ("delay", np.asarray(delays, float), {"units": "s"})})
 
 
 def _binomial_interval(k: np.ndarray, n: int, confidence: float) -> tuple[np.ndarray, np.ndarray]:

@@ -14,19 +14,46 @@ import xarray as xr
 
 from .._validate import finite_scalar
 from ..model.lift import TandemLift
-from ..model.state import State
+from ..model.state import Phase, State
 
 
-_OUTCOME = ("roll_max", "time_of_roll_max", "roll_at_delay", "capsized", "peak_rope_tension", "end_time")
+#: The outcome of a run, as lol-core names it (lol_core::sweep::Outcome), in column order.
+OUTCOME_FIELDS = ("failed", "roll_max", "time_of_roll_max", "roll_at_delay", "tension_at_delay", "capsized",
+                  "peak_tension", "end_time")
+_FLAGS = ("failed", "capsized")
+
+
+def outcome_columns(named: dict) -> np.ndarray:
+    """lol-core's named outcome arrays as columns (k, len(OUTCOME_FIELDS)), flags as 0/1."""
+    return np.column_stack([np.asarray(named[f], dtype=float) for f in OUTCOME_FIELDS])
+
+
+def outcome_variables(cols: np.ndarray, dim: str, capsize_angle: float) -> dict:
+    """The outcome columns as Dataset variables on ``dim``."""
+    c = {f: cols[:, i] for i, f in enumerate(OUTCOME_FIELDS)}
+    return {
+        "roll_max": (dim, c["roll_max"], {"units": "rad", "description":
+                     "largest roll away from the load side (phi_max), clipped at the capsize angle"}),
+        "time_of_roll_max": (dim, c["time_of_roll_max"], {"units": "s"}),
+        "failed": (dim, c["failed"].astype(bool), {"description": "the remaining rope failed within the run "
+                                                   "(false: the delay is at or beyond its end)"}),
+        "roll_at_delay": (dim, c["roll_at_delay"], {"units": "rad", "description":
+                          "roll at the second failure, phi(td); NaN where the rope did not fail"}),
+        "rope_tension_at_delay": (dim, c["tension_at_delay"], {"units": "N", "description":
+                                  "remaining rope's tension just before the second failure; NaN where it did not fail"}),
+        "capsized": (dim, c["capsized"].astype(bool), {"description": f"|roll| reached {np.degrees(capsize_angle):g} deg"}),
+        "peak_rope_tension": (dim, c["peak_tension"], {"units": "N"}),
+        "end_time": (dim, c["end_time"], {"units": "s", "description": "end of the run (early stop or duration)"}),
+    }
 
 
 def _sweep_chunk(lift: TandemLift, start: State, delays: np.ndarray, duration: float, dt: float, side: float,
                  capsize_angle: float, stop) -> np.ndarray:
-    """Outcomes (k, 6) of one chunk of delays: one branched lol-core sweep. A top-level
+    """Outcome columns of one chunk of delays: one branched lol-core sweep. A top-level
     function so that it pickles for Dask workers."""
     out = lift._system.sweep_delays(start.vector, start.extra, start.time, [float(d) for d in delays],
                                     float(duration), float(dt), side, capsize_angle, stop)
-    return np.array(out, dtype=float).reshape(-1, 6)
+    return outcome_columns(out)
 
 
 def _fingerprint(lift, start, duration, dt, side, capsize_angle, stop) -> str:
@@ -45,7 +72,7 @@ def _run_chunks(lift, start, delays, duration, dt, side, capsize_angle, stop, *,
     n = delays.size
     chunk_size = max(1, int(chunk_size))
     bounds = [(i, min(i + chunk_size, n)) for i in range(0, n, chunk_size)]
-    cols = np.full((n, 6), np.nan)
+    cols = np.full((n, len(OUTCOME_FIELDS)), np.nan)
     done = np.zeros(len(bounds), bool)
     key = _fingerprint(lift, start, duration, dt, side, capsize_angle, stop)
     if results_file is not None and Path(results_file).exists():
@@ -103,8 +130,10 @@ def sweep_delay(lift: TandemLift, delays: Sequence[float], duration: float, dt: 
     """Outcome of the loss of load for each delay time [s].
 
     Returns a Dataset on ``delay`` with ``roll_max`` (phi_max: the largest roll away
-    from the load side, clipped at ``capsize_angle``), ``time_of_roll_max``,
-    ``roll_at_delay`` (phi(td)), ``capsized``, ``peak_rope_tension`` and ``end_time``.
+    from the load side, clipped at ``capsize_angle``), ``time_of_roll_max``, ``failed``
+    (a delay at or beyond the end of the run means the rope does not fail within it),
+    ``roll_at_delay`` (phi(td)), ``rope_tension_at_delay``, ``capsized``,
+    ``peak_rope_tension`` and ``end_time``.
 
     ``early_stop``: a run stops once it has capsized, or once ``stop_peaks`` successive
     roll maxima after its running maximum stay below it by more than ``stop_fraction``
@@ -125,7 +154,7 @@ def sweep_delay(lift: TandemLift, delays: Sequence[float], duration: float, dt: 
         raise ValueError("delays is empty")
     capsize_angle = finite_scalar("capsize_angle", capsize_angle, positive=True)
     start = lift.static_state() if initial is None else initial
-    if start.phase != "coupled":
+    if start.phase is not Phase.COUPLED:
         raise ValueError("initial must be a coupled state (before the second failure)")
     side = 1.0 if np.mean(lift.crane_tips[:, 1]) >= 0 else -1.0
     stop = (float(stop_fraction), int(stop_peaks)) if early_stop else None
@@ -138,15 +167,7 @@ def sweep_delay(lift: TandemLift, delays: Sequence[float], duration: float, dt: 
                            chunk_size=chunk, results_file=results_file, progress=progress)
     d = xr.Variable("delay", delays, {"units": "s"})
     ds = xr.Dataset(
-        {
-            "roll_max": ("delay", cols[:, 0], {"units": "rad", "description":
-                         "largest roll away from the load side (phi_max), clipped at the capsize angle"}),
-            "time_of_roll_max": ("delay", cols[:, 1], {"units": "s"}),
-            "roll_at_delay": ("delay", cols[:, 2], {"units": "rad", "description": "roll at the second failure, phi(td)"}),
-            "capsized": ("delay", cols[:, 3].astype(bool), {"description": f"|roll| reached {np.degrees(capsize_angle):g} deg"}),
-            "peak_rope_tension": ("delay", cols[:, 4], {"units": "N"}),
-            "end_time": ("delay", cols[:, 5], {"units": "s", "description": "end of the run (early stop or duration)"}),
-        },
+        outcome_variables(cols, "delay", capsize_angle),
         coords={"delay": d},
         attrs={"dt": dt, "duration": duration, "capsize_angle": capsize_angle,
                "early_stop": int(early_stop), "roll_sign": side, "conventions": "docs/conventions.md"},
