@@ -175,7 +175,7 @@ impl Newton<'_> {
     /// Returns the pose, its residual and whether it converged.
     fn solve(&self, mut p: Vector3<f64>, free: &[usize]) -> Result<(Vector3<f64>, Vector3<f64>, bool)> {
         let (mut r, _) = residual(self.sys, &p, self.support)?;
-        for _ in 0..100 {
+        for _ in 0..NEWTON_ITERATIONS {
             if self.norm(&r, free) < 1e-13 {
                 return Ok((p, r, true));
             }
@@ -184,8 +184,13 @@ impl Newton<'_> {
             for (c, &j) in free.iter().enumerate() {
                 let mut dp = Vector3::zeros();
                 dp[j] = self.steps[j];
-                let (rp, _) = residual(self.sys, &(p + dp), self.support)?;
-                let (rm, _) = residual(self.sys, &(p - dp), self.support)?;
+                // A probe outside a force model's range ends this Newton run unconverged
+                // (the caller then continues in heel), instead of failing the solve.
+                let (Ok((rp, _)), Ok((rm, _))) =
+                    (residual(self.sys, &(p + dp), self.support), residual(self.sys, &(p - dp), self.support))
+                else {
+                    return Ok((p, r, false));
+                };
                 for (row, &i) in free.iter().enumerate() {
                     jac[(row, c)] = (rp[i] - rm[i]) / (2.0 * self.steps[j]);
                 }
@@ -292,6 +297,10 @@ pub fn level_heave(sys: &System, support: Support) -> Result<Option<f64>> {
     })
 }
 
+/// The bound of each Newton run of the static start (every iteration ends in a
+/// backtracking line search of at most 40 halvings).
+pub const NEWTON_ITERATIONS: usize = 100;
+
 /// The bound of the level-heave bisection (it halves a bracket of a table's range).
 pub const LEVEL_ITERATIONS: usize = 200;
 
@@ -327,10 +336,7 @@ pub fn static_state_from(
         for k in 1..=180 {
             let mut guess = prev.0;
             guess.y = side * (k as f64).to_radians();
-            let (q, rq, ok) = newton.solve(guess, &[0, 2])?;
-            if !ok {
-                break;
-            }
+            let Ok((q, rq, true)) = newton.solve(guess, &[0, 2]) else { break };
             if rq.y.signum() != prev.1.signum() {
                 let (q2, r2, ok2) = newton.solve(if rq.y.abs() < prev.1.abs() { q } else { prev.0 }, &all)?;
                 p = q2;
@@ -342,9 +348,20 @@ pub fn static_state_from(
         }
     }
     if !converged {
-        return Err(Error::Numerical(format!(
-            "the static equilibrium of ship and load did not converge (scaled residual {:.2e} at heave {:.4} m, roll {:.3} deg, pitch {:.3} deg)",
-            newton.norm(&r, &all), p.x, p.y.to_degrees(), p.z.to_degrees())));
+        return Err(Error::NotConverged {
+            solve: "the static equilibrium of ship and load (Newton from the level floating pose, then heel \
+                    continuation in 1 deg steps to 180 deg)"
+                .into(),
+            iterations: NEWTON_ITERATIONS,
+            detail: format!(
+                "scaled residual {:.2e} at heave {:.4} m, roll {:.3} deg, pitch {:.3} deg; check that the hull can \
+                 carry ship and load, and the COG and crane positions",
+                newton.norm(&r, &all),
+                p.x,
+                p.y.to_degrees(),
+                p.z.to_degrees()
+            ),
+        });
     }
     let (_, hang) = residual(sys, &p, support)?;
     let r_es = tait_bryan_matrix(p.y, p.z, 0.0);

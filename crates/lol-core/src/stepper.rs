@@ -254,6 +254,11 @@ pub fn validate_state(sys: &System, start: &SimState) -> Result<()> {
     if let Some(i) = start.extra.iter().position(|x| !x.is_finite()) {
         return Err(Error::invalid("initial", format!("has a non-finite force-model state at index {i}")));
     }
+    for (f, &off) in sys.forces.iter().zip(&sys.state_offsets) {
+        f.check_states(&start.extra[off..off + f.n_states()]).map_err(|reason| {
+            Error::invalid("initial", format!("has force-model states that {} cannot take: {reason}", f.name()))
+        })?;
+    }
     Ok(())
 }
 

@@ -100,6 +100,15 @@ impl ShipForce for ConvolutionRadiation {
         Ok(())
     }
 
+    fn check_states(&self, states: &[f64]) -> std::result::Result<(), String> {
+        let head = states[CONV_HEAD];
+        let len = self.ring_len();
+        if !(head >= 0.0 && head < len as f64 && head.fract() == 0.0) {
+            return Err(format!("the ring-buffer head {head} is not a whole index below {len}"));
+        }
+        Ok(())
+    }
+
     fn init_states(&self, kin: &ShipKinematics, states: &mut [f64]) {
         // At rest before the start; the sample at the start is the start velocity.
         states.fill(0.0);

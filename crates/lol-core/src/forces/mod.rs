@@ -122,6 +122,12 @@ pub trait ShipForce: Send + Sync {
     }
     /// Advances the own states over the step whose four stages were just evaluated.
     fn finish_step(&self, _h: f64, _states: &mut [f64], _scratch: &mut [f64]) {}
+    /// Checks this model's part of a start state (`states`, [`ShipForce::n_states`] long)
+    /// beyond finiteness; `Err(reason)` names what is wrong.
+    fn check_states(&self, _states: &[f64]) -> std::result::Result<(), String> {
+        Ok(())
+    }
+
     /// For a model valid over a range of heave only (a table): the heights of the ship
     /// COG [m] it covers with the ship level, which bracket the static start's search.
     fn level_heave_range(&self) -> Option<(f64, f64)> {
