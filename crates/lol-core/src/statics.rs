@@ -19,6 +19,8 @@ pub enum Support {
     BothRopes,
     /// The remaining rope only, load COG plumb below its eye.
     RemainingRope,
+    /// No load: the ship alone (after the loss), for its stability; not a start state.
+    ShipAlone,
 }
 
 /// A load hanging at rest: its attitude, COG, and the tension in each rope.
@@ -137,6 +139,7 @@ fn residual(sys: &System, p: &Vector3<f64>, support: Support) -> Result<(Vector3
     let hang = match support {
         Support::BothRopes => hang_on_both(sys, &pos, &r_es)?,
         Support::RemainingRope => hang_on_remaining(sys, &pos, &r_es)?,
+        Support::ShipAlone => HangingLoad { r_el: Matrix3::identity(), position: Vector3::zeros(), tensions: [0.0; 2] },
     };
     let kin = ShipKinematics {
         time: 0.0,
@@ -311,6 +314,27 @@ pub fn static_state_from(
     support: Support,
     start: Option<Vector3<f64>>,
 ) -> Result<(CoupledState, [f64; 2])> {
+    if support == Support::ShipAlone {
+        return Err(Error::invalid("support", "ShipAlone has no coupled state (there is no load on a rope)"));
+    }
+    let p = static_pose(sys, support, start)?;
+    let (_, hang) = residual(sys, &p, support)?;
+    let r_es = tait_bryan_matrix(p.y, p.z, 0.0);
+    // Remaining rope vertical: R_SR e_z = R_ES^T e_z (eq. 2.10, third column).
+    let d = r_es.transpose() * Vector3::z();
+    let alpha = (-d.y).clamp(-1.0, 1.0).asin();
+    let beta = d.x.atan2(d.z);
+    let mut x = CoupledState::zeros();
+    x[coupled::SHIP_POS + 2] = p.x;
+    x.fixed_rows_mut::<4>(coupled::SHIP_QUAT).copy_from_slice(&matrix_to_quat(&r_es));
+    x[coupled::ROPE] = alpha;
+    x[coupled::ROPE + 1] = beta;
+    x.fixed_rows_mut::<4>(coupled::LOAD_QUAT).copy_from_slice(&matrix_to_quat(&hang.r_el));
+    Ok((x, hang.tensions))
+}
+
+/// The ship's pose (heave of the COG, roll, pitch) at rest in static equilibrium.
+pub fn static_pose(sys: &System, support: Support, start: Option<Vector3<f64>>) -> Result<Vector3<f64>> {
     if support == Support::BothRopes {
         check_tandem_geometry(sys)?;
     }
@@ -363,17 +387,72 @@ pub fn static_state_from(
             ),
         });
     }
+    Ok(p)
+}
+
+/// The hydrostatic stiffness and GM at a static state ([`metacentric_height`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Stability {
+    /// Metacentric height [m] (docs/conventions.md, "GM of a loading condition").
+    pub gm: f64,
+    /// Stiffness `K = -dQ/d(z, roll, pitch)` of the ship's applied forces about its COG
+    /// (symmetrised), rows/columns heave, roll, pitch [N/m, N, N m].
+    pub stiffness: Matrix3<f64>,
+    /// `max |K - K^T| / max |K|` before symmetrising: large where the hydrostatics are not smooth.
+    pub asymmetry: f64,
+    /// The static pose (heave of the COG, roll, pitch) it was taken at.
+    pub pose: Vector3<f64>,
+}
+
+/// GM at the static state with the load as `support` says (or the ship alone): the roll
+/// stiffness about the ship COG with heave and pitch free (Schur complement of the 3x3
+/// stiffness of the ship's applied forces, by central differences), minus the upsetting
+/// moment of the suspended load (rope tensions times the tip heights above the COG, ship
+/// axes), over the total weight. For an upright ship: KM - KG with the load's weight at
+/// the tip height.
+pub fn metacentric_height(sys: &System, support: Support) -> Result<Stability> {
+    let p = static_pose(sys, support, None)?;
     let (_, hang) = residual(sys, &p, support)?;
-    let r_es = tait_bryan_matrix(p.y, p.z, 0.0);
-    // Remaining rope vertical: R_SR e_z = R_ES^T e_z (eq. 2.10, third column).
-    let d = r_es.transpose() * Vector3::z();
-    let alpha = (-d.y).clamp(-1.0, 1.0).asin();
-    let beta = d.x.atan2(d.z);
-    let mut x = CoupledState::zeros();
-    x[coupled::SHIP_POS + 2] = p.x;
-    x.fixed_rows_mut::<4>(coupled::SHIP_QUAT).copy_from_slice(&matrix_to_quat(&r_es));
-    x[coupled::ROPE] = alpha;
-    x[coupled::ROPE + 1] = beta;
-    x.fixed_rows_mut::<4>(coupled::LOAD_QUAT).copy_from_slice(&matrix_to_quat(&hang.r_el));
-    Ok((x, hang.tensions))
+    // generalized forces of the ship's applied forces (gravity on the ship has no moment)
+    let q = |x: &Vector3<f64>| -> Result<Vector3<f64>> {
+        let r_es = tait_bryan_matrix(x.y, x.z, 0.0);
+        let kin = ShipKinematics {
+            time: 0.0,
+            position: Vector3::new(0.0, 0.0, x.x),
+            rotation: r_es,
+            velocity: Vector3::zeros(),
+            angular_velocity: Vector3::zeros(),
+        };
+        let zeros = vec![0.0; sys.n_extra];
+        let mut rates = vec![0.0; sys.n_extra];
+        let w = ship_wrench(sys, &kin, &zeros, &mut rates)?;
+        let m = r_es * w.moment;
+        // roll turns about Ry(pitch) e_x, pitch about e_y (E axes, yaw zero)
+        let (sp, cp) = x.z.sin_cos();
+        Ok(Vector3::new(w.force.z, cp * m.x - sp * m.z, m.y))
+    };
+    let reach = sys.crane_tips.iter().map(|t| t.norm()).fold(1.0, f64::max);
+    let steps = [1e-4 * reach, 1e-5, 1e-5];
+    let mut k = Matrix3::zeros();
+    for (c, &h) in steps.iter().enumerate() {
+        let mut dp = Vector3::zeros();
+        dp[c] = h;
+        let col = -(q(&(p + dp))? - q(&(p - dp))?) / (2.0 * h);
+        k.set_column(c, &col);
+    }
+    let asymmetry = (k - k.transpose()).abs().max() / k.abs().max().max(f64::MIN_POSITIVE);
+    let k = 0.5 * (k + k.transpose());
+    let free = nalgebra::Matrix2::new(k[(0, 0)], k[(0, 2)], k[(2, 0)], k[(2, 2)]);
+    let coupling = nalgebra::Vector2::new(k[(0, 1)], k[(2, 1)]);
+    let solved = free.lu().solve(&coupling).ok_or_else(|| {
+        Error::Numerical("the heave-pitch hydrostatic stiffness is singular: no GM with heave and pitch free".into())
+    })?;
+    let k44 = k[(1, 1)] - coupling.dot(&solved);
+    let upsetting: f64 = hang.tensions.iter().zip(&sys.crane_tips).map(|(t, tip)| t * tip.z).sum();
+    let load = if support == Support::ShipAlone { 0.0 } else { sys.load.mass };
+    let weight = (sys.ship.mass + load) * sys.gravity;
+    if !(weight > 0.0) {
+        return Err(Error::invalid("gravity", "must be positive for a GM"));
+    }
+    Ok(Stability { gm: (k44 - upsetting) / weight, stiffness: k, asymmetry, pose: p })
 }

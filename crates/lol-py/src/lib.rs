@@ -356,6 +356,9 @@ fn state_to<'py>(py: Python<'py>, s: SimState) -> PyState<'py> {
     (kind, v.into_pyarray(py), s.extra.into_pyarray(py), s.time)
 }
 
+/// GM, stiffness, asymmetry, pose.
+type PyStability<'py> = (f64, Bound<'py, PyArray2<f64>>, f64, Bound<'py, PyArray1<f64>>);
+
 /// A static state and the two rope tensions.
 type PyStatic<'py> = (Bound<'py, PyArray1<f64>>, (f64, f64));
 
@@ -456,6 +459,17 @@ impl System {
     fn level_heave(&self, support: &str) -> PyResult<Option<f64>> {
         let support = support_from(support)?;
         fenced(|| Ok(statics::level_heave(&self.inner, support)?))
+    }
+
+    /// GM at the static state (lol_core::statics::metacentric_height): returns
+    /// (gm [m], stiffness (3, 3) about the ship COG, asymmetry before symmetrising,
+    /// pose (heave, roll, pitch)).
+    fn metacentric_height<'py>(&self, py: Python<'py>, support: &str) -> PyResult<PyStability<'py>> {
+        let support = support_from(support)?;
+        let sys = self.inner.clone();
+        let st = py.detach(|| fenced(|| Ok(statics::metacentric_height(&sys, support)?)))?;
+        let k = Array2::from_shape_fn((3, 3), |(i, j)| st.stiffness[(i, j)]);
+        Ok((st.gm, k.into_pyarray(py), st.asymmetry, st.pose.as_slice().to_vec().into_pyarray(py)))
     }
 
     /// Coupled state from the dissertation's 11 coordinates and their rates.
@@ -592,7 +606,8 @@ fn support_from(support: &str) -> PyResult<Support> {
     match support {
         "both" => Ok(Support::BothRopes),
         "remaining" => Ok(Support::RemainingRope),
-        _ => Err(input_error(format!("support must be 'both' or 'remaining', got {support:?}"))),
+        "ship_alone" => Ok(Support::ShipAlone),
+        _ => Err(input_error(format!("support must be 'both', 'remaining' or 'ship_alone', got {support:?}"))),
     }
 }
 

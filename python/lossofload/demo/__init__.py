@@ -13,6 +13,7 @@ import numpy as np
 
 from ..model.bodies import RigidBody
 from ..model.damping import RollDamping
+from ..model.state import Support
 
 LOAD_MASS = 1.2e6  # kg
 LOAD_RADII = (1.50, 4.05, 4.24)  # m
@@ -51,7 +52,7 @@ def demo_condition(order: int = 14, damping: bool = True, search_kg: bool = Fals
     # Ikeda at the natural roll frequency of the ship after the loss, 15 deg amplitude
     weight = ship_mass * table.g
     draught, volume = _draught_and_volume(table, ship_mass)
-    gm = _gm_without_load(lc)
+    gm = lc.lift.metacentric_height(Support.SHIP_ALONE)
     i44 = ship_mass * ROLL_RADIUS**2 + _roll_added_mass(radiation)
     frequency = math.sqrt(weight * gm / i44)
     p = demo_ship.demo_parameters()
@@ -79,16 +80,6 @@ def _draught_and_volume(table, mass: float) -> tuple[float, float]:
     z = brentq(lambda z: table.evaluate(z, 0.0, 0.0)[0] - mass * table.g, table.z[0], table.z[-1])
     ref_height = float(table.reference_point[2])  # reference point height above the base line
     return ref_height - z, mass / table.rho
-
-
-def _gm_without_load(lc) -> float:
-    from ..hydrostatics.equilibrium import linearize
-
-    ship = lc.lift.ship
-    k = np.asarray(linearize(lc.lift.hydrostatics, ship.mass, ship.cog)[0], float)
-    free = [0, 2]
-    k44 = k[1, 1] - k[1, free] @ np.linalg.solve(k[np.ix_(free, free)], k[free, 1])
-    return float(k44 / (ship.mass * lc.lift.gravity))
 
 
 def _roll_added_mass(radiation) -> float:

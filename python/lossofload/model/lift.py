@@ -191,6 +191,26 @@ class TandemLift:
             x, _ = self._system.static_state(support.value)
         return State(Phase.COUPLED, x, 0.0, self._system.initial_extra("coupled", x, 0.0))
 
+    def metacentric_height(self, support: Support | str = Support.BOTH) -> float:
+        """GM [m] at the static state (docs/conventions.md, "GM of a loading condition"):
+        the roll stiffness about the ship COG with heave and pitch free, minus the
+        upsetting moment of the suspended load (its weight at the crane tips), over the
+        total weight; ``Support.SHIP_ALONE``: the ship without the load. lol-core
+        computes it (statics::metacentric_height)."""
+        try:
+            support = Support(support)
+        except ValueError:
+            raise InputError(f"support must be a Support, got {support!r}") from None
+        if self.hydrostatics is None:
+            raise InputError("hydrostatics is None: there is no GM without water")
+        gm, _k, asymmetry, _pose = self._system.metacentric_height(support.value)
+        if asymmetry > 1e-6:
+            import warnings
+
+            warnings.warn(f"hydrostatic stiffness is asymmetric by {asymmetry:.2g} (relative) before symmetrising: "
+                          "the hydrostatics are not smooth at this equilibrium", RuntimeWarning, stacklevel=2)
+        return float(gm)
+
     @property
     def static_rope_tensions(self) -> np.ndarray:
         """Tensions in [first, remaining] rope in the static start [N]."""

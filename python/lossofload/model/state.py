@@ -25,6 +25,8 @@ class Support(str, Enum):
 
     BOTH = "both"
     REMAINING = "remaining"
+    #: the ship without the load (after the loss): for its GM, not a start state
+    SHIP_ALONE = "ship_alone"
 
 
 #: The dissertation's 11 generalized coordinates of the coupled phase (eqs. 2.2-2.16).

@@ -23,30 +23,8 @@ def _static_loads(lift: TandemLift):
 
 
 def _gm(lift: TandemLift) -> float:
-    """Transverse metacentric height [m] of ship and load at the static start, with free
-    sinkage and trim (the seed's "GM, free trim"): the roll stiffness about the ship
-    COG with heave and pitch free (Schur complement of the 3x3 hydrostatic stiffness),
-    minus the upsetting moment of the suspended load, whose weight acts at the crane
-    tips, over the total weight. For an upright ship this is KM - KG with the load's
-    weight at the tip height."""
-    from ..hydrostatics.table import HydrostaticTable
-    from ..model.linear import LinearHydrostatics
-
-    h = lift.hydrostatics
-    weight = (lift.ship.mass + lift.load.mass) * lift.gravity
-    upsetting = float(np.dot(lift.static_rope_tensions, lift.crane_tips[:, 2]))
-    if isinstance(h, LinearHydrostatics):
-        k = np.asarray(h.stiffness, float)
-    elif isinstance(h, HydrostaticTable):
-        from ..hydrostatics.equilibrium import linearize
-
-        loads, heel, trim = _static_loads(lift)
-        k = np.asarray(linearize(h, lift.ship.mass, lift.ship.cog, loads, heel=heel, trim=trim)[0], float)
-    else:
-        raise ValueError(f"cannot compute GM for hydrostatics {type(h).__name__}")
-    free = [0, 2]  # heave and pitch
-    k44 = k[1, 1] - k[1, free] @ np.linalg.solve(k[np.ix_(free, free)], k[free, 1])
-    return float((k44 - upsetting) / weight)
+    """GM of the lift at its static start (lol-core: TandemLift.metacentric_height)."""
+    return lift.metacentric_height()
 
 
 def _linear_twin(lift: TandemLift) -> TandemLift:
