@@ -23,6 +23,7 @@ from scipy.optimize import brentq
 from .hull import Hull
 from .table import HydrostaticTable
 from .exact import GRAVITY, RHO_SEAWATER, _raw_integrals, rotation_heel_trim
+from ..results import describe
 
 __all__ = ["Equilibrium", "Linearization", "equilibrium", "righting_lever", "linearize"]
 
@@ -433,7 +434,7 @@ def righting_lever(source, mass, cog, heel=None, *, free_trim=True, heeling_load
     ds.attrs.update({"displacement": p.total_weight / p.g, "rho": p.rho, "g": p.g,
                      "free_trim": int(bool(free_trim)), "upright_trim": upright.trim,
                      "conventions": "docs/conventions.md; positive heel lifts port"})
-    return ds
+    return describe(ds)
 
 
 # ---------------------------------------------------------------------- linearisation

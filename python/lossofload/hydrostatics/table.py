@@ -74,6 +74,7 @@ from .hull import Hull
 from .exact import GRAVITY, RHO_SEAWATER, _integrate, rotation_heel_trim
 from .. import _core as _core_module
 from ..errors import InputError, TableRangeError
+from ..results import describe
 
 __all__ = ["HydrostaticTable", "TableRangeError"]
 
@@ -307,7 +308,7 @@ class HydrostaticTable:
                          "frame": "yaw-aligned (x_h forward horizontal, y_h port, z up); docs/conventions.md",
                          "scheme": "tricubic Hermite of the tensor-product cubic spline: periodic in heel, "
                                    "not-a-knot in z and trim; see lossofload.hydrostatic_table"})
-        return ds
+        return describe(ds)
 
     @classmethod
     def from_dataset(cls, ds: xr.Dataset) -> "HydrostaticTable":

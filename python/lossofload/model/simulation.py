@@ -13,6 +13,7 @@ import xarray as xr
 
 from .. import _core
 from .._validate import finite_scalar
+from ..results import describe
 from .state import COORDINATES, SeedState, State
 from .lift import TandemLift
 
@@ -158,7 +159,7 @@ def simulate(lift: TandemLift, delay: float | None, duration: float, dt: float, 
         warnings.warn(f"the rope tension fell to {ds.attrs['min_rope_tension']:.4g} N: the rope would go slack, "
                       "which the rigid-rope model cannot represent; results after that are outside its validity",
                       RuntimeWarning, stacklevel=2)
-    return ds
+    return describe(ds)
 
 
 def simulate_many(lift: TandemLift, delays: Sequence[float], duration: float, dt: float, initial=None,
@@ -179,4 +180,4 @@ def simulate_many(lift: TandemLift, delays: Sequence[float], duration: float, dt
     ds["roll_at_delay"] = xr.Variable("delay", np.array(roll), {"units": "rad", "description": "roll at the second failure"})
     ds.attrs.update({"dt": dt, "hook_length": lift.hook_length, "gravity": lift.gravity,
                      "conventions": "docs/conventions.md"})
-    return ds
+    return describe(ds)

@@ -9,6 +9,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from ..results import describe
+
 
 def _pyplot():
     try:
@@ -74,8 +76,8 @@ def energy_split(res: xr.Dataset) -> xr.Dataset:
             out[name.replace("_work", "_dissipated")] = -(res[name] - float(res[name][i0]))
     ds = xr.Dataset(out)
     total0 = float(ke[i0] + pe[i0])
-    return ds.assign_attrs(reference_time=float(res.time[i0]), reference_energy=total0,
-                           description="ship energies [J]; potential relative to its minimum over the run")
+    return describe(ds.assign_attrs(reference_time=float(res.time[i0]), reference_energy=total0,
+                                    description="ship energies [J]; potential relative to its minimum over the run"))
 
 
 def plot_energies(res: xr.Dataset, path=None):

@@ -16,6 +16,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 from ..constants import GRAVITY, RHO_SEAWATER
+from ..results import describe
 
 DOF_NAMES = ("Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw")
 _DOF_INDEX = {name.lower(): k for k, name in enumerate(DOF_NAMES)}
@@ -254,14 +255,14 @@ class HydroData:
             a = np.concatenate([a, self.added_mass_inf[None]])
             b = np.concatenate([b, np.zeros((1,) + b.shape[1:])])
         dims = ("omega", "influenced_dof", "radiating_dof")
-        return xr.Dataset(
+        return describe(xr.Dataset(
             {"added_mass": (dims, a, {"units": "SI (kg, kg m, kg m^2)"}),
              "radiation_damping": (dims, b, {"units": "SI (N s/m, N s, N m s)"})},
             coords={"omega": omega, "influenced_dof": list(self.dofs), "radiating_dof": list(self.dofs),
                     "rho": self.rho, "g": self.g, "water_depth": self.water_depth,
                     "rotation_center": ("space_coordinate", self.reference_point),
                     "space_coordinate": ["x", "y", "z"]},
-            attrs={"source": self.source})
+            attrs={"source": self.source}))
 
 
 def _skew(r: np.ndarray) -> np.ndarray:

@@ -79,6 +79,8 @@ import numpy as np
 import xarray as xr
 from scipy.interpolate import CubicSpline
 
+from ..results import describe
+
 __all__ = ["Criterion", "CriterionResult", "CriteriaReport", "TABLE_1_1", "assess", "loss_of_load",
            "tandem_phi_x"]
 
@@ -267,7 +269,7 @@ class CriteriaReport:
             ds.attrs[k] = float(getattr(self, k))
         ds.attrs["notes"] = "; ".join(self.notes)
         ds.attrs["conventions"] = "docs/conventions.md; positive heel lifts port; angles rad, areas m rad"
-        return ds
+        return describe(ds)
 
     def plot(self, ax=None):
         """Lever-arm curves h1, h2 with A1 (and the tandem extension) and A2 shaded, as

@@ -10,6 +10,7 @@ import xarray as xr
 
 from .._validate import finite_scalar
 from ..model.lift import TandemLift, load_cog_plan
+from ..results import describe
 from .sweep import sweep_delay
 
 
@@ -37,7 +38,7 @@ def compare_configurations(lift: TandemLift, hook_lengths: Sequence[float], yaws
         sweeps.append(sweep_delay(config, delays, duration, dt, **sweep_kw))
     labels = [f"l = {h:g} m, e0 = {np.degrees(y):g} deg" for h, y in zip(hook_lengths, yaws)]
     sw = xr.concat(sweeps, dim="configuration")
-    return xr.Dataset(
+    return describe(xr.Dataset(
         {"coupled_roll": (("configuration", "time"), np.array(rolls), {"units": "rad", "description":
                   "roll of the coupled phase (second rope intact)"}),
          "roll_max": sw.roll_max, "roll_at_delay": sw.roll_at_delay, "capsized": sw.capsized},
@@ -46,7 +47,7 @@ def compare_configurations(lift: TandemLift, hook_lengths: Sequence[float], yaws
                 "yaw": ("configuration", yaws, {"units": "rad", "description": "load yaw e0"}),
                 "time": ("time", coupled.time.values, {"units": "s"}),
                 "delay": sw.delay},
-        attrs={"dt": dt, "duration": duration, "conventions": "docs/conventions.md"})
+        attrs={"dt": dt, "duration": duration, "conventions": "docs/conventions.md"}))
 
 
 def load_yaw(crane_tips) -> float:
@@ -91,11 +92,11 @@ def sweep_configurations(lift: TandemLift, hook_lengths: Sequence[float], yaws: 
             k = int(np.argmax(sw.roll_max.values))
             roll_max[i, j], worst_delay[i, j] = sw.roll_max.values[k], sw.delay.values[k]
             capsized[i, j] = bool(sw.capsized.any())
-    return xr.Dataset(
+    return describe(xr.Dataset(
         {"roll_max": (("hook_length", "yaw"), roll_max, {"units": "rad", "description":
                       "highest phi_max over the delays"}),
          "delay_of_roll_max": (("hook_length", "yaw"), worst_delay, {"units": "s"}),
          "capsized": (("hook_length", "yaw"), capsized, {"description": "capsized for some delay"})},
         coords={"hook_length": ("hook_length", hook_lengths, {"units": "m"}),
                 "yaw": ("yaw", yaws, {"units": "rad", "description": "load yaw e0 (studies.load_yaw)"})},
-        attrs={"delays": np.asarray(delays, float), "dt": float(dt), "duration": float(duration)})
+        attrs={"delays": np.asarray(delays, float), "dt": float(dt), "duration": float(duration)}))

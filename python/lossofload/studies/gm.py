@@ -11,6 +11,7 @@ import xarray as xr
 from .. import _core
 from .._validate import finite_scalar
 from ..model.lift import TandemLift
+from ..results import describe
 from .sweep import sweep_delay
 
 
@@ -111,4 +112,4 @@ def gm_threshold(make_lift, kgs: Sequence[float], delays: Sequence[float], durat
     ds = xr.Dataset(data, coords={"kg": ("kg", kgs, {"units": "m", "description": "height of the ship COG"})},
                     attrs=attrs)
     # on dimension gm (GM with the load at the tips), KG beside it
-    return ds.set_coords("gm").swap_dims(kg="gm")
+    return describe(ds.set_coords("gm").swap_dims(kg="gm"))

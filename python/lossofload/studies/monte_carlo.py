@@ -9,6 +9,7 @@ import numpy as np
 import xarray as xr
 
 from ..model.lift import TandemLift
+from ..results import describe
 from .configurations import configuration_tips
 from .sweep import outcome_columns, outcome_variables, sweep_delay
 
@@ -97,4 +98,4 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
         coords={"sample": np.arange(n), "roll_level": ("roll_level", levels, {"units": "rad"})},
         attrs={"seed": int(seed), "n": n, "confidence": float(confidence), "distribution": repr(delay_distribution),
                "dt": float(dt), "duration": float(duration)})
-    return ds
+    return describe(ds)

@@ -13,6 +13,7 @@ import numpy as np
 import xarray as xr
 
 from .._validate import finite_scalar
+from ..results import describe
 from ..model.lift import TandemLift
 from ..model.state import Phase, State
 
@@ -172,4 +173,4 @@ def sweep_delay(lift: TandemLift, delays: Sequence[float], duration: float, dt: 
         attrs={"dt": dt, "duration": duration, "capsize_angle": capsize_angle,
                "early_stop": int(early_stop), "roll_sign": side, "conventions": "docs/conventions.md"},
     )
-    return ds
+    return describe(ds)

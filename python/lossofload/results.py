@@ -1,0 +1,157 @@
+"""One table of CF attributes (``long_name``, ``units``) for every data variable and
+coordinate of the Datasets the package returns, and :func:`describe`, which applies it
+(after Capytaine's ``io/xarray.py`` ``VARIABLES_ATTRIBUTES``).
+
+Units are UDUNITS strings that ``pint`` and ``cf_units`` both parse ("1": dimensionless,
+flags and probabilities included). A variable whose elements carry different units
+(generalized coordinates, a wrench, a matrix of added masses) has no ``units`` entry:
+its ``long_name`` says which unit each element has. Label coordinates (strings) have
+none either. Conventions of signs and axes: docs/conventions.md.
+"""
+from __future__ import annotations
+
+import xarray as xr
+
+__all__ = ["VARIABLES", "describe"]
+
+_Q = "unit quaternion [w, x, y, z] of the rotation from {} axes to earth axes"
+
+#: name -> {"long_name": ..., "units": ...} ("units" absent: mixed units or a label)
+VARIABLES: dict[str, dict[str, str]] = {
+    # ------------------------------------------------ simulate, simulate_many (model/simulation.py)
+    "time": {"long_name": "time since the first rope failure", "units": "s"},
+    "ship_position": {"long_name": "position of the ship COG, earth axes", "units": "m"},
+    "ship_quaternion": {"long_name": _Q.format("ship"), "units": "1"},
+    "ship_attitude": {"long_name": "Tait-Bryan angles of the ship (roll, pitch, yaw)", "units": "rad"},
+    "ship_velocity": {"long_name": "velocity of the ship COG, earth axes", "units": "m/s"},
+    "ship_angular_velocity": {"long_name": "angular velocity of the ship, ship axes", "units": "rad/s"},
+    "load_position": {"long_name": "position of the load COG, earth axes", "units": "m"},
+    "load_quaternion": {"long_name": _Q.format("load"), "units": "1"},
+    "load_attitude": {"long_name": "Tait-Bryan angles of the load (roll, pitch, yaw)", "units": "rad"},
+    "load_velocity": {"long_name": "velocity of the load COG, earth axes", "units": "m/s"},
+    "load_angular_velocity": {"long_name": "angular velocity of the load, load axes", "units": "rad/s"},
+    "rope_angles": {"long_name": "angles alpha, beta of the remaining rope", "units": "rad"},
+    "rope_angle_rates": {"long_name": "rates of the rope angles alpha, beta", "units": "rad/s"},
+    # mixed: positions in m, angles in rad (one coordinate each)
+    "generalized_coordinates": {"long_name": "generalized coordinates (m for positions, rad for angles)"},
+    # mixed: m/s for positions, rad/s for angles
+    "generalized_coordinate_rates": {"long_name": "rates of the generalized coordinates "
+                                                  "(m/s for positions, rad/s for angles)"},
+    "rope_tension": {"long_name": "tension in the remaining rope", "units": "N"},
+    "phase": {"long_name": "phase of the loss of load (0: coupled, 1: free)", "units": "1"},
+    "kinetic_energy_ship": {"long_name": "kinetic energy of the ship", "units": "J"},
+    "potential_energy_ship": {"long_name": "potential energy of the ship (gravity and hydrostatics)", "units": "J"},
+    "kinetic_energy_load": {"long_name": "kinetic energy of the load", "units": "J"},
+    "potential_energy_load": {"long_name": "potential energy of the load (gravity)", "units": "J"},
+    "total_energy": {"long_name": "total energy of ship and load", "units": "J"},
+    # mixed: the internal states of whatever force models the ship has (radiation)
+    "force_model_states": {"long_name": "internal states of the ship's force models (mixed units)"},
+    "radiation_work": {"long_name": "work done on the ship by the radiation memory force", "units": "J"},
+    "viscous_work": {"long_name": "work done on the ship by the viscous roll damping", "units": "J"},
+    "energy_budget": {"long_name": "total energy minus the work of the non-conservative ship forces",
+                      "units": "J"},
+    "axis": {"long_name": "Cartesian axis"},
+    "angle": {"long_name": "Tait-Bryan angle"},
+    "quaternion_component": {"long_name": "quaternion component"},
+    "rope_angle": {"long_name": "rope angle"},
+    "coordinate": {"long_name": "generalized coordinate"},
+    # ------------------------------------------------ studies/
+    "delay": {"long_name": "delay of the second rope failure after the first", "units": "s"},
+    "roll_at_delay": {"long_name": "ship roll at the second rope failure", "units": "rad"},
+    "roll_max": {"long_name": "largest ship roll away from the load side (phi_max)", "units": "rad"},
+    "time_of_roll_max": {"long_name": "time of the largest roll", "units": "s"},
+    "failed": {"long_name": "the remaining rope failed within the run", "units": "1"},
+    "rope_tension_at_delay": {"long_name": "tension in the remaining rope just before the second failure",
+                              "units": "N"},
+    "capsized": {"long_name": "the ship capsized", "units": "1"},
+    "peak_rope_tension": {"long_name": "peak tension in the remaining rope", "units": "N"},
+    "end_time": {"long_name": "end time of the run", "units": "s"},
+    "sample": {"long_name": "Monte Carlo sample number", "units": "1"},
+    "roll_level": {"long_name": "roll level for the exceedance probability", "units": "rad"},
+    "exceedance": {"long_name": "probability that phi_max exceeds the roll level", "units": "1"},
+    "exceedance_lower": {"long_name": "lower confidence bound of the exceedance probability", "units": "1"},
+    "exceedance_upper": {"long_name": "upper confidence bound of the exceedance probability", "units": "1"},
+    "capsize_probability": {"long_name": "probability of capsizing", "units": "1"},
+    "capsize_probability_lower": {"long_name": "lower confidence bound of the capsize probability", "units": "1"},
+    "capsize_probability_upper": {"long_name": "upper confidence bound of the capsize probability", "units": "1"},
+    "hook_length": {"long_name": "suspended length of the rope (crane tip to load eye)", "units": "m"},
+    "yaw": {"long_name": "load yaw e0 of the lifting configuration", "units": "rad"},
+    "configuration": {"long_name": "lifting configuration"},
+    "coupled_roll": {"long_name": "ship roll of the coupled phase (second rope intact)", "units": "rad"},
+    "delay_of_roll_max": {"long_name": "delay of the largest roll over the delays", "units": "s"},
+    "kg": {"long_name": "height of the ship COG above the keel (KG)", "units": "m"},
+    "gm": {"long_name": "transverse metacentric height with the load at the crane tips (GM)", "units": "m"},
+    "roll_max_linear": {"long_name": "largest ship roll (phi_max) with linearised hydrostatics", "units": "rad"},
+    "capsized_linear": {"long_name": "the ship capsized with linearised hydrostatics", "units": "1"},
+    # ------------------------------------------------ stability/criteria.py (CriteriaReport.to_dataset)
+    "criterion": {"long_name": "stability criterion"},
+    # mixed: rad for heel and roll criteria, 1 for area ratios (see "kind")
+    "value": {"long_name": "value compared with the criterion (rad for angles, 1 for area ratios)"},
+    "required": {"long_name": "limit of the criterion (rad for angles, 1 for area ratios)"},
+    "margin": {"long_name": "margin to the limit, >= 0 passes (rad for angles, 1 for area ratios)"},
+    "passed": {"long_name": "the criterion is met (NaN: not evaluated)", "units": "1"},
+    "kind": {"long_name": "kind of criterion"},
+    "waters": {"long_name": "sheltered or exposed waters"},
+    "tandem": {"long_name": "area ratio with the tandem adjustment", "units": "1"},
+    # ------------------------------------------------ hydrostatics/ (righting_lever, HydrostaticTable)
+    "heel": {"long_name": "heel angle", "units": "rad"},
+    "trim": {"long_name": "trim angle", "units": "rad"},
+    "z": {"long_name": "height of the hull reference point above calm water", "units": "m"},
+    "z_cog": {"long_name": "height of the ship COG above calm water", "units": "m"},
+    "righting_lever": {"long_name": "net righting lever about the common COG", "units": "m"},
+    "opening_height": {"long_name": "height of the opening above calm water", "units": "m"},
+    "component": {"long_name": "wrench component"},
+    # mixed: N for fz, N m for mx and my
+    "wrench": {"long_name": "still-water wrench about the hull reference point (N for fz, N m for mx, my)"},
+    # mixed: the wrench's units per m and per rad
+    "hermite": {"long_name": "node derivatives of the wrench spline (SI units per m and per rad)"},
+    # also energy_split's ship potential energy (above its minimum over the run)
+    "potential": {"long_name": "potential energy", "units": "J"},
+    # mixed: J per m and per rad
+    "potential_hermite": {"long_name": "node derivatives of the potential spline (J per m and per rad)"},
+    "d_z": {"long_name": "order of the derivative in z", "units": "1"},
+    "d_heel": {"long_name": "order of the derivative in heel", "units": "1"},
+    "d_trim": {"long_name": "order of the derivative in trim", "units": "1"},
+    # ------------------------------------------------ radiation/ (HydroData.to_dataset, Capytaine's layout)
+    "omega": {"long_name": "angular frequency", "units": "rad/s"},
+    # mixed: kg, kg m, kg m^2 by the element's pair of DOFs
+    "added_mass": {"long_name": "added mass (kg, kg m or kg m^2 by the pair of DOFs)"},
+    # mixed: N s/m, N s, N m s by the pair of DOFs
+    "radiation_damping": {"long_name": "radiation damping (N s/m, N s or N m s by the pair of DOFs)"},
+    "influenced_dof": {"long_name": "influenced degree of freedom"},
+    "radiating_dof": {"long_name": "radiating degree of freedom"},
+    "rho": {"long_name": "water density", "units": "kg/m^3"},
+    "g": {"long_name": "gravitational acceleration", "units": "m/s^2"},
+    "water_depth": {"long_name": "water depth", "units": "m"},
+    "rotation_center": {"long_name": "reference point of the rotational DOFs", "units": "m"},
+    "space_coordinate": {"long_name": "Cartesian axis"},
+    # ------------------------------------------------ plot/results.py (energy_split)
+    "kinetic": {"long_name": "kinetic energy of the ship", "units": "J"},
+    "radiation_dissipated": {"long_name": "energy taken out of the ship by radiation", "units": "J"},
+    "viscous_dissipated": {"long_name": "energy taken out of the ship by viscous roll damping", "units": "J"},
+}
+
+
+def describe(ds: xr.Dataset) -> xr.Dataset:
+    """``ds`` with ``long_name`` and ``units`` from :data:`VARIABLES` on every variable
+    and coordinate it names (a shallow copy; the data are not copied).
+
+    The table wins: a ``units`` attribute it disagrees with is replaced, and removed
+    where the table gives none (mixed units or a label: the ``long_name`` says which).
+    A different existing ``long_name`` is kept as ``description`` unless there is one.
+    Other attributes (description, flag_values, ...) and unknown names are left alone."""
+    out = ds.copy(deep=False)
+    for name, var in out.variables.items():
+        entry = VARIABLES.get(str(name))
+        if entry is None:
+            continue
+        attrs = var.attrs
+        old = attrs.get("long_name")
+        if old is not None and old != entry["long_name"]:
+            attrs.setdefault("description", old)
+        attrs["long_name"] = entry["long_name"]
+        if "units" in entry:
+            attrs["units"] = entry["units"]
+        else:
+            attrs.pop("units", None)
+    return out
