@@ -451,7 +451,7 @@ pub fn metacentric_height(sys: &System, support: Support) -> Result<Stability> {
     let upsetting: f64 = hang.tensions.iter().zip(&sys.crane_tips).map(|(t, tip)| t * tip.z).sum();
     let load = if support == Support::ShipAlone { 0.0 } else { sys.load.mass };
     let weight = (sys.ship.mass + load) * sys.gravity;
-    if !(weight > 0.0) {
+    if weight.is_nan() || weight <= 0.0 {
         return Err(Error::invalid("gravity", "must be positive for a GM"));
     }
     Ok(Stability { gm: (k44 - upsetting) / weight, stiffness: k, asymmetry, pose: p })
