@@ -258,7 +258,7 @@ pub fn level_heave(sys: &System, support: Support) -> Result<Option<f64>> {
         .iter()
         .filter_map(|f| f.level_heave_range())
         .fold(None, |acc: Option<(f64, f64)>, r| Some(acc.map_or(r, |a| (a.0.max(r.0), a.1.min(r.1)))));
-    let Some((mut lo, mut hi)) = range else { return Ok(None) };
+    let Some((lo, hi)) = range else { return Ok(None) };
     let lift = |z: f64| residual(sys, &Vector3::new(z, 0.0, 0.0), support).map(|(r, _)| r.x);
     let (f_lo, f_hi) = (lift(lo)?, lift(hi)?);
     let weight = (sys.ship.mass + sys.load.mass) * sys.gravity;
@@ -282,19 +282,26 @@ pub fn level_heave(sys: &System, support: Support) -> Result<Option<f64>> {
             ),
         ));
     }
+    bisect_decreasing(lift, lo, hi, "the level floating heave of ship and load (bisection)").map(Some)
+}
+
+/// The root of `f`, positive at `lo` and negative at `hi` (checked by the caller), by
+/// bisection to 1e-9 (1 + |z|) m, bounded by [`LEVEL_ITERATIONS`]: the one level-floating
+/// search of the core (the lift's static start, and a table's level heave).
+pub fn bisect_decreasing(mut f: impl FnMut(f64) -> Result<f64>, mut lo: f64, mut hi: f64, solve: &str) -> Result<f64> {
     for _ in 0..LEVEL_ITERATIONS {
         if hi - lo <= 1e-9 * (1.0 + lo.abs()) {
-            return Ok(Some(0.5 * (lo + hi)));
+            return Ok(0.5 * (lo + hi));
         }
         let mid = 0.5 * (lo + hi);
-        if lift(mid)? > 0.0 {
+        if f(mid)? > 0.0 {
             lo = mid;
         } else {
             hi = mid;
         }
     }
     Err(Error::NotConverged {
-        solve: "the level floating heave (bisection)".into(),
+        solve: solve.into(),
         iterations: LEVEL_ITERATIONS,
         detail: format!("bracket [{lo}, {hi}] m"),
     })

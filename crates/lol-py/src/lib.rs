@@ -185,6 +185,23 @@ impl HydrostaticTable {
         Ok((values, grads).into_pyobject(py)?.into_any())
     }
 
+    /// The heave of the reference point [m] at which the table carries `weight` [N], at
+    /// each (heel, trim) (lol_core's one level-floating bisection).
+    fn level_heave<'py>(
+        &self,
+        py: Python<'py>,
+        weight: f64,
+        heel: PyReadonlyArray1<f64>,
+        trim: PyReadonlyArray1<f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (heel, trim) = (heel.as_slice()?, trim.as_slice()?);
+        same_lengths(&[("heel", heel.len()), ("trim", trim.len())])?;
+        let out: Vec<f64> = (0..heel.len())
+            .map(|i| self.inner.level_heave(weight, heel[i], trim[i]).map_err(CoreError))
+            .collect::<Result<_, _>>()?;
+        Ok(out.into_pyarray(py))
+    }
+
     /// The tabulated potential U [J] at each (z, heel, trim), (n,), or None without one;
     /// with `gradient` also its (n, 3) derivatives d/d(z, heel, trim).
     #[pyo3(signature = (z, heel, trim, gradient=false))]

@@ -75,9 +75,7 @@ def demo_lift(order: int = 14):
 
 
 def _draught_and_volume(table, mass: float) -> tuple[float, float]:
-    from scipy.optimize import brentq
-
-    z = brentq(lambda z: table.evaluate(z, 0.0, 0.0)[0] - mass * table.g, table.z[0], table.z[-1])
+    z = table.level_heave(mass * table.g)
     ref_height = float(table.reference_point[2])  # reference point height above the base line
     return ref_height - z, mass / table.rho
 

@@ -145,13 +145,12 @@ class _Floating:
         with z)."""
         heel, trim = np.broadcast_arrays(np.asarray(heel, float), np.asarray(trim, float))
         shape = heel.shape
+        if self.table is not None:  # lol-core's level-floating search on the table
+            return np.asarray(self.table.level_heave(self.total_weight, heel, trim), float).reshape(shape)
         heel, trim = heel.reshape(-1), trim.reshape(-1)
-        if self.table is not None:  # the table's own heave range
-            lo = np.full(heel.shape, self.table.z[0])
-            hi = np.full(heel.shape, self.table.z[-1])
-        else:
-            lo = np.full(heel.shape, -self.r_max * 1.01)  # fully submerged: f > 0
-            hi = np.full(heel.shape, self.r_max * 1.01)   # dry: f < 0
+        # the exact hull: no table, so a safeguarded Newton-bisection on the exact integration
+        lo = np.full(heel.shape, -self.r_max * 1.01)  # fully submerged: f > 0
+        hi = np.full(heel.shape, self.r_max * 1.01)   # dry: f < 0
         W = self.total_weight
 
         def f(zz, slope=False):

@@ -257,6 +257,16 @@ class HydrostaticTable:
             return w.reshape(shape + (3,)), g.reshape(shape + (3, 3))
         return self._core.evaluate(*pts).reshape(shape + (3,))
 
+    def level_heave(self, weight: float, heel=0.0, trim=0.0):
+        """Heave z of the reference point [m] at which the buoyancy carries ``weight`` [N]
+        at each heel and trim [rad] (lol-core's level-floating bisection; the shape of
+        ``heel`` and ``trim`` broadcast). A weight the table's heave range cannot carry:
+        TableRangeError."""
+        heel, trim = np.broadcast_arrays(np.asarray(heel, float), np.asarray(trim, float))
+        z = self._core.level_heave(float(weight), np.ascontiguousarray(heel.ravel()),
+                                   np.ascontiguousarray(trim.ravel()))
+        return z.reshape(heel.shape) if heel.shape else float(z[0])
+
     def evaluate_potential(self, z, heel, trim, *, gradient: bool = False):
         """Interpolated hydrostatic potential U = -rho g int_V z dV [J] (same scheme).
 

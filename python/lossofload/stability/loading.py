@@ -34,8 +34,7 @@ class LoadingCondition:
 def _level_buoyancy_centre(table, weight: float) -> tuple[float, np.ndarray]:
     """Heave of the reference point and the plan position (hull coordinates) of the
     centre of buoyancy when floating level (heel = trim = 0) with buoyancy = weight."""
-    f = lambda z: table.evaluate(z, 0.0, 0.0)[0] - weight  # noqa: E731
-    z = brentq(f, table.z[0], table.z[-1], xtol=1e-12)
+    z = table.level_heave(weight)
     fz, mx, my = table.evaluate(z, 0.0, 0.0)
     # M = (r_B - r_ref) x (0, 0, F): mx = dy F, my = -dx F
     return z, np.asarray(table.reference_point, float)[:2] + np.array([-my / fz, mx / fz])

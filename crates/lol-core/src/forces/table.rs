@@ -143,6 +143,29 @@ impl HydrostaticTable {
         (self.z0, self.z0 + (self.nz - 1) as f64 * self.dz)
     }
 
+    /// The heave of the reference point [m] at which the table's buoyancy carries
+    /// `weight` [N] at this heel and trim: bracketed over the table's heave range and
+    /// bisected ([`crate::statics::bisect_decreasing`]). An error names the weight the
+    /// range cannot carry.
+    pub fn level_heave(&self, weight: f64, heel: f64, trim: f64) -> Result<f64> {
+        if !(weight.is_finite() && weight > 0.0) {
+            return Err(Error::invalid("weight", format!("must be positive and finite, got {weight} N")));
+        }
+        let (lo, hi) = self.heave_range();
+        let range = |reason: String| Error::TableRange { time: None, reason };
+        let f = |z: f64| self.evaluate(z, heel, trim).map(|w| w[0] - weight).map_err(range);
+        let (f_lo, f_hi) = (f(lo)?, f(hi)?);
+        if f_lo < 0.0 || f_hi > 0.0 {
+            return Err(range(format!(
+                "a weight of {weight:.6e} N does not float within the table's heave range [{lo}, {hi}] m at heel \
+                 {heel:.6} rad, trim {trim:.6} rad (buoyancy {:.6e} N deepest, {:.6e} N highest)",
+                f_lo + weight,
+                f_hi + weight
+            )));
+        }
+        crate::statics::bisect_decreasing(f, lo, hi, "the table's level heave (bisection)")
+    }
+
     /// The trim nodes' range `(first, last)` [rad].
     pub fn trim_range(&self) -> (f64, f64) {
         (self.trim0, self.trim0 + (self.ntrim - 1) as f64 * self.dtrim)
