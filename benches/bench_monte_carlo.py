@@ -109,7 +109,7 @@ def main() -> None:
             wall, cpu = med(threads, case, "wall"), med(threads, case, "cpu")
             steal = max(0.0, 1.0 - med("1", case, "cpu") / med("1", case, "wall")) if threads == "1" else None
             print(f"{case:14s} {threads:>7s} {wall:9.2f} {cpu:8.2f} {args.n / cpu:14.1f} {args.n / wall:15.1f} "
-                  f"{'' if steal is None else f'{steal:6.0%}'}")
+                  f"{cpu / wall:6.2f} {'' if steal is None else f'{steal:6.0%}'}")
         eff = med("1", case, "wall") / (2 * med("2", case, "wall"))
         work = med("1", case, "cpu") / med("2", case, "cpu")
         same = len({r[case]["sum"] for t in runs for r in runs[t]}) == 1
