@@ -93,3 +93,10 @@ def test_configuration_monte_carlo_equals_per_system_sweeps(lift):
     for h, d, roll in zip(mc.hook_length.values, mc.delay.values, mc.roll_max.values):
         one = lol.sweep_delay(lift.replace(hook_length=float(h)), [float(d)], 5.0, DT)
         assert abs(float(one.roll_max[0]) - float(roll)) <= 1e-12, (h, d)
+
+
+def test_configuration_monte_carlo_refuses_sweep_execution_options_by_name():
+    lift = lol.demo.demo_lift()
+    with pytest.raises(lol.InputError, match="progress"):
+        lol.monte_carlo(lift, st.uniform(0, 5), n=2, seed=1, duration=2.0, dt=0.01,
+                        inputs={"hook_length": st.uniform(14, 1)}, progress=True)

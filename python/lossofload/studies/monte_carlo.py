@@ -11,6 +11,7 @@ import xarray as xr
 from ..model.lift import TandemLift
 from ..results import describe
 from .configurations import configuration_tips
+from ..errors import InputError
 from .sweep import outcome_columns, outcome_variables, sweep_delay
 
 
@@ -76,6 +77,11 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
     if "hook_length" in drawn and np.any(~(drawn["hook_length"] > 0)):
         raise ValueError("the hook_length distribution gave non-positive lengths: truncate it")
     if drawn:
+        execution = sorted(set(sweep_kw) & {"executor", "chunk_size", "results_file", "progress", "initial"})
+        if execution:
+            raise InputError(f"monte_carlo with inputs= (each sample its own configuration) runs as one lol-core "
+                             f"call from each sample's own static start: {', '.join(execution)} apply to the "
+                             "delay-only Monte Carlo; leave them out")
         sw = _sample_configurations(lift, delays, drawn, duration, dt, **sweep_kw)
     else:
         sw = sweep_delay(lift, delays, duration, dt, **sweep_kw)
@@ -91,6 +97,9 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
         {"delay": ("sample", delays, {"units": "s"}), **extra,
          "roll_max": ("sample", roll, {"units": "rad"}),
          "capsized": ("sample", sw.capsized.values),
+         "failed": ("sample", sw.failed.values),
+         "roll_at_delay": ("sample", sw.roll_at_delay.values),
+         "rope_tension_at_delay": ("sample", sw.rope_tension_at_delay.values),
          "exceedance": ("roll_level", k / n, {"description": "P(phi_max > roll_level)"}),
          "exceedance_lower": ("roll_level", lo), "exceedance_upper": ("roll_level", hi),
          "capsize_probability": ((), kc / n),
