@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from lossofload.constants import GRAVITY
 from lossofload.demo import ship as demo_ship
 from lossofload.hydrostatics.equilibrium import righting_lever
 from lossofload.hydrostatics.table import HydrostaticTable
@@ -82,7 +83,7 @@ def floating(hull):
     cog = np.array([cob[0], cob[1], 11.61])
     heel = np.radians(np.arange(-180.0, 181.0, 5.0))
     gz = righting_lever(hull, demo_ship.DISPLACEMENT, cog, heel, rho=demo_ship.RHO)
-    weight = demo_ship.DISPLACEMENT * 9.80665
+    weight = demo_ship.DISPLACEMENT * GRAVITY
     upright = (heel >= 0) & (heel <= np.radians(90))
     return weight, weight * float(gz.righting_lever.values[upright].max()), heel, gz.z.values, gz.trim.values
 
