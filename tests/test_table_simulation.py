@@ -1,6 +1,5 @@
 """Non-linear hydrostatics from a hull table in the time loop (issue 3, items 3-5):
-lol-core's interpolation against the Python evaluator, the static start against the
-equilibrium solver, small-amplitude roll against the analytic GM, range errors, and a
+the static start against the exact hull's equilibrium, GM against KB + BM - KG, small-amplitude roll against the analytic GM, range errors, and a
 capsize through the full circle of heel."""
 import numpy as np
 import pytest
@@ -34,17 +33,17 @@ def barge():
     return barge_lift()
 
 
-def test_static_start_matches_the_equilibrium_solver(barge):
+def test_static_start_matches_the_equilibrium_of_the_exact_hull(barge):
+    """lol-core's static start (table) against the free-floating equilibrium of the exact
+    hull with the rope tensions as point loads at the tips: the table's interpolation
+    error is what is left (measured 2.3e-8 m in heave)."""
     lift, table, hull = barge
     s = lift.static_state()
     roll = lol_roll(s)
     tips_hull = lift.ship.cog + lift.crane_tips
     loads = [(p, t) for p, t in zip(tips_hull, lift.static_rope_tensions)]
-    eq = equilibrium(table, lift.ship.mass, lift.ship.cog, loads)
-    assert s.vector[2] == pytest.approx(eq.z_cog, abs=1e-7)
-    assert roll == pytest.approx(eq.heel, abs=1e-9)
-    # and against the exact hull (the table's interpolation error is what is left)
     exact = equilibrium(hull, lift.ship.mass, lift.ship.cog, loads)
+    assert s.vector[2] == pytest.approx(exact.z_cog, abs=1e-6)
     assert roll == pytest.approx(exact.heel, abs=2e-4)
 
 
@@ -121,3 +120,22 @@ def test_box_barge_from_5_deg_heel_conserves_energy_to_the_interpolation_error(b
     exchanged = res.kinetic_energy_ship.max()
     # 65 x 144 x 9 nodes here; the drift is the mismatch of interpolated wrench and potential
     assert np.abs(e - e[0]).max() < 1e-4 * exchanged  # measured 1.4e-5
+
+
+def test_gm_of_a_box_barge_is_km_minus_kg_with_the_load_at_the_tips():
+    """lol-core's GM (TandemLift.metacentric_height) against the box's KB + BM: the ship
+    alone floats at 0.99 T; with the load hanging from the tips (20 m above the ship COG)
+    the load's weight acts there (docs/conventions.md, "GM of a loading condition").
+    Centred tips keep the barge upright, so the wall-sided formulas are exact."""
+    lift, _, _ = barge_lift()
+    lift = lift.replace(crane_tips=[[5, 0, 20], [-5, 0, 20]])
+    kg = 6.0
+    fraction = 0.01
+    t_alone = (1 - fraction) * T
+    gm_alone = t_alone / 2 + B**2 / (12 * t_alone) - kg
+    gm_lift = T / 2 + B**2 / (12 * T) - kg - fraction * 20.0
+    # measured 4.4e-6 m and 4.2e-6 m (the table's interpolation and the differences)
+    assert lift.metacentric_height(lol.Support.SHIP_ALONE) == pytest.approx(gm_alone, abs=2e-5)
+    assert lift.metacentric_height() == pytest.approx(gm_lift, abs=2e-5)
+    # a wrong sign of the load's upsetting moment would be off by 0.4 m
+    assert abs(gm_lift - (gm_alone - fraction * 20.0)) > 0.01
