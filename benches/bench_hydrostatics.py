@@ -10,10 +10,9 @@ import argparse
 import time
 
 import numpy as np
-
+from lossofload.hydrostatics.exact import hydrostatics, rotation_heel_trim
 from lossofload.hydrostatics.hull import Hull
 from lossofload.hydrostatics.table import HydrostaticTable
-from lossofload.hydrostatics.exact import hydrostatics, rotation_heel_trim
 
 
 def main():
@@ -58,7 +57,8 @@ def main():
     centre_z = z + np.einsum("...ij,j->...i", rotation_heel_trim(heel, trim), -hull.reference_point)[..., 2]
     h = np.clip(r - centre_z, 0, 2 * r)  # height of the immersed cap
     cap = np.pi * h * h * (3 * r - h) / 3
-    print(f"check: sphere cap volume, max relative error {np.max(np.abs(s.volume - cap) / (4 / 3 * np.pi * r ** 3)):.2e} of the sphere volume")
+    error = np.max(np.abs(s.volume - cap) / (4 / 3 * np.pi * r ** 3))
+    print(f"check: sphere cap volume, max relative error {error:.2e} of the sphere volume")
 
 
 if __name__ == "__main__":

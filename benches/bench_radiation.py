@@ -12,18 +12,16 @@ difference of the two motions (the check that they compute the same thing).
 from __future__ import annotations
 
 import sys
-
 import warnings
 from pathlib import Path
 
-import numpy as np
-
 import lossofload as lol
+import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _timing import timed  # noqa: E402
-from lossofload.radiation.convolution import ConvolutionRadiation
 from lossofload.io.bem import read_capytaine
+from lossofload.radiation.convolution import ConvolutionRadiation
 from lossofload.radiation.fit import fit_radiation
 from lossofload.radiation.retardation import retardation_functions
 
@@ -62,7 +60,7 @@ def table(name, hydro, lift_of, y0, orders, duration=60.0, dt=0.01, memory=30.0,
         except PassivityError as exc:
             print(f"  {order:5d}  refused: {str(exc).split(';')[0]}")
             continue
-        t_ss, a = timed(lambda: run(model), 3)
+        t_ss, a = timed(lambda model=model: run(model), 3)
         if len(conv.dofs) == 6:
             pa = np.degrees(a.ship_attitude.sel(angle="roll").values)
             pb = np.degrees(b.ship_attitude.sel(angle="roll").values)
@@ -73,7 +71,8 @@ def table(name, hydro, lift_of, y0, orders, duration=60.0, dt=0.01, memory=30.0,
         else:
             za, zb = a.ship_position.sel(axis="z").values, b.ship_position.sel(axis="z").values
             diff = f"{np.abs(za - zb).max() / abs(zb[0]):.2%} of the offset"
-        print(f"  {order:5d}  {model.n_states:14d}  {t_ss * 1e3:16.1f}  {t_cv * 1e3:16.1f}  {t_cv / t_ss:5.0f}x  {diff}")
+        print(f"  {order:5d}  {model.n_states:14d}  {t_ss * 1e3:16.1f}  {t_cv * 1e3:16.1f}  {t_cv / t_ss:5.0f}x  "
+              f"{diff}")
 
 
 def main() -> None:

@@ -21,9 +21,8 @@ import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
-
 import lossofload as lol
+import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _timing import timed  # noqa: E402
@@ -66,7 +65,8 @@ def main() -> None:
         return
     print(f"case: {name}; {args.delays} delays in 0..30 s; runs of {duration:g} s at dt = {dt:g} s")
     t_a, res = timed(lambda: lol.simulate(lift, delay=6.6, duration=duration, dt=dt), 5)
-    print(f"(a) single run: {t_a * 1e3:.1f} ms [check: phi_max {np.degrees(float(res.ship_attitude.sel(angle='roll').max())):.2f} deg]")
+    phi_max = np.degrees(float(res.ship_attitude.sel(angle="roll").max()))
+    print(f"(a) single run: {t_a * 1e3:.1f} ms [check: phi_max {phi_max:.2f} deg]")
     t_b, fast = timed(lambda: lol.sweep_delay(lift, delays, duration, dt), 2)
     t_b2, full = timed(lambda: lol.sweep_delay(lift, delays, duration, dt, early_stop=False), 2)
     sub = delays[:: max(1, len(delays) // 50)]
@@ -88,8 +88,8 @@ def main() -> None:
     print(f"(c) branched sweep: 1 thread {times['1'][0]:.2f} s, 2 threads {times['2'][0]:.2f} s, parallel "
           f"efficiency {eff:.0%} [check: identical sums {times['1'][1] == times['2'][1]}]")
     if lift.radiation is not None and hasattr(lift.radiation, "state_arrays"):
-        from lossofload.radiation.convolution import ConvolutionRadiation
         from lossofload.demo import ship as demo_ship
+        from lossofload.radiation.convolution import ConvolutionRadiation
 
         conv = ConvolutionRadiation.from_hydro(demo_ship.demo_hydrodata(), dt=dt, memory=30.0)
         lift_c = lift.replace(radiation=conv)

@@ -36,7 +36,6 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 from _bem_netcdf import write_netcdf3
-
 from lossofload.demo import ship as demo_ship
 
 RHO, G = demo_ship.RHO, 9.80665

@@ -24,11 +24,10 @@ from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
-
 from lossofload.demo import ship as demo_ship
 from lossofload.hydrostatics.equilibrium import righting_lever
-from lossofload.hydrostatics.table import HydrostaticTable
 from lossofload.hydrostatics.exact import hydrostatics
+from lossofload.hydrostatics.table import HydrostaticTable
 
 # Table grid: heave of the reference point (midship, CL, design waterline) above water,
 # full circle of heel, trim. The free-floating ship (23,300 t, KG 11.61 m) keeps the

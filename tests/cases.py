@@ -7,7 +7,6 @@ linear hydrostatics cannot capsize a ship (dissertation Section 1.2, Fig. 4.8).
 from __future__ import annotations
 
 import numpy as np
-
 from lossofload.model.bodies import RigidBody
 from lossofload.model.lift import TandemLift
 from lossofload.model.linear import LinearHydrostatics

@@ -5,10 +5,11 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
 import cases
-from cases import CRANE_TIPS as TIPS, EYES, LINEAR_STIFFNESS as STIFFNESS, LOAD_MASS, SHIP_MASS  # noqa: F401 (re-exported to tests)
+import pytest
+from cases import CRANE_TIPS as TIPS  # noqa: F401 (re-exported to tests)
+from cases import EYES, LOAD_MASS, SHIP_MASS  # noqa: F401 (re-exported to tests)
+from cases import LINEAR_STIFFNESS as STIFFNESS  # noqa: F401 (re-exported to tests)
 
 
 def make_lift(gravity=9.81, hydrostatics=True, upright=False, **kw):

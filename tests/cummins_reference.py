@@ -19,7 +19,6 @@ Both are second order or better in dt; they are references, not production loops
 from __future__ import annotations
 
 import numpy as np
-
 from lossofload.radiation.model import RadiationModel
 
 

@@ -1,8 +1,7 @@
 """Bad input is refused with a ValueError that names it (issue 2)."""
+import lossofload as lol
 import numpy as np
 import pytest
-
-import lossofload as lol
 from conftest import EYES, TIPS, make_lift
 
 

@@ -2,14 +2,13 @@
 checked, unknown keys refused with the known ones."""
 import textwrap
 
+import cases
+import lossofload as lol
 import numpy as np
 import pytest
 import xarray as xr
-
-import lossofload as lol
-import cases
-from lossofload.io.case import CaseError, load_case
 from lossofload.cli import main
+from lossofload.io.case import CaseError, load_case
 
 CASE = textwrap.dedent("""
     [ship]

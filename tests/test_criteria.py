@@ -5,11 +5,10 @@ import math
 
 import numpy as np
 import pytest
+from lossofload.hydrostatics.hull import Hull
+from lossofload.stability.criteria import TABLE_1_1, Criterion, assess, loss_of_load, tandem_phi_x
 from scipy.integrate import quad
 from scipy.optimize import brentq
-
-from lossofload.stability.criteria import TABLE_1_1, Criterion, assess, loss_of_load, tandem_phi_x
-from lossofload.hydrostatics.hull import Hull
 
 RHO, G = 1025.0, 9.81
 L, B, D, T = 100.0, 20.0, 10.0, 4.0

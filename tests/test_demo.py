@@ -2,11 +2,10 @@
 dissertation, the energy audit, and the command line."""
 import warnings
 
+import lossofload as lol
 import numpy as np
 import pytest
 import xarray as xr
-
-import lossofload as lol
 from lossofload import demo
 from lossofload.cli import main
 from scipy.spatial.transform import Rotation

@@ -10,14 +10,12 @@ from dataclasses import replace
 from importlib import resources
 
 import numpy as np
-
-from lossofload.constants import GRAVITY
 import pytest
-
+from lossofload.constants import GRAVITY
 from lossofload.demo import ship as demo_ship
 from lossofload.hydrostatics.equilibrium import equilibrium, linearize, righting_lever
-from lossofload.radiation.hydrodata import DOF_NAMES
 from lossofload.hydrostatics.exact import hydrostatics
+from lossofload.radiation.hydrodata import DOF_NAMES
 
 KG = 11.61  # m, Table 3.3, with the load
 GM_DISSERTATION = 4.49  # m, free trim
@@ -146,8 +144,8 @@ def gz(hull, cog):
 
 def test_lever_arm_curve_is_that_of_a_stable_ship(gz):
     vanish = gz.attrs["angle_of_vanishing_stability_deg"]
-    print(f"\nGZ max {float(gz.righting_lever.max()):.3f} m at "
-          f"{float(np.degrees(gz.heel.values[np.argmax(gz.righting_lever.values)])):.0f} deg, vanishing at {vanish:.1f} deg")
+    heel_at_max = float(np.degrees(gz.heel.values[np.argmax(gz.righting_lever.values)]))
+    print(f"\nGZ max {float(gz.righting_lever.max()):.3f} m at {heel_at_max:.0f} deg, vanishing at {vanish:.1f} deg")
     assert abs(gz.attrs["equilibrium_heel_deg"]) < 1e-6
     assert 40 < vanish < 90
     assert float(gz.righting_lever.max()) > 1.0

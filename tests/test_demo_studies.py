@@ -1,10 +1,9 @@
 """Studies on the demo ship (issue 6), in kind with the dissertation's Chapter 4."""
 import warnings
 
+import lossofload as lol
 import numpy as np
 import pytest
-
-import lossofload as lol
 from lossofload import demo
 
 

@@ -5,12 +5,11 @@ import os
 import threading
 import time
 
-import numpy as np
-import pytest
-
+import cases
 import lossofload as lol
 import lossofload.studies.sweep as studies
-import cases
+import numpy as np
+import pytest
 
 distributed = pytest.importorskip("distributed")
 

@@ -1,9 +1,8 @@
 """Direct assessment of required stability (issue 6, item 3): GM over KG, the
 capsizing threshold by bisection, the linearised model beside it."""
+import lossofload as lol
 import numpy as np
 import pytest
-
-import lossofload as lol
 from lossofload.hydrostatics.hull import Hull
 from lossofload.hydrostatics.table import HydrostaticTable
 

@@ -3,7 +3,6 @@ import warnings
 
 import numpy as np
 import pytest
-
 from lossofload.hydrostatics.hull import Hull, MeshRepairWarning
 from lossofload.io.mesh import read_gdf_mesh, write_gdf_mesh, write_nemoh_mesh
 

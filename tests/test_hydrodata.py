@@ -12,7 +12,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from lossofload.io.bem import read_capytaine, read_nemoh, read_wamit, read_wamit_hst, write_wamit
 from lossofload.radiation.hydrodata import DOF_NAMES, HydroData, HydroDataWarning
 

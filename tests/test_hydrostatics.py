@@ -2,9 +2,8 @@
 and an independent 2-D polygon clipping written here."""
 import numpy as np
 import pytest
-
-from lossofload.hydrostatics.hull import Hull
 from lossofload.hydrostatics.exact import hydrostatics, hydrostatics_pose, rotation_heel_trim
+from lossofload.hydrostatics.hull import Hull
 from polygon_reference import rect_clip_reference
 
 L, B, D, T = 120.0, 20.0, 12.0, 5.0

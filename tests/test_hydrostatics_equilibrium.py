@@ -2,16 +2,14 @@
 wall-sided formula and an independent 2-D polygon reference (tests/polygon_reference.py)."""
 import numpy as np
 import pytest
-from polygon_reference import rect_clip_reference
-from scipy.optimize import brentq
-
+from lossofload.constants import GRAVITY, RHO_SEAWATER
 from lossofload.hydrostatics.equilibrium import equilibrium, linearize, righting_lever
 from lossofload.hydrostatics.hull import Hull
 from lossofload.hydrostatics.table import HydrostaticTable
+from polygon_reference import rect_clip_reference
+from scipy.optimize import brentq
 
 L, B, D = 120.0, 20.0, 12.0
-from lossofload.constants import GRAVITY, RHO_SEAWATER
-
 RHO, G = RHO_SEAWATER, GRAVITY
 
 

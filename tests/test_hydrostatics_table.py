@@ -6,10 +6,9 @@ whose sharp bilges and deck edges make it a harder case for a smooth interpolant
 a ship hull."""
 import numpy as np
 import pytest
-
+from lossofload.hydrostatics.exact import hydrostatics
 from lossofload.hydrostatics.hull import Hull
 from lossofload.hydrostatics.table import HydrostaticTable, TableRangeError
-from lossofload.hydrostatics.exact import hydrostatics
 
 L, B, D, T, KG = 120.0, 20.0, 12.0, 5.0, 6.0
 Z_EQ = KG - T  # reference point (midship, CL, KG) above water when upright
@@ -157,8 +156,8 @@ def test_table_against_direct_integration_and_error_falls_with_resolution(barge,
     e_coarse = table_errors(barge, table)
     e_fine = table_errors(barge, fine_table)
     print("\nbox barge table errors (force/displacement, roll/max righting, pitch/max):")
-    print("  33 x 72 x 9   :", ["%.2e" % e for e in e_coarse])
-    print("  65 x 144 x 17 :", ["%.2e" % e for e in e_fine])
+    print("  33 x 72 x 9   :", [f"{e:.2e}" for e in e_coarse])
+    print("  65 x 144 x 17 :", [f"{e:.2e}" for e in e_fine])
     # the issue's requirement (0.5 %) at 0.1875 m, 2.5 deg, 0.72 deg
     assert max(e_fine) < 5e-3
     # halving every spacing divides the error by at least 2.5
@@ -226,6 +225,6 @@ def test_energy_consistency_of_the_interpolated_wrench(table, fine_table):
         work = np.trapezoid((q * rate).sum(-1), s)
         du = tab.evaluate_potential(zp[-1], hp[-1], tp[-1]) - tab.evaluate_potential(zp[0], hp[0], tp[0])
         mismatch.append(abs(work + du) / abs(du))
-    print("\nenergy mismatch of the interpolated wrench (33x72x9, 65x144x17):", ["%.1e" % m for m in mismatch])
+    print("\nenergy mismatch of the interpolated wrench (33x72x9, 65x144x17):", [f"{m:.1e}" for m in mismatch])
     assert mismatch[0] < 1e-3
     assert mismatch[1] < mismatch[0] / 4

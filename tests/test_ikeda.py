@@ -5,7 +5,6 @@ import math
 import warnings
 
 import pytest
-
 from lossofload.stability.ikeda import VALIDITY, BilgeKeel, IkedaRangeWarning, demo_bilge_keels, ikeda_roll_damping
 
 # IKEDA.md's example ship: L/B = 6, B/d = 4, Cb = 0.65, Cm = 0.98, OG/d = -0.2, Lpp 300 m

@@ -1,11 +1,9 @@
 """LinearHydrostatics.from_hull: the comparison model of Fig. 4.8 linearised from a hull."""
+import lossofload as lol
 import numpy as np
 import pytest
-
-import lossofload as lol
-from test_table_simulation import barge_lift
-
 from lossofload.constants import GRAVITY, RHO_SEAWATER
+from test_table_simulation import barge_lift
 
 L, B, T, KG, RHO, G = 120.0, 20.0, 5.0, 6.0, RHO_SEAWATER, GRAVITY
 

@@ -1,11 +1,10 @@
 """Conservation laws of the multibody core (issue 2): momentum without external
 forces, energy with gravity and linear hydrostatics, through both failures."""
+import lossofload as lol
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
-
-import lossofload as lol
 from conftest import LOAD_MASS, SHIP_MASS, make_lift
+from scipy.spatial.transform import Rotation
 
 
 def rotations(q):

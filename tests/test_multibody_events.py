@@ -1,10 +1,9 @@
 """The second failure, the free phase, static states and resuming (issue 2)."""
+import lossofload as lol
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
-
-import lossofload as lol
 from conftest import LOAD_MASS, SHIP_MASS, STIFFNESS, make_lift
+from scipy.spatial.transform import Rotation
 
 BODY = ["ship_position", "ship_velocity", "ship_quaternion", "ship_angular_velocity",
         "load_position", "load_velocity", "load_quaternion", "load_angular_velocity"]

@@ -1,10 +1,9 @@
 """lol-core (quaternions, Kane's form, recursive kinematics) against an independent
 NumPy implementation of the dissertation's own formulation (Tait-Bryan angles, eqs.
 2.13-2.48, finite-difference Jacobians): the same motion from the same start."""
+import lossofload as lol
 import numpy as np
 import pytest
-
-import lossofload as lol
 from conftest import make_lift
 from reference_dissertation import DissertationModel
 

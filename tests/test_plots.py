@@ -1,9 +1,8 @@
 """Result plots: each writes its file and draws the result's own numbers."""
+import cases
+import lossofload as lol
 import numpy as np
 import pytest
-
-import lossofload as lol
-import cases
 from lossofload.plot.results import energy_split, plot_energies, plot_roll, plot_rope_tension
 
 pytest.importorskip("matplotlib")
@@ -40,7 +39,6 @@ def test_energy_split_closes(result):
 
 def test_study_plots_draw_their_data(tmp_path):
     import scipy.stats as st
-
     from lossofload.plot.studies import plot_configuration_map, plot_delay_sweep, plot_exceedance
 
     lift = cases.dissertation_lift().replace(damping=lol.RollDamping(6e8))
@@ -51,18 +49,20 @@ def test_study_plots_draw_their_data(tmp_path):
     plot_configuration_map(m, tmp_path / "map.png")
     mc = lol.monte_carlo(lift, st.uniform(0, 7), n=20, seed=1, duration=20.0, dt=0.01)
     fig = plot_exceedance(mc, tmp_path / "mc.png")
-    from lossofload.studies.configurations import configuration_tips
     from lossofload.plot.studies import plot_configurations
+    from lossofload.studies.configurations import configuration_tips
 
     runs = {}
     for label, yaw in (("P1: e0 = 90 deg", 90.0), ("P2: e0 = 270 deg", 270.0)):
         config = lift.replace(crane_tips=configuration_tips(lift, np.radians(yaw)))
         runs[label] = (lol.simulate(config, None, 20.0, 0.01), lol.sweep_delay(config, [0.0, 2.0, 4.0], 20.0, 0.01))
     fig = plot_configurations(runs, tmp_path / "configs.png")
-    np.testing.assert_allclose(fig.axes[1].lines[1].get_ydata(), np.degrees(runs["P2: e0 = 270 deg"][1].roll_max.values))
-    cmp = lol.compare_configurations(lift, [lift.hook_length] * 2, np.radians([90.0, 270.0]), [0.0, 2.0, 4.0], 20.0, 0.01)
+    p2_roll_max = np.degrees(runs["P2: e0 = 270 deg"][1].roll_max.values)
+    np.testing.assert_allclose(fig.axes[1].lines[1].get_ydata(), p2_roll_max)
+    cmp = lol.compare_configurations(lift, [lift.hook_length] * 2, np.radians([90.0, 270.0]), [0.0, 2.0, 4.0],
+                                     20.0, 0.01)
     fig = plot_configurations(cmp)  # the Dataset draws the same curves
-    np.testing.assert_allclose(fig.axes[1].lines[1].get_ydata(), np.degrees(runs["P2: e0 = 270 deg"][1].roll_max.values))
+    np.testing.assert_allclose(fig.axes[1].lines[1].get_ydata(), p2_roll_max)
     np.testing.assert_allclose(fig.axes[0].lines[0].get_ydata(),
                                np.degrees(runs["P1: e0 = 90 deg"][0].ship_attitude.sel(angle="roll").values))
     for name in ("sweep.png", "map.png", "mc.png", "configs.png"):

@@ -9,13 +9,16 @@ import math
 
 import numpy as np
 import pytest
-
 from lossofload.radiation.fit import fit_radiation
 from lossofload.radiation.hydrodata import HydroData
 from lossofload.radiation.passivity import PassivityError, enforce_passivity
 from lossofload.radiation.prony import flip_unstable, prony
-from lossofload.radiation.retardation import (RadiationWarning, check_ogilvie, estimate_added_mass_inf,
-                                              retardation_functions)
+from lossofload.radiation.retardation import (
+    RadiationWarning,
+    check_ogilvie,
+    estimate_added_mass_inf,
+    retardation_functions,
+)
 
 RHO, G, R, MASS = 1000.0, 9.81, 0.35, 242.0
 

@@ -13,7 +13,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from lossofload.io.bem import read_capytaine
 from lossofload.radiation.fit import fit_radiation
 from lossofload.radiation.hydrodata import HydroDataWarning
@@ -88,7 +87,8 @@ def test_enforcement_repairs_a_deliberately_non_passive_coupling(raw, barge):
     w = barge.omega
     before = np.diagonal(broken.damping(w), axis1=1, axis2=2)
     after = np.diagonal(fixed.damping(w), axis1=1, axis2=2)
-    change = np.max(np.abs(after - before), axis=0) / np.max(np.diagonal(barge.radiation_damping, axis1=1, axis2=2), axis=0)
+    scale = np.max(np.diagonal(barge.radiation_damping, axis1=1, axis2=2), axis=0)
+    change = np.max(np.abs(after - before), axis=0) / scale
     assert np.all(change < 0.05)
     assert fixed.damping_change == pytest.approx(np.max(change), rel=1e-6)
     # off-diagonal elements are never touched

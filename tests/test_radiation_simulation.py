@@ -4,10 +4,9 @@ convolution of the retardation function, and the energy budget closed by the
 radiation work. The floating cylinder of Section 2.5.5, heave decay (Fig. 2.7)."""
 import math
 
+import lossofload as lol
 import numpy as np
 import pytest
-
-import lossofload as lol
 from cummins_reference import simulate_convolution, simulate_state_space
 from lossofload.radiation.fit import fit_radiation
 from lossofload.radiation.retardation import retardation_functions

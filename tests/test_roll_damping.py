@@ -1,10 +1,9 @@
 """Viscous roll damping in the time loop (eq. 2.115): a linear roll decay against the
 damped oscillator's closed form, and the energy audit closed by its work."""
+import cases
+import lossofload as lol
 import numpy as np
 import pytest
-
-import lossofload as lol
-import cases
 
 
 def released(damping):

@@ -1,13 +1,12 @@
 """Configuration maps and Monte Carlo over failure timings (issue 6, items 2 and 4)."""
+import cases
+import lossofload as lol
 import numpy as np
 import pytest
 import scipy.stats as st
-
-import lossofload as lol
 from conftest import output_with_threads
-import cases
-from lossofload.studies.monte_carlo import _binomial_interval
 from lossofload.studies.configurations import configuration_tips
+from lossofload.studies.monte_carlo import _binomial_interval
 
 
 def damped_lift():

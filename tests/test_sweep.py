@@ -1,12 +1,11 @@
 """Delay sweeps (issue 6, item 1): branching off one coupled phase gives the outcome
 of independent full runs; early stopping does not change phi_max; results do not
 depend on the number of threads."""
+import cases
+import lossofload as lol
 import numpy as np
 import pytest
-
-import lossofload as lol
 from conftest import output_with_threads
-import cases
 from test_table_simulation import barge_lift
 
 DELAYS = [0.0, 0.5, 1.234, 2.0, 3.3, 4.005, 5.0, 6.6]

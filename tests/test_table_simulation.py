@@ -2,10 +2,9 @@
 lol-core's interpolation against the Python evaluator, the static start against the
 equilibrium solver, small-amplitude roll against the analytic GM, range errors, and a
 capsize through the full circle of heel."""
+import lossofload as lol
 import numpy as np
 import pytest
-
-import lossofload as lol
 from lossofload.hydrostatics.equilibrium import equilibrium
 from lossofload.hydrostatics.hull import Hull
 from lossofload.hydrostatics.table import HydrostaticTable

@@ -4,24 +4,57 @@ Ship and load form a multibody system joined by the remaining crane rope after t
 first rope fails; the second fails after a delay. lol-core (Rust) integrates the
 fully non-linear equations of motion. Conventions: docs/conventions.md.
 """
+from . import constants, demo
 from ._core import __version__
-from . import constants
+from .demo import ship as demo_ship
 from .errors import InputError, LossOfLoadError, PassivityError, SimulationError, TableRangeError
-from .model import (COORDINATES, LinearHydrostatics, Phase, Support, RigidBody, RollDamping, SeedState, SimulationError, State,
-                    TandemLift, simulate, simulate_many)
-from .radiation import (DOF_NAMES, ConvolutionRadiation, ElementFit, HydroData, HydroDataWarning, PassivityError,
-                        RadiationModel, RadiationWarning, RetardationFunctions, check_ogilvie, enforce_passivity,
-                        estimate_added_mass_inf, fit_radiation, real_state_space, retardation_functions,
-                        write_hydrodyn_ss)
-from .hydrostatics import (Equilibrium, Hull, HydrostaticState, HydrostaticTable, Linearization, MeshRepairWarning,
-                           TableRangeError, equilibrium, hydrostatics, hydrostatics_pose, linearize, righting_lever)
+from .hydrostatics import (
+    Equilibrium,
+    Hull,
+    HydrostaticState,
+    HydrostaticTable,
+    Linearization,
+    MeshRepairWarning,
+    equilibrium,
+    hydrostatics,
+    hydrostatics_pose,
+    linearize,
+    righting_lever,
+)
 from .io import case, read_capytaine, read_nemoh, read_wamit, read_wamit_hst, write_wamit
+from .model import (
+    COORDINATES,
+    LinearHydrostatics,
+    Phase,
+    RigidBody,
+    RollDamping,
+    SeedState,
+    State,
+    Support,
+    TandemLift,
+    simulate,
+    simulate_many,
+)
+from .radiation import (
+    DOF_NAMES,
+    ConvolutionRadiation,
+    ElementFit,
+    HydroData,
+    HydroDataWarning,
+    RadiationModel,
+    RadiationWarning,
+    RetardationFunctions,
+    check_ogilvie,
+    enforce_passivity,
+    estimate_added_mass_inf,
+    fit_radiation,
+    real_state_space,
+    retardation_functions,
+    write_hydrodyn_ss,
+)
 from .stability import criteria, ikeda, loading
 from .stability.ikeda import BilgeKeel, demo_bilge_keels, ikeda_roll_damping
-from .studies import (compare_configurations, gm_threshold, load_yaw, monte_carlo, sweep_configurations,
-                      sweep_delay)
-from . import demo
-from .demo import ship as demo_ship
+from .studies import compare_configurations, gm_threshold, load_yaw, monte_carlo, sweep_configurations, sweep_delay
 
 __all__ = [
     "constants",
@@ -79,7 +112,9 @@ __all__ = [
     "monte_carlo",
     "load_yaw",
     "gm_threshold",
+    "case",
     "criteria",
+    "loading",
     "demo",
     "demo_ship",
     "ikeda",

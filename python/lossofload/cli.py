@@ -12,8 +12,8 @@ import numpy as np
 def _demo(args: argparse.Namespace) -> int:
     from . import demo, simulate
     from .io.netcdf import to_netcdf
-    from .stability.criteria import assess
     from .plot.results import energy_split
+    from .stability.criteria import assess
 
     def step(text):
         print(f"[{time.perf_counter() - t_start:6.1f} s] {text}", flush=True)
@@ -73,8 +73,8 @@ def _demo(args: argparse.Namespace) -> int:
 
 def _simulate(args: argparse.Namespace) -> int:
     from . import simulate
-    from .io.netcdf import to_netcdf
     from .io.case import load_case
+    from .io.netcdf import to_netcdf
 
     lift, kwargs, output = load_case(args.case)
     t0 = time.perf_counter()
@@ -98,8 +98,8 @@ def _simulate(args: argparse.Namespace) -> int:
 def _study(args: argparse.Namespace) -> int:
     """lossofload sweep | map | compare | gm-threshold | monte-carlo CASE.toml"""
     from . import studies
-    from .io.netcdf import to_netcdf
     from .io.case import CaseError, read_case
+    from .io.netcdf import to_netcdf
 
     lift, run, outputs, opt = read_case(args.case)
     need = {"sweep": ["delays"], "map": ["delays", "hook_lengths", "yaws"],

@@ -29,14 +29,14 @@ DELAY = 6.6  # s, the validated delay time of the model tests
 DEMO_KG = 11.5564
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def demo_condition(order: int = 14, damping: bool = True, search_kg: bool = False):
     """The demo loading condition (:class:`lossofload.stability.loading.LoadingCondition`), built
     at the first call and cached. KG is ``DEMO_KG`` (A2/A1 = 1.00), or searched
     again with ``search_kg`` (about 15 s more)."""
-    from . import ship as demo_ship
     from ..stability.ikeda import demo_bilge_keels, ikeda_roll_damping
     from ..stability.loading import loading_condition
+    from . import ship as demo_ship
 
     table = demo_ship.demo_table()
     radiation = demo_ship.demo_radiation(order)
@@ -101,8 +101,8 @@ def lift_at_kg(kg: float, order: int = 14):
     """The demo's loading condition with the ship's KG set to ``kg`` [m] (the COG's plan
     position and everything else as in :func:`demo_condition`): the ``make_lift`` of
     :func:`lossofload.gm_threshold` for the direct assessment of Fig. 4.8."""
-    from . import ship as demo_ship
     from ..stability.loading import loading_condition
+    from . import ship as demo_ship
 
     base = demo_condition(order)
     lpp = demo_ship.LPP

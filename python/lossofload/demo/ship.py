@@ -85,6 +85,7 @@ DEPTH = 16.70  # m
 DRAUGHT = 9.00  # m, design draught
 DISPLACEMENT = 23.3e6  # kg, ship with the 1200 t load (Table 3.3)
 from ..constants import RHO_SEAWATER as RHO  # noqa: E402  sea water
+
 REFERENCE_POINT = (LPP / 2, 0.0, DRAUGHT)  # midship, centre line, design waterline
 
 MESH_FILE = "demo_ship_hull.npz"
@@ -382,7 +383,7 @@ def data_path(name: str):
     return resources.files("lossofload.demo") / "data" / name
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def demo_hull() -> Hull:
     """The demo hull, from the committed mesh (``data/demo_ship_hull.npz``)."""
     with resources.as_file(data_path(MESH_FILE)) as path, np.load(path) as z:
@@ -395,7 +396,7 @@ def demo_parameters() -> DemoShipParameters:
         return replace(DemoShipParameters(), fullness=float(z["fullness"]))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _table():
     import xarray as xr
 
@@ -420,7 +421,7 @@ def demo_table():
     return _table()
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _hydrodata():
     import xarray as xr
 
@@ -443,7 +444,7 @@ def demo_hydrodata():
     return _hydrodata()
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _radiation(order: int):
     from ..radiation.fit import fit_radiation
 

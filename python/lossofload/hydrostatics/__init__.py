@@ -4,10 +4,10 @@ equilibrium and its linearisation (:mod:`.equilibrium`); docs/hydrostatics.md.
 
 Note: the functions `hydrostatics` and `equilibrium` shadow the submodules of the same
 name as attributes; import from the submodules with ``from ... import``."""
-from .hull import Hull, MeshRepairWarning
-from .exact import GRAVITY, RHO_SEAWATER, HydrostaticState, hydrostatics, hydrostatics_pose, rotation_heel_trim
-from .table import HydrostaticTable, TableRangeError
 from .equilibrium import Equilibrium, Linearization, equilibrium, linearize, righting_lever
+from .exact import GRAVITY, RHO_SEAWATER, HydrostaticState, hydrostatics, hydrostatics_pose, rotation_heel_trim
+from .hull import Hull, MeshRepairWarning
+from .table import HydrostaticTable, TableRangeError
 
 __all__ = ["Hull", "MeshRepairWarning", "GRAVITY", "RHO_SEAWATER", "HydrostaticState", "hydrostatics",
            "hydrostatics_pose", "rotation_heel_trim", "HydrostaticTable", "TableRangeError", "Equilibrium",

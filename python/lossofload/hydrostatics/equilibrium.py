@@ -20,9 +20,9 @@ import numpy as np
 import xarray as xr
 from scipy.optimize import brentq
 
+from .exact import GRAVITY, RHO_SEAWATER, _raw_integrals, rotation_heel_trim
 from .hull import Hull
 from .table import HydrostaticTable
-from .exact import GRAVITY, RHO_SEAWATER, _raw_integrals, rotation_heel_trim
 
 __all__ = ["Equilibrium", "Linearization", "equilibrium", "righting_lever", "linearize"]
 

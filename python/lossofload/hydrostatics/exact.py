@@ -38,6 +38,7 @@ __all__ = ["HydrostaticState", "hydrostatics", "hydrostatics_pose", "rotation_he
 
 from ..constants import GRAVITY, RHO_SEAWATER  # noqa: E402  (one home: constants.py)
 
+
 # Clipping table: for the 3-bit code of which corners are submerged (bit i: corner i has
 # z <= 0) the submerged polygon as up to 4 ids among 6 candidates: corners 0, 1, 2 and the
 # crossing points on edges (0,1) -> 3, (1,2) -> 4, (2,0) -> 5. Padding repeats the last id

@@ -169,14 +169,14 @@ class Hull:
         return (f"Hull({self.name!r}, {len(self.vertices)} vertices, {self.n_faces} faces, "
                 f"volume={self.volume:.6g} m^3, reference_point={self.reference_point.tolist()})")
 
-    def with_reference_point(self, reference_point) -> "Hull":
+    def with_reference_point(self, reference_point) -> Hull:
         """Same mesh, another reference point."""
         return Hull(self.vertices, self.faces, reference_point, name=self.name)
 
     # ------------------------------------------------------------------ simple shapes
     @classmethod
     def box(cls, length, beam, depth, reference_point=(0.0, 0.0, 0.0), *, divisions=1,
-            name="box") -> "Hull":
+            name="box") -> Hull:
         """Box barge: x in [0, length] (from AP), y in [-beam/2, beam/2], z in [0, depth]
         (from BL). ``divisions`` subdivides every side into that many strips per edge."""
         n = int(divisions)
@@ -212,7 +212,7 @@ class Hull:
 
     @classmethod
     def sphere(cls, radius, centre=(0.0, 0.0, 0.0), reference_point=(0.0, 0.0, 0.0), *,
-               subdivisions=3, name="sphere") -> "Hull":
+               subdivisions=3, name="sphere") -> Hull:
         """Icosphere of the given radius: an icosahedron subdivided ``subdivisions`` times
         (20 * 4**subdivisions faces), vertices on the sphere (so the mesh is inscribed)."""
         t = (1 + 5 ** 0.5) / 2
@@ -237,7 +237,7 @@ class Hull:
     @classmethod
     def vertical_cylinder(cls, radius, height, centre=(0.0, 0.0, 0.0),
                           reference_point=(0.0, 0.0, 0.0), *, segments=64, layers=1,
-                          name="cylinder") -> "Hull":
+                          name="cylinder") -> Hull:
         """Vertical cylinder, axis along z through ``centre`` (the centre of its bottom),
         z from centre[2] to centre[2] + height; the circle is an inscribed regular polygon
         with ``segments`` sides, the wall cut into ``layers`` rings."""
@@ -263,7 +263,7 @@ class Hull:
     # ------------------------------------------------------------------ readers
     @classmethod
     def from_file(cls, path, reference_point=(0.0, 0.0, 0.0), *, file_format: str | None = None,
-                  name: str | None = None, **kwargs) -> "Hull":
+                  name: str | None = None, **kwargs) -> Hull:
         """Read a hull mesh from a file.
 
         ``file_format`` is taken from the extension unless given: ``stl``, ``obj``

@@ -70,10 +70,10 @@ import numpy as np
 import xarray as xr
 from scipy.interpolate import make_interp_spline
 
-from .hull import Hull
-from .exact import GRAVITY, RHO_SEAWATER, _integrate, rotation_heel_trim
 from .. import _core as _core_module
 from ..errors import InputError, TableRangeError
+from .exact import GRAVITY, RHO_SEAWATER, _integrate, rotation_heel_trim
+from .hull import Hull
 
 __all__ = ["HydrostaticTable", "TableRangeError"]
 
@@ -159,7 +159,7 @@ class HydrostaticTable:
     @classmethod
     def from_hull(cls, hull: Hull, z=None, n_heel: int = 72, trim=(-0.2, 0.2, 21), *,
                   n_z: int = 41, rho: float = RHO_SEAWATER, g: float = GRAVITY,
-                  workers: int = 1) -> "HydrostaticTable":
+                  workers: int = 1) -> HydrostaticTable:
         """Integrate the exact hydrostatics of ``hull`` on the grid.
 
         Parameters
@@ -230,7 +230,8 @@ class HydrostaticTable:
         return _core_module.HydrostaticTable(
             float(self.z[0]), float(self._dz), len(self.z), len(self.heel), float(self.trim[0]), float(self._dt),
             len(self.trim), np.ascontiguousarray(self.hermite, dtype=float).ravel(),
-            None if self.potential_hermite is None else np.ascontiguousarray(self.potential_hermite, dtype=float).ravel(),
+            None if self.potential_hermite is None
+            else np.ascontiguousarray(self.potential_hermite, dtype=float).ravel(),
             np.zeros(3))
 
     def __getstate__(self) -> dict:
@@ -285,7 +286,8 @@ class HydrostaticTable:
     # ------------------------------------------------------------------ storage
     def to_dataset(self) -> xr.Dataset:
         """xarray Dataset (dims z, heel, trim, component, d_z, d_heel, d_trim)."""
-        coords = {"z": ("z", self.z, {"units": "m", "long_name": "height of the hull reference point above calm water"}),
+        coords = {"z": ("z", self.z, {"units": "m",
+                                      "long_name": "height of the hull reference point above calm water"}),
                   "heel": ("heel", self.heel, {"units": "rad", "long_name": "roll angle, periodic on [-pi, pi)"}),
                   "trim": ("trim", self.trim, {"units": "rad", "long_name": "pitch angle, positive bow down"}),
                   "component": ("component", list(COMPONENTS)),
@@ -310,14 +312,15 @@ class HydrostaticTable:
         return ds
 
     @classmethod
-    def from_dataset(cls, ds: xr.Dataset) -> "HydrostaticTable":
+    def from_dataset(cls, ds: xr.Dataset) -> HydrostaticTable:
         return cls(ds["z"].values, ds["heel"].values, ds["trim"].values,
                    ds["wrench"].transpose("z", "heel", "trim", "component").values,
                    reference_point=np.asarray(ds.attrs["reference_point"], float),
                    rho=ds.attrs["rho"], g=ds.attrs["g"],
                    hermite=ds["hermite"].transpose("d_z", "d_heel", "d_trim", "z", "heel", "trim", "component").values,
                    potential=ds["potential"].transpose("z", "heel", "trim").values if "potential" in ds else None,
-                   potential_hermite=(ds["potential_hermite"].transpose("d_z", "d_heel", "d_trim", "z", "heel", "trim").values
+                   potential_hermite=(ds["potential_hermite"].transpose("d_z", "d_heel", "d_trim", "z", "heel",
+                                                                        "trim").values
                                       if "potential_hermite" in ds else None),
                    attrs={k: v for k, v in ds.attrs.items() if k in ("hull", "hull_faces")})
 
@@ -327,7 +330,7 @@ class HydrostaticTable:
         self.to_dataset().to_netcdf(path, engine=engine or _netcdf_engine())
 
     @classmethod
-    def load(cls, path, engine=None) -> "HydrostaticTable":
+    def load(cls, path, engine=None) -> HydrostaticTable:
         with xr.open_dataset(path, engine=engine or _netcdf_engine()) as ds:
             return cls.from_dataset(ds.load())
 

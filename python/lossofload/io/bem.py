@@ -23,15 +23,14 @@ from __future__ import annotations
 import math
 import re
 import warnings
+from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 
-from ..radiation.hydrodata import _DOF_INDEX, DOF_NAMES, SYMMETRY_RTOL, HydroData, HydroDataWarning, _dof_name
 from ..constants import GRAVITY
-
+from ..radiation.hydrodata import _DOF_INDEX, DOF_NAMES, SYMMETRY_RTOL, HydroData, HydroDataWarning, _dof_name
 
 # -- shared helpers of the readers -------------------------------------------------
 
@@ -431,7 +430,7 @@ def read_nemoh(path, *, rho: float, g: float = GRAVITY, water_depth: float = mat
     n = len(dofs)
     a = np.zeros((w_raw.size, n, n))
     b = np.zeros((w_raw.size, n, n))
-    for (k, rows), name in zip(zones, rad_names):
+    for (_, rows), name in zip(zones, rad_names):
         table = np.array(rows)
         if table.shape[0] != w_raw.size or not np.allclose(table[:, 0], w_raw, rtol=1e-9, atol=0):
             raise ValueError(f"{source}: zone of DOF {name} has other frequencies than the first zone")

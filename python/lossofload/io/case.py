@@ -54,6 +54,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
 from ..errors import InputError
 
 try:
@@ -257,7 +258,8 @@ def read_case(path: str | Path):
         from ..model.damping import RollDamping
 
         d = case["damping"]
-        damping = RollDamping(_get(d, "damping", "linear", "number", 0.0), _get(d, "damping", "quadratic", "number", 0.0))
+        damping = RollDamping(_get(d, "damping", "linear", "number", 0.0),
+                              _get(d, "damping", "quadratic", "number", 0.0))
     cranes = case["cranes"]
     try:
         lift = TandemLift(ship, load, _get(cranes, "cranes", "tips", "matrix2x3"),

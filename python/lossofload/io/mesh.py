@@ -38,7 +38,7 @@ def read_gdf_mesh(path):
     y = 0. Panels are mirrored accordingly. Returns ``(vertices, faces)`` with unshared
     vertices (Hull merges them).
     """
-    with open(path, "r") as fh:
+    with open(path) as fh:
         lines = fh.read().splitlines()
     if len(lines) < 4:
         raise ValueError(f"{path}: too short for a GDF file")
@@ -78,7 +78,7 @@ def read_nemoh_mesh(path):
     panel lines ``i j k l`` (1-based node indices, triangles repeat a node) ended by a line
     ``0 0 0 0``. ISYM = 1: symmetric about y = 0, the other half is mirrored.
     """
-    with open(path, "r") as fh:
+    with open(path) as fh:
         rows = [ln.split() for ln in fh if ln.strip()]
     try:
         isym = int(rows[0][1]) if len(rows[0]) > 1 else 0

@@ -10,11 +10,11 @@ import numpy as np
 
 from .. import _core
 from .._validate import finite_array, finite_scalar
+from ..constants import GRAVITY
+from ..errors import InputError
 from .bodies import RigidBody
 from .linear import LinearHydrostatics
 from .state import Phase, SeedState, State, Support
-from ..errors import InputError
-from ..constants import GRAVITY
 
 
 def load_cog_plan(crane_tips, eyes) -> np.ndarray:
@@ -155,7 +155,7 @@ class TandemLift:
         # rebuilt from its arguments: the lol-core system is made again (pickling for Dask)
         return (_rebuild_lift, (self._arguments(),))
 
-    def replace(self, **changes) -> "TandemLift":
+    def replace(self, **changes) -> TandemLift:
         """A new TandemLift with some constructor arguments changed (``crane_tips``,
         ``hook_length``, ``hydrostatics``, ``damping``, ...)."""
         args = self._arguments()

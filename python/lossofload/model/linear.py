@@ -39,7 +39,7 @@ class LinearHydrostatics:
         return (type(self), (self.stiffness, self.buoyancy, self.z_ref, self.roll_ref, self.pitch_ref))
 
     @classmethod
-    def from_hull(cls, source, mass: float, cog, loads=None, **kwargs) -> "LinearHydrostatics":
+    def from_hull(cls, source, mass: float, cog, loads=None, **kwargs) -> LinearHydrostatics:
         """The linearisation of a :class:`~lossofload.Hull` or
         :class:`~lossofload.HydrostaticTable` at its equilibrium with the ship's
         ``mass`` [kg], ``cog`` (hull coordinates) and vertical point ``loads``

@@ -6,16 +6,15 @@ loop (RK4, both phases) without Python; results come back as ``xarray.Dataset``.
 from __future__ import annotations
 
 import warnings
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 import xarray as xr
 
 from .. import _core
 from .._validate import finite_scalar
-from .state import COORDINATES, SeedState, State
 from .lift import TandemLift
-
+from .state import COORDINATES, SeedState, State
 
 _CHANNELS = _core.channels()
 
@@ -30,10 +29,12 @@ _DIMS = {
     "load_attitude": ("angle", "rad", "Tait-Bryan angles of R_EL (DIN ISO 8855)"),
     "load_velocity": ("axis", "m/s", "velocity of the load COG, E axes"),
     "load_angular_velocity": ("axis", "rad/s", "angular velocity of the load, load axes (L_omega_EL)"),
-    "rope_angles": ("rope_angle", "rad", "alpha, beta of R_SR = Ry(beta) Rx(alpha) (eq. 2.9); NaN after the second failure"),
+    "rope_angles": ("rope_angle", "rad",
+                    "alpha, beta of R_SR = Ry(beta) Rx(alpha) (eq. 2.9); NaN after the second failure"),
     "rope_angle_rates": ("rope_angle", "rad/s", "time derivatives of alpha, beta; NaN after the second failure"),
     "generalized_coordinates": ("coordinate", "m or rad",
-                                "the dissertation's 11 coordinates (eq. 2.16); rope and relative load angles NaN after the second failure"),
+                                "the dissertation's 11 coordinates (eq. 2.16); rope and relative load angles NaN "
+                                "after the second failure"),
     "generalized_coordinate_rates": ("coordinate", "m/s or rad/s",
                                      "their time derivatives; singular where a Tait-Bryan middle angle is +-90 deg"),
 }
@@ -176,7 +177,8 @@ def simulate_many(lift: TandemLift, delays: Sequence[float], duration: float, dt
     ds = _dataset(np.stack([o[0] for o in outs]), lift, ("delay",))
     ds = ds.assign_coords(delay=xr.Variable("delay", np.array(delays), {"units": "s"}))
     roll = [float(_split(o[1][None, :])["ship_attitude"][0, 0]) if o[1] is not None else np.nan for o in outs]
-    ds["roll_at_delay"] = xr.Variable("delay", np.array(roll), {"units": "rad", "description": "roll at the second failure"})
+    ds["roll_at_delay"] = xr.Variable("delay", np.array(roll),
+                                      {"units": "rad", "description": "roll at the second failure"})
     ds.attrs.update({"dt": dt, "hook_length": lift.hook_length, "gravity": lift.gravity,
                      "conventions": "docs/conventions.md"})
     return ds

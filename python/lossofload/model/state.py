@@ -11,6 +11,7 @@ import numpy as np
 from .._validate import finite_array, finite_scalar
 from ..errors import InputError
 
+
 class Phase(str, Enum):
     """The phase of a state: the load on the remaining rope, or after the second failure.
     A ``str`` enum: ``Phase.COUPLED == "coupled"``, and ``Phase("free")`` works."""
@@ -84,7 +85,7 @@ class State:
         object.__setattr__(self, "time", finite_scalar("State time", self.time))
 
     @classmethod
-    def from_result(cls, result, time: float | None = None) -> "State":
+    def from_result(cls, result, time: float | None = None) -> State:
         """The state at an output time of a ``simulate`` result (default: the last)."""
         if time is None:
             row = result.isel(time=-1)

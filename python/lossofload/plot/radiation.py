@@ -5,7 +5,7 @@ Needs matplotlib (the optional extra ``plot``). Every function draws into a give
 """
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 

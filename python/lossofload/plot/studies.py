@@ -92,7 +92,8 @@ def plot_configurations(runs, path=None):
                 for c in ds.configuration.values}
         curves = {k: ((ds.time.values, r.values), (ds.delay.values, m.values)) for k, (r, m) in runs.items()}
     else:
-        curves = {k: ((res.time.values, res.ship_attitude.sel(angle="roll").values), (sw.delay.values, sw.roll_max.values))
+        curves = {k: ((res.time.values, res.ship_attitude.sel(angle="roll").values),
+                      (sw.delay.values, sw.roll_max.values))
                   for k, (res, sw) in runs.items()}
     plt = _pyplot()
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))

@@ -24,14 +24,23 @@ This package
 5. offers the direct convolution of K(t) as a force model (`ConvolutionRadiation`,
    :mod:`.convolution`).
 """
+from .convolution import ConvolutionRadiation
+from .fit import fit_radiation
 from .hydrodata import DOF_NAMES, SYMMETRY_RTOL, HydroData, HydroDataWarning
-from .retardation import (DampingSpectrum, OgilvieCheck, RadiationWarning, RetardationFunctions, check_ogilvie,
-                          damping_spectrum, estimate_added_mass_inf, ogilvie_added_mass_inf, retardation_functions)
-from .prony import flip_unstable, prony, prony_step
 from .model import ElementFit, RadiationModel, real_state_space, write_hydrodyn_ss
 from .passivity import PassivityError, enforce_passivity
-from .fit import fit_radiation
-from .convolution import ConvolutionRadiation
+from .prony import flip_unstable, prony, prony_step
+from .retardation import (
+                          DampingSpectrum,
+                          OgilvieCheck,
+                          RadiationWarning,
+                          RetardationFunctions,
+                          check_ogilvie,
+                          damping_spectrum,
+                          estimate_added_mass_inf,
+                          ogilvie_added_mass_inf,
+                          retardation_functions,
+)
 
 __all__ = [
     "DOF_NAMES", "SYMMETRY_RTOL", "HydroData", "HydroDataWarning",

@@ -40,7 +40,7 @@ class ConvolutionRadiation:
         return (self.kernel.shape[0] - 1) * self.dt
 
     @classmethod
-    def from_hydro(cls, hydro, dt: float, memory: float, kernel=None) -> "ConvolutionRadiation":
+    def from_hydro(cls, hydro, dt: float, memory: float, kernel=None) -> ConvolutionRadiation:
         """Sample the retardation functions of ``hydro`` (a HydroData with A_inf) at
         ``dt`` over ``memory`` seconds."""
         from .retardation import retardation_functions

@@ -4,7 +4,7 @@ flipped unstable poles, passivity enforced and checked (see :mod:`lossofload.rad
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 

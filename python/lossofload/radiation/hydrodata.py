@@ -11,10 +11,11 @@ of DOF j, Capytaine's (influenced_dof, radiating_dof) and WAMIT's (I, J).
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
-from typing import Iterable, Sequence
 
 import numpy as np
+
 from ..constants import GRAVITY, RHO_SEAWATER
 
 DOF_NAMES = ("Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw")
@@ -171,7 +172,7 @@ class HydroData:
     def index(self, dof: str) -> int:
         return self.dofs.index(_dof_name(dof))
 
-    def select(self, dofs: Iterable[str]) -> "HydroData":
+    def select(self, dofs: Iterable[str]) -> HydroData:
         """The data restricted to a subset of DOFs (kept in the standard order)."""
         wanted = sorted({_dof_name(d) for d in dofs}, key=lambda d: _DOF_INDEX[d.lower()])
         missing = [d for d in wanted if d not in self.dofs]
@@ -190,7 +191,7 @@ class HydroData:
                        added_mass_zero=pick(self.added_mass_zero),
                        hydrostatic_stiffness=pick(self.hydrostatic_stiffness))
 
-    def transferred(self, point: Sequence[float]) -> "HydroData":
+    def transferred(self, point: Sequence[float]) -> HydroData:
         """The same data about another reference point (e.g. the ship COG), body axes.
 
         Rigid-body kinematics: the velocity at the old point P is u_P = T u_Q with

@@ -78,7 +78,7 @@ class ElementFit:
         weight = np.where(self.pair, 2.0, 1.0)
         return float(np.sum(weight * (self.poles * self.residues).real))
 
-    def with_states(self, poles, residues, pair, origin) -> "ElementFit":
+    def with_states(self, poles, residues, pair, origin) -> ElementFit:
         return ElementFit(self.influenced, self.radiating,
                           np.concatenate([self.poles, np.asarray(poles, complex)]),
                           np.concatenate([self.residues, np.asarray(residues, complex)]),

@@ -7,9 +7,8 @@ import math
 
 import numpy as np
 
-from .model import ElementFit, RadiationModel
 from ..errors import PassivityError
-
+from .model import ElementFit, RadiationModel
 
 
 def _lorentz_pair(sigma: float, omega0: float, omega: np.ndarray) -> np.ndarray:

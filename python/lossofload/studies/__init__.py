@@ -6,10 +6,10 @@ The coupled phase before the second failure is the same for every delay: lol-cor
 integrates it once and branches each run off it at its delay, then runs the branches
 in parallel threads. Each outcome equals that of a full ``simulate`` with that delay.
 """
-from .sweep import sweep_delay
 from .configurations import compare_configurations, configuration_tips, load_yaw, sweep_configurations
-from .monte_carlo import monte_carlo
 from .gm import gm_threshold
+from .monte_carlo import monte_carlo
+from .sweep import sweep_delay
 
 __all__ = ["sweep_delay", "compare_configurations", "configuration_tips", "load_yaw", "sweep_configurations",
            "monte_carlo", "gm_threshold"]

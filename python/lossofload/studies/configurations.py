@@ -3,7 +3,7 @@ configurations side by side (Fig. 4.5), each a delay sweep (:mod:`.sweep`).
 """
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 import xarray as xr

@@ -3,7 +3,7 @@ KG and GM (`gm_threshold`), and the GM of a lift at its static start.
 """
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 import xarray as xr

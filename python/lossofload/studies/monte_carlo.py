@@ -3,8 +3,6 @@ Clopper-Pearson intervals of the exceedance and capsize probabilities.
 """
 from __future__ import annotations
 
-
-
 import numpy as np
 import xarray as xr
 

@@ -6,8 +6,8 @@ in parallel threads. Each outcome equals that of a full ``simulate`` with that d
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 import xarray as xr
@@ -15,7 +15,6 @@ import xarray as xr
 from .._validate import finite_scalar
 from ..model.lift import TandemLift
 from ..model.state import Phase, State
-
 
 #: The outcome of a run, as lol-core names it (lol_core::sweep::Outcome), in column order.
 OUTCOME_FIELDS = ("failed", "roll_max", "time_of_roll_max", "roll_at_delay", "tension_at_delay", "capsized",
@@ -40,8 +39,10 @@ def outcome_variables(cols: np.ndarray, dim: str, capsize_angle: float) -> dict:
         "roll_at_delay": (dim, c["roll_at_delay"], {"units": "rad", "description":
                           "roll at the second failure, phi(td); NaN where the rope did not fail"}),
         "rope_tension_at_delay": (dim, c["tension_at_delay"], {"units": "N", "description":
-                                  "remaining rope's tension just before the second failure; NaN where it did not fail"}),
-        "capsized": (dim, c["capsized"].astype(bool), {"description": f"|roll| reached {np.degrees(capsize_angle):g} deg"}),
+                                  "remaining rope's tension just before the second failure; "
+                                  "NaN where it did not fail"}),
+        "capsized": (dim, c["capsized"].astype(bool),
+                     {"description": f"|roll| reached {np.degrees(capsize_angle):g} deg"}),
         "peak_rope_tension": (dim, c["peak_tension"], {"units": "N"}),
         "end_time": (dim, c["end_time"], {"units": "s", "description": "end of the run (early stop or duration)"}),
     }
