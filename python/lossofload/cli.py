@@ -47,7 +47,7 @@ def _demo(args: argparse.Namespace) -> int:
           f"{np.degrees(lc.report.phi2):.2f} deg)")
     split = energy_split(res)
     e0 = split.attrs["reference_energy"]
-    parts = ", ".join(f"{name.replace('_', ' ')} {float(split[name][i]) / e0:.0%}" for name in split.data_vars)
+    parts = ", ".join(f"{str(name).replace('_', ' ')} {float(split[name][i]) / e0:.0%}" for name in split.data_vars)
     print(f"  ship energy at phi_max, of its energy at td: {parts}")
     report = assess(lc.report.h1, lc.report.h2, phi1=lc.report.phi1, phi_c=lc.report.phi_c,
                     phi_max=float(np.radians(roll[i])))

@@ -274,14 +274,13 @@ def make_demo_hull(params: DemoShipParameters | None = None, resolution: Resolut
         ring = np.concatenate([np.stack([-y, z], 1), [[0.0, p.depth]], np.stack([y, z], 1)[::-1][:-1]])
         sections.append(ring)
     ring_n = len(sections[0])
-    verts = [np.column_stack([np.full(ring_n, x), s[:, 0], s[:, 1]]) for x, s in zip(xs, sections)]
-    verts = np.concatenate(verts)
+    verts = np.concatenate([np.column_stack([np.full(ring_n, x), s[:, 0], s[:, 1]]) for x, s in zip(xs, sections)])
     # consecutive rings joined by quads: every face agrees with its neighbours; whether
     # they point out is settled below by the signed volume
     faces = _grid_faces(len(xs), ring_n, 0, closed_w=True)
     # end caps: fans from the section centroid
-    caps = []
-    extra = []
+    caps: list[np.ndarray] = []
+    extra: list[np.ndarray] = []
     for k in (0, len(xs) - 1):
         c = len(verts) + len(extra)
         extra.append(np.array([xs[k], 0.0, sections[k][:, 1].mean()]))

@@ -289,7 +289,7 @@ def equilibrium(source, mass, cog, loads=None, *, heel=0.0, trim=0.0, rho=None, 
     # Newton from the given attitude; where it stalls (a ship unstable upright, lolling),
     # again from heels on both sides of it, keeping the converged pose nearest the start.
     starts = [heel] + [heel + s * np.radians(d) for d in (5, 10, 20, 30, 45, 60) for s in (1, -1)]
-    best = None
+    best: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
     for h0 in starts:
         z0 = float(p.sinkage(h0, trim, tol=1e-6))
         xs, rs, its = _newton(p, np.array([[z0, h0, trim]]), [0, 1, 2], tol, max_iter,
@@ -300,6 +300,7 @@ def equilibrium(source, mass, cog, loads=None, *, heel=0.0, trim=0.0, rho=None, 
         if best is None:
             best = (xs, rs, its)
     else:
+        assert best is not None  # set by the first start
         x, r, it = best
     x = x[0]
     rel = float(np.max(np.abs(r)))

@@ -45,6 +45,7 @@ from __future__ import annotations
 import os
 import warnings
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 from scipy.sparse import coo_matrix
@@ -183,7 +184,8 @@ class Hull:
         xs = np.linspace(0.0, length, n + 1)
         ys = np.linspace(-beam / 2, beam / 2, n + 1)
         zs = np.linspace(0.0, depth, n + 1)
-        verts, faces = [], []
+        verts: list[np.ndarray] = []
+        faces: list[np.ndarray] = []
 
         def grid(p0, du, dv, u, w):
             # quads over a (u, w) grid spanned by unit directions du, dv from p0,
@@ -281,7 +283,8 @@ class Hull:
                 import trimesh
             except ImportError as exc:  # pragma: no cover - depends on the environment
                 raise ImportError("reading STL/OBJ needs trimesh: pip install 'lossofload[mesh]'") from exc
-            mesh = trimesh.load(path, file_type=fmt, force="mesh", process=False)
+            # force="mesh" makes it a Trimesh; trimesh annotates load() as the base Geometry
+            mesh = cast("trimesh.Trimesh", trimesh.load(path, file_type=fmt, force="mesh", process=False))
             vertices, faces = np.asarray(mesh.vertices, float), np.asarray(mesh.faces, np.int64)
         elif fmt == "gdf":
             vertices, faces = read_gdf_mesh(path)
@@ -391,7 +394,7 @@ def _check_and_repair(v: np.ndarray, f: np.ndarray, merge_tolerance, quiet_merge
     n_comp, comp = connected_components(
         coo_matrix((np.ones(len(fa)), (fa, fb)), shape=(m, m)), directed=False)
     flip = np.zeros(m, bool)
-    nbrs = [[] for _ in range(m)]  # adjacency with parity; small python loop over faces
+    nbrs: list[list[tuple[int, bool]]] = [[] for _ in range(m)]  # adjacency with parity; small python loop over faces
     for a, b, s in zip(fa.tolist(), fb.tolist(), same_dir.tolist()):
         nbrs[a].append((b, s))
         nbrs[b].append((a, s))

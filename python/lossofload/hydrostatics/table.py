@@ -65,6 +65,7 @@ extrapolated.
 from __future__ import annotations
 
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 import xarray as xr
@@ -74,6 +75,9 @@ from .. import _core as _core_module
 from ..errors import InputError, TableRangeError
 from .exact import GRAVITY, RHO_SEAWATER, _integrate, rotation_heel_trim
 from .hull import Hull
+
+if TYPE_CHECKING:
+    from ..io.netcdf import NetCDFEngine
 
 __all__ = ["HydrostaticTable", "TableRangeError"]
 
@@ -112,7 +116,7 @@ def _node_derivatives(values, axis, x, periodic):
     return np.moveaxis(np.tensordot(d, values, axes=([1], [axis])), 0, axis)
 
 
-def _netcdf_engine() -> str:
+def _netcdf_engine() -> NetCDFEngine:
     try:
         import netCDF4  # noqa: F401
         return "netcdf4"
@@ -241,9 +245,10 @@ class HydrostaticTable:
         return state
 
     @staticmethod
-    def _points(z, heel, trim):
+    def _points(z, heel, trim) -> tuple[tuple[int, ...], tuple[np.ndarray, np.ndarray, np.ndarray]]:
         z, heel, trim = np.broadcast_arrays(*(np.asarray(a, float) for a in (z, heel, trim)))
-        return z.shape, [np.ascontiguousarray(a.ravel()) for a in (z, heel, trim)]
+        return z.shape, (np.ascontiguousarray(z.ravel()), np.ascontiguousarray(heel.ravel()),
+                         np.ascontiguousarray(trim.ravel()))
 
     def evaluate(self, z, heel, trim, *, gradient: bool = False):
         """Interpolated (fz, mx, my), shape (..., 3), about the reference point (lol-core's
@@ -267,10 +272,14 @@ class HydrostaticTable:
         if self.potential_hermite is None:
             raise InputError("this table has no potential (built without it); rebuild with from_hull")
         shape, pts = self._points(z, heel, trim)
-        out = self._core.potential(*pts, gradient=gradient)
         if gradient:
-            return out[0].reshape(shape), out[1].reshape(shape + (3,))
-        return out.reshape(shape)
+            with_gradient = self._core.potential(*pts, gradient=True)
+            assert with_gradient is not None  # the core table was built with potential_hermite
+            u, du = with_gradient
+            return u.reshape(shape), du.reshape(shape + (3,))
+        values = self._core.potential(*pts)
+        assert values is not None  # the core table was built with potential_hermite
+        return values.reshape(shape)
 
     def force_moment(self, z, heel, trim):
         """Full force (..., 3) and moment (..., 3) about the reference point, yaw-aligned
@@ -324,7 +333,7 @@ class HydrostaticTable:
                                       if "potential_hermite" in ds else None),
                    attrs={k: v for k, v in ds.attrs.items() if k in ("hull", "hull_faces")})
 
-    def save(self, path, engine=None) -> None:
+    def save(self, path, engine: NetCDFEngine | None = None) -> None:
         """Write to NetCDF. ``engine`` as in xarray; default netCDF4 if installed, else
         scipy (NetCDF3, which needs nothing beyond the hard dependencies)."""
         self.to_dataset().to_netcdf(path, engine=engine or _netcdf_engine())

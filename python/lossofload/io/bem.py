@@ -162,17 +162,18 @@ def read_capytaine(data, *, reference_point: Sequence[float] | None = None,
     if np.any(is_zero):
         a_zero = a_all[np.nonzero(is_zero)[0][0]]
     finite = ~(is_inf | is_zero)
-    if reference_point is None:
+    point: Sequence[float] | np.ndarray | None = reference_point
+    if point is None:
         if "rotation_center" in ds.coords or "rotation_center" in ds:
-            reference_point = np.asarray(ds["rotation_center"].values, dtype=float).reshape(3)
+            point = np.asarray(ds["rotation_center"].values, dtype=float).reshape(3)
         else:
-            reference_point = np.zeros(3)
+            point = np.zeros(3)
             if any(_DOF_INDEX[d.lower()] >= 3 for d in dofs):  # irrelevant for translations only
                 warnings.warn(f"{source}: no rotation_center in the dataset; the reference point is "
                               "taken as the origin of the mesh", HydroDataWarning, stacklevel=2)
     return _assemble(source, omega[finite], a_all[finite], b_all[finite], a_inf=a_inf, a_zero=a_zero,
                      dofs=dofs, rho=extra.get("rho", 1000.0), g=extra.get("g", GRAVITY),
-                     water_depth=extra.get("water_depth", math.inf), reference_point=reference_point,
+                     water_depth=extra.get("water_depth", math.inf), reference_point=point,
                      estimate_inf=estimate_inf, symmetry_rtol=symmetry_rtol)
 
 
@@ -230,7 +231,7 @@ def read_wamit(path, *, rho: float, g: float = GRAVITY, ulen: float = 1.0,
     source = path.name
     records: dict[float, dict[tuple[int, int], tuple[float, float]]] = {}
     limits: dict[str, dict[tuple[int, int], float]] = {"zero": {}, "inf": {}}
-    used = set()
+    used: set[int] = set()
     for line_no, line in enumerate(path.read_text().splitlines(), start=1):
         tokens = line.split()
         if not tokens:
@@ -281,13 +282,13 @@ def read_wamit(path, *, rho: float, g: float = GRAVITY, ulen: float = 1.0,
             b[m, pos[i0], pos[j0]] = bbar * scale * w
     # A literal 'nan' in some elements of a row is an error below (HydroData checks);
     # a row that is NaN throughout is dropped as in Capytaine data.
-    a_lim = {}
+    a_lim: dict[str, np.ndarray] = {}
     for kind, entries in limits.items():
         if entries:
-            m = np.zeros((n, n))
+            lim = np.zeros((n, n))
             for (i0, j0), abar in entries.items():
-                m[pos[i0], pos[j0]] = abar * rho * ulen ** _wamit_k(i0, j0)
-            a_lim[kind] = m
+                lim[pos[i0], pos[j0]] = abar * rho * ulen ** _wamit_k(i0, j0)
+            a_lim[kind] = lim
     stiffness = None
     if hst is not None:
         c6 = read_wamit_hst(hst, rho=rho, g=g, ulen=ulen, body=body)
@@ -413,7 +414,7 @@ def read_nemoh(path, *, rho: float, g: float = GRAVITY, water_depth: float = mat
     n_infl = (widths.pop() - 1) // 2
     if dofs is None:
         if all(z[0] is not None for z in zones) and n_infl == len(zones):
-            infl_idx = sorted(z[0] for z in zones)
+            infl_idx = sorted(k for k, _ in zones if k is not None)
         else:
             infl_idx = list(range(n_infl))
         dofs = [DOF_NAMES[k] for k in infl_idx]

@@ -51,7 +51,7 @@ linear hydrostatics)::
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -65,6 +65,12 @@ except ModuleNotFoundError:  # Python 3.10
 from ..model.bodies import RigidBody
 from ..model.lift import TandemLift
 from ..model.linear import LinearHydrostatics
+
+if TYPE_CHECKING:  # imported where used at run time
+    from ..hydrostatics.table import HydrostaticTable
+    from ..model.damping import RollDamping
+    from ..radiation.convolution import ConvolutionRadiation
+    from ..radiation.model import RadiationModel
 
 _SCHEMA: dict[str, dict[str, str]] = {
     "ship": {"mass": "number", "inertia": "vector3|matrix3", "radii_of_gyration": "vector3", "cog": "vector3"},
@@ -207,6 +213,7 @@ def read_case(path: str | Path):
     load = _body(case["load"], "load")
     h = case["hydrostatics"]
     kind = _get(h, "hydrostatics", "kind", "string")
+    hydro: LinearHydrostatics | HydrostaticTable
     if kind == "linear":
         for key in ("stiffness", "buoyancy"):
             _get(h, "hydrostatics", key, _SCHEMA["hydrostatics"][key], required=True)
@@ -235,7 +242,7 @@ def read_case(path: str | Path):
             hydro = HydrostaticTable.from_hull(Hull.from_file(file), g=gravity, **kw)
     else:
         raise CaseError(f"[hydrostatics] kind must be 'linear', 'table' or 'hull', got {kind!r}")
-    radiation = None
+    radiation: RadiationModel | ConvolutionRadiation | None = None
     if "radiation" in case:
         r = case["radiation"]
         from .bem import read_capytaine
@@ -253,7 +260,7 @@ def read_case(path: str | Path):
                                                         memory=_get(r, "radiation", "memory", "number", 30.0))
         else:
             raise CaseError(f"[radiation] kind must be 'state-space' or 'convolution', got {rkind!r}")
-    damping = None
+    damping: RollDamping | None = None
     if "damping" in case:
         from ..model.damping import RollDamping
 

@@ -4,11 +4,15 @@ from __future__ import annotations
 
 import importlib.util
 from pathlib import Path
+from typing import Literal
 
 import xarray as xr
 
+#: the NetCDF writers xarray's ``to_netcdf`` takes
+NetCDFEngine = Literal["netcdf4", "scipy", "h5netcdf"]
 
-def _engine() -> str:
+
+def _engine() -> NetCDFEngine:
     if importlib.util.find_spec("netCDF4"):
         return "netcdf4"
     if importlib.util.find_spec("h5netcdf") and importlib.util.find_spec("h5py"):

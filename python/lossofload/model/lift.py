@@ -5,6 +5,7 @@ Conventions (frames, DOF order, which rope fails first): docs/conventions.md.
 from __future__ import annotations
 
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -15,6 +16,12 @@ from ..errors import InputError
 from .bodies import RigidBody
 from .linear import LinearHydrostatics
 from .state import Phase, SeedState, State, Support
+
+if TYPE_CHECKING:  # imported where used at run time (import cycles)
+    from ..hydrostatics.table import HydrostaticTable
+    from ..radiation.convolution import ConvolutionRadiation
+    from ..radiation.model import RadiationModel
+    from .damping import RollDamping
 
 
 def load_cog_plan(crane_tips, eyes) -> np.ndarray:
@@ -70,7 +77,8 @@ def _radiation_model(model, ship: RigidBody):
     arm = np.asarray(model.reference_point, float) - ship.cog
     if isinstance(model, ConvolutionRadiation):
         k6 = np.zeros((model.kernel.shape[0], 6, 6))
-        k6[np.ix_(np.arange(k6.shape[0]), index, index)] = model.kernel
+        dof = np.array(index)
+        k6[np.ix_(np.arange(k6.shape[0]), dof, dof)] = model.kernel
         return _core.ConvolutionRadiation(k6.ravel(), model.dt, a6, arm)
     arrays = model.state_arrays()
     return _core.StateSpaceRadiation([index[i] for i in arrays["influenced"]], [index[j] for j in arrays["radiating"]],
@@ -112,8 +120,9 @@ class TandemLift:
     """
 
     def __init__(self, ship: RigidBody, load: RigidBody, crane_tips, eyes, hook_length: float,
-                 hydrostatics: LinearHydrostatics | None = None, gravity: float = GRAVITY, radiation=None,
-                 damping=None) -> None:
+                 hydrostatics: LinearHydrostatics | HydrostaticTable | None = None, gravity: float = GRAVITY,
+                 radiation: RadiationModel | ConvolutionRadiation | None = None,
+                 damping: RollDamping | None = None) -> None:
         if not isinstance(ship, RigidBody):
             raise ValueError(f"ship must be a RigidBody, got {type(ship).__name__}")
         if not isinstance(load, RigidBody):

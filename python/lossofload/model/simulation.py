@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -60,7 +61,8 @@ def _split(records: np.ndarray, n_works: int = 0) -> dict[str, np.ndarray]:
 
 def _dataset(records: np.ndarray, lift: TandemLift, lead_dims: tuple[str, ...] = ()) -> xr.Dataset:
     ch = _split(records, len(lift._work_names))
-    time = ch["time"][(0,) * len(lead_dims) + (slice(None), 0)] if lead_dims else ch["time"][:, 0]
+    first: tuple[int | slice, ...] = (0,) * len(lead_dims) + (slice(None), 0)
+    time = ch["time"][first] if lead_dims else ch["time"][:, 0]
     dims = lead_dims + ("time",)
     data = {}
     for name, (dim, units, description) in _DIMS.items():
@@ -91,7 +93,7 @@ def _dataset(records: np.ndarray, lift: TandemLift, lead_dims: tuple[str, ...] =
     data["energy_budget"] = xr.Variable(dims, budget, {
         "units": "J", "description": "total_energy minus the work of the non-conservative ship forces: constant "
                                      "up to the integration error (the energy audit, Fig. 4.6)"})
-    coords = dict(_COORDS)
+    coords: dict[str, Any] = dict(_COORDS)
     coords["time"] = xr.Variable("time", time, {"units": "s", "description": "time since the first rope failure"})
     return xr.Dataset(data, coords=coords)
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import cast
 
 import numpy as np
 
@@ -48,7 +49,8 @@ def fit_radiation(hydro: HydroData, order: int | Sequence[Sequence[int]] = 14, *
     if hydro.added_mass_inf is None:
         raise ValueError(f"{hydro.source}: added_mass_inf is needed (read_* estimate it when missing)")
     n = hydro.n_dofs
-    orders = np.full((n, n), int(order)) if np.isscalar(order) else np.asarray(order, dtype=int)
+    # np.isscalar narrows to numpy's scalar union, which int() does not take: a scalar order is an int here
+    orders = np.full((n, n), int(cast(int, order))) if np.isscalar(order) else np.asarray(order, dtype=int)
     if orders.shape != (n, n):
         raise ValueError(f"order must be an int or an ({n}, {n}) array, got shape {orders.shape}")
     if kernel is None:

@@ -151,7 +151,7 @@ class HydroData:
             scale = np.where(scale > 0, scale, 1.0)
             excess = np.abs(x - np.swapaxes(x, 1, 2)) / scale
             if np.any(excess > self.symmetry_rtol):
-                k, i, j = np.unravel_index(int(np.argmax(excess)), excess.shape)
+                k, i, j = (int(v) for v in np.unravel_index(int(np.argmax(excess)), excess.shape))
                 raise ValueError(
                     f"{self.source}: {name} is not symmetric at omega = {self.omega[k]:.6g} rad/s: "
                     f"element {self._element(i, j)} = {x[k, i, j]:.6g} but "
@@ -200,10 +200,10 @@ class HydroData:
         hydrostatic stiffness is not a tensor of this kind -- its gravity terms
         depend on the point -- and is dropped). All six DOFs are required unless the shift is zero.
         """
-        point = np.asarray(point, dtype=float).reshape(3)
-        r = self.reference_point - point
+        new_point = np.asarray(point, dtype=float).reshape(3)
+        r = self.reference_point - new_point
         if not np.any(r):
-            return replace(self, reference_point=point)
+            return replace(self, reference_point=new_point)
         if self.dofs != DOF_NAMES:
             raise ValueError(f"{self.source}: transfer to another reference point needs all six DOFs, "
                              f"the data hold {self.dofs}")
@@ -213,7 +213,7 @@ class HydroData:
         def move(m):
             return None if m is None else t.T @ m @ t
 
-        return replace(self, reference_point=point,
+        return replace(self, reference_point=new_point,
                        added_mass=t.T @ self.added_mass @ t,
                        radiation_damping=t.T @ self.radiation_damping @ t,
                        added_mass_inf=move(self.added_mass_inf),
@@ -226,7 +226,7 @@ class HydroData:
         element's range over frequency, and by more than three times the same measure
         at the neighbouring points (so that smooth curvature is not flagged). Typical
         causes: irregular frequencies, a mesh too coarse for the wavelength."""
-        found = []
+        found: list[tuple[float, str, str]] = []
         w = self.omega
         if w.size < 5:
             return found

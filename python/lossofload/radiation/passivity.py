@@ -46,9 +46,9 @@ def _diagonal_corrections(fit: ElementFit, omega: np.ndarray, shift: float, marg
     b = fit.transfer(omega).real - shift
     s_total = fit.high_frequency_slope()
     peak = int(np.argmax(b))
-    states = ([], [], [], [])
+    states: tuple[list[complex], list[float], list[bool], list[str]] = ([], [], [], [])
 
-    def add(pole, residue, is_pair, origin):
+    def add(pole: complex, residue: float, is_pair: bool, origin: str) -> None:
         states[0].append(pole)
         states[1].append(residue)
         states[2].append(is_pair)
@@ -70,7 +70,7 @@ def _diagonal_corrections(fit: ElementFit, omega: np.ndarray, shift: float, marg
         in_band = omega <= band_max
         b_band = max(float(np.max((b + shift)[in_band])) if np.any(in_band) else 0.0, margin)
         k0 = max(abs(float(fit.impulse_response(np.zeros(1))[0])), margin)
-        best = None
+        best: tuple[float, float, float, float, np.ndarray] | None = None
         # The text's pole first; then a small search over centre and width for the pair
         # that covers the violation with the least damping added inside the BEM band
         # (a narrow pair must be scaled up enormously to reach a wide violation band).
@@ -88,6 +88,7 @@ def _diagonal_corrections(fit: ElementFit, omega: np.ndarray, shift: float, marg
                 cost = max(added / b_band, 2.0 * c_r / k0)
                 if best is None or cost < best[0]:
                     best = (cost, sigma, omega0, c_r, phi)
+        assert best is not None  # the text's pole (sigma_text) is always a candidate
         _, sigma, omega0, c_r, phi = best
         if c_r > 0:
             add(-sigma + 1j * omega0, c_r, True, "high-frequency")

@@ -137,6 +137,7 @@ class Criterion:
         if not self.allowed:
             return self.note or "not allowed"
         if self.kind == "static_heel":
+            assert self.max_heel is not None  # __post_init__: an allowed static_heel criterion has one
             return f"|phi2| <= {self.max_heel / _DEG:.4g} deg"
         if self.kind == "area_ratio":
             parts = []
@@ -538,6 +539,7 @@ def assess(h1, h2, *, phi1: float | None = None, phi_c: float | None = None, phi
             results.append(CriterionResult(c, math.nan, math.nan, math.nan, None, detail=c.note))
             continue
         if c.kind == "static_heel":
+            assert c.max_heel is not None  # __post_init__: an allowed static_heel criterion has one
             v = abs(phi2) if math.isfinite(phi2) else math.inf
             results.append(_verdict(c, v, c.max_heel, c.max_heel - v))
         elif c.kind == "area_ratio":

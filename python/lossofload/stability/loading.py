@@ -6,6 +6,7 @@ value (1.00 for sheltered waters), the way the dissertation chose its test condi
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.optimize import brentq
@@ -13,6 +14,9 @@ from scipy.optimize import brentq
 from .._validate import finite_array, finite_scalar
 from ..model.bodies import RigidBody
 from ..model.lift import TandemLift, load_cog_plan
+
+if TYPE_CHECKING:
+    from .criteria import CriteriaReport
 
 
 @dataclass(frozen=True)
@@ -24,7 +28,7 @@ class LoadingCondition:
     cog: np.ndarray
     kg: float
     gm: float
-    report: object
+    report: CriteriaReport
 
     def __str__(self) -> str:
         return (f"loading condition: ship COG ({self.cog[0]:.3f}, {self.cog[1]:.3f}, {self.cog[2]:.3f}) m, "
@@ -69,7 +73,7 @@ def loading_condition(table, ship_mass: float, ship_radii_of_gyration, load: Rig
         return TandemLift(ship, load, tips - cog, eyes, hook_length, hydrostatics=table, gravity=g,
                           radiation=radiation, damping=damping), cog
 
-    def report(kg_value: float):
+    def report(kg_value: float) -> CriteriaReport:
         from .criteria import loss_of_load
 
         lift, cog = condition(kg_value)

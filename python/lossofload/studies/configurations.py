@@ -13,8 +13,9 @@ from ..model.lift import TandemLift, load_cog_plan
 from .sweep import sweep_delay
 
 
-def compare_configurations(lift: TandemLift, hook_lengths: Sequence[float], yaws: Sequence[float],
-                           delays: Sequence[float], duration: float, dt: float, **sweep_kw) -> xr.Dataset:
+def compare_configurations(lift: TandemLift, hook_lengths: Sequence[float] | np.ndarray,
+                           yaws: Sequence[float] | np.ndarray, delays: Sequence[float] | np.ndarray, duration: float,
+                           dt: float, **sweep_kw) -> xr.Dataset:
     """Lifting configurations side by side (Fig. 4.5): configuration i has suspended
     length ``hook_lengths[i]`` [m] and load yaw ``yaws[i]`` [rad] (:func:`load_yaw`),
     tip height and load COG plan position those of ``lift`` (as in
@@ -74,8 +75,9 @@ def configuration_tips(lift: TandemLift, yaw: float) -> np.ndarray:
     return out
 
 
-def sweep_configurations(lift: TandemLift, hook_lengths: Sequence[float], yaws: Sequence[float],
-                         delays: Sequence[float], duration: float, dt: float, **sweep_kw) -> xr.Dataset:
+def sweep_configurations(lift: TandemLift, hook_lengths: Sequence[float] | np.ndarray,
+                         yaws: Sequence[float] | np.ndarray, delays: Sequence[float] | np.ndarray, duration: float,
+                         dt: float, **sweep_kw) -> xr.Dataset:
     """The crane-configuration map of Section 4.3 (Fig. 4.4): for each suspended length
     [m] and load yaw e0 [rad] (:func:`load_yaw`), the highest phi_max over ``delays``
     (a delay sweep with branching per configuration). Tip height and the load COG's

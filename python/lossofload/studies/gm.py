@@ -4,6 +4,7 @@ KG and GM (`gm_threshold`), and the GM of a lift at its static start.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -57,7 +58,8 @@ def _linear_twin(lift: TandemLift) -> TandemLift:
     return lift.replace(hydrostatics=lin)
 
 
-def gm_threshold(make_lift, kgs: Sequence[float], delays: Sequence[float], duration: float, dt: float, *,
+def gm_threshold(make_lift, kgs: Sequence[float] | np.ndarray, delays: Sequence[float] | np.ndarray, duration: float,
+                 dt: float, *,
                  tolerance: float = 0.01, linear: bool = True, **sweep_kw) -> xr.Dataset:
     """Direct assessment of the required stability (Fig. 4.8).
 
@@ -93,7 +95,8 @@ def gm_threshold(make_lift, kgs: Sequence[float], delays: Sequence[float], durat
         data["roll_max_linear"] = ("kg", np.array([r[0] for r in lin_rows]), {
             "units": "rad", "description": "the same with linearised hydrostatics"})
         data["capsized_linear"] = ("kg", np.array([r[1] for r in lin_rows]))
-    attrs = {"tolerance": tolerance, "kg_cap": np.nan, "gm_cap": np.nan, "dt": float(dt), "duration": float(duration)}
+    attrs: dict[str, Any] = {"tolerance": tolerance, "kg_cap": np.nan, "gm_cap": np.nan, "dt": float(dt),
+                             "duration": float(duration)}
     safe = np.flatnonzero(~capsized)
     bad = np.flatnonzero(capsized)
     if safe.size and bad.size and bad.min() == safe.max() + 1:

@@ -124,10 +124,10 @@ def _run_chunks(lift, start, delays, duration, dt, side, capsize_angle, stop, *,
     return cols
 
 
-def sweep_delay(lift: TandemLift, delays: Sequence[float], duration: float, dt: float, *, initial: State | None = None,
-                capsize_angle: float = np.pi / 2, early_stop: bool = True, stop_fraction: float = 0.25,
-                stop_peaks: int = 2, executor=None, chunk_size: int | None = None, results_file=None,
-                progress: bool = False) -> xr.Dataset:
+def sweep_delay(lift: TandemLift, delays: Sequence[float] | np.ndarray, duration: float, dt: float, *,
+                initial: State | None = None, capsize_angle: float = np.pi / 2, early_stop: bool = True,
+                stop_fraction: float = 0.25, stop_peaks: int = 2, executor=None, chunk_size: int | None = None,
+                results_file=None, progress: bool = False) -> xr.Dataset:
     """Outcome of the loss of load for each delay time [s].
 
     Returns a Dataset on ``delay`` with ``roll_max`` (phi_max: the largest roll away
@@ -150,8 +150,8 @@ def sweep_delay(lift: TandemLift, delays: Sequence[float], duration: float, dt: 
     """
     if not isinstance(lift, TandemLift):
         raise ValueError(f"lift must be a TandemLift, got {type(lift).__name__}")
-    delays = np.array([finite_scalar("delays", d, nonnegative=True) for d in delays], dtype=float)
-    if delays.size == 0:
+    delay_values = np.array([finite_scalar("delays", d, nonnegative=True) for d in delays], dtype=float)
+    if delay_values.size == 0:
         raise ValueError("delays is empty")
     capsize_angle = finite_scalar("capsize_angle", capsize_angle, positive=True)
     start = lift.static_state() if initial is None else initial
@@ -161,12 +161,12 @@ def sweep_delay(lift: TandemLift, delays: Sequence[float], duration: float, dt: 
     stop = (float(stop_fraction), int(stop_peaks)) if early_stop else None
     duration, dt = float(duration), float(dt)
     if executor is None and results_file is None and not progress and chunk_size is None:
-        cols = _sweep_chunk(lift, start, delays, duration, dt, side, capsize_angle, stop)
+        cols = _sweep_chunk(lift, start, delay_values, duration, dt, side, capsize_angle, stop)
     else:
-        chunk = chunk_size if chunk_size is not None else max(1, min(256, delays.size // 16 or 1))
-        cols = _run_chunks(lift, start, delays, duration, dt, side, capsize_angle, stop, executor=executor,
+        chunk = chunk_size if chunk_size is not None else max(1, min(256, delay_values.size // 16 or 1))
+        cols = _run_chunks(lift, start, delay_values, duration, dt, side, capsize_angle, stop, executor=executor,
                            chunk_size=chunk, results_file=results_file, progress=progress)
-    d = xr.Variable("delay", delays, {"units": "s"})
+    d = xr.Variable("delay", delay_values, {"units": "s"})
     ds = xr.Dataset(
         outcome_variables(cols, "delay", capsize_angle),
         coords={"delay": d},
