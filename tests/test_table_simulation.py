@@ -1,10 +1,10 @@
-"""Non-linear hydrostatics from a hull table in the time loop (issue 3, items 3-5):
-the static start against the exact hull's equilibrium, GM against KB + BM - KG, small-amplitude roll against the analytic GM, range errors, and a
-capsize through the full circle of heel."""
+"""Non-linear hydrostatics from a hull table in the time loop (issue 3, items 3-5): the
+static start against the exact hull's equilibrium, GM against KB + BM - KG,
+small-amplitude roll against the analytic GM, range errors, and a capsize through the
+full circle of heel."""
+import lossofload as lol
 import numpy as np
 import pytest
-
-import lossofload as lol
 from lossofload.hydrostatics.equilibrium import equilibrium
 from lossofload.hydrostatics.hull import Hull
 from lossofload.hydrostatics.table import HydrostaticTable

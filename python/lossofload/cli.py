@@ -12,8 +12,8 @@ import numpy as np
 def _demo(args: argparse.Namespace) -> int:
     from . import demo, simulate
     from .io.netcdf import to_netcdf
-    from .stability.criteria import assess
     from .plot.results import energy_split
+    from .stability.criteria import assess
 
     def step(text):
         print(f"[{time.perf_counter() - t_start:6.1f} s] {text}", flush=True)
@@ -47,7 +47,7 @@ def _demo(args: argparse.Namespace) -> int:
           f"{np.degrees(lc.report.phi2):.2f} deg)")
     split = energy_split(res)
     e0 = split.attrs["reference_energy"]
-    parts = ", ".join(f"{name.replace('_', ' ')} {float(split[name][i]) / e0:.0%}" for name in split.data_vars)
+    parts = ", ".join(f"{str(name).replace('_', ' ')} {float(split[name][i]) / e0:.0%}" for name in split.data_vars)
     print(f"  ship energy at phi_max, of its energy at td: {parts}")
     report = assess(lc.report.h1, lc.report.h2, phi1=lc.report.phi1, phi_c=lc.report.phi_c,
                     phi_max=float(np.radians(roll[i])))
@@ -73,8 +73,8 @@ def _demo(args: argparse.Namespace) -> int:
 
 def _simulate(args: argparse.Namespace) -> int:
     from . import simulate
-    from .io.netcdf import to_netcdf
     from .io.case import load_case
+    from .io.netcdf import to_netcdf
 
     lift, kwargs, output = load_case(args.case)
     t0 = time.perf_counter()
@@ -98,8 +98,8 @@ def _simulate(args: argparse.Namespace) -> int:
 def _study(args: argparse.Namespace) -> int:
     """lossofload sweep | map | compare | gm-threshold | monte-carlo CASE.toml"""
     from . import studies
-    from .io.netcdf import to_netcdf
     from .io.case import CaseError, read_case
+    from .io.netcdf import to_netcdf
 
     lift, run, outputs, opt = read_case(args.case)
     need = {"sweep": ["delays"], "map": ["delays", "hook_lengths", "yaws"],

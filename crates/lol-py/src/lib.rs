@@ -471,13 +471,6 @@ impl System {
         Ok((x.as_slice().to_vec().into_pyarray(py), (t[0], t[1])))
     }
 
-    /// The height of the ship COG [m] at which ship and load float level, or None
-    /// when no force model bounds the heave (linear hydrostatics).
-    fn level_heave(&self, support: &str) -> PyResult<Option<f64>> {
-        let support = support_from(support)?;
-        fenced(|| Ok(statics::level_heave(&self.inner, support)?))
-    }
-
     /// GM at the static state (lol_core::statics::metacentric_height): returns
     /// (gm [m], stiffness (3, 3) about the ship COG, asymmetry before symmetrising,
     /// pose (heave, roll, pitch)).

@@ -85,6 +85,7 @@ DEPTH = 16.70  # m
 DRAUGHT = 9.00  # m, design draught
 DISPLACEMENT = 23.3e6  # kg, ship with the 1200 t load (Table 3.3)
 from ..constants import RHO_SEAWATER as RHO  # noqa: E402  sea water
+
 REFERENCE_POINT = (LPP / 2, 0.0, DRAUGHT)  # midship, centre line, design waterline
 
 MESH_FILE = "demo_ship_hull.npz"
@@ -273,14 +274,13 @@ def make_demo_hull(params: DemoShipParameters | None = None, resolution: Resolut
         ring = np.concatenate([np.stack([-y, z], 1), [[0.0, p.depth]], np.stack([y, z], 1)[::-1][:-1]])
         sections.append(ring)
     ring_n = len(sections[0])
-    verts = [np.column_stack([np.full(ring_n, x), s[:, 0], s[:, 1]]) for x, s in zip(xs, sections)]
-    verts = np.concatenate(verts)
+    verts = np.concatenate([np.column_stack([np.full(ring_n, x), s[:, 0], s[:, 1]]) for x, s in zip(xs, sections)])
     # consecutive rings joined by quads: every face agrees with its neighbours; whether
     # they point out is settled below by the signed volume
     faces = _grid_faces(len(xs), ring_n, 0, closed_w=True)
     # end caps: fans from the section centroid
-    caps = []
-    extra = []
+    caps: list[np.ndarray] = []
+    extra: list[np.ndarray] = []
     for k in (0, len(xs) - 1):
         c = len(verts) + len(extra)
         extra.append(np.array([xs[k], 0.0, sections[k][:, 1].mean()]))
@@ -382,7 +382,7 @@ def data_path(name: str):
     return resources.files("lossofload.demo") / "data" / name
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def demo_hull() -> Hull:
     """The demo hull, from the committed mesh (``data/demo_ship_hull.npz``)."""
     with resources.as_file(data_path(MESH_FILE)) as path, np.load(path) as z:
@@ -395,7 +395,7 @@ def demo_parameters() -> DemoShipParameters:
         return replace(DemoShipParameters(), fullness=float(z["fullness"]))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _table():
     import xarray as xr
 
@@ -420,7 +420,7 @@ def demo_table():
     return _table()
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _hydrodata():
     import xarray as xr
 
@@ -443,7 +443,7 @@ def demo_hydrodata():
     return _hydrodata()
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _radiation(order: int):
     from ..radiation.fit import fit_radiation
 

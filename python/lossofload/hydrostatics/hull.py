@@ -45,6 +45,7 @@ from __future__ import annotations
 import os
 import warnings
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 from scipy.sparse import coo_matrix
@@ -169,21 +170,22 @@ class Hull:
         return (f"Hull({self.name!r}, {len(self.vertices)} vertices, {self.n_faces} faces, "
                 f"volume={self.volume:.6g} m^3, reference_point={self.reference_point.tolist()})")
 
-    def with_reference_point(self, reference_point) -> "Hull":
+    def with_reference_point(self, reference_point) -> Hull:
         """Same mesh, another reference point."""
         return Hull(self.vertices, self.faces, reference_point, name=self.name)
 
     # ------------------------------------------------------------------ simple shapes
     @classmethod
     def box(cls, length, beam, depth, reference_point=(0.0, 0.0, 0.0), *, divisions=1,
-            name="box") -> "Hull":
+            name="box") -> Hull:
         """Box barge: x in [0, length] (from AP), y in [-beam/2, beam/2], z in [0, depth]
         (from BL). ``divisions`` subdivides every side into that many strips per edge."""
         n = int(divisions)
         xs = np.linspace(0.0, length, n + 1)
         ys = np.linspace(-beam / 2, beam / 2, n + 1)
         zs = np.linspace(0.0, depth, n + 1)
-        verts, faces = [], []
+        verts: list[np.ndarray] = []
+        faces: list[np.ndarray] = []
 
         def grid(p0, du, dv, u, w):
             # quads over a (u, w) grid spanned by unit directions du, dv from p0,
@@ -212,7 +214,7 @@ class Hull:
 
     @classmethod
     def sphere(cls, radius, centre=(0.0, 0.0, 0.0), reference_point=(0.0, 0.0, 0.0), *,
-               subdivisions=3, name="sphere") -> "Hull":
+               subdivisions=3, name="sphere") -> Hull:
         """Icosphere of the given radius: an icosahedron subdivided ``subdivisions`` times
         (20 * 4**subdivisions faces), vertices on the sphere (so the mesh is inscribed)."""
         t = (1 + 5 ** 0.5) / 2
@@ -237,7 +239,7 @@ class Hull:
     @classmethod
     def vertical_cylinder(cls, radius, height, centre=(0.0, 0.0, 0.0),
                           reference_point=(0.0, 0.0, 0.0), *, segments=64, layers=1,
-                          name="cylinder") -> "Hull":
+                          name="cylinder") -> Hull:
         """Vertical cylinder, axis along z through ``centre`` (the centre of its bottom),
         z from centre[2] to centre[2] + height; the circle is an inscribed regular polygon
         with ``segments`` sides, the wall cut into ``layers`` rings."""
@@ -263,7 +265,7 @@ class Hull:
     # ------------------------------------------------------------------ readers
     @classmethod
     def from_file(cls, path, reference_point=(0.0, 0.0, 0.0), *, file_format: str | None = None,
-                  name: str | None = None, **kwargs) -> "Hull":
+                  name: str | None = None, **kwargs) -> Hull:
         """Read a hull mesh from a file.
 
         ``file_format`` is taken from the extension unless given: ``stl``, ``obj``
@@ -281,7 +283,8 @@ class Hull:
                 import trimesh
             except ImportError as exc:  # pragma: no cover - depends on the environment
                 raise ImportError("reading STL/OBJ needs trimesh: pip install 'lossofload[mesh]'") from exc
-            mesh = trimesh.load(path, file_type=fmt, force="mesh", process=False)
+            # force="mesh" makes it a Trimesh; trimesh annotates load() as the base Geometry
+            mesh = cast("trimesh.Trimesh", trimesh.load(path, file_type=fmt, force="mesh", process=False))
             vertices, faces = np.asarray(mesh.vertices, float), np.asarray(mesh.faces, np.int64)
         elif fmt == "gdf":
             vertices, faces = read_gdf_mesh(path)
@@ -391,7 +394,7 @@ def _check_and_repair(v: np.ndarray, f: np.ndarray, merge_tolerance, quiet_merge
     n_comp, comp = connected_components(
         coo_matrix((np.ones(len(fa)), (fa, fb)), shape=(m, m)), directed=False)
     flip = np.zeros(m, bool)
-    nbrs = [[] for _ in range(m)]  # adjacency with parity; small python loop over faces
+    nbrs: list[list[tuple[int, bool]]] = [[] for _ in range(m)]  # adjacency with parity; small python loop over faces
     for a, b, s in zip(fa.tolist(), fb.tolist(), same_dir.tolist()):
         nbrs[a].append((b, s))
         nbrs[b].append((a, s))

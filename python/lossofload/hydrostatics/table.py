@@ -65,16 +65,20 @@ extrapolated.
 from __future__ import annotations
 
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 import xarray as xr
 from scipy.interpolate import make_interp_spline
 
-from .hull import Hull
-from .exact import GRAVITY, RHO_SEAWATER, _integrate, rotation_heel_trim
 from .. import _core as _core_module
 from ..errors import InputError, TableRangeError
 from ..results import describe
+from .exact import GRAVITY, RHO_SEAWATER, _integrate, rotation_heel_trim
+from .hull import Hull
+
+if TYPE_CHECKING:
+    from ..io.netcdf import NetCDFEngine
 
 __all__ = ["HydrostaticTable", "TableRangeError"]
 
@@ -113,7 +117,7 @@ def _node_derivatives(values, axis, x, periodic):
     return np.moveaxis(np.tensordot(d, values, axes=([1], [axis])), 0, axis)
 
 
-def _netcdf_engine() -> str:
+def _netcdf_engine() -> NetCDFEngine:
     try:
         import netCDF4  # noqa: F401
         return "netcdf4"
@@ -160,7 +164,7 @@ class HydrostaticTable:
     @classmethod
     def from_hull(cls, hull: Hull, z=None, n_heel: int = 72, trim=(-0.2, 0.2, 21), *,
                   n_z: int = 41, rho: float = RHO_SEAWATER, g: float = GRAVITY,
-                  workers: int = 1) -> "HydrostaticTable":
+                  workers: int = 1) -> HydrostaticTable:
         """Integrate the exact hydrostatics of ``hull`` on the grid.
 
         Parameters
@@ -231,7 +235,8 @@ class HydrostaticTable:
         return _core_module.HydrostaticTable(
             float(self.z[0]), float(self._dz), len(self.z), len(self.heel), float(self.trim[0]), float(self._dt),
             len(self.trim), np.ascontiguousarray(self.hermite, dtype=float).ravel(),
-            None if self.potential_hermite is None else np.ascontiguousarray(self.potential_hermite, dtype=float).ravel(),
+            None if self.potential_hermite is None
+            else np.ascontiguousarray(self.potential_hermite, dtype=float).ravel(),
             np.zeros(3))
 
     def __getstate__(self) -> dict:
@@ -241,9 +246,10 @@ class HydrostaticTable:
         return state
 
     @staticmethod
-    def _points(z, heel, trim):
+    def _points(z, heel, trim) -> tuple[tuple[int, ...], tuple[np.ndarray, np.ndarray, np.ndarray]]:
         z, heel, trim = np.broadcast_arrays(*(np.asarray(a, float) for a in (z, heel, trim)))
-        return z.shape, [np.ascontiguousarray(a.ravel()) for a in (z, heel, trim)]
+        return z.shape, (np.ascontiguousarray(z.ravel()), np.ascontiguousarray(heel.ravel()),
+                         np.ascontiguousarray(trim.ravel()))
 
     def evaluate(self, z, heel, trim, *, gradient: bool = False):
         """Interpolated (fz, mx, my), shape (..., 3), about the reference point (lol-core's
@@ -277,10 +283,14 @@ class HydrostaticTable:
         if self.potential_hermite is None:
             raise InputError("this table has no potential (built without it); rebuild with from_hull")
         shape, pts = self._points(z, heel, trim)
-        out = self._core.potential(*pts, gradient=gradient)
         if gradient:
-            return out[0].reshape(shape), out[1].reshape(shape + (3,))
-        return out.reshape(shape)
+            with_gradient = self._core.potential(*pts, gradient=True)
+            assert with_gradient is not None  # the core table was built with potential_hermite
+            u, du = with_gradient
+            return u.reshape(shape), du.reshape(shape + (3,))
+        values = self._core.potential(*pts)
+        assert values is not None  # the core table was built with potential_hermite
+        return values.reshape(shape)
 
     def force_moment(self, z, heel, trim):
         """Full force (..., 3) and moment (..., 3) about the reference point, yaw-aligned
@@ -296,7 +306,8 @@ class HydrostaticTable:
     # ------------------------------------------------------------------ storage
     def to_dataset(self) -> xr.Dataset:
         """xarray Dataset (dims z, heel, trim, component, d_z, d_heel, d_trim)."""
-        coords = {"z": ("z", self.z, {"units": "m", "long_name": "height of the hull reference point above calm water"}),
+        coords = {"z": ("z", self.z, {"units": "m",
+                                      "long_name": "height of the hull reference point above calm water"}),
                   "heel": ("heel", self.heel, {"units": "rad", "long_name": "roll angle, periodic on [-pi, pi)"}),
                   "trim": ("trim", self.trim, {"units": "rad", "long_name": "pitch angle, positive bow down"}),
                   "component": ("component", list(COMPONENTS)),
@@ -321,24 +332,25 @@ class HydrostaticTable:
         return describe(ds)
 
     @classmethod
-    def from_dataset(cls, ds: xr.Dataset) -> "HydrostaticTable":
+    def from_dataset(cls, ds: xr.Dataset) -> HydrostaticTable:
         return cls(ds["z"].values, ds["heel"].values, ds["trim"].values,
                    ds["wrench"].transpose("z", "heel", "trim", "component").values,
                    reference_point=np.asarray(ds.attrs["reference_point"], float),
                    rho=ds.attrs["rho"], g=ds.attrs["g"],
                    hermite=ds["hermite"].transpose("d_z", "d_heel", "d_trim", "z", "heel", "trim", "component").values,
                    potential=ds["potential"].transpose("z", "heel", "trim").values if "potential" in ds else None,
-                   potential_hermite=(ds["potential_hermite"].transpose("d_z", "d_heel", "d_trim", "z", "heel", "trim").values
+                   potential_hermite=(ds["potential_hermite"].transpose("d_z", "d_heel", "d_trim", "z", "heel",
+                                                                        "trim").values
                                       if "potential_hermite" in ds else None),
                    attrs={k: v for k, v in ds.attrs.items() if k in ("hull", "hull_faces")})
 
-    def save(self, path, engine=None) -> None:
+    def save(self, path, engine: NetCDFEngine | None = None) -> None:
         """Write to NetCDF. ``engine`` as in xarray; default netCDF4 if installed, else
         scipy (NetCDF3, which needs nothing beyond the hard dependencies)."""
         self.to_dataset().to_netcdf(path, engine=engine or _netcdf_engine())
 
     @classmethod
-    def load(cls, path, engine=None) -> "HydrostaticTable":
+    def load(cls, path, engine=None) -> HydrostaticTable:
         with xr.open_dataset(path, engine=engine or _netcdf_engine()) as ds:
             return cls.from_dataset(ds.load())
 

@@ -51,9 +51,10 @@ linear hydrostatics)::
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
 from ..errors import InputError
 
 try:
@@ -64,6 +65,12 @@ except ModuleNotFoundError:  # Python 3.10
 from ..model.bodies import RigidBody
 from ..model.lift import TandemLift
 from ..model.linear import LinearHydrostatics
+
+if TYPE_CHECKING:  # imported where used at run time
+    from ..hydrostatics.table import HydrostaticTable
+    from ..model.damping import RollDamping
+    from ..radiation.convolution import ConvolutionRadiation
+    from ..radiation.model import RadiationModel
 
 _SCHEMA: dict[str, dict[str, str]] = {
     "ship": {"mass": "number", "inertia": "vector3|matrix3", "radii_of_gyration": "vector3", "cog": "vector3"},
@@ -206,6 +213,7 @@ def read_case(path: str | Path):
     load = _body(case["load"], "load")
     h = case["hydrostatics"]
     kind = _get(h, "hydrostatics", "kind", "string")
+    hydro: LinearHydrostatics | HydrostaticTable
     if kind == "linear":
         for key in ("stiffness", "buoyancy"):
             _get(h, "hydrostatics", key, _SCHEMA["hydrostatics"][key], required=True)
@@ -234,7 +242,7 @@ def read_case(path: str | Path):
             hydro = HydrostaticTable.from_hull(Hull.from_file(file), g=gravity, **kw)
     else:
         raise CaseError(f"[hydrostatics] kind must be 'linear', 'table' or 'hull', got {kind!r}")
-    radiation = None
+    radiation: RadiationModel | ConvolutionRadiation | None = None
     if "radiation" in case:
         r = case["radiation"]
         from .bem import read_capytaine
@@ -252,12 +260,13 @@ def read_case(path: str | Path):
                                                         memory=_get(r, "radiation", "memory", "number", 30.0))
         else:
             raise CaseError(f"[radiation] kind must be 'state-space' or 'convolution', got {rkind!r}")
-    damping = None
+    damping: RollDamping | None = None
     if "damping" in case:
         from ..model.damping import RollDamping
 
         d = case["damping"]
-        damping = RollDamping(_get(d, "damping", "linear", "number", 0.0), _get(d, "damping", "quadratic", "number", 0.0))
+        damping = RollDamping(_get(d, "damping", "linear", "number", 0.0),
+                              _get(d, "damping", "quadratic", "number", 0.0))
     cranes = case["cranes"]
     try:
         lift = TandemLift(ship, load, _get(cranes, "cranes", "tips", "matrix2x3"),

@@ -3,15 +3,13 @@ Clopper-Pearson intervals of the exceedance and capsize probabilities.
 """
 from __future__ import annotations
 
-
-
 import numpy as np
 import xarray as xr
 
+from ..errors import InputError
 from ..model.lift import TandemLift
 from ..results import describe
 from .configurations import configuration_tips
-from ..errors import InputError
 from .sweep import outcome_columns, outcome_variables, sweep_delay
 
 
