@@ -3,6 +3,7 @@ import lossofload as lol
 import numpy as np
 import pytest
 from conftest import EYES, TIPS, make_lift
+from lossofload.errors import InputError
 
 
 @pytest.mark.parametrize("mass, inertia, match", [
@@ -16,16 +17,16 @@ from conftest import EYES, TIPS, make_lift
     (1.0, np.eye(2), "inertia must have shape"),
 ])
 def test_rigid_body_refuses(mass, inertia, match):
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(InputError, match=match):
         lol.RigidBody(mass=mass, inertia=inertia)
 
 
 def test_linear_hydrostatics_refuses():
-    with pytest.raises(ValueError, match="stiffness must be symmetric"):
+    with pytest.raises(InputError, match="stiffness must be symmetric"):
         lol.LinearHydrostatics(np.array([[1.0, 2, 0], [0, 1, 0], [0, 0, 1]]), 1.0)
-    with pytest.raises(ValueError, match="stiffness contains NaN"):
+    with pytest.raises(InputError, match="stiffness contains NaN"):
         lol.LinearHydrostatics(np.diag([1.0, np.nan, 1.0]), 1.0)
-    with pytest.raises(ValueError, match="buoyancy"):
+    with pytest.raises(InputError, match="buoyancy"):
         lol.LinearHydrostatics(np.eye(3), np.inf)
 
 
@@ -40,13 +41,13 @@ def test_linear_hydrostatics_refuses():
     (dict(gravity=-9.81), "gravity must be >= 0"),
 ])
 def test_tandem_lift_refuses(kw, match):
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(InputError, match=match):
         make_lift(**kw)
 
 
 def test_load_cog_outside_the_ropes_is_refused():
     # Both eyes forward of the COG: one rope would have to push.
-    with pytest.raises(ValueError, match="eyes place the load COG outside the two ropes.*one rope would push"):
+    with pytest.raises(InputError, match="eyes place the load COG outside the two ropes.*one rope would push"):
         make_lift(eyes=[[16.64, 0.0, 2.92], [4.0, 0.0, 2.92]])
 
 
@@ -63,27 +64,27 @@ def test_load_cog_outside_the_ropes_is_refused():
 def test_simulate_refuses(lift, kw, match):
     args = dict(delay=1.0, duration=1.0, dt=0.01)
     args.update(kw)
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(InputError, match=match):
         lol.simulate(lift, **args)
 
 
 def test_seed_state_refuses():
-    with pytest.raises(ValueError, match="SeedState y must have shape"):
+    with pytest.raises(InputError, match="SeedState y must have shape"):
         lol.SeedState(np.zeros(10), np.zeros(11))
-    with pytest.raises(ValueError, match="SeedState ydot contains NaN"):
+    with pytest.raises(InputError, match="SeedState ydot contains NaN"):
         lol.SeedState(np.zeros(11), np.r_[np.zeros(10), np.nan])
 
 
 def test_no_static_start_without_water():
     lift = make_lift(hydrostatics=False)
-    with pytest.raises(ValueError, match="hydrostatics is None"):
+    with pytest.raises(InputError, match="hydrostatics is None"):
         lol.simulate(lift, delay=1.0, duration=1.0, dt=0.01)
 
 
 def test_a_time_step_too_large_for_the_fastest_mode_is_refused(lift):
     # The fastest mode of the test case (the load's pitch pendulum about its eye,
     # coupled to heave and pitch) has a period of a few seconds; dt = 2 s would diverge.
-    with pytest.raises(ValueError, match=r"dt = 2(\.0)? s is too large: the fastest mode .* RK4 needs dt <="):
+    with pytest.raises(InputError, match=r"dt = 2(\.0)? s is too large: the fastest mode .* RK4 needs dt <="):
         lol.simulate(lift, delay=None, duration=2000.0, dt=2.0)
     # just below the reported limit the run goes through and stays finite
     msg = ""
@@ -99,5 +100,5 @@ def test_a_time_step_too_large_for_the_fastest_mode_is_refused(lift):
 
 def test_delay_before_a_resumed_coupled_state_is_refused(lift):
     first = lol.simulate(lift, delay=None, duration=2.0, dt=0.01)
-    with pytest.raises(ValueError, match="delay"):
+    with pytest.raises(InputError, match="delay"):
         lol.simulate(lift, delay=1.0, duration=1.0, dt=0.01, initial=lol.State.from_result(first))

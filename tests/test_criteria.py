@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+from lossofload.errors import InputError
 from lossofload.hydrostatics.hull import Hull
 from lossofload.stability.criteria import TABLE_1_1, Criterion, assess, loss_of_load, tandem_phi_x
 from scipy.integrate import quad
@@ -282,11 +283,11 @@ def test_capsize_after_the_loss_fails_every_area_criterion():
 
 
 def test_bad_inputs():
-    with pytest.raises(ValueError, match="h1 or phi1"):
+    with pytest.raises(InputError, match="h1 or phi1"):
         assess(None, (GRID, _poly(GRID)))
-    with pytest.raises(ValueError, match="kind"):
+    with pytest.raises(InputError, match="kind"):
         Criterion("X", "area", "sheltered", ratio=1.0)
-    with pytest.raises(ValueError, match="heel range"):
+    with pytest.raises(InputError, match="heel range"):
         assess(None, (GRID, _poly(GRID)), phi1=0.0, phi_c=-0.6)
 
 

@@ -10,6 +10,7 @@ import lossofload as lol
 import lossofload.studies.sweep as studies
 import numpy as np
 import pytest
+from lossofload.errors import InputError
 
 distributed = pytest.importorskip("distributed")
 
@@ -85,7 +86,7 @@ def test_an_interrupted_sweep_resumes_from_its_results_file(tmp_path, monkeypatc
     assert sum(calls) == len(DELAYS) - 3 * 8  # only what was left
     np.testing.assert_array_equal(resumed.roll_max.values, full.roll_max.values)
     # a file of another sweep is refused
-    with pytest.raises(ValueError, match="belongs to another sweep"):
+    with pytest.raises(InputError, match="belongs to another sweep"):
         lol.sweep_delay(lift(), DELAYS, 25.0, 0.01, chunk_size=8, results_file=path)
 
 

@@ -3,6 +3,7 @@ import warnings
 
 import numpy as np
 import pytest
+from lossofload.errors import InputError
 from lossofload.hydrostatics.hull import Hull, MeshRepairWarning
 from lossofload.io.mesh import read_gdf_mesh, write_gdf_mesh, write_nemoh_mesh
 
@@ -23,7 +24,7 @@ def test_box_is_closed_and_outward():
 
 def test_open_mesh_is_refused_with_edge_count():
     v, f = box_arrays()
-    with pytest.raises(ValueError, match=r"not closed: 3 boundary edges"):
+    with pytest.raises(InputError, match=r"not closed: 3 boundary edges"):
         Hull(v, f[1:])
 
 
@@ -34,7 +35,7 @@ def test_non_manifold_edge_is_refused():
     faces = np.concatenate([f, f + len(v)])
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", MeshRepairWarning)  # the shared edge is merged
-        with pytest.raises(ValueError, match="not manifold: 2 edges"):
+        with pytest.raises(InputError, match="not manifold: 2 edges"):
             Hull(verts, faces)
 
 
@@ -75,12 +76,12 @@ def test_bad_indices_and_duplicates_are_refused():
     v, f = box_arrays()
     bad = f.copy()
     bad[3, 1] = len(v) + 7
-    with pytest.raises(ValueError, match="outside 0..") as info:
+    with pytest.raises(InputError, match="outside 0..") as info:
         Hull(v, bad)
     assert "face 3" in str(info.value)
-    with pytest.raises(ValueError, match="more than once"):
+    with pytest.raises(InputError, match="more than once"):
         Hull(v, np.concatenate([f, f[:1]]))
-    with pytest.raises(ValueError, match="non-finite"):
+    with pytest.raises(InputError, match="non-finite"):
         vv = v.copy()
         vv[0, 0] = np.nan
         Hull(vv, f)
@@ -144,7 +145,7 @@ def test_gdf_quads_and_isy_symmetry(tmp_path):
 def test_gdf_half_without_symmetry_flag_is_open(tmp_path):
     p = tmp_path / "half.gdf"
     p.write_text(half_box_gdf(0))
-    with pytest.raises(ValueError, match="not closed: 4 boundary edges"), \
+    with pytest.raises(InputError, match="not closed: 4 boundary edges"), \
             warnings.catch_warnings():
         warnings.simplefilter("ignore", MeshRepairWarning)
         Hull.from_file(p)
@@ -188,7 +189,7 @@ def test_stl_obj_through_trimesh(tmp_path, ext):
 def test_unknown_format_is_refused(tmp_path):
     p = tmp_path / "x.step"
     p.write_text("")
-    with pytest.raises(ValueError, match="unknown hull mesh format"):
+    with pytest.raises(InputError, match="unknown hull mesh format"):
         Hull.from_file(p)
 
 

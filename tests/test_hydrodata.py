@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from lossofload.errors import InputError
 from lossofload.io.bem import read_capytaine, read_nemoh, read_wamit, read_wamit_hst, write_wamit
 from lossofload.radiation.hydrodata import DOF_NAMES, HydroData, HydroDataWarning
 
@@ -185,7 +186,7 @@ def test_transfer_to_another_point(barge):
     np.testing.assert_allclose(back.added_mass, barge.added_mass, rtol=1e-9, atol=1e-9)
     np.testing.assert_allclose(back.added_mass_inf, barge.added_mass_inf, rtol=1e-9, atol=1e-9)
     # a subset cannot be moved
-    with pytest.raises(ValueError, match="six DOFs"):
+    with pytest.raises(InputError, match="six DOFs"):
         barge.select(["Heave", "Roll"]).transferred([1.0, 0.0, 0.0])
 
 
@@ -210,49 +211,49 @@ def _hydro(**changes):
 def test_non_finite_element_names_frequency_and_element():
     b = _hydro().radiation_damping.copy()
     b[1, 0, 1] = np.nan
-    with pytest.raises(ValueError, match=r"test\.1.*radiation_damping.*omega = 1 rad/s.*\(Sway, Roll\)"):
+    with pytest.raises(InputError, match=r"test\.1.*radiation_damping.*omega = 1 rad/s.*\(Sway, Roll\)"):
         _hydro(radiation_damping=b)
 
 
 def test_asymmetric_matrix_names_frequency_and_element():
     a = _hydro().added_mass.copy()
     a[2, 1, 0] = 5.0  # A_21 = 5, A_12 = 1, scale sqrt(10 * 20)
-    with pytest.raises(ValueError, match=r"not symmetric at omega = 2 rad/s.*\(Roll, Sway\)"):
+    with pytest.raises(InputError, match=r"not symmetric at omega = 2 rad/s.*\(Roll, Sway\)"):
         _hydro(added_mass=a)
 
 
 def test_wrong_dof_order_and_unknown_names():
-    with pytest.raises(ValueError, match="order"):
+    with pytest.raises(InputError, match="order"):
         _hydro(dofs=("Roll", "Sway"))
-    with pytest.raises(ValueError, match="unknown degree of freedom"):
+    with pytest.raises(InputError, match="unknown degree of freedom"):
         _hydro(dofs=("Sway", "Wobble"))
 
 
 def test_malformed_wamit_lines(tmp_path):
     path = tmp_path / "bad.1"
     path.write_text("1.0 3 3 0.1 0.01\n2.0 3 0.1 0.01\n")
-    with pytest.raises(ValueError, match=r"bad\.1, line 2"):
+    with pytest.raises(InputError, match=r"bad\.1, line 2"):
         read_wamit(path, rho=RHO)
     path.write_text("1.0 3 3 0.1 abc\n")
-    with pytest.raises(ValueError, match=r"bad\.1, line 1: 'abc' is not a number"):
+    with pytest.raises(InputError, match=r"bad\.1, line 1: 'abc' is not a number"):
         read_wamit(path, rho=RHO)
     path.write_text("1.0 3 3 0.1\n")
-    with pytest.raises(ValueError, match="no damping value"):
+    with pytest.raises(InputError, match="no damping value"):
         read_wamit(path, rho=RHO)
     # a literal nan in one element of a frequency is an error naming it
     path.write_text("0 3 3 0.08\n1.0 3 3 0.1 0.01\n1.0 3 5 nan 0.0\n1.0 5 3 0.0 0.0\n1.0 5 5 0.2 0.02\n"
                     "2.0 3 3 0.1 0.01\n2.0 5 5 0.2 0.02\n0 5 5 0.1\n")
-    with pytest.raises(ValueError, match=r"omega = 6.28319 rad/s.*\(Heave, Pitch\)"):
+    with pytest.raises(InputError, match=r"omega = 6.28319 rad/s.*\(Heave, Pitch\)"):
         read_wamit(path, rho=RHO)
 
 
 def test_malformed_nemoh(tmp_path):
     path = tmp_path / "RadiationCoefficients.tec"
     path.write_text('VARIABLES="w (rad/s)"\n1.0 2.0 3.0\n')
-    with pytest.raises(ValueError, match="data before the first zone"):
+    with pytest.raises(InputError, match="data before the first zone"):
         read_nemoh(path, rho=RHO)
     path.write_text('VARIABLES="w (rad/s)"\nZone t="Motion of body 1 in DoF 3"\n1.0 2.0\n')
-    with pytest.raises(ValueError, match="line 3"):
+    with pytest.raises(InputError, match="line 3"):
         read_nemoh(path, rho=RHO)
 
 

@@ -2,6 +2,7 @@
 and an independent 2-D polygon clipping written here."""
 import numpy as np
 import pytest
+from lossofload.errors import InputError
 from lossofload.hydrostatics.exact import hydrostatics, hydrostatics_pose, rotation_heel_trim
 from lossofload.hydrostatics.hull import Hull
 from polygon_reference import rect_clip_reference
@@ -184,9 +185,9 @@ def test_vertical_cylinder_exact_for_polygon_and_converges_to_circle():
 
 
 def test_bad_environment_is_refused(barge):
-    with pytest.raises(ValueError, match="rho"):
+    with pytest.raises(InputError, match="rho"):
         hydrostatics(barge, z=-T, rho=-1.0)
-    with pytest.raises(ValueError, match="non-finite"):
+    with pytest.raises(InputError, match="non-finite"):
         hydrostatics(barge, z=np.nan)
 
 

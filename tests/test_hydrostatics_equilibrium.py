@@ -3,6 +3,7 @@ wall-sided formula and an independent 2-D polygon reference (tests/polygon_refer
 import numpy as np
 import pytest
 from lossofload.constants import GRAVITY, RHO_SEAWATER
+from lossofload.errors import InputError
 from lossofload.hydrostatics.equilibrium import equilibrium, linearize, righting_lever
 from lossofload.hydrostatics.hull import Hull
 from lossofload.hydrostatics.table import HydrostaticTable
@@ -107,11 +108,11 @@ def test_upside_down_barge_floats_at_its_draught():
 
 
 def test_sinking_and_bad_input_are_refused():
-    with pytest.raises(ValueError, match="sinks"):
+    with pytest.raises(InputError, match="sinks"):
         equilibrium(barge(), RHO * L * B * D * 1.01, (L / 2, 0, 6))
-    with pytest.raises(ValueError, match="mass"):
+    with pytest.raises(InputError, match="mass"):
         equilibrium(barge(), -1.0, (L / 2, 0, 6))
-    with pytest.raises(ValueError, match="point load"):
+    with pytest.raises(InputError, match="point load"):
         equilibrium(barge(), mass_for(5), (L / 2, 0, 6), [((1, 2), 3.0)])
     with pytest.raises(TypeError):
         equilibrium("hull.stl", mass_for(5), (L / 2, 0, 6))
@@ -225,7 +226,7 @@ def test_table_source_agrees_with_exact_hull():
     # measured: 7e-10 m and 1.4e-9 rad (the box's wrench is nearly cubic near upright)
     assert tab.z == pytest.approx(exact.z, abs=1e-6)
     assert tab.heel == pytest.approx(exact.heel, abs=1e-6)
-    with pytest.raises(ValueError, match="differs from the hydrostatic table's rho"):
+    with pytest.raises(InputError, match="differs from the hydrostatic table's rho"):
         equilibrium(table, mass_for(t), (L / 2, e, kg), rho=1000.0)
     lin_t = linearize(table, mass_for(t), (L / 2, 0, kg))
     lin_e = linearize(hull, mass_for(t), (L / 2, 0, kg), rho=RHO, g=G)

@@ -6,6 +6,7 @@ whose sharp bilges and deck edges make it a harder case for a smooth interpolant
 a ship hull."""
 import numpy as np
 import pytest
+from lossofload.errors import InputError
 from lossofload.hydrostatics.exact import hydrostatics
 from lossofload.hydrostatics.hull import Hull
 from lossofload.hydrostatics.table import HydrostaticTable, TableRangeError
@@ -96,7 +97,7 @@ def test_out_of_range_raises_with_the_value(table):
         table.evaluate(12.5, 0.0, 0.0)
     with pytest.raises(TableRangeError, match=r"trim = 0.20* rad \(11.459 deg\)"):
         table.evaluate(Z_EQ, 0.0, 0.2)
-    with pytest.raises(ValueError):
+    with pytest.raises(InputError):
         table.evaluate(Z_EQ, np.nan, 0.0)
     # heel never goes out of range
     np.testing.assert_allclose(table.evaluate(Z_EQ, 3 * np.pi, 0.0), table.evaluate(Z_EQ, np.pi, 0.0))
@@ -123,9 +124,9 @@ def test_netcdf_round_trip(table, tmp_path):
 
 
 def test_grid_validation():
-    with pytest.raises(ValueError, match="uniform"):
+    with pytest.raises(InputError, match="uniform"):
         HydrostaticTable([0, 1, 3, 4], -np.pi + np.arange(4) * np.pi / 2, [0, 1, 2, 3], np.zeros((4, 4, 4, 3)))
-    with pytest.raises(ValueError, match="heel grid"):
+    with pytest.raises(InputError, match="heel grid"):
         HydrostaticTable([0, 1, 2, 3], np.linspace(-np.pi, np.pi, 4), [0, 1, 2, 3], np.zeros((4, 4, 4, 3)))
 
 

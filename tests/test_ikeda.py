@@ -5,6 +5,7 @@ import math
 import warnings
 
 import pytest
+from lossofload.errors import InputError
 from lossofload.stability.ikeda import VALIDITY, BilgeKeel, IkedaRangeWarning, demo_bilge_keels, ikeda_roll_damping
 
 # IKEDA.md's example ship: L/B = 6, B/d = 4, Cb = 0.65, Cm = 0.98, OG/d = -0.2, Lpp 300 m
@@ -78,7 +79,7 @@ def test_lift_and_forward_speed():
     k = 0.04 * w * L / 2.0
     assert u1.eddy / a.eddy == pytest.approx(k ** 2 / (1 + k ** 2), rel=1e-12)
     assert u1.bilge_keel == pytest.approx(a.bilge_keel, rel=1e-12)
-    with pytest.raises(ValueError, match="speed"):
+    with pytest.raises(InputError, match="speed"):
         paper(speed=-1.0)
 
 
@@ -111,7 +112,7 @@ def test_roll_damping_object():
     assert isinstance(lin, damping.RollDamping) and lin.linear == pytest.approx(r.d44) and lin.quadratic == 0
     q = r.roll_damping("quadratic")
     assert (q.linear, q.quadratic) == pytest.approx(r.quadratic())
-    with pytest.raises(ValueError, match="model"):
+    with pytest.raises(InputError, match="model"):
         r.roll_damping("cubic")
 
 
@@ -131,7 +132,7 @@ def test_roll_damping_object():
     ("bilge_keel_length_ratio", dict(bilge_keels=BilgeKeel(0.025 * BEAM, 0.04 * LPP))),
 ])
 def test_range_errors_and_clip(name, kwargs):
-    with pytest.raises(ValueError, match=name):
+    with pytest.raises(InputError, match=name):
         paper(**kwargs)
     with pytest.warns(IkedaRangeWarning) as record:  # Cb clipped to 0.85 also warns of the eddy term
         r = paper(clip=True, **kwargs)
@@ -168,13 +169,13 @@ def test_negative_eddy_regression_is_set_to_zero():
 
 
 def test_bad_inputs():
-    with pytest.raises(ValueError, match="roll_amplitude"):
+    with pytest.raises(InputError, match="roll_amplitude"):
         paper(phi_deg=0.0)
-    with pytest.raises(ValueError, match="radians"):
+    with pytest.raises(InputError, match="radians"):
         ikeda_roll_damping(**dict(PAPER, roll_amplitude=10.0, frequency=0.3))
-    with pytest.raises(ValueError, match="frequency"):
+    with pytest.raises(InputError, match="frequency"):
         paper(w_hat=-0.1)
-    with pytest.raises(ValueError, match="span"):
+    with pytest.raises(InputError, match="span"):
         BilgeKeel(span=0.0, length=10.0)
 
 

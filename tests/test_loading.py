@@ -3,6 +3,7 @@ with the load on the tips, and the KG that makes A2/A1 = 1.00."""
 import lossofload as lol
 import numpy as np
 import pytest
+from lossofload.errors import InputError
 from lossofload.stability.loading import loading_condition
 from scipy.spatial.transform import Rotation
 
@@ -37,7 +38,7 @@ def test_condition_floats_upright_on_even_keel_and_meets_the_area_ratio(table):
 def test_an_unstable_condition_is_refused(table):
     m_total = 1025 * L * B * T
     load = lol.RigidBody(0.05 * m_total, 0.05 * m_total * np.eye(3))
-    with pytest.raises(ValueError, match="unstable upright with the load"):
+    with pytest.raises(InputError, match="unstable upright with the load"):
         loading_condition(table, 0.95 * m_total, [8.0, 30.0, 30.0], load, [[70.0, 20.0, 16.0], [50.0, 20.0, 16.0]],
                           [[10.0, 0.0, 1.0], [-10.0, 0.0, 1.0]], 6.0, kg=9.5)
 

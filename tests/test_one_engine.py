@@ -8,6 +8,7 @@ import lossofload as lol
 import numpy as np
 import pytest
 import scipy.stats as st
+from lossofload.errors import InputError
 
 DT = 0.01
 
@@ -77,7 +78,7 @@ def test_delay_equal_to_duration_has_no_free_phase(lift):
 def test_input_error_is_a_value_error_and_a_loss_of_load_error():
     assert issubclass(lol.InputError, ValueError)
     assert issubclass(lol.InputError, lol.LossOfLoadError)
-    with pytest.raises(ValueError):
+    with pytest.raises(InputError):
         raise lol.InputError("x")
 
 

@@ -8,6 +8,7 @@ import lossofload as lol
 import numpy as np
 import pytest
 from cummins_reference import simulate_convolution, simulate_state_space
+from lossofload.errors import InputError
 from lossofload.radiation.fit import fit_radiation
 from lossofload.radiation.retardation import retardation_functions
 
@@ -85,7 +86,7 @@ def test_added_mass_sets_the_natural_period(model):
 
 def test_time_step_too_large_for_the_fastest_pole_is_refused(model):
     fastest = max(np.abs(e.poles).max() for e in model.elements)
-    with pytest.raises(ValueError, match="dt = .* is too large"):
+    with pytest.raises(InputError, match="dt = .* is too large"):
         decay(model, 10 * 4.0 / fastest, 4.0 / fastest)
 
 
@@ -130,5 +131,5 @@ def test_convolution_refuses_another_time_step(cylinder):
     from lossofload.radiation.convolution import ConvolutionRadiation
 
     conv = ConvolutionRadiation.from_hydro(cylinder, dt=0.01, memory=5.0)
-    with pytest.raises(ValueError, match="differs from the convolution kernel's sampling step"):
+    with pytest.raises(InputError, match="differs from the convolution kernel's sampling step"):
         decay(conv, 1.0, 0.005)

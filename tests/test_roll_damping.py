@@ -4,6 +4,7 @@ import cases
 import lossofload as lol
 import numpy as np
 import pytest
+from lossofload.errors import InputError
 
 
 def released(damping):
@@ -46,7 +47,7 @@ def test_energy_audit_closes_with_the_viscous_work(linear, quadratic):
 
 
 def test_negative_damping_is_refused():
-    with pytest.raises(ValueError, match="linear roll damping must be >= 0"):
+    with pytest.raises(InputError, match="linear roll damping must be >= 0"):
         lol.RollDamping(linear=-1.0)
-    with pytest.raises(ValueError, match="damping must be a RollDamping"):
+    with pytest.raises(InputError, match="damping must be a RollDamping"):
         released(3.0)

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 import scipy.stats as st
 from conftest import output_with_threads
+from lossofload.errors import InputError
 from lossofload.studies.configurations import configuration_tips
 from lossofload.studies.monte_carlo import _binomial_interval
 
@@ -54,7 +55,7 @@ def test_compared_configurations_are_their_own_runs_and_sweeps():
         np.testing.assert_array_equal(cmp.coupled_roll.values[k], coupled.ship_attitude.sel(angle="roll").values)
         np.testing.assert_array_equal(cmp.roll_max.values[k], lol.sweep_delay(config, delays, 20.0, 0.01).roll_max)
     assert "e0 = 270 deg" in str(cmp.configuration.values[1])
-    with pytest.raises(ValueError, match="pairs"):
+    with pytest.raises(InputError, match="pairs"):
         lol.compare_configurations(lift, [8.0], np.radians([90.0, 270.0]), delays, 20.0, 0.01)
 
 
@@ -92,7 +93,7 @@ def test_monte_carlo_does_not_depend_on_the_thread_count():
 
 
 def test_monte_carlo_refuses_negative_delays():
-    with pytest.raises(ValueError, match="negative or non-finite delays"):
+    with pytest.raises(InputError, match="negative or non-finite delays"):
         lol.monte_carlo(damped_lift(), st.norm(0.0, 1.0), n=50, seed=1, duration=5.0, dt=0.01)
 
 
@@ -109,5 +110,5 @@ def test_monte_carlo_over_suspended_length_and_load_yaw():
                           crane_tips=configuration_tips(lift, float(a.yaw[k])))
     one = lol.sweep_delay(config, [float(a.delay[k])], 20.0, 0.01)
     assert float(one.roll_max[0]) == float(a.roll_max[k])
-    with pytest.raises(ValueError, match="inputs can be"):
+    with pytest.raises(InputError, match="inputs can be"):
         lol.monte_carlo(lift, st.uniform(0, 6), n=4, seed=4, duration=5.0, dt=0.01, inputs={"gm": st.uniform()})

@@ -6,6 +6,7 @@ import lossofload as lol
 import numpy as np
 import pytest
 from conftest import output_with_threads
+from lossofload.errors import InputError
 from test_table_simulation import barge_lift
 
 DELAYS = [0.0, 0.5, 1.234, 2.0, 3.3, 4.005, 5.0, 6.6]
@@ -63,9 +64,9 @@ def test_results_are_identical_with_one_and_two_threads():
 
 def test_sweep_refuses_bad_input():
     lift = damped_lift()
-    with pytest.raises(ValueError, match="delays must be >= 0"):
+    with pytest.raises(InputError, match="delays must be >= 0"):
         lol.sweep_delay(lift, [-1.0], 10.0, 0.01)
-    with pytest.raises(ValueError, match="delays is empty"):
+    with pytest.raises(InputError, match="delays is empty"):
         lol.sweep_delay(lift, [], 10.0, 0.01)
-    with pytest.raises(ValueError, match="dt must be positive"):
+    with pytest.raises(InputError, match="dt must be positive"):
         lol.sweep_delay(lift, [1.0], 10.0, -0.01)

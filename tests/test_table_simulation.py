@@ -5,6 +5,7 @@ full circle of heel."""
 import lossofload as lol
 import numpy as np
 import pytest
+from lossofload.errors import InputError
 from lossofload.hydrostatics.equilibrium import equilibrium
 from lossofload.hydrostatics.hull import Hull
 from lossofload.hydrostatics.table import HydrostaticTable
@@ -90,7 +91,7 @@ def test_a_counter_ballasted_barge_capsizes_through_the_full_circle():
 def test_hull_table_needs_the_ship_cog():
     _, table, _ = barge_lift()
     ship = lol.RigidBody(1e7, 1e9 * np.eye(3))
-    with pytest.raises(ValueError, match="ship.cog is needed"):
+    with pytest.raises(InputError, match="ship.cog is needed"):
         lol.TandemLift(ship, lol.RigidBody(1e5, 1e5 * np.eye(3)), [[5, 10, 20], [-5, 10, 20]],
                        [[5, 0, 1], [-5, 0, 1]], 5.0, hydrostatics=table, gravity=table.g)
 

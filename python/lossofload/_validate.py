@@ -3,16 +3,18 @@ from __future__ import annotations
 
 import numpy as np
 
+from .errors import InputError
+
 
 def finite_array(name: str, value, shape: tuple[int, ...]) -> np.ndarray:
     try:
         a = np.array(value, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be numeric, got {value!r}") from exc
+        raise InputError(f"{name} must be numeric, got {value!r}") from exc
     if a.shape != shape:
-        raise ValueError(f"{name} must have shape {shape}, got {a.shape}")
+        raise InputError(f"{name} must have shape {shape}, got {a.shape}")
     if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} contains NaN or infinite values")
+        raise InputError(f"{name} contains NaN or infinite values")
     return a
 
 
@@ -20,11 +22,11 @@ def finite_scalar(name: str, value, *, positive: bool = False, nonnegative: bool
     try:
         v = float(value)
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be a number, got {value!r}") from exc
+        raise InputError(f"{name} must be a number, got {value!r}") from exc
     if not np.isfinite(v):
-        raise ValueError(f"{name} must be finite, got {v}")
+        raise InputError(f"{name} must be finite, got {v}")
     if positive and v <= 0.0:
-        raise ValueError(f"{name} must be positive, got {v}")
+        raise InputError(f"{name} must be positive, got {v}")
     if nonnegative and v < 0.0:
-        raise ValueError(f"{name} must be >= 0, got {v}")
+        raise InputError(f"{name} must be >= 0, got {v}")
     return v

@@ -1,10 +1,11 @@
 """The package's one exception hierarchy, raised alike from Python and from lol-core
 (the binding raises these classes).
 
-- :class:`LossOfLoadError`: the root; catch it to catch everything the package raises.
+- :class:`LossOfLoadError`: the root; catch it to catch every error of the package's
+  own making. (An argument of the wrong Python type still raises ``TypeError``.)
 - :class:`InputError` (also a ``ValueError``): an input that can never work; the
   message names the input and the way out.
-- :class:`TableRangeError` (also a ``ValueError``): a pose outside a hydrostatic
+- :class:`TableRangeError` (an :class:`InputError`): a pose outside a hydrostatic
   table's heave or trim range, when evaluating the table. A *run* that leaves the
   table raises :class:`SimulationError` naming the time and the table.
 - :class:`SimulationError` (also a ``RuntimeError``): a run or solve that could not go
@@ -23,7 +24,7 @@ class InputError(LossOfLoadError, ValueError):
     """An input that can never be valid: the message names it and the way out."""
 
 
-class TableRangeError(LossOfLoadError, ValueError):
+class TableRangeError(InputError):
     """A pose outside a hydrostatic table's heave or trim range."""
 
 

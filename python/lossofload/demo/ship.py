@@ -73,6 +73,8 @@ from importlib import resources
 
 import numpy as np
 
+from ..constants import RHO_SEAWATER as RHO  # sea water
+from ..errors import InputError
 from ..hydrostatics.hull import Hull, MeshRepairWarning
 
 __all__ = ["DemoShipParameters", "LPP", "BEAM", "DEPTH", "DRAUGHT", "DISPLACEMENT", "RHO",
@@ -84,7 +86,6 @@ BEAM = 27.50  # m
 DEPTH = 16.70  # m
 DRAUGHT = 9.00  # m, design draught
 DISPLACEMENT = 23.3e6  # kg, ship with the 1200 t load (Table 3.3)
-from ..constants import RHO_SEAWATER as RHO  # noqa: E402  sea water
 
 REFERENCE_POINT = (LPP / 2, 0.0, DRAUGHT)  # midship, centre line, design waterline
 
@@ -243,11 +244,11 @@ def make_demo_hull(params: DemoShipParameters | None = None, resolution: Resolut
     if p.pontoon is not None:
         x0, x1, width, z0, z1 = p.pontoon
         if not (p.midbody_aft <= x0 < x1 <= p.midbody_fore):
-            raise ValueError(f"the pontoon (x = {x0}..{x1} m) must lie in the parallel midbody "
+            raise InputError(f"the pontoon (x = {x0}..{x1} m) must lie in the parallel midbody "
                              f"({p.midbody_aft}..{p.midbody_fore} m)")
         breaks += [x0, x1]
     if not p.run_start <= p.midbody_aft:
-        raise ValueError("run_start must not lie in the parallel midbody")
+        raise InputError("run_start must not lie in the parallel midbody")
     breaks = sorted(set(round(b, 9) for b in breaks))
     xs = _intervals(breaks, lambda x: res.dx_mid if p.midbody_aft <= x <= p.midbody_fore else res.dx_end)
 

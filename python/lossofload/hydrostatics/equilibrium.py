@@ -20,6 +20,7 @@ import numpy as np
 import xarray as xr
 from scipy.optimize import brentq
 
+from ..errors import InputError, SimulationError
 from ..results import describe
 from .exact import GRAVITY, RHO_SEAWATER, _raw_integrals, rotation_heel_trim
 from .hull import Hull
@@ -39,7 +40,7 @@ class _Floating:
             self.rho, self.g = source.rho, source.g
             for name, given, own in (("rho", rho, source.rho), ("g", g, source.g)):
                 if given is not None and abs(float(given) - own) > 1e-12 * own:
-                    raise ValueError(f"{name} = {given} differs from the hydrostatic table's {name} = {own}: "
+                    raise InputError(f"{name} = {given} differs from the hydrostatic table's {name} = {own}: "
                                      "build the table with the water and gravity wanted")
             self.ref = source.reference_point
             self.size = max(float(np.ptp(source.z)), 1.0)
@@ -55,10 +56,10 @@ class _Floating:
             raise TypeError(f"expected a Hull or a HydrostaticTable, got {type(source).__name__}")
         mass = float(mass)
         if not (np.isfinite(mass) and mass > 0):
-            raise ValueError(f"ship mass must be positive, got {mass!r} kg")
+            raise InputError(f"ship mass must be positive, got {mass!r} kg")
         cog = np.asarray(cog, float).reshape(-1)
         if cog.shape != (3,) or not np.all(np.isfinite(cog)):
-            raise ValueError(f"cog must be 3 finite hull coordinates, got {cog!r}")
+            raise InputError(f"cog must be 3 finite hull coordinates, got {cog!r}")
         pts, forces = _parse_loads(loads)
         # all weights as one list: ship first
         self.points = np.concatenate([cog[None, :], pts]) - self.ref  # relative to the reference point
@@ -66,9 +67,9 @@ class _Floating:
         self.mass, self.cog = mass, cog
         self.total_weight = float(self.weights.sum())
         if self.total_weight <= 0:
-            raise ValueError(f"total weight {self.total_weight:g} N is not positive: nothing to float")
+            raise InputError(f"total weight {self.total_weight:g} N is not positive: nothing to float")
         if self.total_weight >= self.buoyancy_max:
-            raise ValueError(f"the ship sinks: weight {self.total_weight:.6g} N exceeds the buoyancy of the "
+            raise InputError(f"the ship sinks: weight {self.total_weight:.6g} N exceeds the buoyancy of the "
                              f"whole hull {self.buoyancy_max:.6g} N")
         self.r_max = (float(np.max(np.linalg.norm(self.hull.vertices - self.ref, axis=1)))
                       if self.hull is not None else None)
@@ -161,7 +162,7 @@ class _Floating:
 
         flo, fhi = f(lo), f(hi)
         if np.any(flo < 0) or np.any(fhi > 0):
-            raise ValueError("no sinkage in range: the weight cannot be carried at some heel/trim "
+            raise InputError("no sinkage in range: the weight cannot be carried at some heel/trim "
                              "(table heave range too small?)")
         z = 0.5 * (lo + hi) if guess is None else np.clip(np.broadcast_to(guess, heel.shape), lo, hi)
         for _ in range(max_iter):
@@ -188,10 +189,10 @@ def _parse_loads(loads):
         try:
             p, f = item
         except (TypeError, ValueError) as exc:
-            raise ValueError(f"a point load must be (point, force_N_down), got {item!r}") from exc
+            raise InputError(f"a point load must be (point, force_N_down), got {item!r}") from exc
         p = np.asarray(p, float).reshape(-1)
         if p.shape != (3,) or not np.all(np.isfinite(p)) or not np.isfinite(f):
-            raise ValueError(f"a point load must be (3 finite hull coordinates, finite force), got {item!r}")
+            raise InputError(f"a point load must be (3 finite hull coordinates, finite force), got {item!r}")
         pts.append(p)
         forces.append(float(f))
     return np.array(pts), np.array(forces)
@@ -305,7 +306,7 @@ def equilibrium(source, mass, cog, loads=None, *, heel=0.0, trim=0.0, rho=None, 
     x = x[0]
     rel = float(np.max(np.abs(r)))
     if not rel <= tol * 10:
-        raise RuntimeError(f"equilibrium not found: relative residual {rel:.3g} after {max_iter} Newton "
+        raise SimulationError(f"equilibrium not found: relative residual {rel:.3g} after {max_iter} Newton "
                            f"iterations, at z = {x[0]:.6g} m, heel = {np.degrees(x[1]):.4g} deg, "
                            f"trim = {np.degrees(x[2]):.4g} deg")
     x[1] = (x[1] + np.pi) % (2 * np.pi) - np.pi
@@ -359,7 +360,7 @@ def righting_lever(source, mass, cog, heel=None, *, free_trim=True, heeling_load
     p = _Floating(source, mass, cog, heeling_loads, rho, g)
     heel = np.radians(np.arange(0.0, 91.0)) if heel is None else np.asarray(heel, float).reshape(-1)
     if heel.size < 2 or not np.all(np.diff(heel) > 0):
-        raise ValueError("heel must be an increasing array of at least 2 angles [rad]")
+        raise InputError("heel must be an increasing array of at least 2 angles [rad]")
     upright = equilibrium(source, mass, cog, heeling_loads, rho=rho, g=g)
 
     def solve(h):
@@ -371,7 +372,7 @@ def righting_lever(source, mass, cog, heel=None, *, free_trim=True, heeling_load
                           max_step=[0.1 * p.size, 0.2, 0.1])
         if np.max(np.abs(r)) > 10 * tol:
             bad = np.argmax(np.max(np.abs(r), -1))
-            raise RuntimeError(f"no floating position at heel {np.degrees(h[bad]):.3f} deg "
+            raise SimulationError(f"no floating position at heel {np.degrees(h[bad]):.3f} deg "
                                f"(relative residual {np.max(np.abs(r)):.3g})")
         net = p.net(x[:, 0], x[:, 1], x[:, 2])
         return x, -net[:, 1] / p.total_weight

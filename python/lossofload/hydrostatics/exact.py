@@ -37,6 +37,7 @@ __all__ = ["HydrostaticState", "hydrostatics", "hydrostatics_pose", "rotation_he
            "RHO_SEAWATER", "GRAVITY"]
 
 from ..constants import GRAVITY, RHO_SEAWATER  # noqa: E402  (one home: constants.py)
+from ..errors import InputError
 
 
 # Clipping table: for the 3-bit code of which corners are submerged (bit i: corner i has
@@ -316,9 +317,9 @@ def _state(raw: np.ndarray, shape, rho, g, ref_pos) -> HydrostaticState:
 
 def _check_env(rho, g):
     if not (np.isfinite(rho) and rho > 0):
-        raise ValueError(f"water density rho must be positive, got {rho!r}")
+        raise InputError(f"water density rho must be positive, got {rho!r}")
     if not (np.isfinite(g) and g > 0):
-        raise ValueError(f"gravity g must be positive, got {g!r}")
+        raise InputError(f"gravity g must be positive, got {g!r}")
 
 
 def _raw_integrals(hull: Hull, z, heel, trim):
@@ -326,7 +327,7 @@ def _raw_integrals(hull: Hull, z, heel, trim):
     (len(_FIELDS),) + broadcast shape of the pose arrays."""
     z, heel, trim = np.broadcast_arrays(*(np.asarray(a, float) for a in (z, heel, trim)))
     if not (np.all(np.isfinite(z)) and np.all(np.isfinite(heel)) and np.all(np.isfinite(trim))):
-        raise ValueError("pose (z, heel, trim) contains non-finite values")
+        raise InputError("pose (z, heel, trim) contains non-finite values")
     rot = rotation_heel_trim(heel.reshape(-1), trim.reshape(-1))
     trans = np.zeros((rot.shape[0], 3))
     trans[:, 2] = z.reshape(-1)
@@ -370,7 +371,7 @@ def hydrostatics_pose(hull: Hull, rotation, position, *, cog=None, rho: float = 
     rot = np.asarray(rotation, float)
     pos = np.asarray(position, float)
     if rot.shape[-2:] != (3, 3) or pos.shape[-1] != 3:
-        raise ValueError(f"rotation must be (..., 3, 3) and position (..., 3), got {rot.shape}, {pos.shape}")
+        raise InputError(f"rotation must be (..., 3, 3) and position (..., 3), got {rot.shape}, {pos.shape}")
     if cog is not None:  # reference point = COG + R (ref - cog)
         pos = pos + np.einsum("...ij,j->...i", rot, hull.reference_point - np.asarray(cog, float))
     shape = np.broadcast_shapes(rot.shape[:-2], pos.shape[:-1])

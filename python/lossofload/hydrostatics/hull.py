@@ -52,6 +52,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
+from ..errors import InputError
 from ..io.mesh import read_gdf_mesh, read_nemoh_mesh
 
 __all__ = ["Hull", "MeshRepairWarning"]
@@ -106,24 +107,24 @@ class Hull:
         v = np.array(vertices, dtype=float)
         f = np.array(faces)
         if v.ndim != 2 or v.shape[1] != 3 or v.shape[0] < 4:
-            raise ValueError(f"vertices must have shape (n >= 4, 3), got {v.shape}")
+            raise InputError(f"vertices must have shape (n >= 4, 3), got {v.shape}")
         if not np.all(np.isfinite(v)):
-            raise ValueError(f"vertices contain {np.count_nonzero(~np.isfinite(v).all(1))} "
+            raise InputError(f"vertices contain {np.count_nonzero(~np.isfinite(v).all(1))} "
                              "non-finite rows (NaN or inf)")
         if f.ndim != 2 or f.shape[1] != 3 or f.shape[0] < 4:
-            raise ValueError(f"faces must have shape (m >= 4, 3) of vertex indices, got {f.shape}")
+            raise InputError(f"faces must have shape (m >= 4, 3) of vertex indices, got {f.shape}")
         if not np.issubdtype(f.dtype, np.integer):
             if not np.all(np.equal(np.mod(f, 1), 0)):
-                raise ValueError("faces must hold integer vertex indices")
+                raise InputError("faces must hold integer vertex indices")
         f = f.astype(np.int64)
         bad = (f < 0) | (f >= len(v))
         if bad.any():
             i = int(np.argwhere(bad.any(1))[0, 0])
-            raise ValueError(f"{int(bad.any(1).sum())} faces refer to vertex indices outside "
+            raise InputError(f"{int(bad.any(1).sum())} faces refer to vertex indices outside "
                              f"0..{len(v) - 1}, e.g. face {i} = {f[i].tolist()}")
         ref = np.array(reference_point, dtype=float).reshape(-1)
         if ref.shape != (3,) or not np.all(np.isfinite(ref)):
-            raise ValueError(f"reference_point must be 3 finite numbers, got {reference_point!r}")
+            raise InputError(f"reference_point must be 3 finite numbers, got {reference_point!r}")
         self.name = name
         self.reference_point = ref
         self.vertices, self.faces, report = _check_and_repair(v, f, merge_tolerance, quiet_merge)
@@ -291,7 +292,7 @@ class Hull:
         elif fmt in ("nemoh", "dat"):
             vertices, faces = read_nemoh_mesh(path)
         else:
-            raise ValueError(f"unknown hull mesh format {fmt!r} of {path!r}; "
+            raise InputError(f"unknown hull mesh format {fmt!r} of {path!r}; "
                              "expected stl, obj, gdf or nemoh/dat")
         kwargs.setdefault("quiet_merge", True)  # these formats store corners separately
         return cls(vertices, faces, reference_point, name=name, **kwargs)
@@ -302,7 +303,7 @@ def _check_and_repair(v: np.ndarray, f: np.ndarray, merge_tolerance, quiet_merge
     rep = {}
     diag = float(np.linalg.norm(v.max(0) - v.min(0)))
     if diag == 0:
-        raise ValueError("all vertices coincide")
+        raise InputError("all vertices coincide")
     tol = 1e-9 * diag if merge_tolerance is None else float(merge_tolerance)
 
     # 1. merge coincident vertices (STL and GDF store every corner separately)
@@ -333,7 +334,7 @@ def _check_and_repair(v: np.ndarray, f: np.ndarray, merge_tolerance, quiet_merge
         rep["removed_degenerate"] = int(repeated.sum())
         f = f[~repeated]
     if len(f) < 4:
-        raise ValueError(f"only {len(f)} non-degenerate faces remain: not a closed surface")
+        raise InputError(f"only {len(f)} non-degenerate faces remain: not a closed surface")
     t = v[f]
     area2 = np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1)
     zero = area2 <= 1e-14 * diag * diag
@@ -360,12 +361,12 @@ def _check_and_repair(v: np.ndarray, f: np.ndarray, merge_tolerance, quiet_merge
                 internal.extend(members.tolist())
             else:
                 i = int(members[0])
-                raise ValueError(f"{len(dup)} faces occur more than once (same three vertices), "
+                raise InputError(f"{len(dup)} faces occur more than once (same three vertices), "
                                  f"e.g. face {i} = {f[i].tolist()}")
         rep["removed_internal"] = len(internal) // 2
         f = np.delete(f, internal, axis=0)
         if len(f) < 4:
-            raise ValueError("no faces remain after removing internal walls")
+            raise InputError("no faces remain after removing internal walls")
 
     # 4. edge topology: every undirected edge in exactly two faces
     m = len(f)
@@ -376,13 +377,13 @@ def _check_and_repair(v: np.ndarray, f: np.ndarray, merge_tolerance, quiet_merge
     inverse = inverse.reshape(-1)
     if (counts == 1).any():
         e = uniq[counts == 1]
-        raise ValueError(f"hull mesh is not closed: {len(e)} boundary edges (used by one face only), "
+        raise InputError(f"hull mesh is not closed: {len(e)} boundary edges (used by one face only), "
                          f"e.g. edge between vertices {e[0].tolist()} at {v[e[0][0]].tolist()}; "
                          "a BEM mesh of the wetted surface alone cannot give hydrostatics at "
                          "large angles: supply the whole hull up to and including the deck")
     if (counts > 2).any():
         e = uniq[counts > 2]
-        raise ValueError(f"hull mesh is not manifold: {len(e)} edges are shared by more than two "
+        raise InputError(f"hull mesh is not manifold: {len(e)} edges are shared by more than two "
                          f"faces, e.g. edge {e[0].tolist()}")
 
     # 5. orientation: pair the two half-edges of each edge
@@ -412,7 +413,7 @@ def _check_and_repair(v: np.ndarray, f: np.ndarray, merge_tolerance, quiet_merge
                     flip[b] = want
                     stack.append(b)
                 elif flip[b] != want:
-                    raise ValueError(f"hull mesh shell {c} is not orientable (e.g. at faces {a} and {b})")
+                    raise InputError(f"hull mesh shell {c} is not orientable (e.g. at faces {a} and {b})")
     if flip.any():
         # flip the minority within each shell so that as few faces as possible change
         for c in range(n_comp):
@@ -429,7 +430,7 @@ def _check_and_repair(v: np.ndarray, f: np.ndarray, merge_tolerance, quiet_merge
     scale = diag ** 3
     if np.any(np.abs(shell_vol) <= 1e-12 * scale):
         c = int(np.argmin(np.abs(shell_vol)))
-        raise ValueError(f"hull mesh shell {c} encloses no volume ({shell_vol[c]:.3g} m^3)")
+        raise InputError(f"hull mesh shell {c} encloses no volume ({shell_vol[c]:.3g} m^3)")
     inward = shell_vol < 0
     if inward.any():
         rep["flipped_shells"] = int(inward.sum())

@@ -90,10 +90,10 @@ COMPONENTS = ("fz", "mx", "my")
 def _uniform(name, values, minimum):
     a = np.asarray(values, float)
     if a.ndim != 1 or len(a) < minimum:
-        raise ValueError(f"{name} grid needs at least {minimum} points, got {a.shape}")
+        raise InputError(f"{name} grid needs at least {minimum} points, got {a.shape}")
     d = np.diff(a)
     if not np.all(d > 0) or not np.allclose(d, d[0], rtol=1e-9, atol=0):
-        raise ValueError(f"{name} grid must be uniform and increasing")
+        raise InputError(f"{name} grid must be uniform and increasing")
     return a
 
 
@@ -137,11 +137,11 @@ class HydrostaticTable:
         self.heel = np.asarray(heel, float)
         n = len(self.heel)
         if n < 4 or not np.allclose(self.heel, -np.pi + 2 * np.pi * np.arange(n) / n, rtol=0, atol=1e-12):
-            raise ValueError("heel grid must be -pi + 2 pi j / n, j = 0..n-1, n >= 4")
+            raise InputError("heel grid must be -pi + 2 pi j / n, j = 0..n-1, n >= 4")
         self.trim = _uniform("trim", trim, 4)
         w = np.asarray(wrench, float)
         if w.shape != (len(self.z), n, len(self.trim), 3):
-            raise ValueError(f"wrench must have shape (nz, nheel, ntrim, 3), got {w.shape}")
+            raise InputError(f"wrench must have shape (nz, nheel, ntrim, 3), got {w.shape}")
         self.wrench = w
         self.reference_point = np.asarray(reference_point, float)
         self.rho, self.g = float(rho), float(g)
@@ -153,7 +153,7 @@ class HydrostaticTable:
         else:
             self.potential = np.asarray(potential, float)
             if self.potential.shape != w.shape[:3]:
-                raise ValueError(f"potential must have shape (nz, nheel, ntrim), got {self.potential.shape}")
+                raise InputError(f"potential must have shape (nz, nheel, ntrim), got {self.potential.shape}")
             self.potential_hermite = (self._hermite(self.potential[..., None])[..., 0]
                                       if potential_hermite is None else np.asarray(potential_hermite, float))
         self._dz = self.z[1] - self.z[0]

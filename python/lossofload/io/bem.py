@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from ..constants import GRAVITY
+from ..errors import InputError
 from ..radiation.hydrodata import _DOF_INDEX, DOF_NAMES, SYMMETRY_RTOL, HydroData, HydroDataWarning, _dof_name
 
 # -- shared helpers of the readers -------------------------------------------------
@@ -44,7 +45,7 @@ def _assemble(source: str, omega: np.ndarray, a: np.ndarray, b: np.ndarray, *,
     omega, a, b = omega[order], a[order], b[order]
     if np.any(np.diff(omega) == 0):
         k = int(np.nonzero(np.diff(omega) == 0)[0][0])
-        raise ValueError(f"{source}: frequency omega = {omega[k]:.6g} rad/s appears twice")
+        raise InputError(f"{source}: frequency omega = {omega[k]:.6g} rad/s appears twice")
     empty = np.all(np.isnan(a), axis=(1, 2)) & np.all(np.isnan(b), axis=(1, 2))
     if np.any(empty):
         warnings.warn(f"{source}: dropped {int(empty.sum())} frequencies without data (all NaN): "
@@ -70,7 +71,7 @@ def _as_float(token: str, source: str, line_no: int) -> float:
     try:
         return float(token.replace("D", "E").replace("d", "e"))
     except ValueError:
-        raise ValueError(f"{source}, line {line_no}: {token!r} is not a number") from None
+        raise InputError(f"{source}, line {line_no}: {token!r} is not a number") from None
 
 
 # -- Capytaine ---------------------------------------------------------------------
@@ -97,7 +98,7 @@ def read_capytaine(data, *, reference_point: Sequence[float] | None = None,
         try:
             opened = xr.open_dataset(data)
         except (ValueError, ImportError) as exc:
-            raise ValueError(f"{source}: xarray cannot open it ({exc}). Capytaine writes NetCDF4 (HDF5) "
+            raise InputError(f"{source}: xarray cannot open it ({exc}). Capytaine writes NetCDF4 (HDF5) "
                              "by default; reading that needs an HDF5 backend: pip install 'h5netcdf[h5py]' "
                              "(or netCDF4)") from exc
         with opened:
@@ -109,32 +110,32 @@ def read_capytaine(data, *, reference_point: Sequence[float] | None = None,
         raise TypeError(f"read_capytaine takes a path or an xarray.Dataset, not {type(data).__name__}")
     for name in ("added_mass", "radiation_damping"):
         if name not in ds:
-            raise ValueError(f"{source}: no variable {name!r}; is this a Capytaine radiation dataset?")
+            raise InputError(f"{source}: no variable {name!r}; is this a Capytaine radiation dataset?")
     if "omega" not in ds.dims:
         if "omega" in ds.coords and ds["omega"].ndim == 1:
             ds = ds.swap_dims({ds["omega"].dims[0]: "omega"})
         else:
-            raise ValueError(f"{source}: no 'omega' coordinate")
+            raise InputError(f"{source}: no 'omega' coordinate")
     # Scalar parameters: one value each (select beforehand otherwise).
     extra = {}
     for name in ("rho", "g", "water_depth", "forward_speed", "wave_direction"):
         if name in ds.coords or name in ds:
             values = np.atleast_1d(np.asarray(ds[name].values, dtype=float))
             if np.unique(values).size != 1:
-                raise ValueError(f"{source}: several values of {name} ({values}); select one first, "
+                raise InputError(f"{source}: several values of {name} ({values}); select one first, "
                                  f"e.g. ds.sel({name}={values[0]})")
             extra[name] = float(values.ravel()[0])
     if extra.get("forward_speed", 0.0) != 0.0:
-        raise ValueError(f"{source}: forward speed {extra['forward_speed']} m/s; only zero speed is supported")
+        raise InputError(f"{source}: forward speed {extra['forward_speed']} m/s; only zero speed is supported")
     a_da, b_da = ds["added_mass"], ds["radiation_damping"]
     for name, da in (("added_mass", a_da), ("radiation_damping", b_da)):
         if "complex" in da.dims:
-            raise ValueError(f"{source}: {name} has a 'complex' dimension; radiation coefficients are real")
+            raise InputError(f"{source}: {name} has a 'complex' dimension; radiation coefficients are real")
     keep = {"omega", "influenced_dof", "radiating_dof"}
     squeeze = [d for d in a_da.dims if d not in keep]
     for d in squeeze:
         if a_da.sizes[d] != 1:
-            raise ValueError(f"{source}: dimension {d!r} has {a_da.sizes[d]} values; select one first")
+            raise InputError(f"{source}: dimension {d!r} has {a_da.sizes[d]} values; select one first")
     a_da, b_da = a_da.squeeze(squeeze, drop=True), b_da.squeeze(squeeze, drop=True)
 
     def names(coord):
@@ -146,7 +147,7 @@ def read_capytaine(data, *, reference_point: Sequence[float] | None = None,
     inf_pos = {_dof_name(d): k for k, d in enumerate(influenced)}
     missing = [d for d in dofs if d not in inf_pos]
     if missing:
-        raise ValueError(f"{source}: radiating DOFs {missing} are not among the influenced DOFs {influenced}")
+        raise InputError(f"{source}: radiating DOFs {missing} are not among the influenced DOFs {influenced}")
     ii = [inf_pos[d] for d in dofs]
     jj = [rad_pos[d] for d in dofs]
     a_da = a_da.transpose("omega", "influenced_dof", "radiating_dof")
@@ -200,14 +201,14 @@ def read_wamit_hst(path, *, rho: float, g: float = GRAVITY, ulen: float = 1.0, b
         except ValueError:
             continue  # a header line
         if len(tokens) != 3:
-            raise ValueError(f"{path.name}, line {line_no}: expected 'I J C', got {line.strip()!r}")
+            raise InputError(f"{path.name}, line {line_no}: expected 'I J C', got {line.strip()!r}")
         i, j = first, int(tokens[1])
         i0, j0 = i - 1 - 6 * (body - 1), j - 1 - 6 * (body - 1)
         if not (0 <= i0 < 6 and 0 <= j0 < 6):
             continue  # another body
         value = _as_float(tokens[2], path.name, line_no)
         if not math.isfinite(value):
-            raise ValueError(f"{path.name}, line {line_no}: stiffness ({i}, {j}) is not finite")
+            raise InputError(f"{path.name}, line {line_no}: stiffness ({i}, {j}) is not finite")
         c[i0, j0] = value * rho * g * ulen ** (_wamit_k(i0, j0) - 1)
     return c
 
@@ -241,32 +242,32 @@ def read_wamit(path, *, rho: float, g: float = GRAVITY, ulen: float = 1.0,
         except ValueError:
             continue  # header
         if len(tokens) not in (4, 5):
-            raise ValueError(f"{source}, line {line_no}: expected 'PER I J A [B]', got {line.strip()!r}")
+            raise InputError(f"{source}, line {line_no}: expected 'PER I J A [B]', got {line.strip()!r}")
         try:
             i, j = int(tokens[1]), int(tokens[2])
         except ValueError:
-            raise ValueError(f"{source}, line {line_no}: mode indices {tokens[1]!r}, {tokens[2]!r} "
+            raise InputError(f"{source}, line {line_no}: mode indices {tokens[1]!r}, {tokens[2]!r} "
                              "are not integers") from None
         i0, j0 = i - 1 - 6 * (body - 1), j - 1 - 6 * (body - 1)
         if i < 1 or j < 1:
-            raise ValueError(f"{source}, line {line_no}: mode indices must be >= 1, got ({i}, {j})")
+            raise InputError(f"{source}, line {line_no}: mode indices must be >= 1, got ({i}, {j})")
         if not (0 <= i0 < 6 and 0 <= j0 < 6):
             continue  # another body, or a body-body coupling
         abar = _as_float(tokens[3], source, line_no)
         if not math.isfinite(period):
-            raise ValueError(f"{source}, line {line_no}: period {tokens[0]!r} is not finite")
+            raise InputError(f"{source}, line {line_no}: period {tokens[0]!r} is not finite")
         if period <= 0:
             zero_frequency = (period < 0) != hams_limits  # HAMS swaps the two limits
             limits["zero" if zero_frequency else "inf"][(i0, j0)] = abar
             used.update((i0, j0))
             continue
         if len(tokens) != 5:
-            raise ValueError(f"{source}, line {line_no}: period {period} s has no damping value")
+            raise InputError(f"{source}, line {line_no}: period {period} s has no damping value")
         bbar = _as_float(tokens[4], source, line_no)
         records.setdefault(period, {})[(i0, j0)] = (abar, bbar)
         used.update((i0, j0))
     if not records:
-        raise ValueError(f"{source}: no finite-period lines (PER I J A B) found")
+        raise InputError(f"{source}: no finite-period lines (PER I J A B) found")
     index = sorted(used)
     pos = {k: n for n, k in enumerate(index)}
     n = len(index)
@@ -309,7 +310,7 @@ def write_wamit(hydro: HydroData, path, *, ulen: float = 1.0, added_mass_zero=No
     Elements keep their (influenced, radiating) order as (I, J).
     """
     if hydro.added_mass_inf is None:
-        raise ValueError(f"{hydro.source}: no added_mass_inf to write")
+        raise InputError(f"{hydro.source}: no added_mass_inf to write")
     a_zero = hydro.added_mass_zero if added_mass_zero is None else np.asarray(added_mass_zero, dtype=float)
     idx = [_DOF_INDEX[d.lower()] for d in hydro.dofs]
     lines = []
@@ -353,7 +354,7 @@ def _nemoh_frequency_to_omega(variables_line: str | None, values: np.ndarray, so
         return 2.0 * np.pi * values
     if label.strip().startswith("t") or "(s)" in label:
         return 2.0 * np.pi / values
-    raise ValueError(f"{source}: cannot tell the frequency unit from {variables_line.strip()!r}")
+    raise InputError(f"{source}: cannot tell the frequency unit from {variables_line.strip()!r}")
 
 
 def read_nemoh(path, *, rho: float, g: float = GRAVITY, water_depth: float = math.inf,
@@ -390,16 +391,16 @@ def read_nemoh(path, *, rho: float, g: float = GRAVITY, water_depth: float = mat
             values = None
         if values is not None:
             if not zones:
-                raise ValueError(f"{source}, line {line_no}: data before the first zone")
+                raise InputError(f"{source}, line {line_no}: data before the first zone")
             if len(values) < 3 or len(values) % 2 != 1:
-                raise ValueError(f"{source}, line {line_no}: expected 'w' and (A, B) pairs, "
+                raise InputError(f"{source}, line {line_no}: expected 'w' and (A, B) pairs, "
                                  f"got {len(values)} numbers")
             zones[-1][1].append(values)
             continue
         if text.lower().startswith("zone"):
             match_body = _ZONE_BODY.search(text)
             if match_body and int(match_body.group(1)) != 1:
-                raise ValueError(f"{source}, line {line_no}: only single-body files are supported ({text!r})")
+                raise InputError(f"{source}, line {line_no}: only single-body files are supported ({text!r})")
             match = _ZONE_DOF.search(text)
             zones.append((int(match.group(1)) - 1 if match else None, []))
         elif text.strip('"').strip().lower() in _DOF_INDEX:
@@ -407,10 +408,10 @@ def read_nemoh(path, *, rho: float, g: float = GRAVITY, water_depth: float = mat
         # anything else ("...", '"A 1 1" "B 1 1"') is a header line
     zones = [z for z in zones if z[1]]
     if not zones:
-        raise ValueError(f"{source}: no zones with data")
+        raise InputError(f"{source}: no zones with data")
     widths = {len(row) for _, rows in zones for row in rows}
     if len(widths) != 1:
-        raise ValueError(f"{source}: lines have different lengths {sorted(widths)}")
+        raise InputError(f"{source}: lines have different lengths {sorted(widths)}")
     n_infl = (widths.pop() - 1) // 2
     if dofs is None:
         if all(z[0] is not None for z in zones) and n_infl == len(zones):
@@ -420,11 +421,11 @@ def read_nemoh(path, *, rho: float, g: float = GRAVITY, water_depth: float = mat
         dofs = [DOF_NAMES[k] for k in infl_idx]
     dofs = [_dof_name(d) for d in dofs]
     if len(dofs) != n_infl:
-        raise ValueError(f"{source}: {n_infl} influenced DOFs per line but dofs = {dofs}")
+        raise InputError(f"{source}: {n_infl} influenced DOFs per line but dofs = {dofs}")
     rad_idx = [z[0] if z[0] is not None else k for k, z in enumerate(zones)]
     rad_names = [DOF_NAMES[k] for k in rad_idx]
     if sorted(rad_names, key=lambda d: _DOF_INDEX[d.lower()]) != dofs:
-        raise ValueError(f"{source}: radiating DOFs {rad_names} and influenced DOFs {dofs} differ; "
+        raise InputError(f"{source}: radiating DOFs {rad_names} and influenced DOFs {dofs} differ; "
                          "only square data are supported")
     first = np.array(zones[0][1])
     w_raw = first[:, 0]
@@ -434,7 +435,7 @@ def read_nemoh(path, *, rho: float, g: float = GRAVITY, water_depth: float = mat
     for (_, rows), name in zip(zones, rad_names):
         table = np.array(rows)
         if table.shape[0] != w_raw.size or not np.allclose(table[:, 0], w_raw, rtol=1e-9, atol=0):
-            raise ValueError(f"{source}: zone of DOF {name} has other frequencies than the first zone")
+            raise InputError(f"{source}: zone of DOF {name} has other frequencies than the first zone")
         j = dofs.index(name)
         a[:, :, j] = table[:, 1::2]
         b[:, :, j] = table[:, 2::2]

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import InputError
+
 __all__ = ["read_gdf_mesh", "read_nemoh_mesh", "write_gdf_mesh", "write_nemoh_mesh"]
 
 
@@ -41,15 +43,15 @@ def read_gdf_mesh(path):
     with open(path) as fh:
         lines = fh.read().splitlines()
     if len(lines) < 4:
-        raise ValueError(f"{path}: too short for a GDF file")
+        raise InputError(f"{path}: too short for a GDF file")
     try:
         isx, isy = (int(float(s)) for s in lines[2].split()[:2])
         npan = int(lines[3].split()[0])
         numbers = np.array(" ".join(lines[4:]).replace(",", " ").split(), dtype=float)
     except (ValueError, IndexError) as exc:
-        raise ValueError(f"{path}: malformed GDF header or panel data ({exc})") from exc
+        raise InputError(f"{path}: malformed GDF header or panel data ({exc})") from exc
     if numbers.size < 12 * npan:
-        raise ValueError(f"{path}: NPAN = {npan} needs {12 * npan} coordinates, found {numbers.size}")
+        raise InputError(f"{path}: NPAN = {npan} needs {12 * npan} coordinates, found {numbers.size}")
     vertices = numbers[: 12 * npan].reshape(npan * 4, 3)
     quads = np.arange(npan * 4).reshape(npan, 4)
     faces = _quads_to_triangles(vertices, quads)
@@ -93,11 +95,11 @@ def read_nemoh_mesh(path):
             panels.append([int(x) for x in rows[i][:4]])
             i += 1
     except (ValueError, IndexError) as exc:
-        raise ValueError(f"{path}: malformed Nemoh mesh ({exc})") from exc
+        raise InputError(f"{path}: malformed Nemoh mesh ({exc})") from exc
     vertices = np.array(nodes, float)
     quads = np.array(panels, np.int64) - 1
     if quads.min() < 0 or quads.max() >= len(vertices):
-        raise ValueError(f"{path}: panel refers to node outside 1..{len(vertices)}")
+        raise InputError(f"{path}: panel refers to node outside 1..{len(vertices)}")
     faces = _quads_to_triangles(vertices, quads)
     if isym:
         vertices, faces = _mirror(vertices, faces, 1)

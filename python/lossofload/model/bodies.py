@@ -6,6 +6,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validate import finite_array, finite_scalar
+from ..errors import InputError
 
 
 @dataclass(frozen=True, init=False)
@@ -27,13 +28,13 @@ class RigidBody:
         inertia = finite_array("inertia", inertia, (3, 3))
         scale = np.abs(inertia).max()
         if not np.allclose(inertia, inertia.T, rtol=0.0, atol=1e-9 * scale):
-            raise ValueError(f"inertia must be symmetric, got\n{inertia}")
+            raise InputError(f"inertia must be symmetric, got\n{inertia}")
         eig = np.linalg.eigvalsh(inertia) if scale > 0 else np.zeros(3)
         if scale == 0 or eig.min() <= 1e-12 * scale:
-            raise ValueError(f"inertia must be positive definite, its eigenvalues are {eig}")
+            raise InputError(f"inertia must be positive definite, its eigenvalues are {eig}")
         a, b, c = eig
         if a + b < c * (1 - 1e-9):
-            raise ValueError(f"inertia has principal moments {eig} that violate the triangle inequality")
+            raise InputError(f"inertia has principal moments {eig} that violate the triangle inequality")
         inertia.setflags(write=False)
         object.__setattr__(self, "mass", mass)
         object.__setattr__(self, "inertia", inertia)

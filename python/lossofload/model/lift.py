@@ -43,12 +43,12 @@ def _hydrostatics_model(hydrostatics, ship: RigidBody, gravity: float):
         return hydrostatics._core
     if isinstance(hydrostatics, HydrostaticTable):
         if ship.cog is None:
-            raise ValueError("ship.cog is needed with a HydrostaticTable: give the ship's COG in hull coordinates")
+            raise InputError("ship.cog is needed with a HydrostaticTable: give the ship's COG in hull coordinates")
         if abs(hydrostatics.g - gravity) > 1e-12 * gravity:
-            raise ValueError(f"gravity = {gravity} m/s^2 differs from the hydrostatic table's g = {hydrostatics.g}")
+            raise InputError(f"gravity = {gravity} m/s^2 differs from the hydrostatic table's g = {hydrostatics.g}")
         # the table's data are converted once and shared; only the placement is new
         return hydrostatics._core.placed(np.asarray(hydrostatics.reference_point, float) - ship.cog)
-    raise ValueError("hydrostatics must be a HydrostaticTable, a LinearHydrostatics or None, "
+    raise InputError("hydrostatics must be a HydrostaticTable, a LinearHydrostatics or None, "
                      f"got {type(hydrostatics).__name__}")
 
 
@@ -63,14 +63,14 @@ def _radiation_model(model, ship: RigidBody):
     from ..radiation.model import RadiationModel
 
     if not isinstance(model, (RadiationModel, ConvolutionRadiation)):
-        raise ValueError("radiation must be a RadiationModel (lol.fit_radiation), a ConvolutionRadiation or None, "
+        raise InputError("radiation must be a RadiationModel (lol.fit_radiation), a ConvolutionRadiation or None, "
                          f"got {type(model).__name__}")
     try:
         index = [_DOF_INDEX[str(d).lower()] for d in model.dofs]
     except KeyError as exc:
-        raise ValueError(f"radiation model DOF {exc.args[0]!r} is not one of {list(_DOF_INDEX)}") from None
+        raise InputError(f"radiation model DOF {exc.args[0]!r} is not one of {list(_DOF_INDEX)}") from None
     if ship.cog is None:
-        raise ValueError("ship.cog is needed with a radiation model: give the ship's COG in the coordinates "
+        raise InputError("ship.cog is needed with a radiation model: give the ship's COG in the coordinates "
                          "of the hydrodynamic data's reference point")
     a6 = np.zeros((6, 6))
     a6[np.ix_(index, index)] = model.added_mass_inf
@@ -124,9 +124,9 @@ class TandemLift:
                  radiation: RadiationModel | ConvolutionRadiation | None = None,
                  damping: RollDamping | None = None) -> None:
         if not isinstance(ship, RigidBody):
-            raise ValueError(f"ship must be a RigidBody, got {type(ship).__name__}")
+            raise InputError(f"ship must be a RigidBody, got {type(ship).__name__}")
         if not isinstance(load, RigidBody):
-            raise ValueError(f"load must be a RigidBody, got {type(load).__name__}")
+            raise InputError(f"load must be a RigidBody, got {type(load).__name__}")
         self.ship = ship
         self.load = load
         self.crane_tips = finite_array("crane_tips", crane_tips, (2, 3))
@@ -144,7 +144,7 @@ class TandemLift:
         from .damping import RollDamping
 
         if damping is not None and not isinstance(damping, RollDamping):
-            raise ValueError(f"damping must be a RollDamping or None, got {type(damping).__name__}")
+            raise InputError(f"damping must be a RollDamping or None, got {type(damping).__name__}")
         self.damping = damping
         if damping is not None:
             working.append((len(forces), "viscous_work"))
@@ -170,14 +170,14 @@ class TandemLift:
         args = self._arguments()
         unknown = set(changes) - set(args)
         if unknown:
-            raise ValueError(f"unknown TandemLift arguments {sorted(unknown)}; known: {sorted(args)}")
+            raise InputError(f"unknown TandemLift arguments {sorted(unknown)}; known: {sorted(args)}")
         args.update(changes)
         return TandemLift(**args)
 
     @cached_property
     def _static(self) -> tuple[np.ndarray, tuple[float, float]]:
         if self.hydrostatics is None:
-            raise ValueError("hydrostatics is None: there is no static start without water; pass initial=")
+            raise InputError("hydrostatics is None: there is no static start without water; pass initial=")
         return self._system.static_state("both")
 
     def static_state(self, support: Support | str = Support.BOTH) -> State:
@@ -196,7 +196,7 @@ class TandemLift:
             x, _ = self._static
         else:
             if self.hydrostatics is None:
-                raise ValueError("hydrostatics is None: there is no static state without water")
+                raise InputError("hydrostatics is None: there is no static state without water")
             x, _ = self._system.static_state(support.value)
         return State(Phase.COUPLED, x, 0.0, self._system.initial_extra("coupled", x, 0.0))
 

@@ -6,6 +6,7 @@ import numpy as np
 
 from .. import _core
 from .._validate import finite_array, finite_scalar
+from ..errors import InputError
 
 
 class LinearHydrostatics:
@@ -26,7 +27,7 @@ class LinearHydrostatics:
         k = finite_array("stiffness", stiffness, (3, 3))
         scale = max(np.abs(k).max(), np.finfo(float).tiny)
         if np.abs(k - k.T).max() > 1e-12 * scale:
-            raise ValueError("stiffness must be symmetric (a linear model with a potential)")
+            raise InputError("stiffness must be symmetric (a linear model with a potential)")
         self.stiffness = k
         self.buoyancy = finite_scalar("buoyancy", buoyancy)
         self.z_ref = finite_scalar("z_ref", z_ref)

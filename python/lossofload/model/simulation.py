@@ -14,6 +14,7 @@ import xarray as xr
 
 from .. import _core
 from .._validate import finite_scalar
+from ..errors import InputError
 from ..results import describe
 from .lift import TandemLift
 from .state import COORDINATES, SeedState, State
@@ -106,18 +107,18 @@ def _start(lift: TandemLift, initial) -> State:
         return lift.seed(initial)
     if isinstance(initial, State):
         return initial
-    raise ValueError(f"initial must be None, a SeedState or a State, got {type(initial).__name__}")
+    raise InputError(f"initial must be None, a SeedState or a State, got {type(initial).__name__}")
 
 
 def _check_run(lift, delay, duration, dt, output_every):
     if not isinstance(lift, TandemLift):
-        raise ValueError(f"lift must be a TandemLift, got {type(lift).__name__}")
+        raise InputError(f"lift must be a TandemLift, got {type(lift).__name__}")
     dt = finite_scalar("dt", dt, positive=True)
     duration = finite_scalar("duration", duration, nonnegative=True)
     if delay is not None:
         delay = finite_scalar("delay", delay, nonnegative=True)
     if int(output_every) != output_every or output_every < 1:
-        raise ValueError(f"output_every must be a positive integer, got {output_every}")
+        raise InputError(f"output_every must be a positive integer, got {output_every}")
     return delay, duration, dt, int(output_every)
 
 
@@ -172,7 +173,7 @@ def simulate_many(lift: TandemLift, delays: Sequence[float], duration: float, dt
     run is the same as ``simulate`` with that delay."""
     delays = [finite_scalar("delays", d, nonnegative=True) for d in delays]
     if not delays:
-        raise ValueError("delays is empty")
+        raise InputError("delays is empty")
     _, duration, dt, output_every = _check_run(lift, None, duration, dt, output_every)
     start = _start(lift, initial)
     outs = lift._system.run_many(start.phase.value, start.vector, start.extra, start.time, delays, duration, dt,

@@ -94,7 +94,7 @@ class State:
         else:
             row = result.sel(time=time, method="nearest")
             if abs(float(row.time) - time) > 1e-9 * max(1.0, abs(time)):
-                raise ValueError(f"time {time} s is not an output time of this result")
+                raise InputError(f"time {time} s is not an output time of this result")
         phase = Phase.COUPLED if int(row.phase) == 0 else Phase.FREE
         names = cls._COUPLED if phase is Phase.COUPLED else cls._FREE
         vector = np.concatenate([np.atleast_1d(row[n].values) for n in names])

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validate import finite_array, finite_scalar
+from ..errors import InputError
 
 
 @dataclass(frozen=True)
@@ -28,7 +29,7 @@ class ConvolutionRadiation:
         n = len(self.dofs)
         k = np.asarray(self.kernel, dtype=float)
         if k.ndim != 3 or k.shape[1:] != (n, n) or k.shape[0] < 2:
-            raise ValueError(f"kernel must have shape (n_lags >= 2, {n}, {n}), got {k.shape}")
+            raise InputError(f"kernel must have shape (n_lags >= 2, {n}, {n}), got {k.shape}")
         object.__setattr__(self, "kernel", finite_array("kernel", k, k.shape))
         object.__setattr__(self, "dt", finite_scalar("dt", self.dt, positive=True))
         object.__setattr__(self, "added_mass_inf", finite_array("added_mass_inf", self.added_mass_inf, (n, n)))
@@ -46,7 +47,7 @@ class ConvolutionRadiation:
         from .retardation import retardation_functions
 
         if hydro.added_mass_inf is None:
-            raise ValueError(f"{hydro.source}: the convolution needs added_mass_inf")
+            raise InputError(f"{hydro.source}: the convolution needs added_mass_inf")
         dt = finite_scalar("dt", dt, positive=True)
         memory = finite_scalar("memory", memory, positive=True)
         kernel = retardation_functions(hydro) if kernel is None else kernel

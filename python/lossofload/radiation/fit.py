@@ -9,6 +9,7 @@ from typing import cast
 
 import numpy as np
 
+from ..errors import InputError
 from .hydrodata import HydroData
 from .model import ElementFit, RadiationModel
 from .passivity import enforce_passivity
@@ -47,12 +48,12 @@ def fit_radiation(hydro: HydroData, order: int | Sequence[Sequence[int]] = 14, *
     element copies it. Raises PassivityError if the model cannot be made passive.
     """
     if hydro.added_mass_inf is None:
-        raise ValueError(f"{hydro.source}: added_mass_inf is needed (read_* estimate it when missing)")
+        raise InputError(f"{hydro.source}: added_mass_inf is needed (read_* estimate it when missing)")
     n = hydro.n_dofs
     # np.isscalar narrows to numpy's scalar union, which int() does not take: a scalar order is an int here
     orders = np.full((n, n), int(cast(int, order))) if np.isscalar(order) else np.asarray(order, dtype=int)
     if orders.shape != (n, n):
-        raise ValueError(f"order must be an int or an ({n}, {n}) array, got shape {orders.shape}")
+        raise InputError(f"order must be an int or an ({n}, {n}) array, got shape {orders.shape}")
     if kernel is None:
         kernel = retardation_functions(hydro, t_max=t_max, drop_tol=drop_tol)
     if n_samples is None:
@@ -68,7 +69,7 @@ def fit_radiation(hydro: HydroData, order: int | Sequence[Sequence[int]] = 14, *
     omega_check = np.concatenate([[0.0], np.geomspace(lo, hi, n_check)])
     b_diag = np.max(np.abs(np.diagonal(hydro.radiation_damping, axis1=1, axis2=2)), axis=0)
     if np.max(b_diag) <= 0:
-        raise ValueError(f"{hydro.source}: no radiation damping at all")
+        raise InputError(f"{hydro.source}: no radiation damping at all")
     # A DOF without radiation damping (yaw of an axisymmetric body) has no memory: none of
     # its elements is fitted, and it is left out of the scaling of the passivity check.
     undamped = b_diag <= 1e-9 * np.max(b_diag)

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..constants import GRAVITY, RHO_SEAWATER
+from ..errors import InputError
 from ..results import describe
 
 DOF_NAMES = ("Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw")
@@ -36,7 +37,7 @@ def _dof_name(name: str) -> str:
     try:
         return DOF_NAMES[_DOF_INDEX[str(name).strip().lower()]]
     except KeyError:
-        raise ValueError(
+        raise InputError(
             f"unknown degree of freedom {name!r}: expected one of {', '.join(DOF_NAMES)}"
         ) from None
 
@@ -86,7 +87,7 @@ class HydroData:
         self.dofs = tuple(_dof_name(d) for d in self.dofs)
         order = [_DOF_INDEX[d.lower()] for d in self.dofs]
         if len(set(order)) != len(order) or order != sorted(order):
-            raise ValueError(f"{self.source}: DOFs {self.dofs} must be distinct and in the order "
+            raise InputError(f"{self.source}: DOFs {self.dofs} must be distinct and in the order "
                              f"{', '.join(DOF_NAMES)}")
         n = len(self.dofs)
         self.omega = np.asarray(self.omega, dtype=float).reshape(-1)
@@ -95,16 +96,16 @@ class HydroData:
         shape = (self.omega.size, n, n)
         for name in ("added_mass", "radiation_damping"):
             if getattr(self, name).shape != shape:
-                raise ValueError(f"{self.source}: {name} has shape {getattr(self, name).shape}, "
+                raise InputError(f"{self.source}: {name} has shape {getattr(self, name).shape}, "
                                  f"expected {shape} (frequencies, influenced, radiating)")
         if self.omega.size < 2:
-            raise ValueError(f"{self.source}: at least two finite frequencies are needed")
+            raise InputError(f"{self.source}: at least two finite frequencies are needed")
         if not np.all(np.isfinite(self.omega)) or np.any(self.omega <= 0):
-            raise ValueError(f"{self.source}: frequencies must be finite and positive "
+            raise InputError(f"{self.source}: frequencies must be finite and positive "
                              "(pass omega = 0 and omega = inf separately)")
         if np.any(np.diff(self.omega) <= 0):
             k = int(np.nonzero(np.diff(self.omega) <= 0)[0][0])
-            raise ValueError(f"{self.source}: frequencies must increase strictly; "
+            raise InputError(f"{self.source}: frequencies must increase strictly; "
                              f"omega[{k}] = {self.omega[k]} >= omega[{k + 1}] = {self.omega[k + 1]}")
         self.reference_point = np.asarray(self.reference_point, dtype=float).reshape(3)
         for name in ("added_mass_inf", "added_mass_zero", "hydrostatic_stiffness"):
@@ -112,7 +113,7 @@ class HydroData:
             if value is not None:
                 value = np.asarray(value, dtype=float)
                 if value.shape != (n, n):
-                    raise ValueError(f"{self.source}: {name} has shape {value.shape}, expected {(n, n)}")
+                    raise InputError(f"{self.source}: {name} has shape {value.shape}, expected {(n, n)}")
                 setattr(self, name, value)
         self._check_finite()
         self._check_symmetric()
@@ -127,13 +128,13 @@ class HydroData:
             bad = np.argwhere(~np.isfinite(getattr(self, name)))
             if bad.size:
                 k, i, j = bad[0]
-                raise ValueError(f"{self.source}: {name} is not finite at omega = "
+                raise InputError(f"{self.source}: {name} is not finite at omega = "
                                  f"{self.omega[k]:.6g} rad/s, element {self._element(i, j)}")
         for name in ("added_mass_inf", "added_mass_zero", "hydrostatic_stiffness"):
             value = getattr(self, name)
             if value is not None and not np.all(np.isfinite(value)):
                 i, j = np.argwhere(~np.isfinite(value))[0]
-                raise ValueError(f"{self.source}: {name} is not finite at element {self._element(i, j)}")
+                raise InputError(f"{self.source}: {name} is not finite at element {self._element(i, j)}")
 
     def _check_symmetric(self) -> None:
         """Raise if A or B is asymmetric beyond `symmetry_rtol`, then symmetrise.
@@ -153,7 +154,7 @@ class HydroData:
             excess = np.abs(x - np.swapaxes(x, 1, 2)) / scale
             if np.any(excess > self.symmetry_rtol):
                 k, i, j = (int(v) for v in np.unravel_index(int(np.argmax(excess)), excess.shape))
-                raise ValueError(
+                raise InputError(
                     f"{self.source}: {name} is not symmetric at omega = {self.omega[k]:.6g} rad/s: "
                     f"element {self._element(i, j)} = {x[k, i, j]:.6g} but "
                     f"{self._element(j, i)} = {x[k, j, i]:.6g} (relative difference "
@@ -178,7 +179,7 @@ class HydroData:
         wanted = sorted({_dof_name(d) for d in dofs}, key=lambda d: _DOF_INDEX[d.lower()])
         missing = [d for d in wanted if d not in self.dofs]
         if missing:
-            raise ValueError(f"{self.source}: DOFs {missing} are not in the data ({self.dofs})")
+            raise InputError(f"{self.source}: DOFs {missing} are not in the data ({self.dofs})")
         idx = np.array([self.dofs.index(d) for d in wanted])
         sub = np.ix_(idx, idx)
 
@@ -206,7 +207,7 @@ class HydroData:
         if not np.any(r):
             return replace(self, reference_point=new_point)
         if self.dofs != DOF_NAMES:
-            raise ValueError(f"{self.source}: transfer to another reference point needs all six DOFs, "
+            raise InputError(f"{self.source}: transfer to another reference point needs all six DOFs, "
                              f"the data hold {self.dofs}")
         t = np.eye(6)
         t[0:3, 3:6] = -_skew(r)

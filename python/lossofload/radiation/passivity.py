@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from ..errors import PassivityError
+from ..errors import InputError, PassivityError
 from .model import ElementFit, RadiationModel
 
 
@@ -165,7 +165,7 @@ def enforce_passivity(model: RadiationModel, *, max_iter: int = 40, tol: float =
     one-DOF stage aims at, in the scaled units.
     """
     if max_iter < 0:
-        raise ValueError(f"max_iter must be >= 0, got {max_iter}")
+        raise InputError(f"max_iter must be >= 0, got {max_iter}")
     n = model.n_dofs
     scale2 = model.damping_scale ** 2
     omega = model.omega_check

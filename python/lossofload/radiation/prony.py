@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import InputError
 from .hydrodata import HydroData
 
 
@@ -74,9 +75,9 @@ def prony(samples: np.ndarray, dt: float, order: int, zero_slope: bool = False):
     s = np.asarray(samples, dtype=float)
     m, n = s.size, int(order)
     if n < 1:
-        raise ValueError(f"order must be at least 1, got {order}")
+        raise InputError(f"order must be at least 1, got {order}")
     if m < 2 * n + 1:
-        raise ValueError(f"Prony order {n} needs at least {2 * n + 1} samples, got {m}")
+        raise InputError(f"Prony order {n} needs at least {2 * n + 1} samples, got {m}")
     lp = np.column_stack([s[n - k:m - k] for k in range(1, n + 1)])
     kappa, *_ = np.linalg.lstsq(lp, s[n:], rcond=None)
     roots = np.roots(np.concatenate([[1.0], -kappa]))

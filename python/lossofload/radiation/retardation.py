@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
+from ..errors import InputError
 from .hydrodata import HydroData
 
 
@@ -82,7 +83,7 @@ def damping_spectrum(hydro: HydroData, *, refine: int = 8, taper: float = 0.5,
                      taper_points: int = 64) -> DampingSpectrum:
     """The spectrum K(t) is computed from (see the module docstring for the choices)."""
     if taper <= 0:
-        raise ValueError(f"taper must be positive (a cut spectrum rings in K(t)), got {taper}")
+        raise InputError(f"taper must be positive (a cut spectrum rings in K(t)), got {taper}")
     w_bem, b_bem = hydro.omega, hydro.radiation_damping
     n = hydro.n_dofs
     # Low-frequency gap: linear from 0 (the first segment); BEM range: PCHIP, refined.
@@ -228,7 +229,7 @@ def check_ogilvie(hydro: HydroData, kernel: RetardationFunctions | None = None, 
     or a K truncated too early).
     """
     if hydro.added_mass_inf is None:
-        raise ValueError(f"{hydro.source}: no added_mass_inf to check")
+        raise InputError(f"{hydro.source}: no added_mass_inf to check")
     estimates = ogilvie_added_mass_inf(hydro, kernel)
     upper = hydro.omega >= 0.5 * (hydro.omega[0] + hydro.omega[-1])
     diag = np.abs(np.diagonal(hydro.added_mass_inf))

@@ -79,6 +79,7 @@ import numpy as np
 import xarray as xr
 from scipy.interpolate import CubicSpline
 
+from ..errors import InputError
 from ..results import describe
 
 __all__ = ["Criterion", "CriterionResult", "CriteriaReport", "TABLE_1_1", "assess", "loss_of_load",
@@ -120,16 +121,16 @@ class Criterion:
 
     def __post_init__(self):
         if self.kind not in ("static_heel", "area_ratio", "dynamic_roll"):
-            raise ValueError(f"Criterion kind must be static_heel, area_ratio or dynamic_roll, got {self.kind!r}")
+            raise InputError(f"Criterion kind must be static_heel, area_ratio or dynamic_roll, got {self.kind!r}")
         if self.combine not in ("either", "both"):
-            raise ValueError(f"Criterion combine must be 'either' or 'both', got {self.combine!r}")
+            raise InputError(f"Criterion combine must be 'either' or 'both', got {self.combine!r}")
         if self.allowed:
             if self.kind == "static_heel" and self.max_heel is None:
-                raise ValueError("a static_heel criterion needs max_heel [rad]")
+                raise InputError("a static_heel criterion needs max_heel [rad]")
             if self.kind == "area_ratio" and self.ratio is None and self.excess is None:
-                raise ValueError("an area_ratio criterion needs ratio and/or excess [m rad]")
+                raise InputError("an area_ratio criterion needs ratio and/or excess [m rad]")
             if self.kind == "dynamic_roll" and self.flooding_margin is None and self.vanishing_margin is None:
-                raise ValueError("a dynamic_roll criterion needs flooding_margin and/or vanishing_margin [rad]")
+                raise InputError("a dynamic_roll criterion needs flooding_margin and/or vanishing_margin [rad]")
 
     @property
     def name(self) -> str:
@@ -278,7 +279,7 @@ class CriteriaReport:
         import matplotlib.pyplot as plt
 
         if self.h2 is None:
-            raise ValueError("the report holds no curves: make it from righting_lever Datasets")
+            raise InputError("the report holds no curves: make it from righting_lever Datasets")
         if ax is None:
             ax = plt.figure(figsize=(7, 4.5)).add_subplot()
         c2 = _Curve(self.h2, "h2")
@@ -356,12 +357,12 @@ class _Curve:
             try:
                 heel, lev = (np.asarray(a, float).reshape(-1) for a in ds)
             except (TypeError, ValueError) as exc:
-                raise ValueError(f"{name} must be a righting_lever Dataset or (heel, lever) arrays") from exc
+                raise InputError(f"{name} must be a righting_lever Dataset or (heel, lever) arrays") from exc
             self.attrs = {}
         if heel.size < 4 or heel.shape != lev.shape or not np.all(np.diff(heel) > 0):
-            raise ValueError(f"{name}: heel must be increasing with >= 4 angles and match the lever values")
+            raise InputError(f"{name}: heel must be increasing with >= 4 angles and match the lever values")
         if not np.all(np.isfinite(lev)):
-            raise ValueError(f"{name}: lever values must be finite")
+            raise InputError(f"{name}: lever values must be finite")
         self.heel, self.lever, self.name = heel, lev, name
         self.spline = CubicSpline(heel, lev)
         self.lo, self.hi = float(heel[0]), float(heel[-1])
@@ -374,7 +375,7 @@ class _Curve:
         if a == b:
             return 0.0
         if not (self.lo - 1e-12 <= min(a, b) and max(a, b) <= self.hi + 1e-12):
-            raise ValueError(f"{self.name}: integral over [{np.degrees(min(a, b)):.3f}, "
+            raise InputError(f"{self.name}: integral over [{np.degrees(min(a, b)):.3f}, "
                              f"{np.degrees(max(a, b)):.3f}] deg leaves the heel range "
                              f"[{np.degrees(self.lo):.3f}, {np.degrees(self.hi):.3f}] deg: widen it")
         return float(self.spline.integrate(a, b))
@@ -460,16 +461,16 @@ def assess(h1, h2, *, phi1: float | None = None, phi_c: float | None = None, phi
     notes = []
     if phi1 is None:
         if h1 is None:
-            raise ValueError("give h1 or phi1")
+            raise InputError("give h1 or phi1")
         c1 = _Curve(h1, "h1")
         ups = c1.zeros(up=True)
         if not ups:
-            raise ValueError("h1 has no stable equilibrium on its heel range: the ship capsizes with the load")
+            raise InputError("h1 has no stable equilibrium on its heel range: the ship capsizes with the load")
         phi1 = min(ups, key=abs)
         phi1 = c1.attr("equilibrium_heel", phi1, 2 * step)
     phi1 = float(phi1)
     if not (c2.lo <= phi1 <= c2.hi):
-        raise ValueError(f"phi1 = {np.degrees(phi1):.3f} deg is outside h2's heel range")
+        raise InputError(f"phi1 = {np.degrees(phi1):.3f} deg is outside h2's heel range")
 
     h2_at_1 = float(c2(phi1))
     s = -1.0 if h2_at_1 > 0 else 1.0
@@ -527,7 +528,7 @@ def assess(h1, h2, *, phi1: float | None = None, phi_c: float | None = None, phi
         else:
             phi_start = phi_x
         if math.isfinite(phi2) and not (c2.lo <= phi_start <= c2.hi):
-            raise ValueError(f"phi_x = {np.degrees(phi_x):.3f} deg is outside h2's heel range: widen it")
+            raise InputError(f"phi_x = {np.degrees(phi_x):.3f} deg is outside h2's heel range: widen it")
         A1_t = areas(phi_start, phi_lim)[0]
     else:
         phi_c = phi_x = phi_start = A1_t = math.nan
@@ -536,7 +537,7 @@ def assess(h1, h2, *, phi1: float | None = None, phi_c: float | None = None, phi
     results = []
     for c in criteria:
         if not isinstance(c, Criterion):
-            raise ValueError(f"criteria must be Criterion objects, got {c!r}")
+            raise InputError(f"criteria must be Criterion objects, got {c!r}")
         if not c.allowed:
             results.append(CriterionResult(c, math.nan, math.nan, math.nan, None, detail=c.note))
             continue
@@ -621,7 +622,7 @@ def loss_of_load(source, mass, cog, hook_loads, *, remaining_tip=None, openings=
 
     heel = np.radians(np.arange(-60.0, 120.0 + 1e-9, 0.5)) if heel is None else np.asarray(heel, float)
     if not hook_loads:
-        raise ValueError("hook_loads must hold at least one (crane tip, force) load")
+        raise InputError("hook_loads must hold at least one (crane tip, force) load")
     h1 = righting_lever(source, mass, cog, heel, free_trim=free_trim, heeling_loads=hook_loads,
                         openings=openings, rho=rho, g=g)
     h2 = righting_lever(source, mass, cog, heel, free_trim=free_trim, openings=openings, rho=rho, g=g)

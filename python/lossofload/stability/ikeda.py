@@ -54,13 +54,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..constants import GRAVITY
+from ..constants import RHO_SEAWATER as RHO
+from ..errors import InputError
+
 __all__ = ["BilgeKeel", "IkedaDamping", "IkedaRangeWarning", "VALIDITY", "demo_bilge_keels",
            "ikeda_roll_damping"]
 
 #: kinematic viscosity and gravity of the original program (IKEDA.md)
 NU = 1.14e-6
-from ..constants import GRAVITY  # noqa: E402
-from ..constants import RHO_SEAWATER as RHO  # noqa: E402
 
 #: validity ranges of the regressions (IKEDA.md): name -> (low, high); None = unbounded
 VALIDITY = {
@@ -91,7 +93,7 @@ class BilgeKeel:
         for name in ("span", "length"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float, np.floating, np.integer)) and math.isfinite(v) and v > 0):
-                raise ValueError(f"bilge keel {name} must be a positive finite length [m], got {v!r}")
+                raise InputError(f"bilge keel {name} must be a positive finite length [m], got {v!r}")
 
 
 def demo_bilge_keels(length_pp: float = 149.38) -> BilgeKeel:
@@ -172,7 +174,7 @@ class IkedaDamping:
         if model == "quadratic":
             b1, b2 = self.quadratic()
             return RollDamping(linear=b1, quadratic=b2)
-        raise ValueError(f"model must be 'linear' or 'quadratic', got {model!r}")
+        raise InputError(f"model must be 'linear' or 'quadratic', got {model!r}")
 
     def __str__(self) -> str:
         lines = [f"Ikeda roll damping (no wave component) at phi_a = {math.degrees(self.roll_amplitude):.3g} deg, "
@@ -190,9 +192,9 @@ def _positive(name, value):
     try:
         v = float(value)
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be a number, got {value!r}") from exc
+        raise InputError(f"{name} must be a number, got {value!r}") from exc
     if not (math.isfinite(v) and v > 0):
-        raise ValueError(f"{name} must be positive and finite, got {value!r}")
+        raise InputError(f"{name} must be positive and finite, got {value!r}")
     return v
 
 
@@ -234,15 +236,15 @@ def ikeda_roll_damping(*, length_pp: float, beam: float, draught: float, block_c
         kg = float(kg)
         U = float(speed)
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"kg and speed must be numbers, got kg={kg!r}, speed={speed!r}") from exc
+        raise InputError(f"kg and speed must be numbers, got kg={kg!r}, speed={speed!r}") from exc
     if not math.isfinite(kg):
-        raise ValueError(f"kg must be finite, got {kg!r}")
+        raise InputError(f"kg must be finite, got {kg!r}")
     if not (math.isfinite(U) and U >= 0):
-        raise ValueError(f"speed must be >= 0 and finite, got {speed!r} m/s")
+        raise InputError(f"speed must be >= 0 and finite, got {speed!r} m/s")
     if bilge_keels is not None and not isinstance(bilge_keels, BilgeKeel):
-        raise ValueError(f"bilge_keels must be a BilgeKeel or None, got {bilge_keels!r}")
+        raise InputError(f"bilge_keels must be a BilgeKeel or None, got {bilge_keels!r}")
     if phi_a > math.pi / 2:
-        raise ValueError(f"roll_amplitude must be in radians (0 < phi_a <= pi/2), got {phi_a!r}")
+        raise InputError(f"roll_amplitude must be in radians (0 < phi_a <= pi/2), got {phi_a!r}")
 
     og = d - kg
     sqrt_b2g = math.sqrt(B / (2.0 * g))
@@ -263,7 +265,7 @@ def ikeda_roll_damping(*, length_pp: float, beam: float, draught: float, block_c
         c = c if hi is None or c <= hi else hi
         if c != v:
             if not clip:
-                raise ValueError(
+                raise InputError(
                     f"{name} = {v:.6g} is outside the validity range of Ikeda's simplified method "
                     f"[{'-inf' if lo is None else lo}, {'inf' if hi is None else hi}] (IKEDA.md); "
                     "pass clip=True to evaluate at the bound")

@@ -12,6 +12,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .._validate import finite_array, finite_scalar
+from ..errors import InputError
 from ..model.bodies import RigidBody
 from ..model.lift import TandemLift, load_cog_plan
 
@@ -60,7 +61,7 @@ def loading_condition(table, ship_mass: float, ship_radii_of_gyration, load: Rig
     tips = finite_array("crane_tips_hull", crane_tips_hull, (2, 3))
     eyes = finite_array("eyes", eyes, (2, 3))
     if abs(eyes[0, 2] - eyes[1, 2]) > 1e-9:
-        raise ValueError("the loading condition builder needs both eyes at one height")
+        raise InputError("the loading condition builder needs both eyes at one height")
     g = table.g
     m = ms + load.mass
     _, plan_b = _level_buoyancy_centre(table, m * g)
@@ -83,7 +84,7 @@ def loading_condition(table, ship_mass: float, ship_radii_of_gyration, load: Rig
         lo, hi = (finite_scalar("kg_bracket", v) for v in kg_bracket)
         f = lambda k: report(k).ratio - target_ratio  # noqa: E731
         if np.sign(f(lo)) == np.sign(f(hi)):
-            raise ValueError(f"A2/A1 = {target_ratio} is not bracketed by KG in [{lo}, {hi}] m "
+            raise InputError(f"A2/A1 = {target_ratio} is not bracketed by KG in [{lo}, {hi}] m "
                              f"(ratios {f(lo) + target_ratio:.3f}, {f(hi) + target_ratio:.3f})")
         kg = brentq(f, lo, hi, xtol=1e-5)
         # stay on the side that meets the target (the ratio falls as KG rises)
@@ -97,6 +98,6 @@ def loading_condition(table, ship_mass: float, ship_radii_of_gyration, load: Rig
 
     gm = _gm(lift)
     if not gm > 0:
-        raise ValueError(f"at KG = {kg:.3f} m the ship is unstable upright with the load (GM = {gm:.3f} m): "
+        raise InputError(f"at KG = {kg:.3f} m the ship is unstable upright with the load (GM = {gm:.3f} m): "
                          "no tandem lift starts from there")
     return LoadingCondition(lift=lift, cog=cog, kg=kg, gm=gm, report=report(kg))

@@ -9,6 +9,7 @@ import numpy as np
 import xarray as xr
 
 from .._validate import finite_scalar
+from ..errors import InputError
 from ..model.lift import TandemLift, load_cog_plan
 from ..results import describe
 from .sweep import sweep_delay
@@ -28,7 +29,7 @@ def compare_configurations(lift: TandemLift, hook_lengths: Sequence[float] | np.
     hook_lengths = np.array([finite_scalar("hook_lengths", h, positive=True) for h in hook_lengths])
     yaws = np.array([finite_scalar("yaws", y) for y in yaws])
     if hook_lengths.size != yaws.size or hook_lengths.size == 0:
-        raise ValueError(f"hook_lengths and yaws are pairs: got {hook_lengths.size} lengths and {yaws.size} yaws")
+        raise InputError(f"hook_lengths and yaws are pairs: got {hook_lengths.size} lengths and {yaws.size} yaws")
     from ..model.simulation import simulate
 
     rolls, sweeps = [], []
@@ -66,7 +67,7 @@ def configuration_tips(lift: TandemLift, yaw: float) -> np.ndarray:
     the vertical through the load COG."""
     tips, eyes = lift.crane_tips, lift.eyes
     if abs(tips[0, 2] - tips[1, 2]) > 1e-9 or abs(eyes[0, 2] - eyes[1, 2]) > 1e-9:
-        raise ValueError("configuration maps need both crane tips at one height and both eyes at one height")
+        raise InputError("configuration maps need both crane tips at one height and both eyes at one height")
     cog = load_cog_plan(tips, eyes)  # load COG in plan, ship axes
     turn = yaw - load_yaw(tips)
     c, s = np.cos(turn), np.sin(turn)

@@ -56,24 +56,24 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
     """
     n = int(n)
     if n < 1:
-        raise ValueError(f"n must be >= 1, got {n}")
+        raise InputError(f"n must be >= 1, got {n}")
     if not hasattr(delay_distribution, "rvs"):
-        raise ValueError("delay_distribution must be a frozen scipy.stats distribution (with .rvs)")
+        raise InputError("delay_distribution must be a frozen scipy.stats distribution (with .rvs)")
     inputs = dict(inputs or {})
     unknown = set(inputs) - {"hook_length", "yaw"}
     if unknown:
-        raise ValueError(f"inputs can be 'hook_length' and 'yaw', got {sorted(unknown)}")
+        raise InputError(f"inputs can be 'hook_length' and 'yaw', got {sorted(unknown)}")
     rng = np.random.default_rng(seed)
     delays = np.asarray(delay_distribution.rvs(size=n, random_state=rng), float)
     if np.any(~np.isfinite(delays)) or np.any(delays < 0):
-        raise ValueError("delay_distribution gave negative or non-finite delays: truncate it at 0 "
+        raise InputError("delay_distribution gave negative or non-finite delays: truncate it at 0 "
                          "(e.g. scipy.stats.truncnorm)")
     drawn = {}
     for name in ("hook_length", "yaw"):
         if name in inputs:
             drawn[name] = np.asarray(inputs[name].rvs(size=n, random_state=rng), float)
     if "hook_length" in drawn and np.any(~(drawn["hook_length"] > 0)):
-        raise ValueError("the hook_length distribution gave non-positive lengths: truncate it")
+        raise InputError("the hook_length distribution gave non-positive lengths: truncate it")
     if drawn:
         execution = sorted(set(sweep_kw) & {"executor", "chunk_size", "results_file", "progress", "initial"})
         if execution:

@@ -13,6 +13,7 @@ import numpy as np
 import xarray as xr
 
 from .._validate import finite_scalar
+from ..errors import InputError
 from ..model.lift import TandemLift
 from ..model.state import Phase, State
 from ..results import describe
@@ -81,7 +82,7 @@ def _run_chunks(lift, start, delays, duration, dt, side, capsize_angle, stop, *,
         saved = np.load(results_file, allow_pickle=False)
         if str(saved["fingerprint"]) != key or not np.array_equal(saved["delays"], delays) \
                 or int(saved["chunk_size"]) != chunk_size:
-            raise ValueError(f"results file {results_file} belongs to another sweep (case, delays or chunk size "
+            raise InputError(f"results file {results_file} belongs to another sweep (case, delays or chunk size "
                              "differ): remove it or choose another file")
         cols, done = saved["outcomes"].copy(), saved["done"].copy()
 
@@ -150,14 +151,14 @@ def sweep_delay(lift: TandemLift, delays: Sequence[float] | np.ndarray, duration
     Outcomes are the same, bit for bit, whatever the executor, chunking or threads.
     """
     if not isinstance(lift, TandemLift):
-        raise ValueError(f"lift must be a TandemLift, got {type(lift).__name__}")
+        raise InputError(f"lift must be a TandemLift, got {type(lift).__name__}")
     delay_values = np.array([finite_scalar("delays", d, nonnegative=True) for d in delays], dtype=float)
     if delay_values.size == 0:
-        raise ValueError("delays is empty")
+        raise InputError("delays is empty")
     capsize_angle = finite_scalar("capsize_angle", capsize_angle, positive=True)
     start = lift.static_state() if initial is None else initial
     if start.phase is not Phase.COUPLED:
-        raise ValueError("initial must be a coupled state (before the second failure)")
+        raise InputError("initial must be a coupled state (before the second failure)")
     side = 1.0 if np.mean(lift.crane_tips[:, 1]) >= 0 else -1.0
     stop = (float(stop_fraction), int(stop_peaks)) if early_stop else None
     duration, dt = float(duration), float(dt)
