@@ -200,7 +200,6 @@ def test_linearize_with_balanced_load_reports_the_balancing_moment():
     """Counter-ballasted ship: load to port, ship COG to starboard, combined G on the
     centre line: upright, and the hydrostatic moment about the ship COG balances the load.
     In LinearHydrostatics' form the balance shows as a roll_ref to starboard (positive)."""
-    from lossofload.model.linear import LinearHydrostatics
 
     t0, kg = 5.0, 7.0
     m = mass_for(t0)
@@ -211,8 +210,10 @@ def test_linearize_with_balanced_load_reports_the_balancing_moment():
     assert lin.buoyancy == pytest.approx(m * G + p_load, rel=1e-12)
     assert lin.moment_at_equilibrium[0] == pytest.approx(p_load * (y_load - y_ship), rel=1e-9)
     assert lin.roll_ref > 0  # the ship alone would list to starboard
-    model = LinearHydrostatics(*lin[:5])
-    q = model.generalized_force(lin.z_equilibrium, lin.roll_equilibrium, lin.pitch_equilibrium)
+    # the documented model Q = [B, 0, 0] - K (x - x_ref) at the equilibrium
+    dx = np.array([lin.z_equilibrium - lin.z_ref, lin.roll_equilibrium - lin.roll_ref,
+                   lin.pitch_equilibrium - lin.pitch_ref])
+    q = np.array([lin.buoyancy, 0.0, 0.0]) - np.asarray(lin.stiffness) @ dx
     np.testing.assert_allclose(q, [lin.buoyancy, *lin.moment_at_equilibrium], rtol=1e-9,
                                atol=1e-9 * lin.buoyancy)
 

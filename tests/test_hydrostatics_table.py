@@ -229,3 +229,17 @@ def test_energy_consistency_of_the_interpolated_wrench(table, fine_table):
     print("\nenergy mismatch of the interpolated wrench (33x72x9, 65x144x17):", [f"{m:.1e}" for m in mismatch])
     assert mismatch[0] < 1e-3
     assert mismatch[1] < mismatch[0] / 4
+
+
+def test_one_rule_for_the_grid_two_heave_and_trim_nodes_suffice():
+    """lol-core needs 2 heave and 2 trim nodes (and 4 heel nodes); the Python build uses the
+    same rule: with 2 nodes the spline is the linear interpolant, exact for a wrench linear
+    in z, and fewer nodes are refused by the core, naming the table."""
+    z, trim = np.array([-1.0, 1.0]), np.array([-0.1, 0.1])
+    heel = -np.pi + 2 * np.pi * np.arange(8) / 8
+    w = np.zeros((2, 8, 2, 3))
+    w[..., 0] = (3.0 - z)[:, None, None] * 1e6  # fz linear in z
+    t = HydrostaticTable(z, heel, trim, w)
+    assert t.evaluate(0.25, 0.3, 0.05)[0] == pytest.approx(2.75e6, rel=1e-12)
+    with pytest.raises(InputError, match="at least 2"):
+        HydrostaticTable(z[:1], heel, trim, w[:1])

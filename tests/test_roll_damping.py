@@ -47,7 +47,7 @@ def test_energy_audit_closes_with_the_viscous_work(linear, quadratic):
 
 
 def test_negative_damping_is_refused():
-    with pytest.raises(InputError, match="linear roll damping must be >= 0"):
+    with pytest.raises(InputError, match="linear roll damping must be finite and >= 0"):
         lol.RollDamping(linear=-1.0)
     with pytest.raises(InputError, match="damping must be a RollDamping"):
         released(3.0)

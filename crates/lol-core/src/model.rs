@@ -16,11 +16,13 @@ pub struct RigidBody {
 
 impl RigidBody {
     /// `name` is the user-facing name used in error messages ("ship", "load").
+    /// (`""`: "mass", "inertia").
     pub fn new(name: &str, mass: f64, inertia: Matrix3<f64>) -> Result<Self> {
+        let label = |what: &str| if name.is_empty() { what.to_string() } else { format!("{name} {what}") };
         if !mass.is_finite() || mass <= 0.0 {
-            return Err(Error::invalid(&format!("{name} mass"), format!("must be positive and finite, got {mass}")));
+            return Err(Error::invalid(&label("mass"), format!("must be positive and finite, got {mass}")));
         }
-        let iname = format!("{name} inertia");
+        let iname = label("inertia");
         if inertia.iter().any(|v| !v.is_finite()) {
             return Err(Error::invalid(&iname, "contains NaN or infinite values"));
         }

@@ -648,6 +648,16 @@ fn outcomes_to<'py>(py: Python<'py>, out: &[Outcome]) -> PyResult<Bound<'py, PyD
     Ok(d)
 }
 
+/// Checks a rigid body by lol-core's rule (lol_core::model::RigidBody::new): positive
+/// finite mass, symmetric positive definite inertia obeying the triangle inequality.
+/// `name` prefixes the inputs in the message ("ship" gives "ship mass ..."; "" none).
+#[pyfunction]
+fn check_rigid_body(name: &str, mass: f64, inertia: PyReadonlyArray2<f64>) -> PyResult<()> {
+    let inertia = mat3(if name.is_empty() { "inertia" } else { name }, inertia)?;
+    RigidBody::new(name, mass, inertia).map_err(CoreError)?;
+    Ok(())
+}
+
 /// Tait-Bryan angles (roll, pitch, yaw) [rad] of unit quaternions [w, x, y, z]:
 /// (n, 4) in, (n, 3) out (lol_core::rotations, DIN ISO 8855).
 #[pyfunction]
@@ -688,5 +698,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<System>()?;
     m.add_function(wrap_pyfunction!(channels, m)?)?;
     m.add_function(wrap_pyfunction!(tait_bryan_angles, m)?)?;
+    m.add_function(wrap_pyfunction!(check_rigid_body, m)?)?;
     Ok(())
 }

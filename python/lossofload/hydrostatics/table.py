@@ -33,10 +33,10 @@ Grid layout (exactly what ``lol-core`` must reproduce)
 ------------------------------------------------------
 Three uniform axes, C order ``(z, heel, trim)``:
 
-* ``z[i]    = z0 + i * dz``,        i = 0 .. nz - 1, nz >= 4;
+* ``z[i]    = z0 + i * dz``,        i = 0 .. nz - 1, nz >= 2;
 * ``heel[j] = -pi + j * dheel``,    j = 0 .. nheel - 1, ``dheel = 2 pi / nheel``
   (periodic: node nheel is node 0 again, so heel covers [-pi, pi));
-* ``trim[k] = trim0 + k * dtrim``,  k = 0 .. ntrim - 1, ntrim >= 4.
+* ``trim[k] = trim0 + k * dtrim``,  k = 0 .. ntrim - 1, ntrim >= 2.
 
 ``hermite[p, q, r, i, j, k, c]`` (shape ``(2, 2, 2, nz, nheel, ntrim, 3)``, float64) holds
 ``d^(p+q+r) W_c / (dz^p dheel^q dtrim^r)`` at node (i, j, k) for component c in
@@ -108,7 +108,8 @@ def _derivative_operator(x, periodic) -> np.ndarray:
         m = 4 * eye + np.roll(eye, 1, axis=1) + np.roll(eye, -1, axis=1)
         c = (np.roll(eye, 1, axis=1) - np.roll(eye, -1, axis=1)) * 3.0 / h
         return np.linalg.solve(m, c)
-    return make_interp_spline(x, np.eye(n), k=3, axis=0).derivative()(x)
+    # not-a-knot cubic; on 2 or 3 nodes the interpolating polynomial (lol-core's rule: 2 nodes)
+    return make_interp_spline(x, np.eye(n), k=min(3, n - 1), axis=0).derivative()(x)
 
 
 def _node_derivatives(values, axis, x, periodic):
@@ -133,12 +134,12 @@ class HydrostaticTable:
     def __init__(self, z, heel, trim, wrench, *, reference_point=(0.0, 0.0, 0.0),
                  rho=RHO_SEAWATER, g=GRAVITY, hermite=None, potential=None,
                  potential_hermite=None, attrs=None):
-        self.z = _uniform("z", z, 4)
+        self.z = _uniform("z", z, 2)
         self.heel = np.asarray(heel, float)
         n = len(self.heel)
         if n < 4 or not np.allclose(self.heel, -np.pi + 2 * np.pi * np.arange(n) / n, rtol=0, atol=1e-12):
             raise InputError("heel grid must be -pi + 2 pi j / n, j = 0..n-1, n >= 4")
-        self.trim = _uniform("trim", trim, 4)
+        self.trim = _uniform("trim", trim, 2)
         w = np.asarray(wrench, float)
         if w.shape != (len(self.z), n, len(self.trim), 3):
             raise InputError(f"wrench must have shape (nz, nheel, ntrim, 3), got {w.shape}")
@@ -159,6 +160,7 @@ class HydrostaticTable:
         self._dz = self.z[1] - self.z[0]
         self._dh = 2 * np.pi / n
         self._dt = self.trim[1] - self.trim[0]
+        _ = self._core  # lol-core takes the table now: its rules (node counts, finite data) apply here, once
 
     # ------------------------------------------------------------------ build
     @classmethod

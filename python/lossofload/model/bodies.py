@@ -5,8 +5,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import _core
 from .._validate import finite_array, finite_scalar
-from ..errors import InputError
 
 
 @dataclass(frozen=True, init=False)
@@ -24,17 +24,11 @@ class RigidBody:
     cog: np.ndarray | None
 
     def __init__(self, mass: float, inertia, cog=None) -> None:
-        mass = finite_scalar("mass", mass, positive=True)
+        mass = finite_scalar("mass", mass)
         inertia = finite_array("inertia", inertia, (3, 3))
-        scale = np.abs(inertia).max()
-        if not np.allclose(inertia, inertia.T, rtol=0.0, atol=1e-9 * scale):
-            raise InputError(f"inertia must be symmetric, got\n{inertia}")
-        eig = np.linalg.eigvalsh(inertia) if scale > 0 else np.zeros(3)
-        if scale == 0 or eig.min() <= 1e-12 * scale:
-            raise InputError(f"inertia must be positive definite, its eigenvalues are {eig}")
-        a, b, c = eig
-        if a + b < c * (1 - 1e-9):
-            raise InputError(f"inertia has principal moments {eig} that violate the triangle inequality")
+        # lol-core's one rule for a rigid body (positive mass, symmetric positive definite
+        # inertia with physical principal moments), checked here at once
+        _core.check_rigid_body("", mass, inertia)
         inertia.setflags(write=False)
         object.__setattr__(self, "mass", mass)
         object.__setattr__(self, "inertia", inertia)

@@ -12,9 +12,9 @@ class RollDamping:
     (``lossofload.stability.ikeda``), since the radiation model carries the wave damping."""
 
     def __init__(self, linear: float = 0.0, quadratic: float = 0.0) -> None:
-        self.linear = finite_scalar("linear roll damping", linear, nonnegative=True)
-        self.quadratic = finite_scalar("quadratic roll damping", quadratic, nonnegative=True)
-        self._core = _core.RollDamping(self.linear, self.quadratic)
+        self.linear = finite_scalar("linear roll damping", linear)
+        self.quadratic = finite_scalar("quadratic roll damping", quadratic)
+        self._core = _core.RollDamping(self.linear, self.quadratic)  # lol-core's rule: both >= 0
 
     def __reduce__(self):
         return (type(self), (self.linear, self.quadratic))

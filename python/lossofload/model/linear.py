@@ -2,11 +2,8 @@
 of Fig. 4.8 (it cannot capsize a ship)."""
 from __future__ import annotations
 
-import numpy as np
-
 from .. import _core
 from .._validate import finite_array, finite_scalar
-from ..errors import InputError
 
 
 class LinearHydrostatics:
@@ -25,14 +22,12 @@ class LinearHydrostatics:
     def __init__(self, stiffness, buoyancy: float, z_ref: float = 0.0, roll_ref: float = 0.0,
                  pitch_ref: float = 0.0) -> None:
         k = finite_array("stiffness", stiffness, (3, 3))
-        scale = max(np.abs(k).max(), np.finfo(float).tiny)
-        if np.abs(k - k.T).max() > 1e-12 * scale:
-            raise InputError("stiffness must be symmetric (a linear model with a potential)")
         self.stiffness = k
         self.buoyancy = finite_scalar("buoyancy", buoyancy)
         self.z_ref = finite_scalar("z_ref", z_ref)
         self.roll_ref = finite_scalar("roll_ref", roll_ref)
         self.pitch_ref = finite_scalar("pitch_ref", pitch_ref)
+        # lol-core checks the model (symmetric stiffness: a potential) by its one rule
         self._core = _core.LinearHydrostatics(k, self.buoyancy, self.z_ref, self.roll_ref, self.pitch_ref)
 
     def __reduce__(self):
@@ -50,11 +45,6 @@ class LinearHydrostatics:
 
         lin = linearize(source, mass, cog, loads, **kwargs)
         return cls(*lin[:5])
-
-    def generalized_force(self, z: float, roll: float, pitch: float) -> np.ndarray:
-        """Q = [Q_z, Q_roll, Q_pitch] at this pose [N, N m, N m]."""
-        x = np.array([z - self.z_ref, roll - self.roll_ref, pitch - self.pitch_ref])
-        return np.array([self.buoyancy, 0.0, 0.0]) - self.stiffness @ x
 
     def __repr__(self) -> str:
         return (f"LinearHydrostatics(stiffness={self.stiffness.tolist()}, buoyancy={self.buoyancy}, "
