@@ -8,7 +8,7 @@ import numpy.typing as npt
 from typing_extensions import Self, final
 
 __all__ = ["ConvolutionRadiation", "HydrostaticTable", "LinearHydrostatics", "RollDamping", "StateSpaceRadiation",
-           "System", "__version__", "channels", "tait_bryan_angles"]
+           "System", "__version__", "channels", "check_rigid_body", "tait_bryan_angles"]
 
 __version__: str
 
