@@ -21,14 +21,18 @@ use std::sync::Arc;
 /// anew ([`HydrostaticTable::placed`]) shares the data.
 #[derive(Debug, Clone)]
 pub struct HydrostaticTable {
-    data: Arc<TableData>,
+    grid: TableGrid,
+    /// Node-major: `((i * nheel + j) * ntrim + k) * 24 + (p * 4 + q * 2 + r) * 3 + c`.
+    nodes: Arc<[f64]>,
+    /// The potential `U = -rho g int_V z dV` in the same layout with one component, if tabulated.
+    potential: Option<Arc<[f64]>>,
     /// From the ship COG to the table's reference point, ship axes [m].
     cog_to_reference: Vector3<f64>,
 }
 
-/// The grid and node data of a table (shared between placements).
-#[derive(Debug)]
-pub struct TableData {
+/// The grid of a table (copied into each placement; the node data are shared).
+#[derive(Debug, Clone, Copy)]
+pub struct TableGrid {
     z0: f64,
     dz: f64,
     nz: usize,
@@ -37,16 +41,12 @@ pub struct TableData {
     trim0: f64,
     dtrim: f64,
     ntrim: usize,
-    /// Node-major: `((i * nheel + j) * ntrim + k) * 24 + (p * 4 + q * 2 + r) * 3 + c`.
-    nodes: Vec<f64>,
-    /// The potential `U = -rho g int_V z dV` in the same layout with one component, if tabulated.
-    potential: Option<Vec<f64>>,
 }
 
 impl std::ops::Deref for HydrostaticTable {
-    type Target = TableData;
-    fn deref(&self) -> &TableData {
-        &self.data
+    type Target = TableGrid;
+    fn deref(&self) -> &TableGrid {
+        &self.grid
     }
 }
 
@@ -124,9 +124,8 @@ impl HydrostaticTable {
                 return Err(Error::invalid("hydrostatic table potential", format!("must have 8 x {n} finite values")))
             }
         };
-        let data =
-            TableData { z0, dz, nz, nheel, dheel: 2.0 * PI / nheel as f64, trim0, dtrim, ntrim, nodes, potential };
-        Ok(HydrostaticTable { data: Arc::new(data), cog_to_reference })
+        let data = TableGrid { z0, dz, nz, nheel, dheel: 2.0 * PI / nheel as f64, trim0, dtrim, ntrim };
+        Ok(HydrostaticTable { grid: data, nodes: nodes.into(), potential: potential.map(Into::into), cog_to_reference })
     }
 
     /// The same table (shared data) on a ship whose COG is `cog_to_reference` from the
@@ -135,7 +134,12 @@ impl HydrostaticTable {
         if cog_to_reference.iter().any(|v| !v.is_finite()) {
             return Err(Error::invalid("hydrostatic table", "has a non-finite reference point"));
         }
-        Ok(HydrostaticTable { data: self.data.clone(), cog_to_reference })
+        Ok(HydrostaticTable {
+            grid: self.grid,
+            nodes: self.nodes.clone(),
+            potential: self.potential.clone(),
+            cog_to_reference,
+        })
     }
 
     /// The heave nodes' range `(first, last)` of the reference point [m].
@@ -174,14 +178,14 @@ impl HydrostaticTable {
     /// `(fz, mx, my)` about the reference point, yaw-aligned frame; `Err(reason)` out of range.
     pub fn evaluate(&self, z: f64, heel: f64, trim: f64) -> std::result::Result<[f64; 3], String> {
         let mut out = [0.0; 3];
-        self.interpolate::<3>(&self.nodes, z, heel, trim, &mut out, None)?;
+        self.interpolate::<3, false>(&self.nodes, z, heel, trim, &mut out, &mut [[0.0; 3]; 3])?;
         Ok(out)
     }
 
     /// `(fz, mx, my)` and their derivatives `d/d(z, heel, trim)` (`grad[c][v]`).
     pub fn evaluate_with_gradient(&self, z: f64, heel: f64, trim: f64) -> std::result::Result<Valued<3>, String> {
         let (mut out, mut grad) = ([0.0; 3], [[0.0; 3]; 3]);
-        self.interpolate::<3>(&self.nodes, z, heel, trim, &mut out, Some(&mut grad))?;
+        self.interpolate::<3, true>(&self.nodes, z, heel, trim, &mut out, &mut grad)?;
         Ok((out, grad))
     }
 
@@ -189,7 +193,7 @@ impl HydrostaticTable {
     pub fn potential(&self, z: f64, heel: f64, trim: f64) -> Option<std::result::Result<f64, String>> {
         self.potential.as_ref().map(|u| {
             let mut out = [0.0; 1];
-            self.interpolate::<1>(u, z, heel, trim, &mut out, None).map(|_| out[0])
+            self.interpolate::<1, false>(u, z, heel, trim, &mut out, &mut [[0.0; 3]; 1]).map(|_| out[0])
         })
     }
 
@@ -202,21 +206,23 @@ impl HydrostaticTable {
     ) -> Option<std::result::Result<Valued<1>, String>> {
         self.potential.as_ref().map(|u| {
             let (mut out, mut grad) = ([0.0; 1], [[0.0; 3]; 1]);
-            self.interpolate::<1>(u, z, heel, trim, &mut out, Some(&mut grad)).map(|_| (out, grad))
+            self.interpolate::<1, true>(u, z, heel, trim, &mut out, &mut grad).map(|_| (out, grad))
         })
     }
 
-    /// Tricubic Hermite interpolation of `NC` components; with `grad`, also their
-    /// derivatives. Heave and trim may lie up to 1e-9 of a step beyond the end nodes
+    /// Tricubic Hermite interpolation of `NC` components; with `GRAD`, also their
+    /// derivatives into `grad` (a compile-time switch: the time loop's lookup has no
+    /// gradient branch). Heave and trim may lie up to 1e-9 of a step beyond the end nodes
     /// (the rounding of a grid's last node); further out is an error.
-    fn interpolate<const NC: usize>(
+    #[allow(clippy::too_many_arguments)]
+    fn interpolate<const NC: usize, const GRAD: bool>(
         &self,
         nodes: &[f64],
         z: f64,
         heel: f64,
         trim: f64,
         out: &mut [f64; NC],
-        mut grad: Option<&mut [[f64; 3]; NC]>,
+        grad: &mut [[f64; 3]; NC],
     ) -> std::result::Result<(), String> {
         let z_top = self.z0 + (self.nz - 1) as f64 * self.dz;
         let slack_z = 1e-9 * self.dz;
@@ -248,11 +254,14 @@ impl HydrostaticTable {
         let bz = hermite_basis(tz, self.dz);
         let bh = hermite_basis(th, self.dheel);
         let bt = hermite_basis(tt, self.dtrim);
-        let (dbz, dbh, dbt) =
-            (hermite_slope(tz, self.dz), hermite_slope(th, self.dheel), hermite_slope(tt, self.dtrim));
+        let (dbz, dbh, dbt) = if GRAD {
+            (hermite_slope(tz, self.dz), hermite_slope(th, self.dheel), hermite_slope(tt, self.dtrim))
+        } else {
+            ([[0.0; 2]; 2], [[0.0; 2]; 2], [[0.0; 2]; 2])
+        };
         *out = [0.0; NC];
-        if let Some(g) = grad.as_deref_mut() {
-            *g = [[0.0; 3]; NC];
+        if GRAD {
+            *grad = [[0.0; 3]; NC];
         }
         for a in 0..2 {
             for b in 0..2 {
@@ -269,7 +278,7 @@ impl HydrostaticTable {
                                 for c in 0..NC {
                                     out[c] += wgt * v[c];
                                 }
-                                if let Some(g) = grad.as_deref_mut() {
+                                if GRAD {
                                     let w = [
                                         dbz[a][p] * bh[b][q] * bt[e][r],
                                         bz[a][p] * dbh[b][q] * bt[e][r],
@@ -277,7 +286,7 @@ impl HydrostaticTable {
                                     ];
                                     for c in 0..NC {
                                         for (d, wd) in w.iter().enumerate() {
-                                            g[c][d] += wd * v[c];
+                                            grad[c][d] += wd * v[c];
                                         }
                                     }
                                 }
