@@ -131,6 +131,21 @@ fn shortest_arc(from: &Vector3<f64>, to: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::identity() + kx * s + kx * kx * (1.0 - c)
 }
 
+/// The wrench of gravity and the ship's applied forces on the ship at rest at `position`
+/// with attitude `r_es` (force models' states at zero).
+fn wrench_at_rest(sys: &System, position: &Vector3<f64>, r_es: &Matrix3<f64>) -> Result<crate::forces::Wrench> {
+    let kin = ShipKinematics {
+        time: 0.0,
+        position: *position,
+        rotation: *r_es,
+        velocity: Vector3::zeros(),
+        angular_velocity: Vector3::zeros(),
+    };
+    let zeros = vec![0.0; sys.n_extra];
+    let mut rates = vec![0.0; sys.n_extra];
+    ship_wrench(sys, &kin, &zeros, &mut rates)
+}
+
 /// Vertical force and horizontal moments (E axes, about the ship COG) on the ship at
 /// rest in pose (z, roll, pitch), with the load hanging as `support` says.
 fn residual(sys: &System, p: &Vector3<f64>, support: Support) -> Result<(Vector3<f64>, HangingLoad)> {
@@ -141,16 +156,7 @@ fn residual(sys: &System, p: &Vector3<f64>, support: Support) -> Result<(Vector3
         Support::RemainingRope => hang_on_remaining(sys, &pos, &r_es)?,
         Support::ShipAlone => HangingLoad { r_el: Matrix3::identity(), position: Vector3::zeros(), tensions: [0.0; 2] },
     };
-    let kin = ShipKinematics {
-        time: 0.0,
-        position: pos,
-        rotation: r_es,
-        velocity: Vector3::zeros(),
-        angular_velocity: Vector3::zeros(),
-    };
-    let zeros = vec![0.0; sys.n_extra];
-    let mut rates = vec![0.0; sys.n_extra];
-    let w = ship_wrench(sys, &kin, &zeros, &mut rates)?;
+    let w = wrench_at_rest(sys, &pos, &r_es)?;
     let mut f = w.force;
     let mut m = r_es * w.moment;
     for i in [FIRST_ROPE, REMAINING_ROPE] {
@@ -423,16 +429,7 @@ pub fn metacentric_height(sys: &System, support: Support) -> Result<Stability> {
     // generalized forces of the ship's applied forces (gravity on the ship has no moment)
     let q = |x: &Vector3<f64>| -> Result<Vector3<f64>> {
         let r_es = tait_bryan_matrix(x.y, x.z, 0.0);
-        let kin = ShipKinematics {
-            time: 0.0,
-            position: Vector3::new(0.0, 0.0, x.x),
-            rotation: r_es,
-            velocity: Vector3::zeros(),
-            angular_velocity: Vector3::zeros(),
-        };
-        let zeros = vec![0.0; sys.n_extra];
-        let mut rates = vec![0.0; sys.n_extra];
-        let w = ship_wrench(sys, &kin, &zeros, &mut rates)?;
+        let w = wrench_at_rest(sys, &Vector3::new(0.0, 0.0, x.x), &r_es)?;
         let m = r_es * w.moment;
         // roll turns about Ry(pitch) e_x, pitch about e_y (E axes, yaw zero)
         let (sp, cp) = x.z.sin_cos();
