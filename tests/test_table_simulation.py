@@ -44,7 +44,7 @@ def test_static_start_matches_the_equilibrium_of_the_exact_hull(barge):
     tips_hull = lift.ship.cog + lift.crane_tips
     loads = [(p, t) for p, t in zip(tips_hull, lift.static_rope_tensions)]
     exact = equilibrium(hull, lift.ship.mass, lift.ship.cog, loads)
-    assert s.vector[2] == pytest.approx(exact.z_cog, abs=1e-6)
+    assert s.vector[2] == pytest.approx(exact.z_cog, abs=1e-7)
     assert roll == pytest.approx(exact.heel, abs=2e-4)
 
 
