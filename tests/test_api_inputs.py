@@ -54,10 +54,10 @@ def test_load_cog_outside_the_ropes_is_refused():
 @pytest.mark.parametrize("kw, match", [
     (dict(dt=0.0), "dt must be positive"),
     (dict(dt=-0.01), "dt must be positive"),
-    (dict(dt=np.nan), "dt must be finite"),
-    (dict(delay=-1.0), "delay must be >= 0"),
+    (dict(dt=np.nan), "dt must be positive and finite"),
+    (dict(delay=-1.0), "delay must be finite and >= 0"),
     (dict(delay=np.inf), "delay must be finite"),
-    (dict(duration=-1.0), "duration must be >= 0"),
+    (dict(duration=-1.0), "duration must be finite and >= 0"),
     (dict(duration=1.005, dt=0.01), "duration must be a whole number of time steps"),
     (dict(output_every=0), "output_every"),
 ])

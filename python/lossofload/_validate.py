@@ -18,6 +18,15 @@ def finite_array(name: str, value, shape: tuple[int, ...]) -> np.ndarray:
     return a
 
 
+def as_float(name: str, value) -> float:
+    """``value`` as a float, naming the input if it is not a number. No rule beyond that:
+    for run inputs lol-core checks the rules (one rule, one place)."""
+    try:
+        return float(value)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"{name} must be a number, got {value!r}") from exc
+
+
 def finite_scalar(name: str, value, *, positive: bool = False, nonnegative: bool = False) -> float:
     try:
         v = float(value)

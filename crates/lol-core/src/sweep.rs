@@ -216,7 +216,12 @@ pub fn sweep_delays(sys: &System, start: &SimState, delays: &[f64], spec: &Sweep
     for (i, &d) in delays.iter().enumerate() {
         let run =
             RunSpec { delay: Some(d), duration: spec.duration, dt: spec.dt, output_every: 1, record_states: false };
-        n_steps = validate_run(sys, start, &run, i == 0)?;
+        n_steps = validate_run(sys, start, &run, i == 0).map_err(|e| match e {
+            Error::InvalidInput { name, reason } if name == "delay" => {
+                Error::InvalidInput { name: format!("delays[{i}]"), reason }
+            }
+            other => other,
+        })?;
     }
     let grid = Grid { t0: start.time, dt: spec.dt, n_steps };
     // In time order of their failures; delays beyond the run last.

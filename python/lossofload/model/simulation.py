@@ -13,7 +13,7 @@ import numpy as np
 import xarray as xr
 
 from .. import _core
-from .._validate import finite_scalar
+from .._validate import as_float
 from ..errors import InputError
 from ..results import describe
 from .lift import TandemLift
@@ -113,13 +113,18 @@ def _start(lift: TandemLift, initial) -> State:
 def _check_run(lift, delay, duration, dt, output_every):
     if not isinstance(lift, TandemLift):
         raise InputError(f"lift must be a TandemLift, got {type(lift).__name__}")
-    dt = finite_scalar("dt", dt, positive=True)
-    duration = finite_scalar("duration", duration, nonnegative=True)
+    # conversions only: lol-core checks dt, duration, delay and output_every (validate_run)
+    dt = as_float("dt", dt)
+    duration = as_float("duration", duration)
     if delay is not None:
-        delay = finite_scalar("delay", delay, nonnegative=True)
-    if int(output_every) != output_every or output_every < 1:
-        raise InputError(f"output_every must be a positive integer, got {output_every}")
-    return delay, duration, dt, int(output_every)
+        delay = as_float("delay", delay)
+    try:
+        every = int(output_every)
+    except (TypeError, ValueError):
+        every = -1
+    if every != output_every:
+        raise InputError(f"output_every must be a whole number, got {output_every!r}")
+    return delay, duration, dt, max(every, 0)
 
 
 def _finish(ds: xr.Dataset, lift, delay, dt, at_failure) -> xr.Dataset:
@@ -171,7 +176,7 @@ def simulate_many(lift: TandemLift, delays: Sequence[float], duration: float, dt
     """Many runs that differ in the delay, in one call: lol-core runs them in parallel
     threads without Python in the loop. Returns a Dataset on ``(delay, time)``; each
     run is the same as ``simulate`` with that delay."""
-    delays = [finite_scalar("delays", d, nonnegative=True) for d in delays]
+    delays = [as_float("delays", d) for d in delays]
     if not delays:
         raise InputError("delays is empty")
     _, duration, dt, output_every = _check_run(lift, None, duration, dt, output_every)

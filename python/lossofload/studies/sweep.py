@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from .._validate import finite_scalar
+from .._validate import as_float
 from ..errors import InputError
 from ..model.lift import TandemLift
 from ..model.state import Phase, State
@@ -152,10 +152,10 @@ def sweep_delay(lift: TandemLift, delays: Sequence[float] | np.ndarray, duration
     """
     if not isinstance(lift, TandemLift):
         raise InputError(f"lift must be a TandemLift, got {type(lift).__name__}")
-    delay_values = np.array([finite_scalar("delays", d, nonnegative=True) for d in delays], dtype=float)
+    delay_values = np.array([as_float("delays", d) for d in delays], dtype=float)
     if delay_values.size == 0:
         raise InputError("delays is empty")
-    capsize_angle = finite_scalar("capsize_angle", capsize_angle, positive=True)
+    capsize_angle = as_float("capsize_angle", capsize_angle)
     start = lift.static_state() if initial is None else initial
     if start.phase is not Phase.COUPLED:
         raise InputError("initial must be a coupled state (before the second failure)")
