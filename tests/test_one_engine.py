@@ -121,3 +121,21 @@ def test_the_readme_own_ship_recipe_runs_with_the_defaults():
     assert z_cog == pytest.approx(kg - draught, abs=1e-6)
     res = lol.simulate(lift, delay=1.0, duration=2.0, dt=0.01)
     assert bool(res.phase[-1] == 1)
+
+
+def test_review_findings_stay_fixed():
+    """Regressions found in review: the peak rope tension includes the instant of the
+    failure; a free start refuses a later failure; a start time at which dt is below the
+    clock's resolution is refused; the convolution's own states are checked."""
+    lift = lol.demo.demo_lift()
+    sw = lol.sweep_delay(lift, [0.0, 0.505], 1.0, 0.01)
+    assert np.all(sw.peak_rope_tension.values >= sw.rope_tension_at_delay.values)
+    assert sw.rope_tension_at_delay.values[0] > 1e6  # the load's weight share, not 0
+    free = lol.State.from_result(lol.simulate(lift, 0.5, 1.0, 0.01, save_states=True))
+    with pytest.raises(lol.InputError, match="already failed"):
+        lol.simulate(lift, 5.0, 1.0, 0.01, initial=free)
+    s = lift.static_state()
+    with pytest.raises(lol.InputError, match="resolution of the clock"):
+        lol.simulate(lift, None, 0.1, 0.01, initial=lol.State("coupled", s.vector, 1e17, s.extra))
+    q = np.array([[1e-160, 0.0, 0.0, 0.0]])
+    np.testing.assert_array_equal(lol._core.tait_bryan_angles(q), np.zeros((1, 3)))

@@ -133,3 +133,26 @@ def test_convolution_refuses_another_time_step(cylinder):
     conv = ConvolutionRadiation.from_hydro(cylinder, dt=0.01, memory=5.0)
     with pytest.raises(InputError, match="differs from the convolution kernel's sampling step"):
         decay(conv, 1.0, 0.005)
+
+
+def test_convolution_history_keeps_sampling_at_any_start_time(model):
+    """The system is autonomous: the same decay started at t0 = 5000 s is the run from
+    t0 = 0 shifted in time, to rounding. (The history sampled at t_last + dt drifted off
+    the grid t0 + k dt and froze, silently, after some steps at a large t0.)"""
+    from dataclasses import replace
+
+    from lossofload.radiation.convolution import ConvolutionRadiation
+    from lossofload.radiation.model import ElementFit
+
+    k0, tau, dt = 50.0, 0.4, 0.004
+    one = replace(model, elements=[ElementFit(0, 0, np.array([-1 / tau + 0j]), np.array([k0 + 0j]),
+                                              np.array([False]), np.array(["prony"], dtype=object))])
+    lags = np.arange(int(round(8.0 / dt)) + 1) * dt
+    conv = ConvolutionRadiation(k0 * np.exp(-lags / tau)[:, None, None], dt, one.dofs, one.added_mass_inf,
+                                one.reference_point)
+    y = np.zeros(11)
+    y[2] = R
+    runs = [lol.simulate(cylinder_lift(conv), delay=t0, duration=10.0, dt=dt,
+                         initial=lol.SeedState(y, np.zeros(11), time=t0)).ship_position.sel(axis="z").values
+            for t0 in (0.0, 5000.0)]
+    assert np.abs(runs[1] - runs[0]).max() / R < 1e-9

@@ -58,8 +58,11 @@ pub fn roll_pitch(r: &Matrix3<f64>) -> (f64, f64) {
 /// `atan2(R_32, R_33)` with `R_32 = 2 (y z + w x)`, `R_33 = 1 - 2 (x^2 + y^2)`.
 #[inline]
 pub fn roll_of_quat(q: &[f64]) -> f64 {
+    // the very arithmetic of tait_bryan_angles(quat_to_matrix(q)).x: the same bits
+    let n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+    let s = 2.0 / n2;
     let (w, x, y, z) = (q[0], q[1], q[2], q[3]);
-    (2.0 * (y * z + w * x)).atan2(1.0 - 2.0 * (x * x + y * y))
+    (s * (y * z + w * x)).atan2(1.0 - s * (x * x + y * y))
 }
 
 /// Body-axes angular velocity from Tait-Bryan rates: `omega_Y = P(roll, pitch) * rates`,

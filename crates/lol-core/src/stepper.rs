@@ -262,30 +262,54 @@ pub fn validate_state(sys: &System, start: &SimState) -> Result<()> {
     Ok(())
 }
 
+/// Checks the time of the second failure for a run from `start`: finite, >= 0, not
+/// before a coupled start, and not after a free start (whose rope has already failed).
+pub fn validate_delay(start: &SimState, d: f64, dt: f64) -> Result<()> {
+    if !d.is_finite() || d < 0.0 {
+        return Err(Error::invalid("delay", format!("must be finite and >= 0 (or None), got {d:e}")));
+    }
+    match start.mech {
+        Mech::Coupled(_) if d < start.time - 1e-9 * dt => {
+            Err(Error::invalid("delay", format!("= {d} s lies before the coupled start state at t = {} s", start.time)))
+        }
+        Mech::Free(_) if d > start.time + 1e-9 * dt => Err(Error::invalid(
+            "delay",
+            format!(
+                "= {d} s lies after the free start state at t = {} s, whose remaining rope has already failed: \
+                 pass the delay of the run it comes from, or None",
+                start.time
+            ),
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// Checks a run and returns its number of steps; `check_dt` also linearises the rates
 /// at the start state for the time-step limit.
 pub fn validate_run(sys: &System, start: &SimState, spec: &RunSpec, check_dt: bool) -> Result<usize> {
     if !spec.dt.is_finite() || spec.dt <= 0.0 {
-        return Err(Error::invalid("dt", format!("must be positive and finite, got {}", spec.dt)));
+        return Err(Error::invalid("dt", format!("must be positive and finite, got {:e}", spec.dt)));
     }
     if !spec.duration.is_finite() || spec.duration < 0.0 {
-        return Err(Error::invalid("duration", format!("must be finite and >= 0, got {}", spec.duration)));
+        return Err(Error::invalid("duration", format!("must be finite and >= 0, got {:e}", spec.duration)));
     }
     if let Some(d) = spec.delay {
-        if !d.is_finite() || d < 0.0 {
-            return Err(Error::invalid("delay", format!("must be finite and >= 0 (or None), got {d}")));
-        }
-        if matches!(start.mech, Mech::Coupled(_)) && d < start.time - 1e-9 * spec.dt {
-            return Err(Error::invalid(
-                "delay",
-                format!("= {d} s lies before the coupled start state at t = {} s", start.time),
-            ));
-        }
+        validate_delay(start, d, spec.dt)?;
     }
     if spec.output_every == 0 {
         return Err(Error::invalid("output_every", "must be >= 1"));
     }
     validate_state(sys, start)?;
+    if start.time.abs() * f64::EPSILON > 1e-6 * spec.dt {
+        return Err(Error::invalid(
+            "initial",
+            format!(
+                "has a time t = {:e} s at which dt = {:e} s is below the resolution of the clock (1e6 steps of \
+                 dt must exceed t's rounding): shift the time origin",
+                start.time, spec.dt
+            ),
+        ));
+    }
     let n = (spec.duration / spec.dt).round();
     if (n * spec.dt - spec.duration).abs() > 1e-9 * spec.duration.max(spec.dt) {
         return Err(Error::invalid(

@@ -21,7 +21,9 @@ use crate::error::{Error, Result};
 use crate::model::System;
 use crate::rotations::roll_of_quat;
 use crate::statics::{static_state, Support};
-use crate::stepper::{initial_extra, validate_run, Flow, Grid, Mech, Observer, RunSpec, SimState, Stepper, Workspace};
+use crate::stepper::{
+    initial_extra, validate_delay, validate_run, Flow, Grid, Mech, Observer, RunSpec, SimState, Stepper, Workspace,
+};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -191,6 +193,7 @@ impl Observer for Tracker {
 
     fn failure(&mut self, _t: f64, x: &CoupledState, _extra: &[f64], tension: f64) {
         self.failed = true;
+        self.peak_tension = self.peak_tension.max(tension);
         self.roll_at_delay = roll_of(&Mech::Coupled(*x));
         self.tension_at_delay = tension;
     }
@@ -212,16 +215,12 @@ pub fn sweep_delays(sys: &System, start: &SimState, delays: &[f64], spec: &Sweep
     if delays.is_empty() {
         return Ok(Vec::new());
     }
-    let mut n_steps = 0;
+    // The run is checked once (with the first delay); every delay by the same rule.
+    let run =
+        RunSpec { delay: Some(delays[0]), duration: spec.duration, dt: spec.dt, output_every: 1, record_states: false };
+    let n_steps = validate_run(sys, start, &run, true).map_err(|e| name_delay(e, 0))?;
     for (i, &d) in delays.iter().enumerate() {
-        let run =
-            RunSpec { delay: Some(d), duration: spec.duration, dt: spec.dt, output_every: 1, record_states: false };
-        n_steps = validate_run(sys, start, &run, i == 0).map_err(|e| match e {
-            Error::InvalidInput { name, reason } if name == "delay" => {
-                Error::InvalidInput { name: format!("delays[{i}]"), reason }
-            }
-            other => other,
-        })?;
+        validate_delay(start, d, spec.dt).map_err(|e| name_delay(e, i))?;
     }
     let grid = Grid { t0: start.time, dt: spec.dt, n_steps };
     // In time order of their failures; delays beyond the run last.
@@ -232,24 +231,64 @@ pub fn sweep_delays(sys: &System, start: &SimState, delays: &[f64], spec: &Sweep
     let mut trunk = Stepper::new(sys, start, grid, None);
     let mut tracker = Tracker::new(*spec);
     let mut ws = Workspace::new(sys);
-    let mut branches = Vec::with_capacity(n_within + 1);
+    let mut out = vec![None; delays.len()];
+    // Branches wait in a batch of at most BRANCH_BATCH and run in parallel when it is full:
+    // memory stays bounded however many delays (each branch holds its force-model states).
+    let mut batch: Vec<Branch> = Vec::with_capacity(BRANCH_BATCH.min(n_within + 1));
     let mut next = 0;
     while next < n_within {
         // Branch every delay that fails before the next grid row, then step the trunk.
         let t_next = grid.time(trunk.index() + 1);
         while next < n_within && failure(order[next]).is_some_and(|td| td < t_next) {
             let i = order[next];
-            branches.push(Branch { indices: vec![i], stepper: trunk.branch(Some(delays[i])), tracker });
+            match batch.last_mut() {
+                // the same failure time: the same run
+                Some(b) if b.stepper.failure_time() == failure(i) && b.stepper.index() == trunk.index() => {
+                    b.indices.push(i)
+                }
+                _ => batch.push(Branch { indices: vec![i], stepper: trunk.branch(Some(delays[i])), tracker }),
+            }
             next += 1;
+            if batch.len() == BRANCH_BATCH {
+                finish_branches(sys, std::mem::take(&mut batch), delays, grid, &mut out)?;
+            }
         }
         if next < n_within {
             trunk.step(&mut ws, &mut tracker)?;
         }
     }
     if n_within < order.len() {
-        branches.push(Branch { indices: order[n_within..].to_vec(), stepper: trunk, tracker });
+        batch.push(Branch { indices: order[n_within..].to_vec(), stepper: trunk, tracker });
     }
-    let finished: Vec<Result<Branch>> = branches
+    finish_branches(sys, batch, delays, grid, &mut out)?;
+    out.into_iter()
+        .enumerate()
+        .map(|(i, o)| o.ok_or_else(|| Error::Numerical(format!("internal: delay {i} was not branched"))))
+        .collect()
+}
+
+/// How many branches of a sweep wait before they run (in parallel).
+const BRANCH_BATCH: usize = 512;
+
+/// A delay's error names it by its index in the sweep.
+fn name_delay(e: Error, i: usize) -> Error {
+    match e {
+        Error::InvalidInput { name, reason } if name == "delay" => {
+            Error::InvalidInput { name: format!("delays[{i}]"), reason }
+        }
+        other => other,
+    }
+}
+
+/// Runs a batch of branches to their ends in parallel and writes their outcomes.
+fn finish_branches(
+    sys: &System,
+    batch: Vec<Branch>,
+    delays: &[f64],
+    grid: Grid,
+    out: &mut [Option<Outcome>],
+) -> Result<()> {
+    let finished: Vec<Result<Branch>> = batch
         .into_par_iter()
         .map_init(
             || Workspace::new(sys),
@@ -259,7 +298,6 @@ pub fn sweep_delays(sys: &System, start: &SimState, delays: &[f64], spec: &Sweep
             },
         )
         .collect();
-    let mut out = vec![None; delays.len()];
     for b in finished {
         let b = b?;
         let end = b.stepper.end_time().unwrap_or(grid.end());
@@ -267,10 +305,7 @@ pub fn sweep_delays(sys: &System, start: &SimState, delays: &[f64], spec: &Sweep
             out[i] = Some(b.tracker.outcome(delays[i], end));
         }
     }
-    out.into_iter()
-        .enumerate()
-        .map(|(i, o)| o.ok_or_else(|| Error::Numerical(format!("internal: delay {i} was not branched"))))
-        .collect()
+    Ok(())
 }
 
 /// One sampled lifting configuration: crane tips in ship axes from the ship COG
@@ -291,11 +326,19 @@ pub fn sample_configurations(base: &System, samples: &[Configuration], spec: &Sw
         .par_iter()
         .enumerate()
         .map(|(i, c)| {
-            let with_sample = |e: Error| match e {
-                Error::InvalidInput { name, reason } => {
-                    Error::InvalidInput { name: format!("sample {i}: {name}"), reason }
+            // the error keeps its kind; its text names the sample
+            let with_sample = |e: Error| {
+                let at = format!("sample {i} (hook_length {} m)", c.hook_length);
+                match e {
+                    Error::InvalidInput { name, reason } => {
+                        Error::InvalidInput { name: format!("{at}: {name}"), reason }
+                    }
+                    Error::TableRange { time, reason } => Error::TableRange { time, reason: format!("{at}: {reason}") },
+                    Error::NotConverged { solve, iterations, detail } => {
+                        Error::NotConverged { solve: format!("{at}: {solve}"), iterations, detail }
+                    }
+                    other => Error::Numerical(format!("{at}: {other}")),
                 }
-                other => Error::Numerical(format!("sample {i} (hook_length {} m): {other}", c.hook_length)),
             };
             let sys = base.with_geometry(c.crane_tips, c.hook_length).map_err(with_sample)?;
             let (x, _) = static_state(&sys, Support::BothRopes).map_err(with_sample)?;
@@ -304,5 +347,7 @@ pub fn sample_configurations(base: &System, samples: &[Configuration], spec: &Sw
             let out = sweep_delays(&sys, &start, &[c.delay], spec).map_err(with_sample)?;
             Ok(out[0])
         })
-        .collect()
+        .collect::<Vec<Result<Outcome>>>()
+        .into_iter()
+        .collect() // the first failing sample by index, whatever the threads
 }

@@ -48,6 +48,10 @@ fn from_records(
         }
     }
     let roll_at_delay = out.at_failure.as_ref().map_or(f64::NAN, |r| r[roll_at]);
+    // the peak includes the tension just before the failure
+    if let Some(r) = &out.at_failure {
+        peak = peak.max(r[tension_at]);
+    }
     (roll_max.min(std::f64::consts::FRAC_PI_2), t_max, roll_at_delay, capsized, peak, out.at_failure.is_some())
 }
 
@@ -69,14 +73,14 @@ fn sweep_equals_run_for_random_delays_on_and_off_the_grid_and_beyond_the_run() {
         assert_eq!(o.delay, d);
         assert_eq!(o.failed, failed, "delay {d}");
         assert_eq!(o.failed, d < DURATION - 1e-9 * DT, "delay {d}: fails within the run iff before its end");
-        // roll from the quaternion (sweep) vs from the rotation matrix (records): rounding only
-        assert!((o.roll_max - roll_max).abs() <= 1e-13, "delay {d}: {} vs {roll_max}", o.roll_max);
+        // the sweep's roll is the recorded roll, bit for bit
+        assert_eq!(o.roll_max.to_bits(), roll_max.to_bits(), "delay {d}: {} vs {roll_max}", o.roll_max);
         assert_eq!(o.time_of_roll_max, t_max, "delay {d}");
         assert_eq!(o.capsized, capsized, "delay {d}");
         assert_eq!(o.peak_tension, peak, "delay {d}: tensions are the same numbers");
         assert_eq!(o.end_time, DURATION);
         if failed {
-            assert!((o.roll_at_delay - roll_at_delay).abs() <= 1e-13, "delay {d}");
+            assert_eq!(o.roll_at_delay.to_bits(), roll_at_delay.to_bits(), "delay {d}");
         } else {
             assert!(o.roll_at_delay.is_nan() && o.tension_at_delay.is_nan());
         }
@@ -157,4 +161,38 @@ fn a_state_without_unit_quaternions_is_refused_at_once() {
         run(&sys, &SimState { mech: Mech::Coupled(nan), ..good }, &spec),
         Err(Error::InvalidInput { .. })
     ));
+}
+
+#[test]
+fn many_delays_in_batches_with_duplicates_from_a_resumed_start_equal_run() {
+    let sys = dissertation_system(9.81, true);
+    // resume: the coupled state 0.37 s after the static start
+    let s0 = start(&sys);
+    let resumed =
+        run(&sys, &s0, &RunSpec { delay: None, duration: 0.37, dt: 0.01, output_every: 1, record_states: true })
+            .expect("run")
+            .final_state;
+    assert!((resumed.time - 0.37).abs() < 1e-12);
+    let (dt, duration) = (0.02, 1.0);
+    let mut rng = rand::rngs::StdRng::seed_from_u64(11);
+    // more delays than a batch, many the same (they share a branch)
+    let mut delays: Vec<f64> = (0..700).map(|_| 0.37 + rng.random_range(0.0..1.2)).collect();
+    delays.extend([0.5, 0.5, 0.5, 0.37, 0.37 + 1e-12]);
+    let spec = SweepSpec { duration, dt, side: 1.0, capsize_angle: 1.5, early_stop: None };
+    let outcomes = sweep_delays(&sys, &resumed, &delays, &spec).expect("sweep");
+    for (k, (o, &d)) in outcomes.iter().zip(&delays).enumerate() {
+        if k % 37 != 0 && k < 700 {
+            continue;
+        }
+        let spec = RunSpec { delay: Some(d), duration, dt, output_every: 1, record_states: false };
+        let out = run(&sys, &resumed, &spec).expect("run");
+        let w = record_width(&sys, false);
+        let roll = channel_offset("ship_attitude");
+        let max = out.records.chunks(w).map(|r| r[roll]).fold(f64::NEG_INFINITY, f64::max);
+        assert_eq!(o.roll_max.to_bits(), max.min(1.5).to_bits(), "delay {d}");
+        assert_eq!(o.failed, out.at_failure.is_some(), "delay {d}");
+        assert_eq!(o.end_time, resumed.time + duration);
+    }
+    assert_eq!(outcomes[700], outcomes[701]);
+    assert_eq!(outcomes[703].roll_at_delay.to_bits(), outcomes[704].roll_at_delay.to_bits());
 }

@@ -54,19 +54,27 @@ impl From<CoreError> for PyErr {
     }
 }
 
+/// Runs a binding body, turning a Rust panic into a SimulationError (every entry point
+/// of the binding goes through this or [`fenced`]).
+fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(r) => r,
+        Err(p) => Err(panic_error(p)),
+    }
+}
+
+fn panic_error(p: Box<dyn std::any::Any + Send>) -> PyErr {
+    let msg = p
+        .downcast_ref::<String>()
+        .cloned()
+        .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+        .unwrap_or_else(|| "unknown".into());
+    package_error("SimulationError", format!("internal error in lol-core (please report): {msg}"))
+}
+
 /// Runs `f`, turning a Rust panic into a SimulationError instead of an abort.
 fn fenced<T>(f: impl FnOnce() -> Result<T, CoreError>) -> PyResult<T> {
-    match catch_unwind(AssertUnwindSafe(f)) {
-        Ok(r) => r.map_err(PyErr::from),
-        Err(p) => {
-            let msg = p
-                .downcast_ref::<String>()
-                .cloned()
-                .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-                .unwrap_or_else(|| "unknown".into());
-            Err(package_error("SimulationError", format!("internal error in lol-core (please report): {msg}")))
-        }
-    }
+    guard(|| f().map_err(PyErr::from))
 }
 
 fn mat3(name: &str, a: PyReadonlyArray2<f64>) -> PyResult<Matrix3<f64>> {
@@ -108,9 +116,11 @@ impl LinearHydrostatics {
         roll_ref: f64,
         pitch_ref: f64,
     ) -> PyResult<Self> {
-        let k = mat3("stiffness", stiffness)?;
-        Ok(LinearHydrostatics {
-            inner: Arc::new(CoreLinear::new(k, buoyancy, z_ref, roll_ref, pitch_ref).map_err(CoreError)?),
+        guard(|| {
+            let k = mat3("stiffness", stiffness)?;
+            Ok(LinearHydrostatics {
+                inner: Arc::new(CoreLinear::new(k, buoyancy, z_ref, roll_ref, pitch_ref).map_err(CoreError)?),
+            })
         })
     }
 }
@@ -137,17 +147,21 @@ impl HydrostaticTable {
         potential_hermite: Option<PyReadonlyArray1<f64>>,
         cog_to_reference: PyReadonlyArray1<f64>,
     ) -> PyResult<Self> {
-        let r = svec::<3>("cog_to_reference", cog_to_reference.as_slice()?)?;
-        let u = potential_hermite.as_ref().map(|u| u.as_slice()).transpose()?;
-        let inner =
-            CoreTable::new(z0, dz, nz, nheel, trim0, dtrim, ntrim, hermite.as_slice()?, u, r).map_err(CoreError)?;
-        Ok(HydrostaticTable { inner: Arc::new(inner) })
+        guard(|| {
+            let r = svec::<3>("cog_to_reference", cog_to_reference.as_slice()?)?;
+            let u = potential_hermite.as_ref().map(|u| u.as_slice()).transpose()?;
+            let inner =
+                CoreTable::new(z0, dz, nz, nheel, trim0, dtrim, ntrim, hermite.as_slice()?, u, r).map_err(CoreError)?;
+            Ok(HydrostaticTable { inner: Arc::new(inner) })
+        })
     }
 
     /// The same table data (shared, not copied) on a ship with `cog_to_reference`.
     fn placed(&self, cog_to_reference: PyReadonlyArray1<f64>) -> PyResult<Self> {
-        let r = svec::<3>("cog_to_reference", cog_to_reference.as_slice()?)?;
-        Ok(HydrostaticTable { inner: Arc::new(self.inner.placed(r).map_err(CoreError)?) })
+        guard(|| {
+            let r = svec::<3>("cog_to_reference", cog_to_reference.as_slice()?)?;
+            Ok(HydrostaticTable { inner: Arc::new(self.inner.placed(r).map_err(CoreError)?) })
+        })
     }
 
     /// (fz, mx, my) about the reference point, yaw-aligned frame, at each (z, heel, trim):
@@ -162,27 +176,29 @@ impl HydrostaticTable {
         trim: PyReadonlyArray1<f64>,
         gradient: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (z, heel, trim) = (z.as_slice()?, heel.as_slice()?, trim.as_slice()?);
-        same_lengths(&[("z", z.len()), ("heel", heel.len()), ("trim", trim.len())])?;
-        let n = z.len();
-        let (mut vals, mut grads): (Vec<f64>, Vec<f64>) =
-            (Vec::with_capacity(3 * n), Vec::with_capacity(if gradient { 9 * n } else { 0 }));
-        for i in 0..n {
-            let t = &self.inner;
-            if gradient {
-                let (v, g) = t.evaluate_with_gradient(z[i], heel[i], trim[i]).map_err(|r| table_range(i, r))?;
-                vals.extend(v);
-                grads.extend(g.iter().flatten());
-            } else {
-                vals.extend(t.evaluate(z[i], heel[i], trim[i]).map_err(|r| table_range(i, r))?);
+        guard(|| {
+            let (z, heel, trim) = (z.as_slice()?, heel.as_slice()?, trim.as_slice()?);
+            same_lengths(&[("z", z.len()), ("heel", heel.len()), ("trim", trim.len())])?;
+            let n = z.len();
+            let (mut vals, mut grads): (Vec<f64>, Vec<f64>) =
+                (Vec::with_capacity(3 * n), Vec::with_capacity(if gradient { 9 * n } else { 0 }));
+            for i in 0..n {
+                let t = &self.inner;
+                if gradient {
+                    let (v, g) = t.evaluate_with_gradient(z[i], heel[i], trim[i]).map_err(|r| table_range(i, r))?;
+                    vals.extend(v);
+                    grads.extend(g.iter().flatten());
+                } else {
+                    vals.extend(t.evaluate(z[i], heel[i], trim[i]).map_err(|r| table_range(i, r))?);
+                }
             }
-        }
-        let values = numpy::ndarray::Array2::from_shape_vec((n, 3), vals).map_err(internal)?.into_pyarray(py);
-        if !gradient {
-            return Ok(values.into_any());
-        }
-        let grads = numpy::ndarray::Array3::from_shape_vec((n, 3, 3), grads).map_err(internal)?.into_pyarray(py);
-        Ok((values, grads).into_pyobject(py)?.into_any())
+            let values = numpy::ndarray::Array2::from_shape_vec((n, 3), vals).map_err(internal)?.into_pyarray(py);
+            if !gradient {
+                return Ok(values.into_any());
+            }
+            let grads = numpy::ndarray::Array3::from_shape_vec((n, 3, 3), grads).map_err(internal)?.into_pyarray(py);
+            Ok((values, grads).into_pyobject(py)?.into_any())
+        })
     }
 
     /// The heave of the reference point [m] at which the table carries `weight` [N], at
@@ -194,12 +210,14 @@ impl HydrostaticTable {
         heel: PyReadonlyArray1<f64>,
         trim: PyReadonlyArray1<f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (heel, trim) = (heel.as_slice()?, trim.as_slice()?);
-        same_lengths(&[("heel", heel.len()), ("trim", trim.len())])?;
-        let out: Vec<f64> = (0..heel.len())
-            .map(|i| self.inner.level_heave(weight, heel[i], trim[i]).map_err(CoreError))
-            .collect::<Result<_, _>>()?;
-        Ok(out.into_pyarray(py))
+        guard(|| {
+            let (heel, trim) = (heel.as_slice()?, trim.as_slice()?);
+            same_lengths(&[("heel", heel.len()), ("trim", trim.len())])?;
+            let out: Vec<f64> = (0..heel.len())
+                .map(|i| self.inner.level_heave(weight, heel[i], trim[i]).map_err(CoreError))
+                .collect::<Result<_, _>>()?;
+            Ok(out.into_pyarray(py))
+        })
     }
 
     /// The tabulated potential U [J] at each (z, heel, trim), (n,), or None without one;
@@ -213,28 +231,30 @@ impl HydrostaticTable {
         trim: PyReadonlyArray1<f64>,
         gradient: bool,
     ) -> PyResult<Option<Bound<'py, PyAny>>> {
-        let (z, heel, trim) = (z.as_slice()?, heel.as_slice()?, trim.as_slice()?);
-        same_lengths(&[("z", z.len()), ("heel", heel.len()), ("trim", trim.len())])?;
-        let n = z.len();
-        let (mut vals, mut grads) = (Vec::with_capacity(n), Vec::with_capacity(if gradient { 3 * n } else { 0 }));
-        for i in 0..n {
-            match self.inner.potential_with_gradient(z[i], heel[i], trim[i]) {
-                None => return Ok(None),
-                Some(r) => {
-                    let (v, g) = r.map_err(|r| table_range(i, r))?;
-                    vals.push(v[0]);
-                    if gradient {
-                        grads.extend(g[0]);
+        guard(|| {
+            let (z, heel, trim) = (z.as_slice()?, heel.as_slice()?, trim.as_slice()?);
+            same_lengths(&[("z", z.len()), ("heel", heel.len()), ("trim", trim.len())])?;
+            let n = z.len();
+            let (mut vals, mut grads) = (Vec::with_capacity(n), Vec::with_capacity(if gradient { 3 * n } else { 0 }));
+            for i in 0..n {
+                match self.inner.potential_with_gradient(z[i], heel[i], trim[i]) {
+                    None => return Ok(None),
+                    Some(r) => {
+                        let (v, g) = r.map_err(|r| table_range(i, r))?;
+                        vals.push(v[0]);
+                        if gradient {
+                            grads.extend(g[0]);
+                        }
                     }
                 }
             }
-        }
-        let values = vals.into_pyarray(py);
-        if !gradient {
-            return Ok(Some(values.into_any()));
-        }
-        let grads = numpy::ndarray::Array2::from_shape_vec((n, 3), grads).map_err(internal)?.into_pyarray(py);
-        Ok(Some((values, grads).into_pyobject(py)?.into_any()))
+            let values = vals.into_pyarray(py);
+            if !gradient {
+                return Ok(Some(values.into_any()));
+            }
+            let grads = numpy::ndarray::Array2::from_shape_vec((n, 3), grads).map_err(internal)?.into_pyarray(py);
+            Ok(Some((values, grads).into_pyobject(py)?.into_any()))
+        })
     }
 }
 
@@ -274,15 +294,17 @@ impl StateSpaceRadiation {
         added_mass_inf: PyReadonlyArray2<f64>,
         cog_to_reference: PyReadonlyArray1<f64>,
     ) -> PyResult<Self> {
-        let a = added_mass_inf.as_array();
-        if a.shape() != [6, 6] {
-            return Err(input_error(format!("added_mass_inf must be 6x6, got {:?}", a.shape())));
-        }
-        let a = nalgebra::Matrix6::from_fn(|i, j| a[[i, j]]);
-        let r = svec::<3>("cog_to_reference", cog_to_reference.as_slice()?)?;
-        let inner =
-            CoreRadiation::new(&influenced, &radiating, &poles, &residues, &weights, a, r).map_err(CoreError)?;
-        Ok(StateSpaceRadiation { inner: Arc::new(inner) })
+        guard(|| {
+            let a = added_mass_inf.as_array();
+            if a.shape() != [6, 6] {
+                return Err(input_error(format!("added_mass_inf must be 6x6, got {:?}", a.shape())));
+            }
+            let a = nalgebra::Matrix6::from_fn(|i, j| a[[i, j]]);
+            let r = svec::<3>("cog_to_reference", cog_to_reference.as_slice()?)?;
+            let inner =
+                CoreRadiation::new(&influenced, &radiating, &poles, &residues, &weights, a, r).map_err(CoreError)?;
+            Ok(StateSpaceRadiation { inner: Arc::new(inner) })
+        })
     }
 
     /// Number of real states: two per complex state (each element padded to a multiple
@@ -308,14 +330,16 @@ impl ConvolutionRadiation {
         added_mass_inf: PyReadonlyArray2<f64>,
         cog_to_reference: PyReadonlyArray1<f64>,
     ) -> PyResult<Self> {
-        let a = added_mass_inf.as_array();
-        if a.shape() != [6, 6] {
-            return Err(input_error(format!("added_mass_inf must be 6x6, got {:?}", a.shape())));
-        }
-        let a = nalgebra::Matrix6::from_fn(|i, j| a[[i, j]]);
-        let r = svec::<3>("cog_to_reference", cog_to_reference.as_slice()?)?;
-        Ok(ConvolutionRadiation {
-            inner: Arc::new(CoreConvolution::new(kernel.as_slice()?, dt, a, r).map_err(CoreError)?),
+        guard(|| {
+            let a = added_mass_inf.as_array();
+            if a.shape() != [6, 6] {
+                return Err(input_error(format!("added_mass_inf must be 6x6, got {:?}", a.shape())));
+            }
+            let a = nalgebra::Matrix6::from_fn(|i, j| a[[i, j]]);
+            let r = svec::<3>("cog_to_reference", cog_to_reference.as_slice()?)?;
+            Ok(ConvolutionRadiation {
+                inner: Arc::new(CoreConvolution::new(kernel.as_slice()?, dt, a, r).map_err(CoreError)?),
+            })
         })
     }
 }
@@ -330,7 +354,7 @@ struct RollDamping {
 impl RollDamping {
     #[new]
     fn new(linear: f64, quadratic: f64) -> PyResult<Self> {
-        Ok(RollDamping { inner: Arc::new(CoreRollDamping::new(linear, quadratic).map_err(CoreError)?) })
+        guard(|| Ok(RollDamping { inner: Arc::new(CoreRollDamping::new(linear, quadratic).map_err(CoreError)?) }))
     }
 }
 
@@ -410,20 +434,22 @@ impl System {
         gravity: f64,
         forces: Vec<Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let ship = RigidBody::new("ship", ship_mass, mat3("ship inertia", ship_inertia)?).map_err(CoreError)?;
-        let load = RigidBody::new("load", load_mass, mat3("load inertia", load_inertia)?).map_err(CoreError)?;
-        let forces = forces.iter().map(force_model).collect::<PyResult<Vec<_>>>()?;
-        let sys = CoreSystem::new(
-            ship,
-            load,
-            vec3_pair("crane_tips", crane_tips)?,
-            vec3_pair("eyes", eyes)?,
-            hook_length,
-            gravity,
-            forces,
-        )
-        .map_err(CoreError)?;
-        Ok(System { inner: Arc::new(sys) })
+        guard(|| {
+            let ship = RigidBody::new("ship", ship_mass, mat3("ship inertia", ship_inertia)?).map_err(CoreError)?;
+            let load = RigidBody::new("load", load_mass, mat3("load inertia", load_inertia)?).map_err(CoreError)?;
+            let forces = forces.iter().map(force_model).collect::<PyResult<Vec<_>>>()?;
+            let sys = CoreSystem::new(
+                ship,
+                load,
+                vec3_pair("crane_tips", crane_tips)?,
+                vec3_pair("eyes", eyes)?,
+                hook_length,
+                gravity,
+                forces,
+            )
+            .map_err(CoreError)?;
+            Ok(System { inner: Arc::new(sys) })
+        })
     }
 
     #[getter]
@@ -439,8 +465,10 @@ impl System {
         state: PyReadonlyArray1<f64>,
         time: f64,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let s = state_from(kind, state.as_slice()?, vec![], time)?;
-        Ok(stepper::initial_extra(&self.inner, time, &s.mech).into_pyarray(py))
+        guard(|| {
+            let s = state_from(kind, state.as_slice()?, vec![], time)?;
+            Ok(stepper::initial_extra(&self.inner, time, &s.mech).into_pyarray(py))
+        })
     }
 
     /// Offsets of each force model's states in the extra-state vector.
@@ -489,10 +517,12 @@ impl System {
         y: PyReadonlyArray1<f64>,
         ydot: PyReadonlyArray1<f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let y = svec::<11>("SeedState y", y.as_slice()?)?;
-        let yd = svec::<11>("SeedState ydot", ydot.as_slice()?)?;
-        let x: CoupledState = fenced(|| Ok(lol_core::coordinates::coupled_from_seed(&y, &yd)?))?;
-        Ok(x.as_slice().to_vec().into_pyarray(py))
+        guard(|| {
+            let y = svec::<11>("SeedState y", y.as_slice()?)?;
+            let yd = svec::<11>("SeedState ydot", ydot.as_slice()?)?;
+            let x: CoupledState = fenced(|| Ok(lol_core::coordinates::coupled_from_seed(&y, &yd)?))?;
+            Ok(x.as_slice().to_vec().into_pyarray(py))
+        })
     }
 
     /// One run: returns (records, record at the failure or None, final state).
@@ -653,32 +683,37 @@ fn outcomes_to<'py>(py: Python<'py>, out: &[Outcome]) -> PyResult<Bound<'py, PyD
 /// `name` prefixes the inputs in the message ("ship" gives "ship mass ..."; "" none).
 #[pyfunction]
 fn check_rigid_body(name: &str, mass: f64, inertia: PyReadonlyArray2<f64>) -> PyResult<()> {
-    let inertia = mat3(if name.is_empty() { "inertia" } else { name }, inertia)?;
-    RigidBody::new(name, mass, inertia).map_err(CoreError)?;
-    Ok(())
+    guard(|| {
+        let inertia = mat3(if name.is_empty() { "inertia" } else { name }, inertia)?;
+        RigidBody::new(name, mass, inertia).map_err(CoreError)?;
+        Ok(())
+    })
 }
 
 /// Tait-Bryan angles (roll, pitch, yaw) [rad] of unit quaternions [w, x, y, z]:
 /// (n, 4) in, (n, 3) out (lol_core::rotations, DIN ISO 8855).
 #[pyfunction]
 fn tait_bryan_angles<'py>(py: Python<'py>, quaternions: PyReadonlyArray2<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let q = quaternions.as_array();
-    if q.ncols() != 4 {
-        return Err(input_error(format!("quaternions must have shape (n, 4), got {:?}", q.shape())));
-    }
-    let mut out = Array2::<f64>::zeros((q.nrows(), 3));
-    for (i, row) in q.rows().into_iter().enumerate() {
-        let quat = [row[0], row[1], row[2], row[3]];
-        let norm = quat.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if !(norm.is_finite() && norm > 0.0) {
-            return Err(input_error(format!("quaternion {i} has length {norm}: it is no attitude")));
+    guard(|| {
+        let q = quaternions.as_array();
+        if q.ncols() != 4 {
+            return Err(input_error(format!("quaternions must have shape (n, 4), got {:?}", q.shape())));
         }
-        let a = lol_core::rotations::tait_bryan_angles(&lol_core::rotations::quat_to_matrix(&quat));
-        for c in 0..3 {
-            out[[i, c]] = a[c];
+        let mut out = Array2::<f64>::zeros((q.nrows(), 3));
+        for (i, row) in q.rows().into_iter().enumerate() {
+            let big = row.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            if !(big.is_finite() && big > 0.0) {
+                return Err(input_error(format!("quaternion {i} has largest component {big}: it is no attitude")));
+            }
+            // scaled first, so that a tiny or huge quaternion does not under- or overflow
+            let quat = [row[0] / big, row[1] / big, row[2] / big, row[3] / big];
+            let a = lol_core::rotations::tait_bryan_angles(&lol_core::rotations::quat_to_matrix(&quat));
+            for c in 0..3 {
+                out[[i, c]] = a[c];
+            }
         }
-    }
-    Ok(PyArray2::from_owned_array(py, out))
+        Ok(PyArray2::from_owned_array(py, out))
+    })
 }
 
 /// The output channels of a record: [(name, width)], in record order.

@@ -70,7 +70,7 @@ def _dataset(records: np.ndarray, lift: TandemLift, lead_dims: tuple[str, ...] =
     for name, (dim, units, description) in _DIMS.items():
         data[name] = xr.Variable(dims + (dim,), ch[name], {"units": units, "description": description})
     data["rope_tension"] = xr.Variable(dims, ch["rope_tension"][..., 0], {
-        "units": "N", "description": "tension in the remaining rope from the load's Newton equation; "
+        "units": "N", "description": "tension in the remaining rope, an unknown of the coupled solve; "
                                      "0 after the second failure; negative means the rigid rod pushes (model invalid)"})
     data["phase"] = xr.Variable(dims, ch["phase"][..., 0].astype(np.int32), {
         "units": "1", "flag_values": np.array([0, 1], dtype=np.int32),
@@ -124,7 +124,7 @@ def _check_run(lift, delay, duration, dt, output_every):
         every = -1
     if every != output_every:
         raise InputError(f"output_every must be a whole number, got {output_every!r}")
-    return delay, duration, dt, max(every, 0)
+    return delay, duration, dt, min(max(every, 0), 2**63)  # lol-core refuses 0 by its rule
 
 
 def _finish(ds: xr.Dataset, lift, delay, dt, at_failure) -> xr.Dataset:

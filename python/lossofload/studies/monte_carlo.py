@@ -22,7 +22,7 @@ def _sample_configurations(lift, delays, drawn, duration, dt, *, capsize_angle: 
     tips = np.stack([configuration_tips(lift, float(y)) for y in drawn["yaw"]]) if "yaw" in drawn \
         else np.broadcast_to(lift.crane_tips, (n, 2, 3))
     side = 1.0 if np.mean(lift.crane_tips[:, 1]) >= 0 else -1.0
-    stop = (float(stop_fraction), int(stop_peaks)) if early_stop else None
+    stop = (float(stop_fraction), min(max(int(stop_peaks), 0), 2**63)) if early_stop else None  # the core checks it
     out = lift._system.sample_configurations(np.ascontiguousarray(tips, dtype=float), lengths,
                                              np.ascontiguousarray(delays, dtype=float), float(duration), float(dt),
                                              side, float(capsize_angle), stop)

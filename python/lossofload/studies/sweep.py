@@ -160,7 +160,7 @@ def sweep_delay(lift: TandemLift, delays: Sequence[float] | np.ndarray, duration
     if start.phase is not Phase.COUPLED:
         raise InputError("initial must be a coupled state (before the second failure)")
     side = 1.0 if np.mean(lift.crane_tips[:, 1]) >= 0 else -1.0
-    stop = (float(stop_fraction), int(stop_peaks)) if early_stop else None
+    stop = (float(stop_fraction), min(max(int(stop_peaks), 0), 2**63)) if early_stop else None  # the core checks it
     duration, dt = float(duration), float(dt)
     if executor is None and results_file is None and not progress and chunk_size is None:
         cols = _sweep_chunk(lift, start, delay_values, duration, dt, side, capsize_angle, stop)

@@ -143,9 +143,10 @@ impl ShipForce for ConvolutionRadiation {
     }
 
     fn after_step(&self, kin: &ShipKinematics, states: &mut [f64]) {
-        // Only sampling times enter the history (a step split at the failure ends between them).
-        let next = states[CONV_T_LAST] + self.dt;
-        if (kin.time - next).abs() > 1e-9 * self.dt {
+        // Only sampling times enter the history (a step split at the failure ends between
+        // them): the grid time one dt after the last sample. The sample keeps the grid's own
+        // time (t0 + k dt), never a sum of dt's, which drifts off the grid.
+        if (kin.time - states[CONV_T_LAST] - self.dt).abs() > 1e-6 * self.dt {
             return;
         }
         let w = kin.angular_velocity;
@@ -155,6 +156,6 @@ impl ShipForce for ConvolutionRadiation {
         states[CONV_HEAD] = head as f64;
         let slot = CONV_RING + 6 * head;
         states[slot..slot + 6].copy_from_slice(&[vr.x, vr.y, vr.z, w.x, w.y, w.z]);
-        states[CONV_T_LAST] = next;
+        states[CONV_T_LAST] = kin.time;
     }
 }

@@ -95,7 +95,10 @@ impl HydrostaticTable {
         if !z0.is_finite() || !trim0.is_finite() || cog_to_reference.iter().any(|v| !v.is_finite()) {
             return Err(Error::invalid("hydrostatic table", "has a non-finite origin or reference point"));
         }
-        let n = nz * nheel * ntrim;
+        let n = nz.checked_mul(nheel).and_then(|v| v.checked_mul(ntrim)).filter(|v| v.checked_mul(24).is_some());
+        let Some(n) = n else {
+            return Err(Error::invalid("hydrostatic table", format!("grid {nz} x {nheel} x {ntrim} is too large")));
+        };
         if hermite.len() != 8 * n * 3 {
             return Err(Error::invalid(
                 "hydrostatic table",
@@ -157,16 +160,15 @@ impl HydrostaticTable {
         }
         let (lo, hi) = self.heave_range();
         let range = |reason: String| Error::TableRange { time: None, reason };
-        let f = |z: f64| self.evaluate(z, heel, trim).map(|w| w[0] - weight).map_err(range);
-        let (f_lo, f_hi) = (f(lo)?, f(hi)?);
-        if f_lo < 0.0 || f_hi > 0.0 {
+        let buoyancy = |z: f64| self.evaluate(z, heel, trim).map(|w| w[0]).map_err(range);
+        let (b_lo, b_hi) = (buoyancy(lo)?, buoyancy(hi)?);
+        if b_lo < weight || b_hi > weight {
             return Err(range(format!(
                 "a weight of {weight:.6e} N does not float within the table's heave range [{lo}, {hi}] m at heel \
-                 {heel:.6} rad, trim {trim:.6} rad (buoyancy {:.6e} N deepest, {:.6e} N highest)",
-                f_lo + weight,
-                f_hi + weight
+                 {heel:.6} rad, trim {trim:.6} rad (buoyancy {b_lo:.6e} N deepest, {b_hi:.6e} N highest)"
             )));
         }
+        let f = |z: f64| buoyancy(z).map(|b| b - weight);
         crate::statics::bisect_decreasing(f, lo, hi, "the table's level heave (bisection)")
     }
 
