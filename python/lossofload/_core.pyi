@@ -8,7 +8,8 @@ import numpy.typing as npt
 from typing_extensions import Self, final
 
 __all__ = ["ConvolutionRadiation", "HydrostaticTable", "LinearHydrostatics", "RollDamping", "StateSpaceRadiation",
-           "System", "__version__", "channels", "check_rigid_body", "tait_bryan_angles"]
+           "System", "__version__", "channels", "check_rigid_body", "hanging_load",
+           "tait_bryan_angles"]
 
 __version__: str
 
@@ -95,4 +96,6 @@ class System:
 
 def channels() -> list[tuple[str, int]]: ...
 def check_rigid_body(name: str, mass: float, inertia: npt.NDArray[np.float64]) -> None: ...
+def hanging_load(crane_tips: npt.NDArray[np.float64], eyes: npt.NDArray[np.float64], hook_length: float
+                 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
 def tait_bryan_angles(quaternions: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...

@@ -62,11 +62,27 @@ fn any_perpendicular(a: &Vector3<f64>) -> Vector3<f64> {
 
 /// The load on both vertical ropes below the tips of a ship in pose (position, R_ES).
 pub fn hang_on_both(sys: &System, ship_pos: &Vector3<f64>, r_es: &Matrix3<f64>) -> Result<HangingLoad> {
-    let l = sys.hook_length;
-    let tip = |i: usize| ship_pos + r_es * sys.crane_tips[i];
+    let w = sys.load.mass * sys.gravity;
+    hang_load(&sys.crane_tips, &sys.eyes, sys.hook_length, w, ship_pos, r_es)
+}
+
+/// The load of weight `weight` [N] hanging at rest on both vertical ropes of length
+/// `hook_length` from `crane_tips` (ship axes from the ship COG) by its `eyes` (load
+/// axes from the load COG), the ship at `ship_pos` with attitude `r_es`: the geometry of
+/// [`hang_on_both`] without a system (the loading condition and configuration maps use it).
+pub fn hang_load(
+    crane_tips: &[Vector3<f64>; 2],
+    eyes: &[Vector3<f64>; 2],
+    hook_length: f64,
+    weight: f64,
+    ship_pos: &Vector3<f64>,
+    r_es: &Matrix3<f64>,
+) -> Result<HangingLoad> {
+    let l = hook_length;
+    let tip = |i: usize| ship_pos + r_es * crane_tips[i];
     let hook = |i: usize| tip(i) - Vector3::new(0.0, 0.0, l);
     let a_e = (hook(1) - hook(0)).normalize();
-    let e = &sys.eyes;
+    let e = eyes;
     let a_l = (e[1] - e[0]).normalize();
     let down = Vector3::new(0.0, 0.0, -1.0);
     let c_e = down - a_e * a_e.dot(&down);
@@ -92,8 +108,7 @@ pub fn hang_on_both(sys: &System, ship_pos: &Vector3<f64>, r_es: &Matrix3<f64>) 
             format!("place the load COG outside the two ropes in plan (share {s:.4}): one rope would push"),
         ));
     }
-    let w = sys.load.mass * sys.gravity;
-    Ok(HangingLoad { r_el, position, tensions: [(1.0 - s) * w, s * w] })
+    Ok(HangingLoad { r_el, position, tensions: [(1.0 - s) * weight, s * weight] })
 }
 
 /// The load on the remaining rope only, COG plumb below the remaining eye. Its

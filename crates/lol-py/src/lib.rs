@@ -690,6 +690,28 @@ fn check_rigid_body(name: &str, mass: f64, inertia: PyReadonlyArray2<f64>) -> Py
     })
 }
 
+/// The load hanging at rest on both vertical ropes below an upright ship at the origin
+/// (lol_core::statics::hang_load): (load COG (3,) in ship axes from the ship COG,
+/// R_EL (3, 3), the two ropes' shares of the weight (2,)).
+#[pyfunction]
+fn hanging_load<'py>(
+    py: Python<'py>,
+    crane_tips: PyReadonlyArray2<f64>,
+    eyes: PyReadonlyArray2<f64>,
+    hook_length: f64,
+) -> PyResult<PyHanging<'py>> {
+    guard(|| {
+        let (tips, eyes) = (vec3_pair("crane_tips", crane_tips)?, vec3_pair("eyes", eyes)?);
+        let h = statics::hang_load(&tips, &eyes, hook_length, 1.0, &Vector3::zeros(), &Matrix3::identity())
+            .map_err(CoreError)?;
+        let r = Array2::from_shape_fn((3, 3), |(i, j)| h.r_el[(i, j)]);
+        Ok((h.position.as_slice().to_vec().into_pyarray(py), r.into_pyarray(py), h.tensions.to_vec().into_pyarray(py)))
+    })
+}
+
+/// Load COG, R_EL, shares.
+type PyHanging<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>);
+
 /// Tait-Bryan angles (roll, pitch, yaw) [rad] of unit quaternions [w, x, y, z]:
 /// (n, 4) in, (n, 3) out (lol_core::rotations, DIN ISO 8855).
 #[pyfunction]
@@ -734,5 +756,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(channels, m)?)?;
     m.add_function(wrap_pyfunction!(tait_bryan_angles, m)?)?;
     m.add_function(wrap_pyfunction!(check_rigid_body, m)?)?;
+    m.add_function(wrap_pyfunction!(hanging_load, m)?)?;
     Ok(())
 }

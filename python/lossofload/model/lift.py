@@ -26,13 +26,12 @@ if TYPE_CHECKING:  # imported where used at run time (import cycles)
 
 def load_cog_plan(crane_tips, eyes) -> np.ndarray:
     """Plan position (x, y) of the load COG, in the crane tips' frame, when the load hangs
-    level on both vertical ropes (tips at one height, eyes at one height): the eye line
-    lies along the tip line, so the load's yaw turns the eye offsets onto it."""
-    tips, eyes = np.asarray(crane_tips, float), np.asarray(eyes, float)
-    dt, de = tips[1, :2] - tips[0, :2], eyes[1, :2] - eyes[0, :2]
-    psi = np.arctan2(dt[1], dt[0]) - np.arctan2(de[1], de[0])
-    c, s = np.cos(psi), np.sin(psi)
-    return tips[0, :2] - np.array([[c, -s], [s, c]]) @ eyes[0, :2]
+    on both vertical ropes below the upright ship (lol-core's hang geometry,
+    statics::hang_load)."""
+    tips = finite_array("crane_tips", crane_tips, (2, 3))
+    eye = finite_array("eyes", eyes, (2, 3))
+    position, _r_el, _shares = _core.hanging_load(tips, eye, 1.0)
+    return np.asarray(position[:2], float)
 
 
 def _hydrostatics_model(hydrostatics, ship: RigidBody, gravity: float):
