@@ -64,6 +64,49 @@ const fn same(a: &str, b: &str) -> bool {
     true
 }
 
+/// The record channels that make up a state vector of each phase, in the state's order
+/// (`dynamics::coupled`, `dynamics::free`): a record row gives back the exact state.
+pub const COUPLED_STATE_CHANNELS: [&str; 8] = [
+    "ship_position",
+    "ship_quaternion",
+    "rope_angles",
+    "load_quaternion",
+    "ship_velocity",
+    "ship_angular_velocity",
+    "rope_angle_rates",
+    "load_angular_velocity",
+];
+pub const FREE_STATE_CHANNELS: [&str; 8] = [
+    "ship_position",
+    "ship_quaternion",
+    "load_position",
+    "load_quaternion",
+    "ship_velocity",
+    "ship_angular_velocity",
+    "load_velocity",
+    "load_angular_velocity",
+];
+
+const fn width_of(names: &[&str]) -> usize {
+    let mut n = 0;
+    let mut i = 0;
+    while i < names.len() {
+        let mut j = 0;
+        while j < CHANNELS.len() {
+            if same(CHANNELS[j].0, names[i]) {
+                n += CHANNELS[j].1;
+            }
+            j += 1;
+        }
+        i += 1;
+    }
+    n
+}
+
+// the channel lists and the state layouts agree, checked at compile time
+const _: () = assert!(width_of(&COUPLED_STATE_CHANNELS) == crate::dynamics::N_COUPLED);
+const _: () = assert!(width_of(&FREE_STATE_CHANNELS) == crate::dynamics::N_FREE);
+
 /// Offset of a channel in a record.
 pub const fn channel_offset(name: &str) -> usize {
     let mut n = 0;

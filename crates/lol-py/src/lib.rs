@@ -738,6 +738,16 @@ fn tait_bryan_angles<'py>(py: Python<'py>, quaternions: PyReadonlyArray2<f64>) -
     })
 }
 
+/// The record channels that make up a state of `phase` ("coupled", "free"), in order.
+#[pyfunction]
+fn state_channels(phase: &str) -> PyResult<Vec<&'static str>> {
+    match phase {
+        "coupled" => Ok(records::COUPLED_STATE_CHANNELS.to_vec()),
+        "free" => Ok(records::FREE_STATE_CHANNELS.to_vec()),
+        _ => Err(input_error(format!("phase must be 'coupled' or 'free', got {phase:?}"))),
+    }
+}
+
 /// The output channels of a record: [(name, width)], in record order.
 #[pyfunction]
 fn channels() -> Vec<(&'static str, usize)> {
@@ -757,5 +767,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(tait_bryan_angles, m)?)?;
     m.add_function(wrap_pyfunction!(check_rigid_body, m)?)?;
     m.add_function(wrap_pyfunction!(hanging_load, m)?)?;
+    m.add_function(wrap_pyfunction!(state_channels, m)?)?;
     Ok(())
 }

@@ -8,6 +8,7 @@ from enum import Enum
 
 import numpy as np
 
+from .. import _core
 from .._validate import finite_array, finite_scalar
 from ..errors import InputError
 
@@ -29,6 +30,13 @@ class Support(str, Enum):
     #: the ship without the load (after the loss): for its GM, not a start state
     SHIP_ALONE = "ship_alone"
 
+
+def _state_size(phase: str) -> int:
+    widths = dict(_core.channels())
+    return sum(widths[name] for name in _core.state_channels(phase))
+
+
+_STATE_SIZE = {Phase.COUPLED: _state_size("coupled"), Phase.FREE: _state_size("free")}
 
 #: The dissertation's 11 generalized coordinates of the coupled phase (eqs. 2.2-2.16).
 COORDINATES = ("x", "y", "z", "roll", "pitch", "yaw", "alpha", "beta", "gamma", "delta", "eps")
@@ -69,19 +77,14 @@ class State:
     time: float = 0.0
     extra: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
-    _COUPLED = ("ship_position", "ship_quaternion", "rope_angles", "load_quaternion", "ship_velocity",
-                "ship_angular_velocity", "rope_angle_rates", "load_angular_velocity")
-    _FREE = ("ship_position", "ship_quaternion", "load_position", "load_quaternion", "ship_velocity",
-             "ship_angular_velocity", "load_velocity", "load_angular_velocity")
-
     def __post_init__(self) -> None:
         try:
             object.__setattr__(self, "phase", Phase(self.phase))
         except ValueError:
             raise InputError(f"State phase must be Phase.COUPLED or Phase.FREE ('coupled' or 'free'), "
                              f"got {self.phase!r}") from None
-        n = 24 if self.phase is Phase.COUPLED else 26
-        object.__setattr__(self, "vector", finite_array("State vector", self.vector, (n,)))
+        # the shape is lol-core's (it checks the state again, with the quaternions' norm)
+        object.__setattr__(self, "vector", finite_array("State vector", self.vector, (_STATE_SIZE[self.phase],)))
         extra = np.asarray(self.extra, dtype=float).ravel()
         object.__setattr__(self, "extra", finite_array("State extra", extra, extra.shape))
         object.__setattr__(self, "time", finite_scalar("State time", self.time))
@@ -96,7 +99,7 @@ class State:
             if abs(float(row.time) - time) > 1e-9 * max(1.0, abs(time)):
                 raise InputError(f"time {time} s is not an output time of this result")
         phase = Phase.COUPLED if int(row.phase) == 0 else Phase.FREE
-        names = cls._COUPLED if phase is Phase.COUPLED else cls._FREE
+        names = _core.state_channels(phase.value)
         vector = np.concatenate([np.atleast_1d(row[n].values) for n in names])
         extra = row["force_model_states"].values if "force_model_states" in row else np.zeros(0)
         return cls(phase, vector, float(row.time), extra)

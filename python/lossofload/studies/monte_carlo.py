@@ -10,7 +10,7 @@ from ..errors import InputError
 from ..model.lift import TandemLift
 from ..results import describe
 from .configurations import configuration_tips
-from .sweep import outcome_columns, outcome_variables, sweep_delay
+from .sweep import outcome_columns, outcome_variables, roll_sign, sweep_delay
 
 
 def _sample_configurations(lift, delays, drawn, duration, dt, *, capsize_angle: float = np.pi / 2,
@@ -21,7 +21,7 @@ def _sample_configurations(lift, delays, drawn, duration, dt, *, capsize_angle: 
     lengths = np.asarray(drawn.get("hook_length", np.full(n, lift.hook_length)), float)
     tips = np.stack([configuration_tips(lift, float(y)) for y in drawn["yaw"]]) if "yaw" in drawn \
         else np.broadcast_to(lift.crane_tips, (n, 2, 3))
-    side = 1.0 if np.mean(lift.crane_tips[:, 1]) >= 0 else -1.0
+    side = roll_sign(lift)
     stop = (float(stop_fraction), min(max(int(stop_peaks), 0), 2**63)) if early_stop else None  # the core checks it
     out = lift._system.sample_configurations(np.ascontiguousarray(tips, dtype=float), lengths,
                                              np.ascontiguousarray(delays, dtype=float), float(duration), float(dt),

@@ -50,6 +50,12 @@ def outcome_variables(cols: np.ndarray, dim: str, capsize_angle: float) -> dict:
     }
 
 
+def roll_sign(lift: TandemLift) -> float:
+    """+1 when heeling to starboard is away from the load (cranes to port, mean tip y >= 0),
+    else -1: the sign of roll that ``roll_max`` measures (docs/conventions.md)."""
+    return 1.0 if np.mean(lift.crane_tips[:, 1]) >= 0 else -1.0
+
+
 def _sweep_chunk(lift: TandemLift, start: State, delays: np.ndarray, duration: float, dt: float, side: float,
                  capsize_angle: float, stop) -> np.ndarray:
     """Outcome columns of one chunk of delays: one branched lol-core sweep. A top-level
@@ -159,7 +165,7 @@ def sweep_delay(lift: TandemLift, delays: Sequence[float] | np.ndarray, duration
     start = lift.static_state() if initial is None else initial
     if start.phase is not Phase.COUPLED:
         raise InputError("initial must be a coupled state (before the second failure)")
-    side = 1.0 if np.mean(lift.crane_tips[:, 1]) >= 0 else -1.0
+    side = roll_sign(lift)
     stop = (float(stop_fraction), min(max(int(stop_peaks), 0), 2**63)) if early_stop else None  # the core checks it
     duration, dt = float(duration), float(dt)
     if executor is None and results_file is None and not progress and chunk_size is None:
