@@ -738,6 +738,25 @@ fn tait_bryan_angles<'py>(py: Python<'py>, quaternions: PyReadonlyArray2<f64>) -
     })
 }
 
+/// The hull attitude `R = Ry(trim) Rx(heel)` (DIN ISO 8855, yaw zero) at each (heel,
+/// trim) [rad]: (n,) and (n,) in, (n, 3, 3) out (lol_core::rotations, as the table's
+/// placement uses it).
+#[pyfunction]
+fn rotation_heel_trim<'py>(
+    py: Python<'py>,
+    heel: PyReadonlyArray1<f64>,
+    trim: PyReadonlyArray1<f64>,
+) -> PyResult<Bound<'py, numpy::PyArray3<f64>>> {
+    guard(|| {
+        let (heel, trim) = (heel.as_slice()?, trim.as_slice()?);
+        same_lengths(&[("heel", heel.len()), ("trim", trim.len())])?;
+        let out = numpy::ndarray::Array3::from_shape_fn((heel.len(), 3, 3), |(k, i, j)| {
+            (lol_core::rotations::rot_y(trim[k]) * lol_core::rotations::rot_x(heel[k]))[(i, j)]
+        });
+        Ok(out.into_pyarray(py))
+    })
+}
+
 /// The record channels that make up a state of `phase` ("coupled", "free"), in order.
 #[pyfunction]
 fn state_channels(phase: &str) -> PyResult<Vec<&'static str>> {
@@ -768,5 +787,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check_rigid_body, m)?)?;
     m.add_function(wrap_pyfunction!(hanging_load, m)?)?;
     m.add_function(wrap_pyfunction!(state_channels, m)?)?;
+    m.add_function(wrap_pyfunction!(rotation_heel_trim, m)?)?;
     Ok(())
 }

@@ -36,6 +36,7 @@ from .hull import Hull
 __all__ = ["HydrostaticState", "hydrostatics", "hydrostatics_pose", "rotation_heel_trim",
            "RHO_SEAWATER", "GRAVITY"]
 
+from .. import _core
 from ..constants import GRAVITY, RHO_SEAWATER  # noqa: E402  (one home: constants.py)
 from ..errors import InputError
 
@@ -68,13 +69,11 @@ _FIELDS = ("volume", "vx", "vy", "vz", "waterplane_area", "wx", "wy", "wxx", "wy
 
 
 def rotation_heel_trim(heel, trim):
-    """R = Ry(trim) Rx(heel) (DIN ISO 8855 with yaw = 0), shape (..., 3, 3)."""
+    """R = Ry(trim) Rx(heel) (DIN ISO 8855 with yaw = 0), shape (..., 3, 3): lol-core's
+    rotations (the table's placement uses the same)."""
     heel, trim = np.broadcast_arrays(np.asarray(heel, float), np.asarray(trim, float))
-    cf, sf, ct, st = np.cos(heel), np.sin(heel), np.cos(trim), np.sin(trim)
-    z, o = np.zeros_like(cf), np.ones_like(cf)
-    rx = np.stack([np.stack([o, z, z], -1), np.stack([z, cf, -sf], -1), np.stack([z, sf, cf], -1)], -2)
-    ry = np.stack([np.stack([ct, z, st], -1), np.stack([z, o, z], -1), np.stack([-st, z, ct], -1)], -2)
-    return ry @ rx
+    r = _core.rotation_heel_trim(np.ascontiguousarray(heel.ravel()), np.ascontiguousarray(trim.ravel()))
+    return r.reshape(heel.shape + (3, 3))
 
 
 def _tri_terms(a, b, c) -> np.ndarray:
