@@ -1,6 +1,6 @@
 """Type stubs of the lol-core binding (crates/lol-py). Internal: use the package API."""
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Literal, overload
 
 import numpy as np
@@ -9,7 +9,7 @@ from typing_extensions import Self, final
 
 __all__ = ["ConvolutionRadiation", "HydrostaticTable", "LinearHydrostatics", "RollDamping", "StateSpaceRadiation",
            "System", "__version__", "channels", "check_rigid_body", "hanging_load",
-           "rotation_heel_trim", "state_channels", "tait_bryan_angles"]
+           "newton", "rotation_heel_trim", "state_channels", "tait_bryan_angles"]
 
 __version__: str
 
@@ -98,6 +98,10 @@ def channels() -> list[tuple[str, int]]: ...
 def check_rigid_body(name: str, mass: float, inertia: npt.NDArray[np.float64]) -> None: ...
 def hanging_load(crane_tips: npt.NDArray[np.float64], eyes: npt.NDArray[np.float64], hook_length: float
                  ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+def newton(residual: Callable[[npt.NDArray[np.float64]], tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]],
+           x0: npt.NDArray[np.float64], free: list[int], tol: float, max_iter: int,
+           max_step: tuple[float, float, float], halvings: int = 7, accept_worse: bool = True
+           ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.uint64]]: ...
 def rotation_heel_trim(heel: npt.NDArray[np.float64], trim: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
 def state_channels(phase: str) -> list[str]: ...
 def tait_bryan_angles(quaternions: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...

@@ -17,6 +17,7 @@ pub mod dynamics;
 pub mod error;
 pub mod forces;
 pub mod model;
+pub mod newton;
 pub mod records;
 pub mod rotations;
 pub mod statics;

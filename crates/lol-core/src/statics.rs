@@ -9,6 +9,7 @@ use crate::dynamics::{coupled, ship_wrench, CoupledState};
 use crate::error::{Error, Result};
 use crate::forces::ShipKinematics;
 use crate::model::{System, FIRST_ROPE, REMAINING_ROPE};
+use crate::newton;
 use crate::rotations::{matrix_to_quat, tait_bryan_matrix};
 use nalgebra::{Matrix3, Vector3};
 
@@ -191,69 +192,58 @@ struct Newton<'a> {
 
 impl Newton<'_> {
     fn norm(&self, r: &Vector3<f64>, free: &[usize]) -> f64 {
-        free.iter().map(|&i| (r[i] / self.scale[i]).powi(2)).sum::<f64>().sqrt()
+        free.iter().map(|&i| (r[i] / self.scale[i]).abs()).fold(0.0, f64::max)
     }
 
-    /// Damped Newton on the `free` unknowns of (heave, roll, pitch), the others held,
-    /// with a finite-difference Jacobian and backtracking on the scaled residual.
-    /// Returns the pose, its residual and whether it converged.
-    fn solve(&self, mut p: Vector3<f64>, free: &[usize]) -> Result<(Vector3<f64>, Vector3<f64>, bool)> {
-        let (mut r, _) = residual(self.sys, &p, self.support)?;
-        for _ in 0..NEWTON_ITERATIONS {
-            if self.norm(&r, free) < 1e-13 {
-                return Ok((p, r, true));
-            }
-            let n = free.len();
-            let mut jac = nalgebra::DMatrix::<f64>::zeros(n, n);
-            for (c, &j) in free.iter().enumerate() {
-                let mut dp = Vector3::zeros();
-                dp[j] = self.steps[j];
-                // A probe outside a force model's range ends this Newton run unconverged
-                // (the caller then continues in heel), instead of failing the solve.
-                let (Ok((rp, _)), Ok((rm, _))) =
-                    (residual(self.sys, &(p + dp), self.support), residual(self.sys, &(p - dp), self.support))
-                else {
-                    return Ok((p, r, false));
+    /// Damped Newton ([`crate::newton`], the package's one) on the `free` unknowns of
+    /// (heave, roll, pitch), the others held, with a finite-difference Jacobian and
+    /// backtracking on the scaled residual. Returns the pose, its (unscaled) residual
+    /// and whether it converged. A pose outside a force model's range counts as a worse
+    /// residual; a Jacobian probe outside it ends the run unconverged (the caller then
+    /// continues in heel).
+    fn solve(&self, p: Vector3<f64>, free: &[usize]) -> Result<(Vector3<f64>, Vector3<f64>, bool)> {
+        let scaled = |x: &Vector3<f64>| -> Option<Vector3<f64>> {
+            residual(self.sys, x, self.support).ok().map(|(r, _)| r.component_div(&self.scale))
+        };
+        let mut eval = |poses: &[newton::Triple]| -> Result<newton::Evaluated> {
+            let mut rs = Vec::with_capacity(poses.len());
+            let mut js = Vec::with_capacity(poses.len());
+            for q in poses {
+                let x = Vector3::from(*q);
+                let Some(r) = scaled(&x) else {
+                    rs.push([f64::INFINITY; 3]);
+                    js.push([[f64::NAN; 3]; 3]);
+                    continue;
                 };
-                for (row, &i) in free.iter().enumerate() {
-                    jac[(row, c)] = (rp[i] - rm[i]) / (2.0 * self.steps[j]);
-                }
-            }
-            let rhs = nalgebra::DVector::from_iterator(n, free.iter().map(|&i| -r[i]));
-            let Some(d) = jac.lu().solve(&rhs) else {
-                return Ok((p, r, false));
-            };
-            let mut step = Vector3::zeros();
-            for (c, &j) in free.iter().enumerate() {
-                step[j] = d[c];
-            }
-            let ang = step.y.abs().max(step.z.abs());
-            if ang > 0.2 {
-                step *= 0.2 / ang;
-            }
-            let mut lambda = 1.0;
-            let mut accepted = false;
-            for _ in 0..40 {
-                let trial = p + step * lambda;
-                // A pose outside a force model's range counts as a worse residual.
-                if let Ok((rt, _)) = residual(self.sys, &trial, self.support) {
-                    if self.norm(&rt, free) < self.norm(&r, free) {
-                        p = trial;
-                        r = rt;
-                        accepted = true;
-                        break;
+                let mut jac = [[f64::NAN; 3]; 3];
+                for &c in free {
+                    let mut dp = Vector3::zeros();
+                    dp[c] = self.steps[c];
+                    if let (Some(rp), Some(rm)) = (scaled(&(x + dp)), scaled(&(x - dp))) {
+                        for i in 0..3 {
+                            jac[i][c] = (rp[i] - rm[i]) / (2.0 * self.steps[c]);
+                        }
                     }
                 }
-                lambda *= 0.5;
+                rs.push([r.x, r.y, r.z]);
+                js.push(jac);
             }
-            if !accepted {
-                // No descent left: converged to round-off, or stuck in a local minimum.
-                let ok = self.norm(&r, free) < 1e-9;
-                return Ok((p, r, ok));
-            }
-        }
-        let ok = self.norm(&r, free) < 1e-9;
-        Ok((p, r, ok))
+            Ok((rs, js))
+        };
+        let settings = newton::Settings {
+            tol: 1e-13,
+            max_iter: NEWTON_ITERATIONS,
+            max_step: [f64::INFINITY, 0.2, 0.2],
+            halvings: 39,
+            accept_worse: false,
+            stall_tol: 1e-9,
+        };
+        // the start itself must be evaluable
+        residual(self.sys, &p, self.support)?;
+        let sol = newton::solve(&mut eval, &[[p.x, p.y, p.z]], free, &settings)?;
+        let x = Vector3::from(sol.x[0]);
+        let r = Vector3::from(sol.residual[0]).component_mul(&self.scale);
+        Ok((x, r, sol.converged[0]))
     }
 }
 

@@ -757,6 +757,78 @@ fn rotation_heel_trim<'py>(
     })
 }
 
+/// The package's one damped Newton (lol_core::newton) on poses (heave, heel, trim):
+/// `residual(poses (m, 3)) -> (residuals (m, 3), jacobians (m, 3, 3))` (scaled by the
+/// caller), starts `x0` (n, 3), the `free` unknowns. Returns (x (n, 3), residual (n, 3),
+/// iterations (n,)). An exception in `residual` propagates.
+#[pyfunction]
+#[pyo3(signature = (residual, x0, free, tol, max_iter, max_step, halvings=7, accept_worse=true))]
+#[allow(clippy::too_many_arguments)]
+fn newton<'py>(
+    py: Python<'py>,
+    residual: Bound<'py, PyAny>,
+    x0: PyReadonlyArray2<f64>,
+    free: Vec<usize>,
+    tol: f64,
+    max_iter: usize,
+    max_step: (f64, f64, f64),
+    halvings: usize,
+    accept_worse: bool,
+) -> PyResult<PyNewton<'py>> {
+    guard(|| {
+        let x0 = x0.as_array();
+        if x0.ncols() != 3 {
+            return Err(input_error(format!("x0 must have shape (n, 3), got {:?}", x0.shape())));
+        }
+        let starts: Vec<[f64; 3]> = x0.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect();
+        let failed: std::cell::RefCell<Option<PyErr>> = std::cell::RefCell::new(None);
+        let mut eval = |poses: &[[f64; 3]]| -> lol_core::Result<lol_core::newton::Evaluated> {
+            let run = || -> PyResult<lol_core::newton::Evaluated> {
+                let arr = Array2::from_shape_fn((poses.len(), 3), |(k, c)| poses[k][c]).into_pyarray(py);
+                let out = residual.call1((arr,))?;
+                let (r, j): (PyReadonlyArray2<f64>, numpy::PyReadonlyArray3<f64>) = out.extract()?;
+                let (r, j) = (r.as_array(), j.as_array());
+                if r.shape() != [poses.len(), 3] || j.shape() != [poses.len(), 3, 3] {
+                    return Err(input_error(format!(
+                        "residual must return (m, 3) and (m, 3, 3) arrays for m = {} poses, got {:?} and {:?}",
+                        poses.len(),
+                        r.shape(),
+                        j.shape()
+                    )));
+                }
+                let rs = (0..poses.len()).map(|k| [r[[k, 0]], r[[k, 1]], r[[k, 2]]]).collect();
+                let js =
+                    (0..poses.len()).map(|k| [0, 1, 2].map(|a| [j[[k, a, 0]], j[[k, a, 1]], j[[k, a, 2]]])).collect();
+                Ok((rs, js))
+            };
+            run().map_err(|e| {
+                *failed.borrow_mut() = Some(e);
+                lol_core::Error::Numerical("the residual callback raised".into())
+            })
+        };
+        let settings = lol_core::newton::Settings {
+            tol,
+            max_iter,
+            max_step: [max_step.0, max_step.1, max_step.2],
+            halvings,
+            accept_worse,
+            stall_tol: tol,
+        };
+        let sol = lol_core::newton::solve(&mut eval, &starts, &free, &settings);
+        if let Some(e) = failed.borrow_mut().take() {
+            return Err(e);
+        }
+        let sol = sol.map_err(CoreError)?;
+        let n = sol.x.len();
+        let x = Array2::from_shape_fn((n, 3), |(k, c)| sol.x[k][c]).into_pyarray(py);
+        let r = Array2::from_shape_fn((n, 3), |(k, c)| sol.residual[k][c]).into_pyarray(py);
+        Ok((x, r, sol.iterations.into_pyarray(py)))
+    })
+}
+
+/// Poses, residuals, iterations.
+type PyNewton<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<usize>>);
+
 /// The record channels that make up a state of `phase` ("coupled", "free"), in order.
 #[pyfunction]
 fn state_channels(phase: &str) -> PyResult<Vec<&'static str>> {
@@ -788,5 +860,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(hanging_load, m)?)?;
     m.add_function(wrap_pyfunction!(state_channels, m)?)?;
     m.add_function(wrap_pyfunction!(rotation_heel_trim, m)?)?;
+    m.add_function(wrap_pyfunction!(newton, m)?)?;
     Ok(())
 }

@@ -20,6 +20,7 @@ import numpy as np
 import xarray as xr
 from scipy.optimize import brentq
 
+from .. import _core
 from ..errors import InputError, SimulationError
 from ..results import describe
 from .exact import GRAVITY, RHO_SEAWATER, _raw_integrals, rotation_heel_trim
@@ -199,51 +200,20 @@ def _parse_loads(loads):
 
 
 def _newton(problem: _Floating, x0, free, tol, max_iter, max_step):
-    """Vectorised damped Newton on the scaled residual for the unknown columns ``free``
-    of (z, heel, trim); ``x0`` (n, 3). Equations used: (Fz, Mx, My)[free]. The Jacobian
-    is analytic (exact hull) or the spline's own (table)."""
-    x = np.array(x0, float)
-    n = x.shape[0]
-    eq = list(free)  # equation index: Fz <-> z, Mx <-> heel, My <-> trim
+    """lol-core's damped Newton (the package's one, lol_core::newton) on the scaled
+    residual for the unknown columns ``free`` of (z, heel, trim); ``x0`` (n, 3).
+    Equations used: (Fz, Mx, My)[free]. The Jacobian is analytic (exact hull) or the
+    spline's own (table); a step that does not lower the residual is halved up to 7
+    times, then taken."""
 
-    def resid(xx, jacobian=False):
-        if jacobian:
-            r, j = problem.scaled(xx[..., 0], xx[..., 1], xx[..., 2], True)
-            return r[..., eq], j[..., eq, :][..., :, eq]
-        return problem.scaled(xx[..., 0], xx[..., 1], xx[..., 2])[..., eq]
+    def resid(xx):
+        r, j = problem.scaled(xx[:, 0], xx[:, 1], xx[:, 2], True)
+        return np.ascontiguousarray(r, dtype=float), np.ascontiguousarray(j, dtype=float)
 
-    r, jac = resid(x, True)
-    it = np.zeros(n, int)
-    lim = np.array([max_step[c] for c in free])
-    for _ in range(max_iter):
-        norm = np.max(np.abs(r), axis=-1)
-        active = norm > tol
-        if not active.any():
-            break
-        xa, ja, ra = x[active], jac[active], r[active]
-        try:
-            dx = -np.linalg.solve(ja, ra[..., None])[..., 0]
-        except np.linalg.LinAlgError:
-            dx = -np.einsum("nij,nj->ni", np.linalg.pinv(ja), ra)
-        scale = np.minimum(1.0, np.min(lim / np.maximum(np.abs(dx), 1e-300), axis=-1))
-        dx *= scale[:, None]
-        # backtracking on the residual norm; the accepted point's residual and Jacobian
-        # are the next iteration's
-        alpha = np.ones(len(xa))
-        old = norm[active]
-        for _ls in range(8):
-            trial = xa.copy()
-            trial[:, free] += alpha[:, None] * dx
-            rt, jt = resid(trial, True)
-            better = np.max(np.abs(rt), -1) < old
-            if better.all():
-                break
-            alpha = np.where(better, alpha, alpha * 0.5)
-        x[active] = trial
-        r[active] = rt
-        jac[active] = jt
-        it[active] += 1
-    return x, r, it
+    step = (float(max_step[0]), float(max_step[1]), float(max_step[2]))
+    x, r, it = _core.newton(resid, np.ascontiguousarray(np.array(x0, float).reshape(-1, 3)), list(free),
+                            float(tol), int(max_iter), step)
+    return x, r[:, list(free)], it
 
 
 # ---------------------------------------------------------------------- equilibrium

@@ -1,0 +1,204 @@
+//! The one damped Newton method of the package, for floating equilibria: unknowns
+//! (heave, heel, trim), equations (vertical force, heel moment, trim moment), a subset
+//! `free` of them solved with the others held. Batched: many start poses at once, with
+//! the residual and its Jacobian evaluated for all active poses in one call (Python's
+//! point-load equilibria of a hull or a table pass a callback; the lift's static start
+//! passes a closure with finite differences).
+//!
+//! Each iteration: the Newton step on the free unknowns, scaled as a whole so that no
+//! component exceeds its `max_step`; then backtracking, halving the step of every pose
+//! whose max-norm residual did not drop, at most `halvings` times. After that a pose
+//! takes its last trial either way (`accept_worse`, the equilibria of a hull), or stops
+//! there unconverged (the static start, which then continues in heel). Convergence: the
+//! max-norm of the (scaled) residual of the free equations below `tol`.
+
+use crate::error::{Error, Result};
+use nalgebra::{DMatrix, DVector};
+
+/// A pose (heave, heel, trim) and a residual (three equations).
+pub type Triple = [f64; 3];
+/// A Jacobian, `jac[equation][unknown]`.
+pub type Jac3 = [[f64; 3]; 3];
+/// Residuals and Jacobians of a batch of poses.
+pub type Evaluated = (Vec<Triple>, Vec<Jac3>);
+
+#[derive(Debug, Clone, Copy)]
+pub struct Settings {
+    pub tol: f64,
+    pub max_iter: usize,
+    pub max_step: Triple,
+    pub halvings: usize,
+    pub accept_worse: bool,
+    /// A pose that stops for want of descent counts as converged if its residual is
+    /// below this (it reached round-off).
+    pub stall_tol: f64,
+}
+
+#[derive(Debug, Clone)]
+pub struct Solution {
+    pub x: Vec<Triple>,
+    pub residual: Vec<Triple>,
+    pub iterations: Vec<usize>,
+    /// Whether each pose reached `tol`.
+    pub converged: Vec<bool>,
+}
+
+fn norm(r: &Triple, free: &[usize]) -> f64 {
+    free.iter().map(|&i| r[i].abs()).fold(0.0, f64::max)
+}
+
+/// The Newton step on the free unknowns: LU, or the least-squares step (SVD) where the
+/// free Jacobian is singular.
+fn step(r: &Triple, jac: &Jac3, free: &[usize]) -> Option<Triple> {
+    let n = free.len();
+    let j = DMatrix::from_fn(n, n, |a, b| jac[free[a]][free[b]]);
+    let rhs = DVector::from_iterator(n, free.iter().map(|&i| -r[i]));
+    let d = j.clone().lu().solve(&rhs).or_else(|| j.svd(true, true).solve(&rhs, 1e-15).ok())?;
+    let mut out = [0.0; 3];
+    for (a, &i) in free.iter().enumerate() {
+        out[i] = d[a];
+    }
+    out.iter().all(|v| v.is_finite()).then_some(out)
+}
+
+/// Solves from each start of `x0`; `residual(poses)` returns the residuals and Jacobians
+/// of the poses it is given (a subset, in order).
+pub fn solve(
+    residual: &mut dyn FnMut(&[Triple]) -> Result<Evaluated>,
+    x0: &[Triple],
+    free: &[usize],
+    s: &Settings,
+) -> Result<Solution> {
+    if free.is_empty() || free.iter().any(|&i| i > 2) {
+        return Err(Error::invalid("free", "must name some of the unknowns 0 (heave), 1 (heel), 2 (trim)"));
+    }
+    let n = x0.len();
+    let mut x = x0.to_vec();
+    let (mut r, mut jac) = residual(&x)?;
+    if r.len() != n || jac.len() != n {
+        return Err(Error::invalid("residual", format!("gave {} residuals for {n} poses", r.len())));
+    }
+    let mut iterations = vec![0; n];
+    let mut stopped = vec![false; n];
+    for _ in 0..s.max_iter {
+        let active: Vec<usize> = (0..n).filter(|&k| !stopped[k] && norm(&r[k], free) > s.tol).collect();
+        if active.is_empty() {
+            break;
+        }
+        let mut dx = Vec::with_capacity(active.len());
+        for &k in &active {
+            let d = step(&r[k], &jac[k], free).unwrap_or([0.0; 3]);
+            let scale = (0..3).filter(|&c| d[c] != 0.0).map(|c| s.max_step[c] / d[c].abs()).fold(1.0_f64, f64::min);
+            dx.push(d.map(|v| v * scale));
+        }
+        let old: Vec<f64> = active.iter().map(|&k| norm(&r[k], free)).collect();
+        let mut alpha = vec![1.0; active.len()];
+        let trial_of = |alpha: &[f64]| -> Vec<Triple> {
+            active
+                .iter()
+                .zip(&dx)
+                .zip(alpha)
+                .map(|((&k, d), &a)| [x[k][0] + a * d[0], x[k][1] + a * d[1], x[k][2] + a * d[2]])
+                .collect()
+        };
+        let mut trial = trial_of(&alpha);
+        let (mut rt, mut jt) = residual(&trial)?;
+        let mut better: Vec<bool> = rt.iter().zip(&old).map(|(r, &o)| norm(r, free) < o).collect();
+        for _ in 0..s.halvings {
+            if better.iter().all(|&b| b) {
+                break;
+            }
+            for (a, &b) in alpha.iter_mut().zip(&better) {
+                if !b {
+                    *a *= 0.5;
+                }
+            }
+            trial = trial_of(&alpha);
+            (rt, jt) = residual(&trial)?;
+            better = rt.iter().zip(&old).map(|(r, &o)| norm(r, free) < o).collect();
+        }
+        for (m, &k) in active.iter().enumerate() {
+            if better[m] || s.accept_worse {
+                x[k] = trial[m];
+                r[k] = rt[m];
+                jac[k] = jt[m];
+                iterations[k] += 1;
+            } else {
+                stopped[k] = true; // no descent left: converged to round-off, or stuck
+            }
+        }
+    }
+    let converged = r
+        .iter()
+        .zip(&stopped)
+        .map(|(rk, &st)| norm(rk, free) <= if st { s.stall_tol.max(s.tol) } else { s.tol })
+        .collect();
+    Ok(Solution { x, residual: r, iterations, converged })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// r_i = sum_j A_ij (x_j - x*_j) + (x_i - x*_i)^3: the root x* is known.
+    fn cubic(poses: &[Triple]) -> Result<Evaluated> {
+        let a = [[3.0, 1.0, 0.0], [1.0, 2.0, 0.5], [0.0, 0.5, 4.0]];
+        let root = [0.3, -0.2, 0.1];
+        let mut rs = Vec::new();
+        let mut js = Vec::new();
+        for x in poses {
+            let d = [x[0] - root[0], x[1] - root[1], x[2] - root[2]];
+            let mut r = [0.0; 3];
+            let mut j = a;
+            for i in 0..3 {
+                r[i] = (0..3).map(|k| a[i][k] * d[k]).sum::<f64>() + d[i].powi(3);
+                j[i][i] += 3.0 * d[i] * d[i];
+            }
+            rs.push(r);
+            js.push(j);
+        }
+        Ok((rs, js))
+    }
+
+    #[test]
+    fn finds_the_known_root_from_many_starts_with_bounded_steps() {
+        let s = Settings {
+            tol: 1e-14,
+            max_iter: 60,
+            max_step: [0.1, 0.1, 0.1],
+            halvings: 7,
+            accept_worse: true,
+            stall_tol: 0.0,
+        };
+        let starts = [[2.0, 2.0, -2.0], [0.0, 0.0, 0.0], [-1.0, 3.0, 1.0]];
+        let sol = solve(&mut cubic, &starts, &[0, 1, 2], &s).unwrap();
+        for (x, ok) in sol.x.iter().zip(&sol.converged) {
+            assert!(ok);
+            for (v, r) in x.iter().zip([0.3, -0.2, 0.1]) {
+                assert!((v - r).abs() < 1e-13, "{x:?}");
+            }
+        }
+        // steps of at most 0.1: from 2.0 to 0.3 takes at least 17 iterations
+        assert!(sol.iterations[0] >= 17, "{:?}", sol.iterations);
+    }
+
+    #[test]
+    fn holds_the_unknowns_that_are_not_free() {
+        let s =
+            Settings { tol: 1e-14, max_iter: 60, max_step: [1.0; 3], halvings: 7, accept_worse: true, stall_tol: 0.0 };
+        let sol = solve(&mut cubic, &[[0.0, 0.5, 0.0]], &[0, 2], &s).unwrap();
+        assert_eq!(sol.x[0][1], 0.5);
+        assert!(sol.converged[0]);
+        assert!(sol.residual[0][0].abs() < 1e-14 && sol.residual[0][2].abs() < 1e-14);
+        assert!(sol.residual[0][1].abs() > 0.1, "the held equation is not solved");
+    }
+
+    #[test]
+    fn stops_at_its_bound_and_says_so() {
+        let s =
+            Settings { tol: 1e-14, max_iter: 2, max_step: [0.01; 3], halvings: 7, accept_worse: true, stall_tol: 0.0 };
+        let sol = solve(&mut cubic, &[[2.0, 2.0, 2.0]], &[0, 1, 2], &s).unwrap();
+        assert_eq!(sol.iterations[0], 2);
+        assert!(!sol.converged[0]);
+    }
+}
