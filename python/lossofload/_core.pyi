@@ -9,7 +9,7 @@ from typing_extensions import Self, final
 
 __all__ = ["ConvolutionRadiation", "HydrostaticTable", "LinearHydrostatics", "RollDamping", "StateSpaceRadiation",
            "System", "__version__", "channels", "check_rigid_body", "hanging_load",
-           "newton", "rotation_heel_trim", "state_channels", "tait_bryan_angles"]
+           "level_search", "newton", "rotation_heel_trim", "state_channels", "tait_bryan_angles"]
 
 __version__: str
 
@@ -98,6 +98,10 @@ def channels() -> list[tuple[str, int]]: ...
 def check_rigid_body(name: str, mass: float, inertia: npt.NDArray[np.float64]) -> None: ...
 def hanging_load(crane_tips: npt.NDArray[np.float64], eyes: npt.NDArray[np.float64], hook_length: float
                  ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+def level_search(f: Callable[[npt.NDArray[np.uint64], npt.NDArray[np.float64]],
+                             tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]],
+                 lo: list[float], hi: list[float], guess: list[float] | None = None,
+                 tol: float = 0.0) -> npt.NDArray[np.float64]: ...
 def newton(residual: Callable[[npt.NDArray[np.float64]], tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]],
            x0: npt.NDArray[np.float64], free: list[int], tol: float, max_iter: int,
            max_step: tuple[float, float, float], halvings: int = 7, accept_worse: bool = True

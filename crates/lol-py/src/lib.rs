@@ -757,6 +757,41 @@ fn rotation_heel_trim<'py>(
     })
 }
 
+/// The package's one level-floating search (lol_core::statics::level_search):
+/// `f(brackets (m,) int, z (m,)) -> (values (m,), slopes (m,))`, decreasing in z,
+/// positive at `lo`, negative at `hi` (n brackets), from `guess` (or the midpoints), done
+/// at `|f| <= tol`; the roots (n,).
+#[pyfunction]
+#[pyo3(signature = (f, lo, hi, guess=None, tol=0.0))]
+fn level_search<'py>(
+    py: Python<'py>,
+    f: Bound<'py, PyAny>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    guess: Option<Vec<f64>>,
+    tol: f64,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    guard(|| {
+        let failed: std::cell::RefCell<Option<PyErr>> = std::cell::RefCell::new(None);
+        let mut eval = |k: &[usize], z: &[f64]| -> lol_core::Result<(Vec<f64>, Vec<f64>)> {
+            let run = || -> PyResult<(Vec<f64>, Vec<f64>)> {
+                let args = (k.to_vec().into_pyarray(py), z.to_vec().into_pyarray(py));
+                let (v, s): (PyReadonlyArray1<f64>, PyReadonlyArray1<f64>) = f.call1(args)?.extract()?;
+                Ok((v.as_slice()?.to_vec(), s.as_slice()?.to_vec()))
+            };
+            run().map_err(|e| {
+                *failed.borrow_mut() = Some(e);
+                lol_core::Error::Numerical("the level-search callback raised".into())
+            })
+        };
+        let out = statics::level_search(&mut eval, lo, hi, guess, tol, "the exact hull's sinkage");
+        if let Some(e) = failed.borrow_mut().take() {
+            return Err(e);
+        }
+        Ok(out.map_err(CoreError)?.into_pyarray(py))
+    })
+}
+
 /// The package's one damped Newton (lol_core::newton) on poses (heave, heel, trim):
 /// `residual(poses (m, 3)) -> (residuals (m, 3), jacobians (m, 3, 3))` (scaled by the
 /// caller), starts `x0` (n, 3), the `free` unknowns. Returns (x (n, 3), residual (n, 3),
@@ -861,5 +896,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(state_channels, m)?)?;
     m.add_function(wrap_pyfunction!(rotation_heel_trim, m)?)?;
     m.add_function(wrap_pyfunction!(newton, m)?)?;
+    m.add_function(wrap_pyfunction!(level_search, m)?)?;
     Ok(())
 }

@@ -141,44 +141,31 @@ class _Floating:
             return r / self.scale, j / self.scale[:, None]
         return self.net(z, heel, trim) / self.scale
 
-    def sinkage(self, heel, trim, tol=1e-13, max_iter=200, guess=None):
+    def sinkage(self, heel, trim, tol=None, guess=None):
         """z at which buoyancy equals the total weight, for each (heel, trim) (vectorised;
-        safeguarded Newton-bisection from ``guess``, buoyancy decreases monotonically
-        with z)."""
+        lol-core's level-floating search, for a table and the exact hull alike: for the
+        hull from ``guess``, done at |buoyancy / weight - 1| <= ``tol``, 1e-13 by default)."""
         heel, trim = np.broadcast_arrays(np.asarray(heel, float), np.asarray(trim, float))
         shape = heel.shape
         if self.table is not None:  # lol-core's level-floating search on the table
             return np.asarray(self.table.level_heave(self.total_weight, heel, trim), float).reshape(shape)
         heel, trim = heel.reshape(-1), trim.reshape(-1)
-        # the exact hull: no table, so a safeguarded Newton-bisection on the exact integration
+        # the exact hull: lol-core's level-floating search, the buoyancy and its slope from
+        # the exact integration of the poses still open (buoyancy decreases with z)
         lo = np.full(heel.shape, -self.r_max * 1.01)  # fully submerged: f > 0
         hi = np.full(heel.shape, self.r_max * 1.01)   # dry: f < 0
         W = self.total_weight
 
-        def f(zz, slope=False):
-            if slope:
-                h, j = self.hydro(zz, heel, trim, jacobian=True)
-                return h[..., 0] / W - 1.0, j[..., 0, 0] / W
-            return self.hydro(zz, heel, trim)[..., 0] / W - 1.0
+        def f(k, zz):
+            h, j = self.hydro(zz, heel[k], trim[k], jacobian=True)
+            return (np.ascontiguousarray(h[..., 0] / W - 1.0, dtype=float),
+                    np.ascontiguousarray(j[..., 0, 0] / W, dtype=float))
 
-        flo, fhi = f(lo), f(hi)
-        if np.any(flo < 0) or np.any(fhi > 0):
-            raise InputError("no sinkage in range: the weight cannot be carried at some heel/trim "
-                             "(table heave range too small?)")
-        z = 0.5 * (lo + hi) if guess is None else np.clip(np.broadcast_to(guess, heel.shape), lo, hi)
-        for _ in range(max_iter):
-            fz, slope = f(z, slope=True)
-            pos = fz > 0
-            lo = np.where(pos, z, lo)
-            hi = np.where(pos, hi, z)
-            done = np.abs(fz) < tol
-            if done.all():
-                break
-            with np.errstate(divide="ignore", invalid="ignore"):
-                zn = z - fz / slope
-            bad = ~np.isfinite(zn) | (zn <= lo) | (zn >= hi) | (slope >= 0)
-            zn = np.where(bad, 0.5 * (lo + hi), zn)
-            z = np.where(done, z, zn)
+        everything = np.arange(heel.size)
+        if np.any(f(everything, lo)[0] < 0) or np.any(f(everything, hi)[0] > 0):
+            raise InputError("no sinkage in range: the weight cannot be carried at some heel/trim")
+        start = None if guess is None else np.broadcast_to(np.asarray(guess, float), heel.shape).tolist()
+        z = _core.level_search(f, lo.tolist(), hi.tolist(), start, 1e-13 if tol is None else float(tol))
         return z.reshape(shape)
 
 
@@ -288,7 +275,11 @@ def equilibrium(source, mass, cog, loads=None, *, heel=0.0, trim=0.0, rho=None, 
 
 # ---------------------------------------------------------------------- lever arms
 def _crossings(x, y, downward):
-    """x where y crosses zero between grid points (linear estimate); downward: + to -."""
+    """x where y crosses zero between grid points (linear estimate); downward: + to -.
+    A value within 1e-12 of the largest |y| of zero is zero: round-off (a symmetric hull
+    upright) decides no crossing."""
+    y = np.asarray(y, float)
+    y = np.where(np.abs(y) <= 1e-12 * max(float(np.abs(y).max()), 1e-300), 0.0, y)
     s = np.sign(y)
     # a zero on a node counts once: on the side it is left from
     idx = np.flatnonzero((s[:-1] >= 0) & (s[1:] < 0) if downward else (s[:-1] <= 0) & (s[1:] > 0))

@@ -152,8 +152,8 @@ impl HydrostaticTable {
 
     /// The heave of the reference point [m] at which the table's buoyancy carries
     /// `weight` [N] at this heel and trim: bracketed over the table's heave range and
-    /// bisected ([`crate::statics::bisect_decreasing`]). An error names the weight the
-    /// range cannot carry.
+    /// searched by Newton-bisection with the spline's slope
+    /// ([`crate::statics::level_search`]). An error names the weight the range cannot carry.
     pub fn level_heave(&self, weight: f64, heel: f64, trim: f64) -> Result<f64> {
         if !(weight.is_finite() && weight > 0.0) {
             return Err(Error::invalid("weight", format!("must be positive and finite, got {weight} N")));
@@ -168,8 +168,12 @@ impl HydrostaticTable {
                  {heel:.6} rad, trim {trim:.6} rad (buoyancy {b_lo:.6e} N deepest, {b_hi:.6e} N highest)"
             )));
         }
-        let f = |z: f64| buoyancy(z).map(|b| b - weight);
-        crate::statics::bisect_decreasing(f, lo, hi, "the table's level heave (bisection)")
+        // Newton-bisection with the spline's own slope
+        let mut f = |_: &[usize], z: &[f64]| -> Result<(Vec<f64>, Vec<f64>)> {
+            let (w, g) = self.evaluate_with_gradient(z[0], heel, trim).map_err(range)?;
+            Ok((vec![(w[0] - weight) / weight], vec![g[0][0] / weight]))
+        };
+        Ok(crate::statics::level_search(&mut f, vec![lo], vec![hi], None, 1e-15, "the table's level heave")?[0])
     }
 
     /// The trim nodes' range `(first, last)` [rad].
