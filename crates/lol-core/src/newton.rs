@@ -43,14 +43,18 @@ pub struct Solution {
     pub converged: Vec<bool>,
 }
 
+/// Max-norm of the free equations; a NaN is infinitely bad (never converged).
 fn norm(r: &Triple, free: &[usize]) -> f64 {
-    free.iter().map(|&i| r[i].abs()).fold(0.0, f64::max)
+    free.iter().map(|&i| if r[i].is_nan() { f64::INFINITY } else { r[i].abs() }).fold(0.0, f64::max)
 }
 
 /// The Newton step on the free unknowns: LU, or the least-squares step (SVD) where the
 /// free Jacobian is singular.
 fn step(r: &Triple, jac: &Jac3, free: &[usize]) -> Option<Triple> {
     let n = free.len();
+    if free.iter().any(|&a| !r[a].is_finite() || free.iter().any(|&b| !jac[a][b].is_finite())) {
+        return None;
+    }
     let j = DMatrix::from_fn(n, n, |a, b| jac[free[a]][free[b]]);
     let rhs = DVector::from_iterator(n, free.iter().map(|&i| -r[i]));
     let d = j.clone().lu().solve(&rhs).or_else(|| j.svd(true, true).solve(&rhs, 1e-15).ok())?;
@@ -69,8 +73,11 @@ pub fn solve(
     free: &[usize],
     s: &Settings,
 ) -> Result<Solution> {
-    if free.is_empty() || free.iter().any(|&i| i > 2) {
-        return Err(Error::invalid("free", "must name some of the unknowns 0 (heave), 1 (heel), 2 (trim)"));
+    if free.is_empty() || free.iter().any(|&i| i > 2) || (1..free.len()).any(|k| free[..k].contains(&free[k])) {
+        return Err(Error::invalid("free", "must name some of the unknowns 0 (heave), 1 (heel), 2 (trim), once each"));
+    }
+    if s.max_step.iter().any(|&m| m.is_nan() || m <= 0.0) || !(s.tol >= 0.0 && s.tol.is_finite()) {
+        return Err(Error::invalid("newton settings", "need positive step bounds and a finite tolerance >= 0"));
     }
     let n = x0.len();
     let mut x = x0.to_vec();

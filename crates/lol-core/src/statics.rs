@@ -330,6 +330,9 @@ pub fn level_search(
     if hi.len() != n || guess.as_ref().is_some_and(|g| g.len() != n) {
         return Err(Error::invalid("brackets", format!("{n} lower ends, {} upper ends", hi.len())));
     }
+    if let Some(k) = (0..n).find(|&k| !(lo[k].is_finite() && hi[k].is_finite() && lo[k] <= hi[k])) {
+        return Err(Error::invalid("brackets", format!("bracket {k} [{}, {}] is not a finite interval", lo[k], hi[k])));
+    }
     let mut z: Vec<f64> = match guess {
         Some(g) => g.iter().enumerate().map(|(k, &v)| v.clamp(lo[k], hi[k])).collect(),
         None => lo.iter().zip(&hi).map(|(a, b)| 0.5 * (a + b)).collect(),

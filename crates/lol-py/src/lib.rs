@@ -784,7 +784,7 @@ fn level_search<'py>(
                 lol_core::Error::Numerical("the level-search callback raised".into())
             })
         };
-        let out = statics::level_search(&mut eval, lo, hi, guess, tol, "the exact hull's sinkage");
+        let out = statics::level_search(&mut eval, lo, hi, guess, tol, "the level-floating search (from Python)");
         if let Some(e) = failed.borrow_mut().take() {
             return Err(e);
         }
