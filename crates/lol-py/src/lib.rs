@@ -275,6 +275,19 @@ fn table_range(i: usize, reason: String) -> PyErr {
     PyErr::from(CoreError(lol_core::Error::TableRange { time: None, reason }))
 }
 
+/// A radiation model's A_inf (6x6) and its reference point seen from the ship COG.
+fn radiation_frame(
+    added_mass_inf: PyReadonlyArray2<f64>,
+    cog_to_reference: PyReadonlyArray1<f64>,
+) -> PyResult<(nalgebra::Matrix6<f64>, Vector3<f64>)> {
+    let a = added_mass_inf.as_array();
+    if a.shape() != [6, 6] {
+        return Err(input_error(format!("added_mass_inf must be 6x6, got {:?}", a.shape())));
+    }
+    let r = svec::<3>("cog_to_reference", cog_to_reference.as_slice()?)?;
+    Ok((nalgebra::Matrix6::from_fn(|i, j| a[[i, j]]), r))
+}
+
 /// Radiation: A_inf and the complex-diagonal state-space (lol_core::forces::radiation).
 #[pyclass(frozen, module = "lossofload._core")]
 struct StateSpaceRadiation {
@@ -295,12 +308,7 @@ impl StateSpaceRadiation {
         cog_to_reference: PyReadonlyArray1<f64>,
     ) -> PyResult<Self> {
         guard(|| {
-            let a = added_mass_inf.as_array();
-            if a.shape() != [6, 6] {
-                return Err(input_error(format!("added_mass_inf must be 6x6, got {:?}", a.shape())));
-            }
-            let a = nalgebra::Matrix6::from_fn(|i, j| a[[i, j]]);
-            let r = svec::<3>("cog_to_reference", cog_to_reference.as_slice()?)?;
+            let (a, r) = radiation_frame(added_mass_inf, cog_to_reference)?;
             let inner =
                 CoreRadiation::new(&influenced, &radiating, &poles, &residues, &weights, a, r).map_err(CoreError)?;
             Ok(StateSpaceRadiation { inner: Arc::new(inner) })
@@ -331,12 +339,7 @@ impl ConvolutionRadiation {
         cog_to_reference: PyReadonlyArray1<f64>,
     ) -> PyResult<Self> {
         guard(|| {
-            let a = added_mass_inf.as_array();
-            if a.shape() != [6, 6] {
-                return Err(input_error(format!("added_mass_inf must be 6x6, got {:?}", a.shape())));
-            }
-            let a = nalgebra::Matrix6::from_fn(|i, j| a[[i, j]]);
-            let r = svec::<3>("cog_to_reference", cog_to_reference.as_slice()?)?;
+            let (a, r) = radiation_frame(added_mass_inf, cog_to_reference)?;
             Ok(ConvolutionRadiation {
                 inner: Arc::new(CoreConvolution::new(kernel.as_slice()?, dt, a, r).map_err(CoreError)?),
             })
