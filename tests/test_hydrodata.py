@@ -215,11 +215,19 @@ def test_non_finite_element_names_frequency_and_element():
         _hydro(radiation_damping=b)
 
 
-def test_asymmetric_matrix_names_frequency_and_element():
+def test_asymmetric_matrix_is_symmetrised_with_a_warning_naming_frequency_and_element():
     a = _hydro().added_mass.copy()
     a[2, 1, 0] = 5.0  # A_21 = 5, A_12 = 1, scale sqrt(10 * 20)
-    with pytest.raises(InputError, match=r"not symmetric at omega = 2 rad/s.*\(Roll, Sway\)"):
-        _hydro(added_mass=a)
+    with pytest.warns(HydroDataWarning, match=r"not symmetric at omega = 2 rad/s.*\(Roll, Sway\).*symmetric part"):
+        h = _hydro(added_mass=a)
+    assert h.added_mass[2, 0, 1] == h.added_mass[2, 1, 0] == pytest.approx(0.5 * (5.0 + 1.0))
+    # the opt-in limit refuses the same data
+    with pytest.raises(InputError, match=r"not symmetric at omega = 2 rad/s.*\(Roll, Sway\).*symmetry_rtol"):
+        _hydro(added_mass=a, symmetry_rtol=0.05)
+    # symmetric to round-off: no warning
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", HydroDataWarning)
+        _hydro()
 
 
 def test_wrong_dof_order_and_unknown_names():
@@ -294,3 +302,24 @@ def test_to_dataset_round_trip(barge):
     np.testing.assert_array_equal(back.added_mass_inf, barge.added_mass_inf)
     np.testing.assert_array_equal(back.reference_point, barge.reference_point)
     assert back.dofs == barge.dofs and back.water_depth == barge.water_depth
+
+
+def test_real_capytaine_data_asymmetric_by_6_percent_load_with_a_warning():
+    """The 6-DOF barge (Capytaine, coarse mesh) has B_sway,roll and B_roll,sway 6 % apart at
+    8 rad/s: read with a warning naming them (the raw file's values), symmetrised to their
+    mean; the opt-in limit refuses it."""
+    import xarray as xr
+
+    path = BARGE_NC
+    raw = xr.open_dataset(path).radiation_damping.sel(omega=8.0, method="nearest")
+    b_sr = float(raw.sel(influenced_dof="Sway", radiating_dof="Roll"))
+    b_rs = float(raw.sel(influenced_dof="Roll", radiating_dof="Sway"))
+    assert abs(b_sr - b_rs) / max(b_sr, b_rs) > 0.05
+    with pytest.warns(HydroDataWarning, match=r"radiation_damping is not symmetric at omega = 8 rad/s.*"
+                                              r"\(Sway, Roll\).*235\.217.*250\.207"):
+        h = read_capytaine(path)
+    k = int(np.argmin(np.abs(h.omega - 8.0)))
+    b = h.radiation_damping[k, h.index("Sway"), h.index("Roll")]
+    assert b == pytest.approx(0.5 * (b_sr + b_rs), rel=1e-12)
+    with pytest.raises(InputError, match="symmetry_rtol"):
+        read_capytaine(path, symmetry_rtol=0.01)

@@ -31,14 +31,14 @@ import numpy as np
 
 from ..constants import GRAVITY
 from ..errors import InputError
-from ..radiation.hydrodata import _DOF_INDEX, DOF_NAMES, SYMMETRY_RTOL, HydroData, HydroDataWarning, _dof_name
+from ..radiation.hydrodata import _DOF_INDEX, DOF_NAMES, HydroData, HydroDataWarning, _dof_name
 
 # -- shared helpers of the readers -------------------------------------------------
 
 def _assemble(source: str, omega: np.ndarray, a: np.ndarray, b: np.ndarray, *,
               a_inf: np.ndarray | None, a_zero: np.ndarray | None, dofs, rho, g, water_depth,
               reference_point, hydrostatic_stiffness=None, estimate_inf: bool = True,
-              symmetry_rtol: float = SYMMETRY_RTOL) -> HydroData:
+              symmetry_rtol: float | None = None) -> HydroData:
     """Sort, drop all-NaN rows (warn), build, and estimate A_inf if missing (warn)."""
     omega = np.asarray(omega, dtype=float)
     order = np.argsort(omega, kind="stable")
@@ -77,7 +77,7 @@ def _as_float(token: str, source: str, line_no: int) -> float:
 # -- Capytaine ---------------------------------------------------------------------
 
 def read_capytaine(data, *, reference_point: Sequence[float] | None = None,
-                   estimate_inf: bool = True, symmetry_rtol: float = SYMMETRY_RTOL) -> HydroData:
+                   estimate_inf: bool = True, symmetry_rtol: float | None = None) -> HydroData:
     """Read a Capytaine dataset (`xarray.Dataset`) or a NetCDF file it wrote.
 
     Handles Capytaine 2.x/3.x output: dims ``(omega, influenced_dof, radiating_dof)``;
@@ -216,7 +216,7 @@ def read_wamit_hst(path, *, rho: float, g: float = GRAVITY, ulen: float = 1.0, b
 def read_wamit(path, *, rho: float, g: float = GRAVITY, ulen: float = 1.0,
                water_depth: float = math.inf, reference_point: Sequence[float] = (0.0, 0.0, 0.0),
                hst=None, body: int = 1, hams_limits: bool = False,
-               estimate_inf: bool = True, symmetry_rtol: float = SYMMETRY_RTOL) -> HydroData:
+               estimate_inf: bool = True, symmetry_rtol: float | None = None) -> HydroData:
     """Read a WAMIT ``.1`` file: lines ``PER I J Abar [Bbar]``.
 
     ``A = Abar rho L^k``, ``B = Bbar rho L^k omega`` with omega = 2 pi / PER, k = 3, 4, 5
@@ -360,7 +360,7 @@ def _nemoh_frequency_to_omega(variables_line: str | None, values: np.ndarray, so
 def read_nemoh(path, *, rho: float, g: float = GRAVITY, water_depth: float = math.inf,
                reference_point: Sequence[float] = (0.0, 0.0, 0.0),
                dofs: Sequence[str] | None = None, estimate_inf: bool = True,
-               symmetry_rtol: float = SYMMETRY_RTOL) -> HydroData:
+               symmetry_rtol: float | None = None) -> HydroData:
     """Read a Nemoh ``RadiationCoefficients.tec`` file (dimensional, single body).
 
     Layout: a ``VARIABLES=`` line (its first entry names the frequency and its unit:

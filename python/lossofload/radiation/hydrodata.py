@@ -11,6 +11,7 @@ of DOF j, Capytaine's (influenced_dof, radiating_dof) and WAMIT's (I, J).
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
 
@@ -23,8 +24,12 @@ from ..results import describe
 DOF_NAMES = ("Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw")
 _DOF_INDEX = {name.lower(): k for k, name in enumerate(DOF_NAMES)}
 
-#: Default tolerance of the symmetry check of A and B, relative to the geometric mean
-#: of the two diagonal scales (see `HydroData._check_symmetric`). A coarse BEM mesh
+#: A and B are symmetrised always; an asymmetry above this (relative to the geometric
+#: mean of the two diagonal scales, see `HydroData._check_symmetric`) gets a
+#: HydroDataWarning naming the worst element and frequency. Real zero-speed BEM data are
+#: symmetric only to 7-75 % at some frequencies (coarse meshes, irregular frequencies).
+SYMMETRY_WARN = 1e-3
+#: A suggested opt-in limit (``symmetry_rtol=``) that raises instead: a coarse BEM mesh
 #: gives a few per cent (the barge of the tests: 4 % in sway-roll damping).
 SYMMETRY_RTOL = 0.05
 
@@ -81,7 +86,7 @@ class HydroData:
     added_mass_zero: np.ndarray | None = None
     hydrostatic_stiffness: np.ndarray | None = None
     source: str = "<memory>"
-    symmetry_rtol: float = field(default=SYMMETRY_RTOL, repr=False, compare=False)
+    symmetry_rtol: float | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         self.dofs = tuple(_dof_name(d) for d in self.dofs)
@@ -137,7 +142,9 @@ class HydroData:
                 raise InputError(f"{self.source}: {name} is not finite at element {self._element(i, j)}")
 
     def _check_symmetric(self) -> None:
-        """Raise if A or B is asymmetric beyond `symmetry_rtol`, then symmetrise.
+        """Symmetrise A and B; warn (HydroDataWarning) where the asymmetry exceeds
+        `SYMMETRY_WARN`, naming the worst element and frequency; with the opt-in
+        `symmetry_rtol`, raise beyond it instead.
 
         The scale of element (i, j) is sqrt(s_i s_j) with s_i the largest |X_ii| over
         frequency, so that the check does not depend on the units of mixed elements.
@@ -152,13 +159,17 @@ class HydroData:
             scale = np.sqrt(np.outer(diag, diag))
             scale = np.where(scale > 0, scale, 1.0)
             excess = np.abs(x - np.swapaxes(x, 1, 2)) / scale
-            if np.any(excess > self.symmetry_rtol):
-                k, i, j = (int(v) for v in np.unravel_index(int(np.argmax(excess)), excess.shape))
-                raise InputError(
-                    f"{self.source}: {name} is not symmetric at omega = {self.omega[k]:.6g} rad/s: "
-                    f"element {self._element(i, j)} = {x[k, i, j]:.6g} but "
-                    f"{self._element(j, i)} = {x[k, j, i]:.6g} (relative difference "
-                    f"{excess[k, i, j]:.2g} > symmetry_rtol = {self.symmetry_rtol})")
+            k, i, j = (int(v) for v in np.unravel_index(int(np.argmax(excess)), excess.shape))
+            worst = (f"{name} is not symmetric at omega = {self.omega[k]:.6g} rad/s: "
+                     f"element {self._element(i, j)} = {x[k, i, j]:.6g} but "
+                     f"{self._element(j, i)} = {x[k, j, i]:.6g} (relative difference {excess[k, i, j]:.2g}")
+            if self.symmetry_rtol is not None and excess[k, i, j] > self.symmetry_rtol:
+                raise InputError(f"{self.source}: {worst} > symmetry_rtol = {self.symmetry_rtol})")
+            if excess[k, i, j] > SYMMETRY_WARN:
+                n_bad = int(np.count_nonzero(np.any(excess > SYMMETRY_WARN, axis=(1, 2))))
+                warnings.warn(f"{self.source}: {worst}, the worst of {n_bad} frequencies above "
+                              f"{SYMMETRY_WARN:g}); the symmetric part (X + X^T) / 2 is used. Pass "
+                              "symmetry_rtol= to refuse such data instead", HydroDataWarning, stacklevel=4)
             setattr(self, name, 0.5 * (x + np.swapaxes(x, 1, 2)))
         for name in ("added_mass_inf", "added_mass_zero"):
             value = getattr(self, name)
