@@ -323,3 +323,48 @@ def test_real_capytaine_data_asymmetric_by_6_percent_load_with_a_warning():
     assert b == pytest.approx(0.5 * (b_sr + b_rs), rel=1e-12)
     with pytest.raises(InputError, match="symmetry_rtol"):
         read_capytaine(path, symmetry_rtol=0.01)
+
+
+def _capytaine_two_bodies(n_heading=3):
+    """A Capytaine 2.x-style dataset of two joined bodies (DOFs 'float__Heave', ...) with
+    several wave headings, its values known: A_ij = 100 (i + 1) + j, B_ij = omega A_ij / 10
+    on the DOF index of the whole file, symmetric by construction per body block."""
+    import xarray as xr
+
+    names = ["float__Heave", "float__Roll", "barge__Heave", "barge__Roll"]
+    omega = np.array([0.5, 1.0, 1.5])
+    base = np.array([[10.0, 1.0, 3.0, 0.2], [1.0, 20.0, 0.4, 5.0], [3.0, 0.4, 40.0, 2.0], [0.2, 5.0, 2.0, 80.0]])
+    a = np.broadcast_to(base, (n_heading, 3, 4, 4)) * (1.0 + 0.1 * omega)[None, :, None, None]
+    b = a * omega[None, :, None, None] / 10
+    dims = ("wave_direction", "omega", "radiating_dof", "influenced_dof")
+    coords = {"omega": omega, "radiating_dof": names, "influenced_dof": names,
+              "wave_direction": np.linspace(0, np.pi, n_heading), "rho": 1025.0, "g": 9.81,
+              "water_depth": np.inf, "rotation_center": ("xyz", [1.0, 2.0, 3.0])}
+    return xr.Dataset({"added_mass": (dims, a.copy()), "radiation_damping": (dims, b.copy())}, coords=coords)
+
+
+def test_capytaine_multi_body_needs_a_body_and_reads_its_block_over_headings():
+    ds = _capytaine_two_bodies()
+    with pytest.raises(InputError, match=r"bodies \['barge', 'float'\]; pick one with body="):
+        read_capytaine(ds)
+    with pytest.raises(InputError, match="no body 'hull'"):
+        read_capytaine(ds, body="hull")
+    h = read_capytaine(ds, body="barge", estimate_inf=False)
+    assert h.dofs == ("Heave", "Roll")
+    # the barge's own block at omega = 1 (file indices 2, 3), values known by construction
+    np.testing.assert_allclose(h.added_mass[1], np.array([[40.0, 2.0], [2.0, 80.0]]) * 1.1, rtol=1e-12)
+    np.testing.assert_allclose(h.radiation_damping[2], np.array([[40.0, 2.0], [2.0, 80.0]]) * 1.15 * 0.15,
+                               rtol=1e-12)
+    assert h.rho == 1025.0 and np.array_equal(h.reference_point, [1.0, 2.0, 3.0])
+    # a heading dimension along which radiation data differ is refused
+    bad = ds.copy(deep=True)
+    bad["added_mass"][1, 0, 0, 0] *= 2
+    with pytest.raises(InputError, match="do not depend on the wave heading"):
+        read_capytaine(bad, body="float")
+
+
+def test_capytaine_without_rho_is_not_guessed():
+    ds = _capytaine_two_bodies(1).drop_vars("rho")
+    with pytest.raises(InputError, match="no water density rho: pass rho="):
+        read_capytaine(ds, body="float")
+    assert read_capytaine(ds, body="float", rho=1000.0, estimate_inf=False).rho == 1000.0

@@ -76,8 +76,22 @@ def _as_float(token: str, source: str, line_no: int) -> float:
 
 # -- Capytaine ---------------------------------------------------------------------
 
-def read_capytaine(data, *, reference_point: Sequence[float] | None = None,
-                   estimate_inf: bool = True, symmetry_rtol: float | None = None) -> HydroData:
+def _density(source: str, in_file: float | None, given: float | None) -> float:
+    """The water density: the file's, or the one given where the file has none; never a guess."""
+    if in_file is not None and given is not None and abs(in_file - given) > 1e-9 * in_file:
+        raise InputError(f"{source}: rho = {given} given, but the dataset states rho = {in_file}")
+    chosen = in_file if in_file is not None else given
+    if chosen is None:
+        raise InputError(f"{source}: the dataset states no water density rho: pass rho= (e.g. 1025 for sea water)")
+    value = float(chosen)
+    if not (np.isfinite(value) and value > 0):
+        raise InputError(f"{source}: rho = {value} is not a positive density")
+    return value
+
+
+def read_capytaine(data, *, body: str | None = None, reference_point: Sequence[float] | None = None,
+                   rho: float | None = None, estimate_inf: bool = True,
+                   symmetry_rtol: float | None = None) -> HydroData:
     """Read a Capytaine dataset (`xarray.Dataset`) or a NetCDF file it wrote.
 
     Handles Capytaine 2.x/3.x output: dims ``(omega, influenced_dof, radiating_dof)``;
@@ -85,8 +99,15 @@ def read_capytaine(data, *, reference_point: Sequence[float] | None = None,
     A and B are read); DOF coordinates as strings or bytes; all-NaN rows (dropped
     with a warning); rows at omega = inf (A_inf) and omega = 0 (A_0). The rho, g,
     water depth and rotation centre come from the dataset's coordinates. Only
-    rigid-body DOFs of one body are supported; when the radiating DOFs are a subset of
+    rigid-body DOFs of one body are read; when the radiating DOFs are a subset of
     the influenced ones, the square block of the radiating DOFs is kept.
+
+    A multi-body file names its DOFs ``<body>__<dof>`` (Capytaine's joined bodies, e.g.
+    ``float__Heave``): ``body`` picks one (the error lists them); its own block is read,
+    so the coupling with the other bodies' motions is left out (they are taken as held).
+    Wave headings (``wave_direction``) do not enter radiation coefficients: several are
+    fine, and a heading dimension of A or B is accepted when the values agree along it.
+    ``rho``: only when the dataset has none (Capytaine always writes it); never guessed.
 
     Reading a NetCDF4 file (Capytaine's default) needs an HDF5 backend of xarray
     (``h5netcdf`` or ``netCDF4``); NetCDF3 files need only scipy.
@@ -118,7 +139,7 @@ def read_capytaine(data, *, reference_point: Sequence[float] | None = None,
             raise InputError(f"{source}: no 'omega' coordinate")
     # Scalar parameters: one value each (select beforehand otherwise).
     extra = {}
-    for name in ("rho", "g", "water_depth", "forward_speed", "wave_direction"):
+    for name in ("rho", "g", "water_depth", "forward_speed"):
         if name in ds.coords or name in ds:
             values = np.atleast_1d(np.asarray(ds[name].values, dtype=float))
             if np.unique(values).size != 1:
@@ -132,16 +153,44 @@ def read_capytaine(data, *, reference_point: Sequence[float] | None = None,
         if "complex" in da.dims:
             raise InputError(f"{source}: {name} has a 'complex' dimension; radiation coefficients are real")
     keep = {"omega", "influenced_dof", "radiating_dof"}
-    squeeze = [d for d in a_da.dims if d not in keep]
-    for d in squeeze:
-        if a_da.sizes[d] != 1:
+    headings = {"wave_direction", "theta"}
+    for d in [d for d in a_da.dims if d not in keep]:
+        if a_da.sizes[d] == 1:
+            a_da, b_da = a_da.squeeze(d, drop=True), b_da.squeeze(d, drop=True)
+            continue
+        if d not in headings:
             raise InputError(f"{source}: dimension {d!r} has {a_da.sizes[d]} values; select one first")
-    a_da, b_da = a_da.squeeze(squeeze, drop=True), b_da.squeeze(squeeze, drop=True)
+        # radiation does not depend on the heading: the values must agree along it
+        for name, da in (("added_mass", a_da), ("radiation_damping", b_da)):
+            v = np.asarray(da.transpose(d, ...).values, dtype=float)
+            spread = np.nanmax(np.abs(v - v[:1])) if v.size else 0.0
+            if spread > 1e-9 * max(np.nanmax(np.abs(v)), 1e-300):
+                raise InputError(f"{source}: {name} differs between the values of {d!r} (by {spread:.3g}); "
+                                 "radiation coefficients do not depend on the wave heading: check the file")
+        a_da, b_da = a_da.isel({d: 0}, drop=True), b_da.isel({d: 0}, drop=True)
 
     def names(coord):
         return [v.decode() if isinstance(v, bytes) else str(v) for v in np.asarray(ds[coord].values)]
 
     radiating, influenced = names("radiating_dof"), names("influenced_dof")
+    # multi-body files: DOFs named <body>__<dof>
+    bodies = sorted({n.split("__", 1)[0] for n in radiating + influenced if "__" in n})
+    if bodies:
+        if body is None and len(bodies) > 1:
+            raise InputError(f"{source}: the file holds the bodies {bodies}; pick one with body=")
+        chosen = bodies[0] if body is None else body
+        if chosen not in bodies:
+            raise InputError(f"{source}: no body {chosen!r}; the file holds {bodies}")
+        prefix = f"{chosen}__"
+        r_keep = [k for k, n in enumerate(radiating) if n.startswith(prefix)]
+        i_keep = [k for k, n in enumerate(influenced) if n.startswith(prefix)]
+        a_da = a_da.isel(radiating_dof=r_keep, influenced_dof=i_keep)
+        b_da = b_da.isel(radiating_dof=r_keep, influenced_dof=i_keep)
+        radiating = [radiating[k][len(prefix):] for k in r_keep]
+        influenced = [influenced[k][len(prefix):] for k in i_keep]
+        source = f"{source} [body {chosen}]"
+    elif body is not None:
+        raise InputError(f"{source}: body={body!r} given, but the file's DOFs {radiating} name no bodies")
     dofs = sorted({_dof_name(d) for d in radiating}, key=lambda d: _DOF_INDEX[d.lower()])
     rad_pos = {_dof_name(d): k for k, d in enumerate(radiating)}
     inf_pos = {_dof_name(d): k for k, d in enumerate(influenced)}
@@ -173,7 +222,7 @@ def read_capytaine(data, *, reference_point: Sequence[float] | None = None,
                 warnings.warn(f"{source}: no rotation_center in the dataset; the reference point is "
                               "taken as the origin of the mesh", HydroDataWarning, stacklevel=2)
     return _assemble(source, omega[finite], a_all[finite], b_all[finite], a_inf=a_inf, a_zero=a_zero,
-                     dofs=dofs, rho=extra.get("rho", 1000.0), g=extra.get("g", GRAVITY),
+                     dofs=dofs, rho=_density(source, extra.get("rho"), rho), g=extra.get("g", GRAVITY),
                      water_depth=extra.get("water_depth", math.inf), reference_point=point,
                      estimate_inf=estimate_inf, symmetry_rtol=symmetry_rtol)
 
