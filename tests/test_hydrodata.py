@@ -66,7 +66,8 @@ def test_capytaine_dataset_in_memory_with_complex_and_inf(cylinder):
 
 def test_wamit_round_trip_against_capytaine_export(cylinder):
     """Capytaine's WAMIT export (non-dimensional, 7 digits) reads back to the NetCDF values."""
-    h = read_wamit(DATA / "cylinder_heave.1", rho=RHO, water_depth=3.0, hst=DATA / "cylinder_heave.hst")
+    h = read_wamit(DATA / "cylinder_heave.1", reference_point=(0.0, 0.0, 0.0), rho=RHO, water_depth=3.0,
+                   hst=DATA / "cylinder_heave.hst")
     assert h.dofs == ("Heave",)
     np.testing.assert_allclose(h.omega, cylinder.omega, rtol=1e-6)
     np.testing.assert_allclose(h.added_mass, cylinder.added_mass, rtol=1e-6)
@@ -81,7 +82,8 @@ def test_nemoh_round_trip_against_capytaine_export(cylinder):
     """Capytaine's Nemoh export (placeholder headers, DOF-name zones): same matrices; no A_inf
     in the file, so it is estimated by Ogilvie's relation, with a warning."""
     with pytest.warns(HydroDataWarning, match="Ogilvie"):
-        h = read_nemoh(DATA / "cylinder_heave_nemoh" / "RadiationCoefficients.tec", rho=RHO, water_depth=3.0)
+        h = read_nemoh(DATA / "cylinder_heave_nemoh" / "RadiationCoefficients.tec", reference_point=(0.0, 0.0, 0.0),
+                       rho=RHO, water_depth=3.0)
     assert h.dofs == ("Heave",)
     np.testing.assert_allclose(h.omega, cylinder.omega, rtol=1e-6)
     np.testing.assert_allclose(h.added_mass, cylinder.added_mass, rtol=1e-6)
@@ -106,7 +108,7 @@ def test_wamit_scalings_rho_length_omega_and_limits(tmp_path):
               _wamit_line(0.0, 1, 1, 0.05), _wamit_line(0.0, 5, 5, 0.07)]
     path = tmp_path / "hand.1"
     path.write_text("\n".join(lines) + "\n")
-    h = read_wamit(path, rho=rho, ulen=ulen)
+    h = read_wamit(path, reference_point=(0.0, 0.0, 0.0), rho=rho, ulen=ulen)
     assert h.dofs == ("Surge", "Pitch")
     np.testing.assert_allclose(h.omega, [2 * np.pi / 2.0, 2 * np.pi / 1.0])  # sorted by omega
     w = h.omega
@@ -121,7 +123,7 @@ def test_wamit_scalings_rho_length_omega_and_limits(tmp_path):
     np.testing.assert_allclose(np.diag(h.added_mass_inf), [0.05 * rho * 8, 0.07 * rho * 32])
     assert h.added_mass_inf[0, 1] == 0.0  # missing line means zero
     # HAMS writes the two limits the other way round
-    hams = read_wamit(path, rho=rho, ulen=ulen, hams_limits=True)
+    hams = read_wamit(path, reference_point=(0.0, 0.0, 0.0), rho=rho, ulen=ulen, hams_limits=True)
     np.testing.assert_allclose(hams.added_mass_inf, h.added_mass_zero)
 
 
@@ -138,7 +140,7 @@ def test_wamit_hst_scaling(tmp_path):
 def test_write_wamit_round_trip_six_dofs(barge, tmp_path):
     path = tmp_path / "barge.1"
     write_wamit(barge, path, ulen=3.0)
-    back = read_wamit(path, rho=barge.rho, ulen=3.0, water_depth=3.0)
+    back = read_wamit(path, reference_point=(0.0, 0.0, 0.0), rho=barge.rho, ulen=3.0, water_depth=3.0)
     assert back.dofs == DOF_NAMES
     np.testing.assert_allclose(back.omega, barge.omega, rtol=1e-6)
     scale = np.max(np.abs(barge.added_mass), axis=0)
@@ -162,12 +164,12 @@ def test_nemoh_native_layout_and_units(barge, tmp_path):
     sub = barge.select(["Surge", "Sway", "Heave"])
     path = tmp_path / "RadiationCoefficients.tec"
     path.write_text(_nemoh_text(sub.omega, sub.added_mass, sub.radiation_damping))
-    h = quiet(read_nemoh, path, rho=RHO, water_depth=3.0)
+    h = quiet(read_nemoh, path, rho=RHO, reference_point=(0.0, 0.0, 0.0), water_depth=3.0)
     assert h.dofs == ("Surge", "Sway", "Heave")
     np.testing.assert_allclose(h.added_mass, sub.added_mass, rtol=1e-7, atol=1e-9)
     # frequencies in Hz
     path.write_text(_nemoh_text(sub.omega / (2 * np.pi), sub.added_mass, sub.radiation_damping, "f (Hz)"))
-    h = quiet(read_nemoh, path, rho=RHO)
+    h = quiet(read_nemoh, path, rho=RHO, reference_point=(0.0, 0.0, 0.0))
     np.testing.assert_allclose(h.omega, sub.omega, rtol=1e-7)
 
 
@@ -241,28 +243,28 @@ def test_malformed_wamit_lines(tmp_path):
     path = tmp_path / "bad.1"
     path.write_text("1.0 3 3 0.1 0.01\n2.0 3 0.1 0.01\n")
     with pytest.raises(InputError, match=r"bad\.1, line 2"):
-        read_wamit(path, rho=RHO)
+        read_wamit(path, reference_point=(0.0, 0.0, 0.0), rho=RHO)
     path.write_text("1.0 3 3 0.1 abc\n")
     with pytest.raises(InputError, match=r"bad\.1, line 1: 'abc' is not a number"):
-        read_wamit(path, rho=RHO)
+        read_wamit(path, reference_point=(0.0, 0.0, 0.0), rho=RHO)
     path.write_text("1.0 3 3 0.1\n")
     with pytest.raises(InputError, match="no damping value"):
-        read_wamit(path, rho=RHO)
+        read_wamit(path, reference_point=(0.0, 0.0, 0.0), rho=RHO)
     # a literal nan in one element of a frequency is an error naming it
     path.write_text("0 3 3 0.08\n1.0 3 3 0.1 0.01\n1.0 3 5 nan 0.0\n1.0 5 3 0.0 0.0\n1.0 5 5 0.2 0.02\n"
                     "2.0 3 3 0.1 0.01\n2.0 5 5 0.2 0.02\n0 5 5 0.1\n")
     with pytest.raises(InputError, match=r"omega = 6.28319 rad/s.*\(Heave, Pitch\)"):
-        read_wamit(path, rho=RHO)
+        read_wamit(path, reference_point=(0.0, 0.0, 0.0), rho=RHO)
 
 
 def test_malformed_nemoh(tmp_path):
     path = tmp_path / "RadiationCoefficients.tec"
     path.write_text('VARIABLES="w (rad/s)"\n1.0 2.0 3.0\n')
     with pytest.raises(InputError, match="data before the first zone"):
-        read_nemoh(path, rho=RHO)
+        read_nemoh(path, reference_point=(0.0, 0.0, 0.0), rho=RHO)
     path.write_text('VARIABLES="w (rad/s)"\nZone t="Motion of body 1 in DoF 3"\n1.0 2.0\n')
     with pytest.raises(InputError, match="line 3"):
-        read_nemoh(path, rho=RHO)
+        read_nemoh(path, reference_point=(0.0, 0.0, 0.0), rho=RHO)
 
 
 def test_spike_detection(cylinder):
@@ -368,3 +370,13 @@ def test_capytaine_without_rho_is_not_guessed():
     with pytest.raises(InputError, match="no water density rho: pass rho="):
         read_capytaine(ds, body="float")
     assert read_capytaine(ds, body="float", rho=1000.0, estimate_inf=False).rho == 1000.0
+
+
+def test_wamit_and_nemoh_need_the_reference_point_they_do_not_state():
+    """Neither format states the point its moments are about: the readers require it."""
+    with pytest.raises(TypeError, match="reference_point"):
+        read_wamit(DATA / "cylinder_heave.1", rho=RHO)  # type: ignore[call-arg]
+    with pytest.raises(TypeError, match="reference_point"):
+        read_nemoh(DATA / "cylinder_heave_nemoh" / "RadiationCoefficients.tec", rho=RHO)  # type: ignore[call-arg]
+    h = read_wamit(DATA / "cylinder_heave.1", rho=RHO, reference_point=(0.5, 0.0, -0.2), water_depth=3.0)
+    np.testing.assert_array_equal(h.reference_point, [0.5, 0.0, -0.2])

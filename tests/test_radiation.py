@@ -311,6 +311,6 @@ def test_zero_frequency_limit_and_wamit_with_both_limits(fits, cylinder, tmp_pat
     assert a0[0, 0] > cylinder.added_mass[0, 0, 0] > cylinder.added_mass_inf[0, 0]
     path = tmp_path / "cyl.1"
     write_wamit(cylinder, path, added_mass_zero=a0)
-    back = read_wamit(path, rho=RHO)
+    back = read_wamit(path, reference_point=(0.0, 0.0, 0.0), rho=RHO)
     assert back.added_mass_zero[0, 0] == pytest.approx(a0[0, 0], rel=1e-6)
     assert back.added_mass_inf[0, 0] == pytest.approx(cylinder.added_mass_inf[0, 0], rel=1e-6)

@@ -262,8 +262,8 @@ def read_wamit_hst(path, *, rho: float, g: float = GRAVITY, ulen: float = 1.0, b
     return c
 
 
-def read_wamit(path, *, rho: float, g: float = GRAVITY, ulen: float = 1.0,
-               water_depth: float = math.inf, reference_point: Sequence[float] = (0.0, 0.0, 0.0),
+def read_wamit(path, *, rho: float, reference_point: Sequence[float], g: float = GRAVITY, ulen: float = 1.0,
+               water_depth: float = math.inf,
                hst=None, body: int = 1, hams_limits: bool = False,
                estimate_inf: bool = True, symmetry_rtol: float | None = None) -> HydroData:
     """Read a WAMIT ``.1`` file: lines ``PER I J Abar [Bbar]``.
@@ -406,8 +406,8 @@ def _nemoh_frequency_to_omega(variables_line: str | None, values: np.ndarray, so
     raise InputError(f"{source}: cannot tell the frequency unit from {variables_line.strip()!r}")
 
 
-def read_nemoh(path, *, rho: float, g: float = GRAVITY, water_depth: float = math.inf,
-               reference_point: Sequence[float] = (0.0, 0.0, 0.0),
+def read_nemoh(path, *, rho: float, reference_point: Sequence[float], g: float = GRAVITY,
+               water_depth: float = math.inf,
                dofs: Sequence[str] | None = None, estimate_inf: bool = True,
                symmetry_rtol: float | None = None) -> HydroData:
     """Read a Nemoh ``RadiationCoefficients.tec`` file (dimensional, single body).

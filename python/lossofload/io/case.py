@@ -27,6 +27,8 @@ linear hydrostatics)::
 
     # [radiation]                      # optional: BEM data -> fitted state-space (or "convolution")
     # file = "bem.nc"; order = 14; kind = "state-space"; memory = 30.0
+    # body = "float"                   # a multi-body Capytaine file: the body (the name before __)
+    # reference_point = [x, y, z]      # only where the file has no rotation_center (hull coordinates)
 
     # [damping]                        # optional viscous roll damping (eq. 2.115)
     # linear = 1e8; quadratic = 0.0
@@ -79,7 +81,8 @@ _SCHEMA: dict[str, dict[str, str]] = {
     "hydrostatics": {"kind": "string", "stiffness": "vector3|matrix3", "buoyancy": "number", "z_ref": "number",
                      "roll_ref": "number", "pitch_ref": "number", "file": "string", "heel_nodes": "integer",
                      "z": "range", "trim": "range", "rho": "number"},
-    "radiation": {"file": "string", "order": "integer", "kind": "string", "memory": "number"},
+    "radiation": {"file": "string", "order": "integer", "kind": "string", "memory": "number", "body": "string",
+                  "reference_point": "vector3"},
     "damping": {"linear": "number", "quadratic": "number"},
     "run": {"delay": "number", "duration": "number", "dt": "number", "gravity": "number"},
     "output": {"file": "string", "plot": "string"},
@@ -247,7 +250,9 @@ def read_case(path: str | Path):
         r = case["radiation"]
         from .bem import read_capytaine
 
-        hydro_data = read_capytaine(base / _get(r, "radiation", "file", "string", required=True))
+        hydro_data = read_capytaine(base / _get(r, "radiation", "file", "string", required=True),
+                                    body=_get(r, "radiation", "body", "string"),
+                                    reference_point=_get(r, "radiation", "reference_point", "vector3"))
         rkind = _get(r, "radiation", "kind", "string", "state-space")
         if rkind == "state-space":
             from ..radiation.fit import fit_radiation
