@@ -380,3 +380,39 @@ def test_wamit_and_nemoh_need_the_reference_point_they_do_not_state():
         read_nemoh(DATA / "cylinder_heave_nemoh" / "RadiationCoefficients.tec", rho=RHO)  # type: ignore[call-arg]
     h = read_wamit(DATA / "cylinder_heave.1", rho=RHO, reference_point=(0.5, 0.0, -0.2), water_depth=3.0)
     np.testing.assert_array_equal(h.reference_point, [0.5, 0.0, -0.2])
+
+
+def _nemoh_two_bodies(path):
+    """A Nemoh RadiationCoefficients.tec of two bodies with heave and roll each, written from
+    Nemoh's layout: a zone per radiating DOF ('Motion of body k in DoF j'), each line
+    w, then (A, B) over the influenced DOFs of both bodies in zone order. A_ij = 1000 c_ij w,
+    B_ij = 10 c_ij with c_ij = 1 + i + 10 j + 100 [i == j] on the file's DOF indices."""
+    dofs = [(1, 3), (1, 4), (2, 3), (2, 4)]
+    lines = ['VARIABLES="w (rad/s)"' + "".join(f' "A{i}" "B{i}"' for i in range(4))]
+    for j, (body, dof) in enumerate(dofs):
+        lines.append(f'Zone t="Motion of body {body} in DoF {dof}",I=2,F=POINT')
+        for w in (0.5, 1.0):
+            pairs = []
+            for i in range(4):
+                c = 1 + i + 10 * j + 100 * (i == j)
+                pairs += [1000 * c * w, 10 * c]
+            lines.append(" ".join(f"{v:.6E}" for v in [w, *pairs]))
+    path.write_text("\n".join(lines) + "\n")
+
+
+def test_nemoh_two_bodies_and_a_case_folder(tmp_path):
+    results = tmp_path / "case" / "results"
+    results.mkdir(parents=True)
+    _nemoh_two_bodies(results / "RadiationCoefficients.tec")
+    quiet = dict(rho=RHO, reference_point=(0.0, 0.0, 0.0), estimate_inf=False)
+    h = read_nemoh(tmp_path / "case", body=2, **quiet)  # the case folder
+    assert h.dofs == ("Heave", "Roll")
+    # body 2 is the file's DOFs 2 and 3: c_22 = 123, c_23 = c_32 symmetrised from 33 and 24
+    c = np.array([[1 + 2 + 20 + 100, 0.5 * ((1 + 3 + 20) + (1 + 2 + 30))],
+                  [0.5 * ((1 + 3 + 20) + (1 + 2 + 30)), 1 + 3 + 30 + 100]])
+    np.testing.assert_allclose(h.added_mass[1], 1000 * c * 1.0, rtol=1e-6)
+    np.testing.assert_allclose(h.radiation_damping[0], 10 * c, rtol=1e-6)
+    with pytest.raises(InputError, match=r"no body 3; the file holds bodies \[1, 2\]"):
+        read_nemoh(tmp_path / "case", body=3, **quiet)
+    with pytest.raises(InputError, match="without a Nemoh result"):
+        read_nemoh(tmp_path, **quiet)

@@ -406,7 +406,7 @@ def _nemoh_frequency_to_omega(variables_line: str | None, values: np.ndarray, so
     raise InputError(f"{source}: cannot tell the frequency unit from {variables_line.strip()!r}")
 
 
-def read_nemoh(path, *, rho: float, reference_point: Sequence[float], g: float = GRAVITY,
+def read_nemoh(path, *, rho: float, reference_point: Sequence[float], body: int = 1, g: float = GRAVITY,
                water_depth: float = math.inf,
                dofs: Sequence[str] | None = None, estimate_inf: bool = True,
                symmetry_rtol: float | None = None) -> HydroData:
@@ -421,11 +421,26 @@ def read_nemoh(path, *, rho: float, reference_point: Sequence[float], g: float =
     writes no infinite-frequency added mass here, so it is estimated (warning).
     ``dofs``: names of the influenced DOFs when the file does not say (default: the
     first n of surge .. yaw, n the number of (A, B) pairs per line).
+
+    ``path``: the ``.tec`` file, or a Nemoh case folder (its ``results/`` holds the file).
+    A multi-body file (zones ``Motion of body k in DoF j``, each line over the DOFs of
+    all bodies in zone order): ``body`` (from 1) picks one, and its own block is read
+    (the coupling with the other bodies' motions is left out).
     """
     path = Path(path)
+    if path.is_dir():
+        candidates = [path / "results" / "RadiationCoefficients.tec", path / "RadiationCoefficients.tec"]
+        found = [c for c in candidates if c.is_file()]
+        if not found:
+            raise InputError(f"{path}: a folder without a Nemoh result: looked for "
+                             f"{', '.join(str(c.relative_to(path)) for c in candidates)}")
+        path = found[0]
+    elif not path.is_file():
+        raise InputError(f"{path}: no such file")
     source = path.name
     variables = None
     zones: list[tuple[int | None, list[list[float]]]] = []
+    zone_body: list[int] = []
     for line_no, line in enumerate(path.read_text().splitlines(), start=1):
         text = line.strip()
         if not text:
@@ -448,20 +463,34 @@ def read_nemoh(path, *, rho: float, reference_point: Sequence[float], g: float =
             continue
         if text.lower().startswith("zone"):
             match_body = _ZONE_BODY.search(text)
-            if match_body and int(match_body.group(1)) != 1:
-                raise InputError(f"{source}, line {line_no}: only single-body files are supported ({text!r})")
             match = _ZONE_DOF.search(text)
             zones.append((int(match.group(1)) - 1 if match else None, []))
+            zone_body.append(int(match_body.group(1)) if match_body else 1)
         elif text.strip('"').strip().lower() in _DOF_INDEX:
             zones.append((_DOF_INDEX[text.strip('"').strip().lower()], []))
+            zone_body.append(1)
         # anything else ("...", '"A 1 1" "B 1 1"') is a header line
-    zones = [z for z in zones if z[1]]
+    kept = [k for k, z in enumerate(zones) if z[1]]
+    zones, zone_body = [zones[k] for k in kept], [zone_body[k] for k in kept]
     if not zones:
         raise InputError(f"{source}: no zones with data")
     widths = {len(row) for _, rows in zones for row in rows}
     if len(widths) != 1:
         raise InputError(f"{source}: lines have different lengths {sorted(widths)}")
     n_infl = (widths.pop() - 1) // 2
+    bodies = sorted(set(zone_body))
+    if len(bodies) > 1 or body != 1:
+        if body not in bodies:
+            raise InputError(f"{source}: no body {body}; the file holds bodies {bodies} (body= picks one)")
+        if n_infl != len(zones):
+            raise InputError(f"{source}: {len(zones)} zones (all bodies' DOFs) but {n_infl} influenced DOFs "
+                             f"per line: cannot tell which columns belong to body {body}")
+        mine = [k for k, b in enumerate(zone_body) if b == body]
+        # body k's influenced columns are its zones' places among all zones
+        cols = [c for k in mine for c in (1 + 2 * k, 2 + 2 * k)]
+        zones = [(zones[k][0], [[row[0], *(row[c] for c in cols)] for row in zones[k][1]]) for k in mine]
+        n_infl = len(mine)
+        source = f"{source} [body {body}]"
     if dofs is None:
         if all(z[0] is not None for z in zones) and n_infl == len(zones):
             infl_idx = sorted(k for k, _ in zones if k is not None)
