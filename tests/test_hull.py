@@ -205,3 +205,20 @@ def test_touching_bodies_lose_their_internal_wall():
     assert both.volume == pytest.approx(2 * L * B * D, rel=1e-13)
     assert both.area == pytest.approx(2 * (L * 2 * B + L * D + 2 * B * D), rel=1e-13)
     assert both.n_faces == 2 * hull.n_faces - 16
+
+
+def test_a_gdf_bem_mesh_with_a_lid_is_refused_naming_the_lid(tmp_path):
+    """A WAMIT mesh of the wetted surface closed by lid panels at z = 0 looks closed, but
+    has no freeboard: refused, naming the lid; the whole hull (above water too) loads."""
+    from lossofload.io.mesh import write_gdf_mesh
+
+    box = Hull.box(20.0, 8.0, 6.0, reference_point=(10.0, 0.0, 2.0))
+    v = box.vertices - np.array([0.0, 0.0, 2.0])  # free surface at z = 0: 2 m draught, 4 m freeboard
+    whole = tmp_path / "whole.gdf"
+    write_gdf_mesh(whole, v, box.faces)
+    assert Hull.from_file(whole).volume == pytest.approx(20.0 * 8.0 * 6.0, rel=1e-12)
+    wetted = np.where(v[:, 2:] > 0, np.c_[v[:, :2], np.zeros(len(v))], v)  # the part above water folded down
+    lid = tmp_path / "lid.gdf"
+    write_gdf_mesh(lid, wetted, box.faces)
+    with pytest.raises(InputError, match=r"ends at the free surface z = 0.*lie in the plane z = 0 \(an interior lid\)"):
+        Hull.from_file(lid)

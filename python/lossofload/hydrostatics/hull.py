@@ -287,15 +287,32 @@ class Hull:
             # force="mesh" makes it a Trimesh; trimesh annotates load() as the base Geometry
             mesh = cast("trimesh.Trimesh", trimesh.load(path, file_type=fmt, force="mesh", process=False))
             vertices, faces = np.asarray(mesh.vertices, float), np.asarray(mesh.faces, np.int64)
-        elif fmt == "gdf":
-            vertices, faces = read_gdf_mesh(path)
-        elif fmt in ("nemoh", "dat"):
-            vertices, faces = read_nemoh_mesh(path)
+        elif fmt in ("gdf", "nemoh", "dat"):
+            vertices, faces = read_gdf_mesh(path) if fmt == "gdf" else read_nemoh_mesh(path)
+            _refuse_a_wetted_surface(path, vertices, faces)
         else:
             raise InputError(f"unknown hull mesh format {fmt!r} of {path!r}; "
                              "expected stl, obj, gdf or nemoh/dat")
         kwargs.setdefault("quiet_merge", True)  # these formats store corners separately
         return cls(vertices, faces, reference_point, name=name, **kwargs)
+
+
+def _refuse_a_wetted_surface(path, vertices: np.ndarray, faces: np.ndarray) -> None:
+    """BEM formats put the free surface at z = 0. A mesh that ends there is a BEM mesh of
+    the wetted surface (closed or not by a lid of interior free-surface panels): it has
+    no freeboard, so its hydrostatics at any heel are wrong. Refused, naming the lid."""
+    v = np.asarray(vertices, float)
+    size = float(np.linalg.norm(v.max(0) - v.min(0))) if v.size else 0.0
+    top = float(v[:, 2].max()) if v.size else 0.0
+    if size == 0.0 or top > 1e-6 * size:
+        return
+    tri = np.asarray(faces)
+    lid = int(np.count_nonzero(np.all(np.abs(v[tri][..., 2]) <= 1e-6 * size, axis=1)))
+    what = (f"{lid} of its {len(tri)} triangles lie in the plane z = 0 (an interior lid)" if lid
+            else "it is open there")
+    raise InputError(f"{path}: the mesh ends at the free surface z = 0 (highest vertex z = {top:.3g} m) and {what}: "
+                     "a BEM mesh of the wetted surface has no freeboard, so hydrostatics at heel would be wrong. "
+                     "Give the closed hull including the part above water (up to the deck)")
 
 
 # ---------------------------------------------------------------------- checking
