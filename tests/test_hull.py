@@ -222,3 +222,17 @@ def test_a_gdf_bem_mesh_with_a_lid_is_refused_naming_the_lid(tmp_path):
     write_gdf_mesh(lid, wetted, box.faces)
     with pytest.raises(InputError, match=r"ends at the free surface z = 0.*lie in the plane z = 0 \(an interior lid\)"):
         Hull.from_file(lid)
+
+
+def test_a_hull_along_y_or_in_millimetres_gets_a_warning():
+    from lossofload.hydrostatics.hull import MeshWarning
+
+    box = Hull.box(20.0, 8.0, 6.0)
+    along_y = box.vertices[:, [1, 0, 2]]
+    with pytest.warns(MeshWarning, match="length lies along y"):
+        Hull(along_y, box.faces[:, ::-1])  # the swap mirrors: reverse the faces to keep them outward
+    with pytest.warns(MeshWarning, match="millimetres"):
+        Hull(box.vertices * 1000.0, box.faces)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", MeshWarning)
+        Hull(box.vertices, box.faces)

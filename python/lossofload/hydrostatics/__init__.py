@@ -6,9 +6,9 @@ Note: the functions `hydrostatics` and `equilibrium` shadow the submodules of th
 name as attributes; import from the submodules with ``from ... import``."""
 from .equilibrium import Equilibrium, Linearization, equilibrium, linearize, righting_lever
 from .exact import GRAVITY, RHO_SEAWATER, HydrostaticState, hydrostatics, hydrostatics_pose, rotation_heel_trim
-from .hull import Hull, MeshRepairWarning
+from .hull import Hull, MeshRepairWarning, MeshWarning
 from .table import HydrostaticTable, TableRangeError
 
-__all__ = ["Hull", "MeshRepairWarning", "GRAVITY", "RHO_SEAWATER", "HydrostaticState", "hydrostatics",
+__all__ = ["Hull", "MeshRepairWarning", "MeshWarning", "GRAVITY", "RHO_SEAWATER", "HydrostaticState", "hydrostatics",
            "hydrostatics_pose", "rotation_heel_trim", "HydrostaticTable", "TableRangeError", "Equilibrium",
            "Linearization", "equilibrium", "linearize", "righting_lever"]

@@ -62,6 +62,14 @@ class MeshRepairWarning(UserWarning):
     """A hull mesh was repaired (the repair cannot change the enclosed solid)."""
 
 
+class MeshWarning(UserWarning):
+    """A hull mesh that reads, but whose axes or units look unlike a ship's in metres."""
+
+
+#: A ship's largest dimension [m] beyond which a mesh is taken to be in millimetres.
+LARGEST_SHIP = 1500.0
+
+
 @dataclass(frozen=True)
 class _Report:
     merged_vertices: int = 0
@@ -129,6 +137,7 @@ class Hull:
         self.reference_point = ref
         self.vertices, self.faces, report = _check_and_repair(v, f, merge_tolerance, quiet_merge)
         self.repairs = report.__dict__.copy()
+        _warn_unlike_a_ship(name, self.vertices)
         self.vertices.setflags(write=False)
         self.faces.setflags(write=False)
         self.reference_point.setflags(write=False)
@@ -295,6 +304,20 @@ class Hull:
                              "expected stl, obj, gdf or nemoh/dat")
         kwargs.setdefault("quiet_merge", True)  # these formats store corners separately
         return cls(vertices, faces, reference_point, name=name, **kwargs)
+
+
+def _warn_unlike_a_ship(name: str, vertices: np.ndarray) -> None:
+    """Warn where the mesh's length lies along y (lossofload takes x forward) or its size
+    suggests millimetres; the mesh is used as it is."""
+    extent = np.ptp(vertices, axis=0)
+    if extent[1] > 1.5 * extent[0]:
+        warnings.warn(f"hull {name!r}: its extent along y ({extent[1]:.4g}) is {extent[1] / extent[0]:.2g} times "
+                      f"that along x ({extent[0]:.4g}): lossofload takes x forward along the length "
+                      "(docs/conventions.md); rotate the mesh if its length lies along y", MeshWarning, stacklevel=3)
+    if extent.max() > LARGEST_SHIP:
+        warnings.warn(f"hull {name!r}: {extent.max():.4g} long, larger than any ship in metres: are the "
+                      "coordinates in millimetres? lossofload takes metres (scale the mesh by 1e-3)",
+                      MeshWarning, stacklevel=3)
 
 
 def _refuse_a_wetted_surface(path, vertices: np.ndarray, faces: np.ndarray) -> None:
