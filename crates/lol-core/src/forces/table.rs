@@ -230,7 +230,7 @@ impl HydrostaticTable {
         out: &mut [f64; NC],
         grad: &mut [[f64; 3]; NC],
     ) -> std::result::Result<(), String> {
-        let z_top = self.z0 + (self.nz - 1) as f64 * self.dz;
+        let z_top = self.heave_range().1;
         let slack_z = 1e-9 * self.dz;
         if !(z >= self.z0 - slack_z && z <= z_top + slack_z) {
             return Err(format!(
@@ -238,7 +238,7 @@ impl HydrostaticTable {
                 self.z0
             ));
         }
-        let trim_top = self.trim0 + (self.ntrim - 1) as f64 * self.dtrim;
+        let trim_top = self.trim_range().1;
         let slack_t = 1e-9 * self.dtrim;
         if !(trim >= self.trim0 - slack_t && trim <= trim_top + slack_t) {
             return Err(format!(
