@@ -70,6 +70,9 @@ pub struct StateSpaceRadiation {
     /// `A_inf` moved to the COG (ship axes).
     pub(super) added_mass_cog: Matrix6<f64>,
     fastest: f64,
+    /// Where model state k (the order of [`StateSpaceRadiation::new`]'s inputs) is
+    /// stored: its real part at `slots[k]`, its imaginary part at `n_poles + slots[k]`.
+    slots: Vec<usize>,
 }
 
 /// The rigid-body transfer of a 6x6 mass matrix given about point P to the COG G:
@@ -132,6 +135,7 @@ impl StateSpaceRadiation {
         order.sort_by_key(|&k| (influenced[k], radiating[k], k));
         let mut elements: Vec<Element> = Vec::new();
         let (mut a_re, mut a_im, mut cw_re, mut cw_im, mut gain) = (vec![], vec![], vec![], vec![], vec![]);
+        let mut slots = vec![0; n];
         // inert states (no input, no output; they stay zero) fill each element up to
         // whole vectors of LANES
         let pad = |a_re: &mut Vec<f64>,
@@ -156,6 +160,7 @@ impl StateSpaceRadiation {
                 }
                 elements.push(Element { influenced: i, radiating: j, start: a_re.len(), end: a_re.len() });
             }
+            slots[k] = a_re.len();
             a_re.push(poles[k].0);
             a_im.push(poles[k].1);
             cw_re.push(weights[k] * residues[k].0);
@@ -195,11 +200,17 @@ impl StateSpaceRadiation {
             cog_to_reference,
             added_mass_cog: transfer_to_cog(&sym, &cog_to_reference),
             fastest,
+            slots,
         })
     }
 
     fn n_poles(&self) -> usize {
         self.a_re.len()
+    }
+
+    /// Where each model state is stored (see the field `slots`).
+    pub fn model_state_slots(&self) -> &[usize] {
+        &self.slots
     }
 
     /// Runs the step kernels with at most these instructions (default: the widest the
