@@ -491,6 +491,21 @@ pub fn release_load(sys: &System, x: &CoupledState) -> FreeState {
     f
 }
 
+/// The ship's potential energy: gravity plus the potentials of its force models, and
+/// whether it is whole (every conservative model, [`crate::forces::EnergyRole::Potential`],
+/// has its potential here; a table has none out of its range).
+pub fn ship_potential(sys: &System, ship: &ShipKinematics) -> (f64, bool) {
+    let mut pe = sys.ship.mass * sys.gravity * ship.position.z;
+    let mut whole = true;
+    for f in &sys.forces {
+        match f.potential_energy(ship) {
+            Some(v) => pe += v,
+            None => whole &= f.energy_role() != crate::forces::EnergyRole::Potential,
+        }
+    }
+    (pe, whole)
+}
+
 /// Energies `[ship kinetic, ship potential, load kinetic, load potential]`. The ship's
 /// kinetic energy includes its added mass.
 /// Ship potential: gravity plus the potentials of its conservative forces.
@@ -501,18 +516,12 @@ pub fn energies(
     load_vel: &Vector3<f64>,
     load_omega: &Vector3<f64>,
 ) -> [f64; 4] {
-    let s = &sys.ship;
     let l = &sys.load;
     let vb = ship.rotation.transpose() * ship.velocity;
     let w = ship.angular_velocity;
     let ub = nalgebra::Vector6::new(vb.x, vb.y, vb.z, w.x, w.y, w.z);
     let ke_s = 0.5 * ub.dot(&(sys.ship_mass_body * ub));
-    let mut pe_s = s.mass * sys.gravity * ship.position.z;
-    for f in &sys.forces {
-        if let Some(v) = f.potential_energy(ship) {
-            pe_s += v;
-        }
-    }
+    let (pe_s, _) = ship_potential(sys, ship);
     let ke_l = 0.5 * l.mass * load_vel.norm_squared() + 0.5 * load_omega.dot(&(l.inertia * load_omega));
     let pe_l = l.mass * sys.gravity * load_pos.z;
     [ke_s, pe_s, ke_l, pe_l]

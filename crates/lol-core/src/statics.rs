@@ -349,7 +349,20 @@ struct Newton<'a> {
     steps: Vector3<f64>,
 }
 
-impl Newton<'_> {
+impl<'a> Newton<'a> {
+    /// Scaled by the weight carried (and its lever, the cranes' reach).
+    fn new(sys: &'a System, support: Support) -> Self {
+        let load = if support == Support::ShipAlone { 0.0 } else { sys.load.mass };
+        let weight = ((sys.ship.mass + load) * sys.gravity).max(f64::MIN_POSITIVE);
+        let reach = sys.crane_tips.iter().map(|t| t.norm()).fold(1.0, f64::max);
+        Newton {
+            sys,
+            support,
+            scale: Vector3::new(weight, weight * reach, weight * reach),
+            steps: Vector3::new(1e-4 * reach, 1e-6, 1e-6),
+        }
+    }
+
     fn norm(&self, r: &Vector3<f64>, free: &[usize]) -> f64 {
         free.iter().map(|&i| (r[i] / self.scale[i]).abs()).fold(0.0, f64::max)
     }
@@ -620,14 +633,7 @@ pub fn static_pose(sys: &System, support: Support, start: Option<Vector3<f64>>) 
         Some(s) => s,
         None => Vector3::new(level_heave(sys, support)?.unwrap_or(0.0), 0.0, 0.0),
     };
-    let total_weight = ((sys.ship.mass + sys.load.mass) * sys.gravity).max(f64::MIN_POSITIVE);
-    let reach = sys.crane_tips.iter().map(|t| t.norm()).fold(1.0, f64::max);
-    let newton = Newton {
-        sys,
-        support,
-        scale: Vector3::new(total_weight, total_weight * reach, total_weight * reach),
-        steps: Vector3::new(1e-4 * reach, 1e-6, 1e-6),
-    };
+    let newton = Newton::new(sys, support);
     let all = [0, 1, 2];
     let (mut p, mut r, mut converged) = newton.solve(start, &all)?;
     if !converged {
@@ -666,6 +672,49 @@ pub fn static_pose(sys: &System, support: Support, start: Option<Vector3<f64>>) 
         });
     }
     Ok(p)
+}
+
+/// The floor of the ship's potential energy at fixed roll, for the early stop of a sweep
+/// (`sweep.rs`): at each of `rolls` (ascending) the least potential energy of the ship
+/// alone (gravity and its conservative force models, [`crate::dynamics::ship_potential`])
+/// over heave and pitch, where the vertical force and the pitch moment vanish (Newton on
+/// heave and pitch with the roll held, continued outwards from the free-floating
+/// equilibrium, each roll from the last). None from the first roll outwards where that
+/// does not converge or the potential is not whole (a table's range). Also the potential
+/// at the equilibrium. A local minimum over the heave and pitch reached by continuation:
+/// the global one within the table's range for a ship with one upright equilibrium.
+pub fn roll_energy_floor(sys: &System, rolls: &[f64]) -> Result<(f64, Vec<Option<f64>>)> {
+    let potential = |p: &Vector3<f64>| -> Option<f64> {
+        let kin = ShipKinematics {
+            time: 0.0,
+            position: Vector3::new(0.0, 0.0, p.x),
+            rotation: tait_bryan_matrix(p.y, p.z, 0.0),
+            velocity: Vector3::zeros(),
+            angular_velocity: Vector3::zeros(),
+        };
+        let (u, whole) = crate::dynamics::ship_potential(sys, &kin);
+        whole.then_some(u)
+    };
+    let eq = static_pose(sys, Support::ShipAlone, None)?;
+    let u_min = potential(&eq).ok_or_else(|| {
+        Error::invalid("early stop", "the ship's potential energy is not whole at its free-floating equilibrium")
+    })?;
+    let newton = Newton::new(sys, Support::ShipAlone);
+    let mut out = vec![None; rolls.len()];
+    let split = rolls.partition_point(|&r| r < eq.y);
+    let up: Vec<usize> = (split..rolls.len()).collect();
+    let down: Vec<usize> = (0..split).rev().collect();
+    for side in [up, down] {
+        let mut guess = eq;
+        for i in side {
+            guess.y = rolls[i];
+            let Ok((p, _, true)) = newton.solve(guess, &[0, 2]) else { break };
+            let Some(u) = potential(&p) else { break };
+            out[i] = Some(u);
+            guess = p;
+        }
+    }
+    Ok((u_min, out))
 }
 
 /// The hydrostatic stiffness and GM at a static state ([`metacentric_height`]).

@@ -11,10 +11,27 @@
 //! - `capsized`: `|roll|` reached the capsize angle.
 //!
 //! Early stopping (optional), after the second failure: a run stops when it has
-//! capsized, or when `decayed_peaks` successive local maxima of `side * roll` after
-//! the running maximum each stay below it by more than `fraction` of the range
-//! (running maximum minus the lowest `side * roll` since the failure). Damped roll
-//! decays; this rule is a heuristic, tested to leave `roll_max` unchanged.
+//! capsized, or when its energy proves that no later roll can reach its running
+//! maximum (nor the capsize angle on the other side). The bound: the free ship's
+//! kinetic energy (added mass included), its potential energy above its free-floating
+//! equilibrium `U_min`, and the energy `V` held in the radiation states (a storage
+//! function of the passive state-space model), `E = T + U - U_min + V`, can only
+//! decrease, up to the storage function's small feed-through: gravity and the
+//! hydrostatics are conservative, roll damping dissipates, and
+//! `dV/dt <= v . mu + sum eps_i v_i^2` (`lossofload.radiation.storage`). With
+//! `sum eps_i v_i^2 <= 2 kappa T <= 2 kappa E` (kappa: the largest eigenvalue of the
+//! eps-weighted velocity over the ship's mass matrix), Gronwall bounds every later
+//! energy by `E(t) exp(2 kappa (t_end - t))`. At any state with roll phi the potential
+//! is at least its floor `U*(phi)`, the least potential over heave and pitch at that
+//! roll ([`crate::statics::roll_energy_floor`], on nodes every [`FLOOR_STEP`]). So once
+//! that bound, increased by the margin [`STOP_MARGIN`], is below `U*(phi_u) - U_min`
+//! at a node `phi_u` between the present roll and the running maximum, and below it at
+//! a node between the present roll and the capsize angle on the other side, the roll
+//! stays between the two nodes for the rest of the run: `roll_max`, its time and
+//! `capsized` are final. The margin covers what the proof does not: RK4's error and the
+//! table's potential being interpolated apart from its wrench. Checked every
+//! [`CHECK_INTERVAL`] of simulated time; a model without an energy bound
+//! ([`crate::forces::EnergyRole::Unknown`]) refuses the early stop with its reason.
 
 use crate::error::{Error, Result};
 use crate::model::System;
@@ -27,19 +44,14 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 
 #[derive(Debug, Clone, Copy)]
-pub struct EarlyStop {
-    pub fraction: f64,
-    pub decayed_peaks: usize,
-}
-
-#[derive(Debug, Clone, Copy)]
 pub struct SweepSpec {
     pub duration: f64,
     pub dt: f64,
     /// +1 or -1: the roll direction away from the load.
     pub side: f64,
     pub capsize_angle: f64,
-    pub early_stop: Option<EarlyStop>,
+    /// Stop a run early when its energy proves the outcome final (module docs).
+    pub early_stop: bool,
 }
 
 impl SweepSpec {
@@ -47,13 +59,131 @@ impl SweepSpec {
         if !(self.side == 1.0 || self.side == -1.0) {
             return Err(Error::invalid("side", "must be +1 or -1"));
         }
-        crate::stepper::check_capsize_angle(self.capsize_angle)?;
-        if let Some(s) = self.early_stop {
-            if !(s.fraction > 0.0 && s.fraction < 1.0) || s.decayed_peaks == 0 {
-                return Err(Error::invalid("early_stop", "needs a fraction in (0, 1) and at least one peak"));
+        crate::stepper::check_capsize_angle(self.capsize_angle)
+    }
+}
+
+/// The spacing of the roll nodes of the energy floor [rad] (0.25 deg).
+pub const FLOOR_STEP: f64 = 0.25 * std::f64::consts::PI / 180.0;
+/// The early stop needs the energy bound below `(1 - STOP_MARGIN)` times the floor.
+pub const STOP_MARGIN: f64 = 0.05;
+/// How often a run looks at its energy bound [s of simulated time].
+pub const CHECK_INTERVAL: f64 = 0.1;
+
+/// What the early stop needs of a system, built once per sweep.
+#[derive(Clone)]
+pub struct Certificate<'s> {
+    sys: &'s System,
+    u_min: f64,
+    kappa: f64,
+    /// Nodes in `side * roll`, ascending, strictly inside the capsize angles, and the
+    /// floor `U*(node) - U_min` at each (only where it was found).
+    nodes: Vec<f64>,
+    floor: Vec<f64>,
+    /// Rows between checks.
+    every: usize,
+}
+
+impl std::fmt::Debug for Certificate<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Certificate")
+            .field("u_min", &self.u_min)
+            .field("kappa", &self.kappa)
+            .field("nodes", &self.nodes.len())
+            .finish()
+    }
+}
+
+impl<'s> Certificate<'s> {
+    /// The energy floor of `sys`'s ship, and `kappa`; an error naming the force model
+    /// without an energy bound.
+    pub fn new(sys: &'s System, spec: &SweepSpec) -> Result<Self> {
+        use crate::forces::EnergyRole;
+        let mut kappa = 0.0;
+        let chol = sys.ship_mass_body.cholesky().ok_or_else(|| {
+            Error::invalid("early stop", "the ship's mass matrix (with added mass) is not positive definite")
+        })?;
+        let l_inv = chol.l().try_inverse().ok_or_else(|| Error::Numerical("singular ship mass matrix".into()))?;
+        for f in &sys.forces {
+            match f.energy_role() {
+                EnergyRole::Potential | EnergyRole::Dissipative => {}
+                EnergyRole::Storage { epsilon, cog_to_reference } => {
+                    // sum eps_i v_i^2 = u^T T^T E T u, v = T u (reference point from the COG)
+                    let mut t = nalgebra::Matrix6::<f64>::identity();
+                    t.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-crate::rotations::skew(&cog_to_reference)));
+                    let g = t.transpose() * nalgebra::Matrix6::from_diagonal(&epsilon) * t;
+                    let s = l_inv * g * l_inv.transpose();
+                    kappa += 0.5 * (s + s.transpose()).symmetric_eigenvalues().max();
+                }
+                EnergyRole::Unknown(why) => {
+                    return Err(Error::invalid("early_stop", format!("{why}; run without the early stop")))
+                }
             }
         }
-        Ok(())
+        let cap = spec.capsize_angle;
+        let n = (cap / FLOOR_STEP).floor() as i64;
+        // side * roll = k FLOOR_STEP, strictly inside (-cap, cap); the ship's roll is side times it
+        let side_rolls: Vec<f64> = (-n..=n).map(|k| k as f64 * FLOOR_STEP).filter(|r| r.abs() < cap).collect();
+        let mut ship_rolls: Vec<f64> = side_rolls.iter().map(|r| spec.side * r).collect();
+        ship_rolls.sort_by(f64::total_cmp);
+        let (u_min, found) = crate::statics::roll_energy_floor(sys, &ship_rolls)?;
+        let mut pairs: Vec<(f64, f64)> =
+            ship_rolls.iter().zip(&found).filter_map(|(r, u)| u.map(|u| (spec.side * r, u - u_min))).collect();
+        pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let every = ((CHECK_INTERVAL / spec.dt).round() as usize).max(1);
+        Ok(Certificate {
+            sys,
+            u_min,
+            kappa,
+            nodes: pairs.iter().map(|p| p.0).collect(),
+            floor: pairs.iter().map(|p| p.1).collect(),
+            every,
+        })
+    }
+
+    /// The same certificate for a system with the same ship (another crane geometry or
+    /// ropes: [`System::with_geometry`], [`System::with_ropes`]).
+    fn on<'t>(&self, sys: &'t System) -> Certificate<'t> {
+        Certificate {
+            sys,
+            u_min: self.u_min,
+            kappa: self.kappa,
+            nodes: self.nodes.clone(),
+            floor: self.floor.clone(),
+            every: self.every,
+        }
+    }
+
+    /// Whether the nodes `range` hold one whose floor is above `bound` (with the margin).
+    fn walled(&self, range: std::ops::Range<usize>, bound: f64) -> bool {
+        self.floor[range].iter().any(|&u| u * (1.0 - STOP_MARGIN) > bound)
+    }
+
+    /// Whether the run may stop at this free-phase row: `roll` is `side * roll`, `top`
+    /// the running maximum of it, `t_end` the end of the run.
+    fn proves(&self, t: f64, x: &crate::dynamics::FreeState, extra: &[f64], roll: f64, top: f64, t_end: f64) -> bool {
+        let sys = self.sys;
+        let kin = crate::dynamics::ship_kinematics_free(t, x);
+        let vb = kin.rotation.transpose() * kin.velocity;
+        let w = kin.angular_velocity;
+        let ub = nalgebra::Vector6::new(vb.x, vb.y, vb.z, w.x, w.y, w.z);
+        let kinetic = 0.5 * ub.dot(&(sys.ship_mass_body * ub));
+        let (u, whole) = crate::dynamics::ship_potential(sys, &kin);
+        if !whole {
+            return false;
+        }
+        let growth = (2.0 * self.kappa * (t_end - t).max(0.0)).exp();
+        // nodes above the roll up to the maximum, and below it down to the other capsize angle
+        let above = self.nodes.partition_point(|&r| r <= roll)..self.nodes.partition_point(|&r| r <= top);
+        let below = 0..self.nodes.partition_point(|&r| r < roll);
+        let walls = |e: f64| self.walled(above.clone(), e) && self.walled(below.clone(), e);
+        let mechanical = (kinetic + u - self.u_min) * growth;
+        if !walls(mechanical) {
+            return false; // the stored energy only adds
+        }
+        let stored: f64 =
+            sys.forces.iter().zip(&sys.state_offsets).map(|(f, &o)| f.stored_energy(&extra[o..o + f.n_states()])).sum();
+        walls(mechanical + stored * growth)
     }
 }
 
@@ -81,8 +211,10 @@ pub struct Outcome {
 
 /// The running outcome of a run: an [`Observer`] of the stepper.
 #[derive(Debug, Clone, Copy)]
-struct Tracker {
+struct Tracker<'c> {
     spec: SweepSpec,
+    /// The early stop's bound, and the end of the run.
+    stop: Option<(&'c Certificate<'c>, f64)>,
     roll_max: f64,
     time_of_roll_max: f64,
     capsized: bool,
@@ -91,17 +223,15 @@ struct Tracker {
     roll_at_delay: f64,
     tension_at_delay: f64,
     failure_time: f64,
-    // for early stopping, after the failure
-    low_since_failure: f64,
-    prev: [f64; 2],
+    /// Free-phase rows so far.
     n_rows: usize,
-    decayed: usize,
 }
 
-impl Tracker {
-    fn new(spec: SweepSpec) -> Self {
+impl<'c> Tracker<'c> {
+    fn new(spec: SweepSpec, stop: Option<(&'c Certificate<'c>, f64)>) -> Self {
         Tracker {
             spec,
+            stop,
             roll_max: f64::NEG_INFINITY,
             time_of_roll_max: f64::NAN,
             capsized: false,
@@ -110,10 +240,7 @@ impl Tracker {
             roll_at_delay: f64::NAN,
             tension_at_delay: f64::NAN,
             failure_time: f64::NAN,
-            low_since_failure: f64::INFINITY,
-            prev: [f64::NAN; 2],
             n_rows: 0,
-            decayed: 0,
         }
     }
 
@@ -126,31 +253,17 @@ impl Tracker {
             self.roll_max = r;
             self.time_of_roll_max = t;
         }
-        self.prev = [self.prev[1], r];
     }
 
     /// Free-phase row: also decides whether the run may stop.
-    fn free_row(&mut self, t: f64, roll: f64) -> bool {
-        let before = self.prev[1];
-        let earlier = self.prev[0];
+    fn free_row(&mut self, t: f64, roll: f64, x: &crate::dynamics::FreeState, extra: &[f64]) -> bool {
         self.any_row(t, roll);
         self.n_rows += 1;
-        let r = self.spec.side * roll;
-        self.low_since_failure = self.low_since_failure.min(r);
-        let Some(stop) = self.spec.early_stop else { return false };
+        let Some((cert, t_end)) = self.stop else { return false };
         if self.capsized {
             return true;
         }
-        // `before` was a local maximum of side * roll
-        if self.n_rows >= 3 && before >= earlier && before > r {
-            let range = self.roll_max - self.low_since_failure;
-            if before < self.roll_max - stop.fraction * range {
-                self.decayed += 1;
-            } else {
-                self.decayed = 0;
-            }
-        }
-        self.decayed >= stop.decayed_peaks
+        self.n_rows.is_multiple_of(cert.every) && cert.proves(t, x, extra, self.spec.side * roll, self.roll_max, t_end)
     }
 
     fn outcome(&self, delay: f64, end_time: f64) -> Outcome {
@@ -169,15 +282,14 @@ impl Tracker {
     }
 }
 
-impl Observer for Tracker {
-    fn row(&mut self, _k: usize, t: f64, mech: &Mech, _extra: &[f64]) -> Result<Flow> {
-        let roll = roll_of(mech);
+impl Observer for Tracker<'_> {
+    fn row(&mut self, _k: usize, t: f64, mech: &Mech, extra: &[f64]) -> Result<Flow> {
         Ok(match mech {
             Mech::Coupled(_) | Mech::Hanging(_) => {
-                self.any_row(t, roll);
+                self.any_row(t, roll_of(mech));
                 Flow::Continue
             }
-            Mech::Free(_) if self.free_row(t, roll) => Flow::Stop,
+            Mech::Free(x) if self.free_row(t, roll_of(mech), x, extra) => Flow::Stop,
             Mech::Free(_) => Flow::Continue,
         })
     }
@@ -199,11 +311,29 @@ impl Observer for Tracker {
 struct Branch<'s> {
     indices: Vec<usize>,
     stepper: Stepper<'s>,
-    tracker: Tracker,
+    tracker: Tracker<'s>,
+}
+
+/// The early stop's certificate of `sys`, if the spec asks for it.
+fn certificate<'s>(sys: &'s System, spec: &SweepSpec) -> Result<Option<Certificate<'s>>> {
+    spec.validate()?;
+    spec.early_stop.then(|| Certificate::new(sys, spec)).transpose()
 }
 
 /// Sweeps the delay time from one coupled start state (`start`, at rest or not).
 pub fn sweep_delays(sys: &System, start: &SimState, delays: &[f64], spec: &SweepSpec) -> Result<Vec<Outcome>> {
+    let cert = certificate(sys, spec)?;
+    sweep_delays_with(sys, start, delays, spec, cert.as_ref())
+}
+
+/// [`sweep_delays`] with the certificate of a system whose ship is `sys`'s.
+fn sweep_delays_with<'s>(
+    sys: &'s System,
+    start: &SimState,
+    delays: &[f64],
+    spec: &SweepSpec,
+    cert: Option<&'s Certificate<'s>>,
+) -> Result<Vec<Outcome>> {
     if !start.mech.holding() {
         return Err(Error::invalid("initial", "must be a coupled (or hanging) state for a delay sweep"));
     }
@@ -225,7 +355,7 @@ pub fn sweep_delays(sys: &System, start: &SimState, delays: &[f64], spec: &Sweep
     order.sort_by(|&a, &b| failure(a).unwrap_or(f64::INFINITY).total_cmp(&failure(b).unwrap_or(f64::INFINITY)));
     let n_within = order.iter().take_while(|&&i| failure(i).is_some()).count();
     let mut trunk = Stepper::new(sys, start, grid, None);
-    let mut tracker = Tracker::new(*spec);
+    let mut tracker = Tracker::new(*spec, cert.map(|c| (c, grid.end())));
     let mut ws = Workspace::new(sys);
     let mut out = vec![None; delays.len()];
     // Branches wait in a batch of at most BRANCH_BATCH and run in parallel when it is full:
@@ -320,7 +450,8 @@ pub struct Configuration {
 /// vertical, ship in equilibrium), in parallel. Each equals [`sweep_delays`] of that
 /// configuration's system with its one delay. The force models are shared, not copied.
 pub fn sample_configurations(base: &System, samples: &[Configuration], spec: &SweepSpec) -> Result<Vec<Outcome>> {
-    spec.validate()?;
+    // the ship alone is the same in every configuration: one certificate
+    let cert = certificate(base, spec)?;
     samples
         .par_iter()
         .enumerate()
@@ -342,7 +473,8 @@ pub fn sample_configurations(base: &System, samples: &[Configuration], spec: &Sw
             let sys = base.with_geometry(c.crane_tips, c.hook_length).map_err(with_sample)?;
             let mech = start_mech(&sys).map_err(with_sample)?;
             let start = SimState { time: 0.0, mech, extra: initial_extra(&sys, 0.0, &mech) };
-            let out = sweep_delays(&sys, &start, &[c.delay], spec).map_err(with_sample)?;
+            let cert = cert.as_ref().map(|c| c.on(&sys));
+            let out = sweep_delays_with(&sys, &start, &[c.delay], spec, cert.as_ref()).map_err(with_sample)?;
             Ok(out[0])
         })
         .collect::<Vec<Result<Outcome>>>()
@@ -363,7 +495,7 @@ pub fn sweep_breaking_loads(
     delays: &[Option<f64>],
     spec: &SweepSpec,
 ) -> Result<Vec<Outcome>> {
-    spec.validate()?;
+    let cert = certificate(sys, spec)?;
     if delays.len() != breaking_loads.len() {
         return Err(Error::invalid(
             "delays",
@@ -389,7 +521,8 @@ pub fn sweep_breaking_loads(
             let s = sys.with_geometry(sys.crane_tips, sys.hook_length)?.with_ropes(ropes).map_err(named)?;
             // "no prescribed failure" is a delay at the end of the run (it does not fail within it)
             let d = delay.unwrap_or(start.time + spec.duration);
-            let mut out = sweep_delays(&s, start, &[d], spec).map_err(named)?;
+            let cert = cert.as_ref().map(|c| c.on(&s));
+            let mut out = sweep_delays_with(&s, start, &[d], spec, cert.as_ref()).map_err(named)?;
             out.pop().ok_or_else(|| Error::Numerical("internal: no outcome".into()))
         })
         .collect::<Vec<Result<Outcome>>>()

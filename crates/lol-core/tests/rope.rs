@@ -394,7 +394,7 @@ fn a_breaking_load_sweep_equals_separate_runs_bit_for_bit() {
     let tip = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, 1.0)) * 2e9;
     let sys = test_case_elastic(2.5e9, Some(tip), 1e6);
     let start = elastic_start(&sys);
-    let spec = SweepSpec { duration: 10.0, dt: 0.01, side: -1.0, capsize_angle: 1.5, early_stop: None };
+    let spec = SweepSpec { duration: 10.0, dt: 0.01, side: -1.0, capsize_angle: 1.5, early_stop: false };
     let w = M_LOAD * G;
     let loads = [None, Some(1.2 * w), Some(1.5 * w), Some(2.0 * w), Some(50.0 * w)];
     let swept = sweep_breaking_loads(&sys, &start, &loads, &[Some(8.0); 5], &spec).unwrap();

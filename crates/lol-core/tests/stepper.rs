@@ -4,14 +4,17 @@
 //! a hang.
 
 use lol_core::dynamics::{coupled, CoupledState};
+use lol_core::forces::damping::RollDamping;
+use lol_core::forces::{ShipForce, ShipKinematics, Wrench};
 use lol_core::records::channel_offset;
 use lol_core::records::record_width;
 use lol_core::statics::{static_state, Support};
 use lol_core::stepper::{initial_extra, run, Mech, RunSpec, SimState, QUATERNION_TOLERANCE};
-use lol_core::sweep::{sweep_delays, EarlyStop, SweepSpec};
-use lol_core::test_case::dissertation_system;
+use lol_core::sweep::{sweep_delays, SweepSpec};
+use lol_core::test_case::{dissertation_system, dissertation_system_with};
 use lol_core::Error;
 use rand::{Rng, SeedableRng};
+use std::sync::Arc;
 
 const DT: f64 = 0.02;
 const DURATION: f64 = 6.0;
@@ -65,7 +68,7 @@ fn sweep_equals_run_for_random_delays_on_and_off_the_grid_and_beyond_the_run() {
     delays.extend([0.0, 37.0 * DT, DURATION, DURATION + 3.7, 1.5 + 1e-12, 2.0 * DURATION]);
     let side = 1.0;
     let spec =
-        SweepSpec { duration: DURATION, dt: DT, side, capsize_angle: std::f64::consts::FRAC_PI_2, early_stop: None };
+        SweepSpec { duration: DURATION, dt: DT, side, capsize_angle: std::f64::consts::FRAC_PI_2, early_stop: false };
     let outcomes = sweep_delays(&sys, &s, &delays, &spec).expect("sweep");
     assert_eq!(outcomes.len(), delays.len());
     for (o, &d) in outcomes.iter().zip(&delays) {
@@ -92,20 +95,63 @@ fn sweep_equals_run_for_random_delays_on_and_off_the_grid_and_beyond_the_run() {
 }
 
 #[test]
-fn early_stop_ends_runs_without_changing_the_failure_outcome() {
-    let sys = dissertation_system(9.81, true);
+fn early_stop_by_energy_ends_damped_runs_with_every_outcome_unchanged() {
+    // linear hydrostatics (conservative) and viscous roll damping: the free ship's energy
+    // only decreases, so the energy rule may stop runs; their outcomes must be the full runs'
+    let damping: Arc<dyn ShipForce> = Arc::new(RollDamping::new(6e8, 2e9).unwrap());
+    let sys = dissertation_system_with(9.81, true, vec![damping]);
     let s = start(&sys);
-    let delays = [0.3, 1.0, 2.5, DURATION + 1.0];
-    let base = SweepSpec { duration: DURATION, dt: DT, side: 1.0, capsize_angle: 1.5, early_stop: None };
-    let stop = SweepSpec { early_stop: Some(EarlyStop { fraction: 0.25, decayed_peaks: 2 }), ..base };
+    let duration = 40.0;
+    let delays = [0.3, 1.0, 2.5, 4.1, duration + 1.0];
+    let base = SweepSpec { duration, dt: DT, side: 1.0, capsize_angle: 1.5, early_stop: false };
+    let stop = SweepSpec { early_stop: true, ..base };
     let a = sweep_delays(&sys, &s, &delays, &base).unwrap();
     let b = sweep_delays(&sys, &s, &delays, &stop).unwrap();
     for (x, y) in a.iter().zip(&b) {
+        assert_eq!(x.roll_max.to_bits(), y.roll_max.to_bits(), "delay {}", x.delay);
+        assert_eq!(x.time_of_roll_max.to_bits(), y.time_of_roll_max.to_bits());
         assert_eq!(x.roll_at_delay.to_bits(), y.roll_at_delay.to_bits());
+        assert_eq!(x.capsized, y.capsized);
         assert!(y.end_time <= x.end_time);
     }
-    // a run whose rope never fails is never stopped early
-    assert_eq!(b[3].end_time, DURATION);
+    // the damped runs do stop well before the end; one whose rope never fails never does
+    assert!(
+        b[..4].iter().all(|o| o.end_time < 0.75 * duration),
+        "{:?}",
+        b.iter().map(|o| o.end_time).collect::<Vec<_>>()
+    );
+    assert_eq!(b[4].end_time, duration);
+    // without damping the energy never falls: no run stops before the end
+    let undamped = dissertation_system(9.81, true);
+    let s = start(&undamped);
+    let c = sweep_delays(&undamped, &s, &delays[..2], &SweepSpec { duration: 20.0, ..stop }).unwrap();
+    assert!(c.iter().all(|o| o.end_time == 20.0), "{:?}", c.iter().map(|o| o.end_time).collect::<Vec<_>>());
+}
+
+#[test]
+fn early_stop_refuses_a_model_without_an_energy_bound() {
+    struct Pushy;
+    impl ShipForce for Pushy {
+        fn name(&self) -> &str {
+            "a force of unknown energy"
+        }
+        fn wrench(&self, _: &ShipKinematics, _: &[f64], _: &mut [f64]) -> lol_core::Result<Wrench> {
+            Ok(Wrench::zero())
+        }
+    }
+    let sys = dissertation_system_with(9.81, true, vec![Arc::new(Pushy)]);
+    let s = start(&sys);
+    let spec = SweepSpec { duration: 2.0, dt: DT, side: 1.0, capsize_angle: 1.5, early_stop: true };
+    match sweep_delays(&sys, &s, &[0.5], &spec) {
+        Err(Error::InvalidInput { name, reason }) => {
+            assert_eq!(name, "early_stop");
+            assert!(
+                reason.contains("a force of unknown energy") && reason.contains("without the early stop"),
+                "{reason}"
+            );
+        }
+        other => panic!("accepted or wrong error: {other:?}"),
+    }
 }
 
 #[test]
@@ -178,7 +224,7 @@ fn many_delays_in_batches_with_duplicates_from_a_resumed_start_equal_run() {
     // more delays than a batch, many the same (they share a branch)
     let mut delays: Vec<f64> = (0..700).map(|_| 0.37 + rng.random_range(0.0..1.2)).collect();
     delays.extend([0.5, 0.5, 0.5, 0.37, 0.37 + 1e-12]);
-    let spec = SweepSpec { duration, dt, side: 1.0, capsize_angle: 1.5, early_stop: None };
+    let spec = SweepSpec { duration, dt, side: 1.0, capsize_angle: 1.5, early_stop: false };
     let outcomes = sweep_delays(&sys, &resumed, &delays, &spec).expect("sweep");
     for (k, (o, &d)) in outcomes.iter().zip(&delays).enumerate() {
         if k % 37 != 0 && k < 700 {

@@ -10,7 +10,7 @@ use lol_core::model::{RigidBody, Rope, System as CoreSystem, REMAINING_ROPE};
 use lol_core::records::{self, CHANNELS};
 use lol_core::statics::{self, Support};
 use lol_core::stepper::{self, Mech, RunOutput, RunSpec, SimState};
-use lol_core::sweep::{self, Configuration, EarlyStop, Outcome, SweepSpec};
+use lol_core::sweep::{self, Configuration, Outcome, SweepSpec};
 use nalgebra::{Matrix3, SVector, Vector3};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3};
@@ -347,6 +347,7 @@ struct StateSpaceRadiation {
 #[pymethods]
 impl StateSpaceRadiation {
     #[new]
+    #[pyo3(signature = (influenced, radiating, poles, residues, weights, added_mass_inf, cog_to_reference, storage=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         influenced: Vec<usize>,
@@ -356,11 +357,20 @@ impl StateSpaceRadiation {
         weights: Vec<f64>,
         added_mass_inf: PyReadonlyArray2<f64>,
         cog_to_reference: PyReadonlyArray1<f64>,
+        storage: Option<(Vec<usize>, PyReadonlyArray2<f64>, [f64; 6])>,
     ) -> PyResult<Self> {
         guard(|| {
             let (a, r) = radiation_frame(added_mass_inf, cog_to_reference)?;
-            let inner =
+            let mut inner =
                 CoreRadiation::new(&influenced, &radiating, &poles, &residues, &weights, a, r).map_err(CoreError)?;
+            if let Some((coordinates, matrix, epsilon)) = storage {
+                let m = matrix.as_array();
+                let flat: Vec<f64> = m.iter().copied().collect();
+                if m.nrows() != m.ncols() {
+                    return Err(input_error("radiation storage function: the matrix must be square".into()));
+                }
+                inner = inner.with_storage(&coordinates, &flat, epsilon).map_err(CoreError)?;
+            }
             Ok(StateSpaceRadiation { inner: Arc::new(inner) })
         })
     }
@@ -623,6 +633,54 @@ impl System {
         Ok((x.into_pyarray(py), (t[0], t[1])))
     }
 
+    /// Why a sweep's early stop cannot bound this system's energy (the first force model
+    /// without an energy bound, lol_core::forces::EnergyRole), or None.
+    fn early_stop_blocker(&self) -> Option<String> {
+        self.inner.forces.iter().find_map(|f| match f.energy_role() {
+            lol_core::forces::EnergyRole::Unknown(why) => Some(why),
+            _ => None,
+        })
+    }
+
+    /// The floor of the ship's potential energy at fixed roll (lol_core::statics::
+    /// roll_energy_floor): (potential at the free-floating equilibrium [J], the least
+    /// potential over heave and pitch at each of `rolls` [rad], ascending; NaN where not found).
+    fn roll_energy_floor<'py>(&self, py: Python<'py>, rolls: Vec<f64>) -> PyResult<(f64, Bound<'py, PyArray1<f64>>)> {
+        if rolls.iter().any(|r| !r.is_finite()) || rolls.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(input_error("rolls must be finite and strictly ascending".into()));
+        }
+        let sys = self.inner.clone();
+        let (u, floor) = py.detach(|| fenced(|| Ok(statics::roll_energy_floor(&sys, &rolls)?)))?;
+        Ok((u, floor.into_iter().map(|v| v.unwrap_or(f64::NAN)).collect::<Vec<_>>().into_pyarray(py)))
+    }
+
+    /// The energy held in the force models' states (the radiation storage function), for
+    /// each row of `extra` (n_rows, n_extra): the force-model states of records.
+    fn stored_energy<'py>(&self, py: Python<'py>, extra: PyReadonlyArray2<f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let e = extra.as_array();
+        let sys = &self.inner;
+        if e.ncols() != sys.n_extra {
+            return Err(input_error(format!(
+                "extra needs {} columns (the force-model states), got {}",
+                sys.n_extra,
+                e.ncols()
+            )));
+        }
+        let out: Vec<f64> = e
+            .rows()
+            .into_iter()
+            .map(|row| {
+                let row: Vec<f64> = row.iter().copied().collect();
+                sys.forces
+                    .iter()
+                    .zip(&sys.state_offsets)
+                    .map(|(f, &o)| f.stored_energy(&row[o..o + f.n_states()]))
+                    .sum()
+            })
+            .collect();
+        Ok(out.into_pyarray(py))
+    }
+
     /// GM at the static state (lol_core::statics::metacentric_height): returns
     /// (gm [m], stiffness (3, 3) about the ship COG, asymmetry before symmetrising,
     /// pose (heave, roll, pitch)).
@@ -683,7 +741,7 @@ impl System {
 
     /// Delay sweep: the coupled phase once, a branch per delay in parallel (GIL
     /// released). Returns the outcomes as named arrays (a dict of numpy arrays).
-    #[pyo3(signature = (state, extra, time, delays, duration, dt, side, capsize_angle, early_stop=None, kind="coupled"))]
+    #[pyo3(signature = (state, extra, time, delays, duration, dt, side, capsize_angle, early_stop=false, kind="coupled"))]
     #[allow(clippy::too_many_arguments)]
     fn sweep_delays<'py>(
         &self,
@@ -696,7 +754,7 @@ impl System {
         dt: f64,
         side: f64,
         capsize_angle: f64,
-        early_stop: Option<(f64, usize)>,
+        early_stop: bool,
         kind: &str,
     ) -> PyResult<Bound<'py, PyDict>> {
         let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
@@ -709,7 +767,7 @@ impl System {
     /// One run per breaking load of the remaining rope (None: never by tension), run i
     /// failing at `delays[i]` if not before (None: no prescribed failure), in parallel
     /// (GIL released). Outcomes as in `sweep_delays`, with the failure time.
-    #[pyo3(signature = (kind, state, extra, time, breaking_loads, delays, duration, dt, side, capsize_angle, early_stop=None))]
+    #[pyo3(signature = (kind, state, extra, time, breaking_loads, delays, duration, dt, side, capsize_angle, early_stop=false))]
     #[allow(clippy::too_many_arguments)]
     fn sweep_breaking_loads<'py>(
         &self,
@@ -724,7 +782,7 @@ impl System {
         dt: f64,
         side: f64,
         capsize_angle: f64,
-        early_stop: Option<(f64, usize)>,
+        early_stop: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
         let spec = sweep_spec(duration, dt, side, capsize_angle, early_stop);
@@ -738,7 +796,7 @@ impl System {
     /// One run per sampled configuration (crane tips (n, 2, 3), suspended lengths (n,),
     /// delays (n,)), each from its own static start, in parallel over threads (GIL
     /// released); the force models are shared. Outcomes as in `sweep_delays`.
-    #[pyo3(signature = (crane_tips, hook_lengths, delays, duration, dt, side, capsize_angle, early_stop=None))]
+    #[pyo3(signature = (crane_tips, hook_lengths, delays, duration, dt, side, capsize_angle, early_stop=false))]
     #[allow(clippy::too_many_arguments)]
     fn sample_configurations<'py>(
         &self,
@@ -750,7 +808,7 @@ impl System {
         dt: f64,
         side: f64,
         capsize_angle: f64,
-        early_stop: Option<(f64, usize)>,
+        early_stop: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let tips = crane_tips.as_array();
         let (lengths, delays) = (hook_lengths.as_slice()?, delays.as_slice()?);
@@ -906,14 +964,8 @@ fn support_from(support: &str) -> PyResult<Support> {
     }
 }
 
-fn sweep_spec(duration: f64, dt: f64, side: f64, capsize_angle: f64, early_stop: Option<(f64, usize)>) -> SweepSpec {
-    SweepSpec {
-        duration,
-        dt,
-        side,
-        capsize_angle,
-        early_stop: early_stop.map(|(fraction, decayed_peaks)| EarlyStop { fraction, decayed_peaks }),
-    }
+fn sweep_spec(duration: f64, dt: f64, side: f64, capsize_angle: f64, early_stop: bool) -> SweepSpec {
+    SweepSpec { duration, dt, side, capsize_angle, early_stop }
 }
 
 /// Sweep outcomes as named arrays: the field names of `lol_core::sweep::Outcome`.

@@ -116,10 +116,17 @@ def _radiation_model(model, ship: RigidBody):
         k6[np.ix_(np.arange(k6.shape[0]), dof, dof)] = model.kernel
         return _core.ConvolutionRadiation(k6.ravel(), model.dt, a6, arm)
     arrays = model.state_arrays()
+    storage = None
+    if model.storage is not None:
+        eps6 = np.zeros(6)
+        eps6[index] = model.storage.epsilon
+        e = [float(v) for v in eps6]
+        storage = ([int(c) for c in model.storage.coordinates], np.ascontiguousarray(model.storage.matrix, np.float64),
+                   (e[0], e[1], e[2], e[3], e[4], e[5]))
     return _core.StateSpaceRadiation([index[i] for i in arrays["influenced"]], [index[j] for j in arrays["radiating"]],
                                      [(p.real, p.imag) for p in arrays["pole"]],
                                      [(c.real, c.imag) for c in arrays["residue"]],
-                                     [float(w) for w in arrays["weight"]], a6, arm)
+                                     [float(w) for w in arrays["weight"]], a6, arm, storage)
 
 
 #: The largest heel and trim [rad] of a static start (both ropes) that a lift may have,

@@ -30,6 +30,8 @@ from typing import Any
 
 import numpy as np
 
+from .storage import StorageFunction
+
 
 def _transfer(poles, residues, pair, omega):
     iw = 1j * np.asarray(omega, dtype=float)[:, None]
@@ -109,6 +111,19 @@ class RadiationModel:
     coupling_change: float = 0.0  # max change of any B_ij by it over omega_data / sqrt(peak B_ii peak B_jj)
     omega_data: np.ndarray = field(default_factory=lambda: np.zeros(0))  # the BEM frequencies
     source: str = ""
+    #: The storage function of the passive model (`storage_function`), once computed.
+    storage: StorageFunction | None = None
+
+    def storage_function(self) -> StorageFunction:
+        """The energy held in the radiation states as a quadratic form of them
+        (:mod:`lossofload.radiation.storage`): computed once (a Riccati solve, about 15 s
+        for the demo's 518 real states), then kept with the model (and by `save_model`).
+        A lift built from the model afterwards carries it: a sweep's early stop needs it."""
+        if self.storage is None:
+            from .storage import storage_function
+
+            self.storage = storage_function(self)
+        return self.storage
 
     @property
     def n_dofs(self) -> int:
@@ -214,6 +229,7 @@ class RadiationModel:
 _ELEMENT_FLOATS = ("kernel_error", "damping_error", "prony_kernel_error", "prony_damping_error", "added_mass_error",
                    "prony_added_mass_error")
 _MODEL_ARRAYS = ("added_mass_inf", "reference_point", "omega_check", "damping_scale", "diagonal_shift", "omega_data")
+_STORAGE_FIELDS = ("coordinates", "matrix", "epsilon", "relative_epsilon", "residual")
 _MODEL_SCALARS = ("passivity_margin", "passivity_iterations", "damping_change", "coupling_change")
 
 
@@ -233,6 +249,8 @@ def save_model(model: RadiationModel, path, **extra: str) -> None:
                origin=cat([np.asarray(e.origin, dtype=str) for e in els], str),
                element_floats=np.array([[getattr(e, f) for f in _ELEMENT_FLOATS] for e in els], float
                                        ).reshape(-1, len(_ELEMENT_FLOATS)))
+    if model.storage is not None:
+        out.update({f"storage_{name}": np.asarray(getattr(model.storage, name)) for name in _STORAGE_FIELDS})
     out.update({f"extra_{k}": np.array(v, dtype=str) for k, v in extra.items()})
     np.savez(path, **out)
 
@@ -253,45 +271,53 @@ def load_model(path) -> tuple[RadiationModel, dict[str, str]]:
                                passivity_iterations=int(z["passivity_iterations"]),
                                damping_change=float(z["damping_change"]), coupling_change=float(z["coupling_change"]),
                                source=str(z["source"]))
+        if "storage_matrix" in z.files:
+            model.storage = StorageFunction(z["storage_coordinates"].copy(), z["storage_matrix"].copy(),
+                                            z["storage_epsilon"].copy(), float(z["storage_relative_epsilon"]),
+                                            float(z["storage_residual"]))
         extra = {k[len("extra_"):]: str(z[k]) for k in z.files if k.startswith("extra_")}
     return model, extra
 
 
-def real_state_space(model: RadiationModel) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """The model as a real LTI system x' = A x + B v, mu = C x (no D term).
+def real_realisation(model: RadiationModel) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The model as a real LTI system x' = A x + B v, mu = C x (no D term), its states in
+    the order of `RadiationModel.state_arrays`.
 
     A real pole is one real state; a conjugate pair carried as one complex state
     x = x_r + i x_i becomes two real states with
     ``[x_r, x_i]' = [[Re a, -Im a], [Im a, Re a]] [x_r, x_i] + [v_j, 0]`` and
-    ``mu_i += 2 (Re c x_r - Im c x_i)``. States are grouped by radiating DOF j (the
-    input they integrate), in DOF order; returns (A, B, C, states_per_dof) with B of
-    shape (n_states, n_dofs) and C (n_dofs, n_states).
+    ``mu_i += 2 (Re c x_r - Im c x_i)``. Returns (A, B, C, coordinates): B of shape
+    (n_real, n_dofs), C (n_dofs, n_real), and per real state its coordinate 2 k (the
+    real part of carried state k of `state_arrays`) or 2 k + 1 (its imaginary part).
     """
-    blocks, rows_b, rows_c, per_dof = [], [], [], np.zeros(model.n_dofs, dtype=int)
-    for e in sorted(model.elements, key=lambda e: (e.radiating, e.influenced)):
-        for a, c, is_pair in zip(e.poles, e.residues, e.pair):
-            b_row = np.zeros(model.n_dofs)
-            b_row[e.radiating] = 1.0
-            if is_pair:
-                blocks.append(np.array([[a.real, -a.imag], [a.imag, a.real]]))
-                rows_b += [b_row, np.zeros(model.n_dofs)]
-                c_col = np.zeros((model.n_dofs, 2))
-                c_col[e.influenced] = [2.0 * c.real, -2.0 * c.imag]
-                per_dof[e.radiating] += 2
-            else:
-                blocks.append(np.array([[a.real]]))
-                rows_b.append(b_row)
-                c_col = np.zeros((model.n_dofs, 1))
-                c_col[e.influenced] = [c.real]
-                per_dof[e.radiating] += 1
-            rows_c.append(c_col)
-    from scipy.linalg import block_diag
+    arrays = model.state_arrays()
+    pair = arrays["weight"] == 2.0
+    coords = np.sort(np.concatenate([2 * np.arange(pair.size), 2 * np.flatnonzero(pair) + 1]))
+    k, imag = coords // 2, coords % 2 == 1
+    a, c = arrays["pole"][k], arrays["residue"][k]
+    n = coords.size
+    a_mat = np.diag(a.real)
+    # the 2x2 block of a pair: its imaginary row/column follows its real one
+    im_rows = np.flatnonzero(imag)
+    a_mat[im_rows - 1, im_rows] = -a.imag[im_rows]
+    a_mat[im_rows, im_rows - 1] = a.imag[im_rows]
+    b_mat = np.zeros((n, model.n_dofs))
+    real_rows = np.flatnonzero(~imag)
+    b_mat[real_rows, arrays["radiating"][k[real_rows]]] = 1.0
+    c_mat = np.zeros((model.n_dofs, n))
+    c_mat[arrays["influenced"][k], np.arange(n)] = np.where(imag, -2.0 * c.imag, np.where(pair[k], 2.0, 1.0) * c.real)
+    return a_mat, b_mat, c_mat, coords
 
-    n_states = int(per_dof.sum())
-    a_mat = block_diag(*blocks) if blocks else np.zeros((0, 0))
-    b_mat = np.array(rows_b).reshape(n_states, model.n_dofs)
-    c_mat = np.hstack(rows_c) if rows_c else np.zeros((model.n_dofs, 0))
-    return a_mat, b_mat, c_mat, per_dof
+
+def real_state_space(model: RadiationModel) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """`real_realisation` with the states grouped by radiating DOF j (the input they
+    integrate), in DOF order, then by influenced DOF; returns (A, B, C, states_per_dof)."""
+    a_mat, b_mat, c_mat, coords = real_realisation(model)
+    arrays = model.state_arrays()
+    k = coords // 2
+    order = np.lexsort((arrays["influenced"][k], arrays["radiating"][k]))  # stable within an element
+    per_dof = np.bincount(arrays["radiating"][k], minlength=model.n_dofs)
+    return a_mat[np.ix_(order, order)], b_mat[order], c_mat[:, order], per_dof
 
 
 def write_hydrodyn_ss(model: RadiationModel, path) -> None:

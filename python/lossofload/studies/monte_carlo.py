@@ -16,7 +16,7 @@ from .sweep import _holding_start, _stop, outcome_columns, outcome_variables, ro
 
 
 def _sample_configurations(lift, delays, drawn, duration, dt, *, capsize_angle: float = np.pi / 2,
-                           early_stop: bool = True, stop_fraction: float = 0.25, stop_peaks: int = 2) -> xr.Dataset:
+                           early_stop: bool = True) -> xr.Dataset:
     """One configuration per sample, each from its own static start: one lol-core call
     over threads (the force models shared, not copied), in sample order."""
     n = len(delays)
@@ -24,7 +24,7 @@ def _sample_configurations(lift, delays, drawn, duration, dt, *, capsize_angle: 
     tips = np.stack([configuration_tips(lift, float(y)) for y in drawn["yaw"]]) if "yaw" in drawn \
         else np.broadcast_to(lift.crane_tips, (n, 2, 3))
     side = roll_sign(lift)
-    stop = (float(stop_fraction), min(max(int(stop_peaks), 0), 2**63)) if early_stop else None  # the core checks it
+    stop = _stop(lift, early_stop)
     out = lift._system.sample_configurations(np.ascontiguousarray(tips, dtype=float), lengths,
                                              np.ascontiguousarray(delays, dtype=float), float(duration), float(dt),
                                              side, float(capsize_angle), stop)
@@ -33,7 +33,7 @@ def _sample_configurations(lift, delays, drawn, duration, dt, *, capsize_angle: 
 
 
 def _sample_breaking_loads(lift, delays, loads, duration, dt, *, initial=None, capsize_angle: float = np.pi / 2,
-                           early_stop: bool = True, stop_fraction: float = 0.25, stop_peaks: int = 2) -> xr.Dataset:
+                           early_stop: bool = True) -> xr.Dataset:
     """One run per sample from the one start, the remaining rope failing by tension at
     its sampled breaking load (or at its sampled delay, if any, when that comes first):
     one lol-core call over threads, in sample order."""
@@ -43,7 +43,7 @@ def _sample_breaking_loads(lift, delays, loads, duration, dt, *, initial=None, c
     out = lift._system.sweep_breaking_loads(start.phase.value, start.vector, start.extra, start.time,
                                             [float(b) for b in loads], prescribed, float(duration), float(dt),
                                             roll_sign(lift), float(capsize_angle),
-                                            _stop(early_stop, stop_fraction, stop_peaks))
+                                            _stop(lift, early_stop))
     return xr.Dataset(outcome_variables(outcome_columns(out), "delay", capsize_angle))
 
 

@@ -6,6 +6,7 @@ in parallel threads. Each outcome equals that of a full ``simulate`` with that d
 """
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -232,14 +233,23 @@ def _holding_start(lift: TandemLift, initial: State | None) -> State:
     return start
 
 
-def _stop(early_stop: bool, stop_fraction: float, stop_peaks: int):
-    # the core checks it
-    return (float(stop_fraction), min(max(int(stop_peaks), 0), 2**63)) if early_stop else None
+def _stop(lift: TandemLift, early_stop: bool) -> bool:
+    """Whether the runs may stop early: asked for, and the lift's energy can be bounded
+    (else a warning names the force model that cannot, and the runs go to the end)."""
+    if not isinstance(early_stop, (bool, np.bool_)):
+        raise InputError(f"early_stop must be True or False, got {early_stop!r}")
+    if not early_stop:
+        return False
+    blocker = lift._system.early_stop_blocker()
+    if blocker is not None:
+        warnings.warn(f"early_stop: {blocker}; the runs go to the end of the duration", RuntimeWarning, stacklevel=3)
+        return False
+    return True
 
 
 def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: float, *, delay: float | None = None,
-                        initial: State | None = None, capsize_angle: float = np.pi / 2, early_stop: bool = True,
-                        stop_fraction: float = 0.25, stop_peaks: int = 2) -> xr.Dataset:
+                        initial: State | None = None, capsize_angle: float = np.pi / 2,
+                        early_stop: bool = True) -> xr.Dataset:
     """Outcome of the loss of load for each breaking load [N] of the remaining rope.
 
     Each run fails where the remaining rope's tension first exceeds its breaking load
@@ -260,21 +270,22 @@ def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: f
     capsize_angle = as_float("capsize_angle", capsize_angle)
     start = _holding_start(lift, initial)
     side = roll_sign(lift)
+    stop = _stop(lift, early_stop)
     out = lift._system.sweep_breaking_loads(start.phase.value, start.vector, start.extra, start.time,
                                             [None if np.isnan(b) else float(b) for b in loads],
                                             [delay] * loads.size, float(duration), float(dt), side, capsize_angle,
-                                            _stop(early_stop, stop_fraction, stop_peaks))
+                                            stop)
     ds = xr.Dataset(outcome_variables(outcome_columns(out), "breaking_load", capsize_angle),
                     coords={"breaking_load": ("breaking_load", loads, {"units": "N"})},
                     attrs={"dt": float(dt), "duration": float(duration), "capsize_angle": capsize_angle,
-                           "delay": np.nan if delay is None else delay, "early_stop": int(early_stop),
+                           "delay": np.nan if delay is None else delay, "early_stop": int(stop),
                            "roll_sign": side, "conventions": "docs/conventions.md"})
     return describe(ds)
 
 
 def sweep_delay(lift: TandemLift, delays: Sequence[float] | np.ndarray, duration: float, dt: float, *,
                 initial: State | None = None, capsize_angle: float = np.pi / 2, early_stop: bool = True,
-                stop_fraction: float = 0.25, stop_peaks: int = 2, executor=None, chunk_size: int | None = None,
+                executor=None, chunk_size: int | None = None,
                 results_file=None, progress: bool = False) -> xr.Dataset:
     """Outcome of the loss of load for each delay time [s].
 
@@ -284,10 +295,15 @@ def sweep_delay(lift: TandemLift, delays: Sequence[float] | np.ndarray, duration
     ``roll_at_delay`` (phi(td)), ``rope_tension_at_delay``, ``capsized``,
     ``peak_rope_tension`` and ``end_time``.
 
-    ``early_stop``: a run stops once it has capsized, or once ``stop_peaks`` successive
-    roll maxima after its running maximum stay below it by more than ``stop_fraction``
-    of the roll range since the failure (damped roll has peaked). This never changes
-    ``roll_max`` on the cases tested; switch it off to be sure.
+    ``early_stop``: after the second failure a run stops once it has capsized, or once
+    its energy proves that no later roll reaches its running maximum nor capsizes: the
+    ship's kinetic and potential energy plus the energy held in the radiation states
+    (the model's storage function, `RadiationModel.storage_function`) can only
+    decrease, and once it is below the least potential energy at the running maximum
+    roll (heave and pitch free) the roll stays below it (lol-core ``sweep.rs``). So the
+    outcomes are those of full runs (``end_time`` aside). A lift whose energy cannot be
+    bounded (convolution radiation, a radiation model without its storage function, a
+    table without its potential) runs to the end, with a warning.
 
     Execution: by default one lol-core call (the coupled phase once, the branches over
     threads). ``executor``: a ``dask.distributed.Client``; the delays go out in chunks
@@ -304,7 +320,7 @@ def sweep_delay(lift: TandemLift, delays: Sequence[float] | np.ndarray, duration
     capsize_angle = as_float("capsize_angle", capsize_angle)
     start = _holding_start(lift, initial)
     side = roll_sign(lift)
-    stop = _stop(early_stop, stop_fraction, stop_peaks)
+    stop = _stop(lift, early_stop)
     duration, dt = float(duration), float(dt)
     if executor is None and results_file is None and not progress and chunk_size is None:
         cols = _sweep_chunk(lift, start, delay_values, duration, dt, side, capsize_angle, stop)
@@ -317,6 +333,6 @@ def sweep_delay(lift: TandemLift, delays: Sequence[float] | np.ndarray, duration
         outcome_variables(cols, "delay", capsize_angle),
         coords={"delay": d},
         attrs={"dt": dt, "duration": duration, "capsize_angle": capsize_angle,
-               "early_stop": int(early_stop), "roll_sign": side, "conventions": "docs/conventions.md"},
+               "early_stop": int(stop), "roll_sign": side, "conventions": "docs/conventions.md"},
     )
     return describe(ds)

@@ -159,6 +159,14 @@ impl ShipForce for ConvolutionRadiation {
         "radiation (convolution)"
     }
 
+    fn energy_role(&self) -> crate::forces::EnergyRole {
+        crate::forces::EnergyRole::Unknown(
+            "the convolution radiation keeps a velocity history that no storage function bounds: use the \
+             state-space radiation model"
+                .into(),
+        )
+    }
+
     fn n_states(&self) -> usize {
         CONV_RING + 6 * self.ring_len() + 1
     }

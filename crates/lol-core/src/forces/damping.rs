@@ -39,6 +39,11 @@ impl ShipForce for RollDamping {
         Some(0)
     }
 
+    /// The moment opposes the roll rate: its power `-(d44 p^2 + d44q |p| p^2)` is never positive.
+    fn energy_role(&self) -> crate::forces::EnergyRole {
+        crate::forces::EnergyRole::Dissipative
+    }
+
     fn wrench(&self, kin: &ShipKinematics, _states: &[f64], rates: &mut [f64]) -> Result<Wrench> {
         let p = kin.angular_velocity.x;
         let m = -(self.linear * p + self.quadratic * p.abs() * p);

@@ -65,4 +65,8 @@ impl ShipForce for LinearHydrostatics {
         let (x, _) = self.deviation(kin);
         Some(-self.buoyancy * kin.position.z + 0.5 * x.dot(&(self.stiffness * x)))
     }
+
+    fn energy_role(&self) -> crate::forces::EnergyRole {
+        crate::forces::EnergyRole::Potential
+    }
 }

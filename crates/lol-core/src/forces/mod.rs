@@ -8,7 +8,7 @@
 //! (`docs/conventions.md`).
 
 use crate::error::Result;
-use nalgebra::{Matrix3, Matrix6, Vector3};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 /// Pose and velocity of the ship handed to force models.
 #[derive(Debug, Clone, Copy)]
@@ -56,6 +56,21 @@ impl std::ops::AddAssign for Wrench {
         self.force += o.force;
         self.moment += o.moment;
     }
+}
+
+/// How a force model enters the energy bound of a sweep's early stop (`sweep.rs`).
+#[derive(Debug, Clone, PartialEq)]
+pub enum EnergyRole {
+    /// Conservative: its potential is [`ShipForce::potential_energy`].
+    Potential,
+    /// Never does positive work on the ship.
+    Dissipative,
+    /// Passive, with the energy [`ShipForce::stored_energy`] `>= 0` in its states and
+    /// `d(stored)/dt <= -(its power on the ship) + sum_i epsilon_i v_i^2`, where `v` is the
+    /// velocity `[v, omega]` (ship axes) of the point `cog_to_reference` from the ship COG.
+    Storage { epsilon: Vector6<f64>, cog_to_reference: Vector3<f64> },
+    /// No bound known: why.
+    Unknown(String),
 }
 
 pub trait ShipForce: Send + Sync {
@@ -137,6 +152,16 @@ pub trait ShipForce: Send + Sync {
     /// Potential energy for conservative forces (None if the force has none).
     fn potential_energy(&self, _kin: &ShipKinematics) -> Option<f64> {
         None
+    }
+
+    /// How the force enters the energy bound of the early stop.
+    fn energy_role(&self) -> EnergyRole {
+        EnergyRole::Unknown(format!("{} has no energy bound", self.name()))
+    }
+
+    /// The energy held in the force's states (`EnergyRole::Storage`), 0 otherwise.
+    fn stored_energy(&self, _states: &[f64]) -> f64 {
+        0.0
     }
 }
 

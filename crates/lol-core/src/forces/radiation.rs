@@ -73,6 +73,19 @@ pub struct StateSpaceRadiation {
     /// Where model state k (the order of [`StateSpaceRadiation::new`]'s inputs) is
     /// stored: its real part at `slots[k]`, its imaginary part at `n_poles + slots[k]`.
     slots: Vec<usize>,
+    /// The storage function of the passive model, if given ([`StateSpaceRadiation::with_storage`]).
+    storage: Option<Storage>,
+}
+
+/// A quadratic storage function `V = xi^T P xi / 2` over some real coordinates `xi` of
+/// the states (`lossofload.radiation.storage`): `dV/dt <= v . mu + sum_i eps_i v_i^2`.
+#[derive(Debug, Clone)]
+struct Storage {
+    /// Where coordinate a is stored in the state vector.
+    index: Vec<usize>,
+    /// P, row-major, symmetric.
+    matrix: Vec<f64>,
+    epsilon: Vector6<f64>,
 }
 
 /// The rigid-body transfer of a 6x6 mass matrix given about point P to the COG G:
@@ -201,6 +214,7 @@ impl StateSpaceRadiation {
             added_mass_cog: transfer_to_cog(&sym, &cog_to_reference),
             fastest,
             slots,
+            storage: None,
         })
     }
 
@@ -244,6 +258,28 @@ impl ShipForce for StateSpaceRadiation {
 
     fn n_own_states(&self) -> usize {
         2 * self.n_poles()
+    }
+
+    fn energy_role(&self) -> crate::forces::EnergyRole {
+        match &self.storage {
+            Some(s) => {
+                crate::forces::EnergyRole::Storage { epsilon: s.epsilon, cog_to_reference: self.cog_to_reference }
+            }
+            None => crate::forces::EnergyRole::Unknown(
+                "the radiation model has no storage function (RadiationModel.storage_function() computes it)".into(),
+            ),
+        }
+    }
+
+    fn stored_energy(&self, states: &[f64]) -> f64 {
+        let Some(s) = &self.storage else { return 0.0 };
+        let xi: Vec<f64> = s.index.iter().map(|&i| states[i]).collect();
+        let m = xi.len();
+        let mut v = 0.0;
+        for (a, row) in s.matrix.chunks_exact(m.max(1)).enumerate().take(m) {
+            v += xi[a] * row.iter().zip(&xi).map(|(p, x)| p * x).sum::<f64>();
+        }
+        0.5 * v
     }
 
     fn scratch_len(&self) -> usize {
@@ -361,6 +397,49 @@ impl StateSpaceRadiation {
         let m_ref = -Vector3::new(mu[3], mu[4], mu[5]);
         let moment = m_ref + self.cog_to_reference.cross(&f_s);
         Wrench { force: kin.rotation * f_s, moment }
+    }
+}
+
+impl StateSpaceRadiation {
+    /// With the storage function `V = xi^T P xi / 2` of the model: `coordinates[a]` is
+    /// 2 k for the real part of model state k (the order of [`StateSpaceRadiation::new`]'s
+    /// inputs), 2 k + 1 for its imaginary part; `matrix` is P (row-major, symmetric,
+    /// positive semi-definite); `epsilon` the feed-through of its dissipation inequality
+    /// per DOF `[surge .. yaw]` (`dV/dt <= v . mu + sum_i epsilon_i v_i^2`).
+    pub fn with_storage(mut self, coordinates: &[usize], matrix: &[f64], epsilon: [f64; 6]) -> Result<Self> {
+        let m = coordinates.len();
+        let name = "radiation storage function";
+        if matrix.len() != m * m {
+            return Err(Error::invalid(name, format!("needs a {m} x {m} matrix, got {} values", matrix.len())));
+        }
+        let mut seen = vec![false; 2 * self.slots.len()];
+        let mut index = Vec::with_capacity(m);
+        for &c in coordinates {
+            let k = c / 2;
+            if k >= self.slots.len() || std::mem::replace(&mut seen[c], true) {
+                return Err(Error::invalid(
+                    name,
+                    format!("coordinate {c} is repeated or not one of the model's {} states", self.slots.len()),
+                ));
+            }
+            index.push(if c % 2 == 0 { self.slots[k] } else { self.n_poles() + self.slots[k] });
+        }
+        if let Some(bad) = matrix.iter().position(|v| !v.is_finite()) {
+            return Err(Error::invalid(name, format!("matrix value {bad} is not finite")));
+        }
+        let scale = matrix.iter().fold(0.0_f64, |s, v| s.max(v.abs())).max(f64::MIN_POSITIVE);
+        for a in 0..m {
+            for b in 0..a {
+                if (matrix[a * m + b] - matrix[b * m + a]).abs() > 1e-9 * scale {
+                    return Err(Error::invalid(name, format!("the matrix is not symmetric at ({a}, {b})")));
+                }
+            }
+        }
+        if epsilon.iter().any(|e| !(e.is_finite() && *e >= 0.0)) {
+            return Err(Error::invalid(name, format!("epsilon must be finite and >= 0, got {epsilon:?}")));
+        }
+        self.storage = Some(Storage { index, matrix: matrix.to_vec(), epsilon: Vector6::from(epsilon) });
+        Ok(self)
     }
 }
 

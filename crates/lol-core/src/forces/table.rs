@@ -340,4 +340,13 @@ impl ShipForce for HydrostaticTable {
         let (z_ref, heel, trim, _, _) = self.pose(kin);
         self.potential(z_ref, heel, trim).and_then(|r| r.ok())
     }
+
+    fn energy_role(&self) -> crate::forces::EnergyRole {
+        match self.potential {
+            Some(_) => crate::forces::EnergyRole::Potential,
+            None => crate::forces::EnergyRole::Unknown(
+                "the hydrostatic table has no tabulated potential (HydrostaticTable.from_hull tabulates it)".into(),
+            ),
+        }
+    }
 }
