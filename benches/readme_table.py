@@ -5,7 +5,8 @@ its baseline, on this machine. Not part of the tests.
 
 Rows: a 60 s demo run (state-space radiation against the plain direct convolution of the
 same kernel), the demo hull's table (lol-core against the former NumPy kernel), the KG
-search, the overhead of stepping from Python, and the Ctrl-C latency of a long sweep.
+search, the overhead of stepping from Python, the 1000-delay sweep with and without the
+early stop, and the Ctrl-C latency of a long sweep.
 The table goes between the README's ``<!-- speed table -->`` markers.
 """
 from __future__ import annotations
@@ -79,6 +80,11 @@ def rows() -> list[tuple[str, str, str]]:
         per_call = (time.perf_counter() - t0) / n
         out.append(("stepping from Python, `Simulator.step(1)`", f"{(per_call - per_step) * 1e6:.2f} us of overhead "
                     "a call", f"{per_step * 1e6:.2f} us a step in the core"))
+        delays = np.linspace(0.0, 30.0, 1000)
+        t_fast = median_time(lambda: lol.sweep_delay(lift, delays, 60.0, 0.01), repeat=2)
+        t_full = median_time(lambda: lol.sweep_delay(lift, delays, 60.0, 0.01, early_stop=False), repeat=2)
+        out.append(("1000-delay sweep of 60 s runs (0..30 s), 2 threads, the provable early stop", f"{t_fast:.2f} s",
+                    f"{t_full:.2f} s without it ({t_full / t_fast:.1f}x; the same outcomes, bit for bit)"))
         t_int = latency(lambda: lol.sweep_delay(lift, np.linspace(0.0, 30.0, 40000), 60.0, 0.01,
                                                 early_stop=False), 0.5)
         out.append(("Ctrl-C in a 40,000-delay sweep", f"stops in {t_int * 1e3:.0f} ms",

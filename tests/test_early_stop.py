@@ -108,6 +108,23 @@ def test_ship_energy_plus_stored_energy_never_rises_after_the_failure(demo_runs)
         assert total[-1] < 0.2 * total[0]  # and the damping does take energy out
 
 
+def test_the_energy_audit_splits_radiation_into_stored_and_radiated_away(demo_runs):
+    from lossofload.plot.results import energy_split
+
+    _, runs = demo_runs
+    res = runs[6.6]
+    split = energy_split(res)
+    after = res.time.values >= split.attrs["reference_time"]
+    radiated = split.radiation_dissipated.values[after]
+    # energy radiated away as waves never comes back: non-decreasing (to rounding)
+    assert np.min(np.diff(radiated)) > -1e-9 * np.max(np.abs(radiated))
+    # while the radiation work alone does give energy back (the states return it)
+    work = -res.radiation_work.values[after]
+    given_back = np.max(np.maximum.accumulate(work) - work)
+    assert given_back > 1e-3 * np.max(np.abs(work)), given_back
+    assert float(res.radiation_stored_energy.min()) >= 0.0
+
+
 def test_potential_never_falls_below_its_floor_at_the_present_roll(demo_runs):
     lift, runs = demo_runs
     rolls = np.radians(np.arange(-60.0, 60.01, 0.25))

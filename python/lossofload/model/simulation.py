@@ -105,9 +105,16 @@ def _dataset(records: np.ndarray, lift: TandemLift, lead_dims: tuple[str, ...] =
     data["total_energy"] = xr.Variable(dims, total, {
         "units": "J", "description": "sum of the four energies and the strain energy: constant for conservative "
                                      "applied forces and undamped ropes"})
-    if ch["force_model_states"].shape[-1]:
-        data["force_model_states"] = xr.Variable(dims + ("force_state",), ch["force_model_states"], {
+    states = ch["force_model_states"]
+    if states.shape[-1]:
+        data["force_model_states"] = xr.Variable(dims + ("force_state",), states, {
             "units": "mixed", "description": "internal states of the ship's force models (radiation), for resuming"})
+        if getattr(lift.radiation, "storage", None) is not None:
+            flat = np.ascontiguousarray(states.reshape(-1, states.shape[-1]))
+            data["radiation_stored_energy"] = xr.Variable(dims, lift._system.stored_energy(flat).reshape(
+                states.shape[:-1]), {"units": "J", "description": "energy held in the radiation states (the "
+                                     "storage function of the passive model, lossofload.radiation.storage): "
+                                     "radiation work taken out of the ship and not yet radiated away"})
     works = {"radiation_work": "the radiation memory force", "viscous_work": "the viscous roll damping"}
     for index, name in enumerate(lift._work_names):
         data[name] = xr.Variable(dims, ch["works"][..., index], {

@@ -64,7 +64,10 @@ def plot_rope_tension(res: xr.Dataset, path=None):
 
 def energy_split(res: xr.Dataset) -> xr.Dataset:
     """The ship's energy relative to its value at the second failure (or the start):
-    kinetic, potential, and what radiation and viscous damping took out (Fig. 4.6)."""
+    kinetic, potential, and what radiation and viscous damping took out (Fig. 4.6). With
+    the stored radiation energy (``simulate(..., save_states=True)`` of a model with its
+    storage function) the radiation's part splits into what its states hold
+    (``radiation_stored``) and what has been radiated away for good."""
     td = res.attrs.get("delay", np.nan)
     i0 = int(np.searchsorted(res.time.values, td)) if np.isfinite(td) else 0
     i0 = min(i0, res.sizes["time"] - 1)
@@ -74,6 +77,10 @@ def energy_split(res: xr.Dataset) -> xr.Dataset:
     for name in ("radiation_work", "viscous_work"):
         if name in res:
             out[name.replace("_work", "_dissipated")] = -(res[name] - float(res[name][i0]))
+    if "radiation_stored_energy" in res and "radiation_dissipated" in out:
+        stored = res.radiation_stored_energy - float(res.radiation_stored_energy[i0])
+        out["radiation_stored"] = stored
+        out["radiation_dissipated"] = out["radiation_dissipated"] - stored
     ds = xr.Dataset(out)
     total0 = float(ke[i0] + pe[i0])
     return describe(ds.assign_attrs(reference_time=float(res.time[i0]), reference_energy=total0,
