@@ -126,7 +126,15 @@ impl<'s> Certificate<'s> {
         let side_rolls: Vec<f64> = (-n..=n).map(|k| k as f64 * FLOOR_STEP).filter(|r| r.abs() < cap).collect();
         let mut ship_rolls: Vec<f64> = side_rolls.iter().map(|r| spec.side * r).collect();
         ship_rolls.sort_by(f64::total_cmp);
-        let (u_min, found) = crate::statics::roll_energy_floor(sys, &ship_rolls)?;
+        // a ship alone without a free-floating equilibrium has no floor: its runs stop only
+        // when they capsize (as they will)
+        let (u_min, found) = match crate::statics::roll_energy_floor(sys, &ship_rolls) {
+            Ok(floor) => floor,
+            Err(Error::NotConverged { .. } | Error::TableRange { .. } | Error::Numerical(_)) => {
+                (0.0, vec![None; ship_rolls.len()])
+            }
+            Err(e) => return Err(e),
+        };
         let mut pairs: Vec<(f64, f64)> =
             ship_rolls.iter().zip(&found).filter_map(|(r, u)| u.map(|u| (spec.side * r, u - u_min))).collect();
         pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
