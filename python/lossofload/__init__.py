@@ -4,62 +4,94 @@ Ship and load form a multibody system joined by the remaining crane rope after t
 first rope fails; the second fails after a delay. lol-core (Rust) integrates the
 fully non-linear equations of motion. Conventions: docs/conventions.md.
 """
-from . import constants, demo
+from typing import TYPE_CHECKING
+
 from ._core import __version__
-from .demo import ship as demo_ship
+from ._lazy import attach
 from .errors import InputError, LossOfLoadError, PassivityError, SimulationError, TableRangeError
-from .hydrostatics import (
-    Equilibrium,
-    Hull,
-    HydrostaticState,
-    HydrostaticTable,
-    Linearization,
-    MeshRepairWarning,
-    MeshWarning,
-    equilibrium,
-    hydrostatics,
-    hydrostatics_pose,
-    linearize,
-    righting_lever,
-)
-from .io import case, read_capytaine, read_nemoh, read_wamit, read_wamit_hst, write_wamit
-from .io.bem import read_hams
-from .model import (
-    COORDINATES,
-    LinearHydrostatics,
-    Phase,
-    RigidBody,
-    RollDamping,
-    SeedState,
-    Simulator,
-    State,
-    Support,
-    TandemLift,
-    simulate,
-    simulate_many,
-)
-from .model.rope import Rope
-from .radiation import (
-    DOF_NAMES,
-    ConvolutionRadiation,
-    ElementFit,
-    HydroData,
-    HydroDataWarning,
-    RadiationModel,
-    RadiationWarning,
-    RetardationFunctions,
-    check_ogilvie,
-    enforce_passivity,
-    estimate_added_mass_inf,
-    fit_radiation,
-    real_state_space,
-    retardation_functions,
-    write_hydrodyn_ss,
-)
-from .stability import criteria, ikeda, loading
-from .stability.ikeda import BilgeKeel, demo_bilge_keels, ikeda_roll_damping
-from .studies import compare_configurations, gm_threshold, load_yaw, monte_carlo, sweep_configurations, sweep_delay
-from .studies.sweep import sweep_breaking_load
+
+if TYPE_CHECKING:
+    from . import constants, demo
+    from .demo import ship as demo_ship
+    from .hydrostatics import (
+        Equilibrium,
+        Hull,
+        HydrostaticState,
+        HydrostaticTable,
+        Linearization,
+        MeshRepairWarning,
+        MeshWarning,
+        hydrostatics,
+        hydrostatics_pose,
+        linearize,
+        righting_lever,
+    )
+    from .hydrostatics.equilibrium import equilibrium
+    from .io import case, read_capytaine, read_nemoh, read_wamit, read_wamit_hst, write_wamit
+    from .io.bem import read_hams
+    from .model import (
+        COORDINATES,
+        LinearHydrostatics,
+        Phase,
+        RigidBody,
+        RollDamping,
+        SeedState,
+        Simulator,
+        State,
+        Support,
+        TandemLift,
+        simulate,
+        simulate_many,
+    )
+    from .model.rope import Rope
+    from .radiation import (
+        DOF_NAMES,
+        ConvolutionRadiation,
+        ElementFit,
+        HydroData,
+        HydroDataWarning,
+        RadiationModel,
+        RadiationWarning,
+        RetardationFunctions,
+        check_ogilvie,
+        enforce_passivity,
+        estimate_added_mass_inf,
+        fit_radiation,
+        real_state_space,
+        retardation_functions,
+        write_hydrodyn_ss,
+    )
+    from .stability import criteria, ikeda, loading
+    from .stability.ikeda import BilgeKeel, demo_bilge_keels, ikeda_roll_damping
+    from .studies import compare_configurations, gm_threshold, load_yaw, sweep_configurations, sweep_delay
+    from .studies.monte_carlo import monte_carlo
+    from .studies.sweep import sweep_breaking_load
+
+# everything else is imported at its first use (lossofload._lazy): `import lossofload`
+# and `lossofload --help` do not load xarray, SciPy or the fitting code
+_SOURCES = {
+    **{name: f"module:.{name}" for name in ("constants", "demo", "model", "io", "radiation", "stability", "studies",
+                                             "plot", "results", "cli")},
+    "demo_ship": "module:.demo.ship", "case": "module:.io.case", "criteria": "module:.stability.criteria",
+    "ikeda": "module:.stability.ikeda", "loading": "module:.stability.loading",
+    **dict.fromkeys(["Equilibrium", "Hull", "HydrostaticState", "HydrostaticTable", "Linearization",
+                     "MeshRepairWarning", "MeshWarning", "equilibrium", "hydrostatics", "hydrostatics_pose",
+                     "linearize", "righting_lever"], ".hydrostatics"),
+    **dict.fromkeys(["read_capytaine", "read_hams", "read_nemoh", "read_wamit", "read_wamit_hst", "write_wamit"],
+                    ".io.bem"),
+    **dict.fromkeys(["COORDINATES", "LinearHydrostatics", "Phase", "RigidBody", "RollDamping", "SeedState",
+                     "Simulator", "State", "Support", "TandemLift", "simulate", "simulate_many"], ".model"),
+    "Rope": ".model.rope",
+    **dict.fromkeys(["DOF_NAMES", "ConvolutionRadiation", "ElementFit", "HydroData", "HydroDataWarning",
+                     "RadiationModel", "RadiationWarning", "RetardationFunctions", "check_ogilvie",
+                     "enforce_passivity", "estimate_added_mass_inf", "fit_radiation", "real_state_space",
+                     "retardation_functions", "write_hydrodyn_ss"], ".radiation"),
+    **dict.fromkeys(["BilgeKeel", "demo_bilge_keels", "ikeda_roll_damping"], ".stability.ikeda"),
+    **dict.fromkeys(["compare_configurations", "gm_threshold", "load_yaw", "monte_carlo", "sweep_configurations",
+                     "sweep_delay"], ".studies"),
+    "sweep_breaking_load": ".studies.sweep",
+}
+__getattr__, __dir__ = attach(__name__, _SOURCES, shadowed=("hydrostatics",))
 
 __all__ = [
     "constants",

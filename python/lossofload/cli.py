@@ -8,8 +8,6 @@ import time
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from .errors import LossOfLoadError
 
 #: Runs per chunk of a study with --results: each chunk is saved when done.
@@ -17,6 +15,8 @@ RESULTS_CHUNK = 64
 
 
 def _demo(args: argparse.Namespace) -> int:
+    import numpy as np
+
     from . import demo, simulate
     from .io.netcdf import to_netcdf
     from .plot.results import energy_split
@@ -90,6 +90,8 @@ def _demo(args: argparse.Namespace) -> int:
 def _demo_elastic(args: argparse.Namespace, rigid) -> None:
     """The demo's rigid ropes beside an elastic hoist with compliant crane tips
     (lossofload.demo.demo_elastic_lift: the wire, falls and E assumed are stated there)."""
+    import numpy as np
+
     from . import demo, simulate
 
     print(f"Elastic ropes (issue 12): {demo.ROPE_FALLS} falls of a 52 mm wire, EA {demo.ROPE_EA:.3g} N per part, "
@@ -112,6 +114,8 @@ def _demo_elastic(args: argparse.Namespace, rigid) -> None:
 
 
 def _simulate(args: argparse.Namespace) -> int:
+    import numpy as np
+
     from . import simulate
     from .io.case import load_case
     from .io.netcdf import to_netcdf
@@ -203,6 +207,8 @@ def _check(args: argparse.Namespace) -> int:
 
 
 def _check_report(case) -> list[str]:
+    import numpy as np
+
     from . import _core
     from .hydrostatics.table import HydrostaticTable
 
@@ -266,6 +272,8 @@ def _check_report(case) -> list[str]:
 
 def _quality_lines(hydro) -> list[str]:
     """The data-quality summary of BEM data (HydroData.quality())."""
+    import numpy as np
+
     q = hydro.quality()
     dofs = list(hydro.dofs)
     out = []
@@ -298,6 +306,8 @@ def _quality_lines(hydro) -> list[str]:
 
 def _study(args: argparse.Namespace) -> int:
     """lossofload sweep | map | compare | gm-threshold | monte-carlo CASE.toml"""
+    import numpy as np
+
     from . import studies
     from .io.case import CaseError, read_case
     from .io.netcdf import to_netcdf

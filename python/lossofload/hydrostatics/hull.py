@@ -48,9 +48,6 @@ from dataclasses import dataclass
 from typing import cast
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
-from scipy.spatial import cKDTree
 
 from ..errors import InputError
 from ..io.mesh import read_gdf_mesh, read_nemoh_mesh
@@ -348,6 +345,10 @@ def _refuse_a_wetted_surface(path, vertices: np.ndarray, faces: np.ndarray) -> N
 
 # ---------------------------------------------------------------------- checking
 def _check_and_repair(v: np.ndarray, f: np.ndarray, merge_tolerance, quiet_merge=False):
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
     rep = {}
     diag = float(np.linalg.norm(v.max(0) - v.min(0)))
     if diag == 0:

@@ -69,7 +69,6 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import xarray as xr
-from scipy.interpolate import make_interp_spline
 
 from .. import _core as _core_module
 from ..errors import InputError, TableRangeError
@@ -108,6 +107,8 @@ def _derivative_operator(x, periodic) -> np.ndarray:
         m = 4 * eye + np.roll(eye, 1, axis=1) + np.roll(eye, -1, axis=1)
         c = (np.roll(eye, 1, axis=1) - np.roll(eye, -1, axis=1)) * 3.0 / h
         return np.linalg.solve(m, c)
+    from scipy.interpolate import make_interp_spline
+
     # not-a-knot cubic; on 2 or 3 nodes the interpolating polynomial (lol-core's rule: 2 nodes)
     return make_interp_spline(x, np.eye(n), k=min(3, n - 1), axis=0).derivative()(x)
 

@@ -1,8 +1,27 @@
 """Plots (matplotlib, optional extra ``plot``): simulation results (:mod:`.results`),
-studies (:mod:`.studies`) and radiation fits (:mod:`.radiation`)."""
-from .radiation import plot_damping, plot_fit, plot_kernel
-from .results import energy_split, plot_energies, plot_roll, plot_rope_tension
-from .studies import plot_configuration_map, plot_configurations, plot_delay_sweep, plot_exceedance, plot_gm_threshold
+studies (:mod:`.studies`) and radiation fits (:mod:`.radiation`). Each is imported at
+its first use (lossofload._lazy), and matplotlib only when a figure is drawn."""
+from typing import TYPE_CHECKING
+
+from .._lazy import attach
+
+if TYPE_CHECKING:
+    from .radiation import plot_damping, plot_fit, plot_kernel
+    from .results import energy_split, plot_energies, plot_roll, plot_rope_tension
+    from .studies import (
+        plot_configuration_map,
+        plot_configurations,
+        plot_delay_sweep,
+        plot_exceedance,
+        plot_gm_threshold,
+    )
+
+__getattr__, __dir__ = attach(__name__, {
+    **dict.fromkeys(["plot_damping", "plot_fit", "plot_kernel"], ".radiation"),
+    **dict.fromkeys(["energy_split", "plot_energies", "plot_roll", "plot_rope_tension"], ".results"),
+    **dict.fromkeys(["plot_configuration_map", "plot_configurations", "plot_delay_sweep", "plot_exceedance",
+                     "plot_gm_threshold"], ".studies"),
+})
 
 __all__ = ["energy_split", "plot_energies", "plot_roll", "plot_rope_tension", "plot_configuration_map",
            "plot_configurations", "plot_delay_sweep", "plot_exceedance", "plot_gm_threshold", "plot_damping",

@@ -24,23 +24,40 @@ This package
 5. offers the direct convolution of K(t) as a force model (`ConvolutionRadiation`,
    :mod:`.convolution`).
 """
-from .convolution import ConvolutionRadiation
-from .fit import fit_radiation
-from .hydrodata import DOF_NAMES, SYMMETRY_RTOL, HydroData, HydroDataWarning
-from .model import ElementFit, RadiationModel, real_state_space, write_hydrodyn_ss
-from .passivity import PassivityError, enforce_passivity
-from .prony import flip_unstable, prony, prony_step
-from .retardation import (
-                          DampingSpectrum,
-                          OgilvieCheck,
-                          RadiationWarning,
-                          RetardationFunctions,
-                          check_ogilvie,
-                          damping_spectrum,
-                          estimate_added_mass_inf,
-                          ogilvie_added_mass_inf,
-                          retardation_functions,
-)
+from typing import TYPE_CHECKING
+
+from .._lazy import attach
+
+if TYPE_CHECKING:
+    from .convolution import ConvolutionRadiation
+    from .fit import fit_radiation
+    from .hydrodata import DOF_NAMES, SYMMETRY_RTOL, HydroData, HydroDataWarning
+    from .model import ElementFit, RadiationModel, real_state_space, write_hydrodyn_ss
+    from .passivity import PassivityError, enforce_passivity
+    from .prony import flip_unstable, prony, prony_step
+    from .retardation import (
+                              DampingSpectrum,
+                              OgilvieCheck,
+                              RadiationWarning,
+                              RetardationFunctions,
+                              check_ogilvie,
+                              damping_spectrum,
+                              estimate_added_mass_inf,
+                              ogilvie_added_mass_inf,
+                              retardation_functions,
+    )
+
+# imported at first use (lossofload._lazy): loading a shipped RadiationModel does not load the fitting code
+__getattr__, __dir__ = attach(__name__, {
+    "ConvolutionRadiation": ".convolution", "fit_radiation": ".fit",
+    **dict.fromkeys(["DOF_NAMES", "SYMMETRY_RTOL", "HydroData", "HydroDataWarning"], ".hydrodata"),
+    **dict.fromkeys(["ElementFit", "RadiationModel", "real_state_space", "write_hydrodyn_ss"], ".model"),
+    **dict.fromkeys(["PassivityError", "enforce_passivity"], ".passivity"),
+    **dict.fromkeys(["flip_unstable", "prony", "prony_step"], ".prony"),
+    **dict.fromkeys(["DampingSpectrum", "OgilvieCheck", "RadiationWarning", "RetardationFunctions", "check_ogilvie",
+                     "damping_spectrum", "estimate_added_mass_inf", "ogilvie_added_mass_inf",
+                     "retardation_functions"], ".retardation"),
+}, shadowed=("prony",))  # radiation.prony is the function, as when it was imported here
 
 __all__ = [
     "DOF_NAMES", "SYMMETRY_RTOL", "HydroData", "HydroDataWarning",
