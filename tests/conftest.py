@@ -17,6 +17,18 @@ def make_lift(gravity=9.81, hydrostatics=True, upright=False, **kw):
     return cases.dissertation_lift(gravity=gravity, hydrostatics=hydrostatics, upright=upright, **kw)
 
 
+@pytest.fixture(scope="session", autouse=True)
+def _session_cache(tmp_path_factory):
+    """The tests' own user cache (lossofload._cache), not the user's; set for the whole
+    session, subprocesses included, unless LOSSOFLOAD_CACHE_DIR is set already."""
+    if "LOSSOFLOAD_CACHE_DIR" not in os.environ:
+        os.environ["LOSSOFLOAD_CACHE_DIR"] = str(tmp_path_factory.mktemp("lossofload-cache"))
+        yield
+        del os.environ["LOSSOFLOAD_CACHE_DIR"]
+    else:
+        yield
+
+
 @pytest.fixture
 def lift():
     return make_lift()

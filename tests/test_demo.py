@@ -18,12 +18,53 @@ def condition():
         return demo.demo_condition()
 
 
-def test_the_demo_kg_is_what_the_area_ratio_search_gives():
+def test_the_shipped_condition_is_what_a_fresh_computation_gives(condition):
+    """demo_condition() takes KG, counter-ballast, lever-arm report, GMs and Ikeda's d44
+    from data/demo_condition.npz: its key must be today's (else the package computes
+    them again, slowly) and its numbers what today's code computes from scratch (else
+    run scripts/make_demo_condition.py)."""
+    from importlib import resources
+
+    from lossofload.demo import condition_file
+    from lossofload.demo import ship as demo_ship
+
+    with resources.as_file(demo_ship.data_path(condition_file.CONDITION_FILE)) as path:
+        assert condition_file.load(path, demo.condition_key()) is not None, "stale: run scripts/make_demo_condition.py"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        searched = demo.demo_condition(damping=False, search_kg=True)
-    assert searched.kg == pytest.approx(demo.DEMO_KG, abs=2e-4)
-    assert searched.report.ratio == pytest.approx(1.0, abs=1e-4)
+        fresh = demo.demo_condition(search_kg=True)
+    assert fresh is not condition
+    assert condition.kg == pytest.approx(fresh.kg, abs=1e-4)  # m
+    np.testing.assert_allclose(condition.cog, fresh.cog, rtol=0, atol=1e-4)  # m: the counter-ballast
+    assert condition.gm == pytest.approx(fresh.gm, abs=1e-4) and condition.gm_upright == pytest.approx(
+        fresh.gm_upright, abs=1e-4)
+    assert condition.ikeda.d44 == pytest.approx(fresh.ikeda.d44, rel=1e-6)
+    a, b = condition.report, fresh.report
+    for angle in ("phi1", "phi2", "phi_f", "phi_v", "phi_limit", "phi_c", "phi_x", "phi_start"):
+        assert getattr(a, angle) == pytest.approx(getattr(b, angle), abs=1e-6), angle  # rad
+    for area in ("A1", "A2", "A1_tandem"):
+        assert getattr(a, area) == pytest.approx(getattr(b, area), abs=1e-6), area  # m rad
+    assert [(r.name, r.passed) for r in a.results] == [(r.name, r.passed) for r in b.results]
+    np.testing.assert_allclose([r.value for r in a.results], [r.value for r in b.results], rtol=1e-5, atol=1e-9)
+    for curve in ("h1", "h2"):
+        x, y = getattr(a, curve), getattr(b, curve)
+        np.testing.assert_allclose(x.righting_lever, y.righting_lever, rtol=0, atol=1e-5)  # m
+        assert x.attrs.keys() == y.attrs.keys()
+    assert fresh.report.ratio == pytest.approx(1.0, abs=1e-4)
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # the search's known stiffness asymmetry, as in the fixture
+def test_a_stale_shipped_condition_is_computed_again_and_said(monkeypatch):
+    """A shipped file whose key does not match its inputs is never used: the condition is
+    computed (the KG search) and a DemoDataWarning says so."""
+    monkeypatch.setattr(demo, "condition_key", lambda: "not the key of the shipped file")
+    demo._demo_condition.cache_clear()
+    try:
+        with pytest.warns(demo.DemoDataWarning, match="make_demo_condition.py"):
+            lc = demo.demo_condition(damping=False)
+        assert lc.report.ratio == pytest.approx(1.0, abs=1e-4) and lc.report.ratio >= 1.0
+    finally:
+        demo._demo_condition.cache_clear()
 
 
 def test_loading_condition_is_upright_level_and_meets_the_area_ratio(condition):
@@ -62,16 +103,36 @@ def test_energy_audit_closes_over_the_demo_run(condition):
     assert after.radiation_work[-1] < after.radiation_work[0] and after.viscous_work[-1] < after.viscous_work[0]
 
 
-def test_lossofload_demo_writes_results_and_plots(tmp_path, capsys):
+def test_lossofload_demo_writes_results_and_draws_figures_only_when_asked(tmp_path, capsys):
     assert main(["demo", "--out", str(tmp_path), "--duration", "30"]) == 0
     text = capsys.readouterr().out
     for piece in ("peak roll phi_max", "phi(td)", "peak rope tension", "final heel", "ship energy at phi_max",
-                  "IMO area ratio (sheltered)"):
+                  "IMO area ratio (sheltered)", "lossofload demo --plots"):
         assert piece in text
     with xr.open_dataset(tmp_path / "demo.nc") as saved:
         assert saved.attrs["delay"] == 6.6 and "radiation_work" in saved
+    assert not list(tmp_path.glob("*.png"))
+    pytest.importorskip("matplotlib")
+    assert main(["demo", "--out", str(tmp_path), "--duration", "30", "--plots"]) == 0
+    assert "lossofload demo --plots" not in capsys.readouterr().out
     for name in ("roll.png", "rope_tension.png", "energies.png", "lever_arms.png"):
         assert (tmp_path / name).stat().st_size > 10_000
+
+
+def test_the_demo_report_with_phi_max_is_that_of_assess(condition):
+    """The demo prints the shipped report with the simulated phi_max (with_phi_max): the
+    same verdicts and numbers as assessing the curves again with it."""
+    from lossofload.stability.criteria import assess
+
+    r = condition.report
+    for phi_max in (np.radians(39.45), np.radians(52.0), -np.radians(10.0)):
+        a = r.with_phi_max(phi_max)
+        b = assess(r.h1, r.h2, phi1=r.phi1, phi_c=r.phi_c, phi_max=phi_max)
+        assert a.phi_max == b.phi_max == phi_max
+        assert [(x.name, x.passed, x.detail) for x in a.results] == [(x.name, x.passed, x.detail) for x in b.results]
+        np.testing.assert_allclose([x.margin for x in a.results], [x.margin for x in b.results], rtol=1e-9)
+    failing = r.with_phi_max(np.radians(52.0)).results
+    assert any(x.passed is False for x in failing if x.criterion.kind == "dynamic_roll")
 
 
 def _angles(q):

@@ -12,6 +12,8 @@ from .errors import LossOfLoadError
 
 #: Runs per chunk of a study with --results: each chunk is saved when done.
 RESULTS_CHUNK = 64
+#: The figures ``lossofload demo --plots`` writes beside demo.nc.
+DEMO_FIGURES = ("roll.png", "rope_tension.png", "energies.png", "lever_arms.png")
 
 
 def _demo(args: argparse.Namespace) -> int:
@@ -20,24 +22,27 @@ def _demo(args: argparse.Namespace) -> int:
     from . import demo, simulate
     from .io.netcdf import to_netcdf
     from .plot.results import energy_split
-    from .stability.criteria import assess
 
     def step(text):
         print(f"[{time.perf_counter() - t_start:6.1f} s] {text}", flush=True)
 
     out = _writable(Path(args.out) / "demo.nc").parent  # checked before any computation
+    if args.plots:
+        _plots_available()
 
     t_start = time.perf_counter()
     print("lossofload demo: the synthetic heavy-lift ship (Lpp 149.38 m, B 27.50 m, 23300 t with the load) in the")
     print("dissertation's tandem lift: 1200 t load, suspended length 14.89 m, cranes to port; the first rope fails")
     print(f"at t = 0, the second at t = {args.delay:g} s. Non-linear hydrostatics, order-14 radiation, Ikeda damping.")
-    step("building the loading condition (counter-ballast, KG for A2/A1 = 1.00 with the downflooding openings, "
-         "the shipped radiation model) ...")
+    step("the loading condition (counter-ballast, KG for A2/A1 = 1.00 with the downflooding openings, lever arms, "
+         "Ikeda) and the radiation model, as shipped in lossofload/demo/data ...")
     import warnings
 
     with warnings.catch_warnings():
-        # the demo data's known fit warnings are documented in lossofload/demo/data/README.md
+        # the demo data's known warnings (fit, Ikeda's clipped parameters) are documented in
+        # lossofload/demo/data/README.md; a stale shipped file (DemoDataWarning) is said
         warnings.simplefilter("ignore")
+        warnings.simplefilter("always", demo.DemoDataWarning)
         lc = demo.demo_condition()
     step(str(lc))
     print(f"  GM like for like with the dissertation's Table 3.3 (KM - KG of the 23,300 t at the ship's KG, free "
@@ -66,13 +71,13 @@ def _demo(args: argparse.Namespace) -> int:
     e0 = split.attrs["reference_energy"]
     parts = ", ".join(f"{str(name).replace('_', ' ')} {float(split[name][i]) / e0:.0%}" for name in split.data_vars)
     print(f"  ship energy at phi_max, of its energy at td: {parts}")
-    report = assess(lc.report.h1, lc.report.h2, phi1=lc.report.phi1, phi_c=lc.report.phi_c,
-                    phi_max=float(np.radians(roll[i])))
+    report = lc.report.with_phi_max(float(np.radians(roll[i])))
     print(report)
     _demo_elastic(args, res)
     to_netcdf(res, out / "demo.nc")
     written = ["demo.nc"]
-    try:
+    if args.plots:
+        # matplotlib is imported here and only here: the demo without --plots never loads it
         from .plot.results import plot_energies, plot_roll, plot_rope_tension
 
         plot_roll(res, out / "roll.png")
@@ -80,11 +85,23 @@ def _demo(args: argparse.Namespace) -> int:
         plot_energies(res, out / "energies.png")
         ax = report.plot()
         ax.figure.savefig(out / "lever_arms.png", dpi=120)
-        written += ["roll.png", "rope_tension.png", "energies.png", "lever_arms.png"]
-    except ImportError:
-        print("  (plots skipped: pip install 'lossofload[plot]')")
+        written += list(DEMO_FIGURES)
     step(f"written to {out}/: {', '.join(written)}")
+    if not args.plots:
+        print(f"  the figures ({', '.join(DEMO_FIGURES)}): lossofload demo --plots (needs matplotlib: "
+              "pip install 'lossofload[plot]')")
     return 0
+
+
+def _plots_available() -> None:
+    """--plots needs matplotlib: say so before any computation, not after it."""
+    import importlib.util
+
+    from .errors import InputError
+
+    if importlib.util.find_spec("matplotlib") is None:
+        raise InputError("--plots needs matplotlib, which is not installed: pip install 'lossofload[plot]', or run "
+                         "the demo without --plots")
 
 
 def _demo_elastic(args: argparse.Namespace, rigid) -> None:
@@ -426,7 +443,10 @@ def main(argv: list[str] | None = None) -> int:
                                      "during the loss of a tandem load.")
     sub = parser.add_subparsers(dest="command", required=True)
     demo = sub.add_parser("demo", help="run the built-in demo ship's tandem lift and print its outcome")
-    demo.add_argument("--out", default="lossofload-demo", help="directory for results and plots (default: %(default)s)")
+    demo.add_argument("--out", default="lossofload-demo", help="directory for the results (demo.nc) and figures "
+                      "(default: %(default)s)")
+    demo.add_argument("--plots", action="store_true", help=f"also draw the figures ({', '.join(DEMO_FIGURES)}; "
+                      "needs matplotlib, the plot extra)")
     demo.add_argument("--delay", type=float, default=6.6, help="delay of the second failure [s] (default 6.6)")
     demo.add_argument("--duration", type=float, default=60.0, help="simulated time [s] (default 60)")
     demo.add_argument("--dt", type=float, default=0.01, help="time step [s] (default 0.01)")

@@ -27,14 +27,18 @@ there, and the A2/A1 = 1.00 condition has KG 0.03 m lower than with A2 to phi_v.
 from __future__ import annotations
 
 import functools
+import json
 import math
+import warnings
 from dataclasses import replace
+from importlib import resources
 
 import numpy as np
 
 from ..model.bodies import RigidBody
 from ..model.damping import RollDamping
 from ..model.state import Support
+from .condition_file import DemoDataWarning as DemoDataWarning
 
 LOAD_MASS = 1.2e6  # kg
 LOAD_RADII = (1.50, 4.05, 4.24)  # m
@@ -55,24 +59,57 @@ ROPE_EA = 1.27e8
 ROPE_FALLS = 16
 ROPE_BREAKING_LOAD = 16 * 1.98e6
 TIP_STIFFNESS = (6e6, 6e6, 1.2e7)
-# The ship's KG [m] at which A2/A1 = 1.00 for the shipped demo data and OPENINGS, found
-# by demo_condition(search_kg=True) (about 5 s) and rounded down (the ratio stays at or
-# above 1); tests/test_demo.py checks that the search still gives it, so a change of the
-# data cannot leave it stale.
-DEMO_KG = 11.5225
+KG_BRACKET = (6.0, 16.0)  # m, where the KG search for A2/A1 = 1.00 looks
+
+
+def condition_key() -> str:
+    """What the shipped demo condition (``data/demo_condition.npz``) depends on: the
+    SHA-256 of the table and mesh files, of the radiation fit's data key (BEM file and
+    order 14) and of every constant of this module that enters it. The code that
+    computes it is checked by tests/test_demo.py (shipped against fresh)."""
+    from .. import _cache
+    from ..stability.ikeda import demo_bilge_keels
+    from . import ship as demo_ship
+
+    constants = {"LOAD_MASS": LOAD_MASS, "LOAD_RADII": LOAD_RADII, "EYES": EYES, "CRANE_TIPS": CRANE_TIPS,
+                 "HOOK_LENGTH": HOOK_LENGTH, "ROLL_RADIUS": ROLL_RADIUS,
+                 "PITCH_RADIUS_FRACTION": PITCH_RADIUS_FRACTION, "DAMPING_AMPLITUDE": DAMPING_AMPLITUDE,
+                 "OPENINGS": OPENINGS, "KG_BRACKET": KG_BRACKET, "DISPLACEMENT": demo_ship.DISPLACEMENT,
+                 "LPP": demo_ship.LPP, "bilge_keels": repr(demo_bilge_keels(demo_ship.LPP))}
+    return _cache.key_of(demo_ship.data_path(demo_ship.TABLE_FILE).read_bytes(),
+                         demo_ship.data_path(demo_ship.MESH_FILE).read_bytes(),
+                         demo_ship.radiation_data_key(demo_ship.RADIATION_ORDER), json.dumps(constants))
 
 
 def demo_condition(order: int = 14, damping: bool = True, search_kg: bool = False):
-    """The demo loading condition (:class:`lossofload.stability.loading.LoadingCondition`), built
-    at the first call and cached. KG is ``DEMO_KG`` (A2/A1 = 1.00), or searched
-    again with ``search_kg`` (about a second more)."""
+    """The demo loading condition (:class:`lossofload.stability.loading.LoadingCondition`,
+    with its Ikeda damping as ``.ikeda``), built at the first call and cached. Its KG
+    (A2/A1 = 1.00), counter-ballast, lever-arm curves, criteria report, GMs and Ikeda
+    damping come from ``data/demo_condition.npz`` while its key matches
+    (:func:`condition_key`); otherwise, or with ``search_kg``, they are computed (the KG
+    search takes a few seconds), with a :class:`DemoDataWarning` for a stale file. Any
+    ``order`` but the shipped 14 fits its radiation model and computes its Ikeda damping."""
     return _demo_condition(int(order), bool(damping), bool(search_kg))
+
+
+def _shipped_condition():
+    """The shipped condition's values, or None (with a DemoDataWarning) when stale."""
+    from . import condition_file
+    from . import ship as demo_ship
+
+    with resources.as_file(demo_ship.data_path(condition_file.CONDITION_FILE)) as path:
+        data = condition_file.load(path, condition_key())
+    if data is None:
+        warnings.warn(f"lossofload/demo/data/{condition_file.CONDITION_FILE} does not match its inputs (the demo "
+                      "data or constants changed): the loading condition is computed instead (KG search, lever "
+                      "arms, Ikeda; a few seconds); regenerate it with scripts/make_demo_condition.py",
+                      condition_file.DemoDataWarning, stacklevel=4)
+    return data
 
 
 @functools.cache  # one entry per (order, damping, search_kg), however they are passed
 def _demo_condition(order: int, damping: bool, search_kg: bool):
-    from ..stability.ikeda import demo_bilge_keels, ikeda_roll_damping
-    from ..stability.loading import loading_condition
+    from ..stability.loading import LoadingCondition, condition_lift, loading_condition
     from . import ship as demo_ship
 
     table = demo_ship.demo_table()
@@ -81,12 +118,34 @@ def _demo_condition(order: int, damping: bool, search_kg: bool):
     ship_mass = demo_ship.DISPLACEMENT - LOAD_MASS
     lpp = demo_ship.LPP
     radii = (ROLL_RADIUS, PITCH_RADIUS_FRACTION * lpp, PITCH_RADIUS_FRACTION * lpp)
-    lc = loading_condition(table, ship_mass, radii, load, np.array(CRANE_TIPS), np.array(EYES), HOOK_LENGTH,
-                           kg=None if search_kg else DEMO_KG, kg_bracket=(6.0, 16.0), openings=OPENINGS,
-                           radiation=radiation)
+    shipped = None if search_kg else _shipped_condition()
+    if shipped is None:
+        lc = loading_condition(table, ship_mass, radii, load, np.array(CRANE_TIPS), np.array(EYES), HOOK_LENGTH,
+                               kg=None, kg_bracket=KG_BRACKET, openings=OPENINGS, radiation=radiation)
+    else:
+        lift = condition_lift(table, ship_mass, radii, load, CRANE_TIPS, EYES, HOOK_LENGTH, shipped["cog"],
+                              radiation=radiation)
+        lc = LoadingCondition(lift=lift, cog=shipped["cog"], kg=shipped["kg"], gm=shipped["gm"],
+                              report=shipped["report"], gm_upright=shipped["gm_upright"],
+                              openings=shipped["openings"])
     if not damping:
         return lc
-    # Ikeda at the natural roll frequency of the ship after the loss, 15 deg amplitude
+    if shipped is not None and order == demo_ship.RADIATION_ORDER:
+        ikeda = shipped["ikeda"]
+    else:
+        ikeda = _ikeda(lc, table, radiation, ship_mass)
+    out = replace(lc, lift=lc.lift.replace(damping=RollDamping(linear=ikeda.d44)))
+    object.__setattr__(out, "ikeda", ikeda)
+    return out
+
+
+def _ikeda(lc, table, radiation, ship_mass: float):
+    """Ikeda's damping of the demo ship at the natural roll frequency of the ship after
+    the loss, 15 deg amplitude."""
+    from ..stability.ikeda import demo_bilge_keels, ikeda_roll_damping
+    from . import ship as demo_ship
+
+    lpp = demo_ship.LPP
     weight = ship_mass * table.g
     draught, volume = _draught_and_volume(table, ship_mass)
     gm = lc.lift.metacentric_height(Support.SHIP_ALONE)
@@ -95,13 +154,9 @@ def _demo_condition(order: int, damping: bool, search_kg: bool):
     p = demo_ship.demo_parameters()
     cb = volume / (lpp * p.beam * draught)
     cm = 1.0 - (4.0 - math.pi) * p.bilge_radius**2 / (4.0 * p.beam / 2 * draught)
-    ikeda = ikeda_roll_damping(length_pp=lpp, beam=p.beam, draught=draught, block_coefficient=cb,
-                               midship_coefficient=cm, kg=float(lc.cog[2]), roll_amplitude=DAMPING_AMPLITUDE,
-                               frequency=frequency, bilge_keels=demo_bilge_keels(lpp), clip=True)
-    lift = lc.lift.replace(damping=RollDamping(linear=ikeda.d44))
-    out = replace(lc, lift=lift)
-    object.__setattr__(out, "ikeda", ikeda)
-    return out
+    return ikeda_roll_damping(length_pp=lpp, beam=p.beam, draught=draught, block_coefficient=cb,
+                              midship_coefficient=cm, kg=float(lc.cog[2]), roll_amplitude=DAMPING_AMPLITUDE,
+                              frequency=frequency, bilge_keels=demo_bilge_keels(lpp), clip=True)
 
 
 def demo_lift(order: int = 14):

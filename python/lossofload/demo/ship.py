@@ -71,6 +71,7 @@ import math
 import warnings
 from dataclasses import dataclass, replace
 from importlib import resources
+from pathlib import Path
 
 import numpy as np
 
@@ -401,8 +402,21 @@ def demo_parameters() -> DemoShipParameters:
         return replace(DemoShipParameters(), fullness=float(z["fullness"]))
 
 
-@functools.cache
-def _table():
+#: the name of the demo table's entry in the user's cache (lossofload._cache)
+TABLE_CACHE = "demo_table"
+
+
+def table_cache_key() -> str:
+    """What the demo table's node derivatives depend on: the SHA-256 of the table file's
+    bytes and of the code that computes them (lossofload/hydrostatics/table.py)."""
+    from .. import _cache
+    from ..hydrostatics import table as table_module
+
+    return _cache.key_of(data_path(TABLE_FILE).read_bytes(), Path(table_module.__file__).read_bytes())
+
+
+def _table_from_file():
+    """The demo table from the committed node values, the spline's node derivatives computed."""
     import xarray as xr
 
     from ..hydrostatics.table import HydrostaticTable
@@ -419,10 +433,33 @@ def _table():
                                    "hull_faces": int(ds.attrs.get("hull_faces", 0))})
 
 
+@functools.cache
+def _table():
+    from .. import _cache
+    from ..hydrostatics.table import HydrostaticTable
+
+    key = table_cache_key()
+    a = _cache.load(TABLE_CACHE, key)
+    if a is None:
+        table = _table_from_file()
+        _cache.store(TABLE_CACHE, key, {
+            "z": table.z, "heel": table.heel, "trim": table.trim, "wrench": table.wrench, "hermite": table.hermite,
+            "potential": table.potential, "potential_hermite": table.potential_hermite,
+            "reference_point": table.reference_point, "rho_g": np.array([table.rho, table.g]),
+            "hull": np.array(table.attrs["hull"]), "hull_faces": np.array(table.attrs["hull_faces"])})
+        return table
+    return HydrostaticTable(a["z"], a["heel"], a["trim"], a["wrench"], reference_point=a["reference_point"],
+                            rho=float(a["rho_g"][0]), g=float(a["rho_g"][1]), hermite=a["hermite"],
+                            potential=a["potential"], potential_hermite=a["potential_hermite"],
+                            attrs={"hull": str(a["hull"]), "hull_faces": int(a["hull_faces"])})
+
+
 def demo_table():
     """The hydrostatic table of the demo hull (sea water, 1025 kg/m^3), with its potential,
-    from the committed node values; the spline's node derivatives are computed at load.
-    Grid and measured accuracy: ``data/README.md``."""
+    from the committed node values; the spline's node derivatives are computed at the
+    first load and kept in the user's cache (lossofload._cache), keyed by the SHA-256 of
+    the table file and of the code that computes them (``table_cache_key``). Grid and
+    measured accuracy: ``data/README.md``."""
     return _table()
 
 
@@ -458,7 +495,6 @@ def radiation_data_key(order: int) -> str:
 
 @functools.cache
 def _radiation(order: int):
-    from ..radiation.fit import fit_radiation
     from ..radiation.model import load_model
 
     if order == RADIATION_ORDER:
@@ -467,6 +503,8 @@ def _radiation(order: int):
                 model, extra = load_model(path)
                 if extra.get("data_key") == radiation_data_key(order):
                     return model
+    from ..radiation.fit import fit_radiation  # only when there is something to fit
+
     return fit_radiation(demo_hydrodata(), order=order)
 
 

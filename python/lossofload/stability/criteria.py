@@ -73,11 +73,10 @@ Where a rule's own text differs from the dissertation's table, give your own
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import xarray as xr
-from scipy.interpolate import CubicSpline
 
 from ..errors import InputError
 from ..results import describe
@@ -244,6 +243,16 @@ class CriteriaReport:
             return math.nan
         return self.A2 / self.A1_tandem if self.A1_tandem > 0 else math.inf
 
+    def with_phi_max(self, phi_max: float) -> CriteriaReport:
+        """This report with the simulated maximum roll ``phi_max`` [rad, signed]: the
+        dynamic-roll verdicts evaluated, everything else kept; the same report as
+        :func:`assess` with ``phi_max``, without redoing the curves' work."""
+        phi_max = float(phi_max)
+        results = tuple(_dynamic_roll_verdict(r.criterion, self.phi_f, self.phi_v, phi_max)
+                        if r.criterion.allowed and r.criterion.kind == "dynamic_roll" else r
+                        for r in self.results)
+        return replace(self, phi_max=phi_max, results=results)
+
     def result(self, institution: str, kind: str, waters: str, tandem: bool = False) -> CriterionResult:
         """The result for one criterion, e.g. ``result("IMO", "area_ratio", "sheltered")``."""
         for r in self.results:
@@ -364,6 +373,8 @@ class _Curve:
         if not np.all(np.isfinite(lev)):
             raise InputError(f"{name}: lever values must be finite")
         self.heel, self.lever, self.name = heel, lev, name
+        from scipy.interpolate import CubicSpline
+
         self.spline = CubicSpline(heel, lev)
         self.lo, self.hi = float(heel[0]), float(heel[-1])
 
@@ -552,26 +563,28 @@ def assess(h1, h2, *, phi1: float | None = None, phi_c: float | None = None, phi
             if math.isfinite(phi_c):
                 results.append(_area_verdict(c, A1_t, a2, True))
         else:
-            if not math.isfinite(phi_max):
-                results.append(CriterionResult(c, math.nan, math.nan, math.nan, None,
-                                               detail="not evaluated (no phi_max)"))
-                continue
-            terms = []
-            if c.flooding_margin is not None and math.isfinite(phi_f):
-                terms.append(abs(phi_f) - c.flooding_margin)
-            if c.vanishing_margin is not None and math.isfinite(phi_v):
-                terms.append(abs(phi_v) - c.vanishing_margin)
-            if not terms:
-                results.append(CriterionResult(c, abs(phi_max), math.nan, math.nan, None,
-                                               detail="not evaluated (neither phi_f nor phi_v known)"))
-                continue
-            req = min(terms)
-            v = abs(phi_max)  # from upright, whichever side (the conservative reading)
-            results.append(_verdict(c, v, req, req - v))
+            results.append(_dynamic_roll_verdict(c, phi_f, phi_v, phi_max))
     return CriteriaReport(phi1=phi1, phi2=phi2, phi_f=phi_f, phi_v=phi_v, phi_limit=phi_lim, A1=A1, A2=A2,
                           phi_c=phi_c, phi_x=phi_x, phi_start=phi_start, A1_tandem=A1_t, phi_max=phi_max,
                           results=tuple(results), h1=h1 if isinstance(h1, xr.Dataset) else None,
                           h2=h2 if isinstance(h2, xr.Dataset) else None, notes=tuple(notes))
+
+
+def _dynamic_roll_verdict(c, phi_f: float, phi_v: float, phi_max: float) -> CriterionResult:
+    """The verdict on a dynamic-roll criterion ``c`` (allowed) for the simulated phi_max."""
+    if not math.isfinite(phi_max):
+        return CriterionResult(c, math.nan, math.nan, math.nan, None, detail="not evaluated (no phi_max)")
+    terms = []
+    if c.flooding_margin is not None and math.isfinite(phi_f):
+        terms.append(abs(phi_f) - c.flooding_margin)
+    if c.vanishing_margin is not None and math.isfinite(phi_v):
+        terms.append(abs(phi_v) - c.vanishing_margin)
+    if not terms:
+        return CriterionResult(c, abs(phi_max), math.nan, math.nan, None,
+                               detail="not evaluated (neither phi_f nor phi_v known)")
+    req = min(terms)
+    v = abs(phi_max)  # from upright, whichever side (the conservative reading)
+    return _verdict(c, v, req, req - v)
 
 
 def _verdict(c, value, required, margin, tandem=False, detail=""):

@@ -10,7 +10,6 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.optimize import brentq
 
 from .._validate import finite_array, finite_scalar
 from ..errors import InputError
@@ -84,15 +83,16 @@ def loading_condition(table, ship_mass: float, ship_radii_of_gyration, load: Rig
 
     def condition(kg_value: float) -> tuple[TandemLift, np.ndarray]:
         cog = np.array([plan_g[0], plan_g[1], kg_value])
-        ship = RigidBody(ms, ms * np.diag(radii) ** 2, cog=cog)
-        return TandemLift(ship, load, tips - cog, eyes, hook_length, hydrostatics=table, gravity=g,
-                          radiation=radiation, damping=damping), cog
+        return condition_lift(table, ms, radii, load, tips, eyes, hook_length, cog, radiation=radiation,
+                              damping=damping), cog
 
     @functools.cache  # the search revisits its ends and its result
     def report(kg_value: float) -> CriteriaReport:
         return lift_criteria(condition(kg_value)[0], openings=openings)
 
     if kg is None:
+        from scipy.optimize import brentq
+
         lo, hi = (finite_scalar("kg_bracket", v) for v in kg_bracket)
         f = lambda k: report(k).ratio - target_ratio  # noqa: E731
         if np.sign(f(lo)) == np.sign(f(hi)):
@@ -117,6 +117,17 @@ def loading_condition(table, ship_mass: float, ship_radii_of_gyration, load: Rig
     gm_upright = lift.replace(ship=whole, crane_tips=tips - whole.cog).metacentric_height("ship_alone")
     return LoadingCondition(lift=lift, cog=cog, kg=kg, gm=gm, report=report(kg), gm_upright=gm_upright,
                             openings=openings)
+
+
+def condition_lift(table, ship_mass: float, ship_radii_of_gyration, load: RigidBody, crane_tips_hull, eyes,
+                   hook_length: float, cog, *, radiation=None, damping=None) -> TandemLift:
+    """The lift of a loading condition whose ship COG ``cog`` (hull coordinates) is known,
+    e.g. from :func:`loading_condition` (``LoadingCondition.cog``): the ship's inertia from
+    its radii of gyration, the crane tips relative to the COG, on the hull's table."""
+    cog = np.asarray(cog, float)
+    ship = RigidBody(ship_mass, ship_mass * np.diag(np.asarray(ship_radii_of_gyration, float)) ** 2, cog=cog)
+    return TandemLift(ship, load, np.asarray(crane_tips_hull, float) - cog, eyes, hook_length, hydrostatics=table,
+                      gravity=table.g, radiation=radiation, damping=damping)
 
 
 def _points(name: str, value) -> np.ndarray:
