@@ -111,6 +111,8 @@ def test_lossofload_demo_writes_results_and_draws_figures_only_when_asked(tmp_pa
         assert piece in text
     with xr.open_dataset(tmp_path / "demo.nc") as saved:
         assert saved.attrs["delay"] == 6.6 and "radiation_work" in saved
+        # the whole result, as simulate gives it (NetCDF3 holds every variable exactly)
+        xr.testing.assert_identical(saved.load(), lol.simulate(demo.demo_lift(), delay=6.6, duration=30.0, dt=0.01))
     assert not list(tmp_path.glob("*.png"))
     pytest.importorskip("matplotlib")
     assert main(["demo", "--out", str(tmp_path), "--duration", "30", "--plots"]) == 0

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import importlib.util
 from pathlib import Path
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
-import xarray as xr
+if TYPE_CHECKING:
+    import xarray as xr
 
 #: the NetCDF writers xarray's ``to_netcdf`` takes
 NetCDFEngine = Literal["netcdf4", "scipy", "h5netcdf"]
@@ -20,8 +21,9 @@ def _engine() -> NetCDFEngine:
     return "scipy"
 
 
-def to_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
-    """Write ``ds`` to ``path``; returns the path."""
+def to_netcdf(ds: xr.Dataset, path: str | Path, engine: NetCDFEngine | None = None) -> Path:
+    """Write ``ds`` to ``path`` with ``engine`` (default: the first installed of the
+    module docstring); returns the path."""
     path = Path(path)
-    ds.to_netcdf(path, engine=_engine())
+    ds.to_netcdf(path, engine=engine or _engine())
     return path
