@@ -57,8 +57,10 @@ for b in (None, demo.ROPE_BREAKING_LOAD):
     lol.simulate(demo.demo_elastic_lift(b), delay=6.6, duration=60.0, dt=0.01)
 energy_split(res)
 marks.append(("3 simulations of 60 s (rigid, 2 elastic)", t()))
-to_netcdf(res, OUT + "/demo.nc")
-marks.append(("write demo.nc", t()))
+to_netcdf(res, OUT + "/demo.nc", engine="scipy")
+marks.append(("write demo.nc (NetCDF3, SciPy's writer, as the demo)", t()))
+to_netcdf(res, OUT + "/demo4.nc")
+marks.append(("  beside it: NetCDF4 by the default writer (h5netcdf here)", t()))
 if PLOTS:
     from lossofload.plot.results import plot_energies, plot_roll, plot_rope_tension
     plot_roll(res, OUT + "/roll.png"); plot_rope_tension(res, OUT + "/rope_tension.png")
@@ -94,7 +96,11 @@ def _wall(cmd: list[str], env: dict, repeat: int, before=None) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--repeat", type=int, default=5)
-    n = ap.parse_args().repeat
+    ap.add_argument("--baseline", metavar="PYTHONPATH", help="the python/ folder of an older checkout (e.g. "
+                    "`git archive 4f8bc1e python | tar -x -C /tmp/base` and its _core*.so copied in): its "
+                    "`python -m lossofload.cli demo` is timed beside this one")
+    opts = ap.parse_args()
+    n = opts.repeat
     work = Path(tempfile.mkdtemp(prefix="bench-demo-"))
     out, cache = str(work / "out"), str(work / "cache")
     py = [sys.executable, "-m", "lossofload.cli"]
@@ -116,6 +122,10 @@ def main() -> None:
         rows.append((label, "`python -m lossofload.cli --help`", _wall(py + ["--help"], env, n)))
         rows.append((label, "`python -c 'import lossofload'`", _wall([sys.executable, "-c", "import lossofload"],
                                                                      env, n)))
+    if opts.baseline:
+        env = dict(os.environ, PYTHONPATH=opts.baseline, LOSSOFLOAD_CACHE_DIR=cache)
+        rows.append(("baseline " + opts.baseline, "`python -m lossofload.cli demo` (figures always drawn)",
+                     _wall(py + ["demo", "--out", out], env, n)))
     print(f"lossofload demo, whole process, median of {n} (2-core shared machine):")
     for label, what, seconds in rows:
         print(f"  {label:40s} {what:62s} {seconds:6.2f} s")
@@ -129,8 +139,8 @@ def main() -> None:
               f"{', --plots' if plots else ''}")
         for i, (name, _) in enumerate(runs[0]):
             print(f"  {name:58s} {statistics.median(r[i][1] for r in runs):6.3f} s")
-        print(f"  {'total after the interpreter started':58s} "
-              f"{statistics.median(sum(s for _, s in r) for r in runs):6.3f} s")
+        total = statistics.median(sum(s for name, s in r if not name.startswith("  ")) for r in runs)
+        print(f"  {'total after the interpreter started (without the NetCDF4 row)':58s} {total:6.3f} s")
     shutil.rmtree(work, ignore_errors=True)
 
 

@@ -10,7 +10,7 @@ import warnings
 
 import numpy as np
 import pytest
-from lossofload import _cache
+from lossofload import _cache, demo
 from lossofload.demo import ship as demo_ship
 
 
@@ -107,3 +107,19 @@ def test_a_damaged_cache_entry_is_computed_again(tmp_path, monkeypatch):
 def test_cache_keys_separate_their_parts():
     assert _cache.key_of(b"ab", b"c") != _cache.key_of(b"a", b"bc")
     assert _cache.key_of("x") == _cache.key_of(b"x")
+
+
+def test_the_demo_says_when_the_cache_cannot_be_written(tmp_path, monkeypatch, capsys):
+    from lossofload.cli import main
+
+    blocker = tmp_path / "not a folder"
+    blocker.write_text("")
+    monkeypatch.setenv("LOSSOFLOAD_CACHE_DIR", str(blocker))
+    demo_ship._table.cache_clear()
+    demo._demo_condition.cache_clear()  # so that the demo loads its table again
+    try:
+        with pytest.warns(_cache.CacheWarning, match="cannot be written"):
+            assert main(["demo", "--out", str(tmp_path / "out"), "--duration", "8"]) == 0
+    finally:
+        demo_ship._table.cache_clear()
+        demo._demo_condition.cache_clear()

@@ -40,9 +40,13 @@ def _demo(args: argparse.Namespace) -> int:
 
     with warnings.catch_warnings():
         # the demo data's known warnings (fit, Ikeda's clipped parameters) are documented in
-        # lossofload/demo/data/README.md; a stale shipped file (DemoDataWarning) is said
+        # lossofload/demo/data/README.md; a stale shipped file (DemoDataWarning) and a cache
+        # that cannot be written (CacheWarning) are said
+        from ._cache import CacheWarning
+
         warnings.simplefilter("ignore")
         warnings.simplefilter("always", demo.DemoDataWarning)
+        warnings.simplefilter("always", CacheWarning)
         lc = demo.demo_condition()
     step(str(lc))
     print(f"  GM like for like with the dissertation's Table 3.3 (KM - KG of the 23,300 t at the ship's KG, free "
