@@ -177,12 +177,26 @@ def test_early_stop_leaves_every_outcome_of_200_random_delays_unchanged_capsizes
 
 
 def test_a_lift_without_an_energy_bound_runs_to_the_end_with_a_warning():
+    from lossofload.radiation.convolution import ConvolutionRadiation
+
     lift = demo.demo_lift()
-    model = lift.radiation
-    bare = RadiationModel(**{**model.__dict__, "storage": None})
-    plain = lift.replace(radiation=bare)
-    with pytest.warns(RuntimeWarning, match="no storage function.*storage_function"):
-        sw = sweep_delay(plain, [1.0], 20.0, 0.01)
+    conv = lift.replace(radiation=ConvolutionRadiation.from_hydro(demo.ship.demo_hydrodata(), dt=0.01, memory=20.0))
+    with pytest.warns(RuntimeWarning, match="early_stop: the convolution radiation.*state-space"):
+        sw = sweep_delay(conv, [1.0], 20.0, 0.01)
     assert sw.attrs["early_stop"] == 0 and float(sw.end_time[0]) == pytest.approx(20.0)
     with pytest.raises(InputError, match="early_stop must be True or False"):
         sweep_delay(lift, [1.0], 20.0, 0.01, early_stop="yes")
+
+
+def test_a_radiation_model_gets_its_storage_function_at_the_first_sweep():
+    lift = demo.demo_lift()
+    small = one_pole_model(-0.8, 4e7)  # a roll memory of its own: few states, a quick Riccati solve
+    plain = lift.replace(radiation=small)
+    assert small.storage is None and plain._system.early_stop_blocker() is not None
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        sw = sweep_delay(plain, [1.0, 2.0], 40.0, 0.01)
+    assert small.storage is not None and sw.attrs["early_stop"] == 1
+    assert np.all(sw.end_time.values < 30.0)
+    full = sweep_delay(plain, [1.0, 2.0], 40.0, 0.01, early_stop=False)
+    np.testing.assert_array_equal(sw.roll_max.values, full.roll_max.values)

@@ -69,7 +69,6 @@ linear hydrostatics)::
 """
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -255,16 +254,6 @@ def study_options(case: dict) -> dict[str, Any]:
     return out
 
 
-def _storage_for_early_stop(radiation: RadiationModel) -> None:
-    """The storage function the early stop of a study needs (a Riccati solve: seconds);
-    without it the study runs every run to its end, as the warning says."""
-    try:
-        radiation.storage_function()
-    except InputError as exc:
-        warnings.warn(f"[study] early_stop: {exc}; the runs will go to the end of the duration", RuntimeWarning,
-                      stacklevel=3)
-
-
 def read_case(path: str | Path) -> Case:
     """Reads and checks a case file (every key, every file it names): a `Case`."""
     path = Path(path)
@@ -339,9 +328,6 @@ def read_case(path: str | Path) -> Case:
                 raise CaseError(f"[radiation] nonpassive must be 'raise' or 'drop', got {nonpassive!r}")
             radiation = fit_radiation(hydro_data, order=_get(r, "radiation", "order", "integer", 14),
                                       nonpassive=nonpassive)
-            study = case.get("study")
-            if isinstance(study, dict) and study.get("early_stop", True) is not False:
-                _storage_for_early_stop(radiation)
         elif rkind == "convolution":
             from ..radiation.convolution import ConvolutionRadiation
 

@@ -24,7 +24,7 @@ def _sample_configurations(lift, delays, drawn, duration, dt, *, capsize_angle: 
     tips = np.stack([configuration_tips(lift, float(y)) for y in drawn["yaw"]]) if "yaw" in drawn \
         else np.broadcast_to(lift.crane_tips, (n, 2, 3))
     side = roll_sign(lift)
-    stop = _stop(lift, early_stop)
+    lift, stop = _stop(lift, early_stop)
     out = lift._system.sample_configurations(np.ascontiguousarray(tips, dtype=float), lengths,
                                              np.ascontiguousarray(delays, dtype=float), float(duration), float(dt),
                                              side, float(capsize_angle), stop)
@@ -37,13 +37,13 @@ def _sample_breaking_loads(lift, delays, loads, duration, dt, *, initial=None, c
     """One run per sample from the one start, the remaining rope failing by tension at
     its sampled breaking load (or at its sampled delay, if any, when that comes first):
     one lol-core call over threads, in sample order."""
+    lift, stop = _stop(lift, early_stop)
     start = _holding_start(lift, initial)
     n = len(loads)
     prescribed = [None] * n if delays is None else [float(d) for d in delays]
     out = lift._system.sweep_breaking_loads(start.phase.value, start.vector, start.extra, start.time,
                                             [float(b) for b in loads], prescribed, float(duration), float(dt),
-                                            roll_sign(lift), float(capsize_angle),
-                                            _stop(lift, early_stop))
+                                            roll_sign(lift), float(capsize_angle), stop)
     return xr.Dataset(outcome_variables(outcome_columns(out), "delay", capsize_angle))
 
 

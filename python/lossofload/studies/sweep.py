@@ -233,18 +233,31 @@ def _holding_start(lift: TandemLift, initial: State | None) -> State:
     return start
 
 
-def _stop(lift: TandemLift, early_stop: bool) -> bool:
-    """Whether the runs may stop early: asked for, and the lift's energy can be bounded
-    (else a warning names the force model that cannot, and the runs go to the end)."""
+def _stop(lift: TandemLift, early_stop: bool) -> tuple[TandemLift, bool]:
+    """The lift to run and whether its runs may stop early: asked for, and the lift's
+    energy can be bounded (else a warning names the force model that cannot, and the
+    runs go to the end). A radiation model without its storage function gets it here
+    (once per model: `RadiationModel.storage_function`), and the lift is rebuilt with it
+    (the same physics, bit for bit)."""
+    from ..radiation.model import RadiationModel
+
     if not isinstance(early_stop, (bool, np.bool_)):
         raise InputError(f"early_stop must be True or False, got {early_stop!r}")
     if not early_stop:
-        return False
+        return lift, False
+    model = lift.radiation
+    if isinstance(model, RadiationModel) and model.storage is None:
+        try:
+            model.storage_function()
+        except InputError as exc:
+            warnings.warn(f"early_stop: {exc}; the runs go to the end of the duration", RuntimeWarning, stacklevel=3)
+            return lift, False
+        lift = lift.replace(radiation=model)
     blocker = lift._system.early_stop_blocker()
     if blocker is not None:
         warnings.warn(f"early_stop: {blocker}; the runs go to the end of the duration", RuntimeWarning, stacklevel=3)
-        return False
-    return True
+        return lift, False
+    return lift, True
 
 
 def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: float, *, delay: float | None = None,
@@ -270,7 +283,7 @@ def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: f
     capsize_angle = as_float("capsize_angle", capsize_angle)
     start = _holding_start(lift, initial)
     side = roll_sign(lift)
-    stop = _stop(lift, early_stop)
+    lift, stop = _stop(lift, early_stop)
     out = lift._system.sweep_breaking_loads(start.phase.value, start.vector, start.extra, start.time,
                                             [None if np.isnan(b) else float(b) for b in loads],
                                             [delay] * loads.size, float(duration), float(dt), side, capsize_angle,
@@ -303,7 +316,9 @@ def sweep_delay(lift: TandemLift, delays: Sequence[float] | np.ndarray, duration
     roll (heave and pitch free) the roll stays below it (lol-core ``sweep.rs``). So the
     outcomes are those of full runs (``end_time`` aside). A lift whose energy cannot be
     bounded (convolution radiation, a radiation model without its storage function, a
-    table without its potential) runs to the end, with a warning.
+    table without its potential) runs to the end, with a warning. A radiation model
+    without its storage function gets it at the first such sweep (a Riccati solve,
+    about 15 s for the demo's 518 real states; then kept with the model).
 
     Execution: by default one lol-core call (the coupled phase once, the branches over
     threads). ``executor``: a ``dask.distributed.Client``; the delays go out in chunks
@@ -320,7 +335,7 @@ def sweep_delay(lift: TandemLift, delays: Sequence[float] | np.ndarray, duration
     capsize_angle = as_float("capsize_angle", capsize_angle)
     start = _holding_start(lift, initial)
     side = roll_sign(lift)
-    stop = _stop(lift, early_stop)
+    lift, stop = _stop(lift, early_stop)
     duration, dt = float(duration), float(dt)
     if executor is None and results_file is None and not progress and chunk_size is None:
         cols = _sweep_chunk(lift, start, delay_values, duration, dt, side, capsize_angle, stop)
