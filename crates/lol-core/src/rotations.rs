@@ -54,6 +54,23 @@ pub fn roll_pitch(r: &Matrix3<f64>) -> (f64, f64) {
     (r[(2, 1)].atan2(r[(2, 2)]), -r[(2, 0)].clamp(-1.0, 1.0).asin())
 }
 
+/// Heel and trim ([`roll_pitch`]) of a rotation `R = Rz(yaw) Ry(trim) Rx(heel)` and the
+/// hull attitude without yaw, `Ry(trim) Rx(heel)`, built from R's bottom row without
+/// sines or cosines: `R31 = -sin(trim)`, `R32 = cos(trim) sin(heel)`,
+/// `R33 = cos(trim) cos(heel)`, so `cos(trim) = sqrt(R32^2 + R33^2)` (trim in
+/// [-90, 90] deg) and `sin(heel), cos(heel) = R32, R33 / cos(trim)`. The two angles
+/// themselves take one inverse trigonometric call each. At trim +-90 deg (heel
+/// undefined) the heel is taken as 0.
+#[inline]
+pub fn heel_trim_attitude(r: &Matrix3<f64>) -> (f64, f64, Matrix3<f64>) {
+    let (heel, trim) = roll_pitch(r);
+    let st = (-r[(2, 0)]).clamp(-1.0, 1.0);
+    let ct = (r[(2, 1)] * r[(2, 1)] + r[(2, 2)] * r[(2, 2)]).sqrt();
+    let (sh, ch) = if ct > 0.0 { (r[(2, 1)] / ct, r[(2, 2)] / ct) } else { (0.0, 1.0) };
+    let hull = Matrix3::new(ct, st * sh, st * ch, 0.0, ch, -sh, -st, ct * sh, ct * ch);
+    (heel, trim, hull)
+}
+
 /// Roll of [`tait_bryan_angles`] straight from a unit quaternion `[w, x, y, z]`:
 /// `atan2(R_32, R_33)` with `R_32 = 2 (y z + w x)`, `R_33 = 1 - 2 (x^2 + y^2)`.
 #[inline]
@@ -170,6 +187,10 @@ mod tests {
             // the shortcuts give the same angles
             assert!((roll_of_quat(&q) - r).abs() < 1e-12, "roll from the quaternion {} vs {r}", roll_of_quat(&q));
             assert_eq!(roll_pitch(&m), (a.x, a.y));
+            let (heel, trim, hull) = heel_trim_attitude(&m);
+            assert_eq!((heel, trim), (a.x, a.y));
+            assert!((hull - rot_y(p) * rot_x(r)).abs().max() < 4.0 * f64::EPSILON, "{hull} vs Ry Rx");
+            assert!((rot_z(y) * hull - m).abs().max() < 4.0 * f64::EPSILON);
         }
     }
 

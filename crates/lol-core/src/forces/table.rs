@@ -10,8 +10,9 @@
 //! Out-of-range heave or trim stops the run with an error naming time and value.
 
 use crate::error::{Error, Result};
+use crate::forces::radiation::Simd;
 use crate::forces::{ShipForce, ShipKinematics, Wrench};
-use crate::rotations::{roll_pitch, rot_x, rot_y};
+use crate::rotations::heel_trim_attitude;
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -22,12 +23,15 @@ use std::sync::Arc;
 #[derive(Debug, Clone)]
 pub struct HydrostaticTable {
     grid: TableGrid,
-    /// Node-major: `((i * nheel + j) * ntrim + k) * 24 + (p * 4 + q * 2 + r) * 3 + c`.
+    /// Node-major, then component: `((i * nheel + j) * ntrim + k) * 24 + c * 8 + p * 4 + q * 2 + r`
+    /// (a node's eight derivatives of one component side by side, as the lookup sums them).
     nodes: Arc<[f64]>,
     /// The potential `U = -rho g int_V z dV` in the same layout with one component, if tabulated.
     potential: Option<Arc<[f64]>>,
     /// From the ship COG to the table's reference point, ship axes [m].
     cog_to_reference: Vector3<f64>,
+    /// The instructions of the lookup (same numbers whichever).
+    simd: Simd,
 }
 
 /// The grid of a table (copied into each placement; the node data are shared).
@@ -113,7 +117,7 @@ impl HydrostaticTable {
             for pqr in 0..8 {
                 for node in 0..n {
                     for c in 0..nc {
-                        out[(node * 8 + pqr) * nc + c] = data[(pqr * n + node) * nc + c];
+                        out[(node * nc + c) * 8 + pqr] = data[(pqr * n + node) * nc + c];
                     }
                 }
             }
@@ -128,7 +132,13 @@ impl HydrostaticTable {
             }
         };
         let data = TableGrid { z0, dz, nz, nheel, dheel: 2.0 * PI / nheel as f64, trim0, dtrim, ntrim };
-        Ok(HydrostaticTable { grid: data, nodes: nodes.into(), potential: potential.map(Into::into), cog_to_reference })
+        Ok(HydrostaticTable {
+            grid: data,
+            nodes: nodes.into(),
+            potential: potential.map(Into::into),
+            cog_to_reference,
+            simd: Simd::detect(),
+        })
     }
 
     /// The same table (shared data) on a ship whose COG is `cog_to_reference` from the
@@ -142,7 +152,15 @@ impl HydrostaticTable {
             nodes: self.nodes.clone(),
             potential: self.potential.clone(),
             cog_to_reference,
+            simd: self.simd,
         })
+    }
+
+    /// Runs the lookup with at most these instructions (default: the widest the CPU
+    /// has). The numbers are the same to the bit whichever; tests check it.
+    pub fn with_simd(mut self, at_most: Simd) -> Self {
+        self.simd = if at_most == Simd::Portable { Simd::Portable } else { Simd::detect() };
+        self
     }
 
     /// The heave nodes' range `(first, last)` of the reference point [m].
@@ -250,68 +268,112 @@ impl HydrostaticTable {
         if !heel.is_finite() {
             return Err("heel is not finite".into());
         }
-        let fz = ((z - self.z0) / self.dz).max(0.0);
-        let i = (fz.floor() as usize).min(self.nz - 2);
-        let fh = (heel + PI).rem_euclid(2.0 * PI) / self.dheel;
-        let j = (fh.floor() as usize).min(self.nheel - 1);
-        let ft = ((trim - self.trim0) / self.dtrim).max(0.0);
-        let k = (ft.floor() as usize).min(self.ntrim - 2);
-        let (tz, th, tt) = (fz - i as f64, fh - j as f64, ft - k as f64);
-        let bz = hermite_basis(tz, self.dz);
-        let bh = hermite_basis(th, self.dheel);
-        let bt = hermite_basis(tt, self.dtrim);
-        let (dbz, dbh, dbt) = if GRAD {
-            (hermite_slope(tz, self.dz), hermite_slope(th, self.dheel), hermite_slope(tt, self.dtrim))
-        } else {
-            ([[0.0; 2]; 2], [[0.0; 2]; 2], [[0.0; 2]; 2])
-        };
-        *out = [0.0; NC];
-        if GRAD {
-            *grad = [[0.0; 3]; NC];
+        #[cfg(target_arch = "x86_64")]
+        if self.simd == Simd::Avx2Fma {
+            // SAFETY: `Simd::detect` found these features on this CPU.
+            unsafe { hermite_sum_wide::<NC, GRAD>(&self.grid, nodes, [z, heel, trim], out, grad) };
+            return Ok(());
         }
-        for a in 0..2 {
-            for b in 0..2 {
-                let jj = (j + b) % self.nheel;
-                for e in 0..2 {
-                    let base = (((i + a) * self.nheel + jj) * self.ntrim + k + e) * 8 * NC;
-                    let node = &nodes[base..base + 8 * NC];
-                    for p in 0..2 {
-                        for q in 0..2 {
-                            let wpq = bz[a][p] * bh[b][q];
-                            for r in 0..2 {
-                                let wgt = wpq * bt[e][r];
-                                let v = &node[(p * 4 + q * 2 + r) * NC..];
-                                for c in 0..NC {
-                                    out[c] += wgt * v[c];
-                                }
-                                if GRAD {
-                                    let w = [
-                                        dbz[a][p] * bh[b][q] * bt[e][r],
-                                        bz[a][p] * dbh[b][q] * bt[e][r],
-                                        bz[a][p] * bh[b][q] * dbt[e][r],
-                                    ];
-                                    for c in 0..NC {
-                                        for (d, wd) in w.iter().enumerate() {
-                                            grad[c][d] += wd * v[c];
-                                        }
-                                    }
-                                }
+        hermite_sum::<NC, GRAD>(&self.grid, nodes, [z, heel, trim], out, grad);
+        Ok(())
+    }
+
+    fn pose(&self, kin: &ShipKinematics) -> (f64, f64, f64, nalgebra::Matrix3<f64>, Vector3<f64>) {
+        // Attitude without yaw: yaw-aligned frame H to ship axes.
+        let (heel, trim, r_hs) = heel_trim_attitude(&kin.rotation);
+        let arm = r_hs * self.cog_to_reference; // COG -> reference point, H axes
+        (kin.position.z + arm.z, heel, trim, r_hs, arm)
+    }
+}
+
+/// The tricubic Hermite sum of [`HydrostaticTable::interpolate`] at `(z, heel, trim)`
+/// (checked to lie in the table). Plain products and sums in a fixed order, so the
+/// numbers are the same whichever instructions run it.
+#[inline(always)]
+fn hermite_sum<const NC: usize, const GRAD: bool>(
+    g: &TableGrid,
+    nodes: &[f64],
+    [z, heel, trim]: [f64; 3],
+    out: &mut [f64; NC],
+    grad: &mut [[f64; 3]; NC],
+) {
+    // the cell: truncation is the floor of these non-negative finite values; a heel in
+    // [-pi, pi) (atan2's range, but pi) needs no reduction
+    let fz = ((z - g.z0) / g.dz).max(0.0);
+    let i = (fz as usize).min(g.nz - 2);
+    let u = heel + PI;
+    let u = if (0.0..2.0 * PI).contains(&u) { u } else { u.rem_euclid(2.0 * PI) };
+    let fh = u / g.dheel;
+    let j = (fh as usize).min(g.nheel - 1);
+    let ft = ((trim - g.trim0) / g.dtrim).max(0.0);
+    let k = (ft as usize).min(g.ntrim - 2);
+    let (tz, th, tt) = (fz - i as f64, fh - j as f64, ft - k as f64);
+    let bz = hermite_basis(tz, g.dz);
+    let bh = hermite_basis(th, g.dheel);
+    let bt = hermite_basis(tt, g.dtrim);
+    let (dbz, dbh, dbt) = if GRAD {
+        (hermite_slope(tz, g.dz), hermite_slope(th, g.dheel), hermite_slope(tt, g.dtrim))
+    } else {
+        ([[0.0; 2]; 2], [[0.0; 2]; 2], [[0.0; 2]; 2])
+    };
+    // per component eight lanes (a node's derivatives pqr), summed over the eight
+    // corner nodes, then across the lanes in a fixed order
+    let mut acc = [[0.0f64; 8]; NC];
+    let mut gacc = [[[0.0f64; 8]; NC]; 3];
+    let outer = |x: &[f64; 2], y: &[f64; 2], s: &[f64; 2]| -> [f64; 8] {
+        std::array::from_fn(|l| x[l >> 2] * y[(l >> 1) & 1] * s[l & 1])
+    };
+    for a in 0..2 {
+        for b in 0..2 {
+            let jj = if j + b == g.nheel { 0 } else { j + b };
+            for e in 0..2 {
+                let base = (((i + a) * g.nheel + jj) * g.ntrim + k + e) * 8 * NC;
+                let node = &nodes[base..base + 8 * NC];
+                let w = outer(&bz[a], &bh[b], &bt[e]);
+                for (acc_c, v) in acc.iter_mut().zip(node.chunks_exact(8)) {
+                    for l in 0..8 {
+                        acc_c[l] += w[l] * v[l];
+                    }
+                }
+                if GRAD {
+                    let wd = [
+                        outer(&dbz[a], &bh[b], &bt[e]),
+                        outer(&bz[a], &dbh[b], &bt[e]),
+                        outer(&bz[a], &bh[b], &dbt[e]),
+                    ];
+                    for (gacc_d, wd) in gacc.iter_mut().zip(&wd) {
+                        for (acc_c, v) in gacc_d.iter_mut().zip(node.chunks_exact(8)) {
+                            for l in 0..8 {
+                                acc_c[l] += wd[l] * v[l];
                             }
                         }
                     }
                 }
             }
         }
-        Ok(())
     }
+    let lanes = |v: &[f64; 8]| ((v[0] + v[4]) + (v[2] + v[6])) + ((v[1] + v[5]) + (v[3] + v[7]));
+    for c in 0..NC {
+        out[c] = lanes(&acc[c]);
+        if GRAD {
+            for d in 0..3 {
+                grad[c][d] = lanes(&gacc[d][c]);
+            }
+        }
+    }
+}
 
-    fn pose(&self, kin: &ShipKinematics) -> (f64, f64, f64, nalgebra::Matrix3<f64>, Vector3<f64>) {
-        let (heel, trim) = roll_pitch(&kin.rotation);
-        // Attitude without yaw: yaw-aligned frame H to ship axes.
-        let r_hs = rot_y(trim) * rot_x(heel);
-        let arm = r_hs * self.cog_to_reference; // COG -> reference point, H axes
-        (kin.position.z + arm.z, heel, trim, r_hs, arm)
-    }
+/// [`hermite_sum`] compiled for AVX2 (four lanes instead of two; same numbers).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn hermite_sum_wide<const NC: usize, const GRAD: bool>(
+    g: &TableGrid,
+    nodes: &[f64],
+    pose: [f64; 3],
+    out: &mut [f64; NC],
+    grad: &mut [[f64; 3]; NC],
+) {
+    hermite_sum::<NC, GRAD>(g, nodes, pose, out, grad)
 }
 
 impl ShipForce for HydrostaticTable {
