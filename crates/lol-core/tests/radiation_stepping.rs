@@ -179,3 +179,48 @@ fn the_instruction_set_does_not_change_a_bit() {
         Simd::detect()
     );
 }
+
+#[test]
+fn model_state_slots_say_where_each_state_is_and_padding_is_small() {
+    // a unit real (imaginary) part in model state k's slot alone: the memory force is
+    // mu_i = Re(w c x) = w Re c (-w Im c) on its influenced DOF i, nothing elsewhere
+    let inputs = |seed: u64| {
+        let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+        let (mut inf, mut rad, mut poles, mut res, mut w) = (vec![], vec![], vec![], vec![], vec![]);
+        for _ in 0..60 {
+            inf.push(rng.random_range(0..6));
+            rad.push(rng.random_range(0..6));
+            poles.push((-rng.random_range(0.1..5.0), rng.random_range(0.1..3.0)));
+            res.push((rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)));
+            w.push(2.0);
+        }
+        (inf, rad, poles, res, w)
+    };
+    let (inf, rad, poles, res, w) = inputs(11);
+    let model = StateSpaceRadiation::new(&inf, &rad, &poles, &res, &w, Matrix6::identity(), Vector3::zeros()).unwrap();
+    let n_poles = (model.n_states() - 1) / 2;
+    let slots = model.model_state_slots();
+    assert_eq!(slots.len(), inf.len());
+    // inert states: at most 3 at the end of each of the 6 rows
+    assert!(n_poles >= inf.len() && n_poles <= inf.len() + 18, "{n_poles} slots for {} states", inf.len());
+    let kin = ShipKinematics {
+        time: 0.0,
+        position: Vector3::zeros(),
+        rotation: Matrix3::identity(),
+        velocity: Vector3::zeros(),
+        angular_velocity: Vector3::zeros(),
+    };
+    for k in 0..inf.len() {
+        for (part, expected) in [(0, w[k] * res[k].0), (n_poles, -w[k] * res[k].1)] {
+            let mut states = vec![0.0; model.n_states()];
+            states[part + slots[k]] = 1.0;
+            let mut rates = vec![0.0; model.n_states()];
+            let wr = model.wrench(&kin, &states, &mut rates).unwrap();
+            let mu: Vec<f64> = wr.force.iter().chain(wr.moment.iter()).map(|v| -v).collect();
+            for (i, m) in mu.iter().enumerate() {
+                let e = if i == inf[k] { expected } else { 0.0 };
+                assert!((m - e).abs() <= 1e-15, "state {k} (part {part}): mu[{i}] = {m}, expected {e}");
+            }
+        }
+    }
+}

@@ -11,8 +11,9 @@
 //! ```
 //!
 //! with `w_k = 2` for a conjugate pair carried as one complex state, 1 for a real pole.
-//! States are stored as all real parts, then all imaginary parts (grouped by element),
-//! then one more state: the work done on the ship by the memory force,
+//! States are stored as all real parts, then all imaginary parts (sorted by influenced
+//! DOF, then radiating DOF; each influenced DOF's states padded with inert ones to whole
+//! vectors), then one more state: the work done on the ship by the memory force,
 //! `dW/dt = -v . mu` (for the energy audit).
 //!
 //! Time stepping. The states are linear and diagonal with the ship velocity as input,
@@ -37,32 +38,32 @@ use crate::forces::{ShipForce, ShipKinematics, Stage, Wrench};
 use crate::rotations::skew;
 use nalgebra::{Complex, Matrix6, Vector3, Vector6};
 
-/// States of one element (i, j), contiguous in the structure-of-arrays layout, with
-/// the inert padding states at its end.
+/// The states of one influenced DOF (a row of the 6 x 6 elements), contiguous.
 #[derive(Debug, Clone, Copy)]
-struct Element {
+struct Row {
     influenced: usize,
-    radiating: usize,
     start: usize,
     end: usize,
 }
 
-/// The state-space of the memory force. Storage is structure-of-arrays, grouped by
-/// element, so that the update loop runs without index lookups and vectorises:
-/// poles `a = a_re + i a_im`, residues times weights `cw = w c`. The states are stored
+/// The state-space of the memory force. Storage is structure-of-arrays, sorted by
+/// influenced DOF (rows), then radiating DOF, so that the step kernels run on whole
+/// vectors of `LANES` states: poles `a = a_re + i a_im`, residues times weights
+/// `cw = w c`, the radiating DOF of each state (its input). Only the end of each row
+/// is padded with inert states (at most `LANES - 1` a row); a vector may hold states of
+/// several elements, so the advance gathers each lane's input. The states are stored
 /// as all real parts, then all imaginary parts, then the work accumulator.
 #[derive(Debug, Clone)]
 pub struct StateSpaceRadiation {
-    elements: Vec<Element>,
+    rows: Vec<Row>,
+    /// The radiating DOF (the input) of each stored state.
+    input: Vec<u8>,
     a_re: Vec<f64>,
     a_im: Vec<f64>,
     cw_re: Vec<f64>,
     cw_im: Vec<f64>,
     /// `E_m[i, j] = Re sum_{k of element (i, j)} w c a^m`, m = 0..2.
     e_sums: [Matrix6<f64>; 3],
-    /// 1 for the model's states, 0 for the inert states that pad each element to
-    /// whole vectors of `LANES` (they stay zero).
-    gain: Vec<f64>,
     /// The instructions of the step kernels (same numbers whichever).
     simd: Simd,
     /// From the ship COG to the data's reference point, ship axes.
@@ -130,46 +131,34 @@ impl StateSpaceRadiation {
             }
             fastest = fastest.max((a.0 * a.0 + a.1 * a.1).sqrt());
         }
-        // group the states by element, in element order
+        // the states sorted by element (influenced, then radiating DOF); each row (the
+        // elements of one influenced DOF) ends with inert states (no input, no output;
+        // they stay zero) up to whole vectors of LANES
         let mut order: Vec<usize> = (0..n).collect();
         order.sort_by_key(|&k| (influenced[k], radiating[k], k));
-        let mut elements: Vec<Element> = Vec::new();
-        let (mut a_re, mut a_im, mut cw_re, mut cw_im, mut gain) = (vec![], vec![], vec![], vec![], vec![]);
+        let mut rows: Vec<Row> = Vec::new();
+        let (mut a_re, mut a_im, mut cw_re, mut cw_im, mut input) = (vec![], vec![], vec![], vec![], vec![]);
         let mut slots = vec![0; n];
-        // inert states (no input, no output; they stay zero) fill each element up to
-        // whole vectors of LANES
-        let pad = |a_re: &mut Vec<f64>,
-                   a_im: &mut Vec<f64>,
-                   cw_re: &mut Vec<f64>,
-                   cw_im: &mut Vec<f64>,
-                   gain: &mut Vec<f64>| {
-            while !a_re.len().is_multiple_of(LANES) {
-                a_re.push(-1.0);
-                a_im.push(0.0);
-                cw_re.push(0.0);
-                cw_im.push(0.0);
-                gain.push(0.0);
-            }
-        };
-        for &k in &order {
-            let (i, j) = (influenced[k], radiating[k]);
-            if !matches!(elements.last(), Some(e) if e.influenced == i && e.radiating == j) {
-                pad(&mut a_re, &mut a_im, &mut cw_re, &mut cw_im, &mut gain);
-                if let Some(e) = elements.last_mut() {
-                    e.end = a_re.len();
-                }
-                elements.push(Element { influenced: i, radiating: j, start: a_re.len(), end: a_re.len() });
+        for (pos, &k) in order.iter().enumerate() {
+            if !matches!(rows.last(), Some(r) if r.influenced == influenced[k]) {
+                rows.push(Row { influenced: influenced[k], start: a_re.len(), end: a_re.len() });
             }
             slots[k] = a_re.len();
             a_re.push(poles[k].0);
             a_im.push(poles[k].1);
             cw_re.push(weights[k] * residues[k].0);
             cw_im.push(weights[k] * residues[k].1);
-            gain.push(1.0);
-        }
-        pad(&mut a_re, &mut a_im, &mut cw_re, &mut cw_im, &mut gain);
-        if let Some(e) = elements.last_mut() {
-            e.end = a_re.len();
+            input.push(radiating[k] as u8);
+            if order.get(pos + 1).is_none_or(|&next| influenced[next] != influenced[k]) {
+                while !a_re.len().is_multiple_of(LANES) {
+                    a_re.push(-1.0);
+                    a_im.push(0.0);
+                    cw_re.push(0.0);
+                    cw_im.push(0.0);
+                    input.push(NO_INPUT);
+                }
+                rows.last_mut().expect("a row").end = a_re.len();
+            }
         }
         if added_mass_inf.iter().any(|v| !v.is_finite()) {
             return Err(Error::invalid("added_mass_inf", "contains NaN or infinite values"));
@@ -180,19 +169,20 @@ impl StateSpaceRadiation {
         }
         let sym = (added_mass_inf + added_mass_inf.transpose()) * 0.5;
         let mut e_sums = [Matrix6::zeros(); 3];
-        for e in &elements {
-            for k in e.start..e.end {
+        for row in &rows {
+            for k in (row.start..row.end).filter(|&k| input[k] != NO_INPUT) {
                 let (a, cw) = (Complex::new(a_re[k], a_im[k]), Complex::new(cw_re[k], cw_im[k]));
-                e_sums[0][(e.influenced, e.radiating)] += cw.re;
-                e_sums[1][(e.influenced, e.radiating)] += (cw * a).re;
-                e_sums[2][(e.influenced, e.radiating)] += (cw * a * a).re;
+                let j = input[k] as usize;
+                e_sums[0][(row.influenced, j)] += cw.re;
+                e_sums[1][(row.influenced, j)] += (cw * a).re;
+                e_sums[2][(row.influenced, j)] += (cw * a * a).re;
             }
         }
         Ok(StateSpaceRadiation {
             e_sums,
             simd: Simd::detect(),
-            gain,
-            elements,
+            rows,
+            input,
             a_re,
             a_im,
             cw_re,
@@ -260,7 +250,7 @@ impl ShipForce for StateSpaceRadiation {
         if index == 0 {
             let y = moments(
                 self.simd,
-                &self.elements,
+                &self.rows,
                 (&self.cw_re, &self.cw_im),
                 (&self.a_re, &self.a_im),
                 h,
@@ -308,17 +298,7 @@ impl ShipForce for StateSpaceRadiation {
         }
         let (r, z) = per_state.split_at(2 * n);
         let (re, rest) = states.split_at_mut(n);
-        advance(
-            self.simd,
-            &self.elements,
-            (&r[..n], &r[n..]),
-            (&z[..n], &z[n..]),
-            &self.gain,
-            h,
-            &head[..24],
-            re,
-            &mut rest[..n],
-        );
+        advance(self.simd, &self.input, (&r[..n], &r[n..]), (&z[..n], &z[n..]), h, &head[..24], re, &mut rest[..n]);
     }
 
     fn wrench(&self, kin: &ShipKinematics, states: &[f64], rates: &mut [f64]) -> Result<Wrench> {
@@ -334,13 +314,12 @@ impl ShipForce for StateSpaceRadiation {
             *dr = ar * xr - ai * xi;
             *di = ar * xi + ai * xr;
         }
-        // ... then per element the input v_j and the output mu_i += Re(w c x)
+        // ... then the input v_j per state and per row the output mu_i += Re(w c x)
+        d_re.iter_mut().zip(&self.input).filter(|(_, &j)| j != NO_INPUT).for_each(|(d, &j)| *d += v[j as usize]);
         let mut mu = Vector6::zeros();
-        for e in &self.elements {
-            let r = e.start..e.end;
-            let vj = v[e.radiating];
-            d_re[r.clone()].iter_mut().zip(&self.gain[r.clone()]).for_each(|(d, g)| *d += g * vj);
-            mu[e.influenced] += dot_re(&self.cw_re[r.clone()], &self.cw_im[r.clone()], &re[r.clone()], &im[r]);
+        for row in &self.rows {
+            let r = row.start..row.end;
+            mu[row.influenced] += dot_re(&self.cw_re[r.clone()], &self.cw_im[r.clone()], &re[r.clone()], &im[r]);
         }
         d_work[0] = -v.dot(&mu);
         Ok(self.wrench_of(kin, &mu))
@@ -364,10 +343,13 @@ impl StateSpaceRadiation {
     }
 }
 
-/// Vector width of the step kernels: each element's states are padded to a multiple
+/// Vector width of the step kernels: each row (influenced DOF) is padded to a multiple
 /// of it, and the moments are summed in these lanes (a fixed order, so the numbers do
 /// not depend on the CPU).
 const LANES: usize = 4;
+
+/// The `input` of an inert padding state: no radiating DOF, no input.
+const NO_INPUT: u8 = 6;
 
 /// Which instructions the step kernels use. The kernels are written with fused
 /// multiply-adds (`f64::mul_add`, exactly rounded everywhere) and fixed lanes, so both
@@ -420,7 +402,7 @@ type Parts<'a> = (&'a [f64], &'a [f64]);
 
 /// The moments `Y[m][i] = Re sum_{k of DOF i} cw_k (a_k h)^m x_k`, m = 0..3.
 #[inline(always)]
-fn moments_body(elements: &[Element], cw: Parts, a: Parts, h: f64, x: Parts) -> [[f64; 6]; 4] {
+fn moments_body(rows: &[Row], cw: Parts, a: Parts, h: f64, x: Parts) -> [[f64; 6]; 4] {
     // one state's four terms Re(u z^m), u = cw x
     #[inline(always)]
     fn terms(cr: f64, ci: f64, ar: f64, ai: f64, h: f64, xr: f64, xi: f64) -> [f64; 4] {
@@ -431,10 +413,10 @@ fn moments_body(elements: &[Element], cw: Parts, a: Parts, h: f64, x: Parts) -> 
         [ur, u1r, u2r, u2r.mul_add(zr, -(u2i * zi))]
     }
     let mut acc = [[[0.0f64; LANES]; 4]; 6];
-    for e in elements {
-        // the element's sums in registers, then onto its DOF's (elements in a fixed order)
+    for row in rows {
+        // the row's sums in registers (a row is whole vectors)
         let mut sum = [[0.0f64; LANES]; 4];
-        for c in (e.start..e.end).step_by(LANES) {
+        for c in (row.start..row.end).step_by(LANES) {
             let f = |v: &[f64]| -> [f64; LANES] { v[c..c + LANES].try_into().expect("whole vectors") };
             let (cr, ci, ar, ai, xr, xi) = (f(cw.0), f(cw.1), f(a.0), f(a.1), f(x.0), f(x.1));
             for l in 0..LANES {
@@ -444,11 +426,7 @@ fn moments_body(elements: &[Element], cw: Parts, a: Parts, h: f64, x: Parts) -> 
                 }
             }
         }
-        for q in 0..4 {
-            for l in 0..LANES {
-                acc[e.influenced][q][l] += sum[q][l];
-            }
-        }
+        acc[row.influenced] = sum;
     }
     std::array::from_fn(|q| {
         std::array::from_fn(|i| {
@@ -458,52 +436,50 @@ fn moments_body(elements: &[Element], cw: Parts, a: Parts, h: f64, x: Parts) -> 
     })
 }
 
-simd_dispatch!(moments, moments_body, (elements: &[Element], cw: Parts, a: Parts, h: f64, x: Parts) -> [[f64; 6]; 4]);
+simd_dispatch!(moments, moments_body, (rows: &[Row], cw: Parts, a: Parts, h: f64, x: Parts) -> [[f64; 6]; 4]);
 
 /// The RK4 step of the states, `x <- R(z) x + h sum_{m<=3} z^m U_m` with z = a h,
 /// `R(z) = sum_{m<=4} z^m / m!` given, the input sum by Horner's rule, and `U_m` of
-/// the element's stage velocities (inert states: `gain` 0).
+/// the stage velocities of each state's radiating DOF (`input`; `NO_INPUT` for the
+/// inert states, which stay zero).
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn advance_body(
-    elements: &[Element],
-    r: Parts,
-    z: Parts,
-    gain: &[f64],
-    h: f64,
-    v: &[f64],
-    re: &mut [f64],
-    im: &mut [f64],
-) {
+fn advance_body(input: &[u8], r: Parts, z: Parts, h: f64, v: &[f64], re: &mut [f64], im: &mut [f64]) {
     const SIXTH: f64 = 1.0 / 6.0;
     const TWENTY_FOURTH: f64 = 1.0 / 24.0;
-    for e in elements {
-        let vr: [f64; 4] = std::array::from_fn(|r| v[6 * r + e.radiating]);
-        let hu = [
+    let hu: [[f64; 4]; 7] = std::array::from_fn(|j| {
+        if j == NO_INPUT as usize {
+            return [0.0; 4];
+        }
+        let vr: [f64; 4] = std::array::from_fn(|r| v[6 * r + j]);
+        [
             h * (vr[0] + 2.0 * vr[1] + 2.0 * vr[2] + vr[3]) * SIXTH,
             h * (vr[0] + vr[1] + vr[2]) * SIXTH,
             h * (vr[0] + vr[1]) * (0.5 * SIXTH),
             h * vr[0] * TWENTY_FOURTH,
-        ];
-        let rg = e.start..e.end;
-        let (rr, ri, zr, zi, g) =
-            (&r.0[rg.clone()], &r.1[rg.clone()], &z.0[rg.clone()], &z.1[rg.clone()], &gain[rg.clone()]);
-        let (xr, xi) = (&mut re[rg.clone()], &mut im[rg]);
-        let m = xr.len().min(xi.len()).min(rr.len()).min(ri.len()).min(zr.len()).min(zi.len()).min(g.len());
-        for k in 0..m {
-            let (x, y, zr, zi) = (xr[k], xi[k], zr[k], zi[k]);
+        ]
+    });
+    // whole vectors (the rows are), the inputs gathered per lane
+    for c in (0..re.len().min(im.len())).step_by(LANES) {
+        let f = |v: &[f64]| -> [f64; LANES] { v[c..c + LANES].try_into().expect("whole vectors") };
+        let (rr, ri, zr, zi, xr, xi) = (f(r.0), f(r.1), f(z.0), f(z.1), f(re), f(im));
+        let u: [&[f64; 4]; LANES] = std::array::from_fn(|l| &hu[input[c + l] as usize]);
+        let mut out = [[0.0f64; LANES]; 2];
+        for l in 0..LANES {
+            let (x, y, zr, zi, hu) = (xr[l], xi[l], zr[l], zi[l], u[l]);
             // q = u0 + z(u1 + z(u2 + z u3))
             let (mut qr, mut qi) = (zr.mul_add(hu[3], hu[2]), zi * hu[3]);
             (qr, qi) = (zr.mul_add(qr, (-zi).mul_add(qi, hu[1])), zr.mul_add(qi, zi * qr));
             (qr, qi) = (zr.mul_add(qr, (-zi).mul_add(qi, hu[0])), zr.mul_add(qi, zi * qr));
-            xr[k] = rr[k].mul_add(x, (-ri[k]).mul_add(y, g[k] * qr));
-            xi[k] = rr[k].mul_add(y, ri[k].mul_add(x, g[k] * qi));
+            out[0][l] = rr[l].mul_add(x, (-ri[l]).mul_add(y, qr));
+            out[1][l] = rr[l].mul_add(y, ri[l].mul_add(x, qi));
         }
+        re[c..c + LANES].copy_from_slice(&out[0]);
+        im[c..c + LANES].copy_from_slice(&out[1]);
     }
 }
 
 simd_dispatch!(advance, advance_body,
-    (elements: &[Element], r: Parts, z: Parts, gain: &[f64], h: f64, v: &[f64], re: &mut [f64], im: &mut [f64]) -> ());
+    (input: &[u8], r: Parts, z: Parts, h: f64, v: &[f64], re: &mut [f64], im: &mut [f64]) -> ());
 
 /// `Re(sum_k a_k x_k)` for complex a, x given as parts, in four lanes (so that it
 /// vectorises; the order is fixed, so results are reproducible).
