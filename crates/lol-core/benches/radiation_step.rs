@@ -9,33 +9,10 @@ use lol_core::forces::radiation::{Simd, StateSpaceRadiation};
 use lol_core::forces::ShipForce;
 use lol_core::model::System;
 use lol_core::stepper::{initial_extra, step_free, Mech, Workspace};
-use lol_core::test_case::{dissertation_system_with, GenericRk4};
-use nalgebra::{Matrix6, Vector3, Vector6};
+use lol_core::test_case::{dissertation_system_with, synthetic_radiation, GenericRk4};
 
 fn radiation() -> StateSpaceRadiation {
-    let (mut inf, mut rad, mut poles, mut res, mut w) = (vec![], vec![], vec![], vec![], vec![]);
-    for i in 0..6 {
-        for j in 0..6 {
-            let n = if i == j { 19 } else { 7 };
-            for k in 0..n {
-                inf.push(i);
-                rad.push(j);
-                let f = 1.0 + k as f64 + 0.1 * (i + j) as f64;
-                poles.push((-0.3 * f, 0.8 * f));
-                let scale = if i < 3 && j < 3 {
-                    1e6
-                } else if i >= 3 && j >= 3 {
-                    1e9
-                } else {
-                    3e7
-                };
-                res.push((scale * (0.3 + 0.01 * k as f64), -0.2 * scale));
-                w.push(2.0);
-            }
-        }
-    }
-    let a = Matrix6::from_diagonal(&Vector6::new(2e6, 4e6, 1e7, 3e9, 5e10, 5e10));
-    StateSpaceRadiation::new(&inf, &rad, &poles, &res, &w, a, Vector3::new(-2.0, 1.5, -3.0)).unwrap()
+    synthetic_radiation(|i, j| if i == j { 19 } else { 7 }, 1e6)
 }
 
 fn system(rad: std::sync::Arc<dyn ShipForce>) -> System {

@@ -3,7 +3,7 @@
 //! package's `lossofload.cases` is the user-facing copy of the same numbers.
 
 use crate::error::Result;
-use crate::forces::{LinearHydrostatics, ShipForce, ShipKinematics, Wrench};
+use crate::forces::{LinearHydrostatics, ShipForce, ShipKinematics, StateSpaceRadiation, Wrench};
 use crate::model::{RigidBody, System};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
@@ -68,4 +68,34 @@ impl<F: ShipForce> ShipForce for GenericRk4<F> {
     fn added_mass(&self) -> Option<Matrix6<f64>> {
         self.0.added_mass()
     }
+}
+
+/// A synthetic stable radiation model on all 36 elements for benches: `states(i, j)`
+/// conjugate pairs on element (i, j), poles spread along a ray in the left half-plane,
+/// residues of `magnitude` on translations, 30 times it on couplings, 1000 times it on
+/// rotations; the demo's A_inf in size, about a point off the COG.
+pub fn synthetic_radiation(states: impl Fn(usize, usize) -> usize, magnitude: f64) -> StateSpaceRadiation {
+    let (mut inf, mut rad, mut poles, mut res, mut w) = (vec![], vec![], vec![], vec![], vec![]);
+    for i in 0..6 {
+        for j in 0..6 {
+            for k in 0..states(i, j) {
+                inf.push(i);
+                rad.push(j);
+                let f = 1.0 + k as f64 + 0.1 * (i + j) as f64;
+                poles.push((-0.3 * f, 0.8 * f));
+                let scale = magnitude
+                    * if i < 3 && j < 3 {
+                        1.0
+                    } else if i >= 3 && j >= 3 {
+                        1e3
+                    } else {
+                        30.0
+                    };
+                res.push((scale * (0.3 + 0.01 * k as f64), -0.2 * scale));
+                w.push(2.0);
+            }
+        }
+    }
+    let a = Matrix6::from_diagonal(&nalgebra::Vector6::new(2e6, 4e6, 1e7, 3e9, 5e10, 5e10));
+    StateSpaceRadiation::new(&inf, &rad, &poles, &res, &w, a, Vector3::new(-2.0, 1.5, -3.0)).expect("a valid model")
 }

@@ -1,0 +1,249 @@
+//! The free step of a demo-sized run against its flop floor, side by side.
+//!
+//!     cargo bench -p lol-core --bench free_step [-- steps]
+//!
+//! The system is the dissertation's test case with the demo's force models in size: a
+//! hydrostatic table at the demo resolution (41 x 72 x 21 nodes; analytic node data, so
+//! the ship floats and rights itself), a state-space radiation model with the demo's
+//! element sizes at order 14 (30 coupling elements of 7 states, diagonals of 8 and 9:
+//! 260 states) and linear roll damping. Printed: the time of one free RK4 step and of
+//! its two big parts (the table lookup of one stage, the radiation's share of a step),
+//! each beside its flop count and the time those flops take at this machine's measured
+//! FMA peak (the floor), and the padding of the radiation layout.
+//!
+//! How the flops are counted: the arithmetic each kernel must do (a fused multiply-add
+//! counts 2), from the formulas as implemented, for the model's states only (inert
+//! padding is waste, not floor). The counts are in [`Flops`]; the peak is measured in
+//! the same run by 8 independent chains of 4-lane FMAs (`peak_flops_per_ns`), so the
+//! floor follows the clock of the shared machine.
+use lol_core::dynamics::FreeState;
+use lol_core::forces::radiation::StateSpaceRadiation;
+use lol_core::forces::table::HydrostaticTable;
+use lol_core::forces::{RollDamping, ShipForce, ShipKinematics, Stage};
+use lol_core::model::System;
+use lol_core::stepper::{initial_extra, step_free, Mech, Workspace};
+use lol_core::test_case::{dissertation_system_with, synthetic_radiation};
+use nalgebra::Vector3;
+use std::hint::black_box;
+use std::sync::Arc;
+
+const SHIP_WEIGHT: f64 = 2.21e7 * 9.81;
+/// heave, roll and pitch stiffness of the analytic table [N/m, N m/rad]
+const STIFFNESS: [f64; 3] = [3.3e7, 1.03e9, 4.6e10];
+
+/// `fz = W - k_z z`, `mx = -k_44 sin(heel)`, `my = -k_55 sin(trim)`, as Hermite node data.
+fn table() -> HydrostaticTable {
+    let (nz, nh, nt) = (41, 72, 21);
+    let (z0, dz, t0, dt) = (-5.0, 0.25, -0.2, 0.02);
+    let n = nz * nh * nt;
+    let mut data = vec![0.0; 8 * n * 3];
+    for i in 0..nz {
+        for j in 0..nh {
+            for k in 0..nt {
+                let (z, heel) =
+                    (z0 + i as f64 * dz, -std::f64::consts::PI + j as f64 * 2.0 * std::f64::consts::PI / nh as f64);
+                let trim = t0 + k as f64 * dt;
+                let node = (i * nh + j) * nt + k;
+                let mut put =
+                    |p: usize, q: usize, r: usize, c: usize, v: f64| data[((p * 4 + q * 2 + r) * n + node) * 3 + c] = v;
+                put(0, 0, 0, 0, SHIP_WEIGHT - STIFFNESS[0] * z);
+                put(1, 0, 0, 0, -STIFFNESS[0]);
+                put(0, 0, 0, 1, -STIFFNESS[1] * heel.sin());
+                put(0, 1, 0, 1, -STIFFNESS[1] * heel.cos());
+                put(0, 0, 0, 2, -STIFFNESS[2] * trim.sin());
+                put(0, 0, 1, 2, -STIFFNESS[2] * trim.cos());
+            }
+        }
+    }
+    HydrostaticTable::new(z0, dz, nz, nh, t0, dt, nt, &data, None, Vector3::new(1.0, 0.0, -2.0)).unwrap()
+}
+
+/// The demo's element sizes at order 14: diagonals 8, 8, 8, 9, 8, 9; couplings 7.
+const DEMO_DIAGONAL: [usize; 6] = [8, 8, 8, 9, 8, 9];
+
+fn radiation() -> StateSpaceRadiation {
+    synthetic_radiation(|i, j| if i == j { DEMO_DIAGONAL[i] } else { 7 }, 1e5)
+}
+
+fn n_model_states() -> usize {
+    DEMO_DIAGONAL.iter().sum::<usize>() + 30 * 7
+}
+
+/// Flops of one free RK4 step, by part (see the module doc for how they are counted;
+/// counted by hand from the code, the rest to about 10 %).
+struct Flops;
+
+impl Flops {
+    /// One table lookup as the ship force of a stage: the attitude from R (26: the hull
+    /// matrix from R's bottom row, its arm; besides one atan2 and one asin, not counted),
+    /// range checks and cell (15), the three Hermite bases (45), the 64 weights of the
+    /// 8 corner nodes (128), the sum of 64 weights times 3 components (384), the lanes'
+    /// sums (21), the wrench moved to the COG and into ship axes (27).
+    const TABLE_STAGE: usize = 26 + 15 + 45 + 128 + 384 + 21 + 27;
+    /// The radiation of one step, per model state: the four moments at the first stage
+    /// (z = a h, u = cw x, u z, u z^2, Re u z^3, their sums: 27) and the advance
+    /// (Horner in z of the input, R(z) x: 25); R(z) and z are kept while h stays.
+    const RADIATION_PER_STATE: usize = 27 + 25;
+    /// The radiation of one step, independent of the states: reference velocities
+    /// (4 x 27), the moments' lane sums (72), the stage outputs from the moments and the
+    /// element sums (91 + 183 + 270), the power (4 x 11), the wrench (4 x 27), the
+    /// advance's input sums (96).
+    const RADIATION_FIXED: usize = 108 + 72 + 544 + 44 + 108 + 96;
+    /// Everything else of a step: the bodies' rates of four stages (4 x 317: rotation
+    /// matrix 40, wrench sum 19, quaternion rates 48, load 39, ship accelerations 165,
+    /// roll damping 6), the RK4 combination of 26 + 2 states (370), the quaternion
+    /// normalisation (24), the kinematics after the step (40).
+    const REST: usize = 4 * 317 + 370 + 24 + 40;
+
+    fn radiation(n: usize) -> usize {
+        Self::RADIATION_PER_STATE * n + Self::RADIATION_FIXED
+    }
+
+    fn step(n: usize) -> usize {
+        4 * Self::TABLE_STAGE + Self::radiation(n) + Self::REST
+    }
+}
+
+/// This machine's FMA peak now [flop/ns]: 8 independent chains of 4-lane FMAs.
+#[cfg(target_arch = "x86_64")]
+fn peak_flops_per_ns() -> f64 {
+    use std::arch::x86_64::*;
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn chains(n: usize, x: f64) -> f64 {
+        let (a, b) = (_mm256_set1_pd(0.999_999_9), _mm256_set1_pd(1e-9));
+        let mut acc = [_mm256_set1_pd(x); 8];
+        for _ in 0..n {
+            for v in acc.iter_mut() {
+                *v = _mm256_fmadd_pd(*v, a, b);
+            }
+        }
+        let mut out = [0.0; 4];
+        _mm256_storeu_pd(out.as_mut_ptr(), acc.iter().fold(_mm256_setzero_pd(), |s, v| _mm256_add_pd(s, *v)));
+        out.iter().sum()
+    }
+    let n = 2_000_000;
+    let mut best = f64::INFINITY;
+    for _ in 0..5 {
+        let t0 = std::time::Instant::now();
+        // SAFETY: main checked that this CPU has AVX2 and FMA
+        black_box(unsafe { chains(n, black_box(1.0)) });
+        best = best.min(t0.elapsed().as_secs_f64());
+    }
+    (n * 8 * 4 * 2) as f64 / (best * 1e9)
+}
+
+fn best_of<F: FnMut() -> f64>(rounds: usize, mut f: F) -> f64 {
+    (0..rounds).map(|_| f()).fold(f64::INFINITY, f64::min)
+}
+
+fn start_state() -> FreeState {
+    let mut x = FreeState::zeros();
+    x[2] = 2.0; // ship COG at the table's floating heave (the reference point 2 m below it)
+    x[3] = 1.0;
+    x[10] = 1.0;
+    x[17] = 0.05; // roll rate
+    x[16] = 0.3; // heave velocity
+    x
+}
+
+/// ns per free step over `n` steps, and a check value of the final state.
+#[inline(never)]
+fn time_steps(sys: &System, n: usize) -> (f64, f64) {
+    let x0 = start_state();
+    let mut e = initial_extra(sys, 0.0, &Mech::Free(x0));
+    let mut ws = Workspace::new(sys);
+    let mut x = x0;
+    let t0 = std::time::Instant::now();
+    for k in 0..n {
+        x = step_free(sys, k as f64 * 0.01, &x, &mut e, 0.01, &mut ws).unwrap();
+    }
+    (t0.elapsed().as_secs_f64() / n as f64 * 1e9, x[17])
+}
+
+fn kinematics() -> ShipKinematics {
+    ShipKinematics {
+        time: 0.0,
+        position: Vector3::new(0.3, -0.2, -1.9),
+        rotation: lol_core::rotations::tait_bryan_matrix(0.3, 0.02, 1.0),
+        velocity: Vector3::new(0.1, 0.2, 0.3),
+        angular_velocity: Vector3::new(0.05, 0.01, 0.02),
+    }
+}
+
+/// ns per table lookup as a stage's ship force.
+#[inline(never)]
+fn time_table(table: &HydrostaticTable, n: usize) -> f64 {
+    let kin = kinematics();
+    let t0 = std::time::Instant::now();
+    for _ in 0..n {
+        black_box(table.wrench(black_box(&kin), &[], &mut []).unwrap());
+    }
+    t0.elapsed().as_secs_f64() / n as f64 * 1e9
+}
+
+/// ns per radiation step: four stage outputs and the advance of the states.
+#[inline(never)]
+fn time_radiation(rad: &StateSpaceRadiation, n: usize) -> f64 {
+    let kin = kinematics();
+    let mut states = vec![0.0; rad.n_states()];
+    for (k, s) in states.iter_mut().enumerate() {
+        *s = 1e-3 * (k % 7) as f64;
+    }
+    let mut rates = vec![0.0; rad.n_states()];
+    let mut scratch = vec![0.0; rad.scratch_len()];
+    let start = states.clone();
+    let t0 = std::time::Instant::now();
+    for _ in 0..n {
+        for index in 0..4 {
+            let stage = Stage { index, h: 0.01, start: &start, scratch: &mut scratch };
+            black_box(rad.stage_wrench(black_box(&kin), &states, &mut rates, stage).unwrap());
+        }
+        rad.finish_step(0.01, &mut states, &mut scratch);
+    }
+    black_box(&states);
+    t0.elapsed().as_secs_f64() / n as f64 * 1e9
+}
+
+fn main() {
+    // cargo bench passes `--bench`; the numbers are ours
+    let args: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with('-')).collect();
+    let n: usize = args.first().and_then(|s| s.parse().ok()).unwrap_or(20_000);
+    #[cfg(target_arch = "x86_64")]
+    let wide = std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma");
+    #[cfg(not(target_arch = "x86_64"))]
+    let wide = false;
+    assert!(wide, "the floor is measured with AVX2 and FMA");
+    let (table, rad) = (table(), radiation());
+    let damping = RollDamping::new(2e8, 0.0).unwrap();
+    let forces: Vec<Arc<dyn ShipForce>> = vec![Arc::new(table.clone()), Arc::new(rad.clone()), Arc::new(damping)];
+    let sys = dissertation_system_with(9.81, false, forces);
+    let peak = peak_flops_per_ns();
+    let mut check = 0.0;
+    let step = best_of(5, || {
+        let (ns, c) = time_steps(&sys, n);
+        check = c;
+        ns
+    });
+    let lookup = best_of(5, || time_table(&table, 10 * n));
+    let radiation = best_of(5, || time_radiation(&rad, n));
+    let ns = n_model_states();
+    let layout = (rad.n_states() - 1) / 2;
+    println!(
+        "FMA peak measured now: {peak:.1} flop/ns; radiation: {ns} model states in {layout} slots ({:.1} % inert)",
+        100.0 * (1.0 - ns as f64 / layout as f64)
+    );
+    let row = |name: &str, t: f64, flops: usize| {
+        let floor = flops as f64 / peak;
+        println!("{name:>34}: {t:8.1} ns, {flops:6} flops, floor {floor:7.1} ns, {:5.1}x the floor", t / floor);
+    };
+    row("free RK4 step", step, Flops::step(ns));
+    let parts = 4.0 * lookup + radiation;
+    row("  of which the rest", step - parts, Flops::REST);
+    row("table lookup (one stage)", lookup, Flops::TABLE_STAGE);
+    row("radiation (one step)", radiation, Flops::radiation(ns));
+    println!(
+        "{:>34}: {:8.3} ms for 6000 such steps [check: roll rate {check:.15e}]",
+        "a 60 s run at dt 0.01 s",
+        step * 6000.0 * 1e-6
+    );
+}
