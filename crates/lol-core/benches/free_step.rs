@@ -58,15 +58,17 @@ fn table() -> HydrostaticTable {
     HydrostaticTable::new(z0, dz, nz, nh, t0, dt, nt, &data, None, Vector3::new(1.0, 0.0, -2.0)).unwrap()
 }
 
-/// The demo's element sizes at order 14: diagonals 8, 8, 8, 9, 8, 9; couplings 7.
-const DEMO_DIAGONAL: [usize; 6] = [8, 8, 8, 9, 8, 9];
+/// The demo's element sizes (diagonals, couplings) at order 14 (260 states) and at
+/// order 10 (188 states).
+const ORDER_14: ([usize; 6], usize) = ([8, 8, 8, 9, 8, 9], 7);
+const ORDER_10: ([usize; 6], usize) = ([6, 6, 6, 7, 6, 7], 5);
 
-fn radiation() -> StateSpaceRadiation {
-    synthetic_radiation(|i, j| if i == j { DEMO_DIAGONAL[i] } else { 7 }, 1e5)
+fn radiation((diagonal, coupling): ([usize; 6], usize)) -> StateSpaceRadiation {
+    synthetic_radiation(|i, j| if i == j { diagonal[i] } else { coupling }, 1e5)
 }
 
-fn n_model_states() -> usize {
-    DEMO_DIAGONAL.iter().sum::<usize>() + 30 * 7
+fn n_model_states((diagonal, coupling): ([usize; 6], usize)) -> usize {
+    diagonal.iter().sum::<usize>() + 30 * coupling
 }
 
 /// Flops of one free RK4 step, by part (see the module doc for how they are counted;
@@ -213,7 +215,7 @@ fn main() {
     #[cfg(not(target_arch = "x86_64"))]
     let wide = false;
     assert!(wide, "the floor is measured with AVX2 and FMA");
-    let (table, rad) = (table(), radiation());
+    let (table, rad) = (table(), radiation(ORDER_14));
     let damping = RollDamping::new(2e8, 0.0).unwrap();
     let forces: Vec<Arc<dyn ShipForce>> = vec![Arc::new(table.clone()), Arc::new(rad.clone()), Arc::new(damping)];
     let sys = dissertation_system_with(9.81, false, forces);
@@ -225,8 +227,10 @@ fn main() {
         ns
     });
     let lookup = best_of(5, || time_table(&table, 10 * n));
-    let radiation = best_of(5, || time_radiation(&rad, n));
-    let ns = n_model_states();
+    let radiation_14 = best_of(5, || time_radiation(&rad, n));
+    let ns = n_model_states(ORDER_14);
+    let rad_10 = radiation(ORDER_10);
+    let radiation_10 = best_of(5, || time_radiation(&rad_10, n));
     let layout = (rad.n_states() - 1) / 2;
     println!(
         "FMA peak measured now: {peak:.1} flop/ns; radiation: {ns} model states in {layout} slots ({:.1} % inert)",
@@ -237,10 +241,16 @@ fn main() {
         println!("{name:>34}: {t:8.1} ns, {flops:6} flops, floor {floor:7.1} ns, {:5.1}x the floor", t / floor);
     };
     row("free RK4 step", step, Flops::step(ns));
-    let parts = 4.0 * lookup + radiation;
+    let parts = 4.0 * lookup + radiation_14;
     row("  of which the rest", step - parts, Flops::REST);
     row("table lookup (one stage)", lookup, Flops::TABLE_STAGE);
-    row("radiation (one step)", radiation, Flops::radiation(ns));
+    row("radiation (one step)", radiation_14, Flops::radiation(ns));
+    let layout_10 = (rad_10.n_states() - 1) / 2;
+    row(
+        &format!("radiation at order 10 ({layout_10} slots)"),
+        radiation_10,
+        Flops::radiation(n_model_states(ORDER_10)),
+    );
     println!(
         "{:>34}: {:8.3} ms for 6000 such steps [check: roll rate {check:.15e}]",
         "a 60 s run at dt 0.01 s",

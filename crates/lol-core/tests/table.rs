@@ -10,12 +10,12 @@ use std::f64::consts::PI;
 
 const GRID: (f64, f64, usize, usize, f64, f64, usize) = (-2.0, 0.5, 9, 24, -0.3, 0.1, 7);
 
-/// Node data of `W_c = f_c(z) g_c(heel) h_c(trim)`: cubics in heave and trim, in heel
+/// Node data of `W_c = f_c(z) g_c(heel) h_c(trim)` (c = 3: the potential): cubics in heave and trim, in heel
 /// `a + b cos(heel) + c sin(heel)`; with their exact derivatives.
 fn table(reference: Vector3<f64>) -> HydrostaticTable {
     let (z0, dz, nz, nh, t0, dt, nt) = GRID;
     let n = nz * nh * nt;
-    let mut data = vec![0.0; 8 * n * 3];
+    let (mut data, mut potential) = (vec![0.0; 8 * n * 3], vec![0.0; 8 * n]);
     for i in 0..nz {
         for j in 0..nh {
             for k in 0..nt {
@@ -26,11 +26,15 @@ fn table(reference: Vector3<f64>) -> HydrostaticTable {
                         data[(pqr * n + node) * 3 + c] = *v;
                     }
                 }
+                // a potential of the same shape (only its lookup is tested here)
+                for (pqr, v) in exact(3, z, heel, trim).iter().enumerate() {
+                    potential[pqr * n + node] = *v;
+                }
             }
         }
     }
     let (z0, dz, nz, nh, t0, dt, nt) = GRID;
-    HydrostaticTable::new(z0, dz, nz, nh, t0, dt, nt, &data, None, reference).unwrap()
+    HydrostaticTable::new(z0, dz, nz, nh, t0, dt, nt, &data, Some(&potential), reference).unwrap()
 }
 
 /// `[W, dW/dtrim, dW/dheel, d2W/dheel dtrim, dW/dz, ...]` in the order `p * 4 + q * 2 + r`.
@@ -52,7 +56,8 @@ fn reproduces_cubics_in_heave_and_trim() {
         let heel = -PI + j as f64 * 2.0 * PI / nh as f64;
         for (z, trim) in [(-1.73, 0.21), (0.37, -0.29), (1.99, 0.0), (-2.0, 0.3)] {
             let w = t.evaluate(z, heel, trim).unwrap();
-            for (c, wc) in w.iter().enumerate() {
+            let u = t.potential(z, heel, trim).unwrap().unwrap();
+            for (c, wc) in w.iter().chain([&u]).enumerate() {
                 let e = exact(c, z, heel, trim)[0];
                 assert!((wc - e).abs() <= 1e-12 * 1e8, "component {c} at {z} {heel} {trim}: {wc} vs {e}");
             }
@@ -69,6 +74,8 @@ fn same_bits_with_and_without_avx2() {
         let (z, heel, trim) = (-2.0 + 4.0 * f, -7.0 + 14.0 * f * f, -0.3 + 0.6 * (1.0 - f));
         assert_eq!(wide.evaluate(z, heel, trim), portable.evaluate(z, heel, trim));
         assert_eq!(wide.evaluate_with_gradient(z, heel, trim), portable.evaluate_with_gradient(z, heel, trim));
+        assert_eq!(wide.potential(z, heel, trim), portable.potential(z, heel, trim));
+        assert_eq!(wide.potential_with_gradient(z, heel, trim), portable.potential_with_gradient(z, heel, trim));
     }
 }
 

@@ -271,7 +271,13 @@ impl HydrostaticTable {
         #[cfg(target_arch = "x86_64")]
         if self.simd == Simd::Avx2Fma {
             // SAFETY: `Simd::detect` found these features on this CPU.
-            unsafe { hermite_sum_wide::<NC, GRAD>(&self.grid, nodes, [z, heel, trim], out, grad) };
+            unsafe {
+                if GRAD {
+                    hermite_sum_wide::<NC, GRAD>(&self.grid, nodes, [z, heel, trim], out, grad)
+                } else {
+                    hermite_sum_avx2::<NC>(&self.grid, nodes, [z, heel, trim], out)
+                }
+            };
             return Ok(());
         }
         hermite_sum::<NC, GRAD>(&self.grid, nodes, [z, heel, trim], out, grad);
@@ -286,6 +292,44 @@ impl HydrostaticTable {
     }
 }
 
+/// The cell of a pose: the lowest corner node (i, j, k) and the position in it.
+#[derive(Debug, Clone, Copy)]
+struct Cell {
+    i: usize,
+    j: usize,
+    k: usize,
+}
+
+impl Cell {
+    /// Truncation is the floor of these non-negative finite values; a heel in [-pi, pi)
+    /// (atan2's range, but pi) needs no reduction.
+    #[inline(always)]
+    fn of(g: &TableGrid, [z, heel, trim]: [f64; 3]) -> (Cell, [f64; 3]) {
+        let fz = ((z - g.z0) / g.dz).max(0.0);
+        let i = (fz as usize).min(g.nz - 2);
+        let u = heel + PI;
+        let u = if (0.0..2.0 * PI).contains(&u) { u } else { u.rem_euclid(2.0 * PI) };
+        let fh = u / g.dheel;
+        let j = (fh as usize).min(g.nheel - 1);
+        let ft = ((trim - g.trim0) / g.dtrim).max(0.0);
+        let k = (ft as usize).min(g.ntrim - 2);
+        (Cell { i, j, k }, [fz - i as f64, fh - j as f64, ft - k as f64])
+    }
+
+    /// The index of corner node (i + a, j + b (periodic), k + e).
+    #[inline(always)]
+    fn node(&self, g: &TableGrid, a: usize, b: usize, e: usize) -> usize {
+        let jj = if self.j + b == g.nheel { 0 } else { self.j + b };
+        ((self.i + a) * g.nheel + jj) * g.ntrim + self.k + e
+    }
+}
+
+/// The sum of a component's eight lanes, in a fixed order.
+#[inline(always)]
+fn lanes(v: &[f64; 8]) -> f64 {
+    ((v[0] + v[4]) + (v[2] + v[6])) + ((v[1] + v[5]) + (v[3] + v[7]))
+}
+
 /// The tricubic Hermite sum of [`HydrostaticTable::interpolate`] at `(z, heel, trim)`
 /// (checked to lie in the table). Plain products and sums in a fixed order, so the
 /// numbers are the same whichever instructions run it.
@@ -297,17 +341,7 @@ fn hermite_sum<const NC: usize, const GRAD: bool>(
     out: &mut [f64; NC],
     grad: &mut [[f64; 3]; NC],
 ) {
-    // the cell: truncation is the floor of these non-negative finite values; a heel in
-    // [-pi, pi) (atan2's range, but pi) needs no reduction
-    let fz = ((z - g.z0) / g.dz).max(0.0);
-    let i = (fz as usize).min(g.nz - 2);
-    let u = heel + PI;
-    let u = if (0.0..2.0 * PI).contains(&u) { u } else { u.rem_euclid(2.0 * PI) };
-    let fh = u / g.dheel;
-    let j = (fh as usize).min(g.nheel - 1);
-    let ft = ((trim - g.trim0) / g.dtrim).max(0.0);
-    let k = (ft as usize).min(g.ntrim - 2);
-    let (tz, th, tt) = (fz - i as f64, fh - j as f64, ft - k as f64);
+    let (cell, [tz, th, tt]) = Cell::of(g, [z, heel, trim]);
     let bz = hermite_basis(tz, g.dz);
     let bh = hermite_basis(th, g.dheel);
     let bt = hermite_basis(tt, g.dtrim);
@@ -325,9 +359,8 @@ fn hermite_sum<const NC: usize, const GRAD: bool>(
     };
     for a in 0..2 {
         for b in 0..2 {
-            let jj = if j + b == g.nheel { 0 } else { j + b };
             for e in 0..2 {
-                let base = (((i + a) * g.nheel + jj) * g.ntrim + k + e) * 8 * NC;
+                let base = cell.node(g, a, b, e) * 8 * NC;
                 let node = &nodes[base..base + 8 * NC];
                 let w = outer(&bz[a], &bh[b], &bt[e]);
                 for (acc_c, v) in acc.iter_mut().zip(node.chunks_exact(8)) {
@@ -352,7 +385,6 @@ fn hermite_sum<const NC: usize, const GRAD: bool>(
             }
         }
     }
-    let lanes = |v: &[f64; 8]| ((v[0] + v[4]) + (v[2] + v[6])) + ((v[1] + v[5]) + (v[3] + v[7]));
     for c in 0..NC {
         out[c] = lanes(&acc[c]);
         if GRAD {
@@ -360,6 +392,42 @@ fn hermite_sum<const NC: usize, const GRAD: bool>(
                 grad[c][d] = lanes(&gacc[d][c]);
             }
         }
+    }
+}
+
+/// [`hermite_sum`] without the gradient, in AVX2 registers: the same products and sums
+/// in the same order, so the same bits; a component's eight lanes are two vectors.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn hermite_sum_avx2<const NC: usize>(g: &TableGrid, nodes: &[f64], pose: [f64; 3], out: &mut [f64; NC]) {
+    use std::arch::x86_64::*;
+    let (cell, [tz, th, tt]) = Cell::of(g, pose);
+    let (bz, bh, bt) = (hermite_basis(tz, g.dz), hermite_basis(th, g.dheel), hermite_basis(tt, g.dtrim));
+    let (mut lo, mut hi) = ([_mm256_setzero_pd(); NC], [_mm256_setzero_pd(); NC]);
+    for a in 0..2 {
+        for b in 0..2 {
+            // the lanes pqr = p * 4 + q * 2 + r: p = 0 in lo, 1 in hi, q = l >> 1, r = l & 1
+            let (x, y) = (&bz[a], &bh[b]);
+            let xy_lo = _mm256_setr_pd(x[0] * y[0], x[0] * y[0], x[0] * y[1], x[0] * y[1]);
+            let xy_hi = _mm256_setr_pd(x[1] * y[0], x[1] * y[0], x[1] * y[1], x[1] * y[1]);
+            for e in 0..2 {
+                let s = _mm256_setr_pd(bt[e][0], bt[e][1], bt[e][0], bt[e][1]);
+                let (w_lo, w_hi) = (_mm256_mul_pd(xy_lo, s), _mm256_mul_pd(xy_hi, s));
+                let base = cell.node(g, a, b, e) * 8 * NC;
+                let node = &nodes[base..base + 8 * NC];
+                for c in 0..NC {
+                    let v = &node[8 * c..8 * c + 8];
+                    lo[c] = _mm256_add_pd(lo[c], _mm256_mul_pd(w_lo, _mm256_loadu_pd(v.as_ptr())));
+                    hi[c] = _mm256_add_pd(hi[c], _mm256_mul_pd(w_hi, _mm256_loadu_pd(v[4..].as_ptr())));
+                }
+            }
+        }
+    }
+    for c in 0..NC {
+        let mut v = [0.0f64; 8];
+        _mm256_storeu_pd(v.as_mut_ptr(), lo[c]);
+        _mm256_storeu_pd(v[4..].as_mut_ptr(), hi[c]);
+        out[c] = lanes(&v);
     }
 }
 
