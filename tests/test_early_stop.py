@@ -15,6 +15,7 @@ import warnings
 import numpy as np
 import pytest
 from lossofload import demo, simulate, sweep_delay
+from lossofload.demo import ship as demo_ship
 from lossofload.errors import InputError
 from lossofload.radiation.model import ElementFit, RadiationModel, load_model, save_model
 from lossofload.radiation.storage import storage_function
@@ -47,7 +48,7 @@ def test_the_storage_function_satisfies_the_dissipation_inequality_for_any_input
     from lossofload.radiation.model import real_realisation
     from scipy.linalg import expm
 
-    model = demo.ship.demo_radiation()
+    model = demo_ship.demo_radiation()
     s = model.storage
     assert s is not None  # shipped with the fit
     a, b, c, coords = real_realisation(model)
@@ -180,7 +181,7 @@ def test_a_lift_without_an_energy_bound_runs_to_the_end_with_a_warning():
     from lossofload.radiation.convolution import ConvolutionRadiation
 
     lift = demo.demo_lift()
-    conv = lift.replace(radiation=ConvolutionRadiation.from_hydro(demo.ship.demo_hydrodata(), dt=0.01, memory=20.0))
+    conv = lift.replace(radiation=ConvolutionRadiation.from_hydro(demo_ship.demo_hydrodata(), dt=0.01, memory=20.0))
     with pytest.warns(RuntimeWarning, match="early_stop: the convolution radiation.*state-space"):
         sw = sweep_delay(conv, [1.0], 20.0, 0.01)
     assert sw.attrs["early_stop"] == 0 and float(sw.end_time[0]) == pytest.approx(20.0)
