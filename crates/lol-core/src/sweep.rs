@@ -67,8 +67,10 @@ impl SweepSpec {
 pub const FLOOR_STEP: f64 = 0.25 * std::f64::consts::PI / 180.0;
 /// The early stop needs the energy bound below `(1 - STOP_MARGIN)` times the floor.
 pub const STOP_MARGIN: f64 = 0.05;
-/// How often a run looks at its energy bound [s of simulated time].
-pub const CHECK_INTERVAL: f64 = 0.1;
+/// How often a run looks at its energy bound [s of simulated time]: the stored energy
+/// costs a quadratic form over all radiation states (about 0.1 ms for the demo), so not
+/// every step.
+pub const CHECK_INTERVAL: f64 = 0.5;
 
 /// What the early stop needs of a system, built once per sweep.
 #[derive(Clone)]

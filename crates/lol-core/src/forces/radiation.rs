@@ -265,11 +265,22 @@ impl ShipForce for StateSpaceRadiation {
         let Some(s) = &self.storage else { return 0.0 };
         let xi: Vec<f64> = s.index.iter().map(|&i| states[i]).collect();
         let m = xi.len();
-        let mut v = 0.0;
-        for (a, row) in s.matrix.chunks_exact(m.max(1)).enumerate().take(m) {
-            v += xi[a] * row.iter().zip(&xi).map(|(p, x)| p * x).sum::<f64>();
+        if m == 0 {
+            return 0.0;
         }
-        0.5 * v
+        // row . xi in four independent lanes (they vectorise; a single running sum would not)
+        let dot = |row: &[f64]| {
+            let mut acc = [0.0; 4];
+            let (rows, tail) = row.split_at(m - m % 4);
+            for (r, x) in rows.chunks_exact(4).zip(xi.chunks_exact(4)) {
+                for l in 0..4 {
+                    acc[l] += r[l] * x[l];
+                }
+            }
+            let t: f64 = tail.iter().zip(&xi[m - m % 4..]).map(|(r, x)| r * x).sum();
+            (acc[0] + acc[1]) + (acc[2] + acc[3]) + t
+        };
+        0.5 * s.matrix.chunks_exact(m).zip(&xi).map(|(row, x)| x * dot(row)).sum::<f64>()
     }
 
     fn scratch_len(&self) -> usize {
