@@ -5,7 +5,7 @@ its baseline, on this machine. Not part of the tests.
 
 Rows: a 60 s demo run (state-space radiation against the plain direct convolution of the
 same kernel), the demo hull's table (lol-core against the former NumPy kernel), the KG
-search, the overhead of stepping from Python, the 1000-delay sweep with and without the
+search, the overhead of stepping from Python, the demo's whole process, the 1000-delay sweep with and without the
 early stop, and the Ctrl-C latency of a long sweep.
 The table goes between the README's ``<!-- speed table -->`` markers.
 """
@@ -16,7 +16,9 @@ import datetime
 import os
 import re
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 import warnings
 from pathlib import Path
@@ -80,6 +82,22 @@ def rows() -> list[tuple[str, str, str]]:
         per_call = (time.perf_counter() - t0) / n
         out.append(("stepping from Python, `Simulator.step(1)`", f"{(per_call - per_step) * 1e6:.2f} us of overhead "
                     "a call", f"{per_step * 1e6:.2f} us a step in the core"))
+        def demo_process(*flags: str, extras: bool = True) -> float:
+            # without the extras: Dask, distributed and Pint hidden, as `pip install ".[plot]"` has it (with
+            # them xarray imports dask.array at its first Variable and Pint at its first index)
+            hide = "" if extras else "for m in ('dask', 'distributed', 'pint'): sys.modules[m] = None\n"
+            with tempfile.TemporaryDirectory() as out:
+                code = f"import sys\n{hide}from lossofload.cli import main\nsys.exit(main(sys.argv[1:]))"
+                cmd = [sys.executable, "-c", code, "demo", "--out", out, *flags]
+                return median_time(lambda: subprocess.run(cmd, check=True, capture_output=True), repeat=3)
+
+        t_plain, t_demo, t_plots = demo_process(extras=False), demo_process(), demo_process("--plots")
+        out.append(("`lossofload demo`, whole process, as `pip install \".[plot]\"` installs it (the table's "
+                    "splines in the user cache)", f"{t_plain:.2f} s",
+                    f"{t_demo:.2f} s with the test extras installed (xarray then imports Dask and Pint), "
+                    f"{t_plots:.2f} s with `--plots`; before item 3 the demo always drew the figures and searched "
+                    "KG: 3.9 s"))
+
         delays = np.linspace(0.0, 30.0, 1000)
         t_fast = median_time(lambda: lol.sweep_delay(lift, delays, 60.0, 0.01), repeat=2)
         t_full = median_time(lambda: lol.sweep_delay(lift, delays, 60.0, 0.01, early_stop=False), repeat=2)
