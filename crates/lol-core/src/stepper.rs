@@ -179,12 +179,20 @@ fn rk4<const N: usize, I>(
     Ok((x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0), info))
 }
 
-fn check_finite<const N: usize>(x: &SVector<f64, N>, e: &[f64], t: f64) -> Result<()> {
+/// Checks the new state of a step: the body state and the force-model states, but not
+/// the own states of the forces whose update keeps them finite
+/// (`ShipForce::own_states_stay_finite`; the radiation state-space, nearly all states).
+fn check_finite<const N: usize>(sys: &System, x: &SVector<f64, N>, e: &[f64], t: f64) -> Result<()> {
     if !x.iter().all(|v| v.is_finite()) {
         return Err(Error::NonFinite { time: t, what: "body state".into() });
     }
-    // no early exit, so that the scan vectorises (it runs over every state each step)
-    if !e.iter().fold(true, |ok, v| ok & v.is_finite()) {
+    let mut finite = true;
+    for (f, &off) in sys.forces.iter().zip(&sys.state_offsets) {
+        let from = if f.own_states_stay_finite() { off + f.n_own_states() } else { off };
+        // no early exit, so that the scan vectorises
+        finite &= e[from..off + f.n_states()].iter().fold(true, |ok, v| ok & v.is_finite());
+    }
+    if !finite {
         return Err(Error::NonFinite { time: t, what: "force-model states".into() });
     }
     Ok(())
@@ -215,11 +223,11 @@ pub fn initial_extra(sys: &System, time: f64, mech: &Mech) -> Vec<f64> {
 }
 
 fn after_step(sys: &System, t: f64, mech: &Mech, e: &mut [f64]) {
-    if sys.n_extra == 0 {
+    if !sys.forces.iter().any(|f| f.has_after_step()) {
         return;
     }
     let kin = ship_kinematics(t, mech);
-    for (f, &off) in sys.forces.iter().zip(&sys.state_offsets) {
+    for (f, &off) in sys.forces.iter().zip(&sys.state_offsets).filter(|(f, _)| f.has_after_step()) {
         f.after_step(&kin, &mut e[off..off + f.n_states()]);
     }
 }
@@ -244,7 +252,7 @@ pub fn step_coupled(
     )?;
     quat_normalize(&mut xn.as_mut_slice()[coupled::SHIP_QUAT..]);
     quat_normalize(&mut xn.as_mut_slice()[coupled::LOAD_QUAT..]);
-    check_finite(&xn, e, t + h)?;
+    check_finite(sys, &xn, e, t + h)?;
     after_step(sys, t + h, &Mech::Coupled(xn), e);
     Ok((xn, tension))
 }
@@ -262,7 +270,7 @@ pub fn step_hanging(
     let (mut xn, tension) = rk4(sys, |t, x, e, de, at| hanging_rates_at(sys, t, x, e, de, at), t, x, e, h, ws)?;
     quat_normalize(&mut xn.as_mut_slice()[free::SHIP_QUAT..]);
     quat_normalize(&mut xn.as_mut_slice()[free::LOAD_QUAT..]);
-    check_finite(&xn, e, t + h)?;
+    check_finite(sys, &xn, e, t + h)?;
     after_step(sys, t + h, &Mech::Hanging(xn), e);
     Ok((xn, tension))
 }
@@ -273,7 +281,7 @@ pub fn step_free(sys: &System, t: f64, x: &FreeState, e: &mut [f64], h: f64, ws:
         rk4(sys, |t, x, e, de, at| free_rates_at(sys, t, x, e, de, at).map(|r| (r, ())), t, x, e, h, ws)?;
     quat_normalize(&mut xn.as_mut_slice()[free::SHIP_QUAT..]);
     quat_normalize(&mut xn.as_mut_slice()[free::LOAD_QUAT..]);
-    check_finite(&xn, e, t + h)?;
+    check_finite(sys, &xn, e, t + h)?;
     after_step(sys, t + h, &Mech::Free(xn), e);
     Ok(xn)
 }

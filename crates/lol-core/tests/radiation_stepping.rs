@@ -224,3 +224,39 @@ fn model_state_slots_say_where_each_state_is_and_padding_is_small() {
         }
     }
 }
+
+#[test]
+fn overflowing_radiation_states_end_the_stepping_with_a_non_finite_error() {
+    // The stepper does not scan the radiation's own states for non-finite values
+    // (`ShipForce::own_states_stay_finite`): finite start states and inputs keep them
+    // finite, and an overflow shows in the body state. Huge states (a finite memory
+    // force of ~1e299 N at the start; a run would refuse the start for its time step,
+    // so the steps are taken one by one) make the motion overflow within steps: every
+    // step must either give finite states or stop with NonFinite.
+    use lol_core::stepper::{step_coupled, Workspace};
+    let sys = system(false, 1);
+    let (mut x, _) = static_state(&sys, Support::BothRopes).unwrap();
+    let mut e = initial_extra(&sys, 0.0, &Mech::Coupled(x));
+    let off = sys.state_offsets[1];
+    e[off..off + sys.forces[1].n_own_states()].fill(1e290);
+    let mut ws = Workspace::new(&sys);
+    let h = 0.01;
+    let mut stopped = None;
+    for k in 0..1000 {
+        match step_coupled(&sys, k as f64 * h, &x, &mut e, h, &mut ws) {
+            Ok((next, _)) => {
+                x = next;
+                assert!(x.iter().chain(&e).all(|v| v.is_finite()), "step {k} returned a non-finite state");
+            }
+            Err(err) => {
+                stopped = Some((k, err));
+                break;
+            }
+        }
+    }
+    match stopped {
+        Some((_, lol_core::error::Error::NonFinite { .. })) => {}
+        Some((k, err)) => panic!("step {k} failed with another error: {err}"),
+        None => panic!("1000 steps from states of 1e290 stayed finite: the test does not overflow"),
+    }
+}

@@ -230,6 +230,10 @@ impl ShipForce for ConvolutionRadiation {
         Ok(self.wrench_of(kin, &v, &mu, rates))
     }
 
+    fn has_after_step(&self) -> bool {
+        true
+    }
+
     fn after_step(&self, kin: &ShipKinematics, states: &mut [f64]) {
         // Only sampling times enter the history (a step split at the failure ends between
         // them): the grid time one dt after the last sample. The sample keeps the grid's own

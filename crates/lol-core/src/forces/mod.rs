@@ -98,8 +98,14 @@ pub trait ShipForce: Send + Sync {
         states.fill(0.0);
     }
     /// Called after each completed RK4 step with the new ship kinematics, for states
-    /// that are not integrated (a convolution's velocity history).
+    /// that are not integrated (a convolution's velocity history); only for the forces
+    /// whose [`ShipForce::has_after_step`] says so.
     fn after_step(&self, _kin: &ShipKinematics, _states: &mut [f64]) {}
+    /// Whether [`ShipForce::after_step`] does anything (the stepper forms the ship's
+    /// kinematics after a step only if some force needs them).
+    fn has_after_step(&self) -> bool {
+        false
+    }
     /// Index (within this force's states) of a state that accumulates the work the
     /// force does on the ship, if it has one: written to every output record.
     fn work_state(&self) -> Option<usize> {
@@ -118,6 +124,16 @@ pub trait ShipForce: Send + Sync {
     /// the RK4 step of the same equations (it is, in exact arithmetic).
     fn n_own_states(&self) -> usize {
         0
+    }
+    /// Whether the own states after [`ShipForce::finish_step`] are finite whenever the
+    /// step's start states and stage inputs are (a linear update, short of overflow
+    /// past 1e308). Then the stepper does not scan them for non-finite values each step:
+    /// the stage inputs are finite when the new body state is (each stage's state is the
+    /// start plus a multiple of a rate that enters the body state's combination), and an
+    /// overflow makes the force's output non-finite at the next stage, so that the body
+    /// state is caught one step later.
+    fn own_states_stay_finite(&self) -> bool {
+        false
     }
     /// Length of the per-step workspace handed to the stage calls.
     fn scratch_len(&self) -> usize {

@@ -250,6 +250,11 @@ impl ShipForce for StateSpaceRadiation {
         2 * self.n_poles()
     }
 
+    /// `x <- R(z) x + h q(z, v)` ("Time stepping"): finite from finite states and inputs.
+    fn own_states_stay_finite(&self) -> bool {
+        true
+    }
+
     fn energy_role(&self) -> crate::forces::EnergyRole {
         match &self.storage {
             Some(s) => {
