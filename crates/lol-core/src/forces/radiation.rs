@@ -32,6 +32,15 @@
 //! It is the same RK4 step; only the rounding differs (`tests/radiation_stepping.rs`
 //! compares it with the generic RK4 of the same equations). The work accumulator is
 //! integrated by RK4 like any other state.
+//!
+//! Measured and not taken (free_step bench, radiation share of a step, min of 6-8
+//! alternating runs, 0.82-0.86 us as is): the moments of the new states summed in the
+//! advance's pass (one read of the states a step instead of two) with a bitwise copy of
+//! the states to know at the next step that they are unchanged: 1.26 us; without the
+//! copy (not safe) 1.07 us, software-pipelined 0.92 us; the moments from kept
+//! `cw z^m` (12 flops a state instead of 27, but 8 n more values read): 1.01 us. The
+//! states are in L1; the longer dependency chain per vector and the extra stores cost
+//! more than the second read saves.
 
 use crate::error::{Error, Result};
 use crate::forces::{ShipForce, ShipKinematics, Stage, Wrench};
