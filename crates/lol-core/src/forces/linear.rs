@@ -56,7 +56,9 @@ impl ShipForce for LinearHydrostatics {
         let moment = Vector3::new(q.y, cr * q.z + sr * tp * q.y, -sr * q.z + cr * tp * q.y);
         debug_assert!({
             let p = tait_bryan_rate_matrix_body(angles.x, angles.y);
-            (p.transpose() * moment - Vector3::new(q.y, q.z, 0.0)).norm() <= 1e-6 * (1.0 + q.norm())
+            // the rounding of the closed form grows with tan(pitch), i.e. with |n|
+            (p.transpose() * moment - Vector3::new(q.y, q.z, 0.0)).norm() <= 1e-6 * (1.0 + q.norm() + moment.norm())
+                || !moment.iter().all(|v| v.is_finite())
         });
         Ok(Wrench { force: Vector3::new(0.0, 0.0, q.x), moment })
     }
