@@ -65,9 +65,9 @@ def test_the_storage_function_satisfies_the_dissipation_inequality_for_any_input
         mu0 = c @ x
         x = phi @ x + gamma @ v
         supplied += h * 0.5 * (v @ mu0 + v @ (c @ x)) + h * float(s.epsilon @ v ** 2)
-        worst = max(worst, (float(s.energy(x)) - supplied) / max(supplied, 1e-30))
+        worst = max(worst, (0.5 * x @ s.matrix @ x - supplied) / max(supplied, 1e-30))
     assert worst < 1e-2  # the trapezoidal supply: a wrong P misses by O(1)
-    assert float(s.energy(x)) > 0.1 * supplied  # and it does store energy, not nothing
+    assert 0.5 * x @ s.matrix @ x > 0.1 * supplied  # and it does store energy, not nothing
 
 
 def test_storage_function_survives_save_and_load(tmp_path):

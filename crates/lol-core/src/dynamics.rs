@@ -491,6 +491,20 @@ pub fn release_load(sys: &System, x: &CoupledState) -> FreeState {
     f
 }
 
+/// The ship's kinetic energy `u_b^T M_b u_b / 2`, with the added mass of its force models.
+pub fn ship_kinetic_energy(sys: &System, ship: &ShipKinematics) -> f64 {
+    let vb = ship.rotation.transpose() * ship.velocity;
+    let w = ship.angular_velocity;
+    let ub = nalgebra::Vector6::new(vb.x, vb.y, vb.z, w.x, w.y, w.z);
+    0.5 * ub.dot(&(sys.ship_mass_body * ub))
+}
+
+/// The energy held in the force models' states (`extra`, the system's extra-state
+/// vector): the radiation's storage function, 0 for models that hold none.
+pub fn stored_energy(sys: &System, extra: &[f64]) -> f64 {
+    sys.forces.iter().zip(&sys.state_offsets).map(|(f, &o)| f.stored_energy(&extra[o..o + f.n_states()])).sum()
+}
+
 /// The ship's potential energy: gravity plus the potentials of its force models, and
 /// whether it is whole (every conservative model, [`crate::forces::EnergyRole::Potential`],
 /// has its potential here; a table has none out of its range).
@@ -517,10 +531,7 @@ pub fn energies(
     load_omega: &Vector3<f64>,
 ) -> [f64; 4] {
     let l = &sys.load;
-    let vb = ship.rotation.transpose() * ship.velocity;
-    let w = ship.angular_velocity;
-    let ub = nalgebra::Vector6::new(vb.x, vb.y, vb.z, w.x, w.y, w.z);
-    let ke_s = 0.5 * ub.dot(&(sys.ship_mass_body * ub));
+    let ke_s = ship_kinetic_energy(sys, ship);
     let (pe_s, _) = ship_potential(sys, ship);
     let ke_l = 0.5 * l.mass * load_vel.norm_squared() + 0.5 * load_omega.dot(&(l.inertia * load_omega));
     let pe_l = l.mass * sys.gravity * load_pos.z;

@@ -72,6 +72,15 @@ pub const STOP_MARGIN: f64 = 0.05;
 /// every step.
 pub const CHECK_INTERVAL: f64 = 0.5;
 
+/// Why the early stop cannot bound `sys`'s energy: the first force model without an
+/// energy bound ([`crate::forces::EnergyRole::Unknown`]), or None.
+pub fn energy_blocker(sys: &System) -> Option<String> {
+    sys.forces.iter().find_map(|f| match f.energy_role() {
+        crate::forces::EnergyRole::Unknown(why) => Some(why),
+        _ => None,
+    })
+}
+
 /// What the early stop needs of a system, built once per sweep.
 #[derive(Clone)]
 pub struct Certificate<'s> {
@@ -106,20 +115,19 @@ impl<'s> Certificate<'s> {
             Error::invalid("early stop", "the ship's mass matrix (with added mass) is not positive definite")
         })?;
         let l_inv = chol.l().try_inverse().ok_or_else(|| Error::Numerical("singular ship mass matrix".into()))?;
+        if let Some(why) = energy_blocker(sys) {
+            return Err(Error::invalid("early_stop", format!("{why}; run without the early stop")));
+        }
         for f in &sys.forces {
-            match f.energy_role() {
-                EnergyRole::Potential | EnergyRole::Dissipative => {}
-                EnergyRole::Storage { epsilon, cog_to_reference } => {
-                    // sum eps_i v_i^2 = u^T T^T E T u, v = T u (reference point from the COG)
-                    let mut t = nalgebra::Matrix6::<f64>::identity();
-                    t.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-crate::rotations::skew(&cog_to_reference)));
-                    let g = t.transpose() * nalgebra::Matrix6::from_diagonal(&epsilon) * t;
-                    let s = l_inv * g * l_inv.transpose();
-                    kappa += 0.5 * (s + s.transpose()).symmetric_eigenvalues().max();
-                }
-                EnergyRole::Unknown(why) => {
-                    return Err(Error::invalid("early_stop", format!("{why}; run without the early stop")))
-                }
+            if let EnergyRole::Storage { epsilon, cog_to_reference } = f.energy_role() {
+                // sum eps_i v_i^2 = u^T T^T E T u with v = T u the reference point's velocity:
+                // E moved to the COG like a mass matrix
+                let g = crate::forces::radiation::transfer_to_cog(
+                    &nalgebra::Matrix6::from_diagonal(&epsilon),
+                    &cog_to_reference,
+                );
+                let s = l_inv * g * l_inv.transpose();
+                kappa += 0.5 * (s + s.transpose()).symmetric_eigenvalues().max();
             }
         }
         let cap = spec.capsize_angle;
@@ -174,10 +182,7 @@ impl<'s> Certificate<'s> {
     fn proves(&self, t: f64, x: &crate::dynamics::FreeState, extra: &[f64], roll: f64, top: f64, t_end: f64) -> bool {
         let sys = self.sys;
         let kin = crate::dynamics::ship_kinematics_free(t, x);
-        let vb = kin.rotation.transpose() * kin.velocity;
-        let w = kin.angular_velocity;
-        let ub = nalgebra::Vector6::new(vb.x, vb.y, vb.z, w.x, w.y, w.z);
-        let kinetic = 0.5 * ub.dot(&(sys.ship_mass_body * ub));
+        let kinetic = crate::dynamics::ship_kinetic_energy(sys, &kin);
         let (u, whole) = crate::dynamics::ship_potential(sys, &kin);
         if !whole {
             return false;
@@ -191,9 +196,7 @@ impl<'s> Certificate<'s> {
         if !walls(mechanical) {
             return false; // the stored energy only adds
         }
-        let stored: f64 =
-            sys.forces.iter().zip(&sys.state_offsets).map(|(f, &o)| f.stored_energy(&extra[o..o + f.n_states()])).sum();
-        walls(mechanical + stored * growth)
+        walls(mechanical + crate::dynamics::stored_energy(sys, extra) * growth)
     }
 }
 

@@ -636,10 +636,7 @@ impl System {
     /// Why a sweep's early stop cannot bound this system's energy (the first force model
     /// without an energy bound, lol_core::forces::EnergyRole), or None.
     fn early_stop_blocker(&self) -> Option<String> {
-        self.inner.forces.iter().find_map(|f| match f.energy_role() {
-            lol_core::forces::EnergyRole::Unknown(why) => Some(why),
-            _ => None,
-        })
+        sweep::energy_blocker(&self.inner)
     }
 
     /// The floor of the ship's potential energy at fixed roll (lol_core::statics::
@@ -669,14 +666,7 @@ impl System {
         let out: Vec<f64> = e
             .rows()
             .into_iter()
-            .map(|row| {
-                let row: Vec<f64> = row.iter().copied().collect();
-                sys.forces
-                    .iter()
-                    .zip(&sys.state_offsets)
-                    .map(|(f, &o)| f.stored_energy(&row[o..o + f.n_states()]))
-                    .sum()
-            })
+            .map(|row| lol_core::dynamics::stored_energy(sys, &row.iter().copied().collect::<Vec<f64>>()))
             .collect();
         Ok(out.into_pyarray(py))
     }

@@ -53,11 +53,6 @@ class StorageFunction:
     #: max |A^T P + P A + (P B - C^T)(2E)^-1(B^T P - C)| / max |A^T P + P A| (rounding).
     residual: float
 
-    def energy(self, x: np.ndarray) -> np.ndarray:
-        """V for real coordinates ``x`` (..., n_coordinates)."""
-        x = np.asarray(x, dtype=float)
-        return 0.5 * np.einsum("...i,ij,...j->...", x, self.matrix, x)
-
 
 def storage_function(model) -> StorageFunction:
     """The storage function of ``model`` (a `RadiationModel`); raises InputError when
