@@ -1,9 +1,11 @@
-//! The one damped Newton method of the package, for floating equilibria: unknowns
-//! (heave, heel, trim), equations (vertical force, heel moment, trim moment), a subset
-//! `free` of them solved with the others held. Batched: many start poses at once, with
-//! the residual and its Jacobian evaluated for all active poses in one call (Python's
-//! point-load equilibria of a hull or a table pass a callback; the lift's static start
-//! passes a closure with finite differences).
+//! The one damped Newton method of the package, on `N` unknowns and `N` equations, a
+//! subset `free` of them solved with the others held. Used for floating equilibria
+//! (`N = 3`: unknowns heave, heel, trim; equations vertical force, heel moment, trim
+//! moment) and for the load's rest on two elastic ropes (`N = 6`: its displacement and
+//! rotation vector; its force and moment balance). Batched: many start poses at once,
+//! with the residual and its Jacobian evaluated for all active poses in one call
+//! (Python's point-load equilibria of a hull or a table pass a callback; the lift's
+//! static start and the elastic hang pass closures with finite differences).
 //!
 //! Each iteration: the Newton step on the free unknowns, scaled as a whole so that no
 //! component exceeds its `max_step`; then backtracking, halving the step of every pose
@@ -15,18 +17,19 @@
 use crate::error::{Error, Result};
 use nalgebra::{DMatrix, DVector};
 
-/// A pose (heave, heel, trim) and a residual (three equations).
+/// A pose (heave, heel, trim) and a residual (three equations) of a floating equilibrium.
 pub type Triple = [f64; 3];
 /// A Jacobian, `jac[equation][unknown]`.
-pub type Jac3 = [[f64; 3]; 3];
+pub type Jac<const N: usize = 3> = [[f64; N]; N];
 /// Residuals and Jacobians of a batch of poses.
-pub type Evaluated = (Vec<Triple>, Vec<Jac3>);
+pub type Evaluated<const N: usize = 3> = (Vec<[f64; N]>, Vec<Jac<N>>);
 
 #[derive(Debug, Clone, Copy)]
-pub struct Settings {
+pub struct Settings<const N: usize = 3> {
     pub tol: f64,
     pub max_iter: usize,
-    pub max_step: Triple,
+    /// The largest step of each unknown (infinite: unbounded).
+    pub max_step: [f64; N],
     pub halvings: usize,
     pub accept_worse: bool,
     /// A pose that stops for want of descent counts as converged if its residual is
@@ -35,22 +38,22 @@ pub struct Settings {
 }
 
 #[derive(Debug, Clone)]
-pub struct Solution {
-    pub x: Vec<Triple>,
-    pub residual: Vec<Triple>,
+pub struct Solution<const N: usize = 3> {
+    pub x: Vec<[f64; N]>,
+    pub residual: Vec<[f64; N]>,
     pub iterations: Vec<usize>,
     /// Whether each pose reached `tol`.
     pub converged: Vec<bool>,
 }
 
 /// Max-norm of the free equations; a NaN is infinitely bad (never converged).
-fn norm(r: &Triple, free: &[usize]) -> f64 {
+fn norm<const N: usize>(r: &[f64; N], free: &[usize]) -> f64 {
     free.iter().map(|&i| if r[i].is_nan() { f64::INFINITY } else { r[i].abs() }).fold(0.0, f64::max)
 }
 
 /// The Newton step on the free unknowns: LU, or the least-squares step (SVD) where the
 /// free Jacobian is singular.
-fn step(r: &Triple, jac: &Jac3, free: &[usize]) -> Option<Triple> {
+fn step<const N: usize>(r: &[f64; N], jac: &Jac<N>, free: &[usize]) -> Option<[f64; N]> {
     let n = free.len();
     if free.iter().any(|&a| !r[a].is_finite() || free.iter().any(|&b| !jac[a][b].is_finite())) {
         return None;
@@ -58,7 +61,7 @@ fn step(r: &Triple, jac: &Jac3, free: &[usize]) -> Option<Triple> {
     let j = DMatrix::from_fn(n, n, |a, b| jac[free[a]][free[b]]);
     let rhs = DVector::from_iterator(n, free.iter().map(|&i| -r[i]));
     let d = j.clone().lu().solve(&rhs).or_else(|| j.svd(true, true).solve(&rhs, 1e-15).ok())?;
-    let mut out = [0.0; 3];
+    let mut out = [0.0; N];
     for (a, &i) in free.iter().enumerate() {
         out[i] = d[a];
     }
@@ -67,14 +70,15 @@ fn step(r: &Triple, jac: &Jac3, free: &[usize]) -> Option<Triple> {
 
 /// Solves from each start of `x0`; `residual(poses)` returns the residuals and Jacobians
 /// of the poses it is given (a subset, in order).
-pub fn solve(
-    residual: &mut dyn FnMut(&[Triple]) -> Result<Evaluated>,
-    x0: &[Triple],
+pub fn solve<const N: usize>(
+    residual: &mut dyn FnMut(&[[f64; N]]) -> Result<Evaluated<N>>,
+    x0: &[[f64; N]],
     free: &[usize],
-    s: &Settings,
-) -> Result<Solution> {
-    if free.is_empty() || free.iter().any(|&i| i > 2) || (1..free.len()).any(|k| free[..k].contains(&free[k])) {
-        return Err(Error::invalid("free", "must name some of the unknowns 0 (heave), 1 (heel), 2 (trim), once each"));
+    s: &Settings<N>,
+) -> Result<Solution<N>> {
+    if free.is_empty() || free.iter().any(|&i| i >= N) || (1..free.len()).any(|k| free[..k].contains(&free[k])) {
+        let names = if N == 3 { " (0 heave, 1 heel, 2 trim)".to_string() } else { format!(" 0..{}", N - 1) };
+        return Err(Error::invalid("free", format!("must name some of the unknowns{names}, once each")));
     }
     if s.max_step.iter().any(|&m| m.is_nan() || m <= 0.0) || !(s.tol >= 0.0 && s.tol.is_finite()) {
         return Err(Error::invalid("newton settings", "need positive step bounds and a finite tolerance >= 0"));
@@ -94,19 +98,14 @@ pub fn solve(
         }
         let mut dx = Vec::with_capacity(active.len());
         for &k in &active {
-            let d = step(&r[k], &jac[k], free).unwrap_or([0.0; 3]);
-            let scale = (0..3).filter(|&c| d[c] != 0.0).map(|c| s.max_step[c] / d[c].abs()).fold(1.0_f64, f64::min);
+            let d = step(&r[k], &jac[k], free).unwrap_or([0.0; N]);
+            let scale = (0..N).filter(|&c| d[c] != 0.0).map(|c| s.max_step[c] / d[c].abs()).fold(1.0_f64, f64::min);
             dx.push(d.map(|v| v * scale));
         }
         let old: Vec<f64> = active.iter().map(|&k| norm(&r[k], free)).collect();
         let mut alpha = vec![1.0; active.len()];
-        let trial_of = |alpha: &[f64]| -> Vec<Triple> {
-            active
-                .iter()
-                .zip(&dx)
-                .zip(alpha)
-                .map(|((&k, d), &a)| [x[k][0] + a * d[0], x[k][1] + a * d[1], x[k][2] + a * d[2]])
-                .collect()
+        let trial_of = |alpha: &[f64]| -> Vec<[f64; N]> {
+            active.iter().zip(&dx).zip(alpha).map(|((&k, d), &a)| std::array::from_fn(|c| x[k][c] + a * d[c])).collect()
         };
         let mut trial = trial_of(&alpha);
         let (mut rt, mut jt) = residual(&trial)?;
@@ -207,5 +206,39 @@ mod tests {
         let sol = solve(&mut cubic, &[[2.0, 2.0, 2.0]], &[0, 1, 2], &s).unwrap();
         assert_eq!(sol.iterations[0], 2);
         assert!(!sol.converged[0]);
+    }
+
+    /// Six unknowns (the elastic hang's size): r = A (x - x*) + (x - x*)^3 componentwise.
+    #[test]
+    fn solves_six_unknowns_to_the_known_root() {
+        let root = [0.3, -0.2, 0.1, 1.0, -0.5, 0.05];
+        let mut eval = |poses: &[[f64; 6]]| -> Result<Evaluated<6>> {
+            Ok(poses
+                .iter()
+                .map(|x| {
+                    let d: [f64; 6] = std::array::from_fn(|i| x[i] - root[i]);
+                    let a = |i: usize, k: usize| if i == k { 4.0 } else { 0.5 / (1.0 + (i + k) as f64) };
+                    let r = std::array::from_fn(|i| (0..6).map(|k| a(i, k) * d[k]).sum::<f64>() + d[i].powi(3));
+                    let j = std::array::from_fn(|i| {
+                        std::array::from_fn(|k| a(i, k) + if i == k { 3.0 * d[i] * d[i] } else { 0.0 })
+                    });
+                    (r, j)
+                })
+                .unzip())
+        };
+        let s = Settings {
+            tol: 1e-14,
+            max_iter: 60,
+            max_step: [f64::INFINITY; 6],
+            halvings: 29,
+            accept_worse: false,
+            stall_tol: 1e-12,
+        };
+        let sol = solve(&mut eval, &[[2.0, -2.0, 1.0, 0.0, 0.0, 0.0]], &[0, 1, 2, 3, 4, 5], &s).unwrap();
+        assert!(sol.converged[0]);
+        for (v, r) in sol.x[0].iter().zip(root) {
+            assert!((v - r).abs() < 1e-12, "{:?}", sol.x[0]);
+        }
+        assert!(solve(&mut eval, &[[0.0; 6]], &[6], &s).is_err(), "an unknown outside 0..5 is refused");
     }
 }

@@ -210,9 +210,9 @@ fn motion_at_rest(position: Vector3<f64>, rotation: Matrix3<f64>) -> crate::rope
 /// The load at rest on elastic ropes below a ship at rest in pose (position, R_ES):
 /// stretched ropes and deflected tips ([`crate::rope`]). On the remaining rope alone in
 /// closed form (eye plumb below the deflected tip, COG plumb below the eye); on both by
-/// a damped Newton iteration on the load's six equilibrium equations (force and moment,
-/// central-difference Jacobian, bounded by [`ELASTIC_HANG_ITERATIONS`]) from the rigid
-/// hang lowered by the mean static stretch.
+/// the package's damped Newton ([`crate::newton`]) on the load's six equilibrium
+/// equations (force and moment, central-difference Jacobian, bounded by
+/// [`ELASTIC_HANG_ITERATIONS`]) from the rigid hang lowered by the mean static stretch.
 fn hang_elastic(
     sys: &System,
     ship_pos: &Vector3<f64>,
@@ -284,45 +284,46 @@ fn hang_elastic(
         }
         Ok(nalgebra::Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z).component_div(&scale))
     };
-    let mut x = nalgebra::Vector6::new(0.0, 0.0, -sag, 0.0, 0.0, 0.0);
-    let mut r = resid(&x)?;
     let steps = nalgebra::Vector6::new(1e-7, 1e-7, 1e-7, 1e-8, 1e-8, 1e-8) * sys.hook_length.max(1.0);
-    let mut converged = false;
-    for _ in 0..ELASTIC_HANG_ITERATIONS {
-        if r.amax() <= 1e-12 {
-            converged = true;
-            break;
-        }
-        let mut jac = nalgebra::Matrix6::zeros();
-        for c in 0..6 {
-            let mut dx = nalgebra::Vector6::zeros();
-            dx[c] = steps[c];
-            jac.set_column(c, &((resid(&(x + dx))? - resid(&(x - dx))?) / (2.0 * steps[c])));
-        }
-        let Some(dx) = jac.lu().solve(&r) else { break };
-        let mut alpha = 1.0;
-        let mut accepted = false;
-        for _ in 0..30 {
-            let trial = x - dx * alpha;
-            let rt = resid(&trial)?;
-            if rt.amax() < r.amax() {
-                x = trial;
-                r = rt;
-                accepted = true;
-                break;
+    // central differences for the Jacobian: an evaluation error (a rope model refusing a
+    // pose) ends the solve with that error
+    let mut eval = |poses: &[[f64; 6]]| -> Result<newton::Evaluated<6>> {
+        let mut rs = Vec::with_capacity(poses.len());
+        let mut js = Vec::with_capacity(poses.len());
+        for q in poses {
+            let x = nalgebra::Vector6::from(*q);
+            let mut jac = [[0.0; 6]; 6];
+            for c in 0..6 {
+                let mut dx = nalgebra::Vector6::zeros();
+                dx[c] = steps[c];
+                let d = (resid(&(x + dx))? - resid(&(x - dx))?) / (2.0 * steps[c]);
+                for (row, v) in jac.iter_mut().zip(d.iter()) {
+                    row[c] = *v;
+                }
             }
-            alpha *= 0.5;
+            rs.push(resid(&x)?.into());
+            js.push(jac);
         }
-        if !accepted {
-            converged = r.amax() <= 1e-9;
-            break;
-        }
-    }
-    if !converged {
+        Ok((rs, js))
+    };
+    let settings = newton::Settings {
+        tol: 1e-12,
+        max_iter: ELASTIC_HANG_ITERATIONS,
+        max_step: [f64::INFINITY; 6],
+        halvings: 29,
+        accept_worse: false,
+        stall_tol: 1e-9,
+    };
+    let sol = newton::solve(&mut eval, &[[0.0, 0.0, -sag, 0.0, 0.0, 0.0]], &[0, 1, 2, 3, 4, 5], &settings)?;
+    let (x, r) = (sol.x[0], sol.residual[0]);
+    if !sol.converged[0] {
         return Err(Error::NotConverged {
             solve: "the load hanging on two elastic ropes (static start)".into(),
             iterations: ELASTIC_HANG_ITERATIONS,
-            detail: format!("scaled residual {:.2e}; check ea, falls and tip_stiffness", r.amax()),
+            detail: format!(
+                "scaled residual {:.2e}; check ea, falls and tip_stiffness",
+                r.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+            ),
         });
     }
     let position = rigid.position + Vector3::new(x[0], x[1], x[2]);
