@@ -138,6 +138,32 @@ def test_potential_never_falls_below_its_floor_at_the_present_roll(demo_runs):
         assert gap.min() > -1e-4 * np.max(u), (d, gap.min())
 
 
+def test_the_stop_margin_covers_20_times_the_measured_energy_errors(demo_runs):
+    # what the proof does not cover, measured: (a) how much the ship's energy budget
+    # (T + U minus the work of radiation and damping) grows from any time t1 on, relative
+    # to E + V at t1 (the table's potential interpolated apart from its wrench; RK4's part
+    # is below it: the same at dt 0.005 .. 0.05), and (b) how far the potential falls below
+    # its floor at the present roll, relative to E + V. The margin must hold 20 times both
+    # (sweep.rs, STOP_MARGIN); 5.05e-4 and 1.26e-4 measured over dt and delays.
+    from lossofload import _core
+
+    lift, runs = demo_runs
+    rolls = np.radians(np.arange(-60.0, 60.01, 0.25))
+    u_min, floor = lift._system.roll_energy_floor(list(rolls))
+    worst = 0.0
+    for d, res in runs.items():
+        _, e, stored, u, roll = energies_of(lift, res, d)
+        free = res.time.values > d + 1e-9
+        works = sum(res[n].values for n in lift._work_names)[free]
+        budget = e - works
+        ev = e + stored
+        grows = np.max((np.maximum.accumulate(budget[::-1])[::-1] - budget) / ev)
+        below = np.max((np.interp(roll, rolls, floor) - u_min - u) / ev)
+        assert grows > 1e-6  # the measurement sees the error it is meant to see
+        worst = max(worst, grows + max(below, 0.0))
+    assert 20.0 * worst <= _core.STOP_MARGIN, (worst, _core.STOP_MARGIN)
+
+
 def test_the_roll_floor_is_the_area_under_the_lever_arm_curve():
     # dynamic stability: the least potential over heave and trim at heel phi, less that
     # upright, is W int_0^phi h dphi with the lever h = -Mx / W (free sinkage and trim) of

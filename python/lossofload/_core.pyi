@@ -8,10 +8,13 @@ import numpy.typing as npt
 from typing_extensions import Self, final
 
 __all__ = ["ConvolutionRadiation", "HydrostaticTable", "LinearHydrostatics", "RollDamping", "StateSpaceRadiation",
-           "Simulator", "System", "__version__", "channels", "check_rigid_body", "clipped_integrals", "hanging_load",
-           "level_search", "newton", "rotation_heel_trim", "state_channels", "tait_bryan_angles"]
+           "STOP_MARGIN", "Simulator", "System", "__version__", "channels", "check_rigid_body", "clipped_integrals",
+           "hanging_load", "level_search", "newton", "rotation_heel_trim", "state_channels", "tait_bryan_angles"]
 
 __version__: str
+#: The early stop's margin (lol_core::sweep::STOP_MARGIN): the energy bound must stay
+#: below (1 - STOP_MARGIN) times the floor.
+STOP_MARGIN: float
 
 _F64 = npt.NDArray[np.float64]
 

@@ -32,6 +32,28 @@
 //! table's potential being interpolated apart from its wrench. Checked every
 //! [`CHECK_INTERVAL`] of simulated time; a model without an energy bound
 //! ([`crate::forces::EnergyRole::Unknown`]) refuses the early stop with its reason.
+//!
+//! The margin, measured (demo ship and its KG 11.85 m variant; delays 0.5, 6.6, 15 s and
+//! 1.03, 5.82, 18.90 s near capsize, 5.23, 18.21 s capsizing; dt 0.005, 0.01, 0.02, 0.05 s):
+//! - `E + V` itself never rose from one record to a later one: the dissipation hides the
+//!   errors, so they are measured apart;
+//! - the ship's energy budget (`T + U` less the work of radiation and damping, which the
+//!   run integrates) grew from any time t1 on by at most 5.05e-4 of `E + V` at t1, the
+//!   same to three digits at every dt: the table's potential interpolated apart from its
+//!   wrench, RK4's part unmeasurably below it up to dt = 0.05 s (so nothing to scale with
+//!   dt^4);
+//! - the potential fell below its floor at the present roll (the floor linear between
+//!   nodes) by at most 1.26e-4 of `E + V`, within the nodes;
+//! - the floor at the roll reached after t1 stayed below `E + V` at t1 by 1.5 % or more in
+//!   every run (the physics' own slack, not counted).
+//!
+//! [`STOP_MARGIN`] = 0.013 is 20 times their sum (6.31e-4); the test
+//! `test_the_stop_margin_covers_20_times_the_measured_energy_errors` fails if it drops
+//! below that (it was 0.05, a guess). The floor ([`Barrier`]) depends only on the ship and
+//! the sweep's side and capsize angle: built once per sweep and shared by its runs, by the
+//! systems of `sample_configurations` and `sweep_breaking_loads`, and by the chunks of a
+//! sweep whose caller keeps it ([`sweep_delays_with_barrier`]; the binding keeps one per
+//! `System` and side/capsize angle).
 
 use crate::error::{Error, Result};
 use crate::model::System;
@@ -65,11 +87,15 @@ impl SweepSpec {
 
 /// The spacing of the roll nodes of the energy floor [rad] (0.25 deg).
 pub const FLOOR_STEP: f64 = 0.25 * std::f64::consts::PI / 180.0;
-/// The early stop needs the energy bound below `(1 - STOP_MARGIN)` times the floor.
-pub const STOP_MARGIN: f64 = 0.05;
+/// The early stop needs the energy bound below `(1 - STOP_MARGIN)` times the floor:
+/// 20 times the largest energy error measured (module docs).
+pub const STOP_MARGIN: f64 = 0.013;
 /// How often a run looks at its energy bound [s of simulated time]: the stored energy
-/// costs a quadratic form over all radiation states (about 0.1 ms for the demo), so not
-/// every step.
+/// costs a quadratic form over all radiation states (about 0.09 ms for the demo over the
+/// upper triangle of P, bound by memory traffic), so not every step. Measured on the
+/// 1000-delay demo sweep: checking every 0.25, 0.1, 0.05 s ends the runs 0.14, 0.21,
+/// 0.24 s of simulated time earlier (of 12.0 s after the failure, 1-2 %), about what
+/// the extra evaluations of V cost; 0.5 s kept.
 pub const CHECK_INTERVAL: f64 = 0.5;
 
 /// Why the early stop cannot bound `sys`'s energy: the first force model without an
@@ -81,35 +107,41 @@ pub fn energy_blocker(sys: &System) -> Option<String> {
     })
 }
 
-/// What the early stop needs of a system, built once per sweep.
+/// The early stop's barrier of a ship: its energy floor at each roll node and `kappa`.
+/// It depends only on the ship alone (its mass, its force models) and the sweep's side
+/// and capsize angle, so it is built once and shared: by every run of a sweep, by
+/// systems with the same ship ([`System::with_geometry`], [`System::with_ropes`]), and
+/// by the chunks of a sweep that the caller keeps it for ([`sweep_delays_with_barrier`]).
 #[derive(Clone)]
-pub struct Certificate<'s> {
-    sys: &'s System,
+pub struct Barrier {
     u_min: f64,
     kappa: f64,
     /// Nodes in `side * roll`, ascending, strictly inside the capsize angles, and the
     /// floor `U*(node) - U_min` at each (only where it was found).
     nodes: Vec<f64>,
     floor: Vec<f64>,
-    /// Rows between checks.
-    every: usize,
+    side: f64,
+    capsize_angle: f64,
 }
 
-impl std::fmt::Debug for Certificate<'_> {
+impl std::fmt::Debug for Barrier {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Certificate")
+        f.debug_struct("Barrier")
             .field("u_min", &self.u_min)
             .field("kappa", &self.kappa)
             .field("nodes", &self.nodes.len())
+            .field("side", &self.side)
+            .field("capsize_angle", &self.capsize_angle)
             .finish()
     }
 }
 
-impl<'s> Certificate<'s> {
-    /// The energy floor of `sys`'s ship, and `kappa`; an error naming the force model
-    /// without an energy bound.
-    pub fn new(sys: &'s System, spec: &SweepSpec) -> Result<Self> {
+impl Barrier {
+    /// The energy floor of `sys`'s ship for a sweep of `side` and `capsize_angle`, and
+    /// `kappa`; an error naming the force model without an energy bound.
+    pub fn new(sys: &System, side: f64, capsize_angle: f64) -> Result<Self> {
         use crate::forces::EnergyRole;
+        SweepSpec { duration: 0.0, dt: 0.0, side, capsize_angle, early_stop: true }.validate()?;
         let mut kappa = 0.0;
         let chol = sys.ship_mass_body.cholesky().ok_or_else(|| {
             Error::invalid("early stop", "the ship's mass matrix (with added mass) is not positive definite")
@@ -130,11 +162,11 @@ impl<'s> Certificate<'s> {
                 kappa += 0.5 * (s + s.transpose()).symmetric_eigenvalues().max();
             }
         }
-        let cap = spec.capsize_angle;
+        let cap = capsize_angle;
         let n = (cap / FLOOR_STEP).floor() as i64;
         // side * roll = k FLOOR_STEP, strictly inside (-cap, cap); the ship's roll is side times it
         let side_rolls: Vec<f64> = (-n..=n).map(|k| k as f64 * FLOOR_STEP).filter(|r| r.abs() < cap).collect();
-        let mut ship_rolls: Vec<f64> = side_rolls.iter().map(|r| spec.side * r).collect();
+        let mut ship_rolls: Vec<f64> = side_rolls.iter().map(|r| side * r).collect();
         ship_rolls.sort_by(f64::total_cmp);
         // a ship alone without a free-floating equilibrium has no floor: its runs stop only
         // when they capsize (as they will)
@@ -146,53 +178,79 @@ impl<'s> Certificate<'s> {
             Err(e) => return Err(e),
         };
         let mut pairs: Vec<(f64, f64)> =
-            ship_rolls.iter().zip(&found).filter_map(|(r, u)| u.map(|u| (spec.side * r, u - u_min))).collect();
+            ship_rolls.iter().zip(&found).filter_map(|(r, u)| u.map(|u| (side * r, u - u_min))).collect();
         pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let every = ((CHECK_INTERVAL / spec.dt).round() as usize).max(1);
-        Ok(Certificate {
-            sys,
+        Ok(Barrier {
             u_min,
             kappa,
             nodes: pairs.iter().map(|p| p.0).collect(),
             floor: pairs.iter().map(|p| p.1).collect(),
-            every,
+            side,
+            capsize_angle,
         })
     }
 
+    /// Whether it was built for `spec`'s side and capsize angle.
+    pub fn fits(&self, spec: &SweepSpec) -> bool {
+        self.side == spec.side && self.capsize_angle == spec.capsize_angle
+    }
+}
+
+/// What the early stop needs of a system: its ship's [`Barrier`] and the rows between checks.
+#[derive(Clone)]
+pub struct Certificate<'s> {
+    sys: &'s System,
+    barrier: std::sync::Arc<Barrier>,
+    /// Rows between checks.
+    every: usize,
+}
+
+impl std::fmt::Debug for Certificate<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Certificate").field("barrier", &self.barrier).field("every", &self.every).finish()
+    }
+}
+
+impl<'s> Certificate<'s> {
+    /// The energy floor of `sys`'s ship, and `kappa`; an error naming the force model
+    /// without an energy bound.
+    pub fn new(sys: &'s System, spec: &SweepSpec) -> Result<Self> {
+        let barrier = std::sync::Arc::new(Barrier::new(sys, spec.side, spec.capsize_angle)?);
+        Ok(Self::with_barrier(sys, spec, barrier))
+    }
+
+    fn with_barrier(sys: &'s System, spec: &SweepSpec, barrier: std::sync::Arc<Barrier>) -> Self {
+        let every = ((CHECK_INTERVAL / spec.dt).round() as usize).max(1);
+        Certificate { sys, barrier, every }
+    }
+
     /// The same certificate for a system with the same ship (another crane geometry or
-    /// ropes: [`System::with_geometry`], [`System::with_ropes`]).
+    /// ropes: [`System::with_geometry`], [`System::with_ropes`]); the barrier is shared.
     fn on<'t>(&self, sys: &'t System) -> Certificate<'t> {
-        Certificate {
-            sys,
-            u_min: self.u_min,
-            kappa: self.kappa,
-            nodes: self.nodes.clone(),
-            floor: self.floor.clone(),
-            every: self.every,
-        }
+        Certificate { sys, barrier: self.barrier.clone(), every: self.every }
     }
 
     /// Whether the nodes `range` hold one whose floor is above `bound` (with the margin).
     fn walled(&self, range: std::ops::Range<usize>, bound: f64) -> bool {
-        self.floor[range].iter().any(|&u| u * (1.0 - STOP_MARGIN) > bound)
+        self.barrier.floor[range].iter().any(|&u| u * (1.0 - STOP_MARGIN) > bound)
     }
 
     /// Whether the run may stop at this free-phase row: `roll` is `side * roll`, `top`
     /// the running maximum of it, `t_end` the end of the run.
     fn proves(&self, t: f64, x: &crate::dynamics::FreeState, extra: &[f64], roll: f64, top: f64, t_end: f64) -> bool {
-        let sys = self.sys;
+        let (sys, b) = (self.sys, &*self.barrier);
         let kin = crate::dynamics::ship_kinematics_free(t, x);
         let kinetic = crate::dynamics::ship_kinetic_energy(sys, &kin);
         let (u, whole) = crate::dynamics::ship_potential(sys, &kin);
         if !whole {
             return false;
         }
-        let growth = (2.0 * self.kappa * (t_end - t).max(0.0)).exp();
+        let growth = (2.0 * b.kappa * (t_end - t).max(0.0)).exp();
         // nodes above the roll up to the maximum, and below it down to the other capsize angle
-        let above = self.nodes.partition_point(|&r| r <= roll)..self.nodes.partition_point(|&r| r <= top);
-        let below = 0..self.nodes.partition_point(|&r| r < roll);
+        let above = b.nodes.partition_point(|&r| r <= roll)..b.nodes.partition_point(|&r| r <= top);
+        let below = 0..b.nodes.partition_point(|&r| r < roll);
         let walls = |e: f64| self.walled(above.clone(), e) && self.walled(below.clone(), e);
-        let mechanical = (kinetic + u - self.u_min) * growth;
+        let mechanical = (kinetic + u - b.u_min) * growth;
         if !walls(mechanical) {
             return false; // the stored energy only adds
         }
@@ -337,6 +395,28 @@ fn certificate<'s>(sys: &'s System, spec: &SweepSpec) -> Result<Option<Certifica
 pub fn sweep_delays(sys: &System, start: &SimState, delays: &[f64], spec: &SweepSpec) -> Result<Vec<Outcome>> {
     let cert = certificate(sys, spec)?;
     sweep_delays_with(sys, start, delays, spec, cert.as_ref())
+}
+
+/// [`sweep_delays`] with the early stop's barrier of `sys`'s ship built before (by
+/// [`Barrier::new`] for this side and capsize angle): the same outcomes, bit for bit,
+/// without solving for the floor again (a sweep in chunks). `barrier` is used only when
+/// `spec` asks for the early stop.
+pub fn sweep_delays_with_barrier(
+    sys: &System,
+    start: &SimState,
+    delays: &[f64],
+    spec: &SweepSpec,
+    barrier: &std::sync::Arc<Barrier>,
+) -> Result<Vec<Outcome>> {
+    spec.validate()?;
+    if !spec.early_stop {
+        return sweep_delays_with(sys, start, delays, spec, None);
+    }
+    if !barrier.fits(spec) {
+        return Err(Error::invalid("barrier", "was built for another side or capsize angle"));
+    }
+    let cert = Certificate::with_barrier(sys, spec, barrier.clone());
+    sweep_delays_with(sys, start, delays, spec, Some(&cert))
 }
 
 /// [`sweep_delays`] with the certificate of a system whose ship is `sys`'s.

@@ -509,6 +509,9 @@ fn ropes_from(ropes: Option<Vec<PyRope>>, tips: Option<Vec<Option<PyReadonlyArra
 #[pyclass(frozen, module = "lossofload._core")]
 struct System {
     inner: Arc<CoreSystem>,
+    /// The early stop's barriers built so far, one per (side, capsize angle): a sweep in
+    /// chunks solves for the floor once (lol_core::sweep::Barrier).
+    barriers: std::sync::Mutex<Vec<Arc<sweep::Barrier>>>,
 }
 
 #[pymethods]
@@ -545,7 +548,7 @@ impl System {
             )
             .and_then(|s| s.with_ropes(ropes))
             .map_err(CoreError)?;
-            Ok(System { inner: Arc::new(sys) })
+            Ok(System { inner: Arc::new(sys), barriers: Default::default() })
         })
     }
 
@@ -750,7 +753,23 @@ impl System {
         let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
         let spec = sweep_spec(duration, dt, side, capsize_angle, early_stop);
         let sys = self.inner.clone();
-        let out = interruptible(py, || fenced(|| Ok(sweep::sweep_delays(&sys, &start, &delays, &spec)?)))?;
+        let cached = self.barriers.lock().ok().and_then(|b| b.iter().find(|b| b.fits(&spec)).cloned());
+        let out = interruptible(py, || {
+            fenced(|| {
+                let barrier = match (spec.early_stop, cached) {
+                    (false, _) => return Ok((sweep::sweep_delays(&sys, &start, &delays, &spec)?, None)),
+                    (true, Some(b)) => b,
+                    (true, None) => Arc::new(sweep::Barrier::new(&sys, spec.side, spec.capsize_angle)?),
+                };
+                Ok((sweep::sweep_delays_with_barrier(&sys, &start, &delays, &spec, &barrier)?, Some(barrier)))
+            })
+        })?;
+        let (out, barrier) = out;
+        if let (Some(b), Ok(mut kept)) = (barrier, self.barriers.lock()) {
+            if !kept.iter().any(|k| Arc::ptr_eq(k, &b)) {
+                kept.push(b);
+            }
+        }
         outcomes_to(py, &out)
     }
 
@@ -1229,6 +1248,7 @@ fn channels() -> Vec<(&'static str, usize)> {
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("STOP_MARGIN", sweep::STOP_MARGIN)?;
     m.add_class::<LinearHydrostatics>()?;
     m.add_class::<HydrostaticTable>()?;
     m.add_class::<StateSpaceRadiation>()?;

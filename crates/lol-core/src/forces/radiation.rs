@@ -93,8 +93,10 @@ pub struct StateSpaceRadiation {
 struct Storage {
     /// Where coordinate a is stored in the state vector.
     index: Vec<usize>,
-    /// P, row-major, symmetric.
-    matrix: Vec<f64>,
+    /// The upper triangle of P, row by row: row a holds `P[a][a] / 2`, then
+    /// `(P[a][b] + P[b][a]) / 2` for b = a + 1 .. m, so that `V = sum_a xi_a (row_a . xi[a..])`: half the products and
+    /// half the memory of the dense form.
+    upper: Vec<f64>,
     epsilon: Vector6<f64>,
 }
 
@@ -278,23 +280,26 @@ impl ShipForce for StateSpaceRadiation {
     fn stored_energy(&self, states: &[f64]) -> f64 {
         let Some(s) = &self.storage else { return 0.0 };
         let xi: Vec<f64> = s.index.iter().map(|&i| states[i]).collect();
-        let m = xi.len();
-        if m == 0 {
-            return 0.0;
-        }
-        // row . xi in four independent lanes (they vectorise; a single running sum would not)
-        let dot = |row: &[f64]| {
+        // row . xi[a..] in four independent lanes (they vectorise; a single running sum would not)
+        let dot = |row: &[f64], x: &[f64]| {
             let mut acc = [0.0; 4];
-            let (rows, tail) = row.split_at(m - m % 4);
-            for (r, x) in rows.chunks_exact(4).zip(xi.chunks_exact(4)) {
+            let n = row.len() - row.len() % 4;
+            for (r, x) in row[..n].chunks_exact(4).zip(x[..n].chunks_exact(4)) {
                 for l in 0..4 {
                     acc[l] += r[l] * x[l];
                 }
             }
-            let t: f64 = tail.iter().zip(&xi[m - m % 4..]).map(|(r, x)| r * x).sum();
+            let t: f64 = row[n..].iter().zip(&x[n..]).map(|(r, x)| r * x).sum();
             (acc[0] + acc[1]) + (acc[2] + acc[3]) + t
         };
-        0.5 * s.matrix.chunks_exact(m).zip(&xi).map(|(row, x)| x * dot(row)).sum::<f64>()
+        let mut rest = s.upper.as_slice();
+        let mut v = 0.0;
+        for a in 0..xi.len() {
+            let (row, tail) = rest.split_at(xi.len() - a);
+            v += xi[a] * dot(row, &xi[a..]);
+            rest = tail;
+        }
+        v
     }
 
     fn scratch_len(&self) -> usize {
@@ -442,7 +447,13 @@ impl StateSpaceRadiation {
         if epsilon.iter().any(|e| !(e.is_finite() && *e >= 0.0)) {
             return Err(Error::invalid(name, format!("epsilon must be finite and >= 0, got {epsilon:?}")));
         }
-        self.storage = Some(Storage { index, matrix: matrix.to_vec(), epsilon: Vector6::from(epsilon) });
+        let mut upper = Vec::with_capacity(m * (m + 1) / 2);
+        for a in 0..m {
+            upper.push(0.5 * matrix[a * m + a]);
+            // the form's coefficient of xi_a xi_b, whichever of the two (equal to 1e-9) P holds
+            upper.extend((a + 1..m).map(|b| 0.5 * (matrix[a * m + b] + matrix[b * m + a])));
+        }
+        self.storage = Some(Storage { index, upper, epsilon: Vector6::from(epsilon) });
         Ok(self)
     }
 }
