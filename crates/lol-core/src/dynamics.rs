@@ -193,17 +193,16 @@ pub fn ship_wrench_at(
     at: &mut At,
 ) -> Result<Wrench> {
     let mut w = Wrench { force: Vector3::new(0.0, 0.0, -sys.ship.mass * sys.gravity), moment: Vector3::zeros() };
-    for ((f, &off), &so) in sys.forces.iter().zip(&sys.state_offsets).zip(&sys.scratch_offsets) {
-        let n = f.n_states();
-        let (states, rates) = (&extra[off..off + n], &mut extra_rates[off..off + n]);
+    for (f, slots) in sys.forces.iter().zip(&sys.slots) {
+        let (states, rates) = (&extra[slots.states.clone()], &mut extra_rates[slots.states.clone()]);
         w += match at {
             At::Instant => f.wrench(kin, states, rates)?,
             At::Stage { index, h, start, scratch } => {
                 let stage = Stage {
                     index: *index,
                     h: *h,
-                    start: &start[off..off + n],
-                    scratch: &mut scratch[so..so + f.scratch_len()],
+                    start: &start[slots.states.clone()],
+                    scratch: &mut scratch[slots.scratch.clone()],
                 };
                 f.stage_wrench(kin, states, rates, stage)?
             }

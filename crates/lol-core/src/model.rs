@@ -90,9 +90,29 @@ pub struct System {
     /// Offset of each force's per-step workspace, and their total length.
     pub scratch_offsets: Vec<usize>,
     pub scratch_len: usize,
+    /// Where each force's data lie, in force order (so the time loop asks no model for
+    /// its sizes).
+    pub slots: Vec<ForceSlots>,
+    /// The extra states scanned for non-finite values after each step: all but the own
+    /// states of the forces whose update keeps them finite
+    /// ([`ShipForce::own_states_stay_finite`]).
+    pub finite_ranges: Vec<std::ops::Range<usize>>,
+    /// Whether some force has an [`ShipForce::after_step`].
+    pub any_after_step: bool,
     /// The two ropes, `[first to fail, remaining]`: rigid (the dissertation's constrained
     /// rods) unless [`System::with_ropes`] makes them elastic ([`crate::rope`]).
     pub ropes: [Rope; 2],
+}
+
+/// Where one force model's data lie in a [`System`]'s buffers.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ForceSlots {
+    /// Its states ([`ShipForce::n_states`]) in the extra-state vector.
+    pub states: std::ops::Range<usize>,
+    /// Its per-step workspace ([`ShipForce::scratch_len`]).
+    pub scratch: std::ops::Range<usize>,
+    /// Whether it advances own states ([`ShipForce::n_own_states`] > 0).
+    pub owns_states: bool,
 }
 
 /// One crane rope: rigid, or an elastic force element with an optional compliant crane
@@ -220,6 +240,8 @@ impl System {
         let mut rk_ranges: Vec<std::ops::Range<usize>> = Vec::new();
         let mut scratch_offsets = Vec::with_capacity(forces.len());
         let mut scratch_len = 0;
+        let mut slots = Vec::with_capacity(forces.len());
+        let mut finite_ranges: Vec<std::ops::Range<usize>> = Vec::new();
         for f in &forces {
             if f.n_own_states() > f.n_states() {
                 return Err(Error::invalid(f.name(), "claims more own states than states"));
@@ -230,6 +252,17 @@ impl System {
                 _ if rk.is_empty() => {}
                 _ => rk_ranges.push(rk),
             }
+            let checked = if f.own_states_stay_finite() { n_extra + f.n_own_states() } else { n_extra };
+            match finite_ranges.last_mut() {
+                Some(last) if last.end == checked => last.end = n_extra + f.n_states(),
+                _ if checked == n_extra + f.n_states() => {}
+                _ => finite_ranges.push(checked..n_extra + f.n_states()),
+            }
+            slots.push(ForceSlots {
+                states: n_extra..n_extra + f.n_states(),
+                scratch: scratch_len..scratch_len + f.scratch_len(),
+                owns_states: f.n_own_states() > 0,
+            });
             scratch_offsets.push(scratch_len);
             scratch_len += f.scratch_len();
             state_offsets.push(n_extra);
@@ -242,6 +275,7 @@ impl System {
             }
         }
         let ship_mass_body_inv = crate::forces::radiation::invert_body_mass(&ship_mass_body)?;
+        let any_after_step = forces.iter().any(|f| f.has_after_step());
         Ok(System {
             ship,
             load,
@@ -258,6 +292,9 @@ impl System {
             rk_ranges,
             scratch_offsets,
             scratch_len,
+            slots,
+            finite_ranges,
+            any_after_step,
             ropes: [Rope::RIGID; 2],
         })
     }

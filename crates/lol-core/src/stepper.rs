@@ -171,10 +171,8 @@ fn rk4<const N: usize, I>(
             e[i] += h / 6.0 * (k1e[i] + 2.0 * k2e[i] + 2.0 * k3e[i] + k4e[i]);
         }
     }
-    for ((f, &off), &so) in sys.forces.iter().zip(&sys.state_offsets).zip(&sys.scratch_offsets) {
-        if f.n_own_states() > 0 {
-            f.finish_step(h, &mut e[off..off + f.n_states()], &mut scratch[so..so + f.scratch_len()]);
-        }
+    for (f, slots) in sys.forces.iter().zip(&sys.slots).filter(|(_, s)| s.owns_states) {
+        f.finish_step(h, &mut e[slots.states.clone()], &mut scratch[slots.scratch.clone()]);
     }
     Ok((x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0), info))
 }
@@ -183,14 +181,13 @@ fn rk4<const N: usize, I>(
 /// the own states of the forces whose update keeps them finite
 /// (`ShipForce::own_states_stay_finite`; the radiation state-space, nearly all states).
 fn check_finite<const N: usize>(sys: &System, x: &SVector<f64, N>, e: &[f64], t: f64) -> Result<()> {
-    if !x.iter().all(|v| v.is_finite()) {
+    // no early exits, so that the scans vectorise
+    if !x.as_slice().iter().fold(true, |ok, v| ok & v.is_finite()) {
         return Err(Error::NonFinite { time: t, what: "body state".into() });
     }
     let mut finite = true;
-    for (f, &off) in sys.forces.iter().zip(&sys.state_offsets) {
-        let from = if f.own_states_stay_finite() { off + f.n_own_states() } else { off };
-        // no early exit, so that the scan vectorises
-        finite &= e[from..off + f.n_states()].iter().fold(true, |ok, v| ok & v.is_finite());
+    for r in &sys.finite_ranges {
+        finite &= e[r.clone()].iter().fold(true, |ok, v| ok & v.is_finite());
     }
     if !finite {
         return Err(Error::NonFinite { time: t, what: "force-model states".into() });
@@ -223,7 +220,7 @@ pub fn initial_extra(sys: &System, time: f64, mech: &Mech) -> Vec<f64> {
 }
 
 fn after_step(sys: &System, t: f64, mech: &Mech, e: &mut [f64]) {
-    if !sys.forces.iter().any(|f| f.has_after_step()) {
+    if !sys.any_after_step {
         return;
     }
     let kin = ship_kinematics(t, mech);

@@ -67,6 +67,8 @@ pub struct StateSpaceRadiation {
     rows: Vec<Row>,
     /// The radiating DOF (the input) of each stored state.
     input: Vec<u8>,
+    /// The AVX2 advance's gather of each vector's inputs ([`gather_indices`] of `input`).
+    gather: Vec<[i32; 2 * LANES]>,
     a_re: Vec<f64>,
     a_im: Vec<f64>,
     cw_re: Vec<f64>,
@@ -204,6 +206,7 @@ impl StateSpaceRadiation {
             e_sums,
             simd: Simd::detect(),
             rows,
+            gather: gather_indices(&input),
             input,
             a_re,
             a_im,
@@ -359,7 +362,8 @@ impl ShipForce for StateSpaceRadiation {
         }
         let (r, z) = per_state.split_at(2 * n);
         let (re, rest) = states.split_at_mut(n);
-        advance(self.simd, &self.input, (&r[..n], &r[n..]), (&z[..n], &z[n..]), h, &head[..24], re, &mut rest[..n]);
+        let x = (re, &mut rest[..n]);
+        advance(self.simd, &self.input, &self.gather, (&r[..n], &r[n..]), (&z[..n], &z[n..]), h, &head[..24], x);
     }
 
     fn wrench(&self, kin: &ShipKinematics, states: &[f64], rates: &mut [f64]) -> Result<Wrench> {
@@ -455,10 +459,12 @@ const LANES: usize = 4;
 /// The `input` of an inert padding state: no radiating DOF, no input.
 const NO_INPUT: u8 = 6;
 
-/// Which instructions the step kernels use. The kernels are written with fused
-/// multiply-adds (`f64::mul_add`, exactly rounded everywhere) and fixed lanes, so both
-/// give the same numbers to the bit; only the speed differs. Without hardware FMA,
-/// `mul_add` is a (slow) library call.
+/// Which instructions the step kernels use. The portable kernels are written with fused
+/// multiply-adds (`f64::mul_add`, exactly rounded everywhere) and fixed lanes; the AVX2
+/// kernels (`moments_avx2`, `advance_avx2`) do the very same operations lane by lane
+/// in registers, the advance gathering each lane's input by a permutation, so both give
+/// the same numbers to the bit (a unit test and `tests/radiation_stepping.rs` check it);
+/// only the speed differs. Without hardware FMA, `mul_add` is a (slow) library call.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Simd {
     Portable,
@@ -478,35 +484,35 @@ impl Simd {
     }
 }
 
-/// Defines `$name(simd, args..)` that runs `$body(args..)` compiled for the chosen
-/// instruction set (the body is `#[inline(always)]`, so it takes the features on).
-macro_rules! simd_dispatch {
-    ($name:ident, $body:ident, ($($arg:ident: $ty:ty),*) -> $ret:ty) => {
-        #[allow(clippy::too_many_arguments)]
-        fn $name(simd: Simd, $($arg: $ty),*) -> $ret {
-            #[cfg(target_arch = "x86_64")]
-            {
-                #[target_feature(enable = "avx2,fma")]
-                #[allow(clippy::too_many_arguments)]
-                unsafe fn wide($($arg: $ty),*) -> $ret {
-                    $body($($arg),*)
-                }
-                if simd == Simd::Avx2Fma {
-                    // SAFETY: `Simd::detect` found these features on this CPU.
-                    return unsafe { wide($($arg),*) };
-                }
-            }
-            let _ = simd;
-            $body($($arg),*)
-        }
-    };
-}
-
 type Parts<'a> = (&'a [f64], &'a [f64]);
 
 /// The moments `Y[m][i] = Re sum_{k of DOF i} cw_k (a_k h)^m x_k`, m = 0..3.
-#[inline(always)]
-fn moments_body(rows: &[Row], cw: Parts, a: Parts, h: f64, x: Parts) -> [[f64; 6]; 4] {
+fn moments(simd: Simd, rows: &[Row], cw: Parts, a: Parts, h: f64, x: Parts) -> [[f64; 6]; 4] {
+    let n = cw.0.len();
+    assert!([cw.1.len(), a.0.len(), a.1.len(), x.0.len(), x.1.len()].iter().all(|&m| m == n));
+    assert!(rows.iter().all(|r| r.end <= n && r.start.is_multiple_of(LANES) && r.end.is_multiple_of(LANES)));
+    #[cfg(target_arch = "x86_64")]
+    if simd == Simd::Avx2Fma {
+        // SAFETY: `Simd::detect` found these features on this CPU; the rows are whole
+        // vectors within the arrays (asserted above).
+        return unsafe { moments_avx2(rows, cw, a, h, x) };
+    }
+    let _ = simd;
+    moments_portable(rows, cw, a, h, x)
+}
+
+/// The lanes' sums of [`moments`], per influenced DOF: `(v0 + v2) + (v1 + v3)`.
+fn moments_of_lanes(acc: &[[[f64; LANES]; 4]; 6]) -> [[f64; 6]; 4] {
+    std::array::from_fn(|q| {
+        std::array::from_fn(|i| {
+            let v = &acc[i][q];
+            (v[0] + v[2]) + (v[1] + v[3])
+        })
+    })
+}
+
+/// [`moments`] lane by lane: the reference arithmetic of the AVX2 kernel.
+fn moments_portable(rows: &[Row], cw: Parts, a: Parts, h: f64, x: Parts) -> [[f64; 6]; 4] {
     // one state's four terms Re(u z^m), u = cw x
     #[inline(always)]
     fn terms(cr: f64, ci: f64, ar: f64, ai: f64, h: f64, xr: f64, xi: f64) -> [f64; 4] {
@@ -518,13 +524,11 @@ fn moments_body(rows: &[Row], cw: Parts, a: Parts, h: f64, x: Parts) -> [[f64; 6
     }
     let mut acc = [[[0.0f64; LANES]; 4]; 6];
     for row in rows {
-        // the row's sums in registers (a row is whole vectors)
         let mut sum = [[0.0f64; LANES]; 4];
         for c in (row.start..row.end).step_by(LANES) {
-            let f = |v: &[f64]| -> [f64; LANES] { v[c..c + LANES].try_into().expect("whole vectors") };
-            let (cr, ci, ar, ai, xr, xi) = (f(cw.0), f(cw.1), f(a.0), f(a.1), f(x.0), f(x.1));
             for l in 0..LANES {
-                let r = terms(cr[l], ci[l], ar[l], ai[l], h, xr[l], xi[l]);
+                let k = c + l;
+                let r = terms(cw.0[k], cw.1[k], a.0[k], a.1[k], h, x.0[k], x.1[k]);
                 for q in 0..4 {
                     sum[q][l] += r[q];
                 }
@@ -532,25 +536,50 @@ fn moments_body(rows: &[Row], cw: Parts, a: Parts, h: f64, x: Parts) -> [[f64; 6
         }
         acc[row.influenced] = sum;
     }
-    std::array::from_fn(|q| {
-        std::array::from_fn(|i| {
-            let v = &acc[i][q];
-            (v[0] + v[2]) + (v[1] + v[3])
-        })
-    })
+    moments_of_lanes(&acc)
 }
 
-simd_dispatch!(moments, moments_body, (rows: &[Row], cw: Parts, a: Parts, h: f64, x: Parts) -> [[f64; 6]; 4]);
+/// [`moments_portable`] in AVX2 registers, one vector of `LANES` states at a time: the
+/// same operations lane by lane (`fmsub(a, b, c)` is `a.mul_add(b, -c)`), so the same bits.
+///
+/// # Safety
+/// The CPU has AVX2 and FMA; every row is whole vectors within the six arrays.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn moments_avx2(rows: &[Row], cw: Parts, a: Parts, h: f64, x: Parts) -> [[f64; 6]; 4] {
+    use std::arch::x86_64::*;
+    let hv = _mm256_set1_pd(h);
+    let mut acc = [[[0.0f64; LANES]; 4]; 6];
+    for row in rows {
+        let mut sum = [_mm256_setzero_pd(); 4];
+        for c in (row.start..row.end).step_by(LANES) {
+            let ld = |v: &[f64]| _mm256_loadu_pd(v.as_ptr().add(c));
+            let (cr, ci, xr, xi) = (ld(cw.0), ld(cw.1), ld(x.0), ld(x.1));
+            let (zr, zi) = (_mm256_mul_pd(ld(a.0), hv), _mm256_mul_pd(ld(a.1), hv));
+            let ur = _mm256_fmsub_pd(cr, xr, _mm256_mul_pd(ci, xi));
+            let ui = _mm256_fmadd_pd(cr, xi, _mm256_mul_pd(ci, xr));
+            let u1r = _mm256_fmsub_pd(ur, zr, _mm256_mul_pd(ui, zi));
+            let u1i = _mm256_fmadd_pd(ur, zi, _mm256_mul_pd(ui, zr));
+            let u2r = _mm256_fmsub_pd(u1r, zr, _mm256_mul_pd(u1i, zi));
+            let u2i = _mm256_fmadd_pd(u1r, zi, _mm256_mul_pd(u1i, zr));
+            let u3r = _mm256_fmsub_pd(u2r, zr, _mm256_mul_pd(u2i, zi));
+            for (s, t) in sum.iter_mut().zip([ur, u1r, u2r, u3r]) {
+                *s = _mm256_add_pd(*s, t);
+            }
+        }
+        for (q, s) in sum.iter().enumerate() {
+            _mm256_storeu_pd(acc[row.influenced][q].as_mut_ptr(), *s);
+        }
+    }
+    moments_of_lanes(&acc)
+}
 
-/// The RK4 step of the states, `x <- R(z) x + h sum_{m<=3} z^m U_m` with z = a h,
-/// `R(z) = sum_{m<=4} z^m / m!` given, the input sum by Horner's rule, and `U_m` of
-/// the stage velocities of each state's radiating DOF (`input`; `NO_INPUT` for the
-/// inert states, which stay zero).
-#[inline(always)]
-fn advance_body(input: &[u8], r: Parts, z: Parts, h: f64, v: &[f64], re: &mut [f64], im: &mut [f64]) {
+/// The four input sums `h U_m` of each radiating DOF j (row j; row `NO_INPUT` zero) from
+/// the stage velocities `v` (`v[6 r + j]`, stage r), for [`advance`].
+fn input_sums(h: f64, v: &[f64]) -> [[f64; 4]; 7] {
     const SIXTH: f64 = 1.0 / 6.0;
     const TWENTY_FOURTH: f64 = 1.0 / 24.0;
-    let hu: [[f64; 4]; 7] = std::array::from_fn(|j| {
+    std::array::from_fn(|j| {
         if j == NO_INPUT as usize {
             return [0.0; 4];
         }
@@ -561,29 +590,118 @@ fn advance_body(input: &[u8], r: Parts, z: Parts, h: f64, v: &[f64], re: &mut [f
             h * (vr[0] + vr[1]) * (0.5 * SIXTH),
             h * vr[0] * TWENTY_FOURTH,
         ]
-    });
-    // whole vectors (the rows are), the inputs gathered per lane
-    for c in (0..re.len().min(im.len())).step_by(LANES) {
-        let f = |v: &[f64]| -> [f64; LANES] { v[c..c + LANES].try_into().expect("whole vectors") };
-        let (rr, ri, zr, zi, xr, xi) = (f(r.0), f(r.1), f(z.0), f(z.1), f(re), f(im));
-        let u: [&[f64; 4]; LANES] = std::array::from_fn(|l| &hu[input[c + l] as usize]);
-        let mut out = [[0.0f64; LANES]; 2];
-        for l in 0..LANES {
-            let (x, y, zr, zi, hu) = (xr[l], xi[l], zr[l], zi[l], u[l]);
-            // q = u0 + z(u1 + z(u2 + z u3))
-            let (mut qr, mut qi) = (zr.mul_add(hu[3], hu[2]), zi * hu[3]);
-            (qr, qi) = (zr.mul_add(qr, (-zi).mul_add(qi, hu[1])), zr.mul_add(qi, zi * qr));
-            (qr, qi) = (zr.mul_add(qr, (-zi).mul_add(qi, hu[0])), zr.mul_add(qi, zi * qr));
-            out[0][l] = rr[l].mul_add(x, (-ri[l]).mul_add(y, qr));
-            out[1][l] = rr[l].mul_add(y, ri[l].mul_add(x, qi));
-        }
-        re[c..c + LANES].copy_from_slice(&out[0]);
-        im[c..c + LANES].copy_from_slice(&out[1]);
+    })
+}
+
+/// The RK4 step of the states, `x <- R(z) x + h sum_{m<=3} z^m U_m` with z = a h,
+/// `R(z) = sum_{m<=4} z^m / m!` given, the input sum by Horner's rule, and `U_m` of
+/// the stage velocities of each state's radiating DOF (`input`; `NO_INPUT` for the
+/// inert states, which stay zero). `gather` is [`gather_indices`] of `input`.
+#[allow(clippy::too_many_arguments)]
+fn advance(
+    simd: Simd,
+    input: &[u8],
+    gather: &[[i32; 2 * LANES]],
+    r: Parts,
+    z: Parts,
+    h: f64,
+    v: &[f64],
+    x: (&mut [f64], &mut [f64]),
+) {
+    let n = input.len();
+    assert!([r.0.len(), r.1.len(), z.0.len(), z.1.len(), x.0.len(), x.1.len()].iter().all(|&m| m == n));
+    assert!(n.is_multiple_of(LANES) && gather.len() == n / LANES);
+    let hu = input_sums(h, v);
+    #[cfg(target_arch = "x86_64")]
+    if simd == Simd::Avx2Fma {
+        // SAFETY: `Simd::detect` found these features on this CPU; all arrays hold
+        // `n` values, a whole number of vectors (asserted above).
+        return unsafe { advance_avx2(gather, &hu, r, z, x) };
+    }
+    let _ = (simd, gather);
+    advance_portable(input, &hu, r, z, x)
+}
+
+/// One state's step of [`advance`]: `R x + q` with `q = u0 + z(u1 + z(u2 + z u3))`.
+/// Returns the new (re, im).
+#[inline(always)]
+fn advance_state(rr: f64, ri: f64, zr: f64, zi: f64, hu: &[f64; 4], x: f64, y: f64) -> (f64, f64) {
+    let (mut qr, mut qi) = (zr.mul_add(hu[3], hu[2]), zi * hu[3]);
+    (qr, qi) = (zr.mul_add(qr, (-zi).mul_add(qi, hu[1])), zr.mul_add(qi, zi * qr));
+    (qr, qi) = (zr.mul_add(qr, (-zi).mul_add(qi, hu[0])), zr.mul_add(qi, zi * qr));
+    (rr.mul_add(x, (-ri).mul_add(y, qr)), rr.mul_add(y, ri.mul_add(x, qi)))
+}
+
+/// [`advance`] state by state: the reference arithmetic of the AVX2 kernel.
+fn advance_portable(input: &[u8], hu: &[[f64; 4]; 7], r: Parts, z: Parts, x: (&mut [f64], &mut [f64])) {
+    let (re, im) = x;
+    for k in 0..input.len() {
+        (re[k], im[k]) = advance_state(r.0[k], r.1[k], z.0[k], z.1[k], &hu[input[k] as usize], re[k], im[k]);
     }
 }
 
-simd_dispatch!(advance, advance_body,
-    (input: &[u8], r: Parts, z: Parts, h: f64, v: &[f64], re: &mut [f64], im: &mut [f64]) -> ());
+/// Per vector of `LANES` states, the indices that gather each lane's input sums from a
+/// table of the eight DOF slots `[0..6, NO_INPUT, unused]` held in two registers
+/// (slots 0-3, 4-7): lane l takes the 32-bit words `2 (j & 3)`, `2 (j & 3) + 1` of
+/// either register (`_mm256_permutevar8x32_ps` reads the low 3 bits of a word), and the
+/// sign bit of its upper word says which one (`_mm256_blendv_pd`: set for j >= 4).
+fn gather_indices(input: &[u8]) -> Vec<[i32; 2 * LANES]> {
+    input
+        .chunks_exact(LANES)
+        .map(|lanes| {
+            let mut w = [0i32; 2 * LANES];
+            for (l, &j) in lanes.iter().enumerate() {
+                let low = 2 * (j as i32 & 3);
+                w[2 * l] = low;
+                w[2 * l + 1] = (low + 1) | if j >= 4 { i32::MIN } else { 0 };
+            }
+            w
+        })
+        .collect()
+}
+
+/// [`advance_portable`] in AVX2 registers, the inputs gathered by a permutation (no
+/// arithmetic): the same operations lane by lane (`fnmadd(a, b, c)` is
+/// `(-a).mul_add(b, c)`), so the same bits.
+///
+/// # Safety
+/// The CPU has AVX2 and FMA; the arrays hold `LANES * gather.len()` values.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn advance_avx2(
+    gather: &[[i32; 2 * LANES]],
+    hu: &[[f64; 4]; 7],
+    r: Parts,
+    z: Parts,
+    x: (&mut [f64], &mut [f64]),
+) {
+    use std::arch::x86_64::*;
+    // the input sums by m, over the eight DOF slots (slot 7 unused)
+    let table: [[__m256d; 2]; 4] = std::array::from_fn(|m| {
+        let col: [f64; 8] = std::array::from_fn(|j| if j < 7 { hu[j][m] } else { 0.0 });
+        [_mm256_loadu_pd(col.as_ptr()), _mm256_loadu_pd(col.as_ptr().add(4))]
+    });
+    let (re, im) = (x.0.as_mut_ptr(), x.1.as_mut_ptr());
+    for (v, idx) in gather.iter().enumerate() {
+        let c = LANES * v;
+        let idx = _mm256_loadu_si256(idx.as_ptr() as *const __m256i);
+        let pick = |t: &[__m256d; 2]| {
+            let perm = |reg: __m256d| _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(reg), idx));
+            _mm256_blendv_pd(perm(t[0]), perm(t[1]), _mm256_castsi256_pd(idx))
+        };
+        let (u0, u1, u2, u3) = (pick(&table[0]), pick(&table[1]), pick(&table[2]), pick(&table[3]));
+        let ld = |p: &[f64]| _mm256_loadu_pd(p.as_ptr().add(c));
+        let (rr, ri, zr, zi) = (ld(r.0), ld(r.1), ld(z.0), ld(z.1));
+        let (xr, xi) = (_mm256_loadu_pd(re.add(c)), _mm256_loadu_pd(im.add(c)));
+        let (mut qr, mut qi) = (_mm256_fmadd_pd(zr, u3, u2), _mm256_mul_pd(zi, u3));
+        (qr, qi) =
+            (_mm256_fmadd_pd(zr, qr, _mm256_fnmadd_pd(zi, qi, u1)), _mm256_fmadd_pd(zr, qi, _mm256_mul_pd(zi, qr)));
+        (qr, qi) =
+            (_mm256_fmadd_pd(zr, qr, _mm256_fnmadd_pd(zi, qi, u0)), _mm256_fmadd_pd(zr, qi, _mm256_mul_pd(zi, qr)));
+        _mm256_storeu_pd(re.add(c), _mm256_fmadd_pd(rr, xr, _mm256_fnmadd_pd(ri, xi, qr)));
+        _mm256_storeu_pd(im.add(c), _mm256_fmadd_pd(rr, xi, _mm256_fmadd_pd(ri, xr, qi)));
+    }
+}
 
 /// `Re(sum_k a_k x_k)` for complex a, x given as parts, in four lanes (so that it
 /// vectorises; the order is fixed, so results are reproducible).
@@ -609,4 +727,53 @@ pub fn invert_body_mass(m: &Matrix6<f64>) -> Result<Matrix6<f64>> {
     nalgebra::Cholesky::new(*m)
         .map(|c| c.inverse())
         .ok_or_else(|| Error::invalid("ship mass with added mass", "is not positive definite"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Values of every size and sign, from a fixed sequence (no generator needed).
+    fn values(n: usize, seed: u64) -> Vec<f64> {
+        let mut s = seed;
+        (0..n)
+            .map(|_| {
+                s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                ((s >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10f64.powi((s % 7) as i32 - 3)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_avx2_kernels_give_the_portable_bits_for_every_input_in_every_lane() {
+        if Simd::detect() != Simd::Avx2Fma {
+            return; // nothing to compare on this CPU
+        }
+        // every radiating DOF and the inert input in every lane: the gather's two
+        // registers (DOF 0-3, 4-7) and its blend
+        let input: Vec<u8> = (0..7 * LANES * 3).map(|k| ((k * 5 + k / 7) % 7) as u8).collect();
+        let n = input.len();
+        let gather = gather_indices(&input);
+        let (r, z, v) = (values(2 * n, 1), values(2 * n, 2), values(24, 3));
+        let x0 = values(2 * n, 4);
+        let run = |simd: Simd| {
+            let (mut re, mut im) = (x0[..n].to_vec(), x0[n..].to_vec());
+            advance(simd, &input, &gather, (&r[..n], &r[n..]), (&z[..n], &z[n..]), 0.37, &v, (&mut re, &mut im));
+            (re, im)
+        };
+        let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        let (wide, portable) = (run(Simd::Avx2Fma), run(Simd::Portable));
+        assert_eq!(bits(&wide.0), bits(&portable.0), "real parts");
+        assert_eq!(bits(&wide.1), bits(&portable.1), "imaginary parts");
+        assert!(wide.0.iter().zip(&x0).any(|(a, b)| a != b), "the states moved");
+        // the moments of rows of several lengths
+        let rows = [Row { influenced: 4, start: 0, end: 8 }, Row { influenced: 1, start: 8, end: n }];
+        let (cw, a) = (values(2 * n, 5), values(2 * n, 6));
+        let y = |simd: Simd| moments(simd, &rows, (&cw[..n], &cw[n..]), (&a[..n], &a[n..]), 0.37, (&x0[..n], &x0[n..]));
+        let (wide, portable) = (y(Simd::Avx2Fma), y(Simd::Portable));
+        for m in 0..4 {
+            assert_eq!(bits(&wide[m]), bits(&portable[m]), "moment {m}");
+            assert!(wide[m][4] != 0.0 && wide[m][1] != 0.0 && wide[m][0] == 0.0);
+        }
+    }
 }
