@@ -6,10 +6,14 @@
 //! hydrostatic table at the demo resolution (41 x 72 x 21 nodes; analytic node data, so
 //! the ship floats and rights itself), a state-space radiation model with the demo's
 //! element sizes at order 14 (30 coupling elements of 7 states, diagonals of 8 and 9:
-//! 260 states) and linear roll damping. Printed: the time of one free RK4 step and of
-//! its two big parts (the table lookup of one stage, the radiation's share of a step),
-//! each beside its flop count and the time those flops take at this machine's measured
-//! FMA peak (the floor), and the padding of the radiation layout.
+//! 260 states) and linear roll damping. Printed: the time of one free RK4 step, of its
+//! glue (the same step of the same bodies without force models: kinematics, the
+//! bodies' rates, the RK4 combination, the checks) and of its two big parts (the table
+//! lookup of one stage, the radiation's share of a step), each beside its flop count
+//! and the time those flops take at this machine's measured FMA peak (the floor), and
+//! the padding of the radiation layout. The parts are also timed in situ: the step with
+//! only the table and damping, or only the radiation, less the glue (a part in the step
+//! runs slower than alone, in a loop over one pose).
 //!
 //! How the flops are counted: the arithmetic each kernel must do (a fused multiply-add
 //! counts 2), from the formulas as implemented, for the model's states only (inert
@@ -91,7 +95,7 @@ impl Flops {
     /// element sums (91 + 183 + 270), the power (4 x 11), the wrench (4 x 27), the
     /// advance's input sums (96).
     const RADIATION_FIXED: usize = 108 + 72 + 544 + 44 + 108 + 96;
-    /// Everything else of a step: the bodies' rates of four stages (4 x 317: rotation
+    /// Everything else of a step (the glue): the bodies' rates of four stages (4 x 317: rotation
     /// matrix 40, wrench sum 19, quaternion rates 48, load 39, ship accelerations 165,
     /// roll damping 6), the RK4 combination of 26 + 2 states (370), the quaternion
     /// normalisation (24), the kinematics after the step (40).
@@ -217,9 +221,16 @@ fn main() {
     assert!(wide, "the floor is measured with AVX2 and FMA");
     let (table, rad) = (table(), radiation(ORDER_14));
     let damping = RollDamping::new(2e8, 0.0).unwrap();
-    let forces: Vec<Arc<dyn ShipForce>> = vec![Arc::new(table.clone()), Arc::new(rad.clone()), Arc::new(damping)];
+    let forces: Vec<Arc<dyn ShipForce>> =
+        vec![Arc::new(table.clone()), Arc::new(rad.clone()), Arc::new(damping.clone())];
     let sys = dissertation_system_with(9.81, false, forces);
     let peak = peak_flops_per_ns();
+    let bare = dissertation_system_with(9.81, false, vec![]);
+    let glue = best_of(5, || time_steps(&bare, n).0);
+    let with_table = dissertation_system_with(9.81, false, vec![Arc::new(table.clone()), Arc::new(damping.clone())]);
+    let table_in_step = best_of(5, || time_steps(&with_table, n).0) - glue;
+    let with_radiation = dissertation_system_with(9.81, false, vec![Arc::new(rad.clone())]);
+    let radiation_in_step = best_of(5, || time_steps(&with_radiation, n).0) - glue;
     let mut check = 0.0;
     let step = best_of(5, || {
         let (ns, c) = time_steps(&sys, n);
@@ -241,8 +252,13 @@ fn main() {
         println!("{name:>34}: {t:8.1} ns, {flops:6} flops, floor {floor:7.1} ns, {:5.1}x the floor", t / floor);
     };
     row("free RK4 step", step, Flops::step(ns));
-    let parts = 4.0 * lookup + radiation_14;
-    row("  of which the rest", step - parts, Flops::REST);
+    row("  its glue (no force models)", glue, Flops::REST);
+    println!(
+        "{:>34}: {:8.1} ns a stage (table and damping), {:.1} ns a step (radiation)",
+        "  the parts in the step",
+        table_in_step / 4.0,
+        radiation_in_step
+    );
     row("table lookup (one stage)", lookup, Flops::TABLE_STAGE);
     row("radiation (one step)", radiation_14, Flops::radiation(ns));
     let layout_10 = (rad_10.n_states() - 1) / 2;
