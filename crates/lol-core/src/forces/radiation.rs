@@ -41,6 +41,14 @@
 //! `cw z^m` (12 flops a state instead of 27, but 8 n more values read): 1.01 us. The
 //! states are in L1; the longer dependency chain per vector and the extra stores cost
 //! more than the second read saves.
+//!
+//! The two kernels in AVX2 intrinsics (`moments_avx2`, `advance_avx2`; before, the
+//! portable code compiled for AVX2, whose advance gathered the inputs through
+//! bounds-checked loads): 93 -> 39 instructions a vector in the advance, 48 -> 33 in the
+//! moments, 19.8k -> 14.6k a free step (callgrind). Time (40 alternating pairs): the
+//! same at the machine's fast clock (minima 0.81-0.83 us), 1.30x faster in its usual
+//! slower state (medians 1.37 -> 1.06 us). Moments from the kept `z = a h` instead of
+//! `a` times h (two arrays and two products a vector fewer): no faster, not taken.
 
 use crate::error::{Error, Result};
 use crate::forces::{ShipForce, ShipKinematics, Stage, Wrench};
