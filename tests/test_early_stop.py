@@ -194,10 +194,12 @@ def test_early_stop_leaves_every_outcome_of_200_random_delays_unchanged_capsizes
     assert fast.attrs["early_stop"] == 1 and full.attrs["early_stop"] == 0
     capsized = full.capsized.values
     assert 20 <= capsized.sum() <= 180, capsized.sum()  # both outcomes, many of each
-    for name in ("roll_max", "capsized", "failed", "roll_at_delay", "rope_tension_at_delay", "peak_rope_tension"):
+    for name in ("roll_max", "time_of_roll_max", "capsized", "failed", "roll_at_delay", "rope_tension_at_delay",
+                 "peak_rope_tension"):
         np.testing.assert_array_equal(fast[name].values, full[name].values, err_msg=name)
-    # the time of the maximum too, where it means something (beyond the capsize angle it does not)
-    np.testing.assert_array_equal(fast.time_of_roll_max.values[~capsized], full.time_of_roll_max.values[~capsized])
+    # a capsized run's outcome is that of the row that reached the capsize angle
+    np.testing.assert_array_equal(full.roll_max.values[capsized], np.pi / 2)
+    assert np.all(full.time_of_roll_max.values[capsized] < full.end_time.values[capsized] - 1.0)
     ended = fast.end_time.values
     assert np.all(ended <= full.end_time.values)
     assert np.mean(ended) < 0.6 * 60.0, np.mean(ended)  # and it does stop: the saving is real

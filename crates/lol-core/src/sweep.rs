@@ -8,7 +8,9 @@
 //! the load, i.e. cranes to port):
 //! - `roll_max`: the largest `side * roll` over the output times, clipped at the
 //!   capsize angle (beyond it the ship has capsized and the angle means nothing);
-//! - `capsized`: `|roll|` reached the capsize angle.
+//! - `capsized`: `|roll|` reached the capsize angle. The outcome is final at the first
+//!   row that reaches it: later rows change neither `roll_max` nor its time, so a run
+//!   that goes on after a capsize (no early stop) reports what an early-stopped one does.
 //!
 //! Early stopping (optional), after the second failure: a run stops when it has
 //! capsized, or when its energy proves that no later roll can reach its running
@@ -316,6 +318,11 @@ impl<'c> Tracker<'c> {
     }
 
     fn any_row(&mut self, t: f64, roll: f64) {
+        // the outcome is final at the capsize: beyond it the angle means nothing (upside
+        // down, the roll even wraps), and an early-stopped run ends there
+        if self.capsized {
+            return;
+        }
         let r = self.spec.side * roll;
         if crate::stepper::capsized(roll, self.spec.capsize_angle) {
             self.capsized = true;
