@@ -501,7 +501,7 @@ pub fn ship_kinetic_energy(sys: &System, ship: &ShipKinematics) -> f64 {
 /// The energy held in the force models' states (`extra`, the system's extra-state
 /// vector): the radiation's storage function, 0 for models that hold none.
 pub fn stored_energy(sys: &System, extra: &[f64]) -> f64 {
-    sys.forces.iter().zip(&sys.state_offsets).map(|(f, &o)| f.stored_energy(&extra[o..o + f.n_states()])).sum()
+    sys.forces.iter().zip(&sys.slots).map(|(f, s)| f.stored_energy(&extra[s.states.clone()])).sum()
 }
 
 /// The ship's potential energy: gravity plus the potentials of its force models, and

@@ -80,18 +80,15 @@ pub struct System {
     /// mass and inertia plus the added mass of its force models (radiation A_inf).
     pub ship_mass_body: Matrix6<f64>,
     pub ship_mass_body_inv: Matrix6<f64>,
-    /// Offset of each force's internal states in the extra-state vector.
-    pub state_offsets: Vec<usize>,
     /// Extra-state indices of the forces' work accumulators, in force order.
     pub work_indices: Vec<usize>,
     pub n_extra: usize,
     /// Ranges of the extra states that RK4 integrates (the forces' own states excluded).
     pub rk_ranges: Vec<std::ops::Range<usize>>,
-    /// Offset of each force's per-step workspace, and their total length.
-    pub scratch_offsets: Vec<usize>,
+    /// The total length of the forces' per-step workspaces.
     pub scratch_len: usize,
-    /// Where each force's data lie, in force order (so the time loop asks no model for
-    /// its sizes).
+    /// Where each force's states and workspace lie, in force order: the one record of
+    /// the layout (so the time loop asks no model for its sizes).
     pub slots: Vec<ForceSlots>,
     /// The extra states scanned for non-finite values after each step: all but the own
     /// states of the forces whose update keeps them finite
@@ -229,7 +226,6 @@ impl System {
         if !gravity.is_finite() || gravity < 0.0 {
             return Err(Error::invalid("gravity", format!("must be finite and >= 0, got {gravity}")));
         }
-        let mut state_offsets = Vec::with_capacity(forces.len());
         let mut n_extra = 0;
         let mut work_indices = Vec::new();
         let mut ship_mass_body = Matrix6::zeros();
@@ -238,7 +234,6 @@ impl System {
         }
         ship_mass_body.fixed_view_mut::<3, 3>(3, 3).copy_from(&ship.inertia);
         let mut rk_ranges: Vec<std::ops::Range<usize>> = Vec::new();
-        let mut scratch_offsets = Vec::with_capacity(forces.len());
         let mut scratch_len = 0;
         let mut slots = Vec::with_capacity(forces.len());
         let mut finite_ranges: Vec<std::ops::Range<usize>> = Vec::new();
@@ -263,9 +258,7 @@ impl System {
                 scratch: scratch_len..scratch_len + f.scratch_len(),
                 owns_states: f.n_own_states() > 0,
             });
-            scratch_offsets.push(scratch_len);
             scratch_len += f.scratch_len();
-            state_offsets.push(n_extra);
             if let Some(w) = f.work_state() {
                 work_indices.push(n_extra + w);
             }
@@ -286,11 +279,9 @@ impl System {
             forces,
             ship_mass_body,
             ship_mass_body_inv,
-            state_offsets,
             work_indices,
             n_extra,
             rk_ranges,
-            scratch_offsets,
             scratch_len,
             slots,
             finite_ranges,

@@ -213,8 +213,8 @@ pub fn ship_kinematics(t: f64, mech: &Mech) -> ShipKinematics {
 pub fn initial_extra(sys: &System, time: f64, mech: &Mech) -> Vec<f64> {
     let kin = ship_kinematics(time, mech);
     let mut e = vec![0.0; sys.n_extra];
-    for (f, &off) in sys.forces.iter().zip(&sys.state_offsets) {
-        f.init_states(&kin, &mut e[off..off + f.n_states()]);
+    for (f, slots) in sys.forces.iter().zip(&sys.slots) {
+        f.init_states(&kin, &mut e[slots.states.clone()]);
     }
     e
 }
@@ -224,8 +224,8 @@ fn after_step(sys: &System, t: f64, mech: &Mech, e: &mut [f64]) {
         return;
     }
     let kin = ship_kinematics(t, mech);
-    for (f, &off) in sys.forces.iter().zip(&sys.state_offsets).filter(|(f, _)| f.has_after_step()) {
-        f.after_step(&kin, &mut e[off..off + f.n_states()]);
+    for (f, slots) in sys.forces.iter().zip(&sys.slots).filter(|(f, _)| f.has_after_step()) {
+        f.after_step(&kin, &mut e[slots.states.clone()]);
     }
 }
 
@@ -351,8 +351,8 @@ pub fn validate_state(sys: &System, start: &SimState) -> Result<()> {
     if let Some(i) = start.extra.iter().position(|x| !x.is_finite()) {
         return Err(Error::invalid("initial", format!("has a non-finite force-model state at index {i}")));
     }
-    for (f, &off) in sys.forces.iter().zip(&sys.state_offsets) {
-        f.check_states(&start.extra[off..off + f.n_states()]).map_err(|reason| {
+    for (f, slots) in sys.forces.iter().zip(&sys.slots) {
+        f.check_states(&start.extra[slots.states.clone()]).map_err(|reason| {
             Error::invalid("initial", format!("has force-model states that {} cannot take: {reason}", f.name()))
         })?;
     }

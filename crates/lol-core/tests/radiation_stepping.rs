@@ -237,7 +237,7 @@ fn overflowing_radiation_states_end_the_stepping_with_a_non_finite_error() {
     let sys = system(false, 1);
     let (mut x, _) = static_state(&sys, Support::BothRopes).unwrap();
     let mut e = initial_extra(&sys, 0.0, &Mech::Coupled(x));
-    let off = sys.state_offsets[1];
+    let off = sys.slots[1].states.start;
     e[off..off + sys.forces[1].n_own_states()].fill(1e290);
     let mut ws = Workspace::new(&sys);
     let h = 0.01;

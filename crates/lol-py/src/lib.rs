@@ -574,7 +574,7 @@ impl System {
     /// Offsets of each force model's states in the extra-state vector.
     #[getter]
     fn state_offsets(&self) -> Vec<usize> {
-        self.inner.state_offsets.clone()
+        self.inner.slots.iter().map(|s| s.states.start).collect()
     }
 
     /// Checks that both ropes can hang vertically (tip and eye distances agree).
