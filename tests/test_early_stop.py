@@ -148,20 +148,68 @@ def test_the_stop_margin_covers_20_times_the_measured_energy_errors(demo_runs):
     from lossofload import _core
 
     lift, runs = demo_runs
+    worst = budget_error(lift, runs)
+    assert 20.0 * worst <= _core.STOP_MARGIN, (worst, _core.STOP_MARGIN)
+
+
+def budget_error(lift, runs):
+    """The largest growth of the ship's energy budget (T + U less the work of radiation and
+    damping) from any time t1 on, over E + V at t1, and the largest fall of the potential
+    below its floor at the present roll, over E + V, of the runs (delay: result)."""
     rolls = np.radians(np.arange(-60.0, 60.01, 0.25))
     u_min, floor = lift._system.roll_energy_floor(list(rolls))
     worst = 0.0
     for d, res in runs.items():
         _, e, stored, u, roll = energies_of(lift, res, d)
         free = res.time.values > d + 1e-9
-        works = sum(res[n].values for n in lift._work_names)[free]
-        budget = e - works
+        budget = e - sum(res[n].values for n in lift._work_names)[free]
         ev = e + stored
         grows = np.max((np.maximum.accumulate(budget[::-1])[::-1] - budget) / ev)
         below = np.max((np.interp(roll, rolls, floor) - u_min - u) / ev)
         assert grows > 1e-6  # the measurement sees the error it is meant to see
         worst = max(worst, grows + max(below, 0.0))
-    assert 20.0 * worst <= _core.STOP_MARGIN, (worst, _core.STOP_MARGIN)
+    return worst
+
+
+@pytest.fixture(scope="module")
+def coarse_lift():
+    # the demo hull's table at the library's default heel spacing (every 5 deg, the demo's
+    # is 1.5 deg) and fewer heave and trim nodes: its potential is interpolated further
+    # apart from its wrench
+    from lossofload.demo import ship as demo_ship
+    from lossofload.hydrostatics.table import HydrostaticTable
+
+    fine = demo_ship.demo_table()
+    table = HydrostaticTable.from_hull(demo_ship.demo_hull(), z=(fine.z.min(), fine.z.max(), 13), n_heel=72,
+                                       trim=(fine.trim.min(), fine.trim.max(), 7))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return demo.lift_at_kg(11.85).replace(hydrostatics=table)
+
+
+def test_a_coarse_table_gets_the_margin_its_own_energy_error_needs(coarse_lift, demo_runs):
+    from lossofload import _core
+
+    # the demo keeps the least margin: its probe's error is below STOP_MARGIN / 20
+    demo_lift, _ = demo_runs
+    margin, probe = demo_lift._system.early_stop_margin(1.0, np.pi / 2, 0.01)
+    assert margin == _core.STOP_MARGIN and 0.0 < 20.0 * probe < margin, (margin, probe)  # probe 3.2e-4 measured
+    # the coarse table's runs drift by more than the demo's margin; its probe sees it
+    runs = {d: simulate(coarse_lift, delay=d, duration=40.0, dt=0.01, save_states=True) for d in (0.5, 6.6)}
+    error = budget_error(coarse_lift, runs)
+    # 1.13e-2 measured: the demo's margin holds it 1.15 times, not 20
+    assert 20.0 * error > 5.0 * _core.STOP_MARGIN, error
+    margin, probe = coarse_lift._system.early_stop_margin(1.0, np.pi / 2, 0.01)
+    assert margin >= 10.0 * error, (margin, probe, error)  # 0.31 (probe 1.53e-2) measured, 27 times
+    # and the outcomes stay those of full runs, capsizes included
+    delays = np.random.default_rng(17).uniform(0.0, 20.0, 120)
+    full = sweep_delay(coarse_lift, delays, 60.0, 0.01, early_stop=False)
+    with pytest.warns(RuntimeWarning, match="keeps a margin of [0-9]+% below the floor"):
+        fast = sweep_delay(coarse_lift, delays, 60.0, 0.01, early_stop=True)
+    assert 10 <= full.capsized.values.sum() <= 110, full.capsized.values.sum()
+    for name in ("roll_max", "time_of_roll_max", "capsized", "failed"):
+        np.testing.assert_array_equal(fast[name].values, full[name].values, err_msg=name)
+    assert np.mean(fast.end_time.values) < np.mean(full.end_time.values)  # it still stops early
 
 
 def test_the_roll_floor_is_the_area_under_the_lever_arm_curve():

@@ -12,8 +12,9 @@ __all__ = ["ConvolutionRadiation", "HydrostaticTable", "LinearHydrostatics", "Ro
            "hanging_load", "level_search", "newton", "rotation_heel_trim", "state_channels", "tait_bryan_angles"]
 
 __version__: str
-#: The early stop's margin (lol_core::sweep::STOP_MARGIN): the energy bound must stay
-#: below (1 - STOP_MARGIN) times the floor.
+#: The early stop's least margin (lol_core::sweep::STOP_MARGIN): the energy bound must
+#: stay below (1 - margin) times the floor, the margin at least this and at least 20
+#: times the ship's probe error (System.early_stop_margin).
 STOP_MARGIN: float
 
 _F64 = npt.NDArray[np.float64]
@@ -92,6 +93,7 @@ class System:
     def static_state(self, support: str, start: tuple[float, float, float] | None = None
                      ) -> tuple[npt.NDArray[np.float64], tuple[float, float]]: ...
     def early_stop_blocker(self) -> str | None: ...
+    def early_stop_margin(self, side: float, capsize_angle: float, dt: float) -> tuple[float, float]: ...
     def roll_energy_floor(self, rolls: list[float]) -> tuple[float, npt.NDArray[np.float64]]: ...
     def stored_energy(self, extra: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
     def metacentric_height(self, support: str) -> tuple[float, npt.NDArray[np.float64], float,

@@ -685,6 +685,16 @@ pub fn static_pose(sys: &System, support: Support, start: Option<Vector3<f64>>) 
 /// at the equilibrium. A local minimum over the heave and pitch reached by continuation:
 /// the global one within the table's range for a ship with one upright equilibrium.
 pub fn roll_energy_floor(sys: &System, rolls: &[f64]) -> Result<(f64, Vec<Option<f64>>)> {
+    let (u_min, _, found) = roll_energy_floor_poses(sys, rolls)?;
+    Ok((u_min, found.into_iter().map(|f| f.map(|(u, _)| u)).collect()))
+}
+
+/// The floor's poses: [`roll_energy_floor`] with the free-floating equilibrium's pose and
+/// the pose of each floor value (heave of the COG, roll, pitch).
+pub type FloorPoses = (f64, Vector3<f64>, Vec<Option<(f64, Vector3<f64>)>>);
+
+/// [`roll_energy_floor`] with the poses ([`FloorPoses`]).
+pub fn roll_energy_floor_poses(sys: &System, rolls: &[f64]) -> Result<FloorPoses> {
     let potential = |p: &Vector3<f64>| -> Option<f64> {
         let kin = ShipKinematics {
             time: 0.0,
@@ -711,11 +721,11 @@ pub fn roll_energy_floor(sys: &System, rolls: &[f64]) -> Result<(f64, Vec<Option
             guess.y = rolls[i];
             let Ok((p, _, true)) = newton.solve(guess, &[0, 2]) else { break };
             let Some(u) = potential(&p) else { break };
-            out[i] = Some(u);
+            out[i] = Some((u, p));
             guess = p;
         }
     }
-    Ok((u_min, out))
+    Ok((u_min, eq, out))
 }
 
 /// The hydrostatic stiffness and GM at a static state ([`metacentric_height`]).

@@ -26,7 +26,7 @@
 //! energy by `E(t) exp(2 kappa (t_end - t))`. At any state with roll phi the potential
 //! is at least its floor `U*(phi)`, the least potential over heave and pitch at that
 //! roll ([`crate::statics::roll_energy_floor`], on nodes every [`FLOOR_STEP`]). So once
-//! that bound, increased by the margin [`STOP_MARGIN`], is below `U*(phi_u) - U_min`
+//! that bound, increased by the ship's margin ([`Barrier::margin`]), is below `U*(phi_u) - U_min`
 //! at a node `phi_u` between the present roll and the running maximum, and below it at
 //! a node between the present roll and the capsize angle on the other side, the roll
 //! stays between the two nodes for the rest of the run: `roll_max`, its time and
@@ -51,11 +51,25 @@
 //!
 //! [`STOP_MARGIN`] = 0.013 is 20 times their sum (6.31e-4); the test
 //! `test_the_stop_margin_covers_20_times_the_measured_energy_errors` fails if it drops
-//! below that (it was 0.05, a guess). The floor ([`Barrier`]) depends only on the ship and
-//! the sweep's side and capsize angle: built once per sweep and shared by its runs, by the
-//! systems of `sample_configurations` and `sweep_breaking_loads`, and by the chunks of a
-//! sweep whose caller keeps it ([`sweep_delays_with_barrier`]; the binding keeps one per
-//! `System` and side/capsize angle).
+//! below that (it was 0.05, a guess).
+//!
+//! That error is the demo table's: a coarser table interpolates its potential further
+//! apart from its wrench. The demo hull's table at the library's default heel spacing
+//! (13 x 72 x 7 nodes: every 5 deg against the demo's 1.5 deg) gives runs whose budget
+//! grows by 1.35e-2 of `E + V`, more than `STOP_MARGIN`. So each ship measures its own:
+//! a probe run ([`probe_error`]), the ship alone released from rest on its floor, on the
+//! side away from the load, where the floor is [`PROBE_LEVEL`] of the lower barrier, for
+//! [`PROBE_DURATION`] at the sweep's dt, measures the same budget growth, and the margin
+//! is `max(STOP_MARGIN, PROBE_FACTOR * probe error)` (at most 1: no early stop). Measured:
+//! the demo's probe 3.2e-4 (its runs 5.05e-4; margin 0.013 as before), KG 11.85 m
+//! 4.35e-4 (0.013), the coarse table 1.39e-2 (its runs 1.35e-2; margin 0.28); about
+//! 30 ms a barrier. A probe that cannot run leaves no early stop.
+//!
+//! The floor and margin ([`Barrier`]) depend only on the ship and the sweep's side,
+//! capsize angle and dt: built once per sweep and shared by its runs, by the systems of
+//! `sample_configurations` and `sweep_breaking_loads`, and by the chunks of a sweep whose
+//! caller keeps it ([`sweep_delays_with_barrier`]; the binding keeps one per `System` and
+//! side, capsize angle and dt).
 
 use crate::error::{Error, Result};
 use crate::model::System;
@@ -89,9 +103,17 @@ impl SweepSpec {
 
 /// The spacing of the roll nodes of the energy floor [rad] (0.25 deg).
 pub const FLOOR_STEP: f64 = 0.25 * std::f64::consts::PI / 180.0;
-/// The early stop needs the energy bound below `(1 - STOP_MARGIN)` times the floor:
-/// 20 times the largest energy error measured (module docs).
+/// The early stop needs the energy bound below `(1 - margin)` times the floor, with the
+/// margin at least `STOP_MARGIN` (20 times the largest energy error measured on the demo,
+/// module docs) and at least [`PROBE_FACTOR`] times the error of the ship's own probe run
+/// ([`Barrier::margin`]).
 pub const STOP_MARGIN: f64 = 0.013;
+/// The margin over the energy error the probe run measures.
+pub const PROBE_FACTOR: f64 = 20.0;
+/// The probe's start: its energy over the lower of the two barriers.
+pub const PROBE_LEVEL: f64 = 0.5;
+/// How long the probe run goes [s of simulated time].
+pub const PROBE_DURATION: f64 = 20.0;
 /// How often a run looks at its energy bound [s of simulated time]: the stored energy
 /// costs a quadratic form over all radiation states (about 0.09 ms for the demo over the
 /// upper triangle of P, bound by memory traffic), so not every step. Measured on the
@@ -124,6 +146,11 @@ pub struct Barrier {
     floor: Vec<f64>,
     side: f64,
     capsize_angle: f64,
+    dt: f64,
+    /// The margin of this ship: `max(STOP_MARGIN, PROBE_FACTOR * probe error)`.
+    margin: f64,
+    /// The largest energy error of the probe run, relative (NaN when there was none).
+    probe_error: f64,
 }
 
 impl std::fmt::Debug for Barrier {
@@ -134,16 +161,23 @@ impl std::fmt::Debug for Barrier {
             .field("nodes", &self.nodes.len())
             .field("side", &self.side)
             .field("capsize_angle", &self.capsize_angle)
+            .field("dt", &self.dt)
+            .field("margin", &self.margin)
+            .field("probe_error", &self.probe_error)
             .finish()
     }
 }
 
 impl Barrier {
-    /// The energy floor of `sys`'s ship for a sweep of `side` and `capsize_angle`, and
-    /// `kappa`; an error naming the force model without an energy bound.
-    pub fn new(sys: &System, side: f64, capsize_angle: f64) -> Result<Self> {
+    /// The energy floor of `sys`'s ship for a sweep of `side`, `capsize_angle` and time
+    /// step `dt`, `kappa` and the ship's margin (its probe run, [`Barrier::margin`]); an
+    /// error naming the force model without an energy bound.
+    pub fn new(sys: &System, side: f64, capsize_angle: f64, dt: f64) -> Result<Self> {
         use crate::forces::EnergyRole;
-        SweepSpec { duration: 0.0, dt: 0.0, side, capsize_angle, early_stop: true }.validate()?;
+        SweepSpec { duration: 0.0, dt, side, capsize_angle, early_stop: true }.validate()?;
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(Error::invalid("dt", format!("must be positive and finite, got {dt}")));
+        }
         let mut kappa = 0.0;
         let chol = sys.ship_mass_body.cholesky().ok_or_else(|| {
             Error::invalid("early stop", "the ship's mass matrix (with added mass) is not positive definite")
@@ -172,30 +206,119 @@ impl Barrier {
         ship_rolls.sort_by(f64::total_cmp);
         // a ship alone without a free-floating equilibrium has no floor: its runs stop only
         // when they capsize (as they will)
-        let (u_min, found) = match crate::statics::roll_energy_floor(sys, &ship_rolls) {
+        let (u_min, eq_pose, found) = match crate::statics::roll_energy_floor_poses(sys, &ship_rolls) {
             Ok(floor) => floor,
             Err(Error::NotConverged { .. } | Error::TableRange { .. } | Error::Numerical(_)) => {
-                (0.0, vec![None; ship_rolls.len()])
+                (0.0, Vector3::zeros(), vec![None; ship_rolls.len()])
             }
             Err(e) => return Err(e),
         };
-        let mut pairs: Vec<(f64, f64)> =
-            ship_rolls.iter().zip(&found).filter_map(|(r, u)| u.map(|u| (side * r, u - u_min))).collect();
-        pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // (side * roll, (floor, pose)) where found, ascending
+        let mut nodes: Vec<(f64, (f64, Vector3<f64>))> =
+            ship_rolls.iter().zip(&found).filter_map(|(r, f)| f.map(|f| (side * r, f))).collect();
+        nodes.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // the probe starts at rest on the floor, on the side of the equilibrium away from
+        // the load, at the first node outwards where the floor reaches PROBE_LEVEL of the
+        // lower of the two barriers (the highest floor found on either side), so that it
+        // rolls to and fro within them
+        let eq = side * eq_pose.y;
+        let top = |away: bool| {
+            nodes.iter().filter(|n| (n.0 > eq) == away && n.0 != eq).map(|n| n.1 .0 - u_min).fold(0.0, f64::max)
+        };
+        let level = PROBE_LEVEL * top(true).min(top(false));
+        let start = nodes.iter().filter(|n| n.0 > eq).map(|n| n.1).find(|f| f.0 - u_min >= level);
+        let probe_error = match start {
+            Some((_, pose)) if level > 0.0 => probe_error(sys, &pose, u_min, dt),
+            _ => f64::NAN,
+        };
+        // without a floor on both sides nothing stops early anyway; a probe that could not
+        // run leaves no early stop (margin 1: no floor is ever cleared)
+        let margin = match (probe_error.is_finite(), level > 0.0) {
+            (true, _) => STOP_MARGIN.max(PROBE_FACTOR * probe_error).min(1.0),
+            (false, false) => STOP_MARGIN,
+            (false, true) => 1.0,
+        };
         Ok(Barrier {
             u_min,
             kappa,
-            nodes: pairs.iter().map(|p| p.0).collect(),
-            floor: pairs.iter().map(|p| p.1).collect(),
+            floor: nodes.iter().map(|n| n.1 .0 - u_min).collect(),
+            nodes: nodes.iter().map(|n| n.0).collect(),
             side,
             capsize_angle,
+            dt,
+            margin,
+            probe_error,
         })
     }
 
-    /// Whether it was built for `spec`'s side and capsize angle.
+    /// Whether it was built for `spec`'s side, capsize angle and time step.
     pub fn fits(&self, spec: &SweepSpec) -> bool {
-        self.side == spec.side && self.capsize_angle == spec.capsize_angle
+        self.side == spec.side && self.capsize_angle == spec.capsize_angle && self.dt == spec.dt
     }
+
+    /// The margin the early stop keeps below the floor for this ship:
+    /// `max(STOP_MARGIN, PROBE_FACTOR * probe_error)` (at most 1, which stops nothing).
+    pub fn margin(&self) -> f64 {
+        self.margin
+    }
+
+    /// The largest relative energy error of the probe run ([`probe_error`]; NaN without one).
+    pub fn probe_error(&self) -> f64 {
+        self.probe_error
+    }
+}
+
+/// The energy error of `sys`'s ship on its own path: released from rest at `pose`
+/// (heave of the COG, roll, pitch) for [`PROBE_DURATION`] at `dt`, the ship alone, its
+/// energy budget `T + U - W` (W the work of the non-conservative forces, which the run
+/// integrates) would stay constant but for the table's potential being interpolated
+/// apart from its wrench and RK4's error. Returns the largest growth of the budget from
+/// any time t1 on, over the ship's energy `T + U - U_min` at t1 (a larger ratio than over
+/// `E + V`); NaN when the probe cannot run (a force model refuses it), and the error
+/// so far when it leaves a force model's range.
+pub fn probe_error(sys: &System, pose: &Vector3<f64>, u_min: f64, dt: f64) -> f64 {
+    use crate::dynamics::free;
+    let r = crate::rotations::tait_bryan_matrix(pose.y, pose.z, 0.0);
+    let mut x = crate::dynamics::FreeState::zeros();
+    x[free::SHIP_POS + 2] = pose.x;
+    x.fixed_rows_mut::<4>(free::SHIP_QUAT).copy_from_slice(&crate::rotations::matrix_to_quat(&r));
+    x[free::LOAD_POS + 2] = pose.x - 100.0;
+    x.fixed_rows_mut::<4>(free::LOAD_QUAT).copy_from_slice(&[1.0, 0.0, 0.0, 0.0]);
+    let mut e = initial_extra(sys, 0.0, &Mech::Free(x));
+    let mut ws = Workspace::new(sys);
+    let energy = |t: f64, x: &crate::dynamics::FreeState, e: &[f64]| -> Option<(f64, f64)> {
+        let kin = crate::dynamics::ship_kinematics_free(t, x);
+        let (u, whole) = crate::dynamics::ship_potential(sys, &kin);
+        let mechanical = crate::dynamics::ship_kinetic_energy(sys, &kin) + u - u_min;
+        let work: f64 = sys.work_indices.iter().map(|&i| e[i]).sum();
+        whole.then_some((mechanical - work, mechanical))
+    };
+    let Some(first) = energy(0.0, &x, &e) else { return f64::NAN };
+    let mut rows = vec![first];
+    let n = (PROBE_DURATION / dt).round() as usize;
+    for k in 0..n {
+        let t = k as f64 * dt;
+        match crate::stepper::step_free(sys, t, &x, &mut e, dt, &mut ws) {
+            Ok(xn) => x = xn,
+            Err(Error::TableRange { .. }) => break,
+            Err(_) if k == 0 => return f64::NAN,
+            Err(_) => break,
+        }
+        match energy(t + dt, &x, &e) {
+            Some(row) => rows.push(row),
+            None => break,
+        }
+    }
+    // over the energy at t1, but not below a twentieth of the start's: a drained ship's
+    // rounding is no measure of the table
+    let least = rows[0].1 / 20.0;
+    let mut later = f64::NEG_INFINITY;
+    let mut worst: f64 = 0.0;
+    for &(budget, mechanical) in rows.iter().rev() {
+        later = later.max(budget);
+        worst = worst.max((later - budget) / mechanical.max(least));
+    }
+    worst
 }
 
 /// What the early stop needs of a system: its ship's [`Barrier`] and the rows between checks.
@@ -217,7 +340,7 @@ impl<'s> Certificate<'s> {
     /// The energy floor of `sys`'s ship, and `kappa`; an error naming the force model
     /// without an energy bound.
     pub fn new(sys: &'s System, spec: &SweepSpec) -> Result<Self> {
-        let barrier = std::sync::Arc::new(Barrier::new(sys, spec.side, spec.capsize_angle)?);
+        let barrier = std::sync::Arc::new(Barrier::new(sys, spec.side, spec.capsize_angle, spec.dt)?);
         Ok(Self::with_barrier(sys, spec, barrier))
     }
 
@@ -234,7 +357,7 @@ impl<'s> Certificate<'s> {
 
     /// Whether the nodes `range` hold one whose floor is above `bound` (with the margin).
     fn walled(&self, range: std::ops::Range<usize>, bound: f64) -> bool {
-        self.barrier.floor[range].iter().any(|&u| u * (1.0 - STOP_MARGIN) > bound)
+        self.barrier.floor[range].iter().any(|&u| u * (1.0 - self.barrier.margin) > bound)
     }
 
     /// Whether the run may stop at this free-phase row: `roll` is `side * roll`, `top`

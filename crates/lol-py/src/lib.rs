@@ -642,6 +642,28 @@ impl System {
         sweep::energy_blocker(&self.inner)
     }
 
+    /// The early stop's margin for this ship in a sweep of `side`, `capsize_angle` and
+    /// `dt`, and the relative energy error of its probe run that sets it (NaN: none)
+    /// (lol_core::sweep::Barrier::margin); the barrier is kept for later sweeps.
+    fn early_stop_margin(&self, py: Python<'_>, side: f64, capsize_angle: f64, dt: f64) -> PyResult<(f64, f64)> {
+        let spec = sweep_spec(1.0, dt, side, capsize_angle, true);
+        let cached = self.barriers.lock().ok().and_then(|b| b.iter().find(|b| b.fits(&spec)).cloned());
+        let sys = self.inner.clone();
+        let barrier = match cached {
+            Some(b) => b,
+            None => {
+                let b = py.detach(|| {
+                    fenced(|| Ok(Arc::new(sweep::Barrier::new(&sys, spec.side, spec.capsize_angle, spec.dt)?)))
+                })?;
+                if let Ok(mut kept) = self.barriers.lock() {
+                    kept.push(b.clone());
+                }
+                b
+            }
+        };
+        Ok((barrier.margin(), barrier.probe_error()))
+    }
+
     /// The floor of the ship's potential energy at fixed roll (lol_core::statics::
     /// roll_energy_floor): (potential at the free-floating equilibrium [J], the least
     /// potential over heave and pitch at each of `rolls` [rad], ascending; NaN where not found).
@@ -759,7 +781,7 @@ impl System {
                 let barrier = match (spec.early_stop, cached) {
                     (false, _) => return Ok((sweep::sweep_delays(&sys, &start, &delays, &spec)?, None)),
                     (true, Some(b)) => b,
-                    (true, None) => Arc::new(sweep::Barrier::new(&sys, spec.side, spec.capsize_angle)?),
+                    (true, None) => Arc::new(sweep::Barrier::new(&sys, spec.side, spec.capsize_angle, spec.dt)?),
                 };
                 Ok((sweep::sweep_delays_with_barrier(&sys, &start, &delays, &spec, &barrier)?, Some(barrier)))
             })

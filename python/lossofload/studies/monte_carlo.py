@@ -12,7 +12,7 @@ from ..errors import InputError
 from ..model.lift import TandemLift
 from ..results import describe
 from .configurations import configuration_tips
-from .sweep import _holding_start, _stop, outcome_columns, outcome_variables, roll_sign, sweep_delay
+from .sweep import _holding_start, _margin_note, _stop, outcome_columns, outcome_variables, roll_sign, sweep_delay
 
 
 def _sample_configurations(lift, delays, drawn, duration, dt, *, capsize_angle: float = np.pi / 2,
@@ -25,6 +25,8 @@ def _sample_configurations(lift, delays, drawn, duration, dt, *, capsize_angle: 
         else np.broadcast_to(lift.crane_tips, (n, 2, 3))
     side = roll_sign(lift)
     lift, stop = _stop(lift, early_stop)
+    if stop:
+        _margin_note(lift, side, capsize_angle, dt)
     out = lift._system.sample_configurations(np.ascontiguousarray(tips, dtype=float), lengths,
                                              np.ascontiguousarray(delays, dtype=float), float(duration), float(dt),
                                              side, float(capsize_angle), stop)
@@ -38,6 +40,8 @@ def _sample_breaking_loads(lift, delays, loads, duration, dt, *, initial=None, c
     its sampled breaking load (or at its sampled delay, if any, when that comes first):
     one lol-core call over threads, in sample order."""
     lift, stop = _stop(lift, early_stop)
+    if stop:
+        _margin_note(lift, roll_sign(lift), capsize_angle, dt)
     start = _holding_start(lift, initial)
     n = len(loads)
     prescribed = [None] * n if delays is None else [float(d) for d in delays]

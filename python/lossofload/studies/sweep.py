@@ -260,6 +260,26 @@ def _stop(lift: TandemLift, early_stop: bool) -> tuple[TandemLift, bool]:
     return lift, True
 
 
+#: Above this margin the early stop says that it keeps one (its runs stop later).
+MARGIN_NOTE = 0.05
+
+
+def _margin_note(lift: TandemLift, side: float, capsize_angle: float, dt: float) -> None:
+    """Warns when the ship's early-stop margin (lol-core ``Barrier::margin``: 20 times
+    the energy error of a probe run of the ship alone, at least ``_core.STOP_MARGIN``) is
+    large: a table whose potential is interpolated apart from its wrench (a coarse grid)
+    makes the runs stop later, or not at all. The outcomes stay those of full runs."""
+    margin, error = lift._system.early_stop_margin(float(side), float(capsize_angle), float(dt))
+    if margin <= MARGIN_NOTE:
+        return
+    what = "no run stops early" if margin >= 1.0 else f"the early stop keeps a margin of {margin:.0%} below the floor"
+    why = (f"the ship's energy drifted by {error:.2%} in a probe run of the ship alone (the hydrostatic table's "
+           "potential interpolated apart from its wrench)") if np.isfinite(error) else "its probe run could not run"
+    warnings.warn(f"early_stop: {what}, as {why}; the outcomes are those of full runs, the runs only go on longer. A "
+                  "finer table (HydrostaticTable.from_hull with more heel, trim and heave nodes) tightens it",
+                  RuntimeWarning, stacklevel=3)
+
+
 def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: float, *, delay: float | None = None,
                         initial: State | None = None, capsize_angle: float = np.pi / 2,
                         early_stop: bool = True) -> xr.Dataset:
@@ -284,6 +304,8 @@ def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: f
     start = _holding_start(lift, initial)
     side = roll_sign(lift)
     lift, stop = _stop(lift, early_stop)
+    if stop:
+        _margin_note(lift, side, capsize_angle, dt)
     out = lift._system.sweep_breaking_loads(start.phase.value, start.vector, start.extra, start.time,
                                             [None if np.isnan(b) else float(b) for b in loads],
                                             [delay] * loads.size, float(duration), float(dt), side, capsize_angle,
@@ -313,7 +335,10 @@ def sweep_delay(lift: TandemLift, delays: Sequence[float] | np.ndarray, duration
     ship's kinetic and potential energy plus the energy held in the radiation states
     (the model's storage function, `RadiationModel.storage_function`) can only
     decrease, and once it is below the least potential energy at the running maximum
-    roll (heave and pitch free) the roll stays below it (lol-core ``sweep.rs``). So the
+    roll (heave and pitch free), less a margin, the roll stays below it (lol-core
+    ``sweep.rs``). The margin covers the table's potential being interpolated apart
+    from its wrench: 20 times the energy error of a probe run of the ship alone, at
+    least 1.3 % (a warning says when a coarse table makes it large). So the
     outcomes are those of full runs (``end_time`` aside). A lift whose energy cannot be
     bounded (convolution radiation, a radiation model without its storage function, a
     table without its potential) runs to the end, with a warning. A radiation model
@@ -337,6 +362,8 @@ def sweep_delay(lift: TandemLift, delays: Sequence[float] | np.ndarray, duration
     side = roll_sign(lift)
     lift, stop = _stop(lift, early_stop)
     duration, dt = float(duration), float(dt)
+    if stop:
+        _margin_note(lift, side, capsize_angle, dt)
     if executor is None and results_file is None and not progress and chunk_size is None:
         cols = _sweep_chunk(lift, start, delay_values, duration, dt, side, capsize_angle, stop)
     else:
