@@ -190,18 +190,20 @@ def coarse_lift():
 def test_a_coarse_table_gets_the_margin_its_own_energy_error_needs(coarse_lift, demo_runs):
     from lossofload import _core
 
-    # the demo keeps the least margin: its probe's error is below STOP_MARGIN / 20
+    # the demo keeps the least margin: its probe's error is below STOP_MARGIN / PROBE_FACTOR
     demo_lift, _ = demo_runs
     margin, probe = demo_lift._system.early_stop_margin(1.0, np.pi / 2, 0.01)
-    assert margin == _core.STOP_MARGIN and 0.0 < 20.0 * probe < margin, (margin, probe)  # probe 3.2e-4 measured
+    assert margin == _core.STOP_MARGIN and 0.0 < _core.PROBE_FACTOR * probe < margin, (margin, probe)  # 3.23e-4
     # the coarse table's runs drift by more than the demo's margin; its probe sees it
     runs = {d: simulate(coarse_lift, delay=d, duration=40.0, dt=0.01, save_states=True) for d in (0.5, 6.6)}
     error = budget_error(coarse_lift, runs)
     # 1.13e-2 measured: the demo's margin holds it 1.15 times, not 20
     assert 20.0 * error > 5.0 * _core.STOP_MARGIN, error
     margin, probe = coarse_lift._system.early_stop_margin(1.0, np.pi / 2, 0.01)
-    assert margin >= 10.0 * error, (margin, probe, error)  # 0.31 (probe 1.53e-2) measured, 27 times
-    # and the outcomes stay those of full runs, capsizes included
+    assert margin >= 20.0 * error, (margin, probe, error)  # 0.61 (probe 1.53e-2) measured, 54 times
+    # and the outcomes stay those of full runs, capsizes included (these alone do not
+    # fail with the demo's margin here: the physics' own slack covered it; the margin
+    # assertion above does)
     delays = np.random.default_rng(17).uniform(0.0, 20.0, 120)
     full = sweep_delay(coarse_lift, delays, 60.0, 0.01, early_stop=False)
     with pytest.warns(RuntimeWarning, match="keeps a margin of [0-9]+% below the floor"):

@@ -7,15 +7,18 @@ import numpy as np
 import numpy.typing as npt
 from typing_extensions import Self, final
 
-__all__ = ["ConvolutionRadiation", "HydrostaticTable", "LinearHydrostatics", "RollDamping", "StateSpaceRadiation",
-           "STOP_MARGIN", "Simulator", "System", "__version__", "channels", "check_rigid_body", "clipped_integrals",
-           "hanging_load", "level_search", "newton", "rotation_heel_trim", "state_channels", "tait_bryan_angles"]
+__all__ = ["ConvolutionRadiation", "HydrostaticTable", "LinearHydrostatics", "PROBE_FACTOR", "RollDamping",
+           "STOP_MARGIN", "Simulator", "StateSpaceRadiation", "System", "__version__", "channels", "check_rigid_body",
+           "clipped_integrals", "hanging_load", "level_search", "newton", "rotation_heel_trim", "state_channels",
+           "tait_bryan_angles"]
 
 __version__: str
 #: The early stop's least margin (lol_core::sweep::STOP_MARGIN): the energy bound must
-#: stay below (1 - margin) times the floor, the margin at least this and at least 20
-#: times the ship's probe error (System.early_stop_margin).
+#: stay below (1 - margin) times the floor, the margin at least this and at least
+#: PROBE_FACTOR times the ship's probe error (System.early_stop_margin).
 STOP_MARGIN: float
+#: The margin over the probe run's energy error (lol_core::sweep::PROBE_FACTOR).
+PROBE_FACTOR: float
 
 _F64 = npt.NDArray[np.float64]
 

@@ -605,14 +605,23 @@ pub fn static_state_elastic(
     }
     let p = static_pose(sys, support, start)?;
     let (_, hang) = residual(sys, &p, support)?;
-    let r_es = tait_bryan_matrix(p.y, p.z, 0.0);
+    Ok((free_state_at_rest(&p, &hang.position, &hang.r_el), hang.tensions))
+}
+
+/// A free state at rest: the ship in `pose` (heave of the COG, roll, pitch; at x = y = 0,
+/// no yaw), the load at `load_position` with attitude `r_el`.
+pub fn free_state_at_rest(
+    pose: &Vector3<f64>,
+    load_position: &Vector3<f64>,
+    r_el: &Matrix3<f64>,
+) -> crate::dynamics::FreeState {
     use crate::dynamics::free;
     let mut x = crate::dynamics::FreeState::zeros();
-    x[free::SHIP_POS + 2] = p.x;
-    x.fixed_rows_mut::<4>(free::SHIP_QUAT).copy_from_slice(&matrix_to_quat(&r_es));
-    x.fixed_rows_mut::<3>(free::LOAD_POS).copy_from(&hang.position);
-    x.fixed_rows_mut::<4>(free::LOAD_QUAT).copy_from_slice(&matrix_to_quat(&hang.r_el));
-    Ok((x, hang.tensions))
+    x[free::SHIP_POS + 2] = pose.x;
+    x.fixed_rows_mut::<4>(free::SHIP_QUAT).copy_from_slice(&matrix_to_quat(&tait_bryan_matrix(pose.y, pose.z, 0.0)));
+    x.fixed_rows_mut::<3>(free::LOAD_POS).copy_from(load_position);
+    x.fixed_rows_mut::<4>(free::LOAD_QUAT).copy_from_slice(&matrix_to_quat(r_el));
+    x
 }
 
 /// The start of a run (both ropes holding, at rest): the coupled static state for rigid

@@ -60,10 +60,27 @@
 //! a probe run ([`probe_error`]), the ship alone released from rest on its floor, on the
 //! side away from the load, where the floor is [`PROBE_LEVEL`] of the lower barrier, for
 //! [`PROBE_DURATION`] at the sweep's dt, measures the same budget growth, and the margin
-//! is `max(STOP_MARGIN, PROBE_FACTOR * probe error)` (at most 1: no early stop). Measured:
-//! the demo's probe 3.2e-4 (its runs 5.05e-4; margin 0.013 as before), KG 11.85 m
-//! 4.35e-4 (0.013), the coarse table 1.39e-2 (its runs 1.35e-2; margin 0.28); about
-//! 30 ms a barrier. A probe that cannot run leaves no early stop.
+//! is `max(STOP_MARGIN, PROBE_FACTOR * probe error)` (at most 1: no early stop). Measured
+//! (runs: delays 0.5, 1.03, 5.82, 6.6, 10, 15, 18.9 s, 40 s each, dt 0.01; probe and runs
+//! the same to three digits at dt 0.05), probe error / worst run / their ratio:
+//!
+//! | ship, table (heel x heave x trim nodes) | probe | runs | runs / probe |
+//! |---|---|---|---|
+//! | demo (240 x 25 x 11) | 3.23e-4 | 5.05e-4 | 1.56 |
+//! | KG 11.85 m | 4.35e-4 | 3.9e-4 | 0.89 |
+//! | 72 x 13 x 7, demo KG | 1.39e-2 | 1.35e-2 | 0.97 |
+//! | 72 x 13 x 7, KG 11.85 m | 1.53e-2 | 1.21e-2 | 0.79 |
+//! | 36 heel nodes | 9.6e-2 | 8.6e-2 | 0.89 |
+//! | 240 x 5 x 11 (coarse heave) | 1.33e-3 | 2.72e-3 | 2.05 |
+//! | 48 heel nodes | 3.16e-2 | 5.56e-2 | 1.76 |
+//! | 240 x 25 x 3 (coarse trim) | 4.0e-2 | 4.6e-2 | 1.15 |
+//! | 72 x 5 x 7 | 1.16e-2 | 1.45e-2 | 1.26 |
+//!
+//! The probe starts at rest, so it moves little in heave, where the load's release kicks
+//! the ship: it reads up to 2x low on a table coarse in heave. Hence [`PROBE_FACTOR`] = 40,
+//! at least 19.6 times every run's error above. The demo keeps 0.013 (40 x 3.23e-4 is
+//! 0.0129); a barrier costs 25-37 ms. A probe that ends before half its duration leaves
+//! no early stop (margin 1), and a margin of 1 clears no floor.
 //!
 //! The floor and margin ([`Barrier`]) depend only on the ship and the sweep's side,
 //! capsize angle and dt: built once per sweep and shared by its runs, by the systems of
@@ -108,8 +125,10 @@ pub const FLOOR_STEP: f64 = 0.25 * std::f64::consts::PI / 180.0;
 /// module docs) and at least [`PROBE_FACTOR`] times the error of the ship's own probe run
 /// ([`Barrier::margin`]).
 pub const STOP_MARGIN: f64 = 0.013;
-/// The margin over the energy error the probe run measures.
-pub const PROBE_FACTOR: f64 = 20.0;
+/// The margin over the energy error the probe run measures: 40, since the runs of a
+/// sweep drifted by up to 2.05 times the probe's error (module docs), so that the margin
+/// holds 20 times theirs.
+pub const PROBE_FACTOR: f64 = 40.0;
 /// The probe's start: its energy over the lower of the two barriers.
 pub const PROBE_LEVEL: f64 = 0.5;
 /// How long the probe run goes [s of simulated time].
@@ -131,9 +150,9 @@ pub fn energy_blocker(sys: &System) -> Option<String> {
     })
 }
 
-/// The early stop's barrier of a ship: its energy floor at each roll node and `kappa`.
-/// It depends only on the ship alone (its mass, its force models) and the sweep's side
-/// and capsize angle, so it is built once and shared: by every run of a sweep, by
+/// The early stop's barrier of a ship: its energy floor at each roll node, `kappa` and
+/// its margin. It depends only on the ship alone (its mass, its force models) and the
+/// sweep's side, capsize angle and dt, so it is built once and shared: by every run of a sweep, by
 /// systems with the same ship ([`System::with_geometry`], [`System::with_ropes`]), and
 /// by the chunks of a sweep that the caller keeps it for ([`sweep_delays_with_barrier`]).
 #[derive(Clone)]
@@ -268,46 +287,47 @@ impl Barrier {
     }
 }
 
+/// The free ship's `T + U - U_min` (kinetic energy with its added mass, potential above
+/// `u_min`), None where the potential is not whole (outside a table's range).
+fn mechanical_energy(sys: &System, t: f64, x: &crate::dynamics::FreeState, u_min: f64) -> Option<f64> {
+    let kin = crate::dynamics::ship_kinematics_free(t, x);
+    let (u, whole) = crate::dynamics::ship_potential(sys, &kin);
+    whole.then(|| crate::dynamics::ship_kinetic_energy(sys, &kin) + u - u_min)
+}
+
 /// The energy error of `sys`'s ship on its own path: released from rest at `pose`
 /// (heave of the COG, roll, pitch) for [`PROBE_DURATION`] at `dt`, the ship alone, its
 /// energy budget `T + U - W` (W the work of the non-conservative forces, which the run
 /// integrates) would stay constant but for the table's potential being interpolated
 /// apart from its wrench and RK4's error. Returns the largest growth of the budget from
 /// any time t1 on, over the ship's energy `T + U - U_min` at t1 (a larger ratio than over
-/// `E + V`); NaN when the probe cannot run (a force model refuses it), and the error
-/// so far when it leaves a force model's range.
+/// `E + V`; not below a twentieth of the start's); NaN when the probe ends (a force
+/// model's range left, or an error) before half its duration.
 pub fn probe_error(sys: &System, pose: &Vector3<f64>, u_min: f64, dt: f64) -> f64 {
-    use crate::dynamics::free;
-    let r = crate::rotations::tait_bryan_matrix(pose.y, pose.z, 0.0);
-    let mut x = crate::dynamics::FreeState::zeros();
-    x[free::SHIP_POS + 2] = pose.x;
-    x.fixed_rows_mut::<4>(free::SHIP_QUAT).copy_from_slice(&crate::rotations::matrix_to_quat(&r));
-    x[free::LOAD_POS + 2] = pose.x - 100.0;
-    x.fixed_rows_mut::<4>(free::LOAD_QUAT).copy_from_slice(&[1.0, 0.0, 0.0, 0.0]);
+    // the load, released, falls clear below (it does not act on the ship)
+    let load = Vector3::new(0.0, 0.0, pose.x - 100.0);
+    let mut x = crate::statics::free_state_at_rest(pose, &load, &nalgebra::Matrix3::identity());
     let mut e = initial_extra(sys, 0.0, &Mech::Free(x));
     let mut ws = Workspace::new(sys);
     let energy = |t: f64, x: &crate::dynamics::FreeState, e: &[f64]| -> Option<(f64, f64)> {
-        let kin = crate::dynamics::ship_kinematics_free(t, x);
-        let (u, whole) = crate::dynamics::ship_potential(sys, &kin);
-        let mechanical = crate::dynamics::ship_kinetic_energy(sys, &kin) + u - u_min;
+        let mechanical = mechanical_energy(sys, t, x, u_min)?;
         let work: f64 = sys.work_indices.iter().map(|&i| e[i]).sum();
-        whole.then_some((mechanical - work, mechanical))
+        Some((mechanical - work, mechanical))
     };
     let Some(first) = energy(0.0, &x, &e) else { return f64::NAN };
     let mut rows = vec![first];
     let n = (PROBE_DURATION / dt).round() as usize;
     for k in 0..n {
         let t = k as f64 * dt;
-        match crate::stepper::step_free(sys, t, &x, &mut e, dt, &mut ws) {
-            Ok(xn) => x = xn,
-            Err(Error::TableRange { .. }) => break,
-            Err(_) if k == 0 => return f64::NAN,
-            Err(_) => break,
-        }
-        match energy(t + dt, &x, &e) {
-            Some(row) => rows.push(row),
-            None => break,
-        }
+        let Ok(xn) = crate::stepper::step_free(sys, t, &x, &mut e, dt, &mut ws) else { break };
+        x = xn;
+        let Some(row) = energy(t + dt, &x, &e) else { break };
+        rows.push(row);
+    }
+    // a probe that left a force model's range (or failed) before half its duration
+    // measured too little
+    if rows.len() < n / 2 + 1 {
+        return f64::NAN;
     }
     // over the energy at t1, but not below a twentieth of the start's: a drained ship's
     // rounding is no measure of the table
@@ -364,18 +384,17 @@ impl<'s> Certificate<'s> {
     /// the running maximum of it, `t_end` the end of the run.
     fn proves(&self, t: f64, x: &crate::dynamics::FreeState, extra: &[f64], roll: f64, top: f64, t_end: f64) -> bool {
         let (sys, b) = (self.sys, &*self.barrier);
-        let kin = crate::dynamics::ship_kinematics_free(t, x);
-        let kinetic = crate::dynamics::ship_kinetic_energy(sys, &kin);
-        let (u, whole) = crate::dynamics::ship_potential(sys, &kin);
-        if !whole {
+        // a margin of 1 clears no floor, whatever the energy (even a negative one)
+        if b.margin >= 1.0 {
             return false;
         }
+        let Some(energy) = mechanical_energy(sys, t, x, b.u_min) else { return false };
         let growth = (2.0 * b.kappa * (t_end - t).max(0.0)).exp();
         // nodes above the roll up to the maximum, and below it down to the other capsize angle
         let above = b.nodes.partition_point(|&r| r <= roll)..b.nodes.partition_point(|&r| r <= top);
         let below = 0..b.nodes.partition_point(|&r| r < roll);
         let walls = |e: f64| self.walled(above.clone(), e) && self.walled(below.clone(), e);
-        let mechanical = (kinetic + u - b.u_min) * growth;
+        let mechanical = energy * growth;
         if !walls(mechanical) {
             return false; // the stored energy only adds
         }
@@ -528,7 +547,7 @@ pub fn sweep_delays(sys: &System, start: &SimState, delays: &[f64], spec: &Sweep
 }
 
 /// [`sweep_delays`] with the early stop's barrier of `sys`'s ship built before (by
-/// [`Barrier::new`] for this side and capsize angle): the same outcomes, bit for bit,
+/// [`Barrier::new`] for this side, capsize angle and dt): the same outcomes, bit for bit,
 /// without solving for the floor again (a sweep in chunks). `barrier` is used only when
 /// `spec` asks for the early stop.
 pub fn sweep_delays_with_barrier(
@@ -543,7 +562,7 @@ pub fn sweep_delays_with_barrier(
         return sweep_delays_with(sys, start, delays, spec, None);
     }
     if !barrier.fits(spec) {
-        return Err(Error::invalid("barrier", "was built for another side or capsize angle"));
+        return Err(Error::invalid("barrier", "was built for another side, capsize angle or dt"));
     }
     let cert = Certificate::with_barrier(sys, spec, barrier.clone());
     sweep_delays_with(sys, start, delays, spec, Some(&cert))

@@ -129,6 +129,44 @@ fn early_stop_by_energy_ends_damped_runs_with_every_outcome_unchanged() {
 }
 
 #[test]
+fn the_probe_of_an_exact_potential_sees_only_rk4_and_keeps_the_least_margin() {
+    // linear hydrostatics: the potential is the wrench's own, so the probe's energy budget
+    // drifts by RK4's error alone; a model whose potential disagrees with its wrench by a
+    // few percent (a stiffer roll moment than its potential) gets a margin 40 times that
+    use lol_core::sweep::{Barrier, PROBE_FACTOR, STOP_MARGIN};
+    let damping: Arc<dyn ShipForce> = Arc::new(RollDamping::new(6e8, 2e9).unwrap());
+    let sys = dissertation_system_with(9.81, true, vec![damping.clone()]);
+    let b = Barrier::new(&sys, 1.0, 1.5, DT).unwrap();
+    assert!(b.probe_error() >= 0.0 && b.probe_error() < 1e-6, "{}", b.probe_error());
+    assert_eq!(b.margin(), STOP_MARGIN);
+
+    /// 3 % more roll moment than the linear hydrostatics' potential accounts for.
+    struct Stiffer;
+    impl ShipForce for Stiffer {
+        fn name(&self) -> &str {
+            "stiffer"
+        }
+        fn wrench(&self, kin: &ShipKinematics, _: &[f64], _: &mut [f64]) -> lol_core::Result<Wrench> {
+            let roll = lol_core::rotations::tait_bryan_angles(&kin.rotation).x;
+            Ok(Wrench {
+                force: nalgebra::Vector3::zeros(),
+                moment: nalgebra::Vector3::new(-0.03 * 1.03e9 * roll, 0.0, 0.0),
+            })
+        }
+        fn potential_energy(&self, _: &ShipKinematics) -> Option<f64> {
+            Some(0.0)
+        }
+        fn energy_role(&self) -> lol_core::forces::EnergyRole {
+            lol_core::forces::EnergyRole::Potential
+        }
+    }
+    let inconsistent = dissertation_system_with(9.81, true, vec![damping, Arc::new(Stiffer)]);
+    let b = Barrier::new(&inconsistent, 1.0, 1.5, DT).unwrap();
+    assert!(b.probe_error() > 1e-2, "{}", b.probe_error());
+    assert_eq!(b.margin(), (PROBE_FACTOR * b.probe_error()).min(1.0));
+}
+
+#[test]
 fn early_stop_refuses_a_model_without_an_energy_bound() {
     struct Pushy;
     impl ShipForce for Pushy {

@@ -509,9 +509,25 @@ fn ropes_from(ropes: Option<Vec<PyRope>>, tips: Option<Vec<Option<PyReadonlyArra
 #[pyclass(frozen, module = "lossofload._core")]
 struct System {
     inner: Arc<CoreSystem>,
-    /// The early stop's barriers built so far, one per (side, capsize angle): a sweep in
+    /// The early stop's barriers built so far, one per (side, capsize angle, dt): a sweep in
     /// chunks solves for the floor once (lol_core::sweep::Barrier).
     barriers: std::sync::Mutex<Vec<Arc<sweep::Barrier>>>,
+}
+
+impl System {
+    /// The early stop's barrier kept for `spec`'s side, capsize angle and dt, if any.
+    fn kept_barrier(&self, spec: &SweepSpec) -> Option<Arc<sweep::Barrier>> {
+        self.barriers.lock().ok().and_then(|b| b.iter().find(|b| b.fits(spec)).cloned())
+    }
+
+    /// Keeps `barrier` for later sweeps (once).
+    fn keep_barrier(&self, barrier: &Arc<sweep::Barrier>) {
+        if let Ok(mut kept) = self.barriers.lock() {
+            if !kept.iter().any(|k| Arc::ptr_eq(k, barrier)) {
+                kept.push(barrier.clone());
+            }
+        }
+    }
 }
 
 #[pymethods]
@@ -647,17 +663,14 @@ impl System {
     /// (lol_core::sweep::Barrier::margin); the barrier is kept for later sweeps.
     fn early_stop_margin(&self, py: Python<'_>, side: f64, capsize_angle: f64, dt: f64) -> PyResult<(f64, f64)> {
         let spec = sweep_spec(1.0, dt, side, capsize_angle, true);
-        let cached = self.barriers.lock().ok().and_then(|b| b.iter().find(|b| b.fits(&spec)).cloned());
-        let sys = self.inner.clone();
-        let barrier = match cached {
+        let barrier = match self.kept_barrier(&spec) {
             Some(b) => b,
             None => {
+                let sys = self.inner.clone();
                 let b = py.detach(|| {
                     fenced(|| Ok(Arc::new(sweep::Barrier::new(&sys, spec.side, spec.capsize_angle, spec.dt)?)))
                 })?;
-                if let Ok(mut kept) = self.barriers.lock() {
-                    kept.push(b.clone());
-                }
+                self.keep_barrier(&b);
                 b
             }
         };
@@ -775,7 +788,7 @@ impl System {
         let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
         let spec = sweep_spec(duration, dt, side, capsize_angle, early_stop);
         let sys = self.inner.clone();
-        let cached = self.barriers.lock().ok().and_then(|b| b.iter().find(|b| b.fits(&spec)).cloned());
+        let cached = self.kept_barrier(&spec);
         let out = interruptible(py, || {
             fenced(|| {
                 let barrier = match (spec.early_stop, cached) {
@@ -787,10 +800,8 @@ impl System {
             })
         })?;
         let (out, barrier) = out;
-        if let (Some(b), Ok(mut kept)) = (barrier, self.barriers.lock()) {
-            if !kept.iter().any(|k| Arc::ptr_eq(k, &b)) {
-                kept.push(b);
-            }
+        if let Some(b) = barrier {
+            self.keep_barrier(&b);
         }
         outcomes_to(py, &out)
     }
@@ -1271,6 +1282,7 @@ fn channels() -> Vec<(&'static str, usize)> {
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("STOP_MARGIN", sweep::STOP_MARGIN)?;
+    m.add("PROBE_FACTOR", sweep::PROBE_FACTOR)?;
     m.add_class::<LinearHydrostatics>()?;
     m.add_class::<HydrostaticTable>()?;
     m.add_class::<StateSpaceRadiation>()?;

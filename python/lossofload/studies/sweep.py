@@ -337,7 +337,7 @@ def sweep_delay(lift: TandemLift, delays: Sequence[float] | np.ndarray, duration
     decrease, and once it is below the least potential energy at the running maximum
     roll (heave and pitch free), less a margin, the roll stays below it (lol-core
     ``sweep.rs``). The margin covers the table's potential being interpolated apart
-    from its wrench: 20 times the energy error of a probe run of the ship alone, at
+    from its wrench: 40 times the energy error of a probe run of the ship alone, at
     least 1.3 % (a warning says when a coarse table makes it large). So the
     outcomes are those of full runs (``end_time`` aside). A lift whose energy cannot be
     bounded (convolution radiation, a radiation model without its storage function, a
