@@ -536,8 +536,23 @@ struct Branch<'s> {
 
 /// The early stop's certificate of `sys`, if the spec asks for it.
 fn certificate<'s>(sys: &'s System, spec: &SweepSpec) -> Result<Option<Certificate<'s>>> {
+    certificate_with(sys, spec, None)
+}
+
+/// [`certificate`] on a barrier built before, if it fits `spec` (else a new one).
+fn certificate_with<'s>(
+    sys: &'s System,
+    spec: &SweepSpec,
+    kept: Option<&std::sync::Arc<Barrier>>,
+) -> Result<Option<Certificate<'s>>> {
     spec.validate()?;
-    spec.early_stop.then(|| Certificate::new(sys, spec)).transpose()
+    if !spec.early_stop {
+        return Ok(None);
+    }
+    Ok(Some(match kept.filter(|b| b.fits(spec)) {
+        Some(b) => Certificate::with_barrier(sys, spec, b.clone()),
+        None => Certificate::new(sys, spec)?,
+    }))
 }
 
 /// Sweeps the delay time from one coupled start state (`start`, at rest or not).
@@ -691,9 +706,17 @@ pub struct Configuration {
 /// Outcomes of one run per configuration, each from its own static start (both ropes
 /// vertical, ship in equilibrium), in parallel. Each equals [`sweep_delays`] of that
 /// configuration's system with its one delay. The force models are shared, not copied.
-pub fn sample_configurations(base: &System, samples: &[Configuration], spec: &SweepSpec) -> Result<Vec<Outcome>> {
+///
+/// `barrier`: the early stop's barrier of `base`'s ship built before, used if it fits
+/// `spec` (the same outcomes, bit for bit; else one is built).
+pub fn sample_configurations(
+    base: &System,
+    samples: &[Configuration],
+    spec: &SweepSpec,
+    barrier: Option<&std::sync::Arc<Barrier>>,
+) -> Result<Vec<Outcome>> {
     // the ship alone is the same in every configuration: one certificate
-    let cert = certificate(base, spec)?;
+    let cert = certificate_with(base, spec, barrier)?;
     samples
         .par_iter()
         .enumerate()
@@ -729,15 +752,16 @@ pub fn sample_configurations(base: &System, samples: &[Configuration], spec: &Sw
 /// (`None`: no prescribed failure). Each run is its own, in parallel, and equals
 /// [`sweep_delays`] of the system with that breaking load and the one delay, bit for
 /// bit (a run without a delay: with the delay at the end of the run). The failure time
-/// is an outcome (`Outcome::failure_time`).
+/// is an outcome (`Outcome::failure_time`). `barrier`: as in [`sample_configurations`].
 pub fn sweep_breaking_loads(
     sys: &System,
     start: &SimState,
     breaking_loads: &[Option<f64>],
     delays: &[Option<f64>],
     spec: &SweepSpec,
+    barrier: Option<&std::sync::Arc<Barrier>>,
 ) -> Result<Vec<Outcome>> {
-    let cert = certificate(sys, spec)?;
+    let cert = certificate_with(sys, spec, barrier)?;
     if delays.len() != breaking_loads.len() {
         return Err(Error::invalid(
             "delays",

@@ -397,7 +397,7 @@ fn a_breaking_load_sweep_equals_separate_runs_bit_for_bit() {
     let spec = SweepSpec { duration: 10.0, dt: 0.01, side: -1.0, capsize_angle: 1.5, early_stop: false };
     let w = M_LOAD * G;
     let loads = [None, Some(1.2 * w), Some(1.5 * w), Some(2.0 * w), Some(50.0 * w)];
-    let swept = sweep_breaking_loads(&sys, &start, &loads, &[Some(8.0); 5], &spec).unwrap();
+    let swept = sweep_breaking_loads(&sys, &start, &loads, &[Some(8.0); 5], &spec, None).unwrap();
     let mut failure_times = Vec::new();
     for (b, o) in loads.iter().zip(&swept) {
         let mut ropes = sys.ropes;

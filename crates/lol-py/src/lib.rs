@@ -829,8 +829,9 @@ impl System {
         let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
         let spec = sweep_spec(duration, dt, side, capsize_angle, early_stop);
         let sys = self.inner.clone();
+        let kept = self.kept_barrier(&spec);
         let out = interruptible(py, || {
-            fenced(|| Ok(sweep::sweep_breaking_loads(&sys, &start, &breaking_loads, &delays, &spec)?))
+            fenced(|| Ok(sweep::sweep_breaking_loads(&sys, &start, &breaking_loads, &delays, &spec, kept.as_ref())?))
         })?;
         outcomes_to(py, &out)
     }
@@ -871,7 +872,9 @@ impl System {
             .collect();
         let spec = sweep_spec(duration, dt, side, capsize_angle, early_stop);
         let sys = self.inner.clone();
-        let out = interruptible(py, || fenced(|| Ok(sweep::sample_configurations(&sys, &samples, &spec)?)))?;
+        let kept = self.kept_barrier(&spec);
+        let out =
+            interruptible(py, || fenced(|| Ok(sweep::sample_configurations(&sys, &samples, &spec, kept.as_ref())?)))?;
         outcomes_to(py, &out)
     }
 

@@ -268,7 +268,8 @@ def _margin_note(lift: TandemLift, side: float, capsize_angle: float, dt: float)
     """Warns when the ship's early-stop margin (lol-core ``Barrier::margin``: 20 times
     the energy error of a probe run of the ship alone, at least ``_core.STOP_MARGIN``) is
     large: a table whose potential is interpolated apart from its wrench (a coarse grid)
-    makes the runs stop later, or not at all. The outcomes stay those of full runs."""
+    makes the runs stop later, or not at all. The outcomes stay those of full runs. The
+    barrier it builds is kept by ``lift._system`` for the sweep that follows."""
     margin, error = lift._system.early_stop_margin(float(side), float(capsize_angle), float(dt))
     if margin <= MARGIN_NOTE:
         return
