@@ -572,15 +572,12 @@ pub fn sweep_delays_with_barrier(
     spec: &SweepSpec,
     barrier: &std::sync::Arc<Barrier>,
 ) -> Result<Vec<Outcome>> {
-    spec.validate()?;
-    if !spec.early_stop {
-        return sweep_delays_with(sys, start, delays, spec, None);
-    }
-    if !barrier.fits(spec) {
+    if spec.early_stop && !barrier.fits(spec) {
+        spec.validate()?;
         return Err(Error::invalid("barrier", "was built for another side, capsize angle or dt"));
     }
-    let cert = Certificate::with_barrier(sys, spec, barrier.clone());
-    sweep_delays_with(sys, start, delays, spec, Some(&cert))
+    let cert = certificate_with(sys, spec, Some(barrier))?;
+    sweep_delays_with(sys, start, delays, spec, cert.as_ref())
 }
 
 /// [`sweep_delays`] with the certificate of a system whose ship is `sys`'s.
