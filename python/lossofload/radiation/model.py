@@ -259,12 +259,15 @@ def load_model(path) -> tuple[RadiationModel, dict[str, str]]:
     """The model `save_model` wrote, and its extra strings."""
     with np.load(path, allow_pickle=False) as z:
         bounds = np.concatenate([[0], np.cumsum(z["element_states"])])
+        # each z[name] reads the array from the file anew: once each, not once an element
+        poles, residues, pair, origin = z["poles"], z["residues"], z["pair"], z["origin"].astype(object)
+        element_floats = z["element_floats"]
         elements = []
         for k, (i, j) in enumerate(z["element_index"]):
             sl = slice(int(bounds[k]), int(bounds[k + 1]))
-            floats = dict(zip(_ELEMENT_FLOATS, (float(v) for v in z["element_floats"][k])))
-            elements.append(ElementFit(int(i), int(j), z["poles"][sl].copy(), z["residues"][sl].copy(),
-                                       z["pair"][sl].copy(), z["origin"][sl].astype(object), **floats))
+            floats = dict(zip(_ELEMENT_FLOATS, (float(v) for v in element_floats[k])))
+            elements.append(ElementFit(int(i), int(j), poles[sl].copy(), residues[sl].copy(), pair[sl].copy(),
+                                       origin[sl].copy(), **floats))
         model = RadiationModel(dofs=tuple(str(d) for d in z["dofs"]), elements=elements,
                                **{name: z[name].copy() for name in _MODEL_ARRAYS},
                                passivity_margin=float(z["passivity_margin"]),

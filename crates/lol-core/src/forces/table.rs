@@ -112,16 +112,13 @@ impl HydrostaticTable {
         if let Some(bad) = hermite.iter().position(|v| !v.is_finite()) {
             return Err(Error::invalid("hydrostatic table", format!("data value {bad} is not finite")));
         }
-        let node_major = |data: &[f64], nc: usize| {
-            let mut out = vec![0.0; data.len()];
-            for pqr in 0..8 {
-                for node in 0..n {
-                    for c in 0..nc {
-                        out[(node * nc + c) * 8 + pqr] = data[(pqr * n + node) * nc + c];
-                    }
-                }
-            }
-            out
+        // the output in order, read from eight streams and written once, straight into the
+        // shared allocation (a mapped range is `TrustedLen`: one allocation, no copy from a
+        // Vec): the demo table's 2.1 M values in about half the time of a pass per pqr and a
+        // copy
+        let node_major = |data: &[f64], nc: usize| -> Arc<[f64]> {
+            let stride = n * nc;
+            (0..8 * stride).map(|k| data[(k % 8) * stride + k / 8]).collect()
         };
         let nodes = node_major(hermite, 3);
         let potential = match potential_hermite {
@@ -132,13 +129,7 @@ impl HydrostaticTable {
             }
         };
         let data = TableGrid { z0, dz, nz, nheel, dheel: 2.0 * PI / nheel as f64, trim0, dtrim, ntrim };
-        Ok(HydrostaticTable {
-            grid: data,
-            nodes: nodes.into(),
-            potential: potential.map(Into::into),
-            cog_to_reference,
-            simd: Simd::detect(),
-        })
+        Ok(HydrostaticTable { grid: data, nodes, potential, cog_to_reference, simd: Simd::detect() })
     }
 
     /// The same table (shared data) on a ship whose COG is `cog_to_reference` from the
