@@ -22,8 +22,8 @@ def _run(code: str, env=None) -> str:
 def test_the_demo_fits_and_searches_nothing_and_plots_only_when_asked(tmp_path):
     """With the table in the cache, the demo runs with every search and fit replaced by
     an error: the KG search (loading_condition), the lever arms (righting_lever), Ikeda,
-    the radiation fit and the table's spline; and without --plots matplotlib is never
-    imported."""
+    the radiation fit and the table's spline; without --plots matplotlib is never
+    imported, and SciPy's NetCDF writer (0.15-0.25 s of import) never."""
     import os
 
     env = dict(os.environ, LOSSOFLOAD_CACHE_DIR=str(tmp_path / "cache"))
@@ -44,9 +44,10 @@ def test_the_demo_fits_and_searches_nothing_and_plots_only_when_asked(tmp_path):
         lc.loading_condition = eq.righting_lever = ikeda.ikeda_roll_damping = fit.fit_radiation = refuse
         table.HydrostaticTable._hermite = refuse
         """ + run + """
-        print("matplotlib" in sys.modules)
+        print("matplotlib" in sys.modules, "scipy.io" in sys.modules)
         """
-    assert _run(guarded, env).splitlines()[-1] == "False"
+    # no matplotlib without --plots, and demo.nc by lossofload's NetCDF3 writer, not SciPy's
+    assert _run(guarded, env).splitlines()[-1] == "False False"
     assert (tmp_path / "demo.nc").is_file() and not list(tmp_path.glob("*.png"))
 
 

@@ -78,10 +78,11 @@ def _demo(args: argparse.Namespace) -> int:
     report = lc.report.with_phi_max(float(np.radians(roll[i])))
     print(report)
     _demo_elastic(args, res)
-    # NetCDF3 (SciPy's writer, a hard dependency): the result's float64, int32 and text
-    # variables are held exactly (tests/test_demo.py reads it back), and it is written in
-    # a tenth of h5netcdf's time for its 29 variables (benches/bench_demo.py)
-    to_netcdf(res, out / "demo.nc", engine="scipy")
+    # NetCDF3 by lossofload's writer (lossofload.io.netcdf3: the file xarray writes through
+    # SciPy, without importing SciPy): the result's float64, int32 and text variables are
+    # held exactly (tests/test_demo.py reads it back), and it is written in a tenth of
+    # h5netcdf's time for its 29 variables (benches/bench_demo.py)
+    to_netcdf(res, out / "demo.nc", engine="netcdf3")
     written = ["demo.nc"]
     if args.plots:
         # matplotlib is imported here and only here: the demo without --plots never loads it

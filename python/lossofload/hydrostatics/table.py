@@ -338,9 +338,11 @@ class HydrostaticTable:
                    attrs={k: v for k, v in ds.attrs.items() if k in ("hull", "hull_faces")})
 
     def save(self, path, engine: NetCDFEngine | None = None) -> None:
-        """Write to NetCDF. ``engine`` as in xarray; default netCDF4 if installed, else
-        scipy (NetCDF3, which needs nothing beyond the hard dependencies)."""
-        self.to_dataset().to_netcdf(path, engine=engine or _netcdf_engine())
+        """Write to NetCDF. ``engine`` as in `lossofload.io.to_netcdf`; default netCDF4 if
+        installed, else scipy (NetCDF3, which needs nothing beyond the hard dependencies)."""
+        from ..io.netcdf import to_netcdf
+
+        to_netcdf(self.to_dataset(), path, engine=engine or _netcdf_engine())
 
     @classmethod
     def load(cls, path, engine=None) -> HydrostaticTable:

@@ -1,0 +1,153 @@
+"""A NetCDF3 writer of our own: the classic format with 64-bit offsets (CDF-2, what
+SciPy's writer gives xarray as ``NETCDF3_64BIT``), for the results of a run or a study.
+
+Why not SciPy's: ``import scipy.io`` loads its MATLAB reader, ``scipy.sparse`` and the
+array-API layer (which imports ``numpy.f2py`` and ``numpy.testing``): 0.15-0.25 s of a
+1.5 s demo, against about 2 ms for this module. The file is the same NetCDF3 that
+xarray writes through SciPy: the variables and attributes are encoded by xarray's own CF
+and NetCDF3 encoders (``xarray.conventions``, ``xarray.backends.netcdf3``), and only the
+bytes are laid out here, after the format specification ("The NetCDF Classic Format
+Specification", NetCDF Users Guide, Appendix: file format; big-endian throughout):
+
+    header  = magic numrecs dim_list gatt_list var_list
+    magic   = 'C' 'D' 'F' 0x02              (version 2: 64-bit offsets)
+    numrecs = 0                              (no record dimension is written)
+    dim_list, gatt_list, var_list = ABSENT | tag nelems [element ...]
+    name    = nelems chars, padded to 4 bytes
+    attr    = name nc_type nelems values, padded to 4 bytes
+    var     = name ndims [dimid ...] vatt_list nc_type vsize begin (8-byte offset)
+    data    = each variable's values at its begin, in order, padded to 4 bytes
+
+Any reader of NetCDF3 reads it (tests/test_netcdf3.py reads it with xarray through
+SciPy and compares it with xarray's own SciPy-written file).
+"""
+from __future__ import annotations
+
+import struct
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ..errors import InputError
+
+if TYPE_CHECKING:
+    import xarray as xr
+
+_MAGIC = b"CDF\x02"
+_NC_DIMENSION, _NC_VARIABLE, _NC_ATTRIBUTE = 0x0A, 0x0B, 0x0C
+#: NetCDF3 external types by NumPy dtype (big-endian on disk).
+_NC_TYPES = {np.dtype("int8"): 1, np.dtype("S1"): 2, np.dtype("int16"): 3, np.dtype("int32"): 4,
+             np.dtype("float32"): 5, np.dtype("float64"): 6}
+_NC_CHAR = 2
+#: A variable's vsize is a non-negative 32-bit INT: its bytes, padded to 4.
+MAX_VARIABLE_BYTES = 2**31 - 4
+
+
+def _pad(n: int) -> int:
+    return -n % 4
+
+
+def _name(name: str) -> bytes:
+    raw = name.encode("utf-8")
+    return struct.pack(">i", len(raw)) + raw + b"\0" * _pad(len(raw))
+
+
+def _values(value: Any, what: str) -> tuple[int, int, bytes]:
+    """(nc_type, nelems, bytes padded to 4) of an encoded attribute value or data array."""
+    if isinstance(value, bytes):
+        return _NC_CHAR, len(value), value + b"\0" * _pad(len(value))
+    array = np.asarray(value)
+    nc_type = _NC_TYPES.get(array.dtype)
+    if nc_type is None:
+        raise InputError(f"NetCDF3 writer: {what} has dtype {array.dtype}, which NetCDF3 cannot hold after xarray's "
+                         "encoding; convert it (e.g. to float64 or int32), or write NetCDF4 with "
+                         "lol.io.to_netcdf(ds, path, engine='h5netcdf')")
+    raw = array.astype(array.dtype.newbyteorder(">"), copy=False).tobytes()
+    return nc_type, array.size, raw + b"\0" * _pad(len(raw))
+
+
+def _attributes(attrs: dict[str, Any], what: str) -> bytes:
+    if not attrs:
+        return b"\0" * 8  # ABSENT
+    out = [struct.pack(">ii", _NC_ATTRIBUTE, len(attrs))]
+    for key, value in attrs.items():
+        nc_type, n, raw = _values(value, f"attribute {key!r} of {what}")
+        out += [_name(key), struct.pack(">ii", nc_type, n), raw]
+    return b"".join(out)
+
+
+def _encoded(ds: xr.Dataset) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Variables and attributes as xarray's SciPy backend encodes them for NetCDF3."""
+    from xarray import conventions
+    from xarray.backends.netcdf3 import encode_nc3_attr_value, encode_nc3_variable, is_valid_nc3_name
+
+    variables, attrs = conventions.encode_dataset_coordinates(ds)
+    variables, attrs = conventions.cf_encoder(variables, attrs)
+    names = [str(k) for k in variables] + [str(d) for v in variables.values() for d in v.dims]
+    names += [str(k) for k in attrs] + [str(k) for v in variables.values() for k in v.attrs]
+    bad = sorted({n for n in names if not (n and is_valid_nc3_name(n))})
+    if bad:
+        raise InputError(f"NetCDF3 writer: {bad} are not valid NetCDF3 names (not empty, no '/', no control "
+                         "characters, no trailing space); rename them with ds.rename(...)")
+
+    def encode(what, f, value):
+        try:
+            return f(value)
+        except (ValueError, TypeError) as exc:
+            raise InputError(f"NetCDF3 writer: {what} cannot be written as NetCDF3 ({exc}); convert it, or write "
+                             "NetCDF4 with lol.io.to_netcdf(ds, path, engine='h5netcdf')") from exc
+
+    return ({str(k): encode(f"variable {k!r}", encode_nc3_variable, v) for k, v in variables.items()},
+            {str(k): encode(f"attribute {k!r}", encode_nc3_attr_value, v) for k, v in attrs.items()})
+
+
+def write_netcdf3(ds: xr.Dataset, path: str | Path) -> Path:
+    """Write ``ds`` to ``path`` as NetCDF3 with 64-bit offsets (module docstring); returns
+    the path. Raises InputError for what NetCDF3 cannot hold (a dtype or name it lacks, a
+    variable of 2 GiB or more, a dimension of length 0, which NetCDF3 takes for the record
+    dimension), naming it and the way out."""
+    path = Path(path)
+    variables, attrs = _encoded(ds)
+    dims: dict[str, int] = {}
+    for v in variables.values():
+        for d, n in zip(v.dims, v.shape):
+            dims.setdefault(str(d), int(n))
+    empty = [d for d, n in dims.items() if n == 0]
+    if empty:
+        raise InputError(f"NetCDF3 writer: dimension(s) {empty} have length 0, which NetCDF3 reads as its record "
+                         "dimension; drop them, or write with lol.io.to_netcdf(ds, path, engine='scipy')")
+    dim_ids = {d: i for i, d in enumerate(dims)}
+    payloads = []
+    for name, v in variables.items():
+        nc_type, _, raw = _values(v.values, f"variable {name!r}")
+        if len(raw) > MAX_VARIABLE_BYTES:
+            raise InputError(f"NetCDF3 writer: variable {name!r} has {len(raw) / 2**30:.1f} GiB, NetCDF3 holds less "
+                             "than 2 GiB a variable; write NetCDF4 with lol.io.to_netcdf(ds, path, engine='h5netcdf')")
+        payloads.append((name, v, nc_type, raw))
+
+    def header(begins: list[int]) -> bytes:
+        out = [_MAGIC, struct.pack(">i", 0)]
+        if dims:
+            out.append(struct.pack(">ii", _NC_DIMENSION, len(dims)))
+            out += [_name(d) + struct.pack(">i", n) for d, n in dims.items()]
+        else:
+            out.append(b"\0" * 8)
+        out.append(_attributes(attrs, "the dataset"))
+        if payloads:
+            out.append(struct.pack(">ii", _NC_VARIABLE, len(payloads)))
+        else:
+            out.append(b"\0" * 8)
+        for (name, v, nc_type, raw), begin in zip(payloads, begins):
+            out += [_name(name), struct.pack(">i", v.ndim), struct.pack(f">{v.ndim}i", *(dim_ids[str(d)]
+                                                                                     for d in v.dims)),
+                    _attributes(v.attrs, f"variable {name!r}"), struct.pack(">iiq", nc_type, len(raw), begin)]
+        return b"".join(out)
+
+    size = len(header([0] * len(payloads)))  # the header's length does not depend on the offsets
+    begins = list(np.cumsum([size] + [len(p[3]) for p in payloads[:-1]], dtype=np.int64).tolist()) if payloads else []
+    with open(path, "wb") as f:
+        f.write(header(begins))
+        for *_, raw in payloads:
+            f.write(raw)
+    return path
