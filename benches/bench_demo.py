@@ -17,7 +17,9 @@ and noisy; not part of the test gate):
 * ``lossofload --help`` and ``import lossofload``;
 * the parts, in one process each: the libraries (NumPy, xarray and its first Dataset),
   lossofload's modules, the set-up (demo_condition), the three simulations, writing
-  demo.nc (h5netcdf when installed, as lossofload.io.netcdf chooses) and the figures.
+  demo.nc (lossofload's NetCDF3 writer, as the demo; beside it SciPy's, with its
+  import, and NetCDF4 by h5netcdf when installed, as lossofload.io.netcdf chooses) and
+  the figures.
 """
 from __future__ import annotations
 
@@ -52,13 +54,18 @@ import lossofload.model.simulation, lossofload.demo.ship, lossofload.stability.c
 marks.append(("import lossofload's modules", t()))
 lc = demo.demo_condition()
 marks.append(("set-up: demo_condition (table, radiation, condition)", t()))
-res = lol.simulate(lc.lift, delay=6.6, duration=60.0, dt=0.01)
-for b in (None, demo.ROPE_BREAKING_LOAD):
-    lol.simulate(demo.demo_elastic_lift(b), delay=6.6, duration=60.0, dt=0.01)
+from concurrent.futures import ThreadPoolExecutor
+with ThreadPoolExecutor(1) as pool:  # as the demo: the elastic runs in a second thread
+    elastic = pool.submit(lambda: [lol.simulate(demo.demo_elastic_lift(b), delay=6.6, duration=60.0, dt=0.01)
+                                   for b in (None, demo.ROPE_BREAKING_LOAD)])
+    res = lol.simulate(lc.lift, delay=6.6, duration=60.0, dt=0.01)
+    elastic.result()
 energy_split(res)
-marks.append(("3 simulations of 60 s (rigid, 2 elastic)", t()))
-to_netcdf(res, OUT + "/demo.nc", engine="scipy")
-marks.append(("write demo.nc (NetCDF3, SciPy's writer, as the demo)", t()))
+marks.append(("3 simulations of 60 s (rigid; 2 elastic in a second thread)", t()))
+to_netcdf(res, OUT + "/demo.nc", engine="netcdf3")
+marks.append(("write demo.nc (NetCDF3, lossofload's writer, as the demo)", t()))
+to_netcdf(res, OUT + "/demo3.nc", engine="scipy")
+marks.append(("  beside it: NetCDF3 by SciPy's writer, its import included", t()))
 to_netcdf(res, OUT + "/demo4.nc")
 marks.append(("  beside it: NetCDF4 by the default writer (h5netcdf here)", t()))
 if PLOTS:
@@ -140,7 +147,7 @@ def main() -> None:
         for i, (name, _) in enumerate(runs[0]):
             print(f"  {name:58s} {statistics.median(r[i][1] for r in runs):6.3f} s")
         total = statistics.median(sum(s for name, s in r if not name.startswith("  ")) for r in runs)
-        print(f"  {'total after the interpreter started (without the NetCDF4 row)':58s} {total:6.3f} s")
+        print(f"  {'total after the interpreter started (without the beside rows)':58s} {total:6.3f} s")
     shutil.rmtree(work, ignore_errors=True)
 
 

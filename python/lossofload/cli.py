@@ -58,9 +58,16 @@ def _demo(args: argparse.Namespace) -> int:
               f"{tuple(float(v) for v in lc.openings[flood])} m, lossofload.demo.OPENINGS)")
     step(f"Ikeda roll damping d44 = {lc.ikeda.d44:.4g} N m s/rad at 15 deg and the natural roll frequency")
     step(f"simulating {args.duration:g} s at dt = {args.dt:g} s ...")
-    t0 = time.perf_counter()
-    res = simulate(lc.lift, delay=args.delay, duration=args.duration, dt=args.dt)
-    step(f"done in {(time.perf_counter() - t0) * 1e3:.0f} ms")
+    from concurrent.futures import ThreadPoolExecutor
+
+    # the elastic runs of _demo_elastic in a second thread meanwhile: lol-core runs without
+    # the GIL, so on two cores the three runs take about the time of two
+    with ThreadPoolExecutor(1) as pool:
+        elastic = pool.submit(_elastic_runs, args)
+        t0 = time.perf_counter()
+        res = simulate(lc.lift, delay=args.delay, duration=args.duration, dt=args.dt)
+        step(f"done in {(time.perf_counter() - t0) * 1e3:.0f} ms")
+        elastic_runs = elastic.result()
     roll = np.degrees(res.ship_attitude.sel(angle="roll").values)
     i = int(np.argmax(roll))
     t = res.time.values
@@ -77,7 +84,7 @@ def _demo(args: argparse.Namespace) -> int:
     print(f"  ship energy at phi_max, of its energy at td: {parts}")
     report = lc.report.with_phi_max(float(np.radians(roll[i])))
     print(report)
-    _demo_elastic(args, res)
+    _demo_elastic(args, res, elastic_runs)
     # NetCDF3 by lossofload's writer (lossofload.io.netcdf3: the file xarray writes through
     # SciPy, without importing SciPy): the result's float64, int32 and text variables are
     # held exactly (tests/test_demo.py reads it back), and it is written in a tenth of
@@ -112,22 +119,29 @@ def _plots_available() -> None:
                          "the demo without --plots")
 
 
-def _demo_elastic(args: argparse.Namespace, rigid) -> None:
+def _elastic_runs(args: argparse.Namespace) -> list[tuple[str, Any]]:
+    """The demo's two elastic runs (lossofload.demo.demo_elastic_lift): the second rope
+    failing at td, and failing by tension; (label, result) each."""
+    from . import demo, simulate
+
+    return [(label, simulate(demo.demo_elastic_lift(breaking), delay=args.delay, duration=args.duration, dt=args.dt))
+            for label, breaking in ((f"elastic, second rope fails at td = {args.delay:g} s", None),
+                                    (f"elastic, fails by tension above {demo.ROPE_BREAKING_LOAD / 1e6:.1f} MN or "
+                                     "at td", demo.ROPE_BREAKING_LOAD))]
+
+
+def _demo_elastic(args: argparse.Namespace, rigid, elastic: list[tuple[str, Any]]) -> None:
     """The demo's rigid ropes beside an elastic hoist with compliant crane tips
-    (lossofload.demo.demo_elastic_lift: the wire, falls and E assumed are stated there)."""
+    (lossofload.demo.demo_elastic_lift: the wire, falls and E assumed are stated there);
+    ``elastic``: `_elastic_runs`."""
     import numpy as np
 
-    from . import demo, simulate
+    from . import demo
 
     print(f"Elastic ropes (issue 12): {demo.ROPE_FALLS} falls of a 52 mm wire, EA {demo.ROPE_EA:.3g} N per part, "
           f"crane tips {demo.TIP_STIFFNESS[2]:.2g} N/m vertical, {demo.TIP_STIFFNESS[0]:.2g} N/m horizontal "
           "(lossofload.demo)")
-    rows = [("rigid ropes and cranes (the dissertation)", rigid)]
-    for label, breaking in ((f"elastic, second rope fails at td = {args.delay:g} s", None),
-                            (f"elastic, fails by tension above {demo.ROPE_BREAKING_LOAD / 1e6:.1f} MN or at td",
-                             demo.ROPE_BREAKING_LOAD)):
-        rows.append((label, simulate(demo.demo_elastic_lift(breaking), delay=args.delay, duration=args.duration,
-                                     dt=args.dt)))
+    rows = [("rigid ropes and cranes (the dissertation)", rigid), *elastic]
     print(f"  {'':48s}{'peak tension':>14s}{'phi_max':>11s}{'second failure':>16s}{'its tension':>13s}")
     for label, r in rows:
         tension = float(np.nanmax(r.rope_tensions.values if "rope_tensions" in r else r.rope_tension.values))
