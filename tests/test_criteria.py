@@ -304,6 +304,16 @@ def test_plot_shades_the_areas(report):
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     assert any(s.startswith("A1 (") for s in labels) and any(s.startswith("A2 (") for s in labels)
     assert any("tandem" in s for s in labels)
+    # each shaded area is the report's area (deg m drawn, m rad computed): the curve's own
+    # points joined straight against the spline's integral, on the box's fine curve
+    shaded = {}
+    for patch in ax.collections:
+        v = patch.get_paths()[0].vertices
+        area = 0.5 * abs(np.dot(v[:-1, 0], v[1:, 1]) - np.dot(v[1:, 0], v[:-1, 1]))
+        shaded[patch.get_label().split(" (")[0]] = np.radians(area)
+    assert shaded["A1"] == pytest.approx(report.A1, rel=1e-3)
+    assert shaded["A2"] == pytest.approx(report.A2, rel=1e-3)
+    assert shaded["A1 tandem"] == pytest.approx(report.A1_tandem - report.A1, rel=1e-3)
     mpl.pyplot.close(ax.figure)
 
 

@@ -124,3 +124,21 @@ def test_the_demo_says_when_the_cache_cannot_be_written(tmp_path, monkeypatch, c
     finally:
         demo_ship._table.cache_clear()
         demo._demo_condition.cache_clear()
+
+
+def test_the_lever_arm_figure_of_the_shipped_condition_needs_no_scipy():
+    """`lossofload demo --plots` draws the lever arms of the shipped report: matplotlib,
+    but not SciPy's spline (the import of scipy.interpolate took 0.3-1 s of the README's
+    first command; Dask, when installed, imports scipy.sparse itself)."""
+    out = _run("""
+        import sys, warnings
+        import matplotlib
+        matplotlib.use("Agg")
+        warnings.simplefilter("ignore")
+        from lossofload import demo
+        report = demo.demo_condition().report.with_phi_max(0.7)  # (a cold cache reads the table with SciPy)
+        before = set(sys.modules)
+        ax = report.plot()
+        print(len(ax.collections) >= 2, sorted(m for m in set(sys.modules) - before if m.startswith("scipy")))
+        """)
+    assert out.splitlines()[-1] == "True []"

@@ -72,6 +72,7 @@ Where a rule's own text differs from the dissertation's table, give your own
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field, replace
 
@@ -299,9 +300,12 @@ class CriteriaReport:
         ax.axhline(0.0, color="k", lw=0.8)
 
         def shade(a, b, **kw):
+            # under the drawn line: the curve's own points between a and b, joined straight
+            # (so the plot needs no spline, nor SciPy's 0.3-1 s import)
             if math.isfinite(a) and math.isfinite(b):
-                t = np.linspace(min(a, b), max(a, b), 200)
-                ax.fill_between(np.degrees(t), c2(t), 0.0, **kw)
+                lo, hi = min(a, b), max(a, b)
+                t = np.concatenate([[lo], c2.heel[(c2.heel > lo) & (c2.heel < hi)], [hi]])
+                ax.fill_between(np.degrees(t), np.interp(t, c2.heel, c2.lever), 0.0, **kw)
 
         if math.isfinite(self.phi_start) and self.phi_start != self.phi1:
             shade(self.phi_start, self.phi1, color="tab:red", alpha=0.15,
@@ -373,10 +377,14 @@ class _Curve:
         if not np.all(np.isfinite(lev)):
             raise InputError(f"{name}: lever values must be finite")
         self.heel, self.lever, self.name = heel, lev, name
+        self.lo, self.hi = float(heel[0]), float(heel[-1])
+
+    @functools.cached_property
+    def spline(self):
+        """The cubic spline through the points (made at its first use)."""
         from scipy.interpolate import CubicSpline
 
-        self.spline = CubicSpline(heel, lev)
-        self.lo, self.hi = float(heel[0]), float(heel[-1])
+        return CubicSpline(self.heel, self.lever)
 
     def __call__(self, x):
         return self.spline(x)
