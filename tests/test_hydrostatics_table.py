@@ -237,3 +237,19 @@ def test_one_rule_for_the_grid_two_heave_and_trim_nodes_suffice():
     assert t.evaluate(0.25, 0.3, 0.05)[0] == pytest.approx(2.75e6, rel=1e-12)
     with pytest.raises(InputError, match="at least 2"):
         HydrostaticTable(z[:1], heel, trim, w[:1])
+
+
+def test_the_node_slopes_are_those_of_scipys_not_a_knot_spline():
+    """The table's node derivatives along heave and trim: the slopes of the not-a-knot
+    cubic spline (on 2 and 3 nodes the interpolating polynomial), our linear system
+    against SciPy's make_interp_spline, and exact for a cubic."""
+    from lossofload.hydrostatics.table import _derivative_operator
+    from scipy.interpolate import make_interp_spline
+
+    for n in (2, 3, 4, 5, 6, 11, 25, 41):
+        x = np.linspace(-4.0, 5.0, n)
+        ref = make_interp_spline(x, np.eye(n), k=min(3, n - 1), axis=0).derivative()(x)
+        assert np.abs(_derivative_operator(x, False) - ref).max() <= 1e-13 * np.abs(ref).max(), n
+    x = np.linspace(-1.0, 2.0, 9)
+    f = 2 * x**3 - x**2 + 0.5 * x - 3
+    np.testing.assert_allclose(_derivative_operator(x, False) @ f, 6 * x**2 - 2 * x + 0.5, rtol=0, atol=1e-12)

@@ -107,10 +107,28 @@ def _derivative_operator(x, periodic) -> np.ndarray:
         m = 4 * eye + np.roll(eye, 1, axis=1) + np.roll(eye, -1, axis=1)
         c = (np.roll(eye, 1, axis=1) - np.roll(eye, -1, axis=1)) * 3.0 / h
         return np.linalg.solve(m, c)
-    from scipy.interpolate import make_interp_spline
-
-    # not-a-knot cubic; on 2 or 3 nodes the interpolating polynomial (lol-core's rule: 2 nodes)
-    return make_interp_spline(x, np.eye(n), k=min(3, n - 1), axis=0).derivative()(x)
+    # not-a-knot cubic; on 2 or 3 nodes the interpolating polynomial (lol-core's rule: 2
+    # nodes). On the uniform grid a table has, with slopes m at the nodes: the interior rows
+    # as above, and the third derivative continuous at x_1 and x_{n-2} (on a segment it is
+    # 6 (m_i + m_{i+1}) / h^2 - 12 (f_{i+1} - f_i) / h^3), i.e.
+    # m_0 - m_2 = -2 (f_0 - 2 f_1 + f_2) / h and m_{n-1} - m_{n-3} = 2 (f_{n-1} - 2 f_{n-2} + f_{n-3}) / h.
+    # (SciPy's make_interp_spline gives the same to rounding, tests/test_hydrostatics_table.py,
+    # and costs 0.3-1 s of import at a cold demo start.)
+    h = (x[-1] - x[0]) / (n - 1)
+    if n == 2:
+        return np.array([[-1.0, 1.0], [-1.0, 1.0]]) / h
+    if n == 3:
+        return np.array([[-3.0, 4.0, -1.0], [-1.0, 0.0, 1.0], [1.0, -4.0, 3.0]]) / (2.0 * h)
+    m = np.zeros((n, n))
+    c = np.zeros((n, n))
+    for i in range(1, n - 1):
+        m[i, i - 1:i + 2] = (1.0, 4.0, 1.0)
+        c[i, i - 1], c[i, i + 1] = -3.0 / h, 3.0 / h
+    m[0, 0], m[0, 2] = 1.0, -1.0
+    c[0, :3] = np.array([-2.0, 4.0, -2.0]) / h
+    m[-1, -1], m[-1, -3] = 1.0, -1.0
+    c[-1, -3:] = np.array([2.0, -4.0, 2.0]) / h
+    return np.linalg.solve(m, c)
 
 
 def _node_derivatives(values, axis, x, periodic):
