@@ -7,10 +7,10 @@ import numpy as np
 import numpy.typing as npt
 from typing_extensions import Self, final
 
-__all__ = ["ConvolutionRadiation", "HydrostaticTable", "LinearHydrostatics", "PROBE_FACTOR", "RollDamping",
-           "STOP_MARGIN", "Simulator", "StateSpaceRadiation", "System", "__version__", "channels", "check_rigid_body",
-           "clipped_integrals", "hanging_load", "level_search", "newton", "rotation_heel_trim", "state_channels",
-           "tait_bryan_angles"]
+__all__ = ["ConvolutionRadiation", "FloatingTable", "HydrostaticTable", "LinearHydrostatics", "PROBE_FACTOR",
+           "RollDamping", "STOP_MARGIN", "Simulator", "StateSpaceRadiation", "System", "__version__", "channels",
+           "check_rigid_body", "clipped_integrals", "hanging_load", "level_search", "newton", "point_load_net",
+           "rotation_heel_trim", "state_channels", "tait_bryan_angles"]
 
 __version__: str
 #: The early stop's least margin (lol_core::sweep::STOP_MARGIN): the energy bound must
@@ -128,7 +128,17 @@ def level_search(f: Callable[[npt.NDArray[np.uint64], npt.NDArray[np.float64]],
                              tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]],
                  lo: list[float], hi: list[float], guess: list[float] | None = None,
                  tol: float = 0.0) -> npt.NDArray[np.float64]: ...
-def newton(residual: Callable[[npt.NDArray[np.float64]], tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]],
+@final
+class FloatingTable:
+    def __new__(cls, table: HydrostaticTable, points: npt.NDArray[np.float64], weights: npt.NDArray[np.float64],
+                scale: npt.NDArray[np.float64]) -> Self: ...
+    def __call__(self, poses: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+@overload
+def point_load_net(h: _F64, dh: None, points: _F64, weights: _F64, heel: _F64, trim: _F64) -> _F64: ...
+@overload
+def point_load_net(h: _F64, dh: _F64, points: _F64, weights: _F64, heel: _F64, trim: _F64) -> tuple[_F64, _F64]: ...
+def newton(residual: Callable[[npt.NDArray[np.float64]], tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]]
+           | FloatingTable,
            x0: npt.NDArray[np.float64], free: list[int], tol: float, max_iter: int,
            max_step: tuple[float, float, float], halvings: int = 7, accept_worse: bool = True
            ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.uint64]]: ...

@@ -1193,10 +1193,137 @@ fn level_search<'py>(
     })
 }
 
+/// The vertical point loads' net (lol_core::statics::point_load_net) at n poses:
+/// hydrostatics `h` (n, 3) and, if given, its derivatives `dh` (n, 3, 3), weights
+/// `weights` (m,) [N] at `points` (m, 3) from the reference point; returns the net
+/// (n, 3), and with `dh` also its derivatives (n, 3, 3).
+#[pyfunction]
+#[pyo3(signature = (h, dh, points, weights, heel, trim))]
+fn point_load_net<'py>(
+    py: Python<'py>,
+    h: PyReadonlyArray2<f64>,
+    dh: Option<numpy::PyReadonlyArray3<f64>>,
+    points: PyReadonlyArray2<f64>,
+    weights: PyReadonlyArray1<f64>,
+    heel: PyReadonlyArray1<f64>,
+    trim: PyReadonlyArray1<f64>,
+) -> PyResult<Bound<'py, PyAny>> {
+    guard(|| {
+        let (h, heel, trim) = (h.as_array(), heel.as_slice()?, trim.as_slice()?);
+        let n = heel.len();
+        same_lengths(&[("h", h.nrows()), ("heel", n), ("trim", trim.len())])?;
+        let (pts, w) = point_loads(&points, &weights)?;
+        let dh = dh.as_ref().map(|d| d.as_array());
+        if h.ncols() != 3 || dh.as_ref().is_some_and(|d| d.shape() != [n, 3, 3]) {
+            return Err(input_error(format!("h must be (n, 3) and dh (n, 3, 3) for n = {n} poses")));
+        }
+        let (mut r, mut j) = (Array2::<f64>::zeros((n, 3)), numpy::ndarray::Array3::<f64>::zeros((n, 3, 3)));
+        for k in 0..n {
+            let hk = [h[[k, 0]], h[[k, 1]], h[[k, 2]]];
+            let dk = dh.as_ref().map(|d| [0, 1, 2].map(|a| [d[[k, a, 0]], d[[k, a, 1]], d[[k, a, 2]]]));
+            let (net, jac) = statics::point_load_net(&hk, dk.as_ref(), &pts, &w, heel[k], trim[k]);
+            for a in 0..3 {
+                r[[k, a]] = net[a];
+                for b in 0..3 {
+                    j[[k, a, b]] = jac[a][b];
+                }
+            }
+        }
+        if dh.is_none() {
+            return Ok(r.into_pyarray(py).into_any());
+        }
+        Ok((r.into_pyarray(py), j.into_pyarray(py)).into_pyobject(py)?.into_any())
+    })
+}
+
+/// Point loads from (m, 3) points and (m,) weights, checked.
+fn point_loads(
+    points: &PyReadonlyArray2<f64>,
+    weights: &PyReadonlyArray1<f64>,
+) -> PyResult<(Vec<Vector3<f64>>, Vec<f64>)> {
+    let (p, w) = (points.as_array(), weights.as_slice()?);
+    if p.ncols() != 3 || p.nrows() != w.len() {
+        return Err(input_error(format!(
+            "point loads: points must be (m, 3) and weights (m,), got {:?} and {}",
+            p.shape(),
+            w.len()
+        )));
+    }
+    Ok((p.rows().into_iter().map(|r| Vector3::new(r[0], r[1], r[2])).collect(), w.to_vec()))
+}
+
+/// The scaled residual of a table's floating equilibrium with point loads, evaluated in
+/// lol-core (`lossofload.hydrostatics.equilibrium`): called with poses (m, 3) it gives
+/// (net / scale (m, 3), its derivatives / scale (m, 3, 3)), and `newton` evaluates it
+/// without calling back into Python.
+#[pyclass(frozen, skip_from_py_object, module = "lossofload._core")]
+#[derive(Clone)]
+struct FloatingTable {
+    table: Arc<CoreTable>,
+    points: Vec<Vector3<f64>>,
+    weights: Vec<f64>,
+    scale: [f64; 3],
+}
+
+impl FloatingTable {
+    fn evaluate(&self, poses: &[[f64; 3]]) -> lol_core::Result<lol_core::newton::Evaluated> {
+        let (mut rs, mut js) = (Vec::with_capacity(poses.len()), Vec::with_capacity(poses.len()));
+        for (i, &[z, heel, trim]) in poses.iter().enumerate() {
+            let (h, dh) = self
+                .table
+                .evaluate_with_gradient(z, heel, trim)
+                .map_err(|reason| lol_core::Error::TableRange { time: None, reason: format!("point {i}: {reason}") })?;
+            let (net, jac) = statics::point_load_net(&h, Some(&dh), &self.points, &self.weights, heel, trim);
+            rs.push(std::array::from_fn(|a| net[a] / self.scale[a]));
+            js.push(std::array::from_fn(|a| jac[a].map(|v| v / self.scale[a])));
+        }
+        Ok((rs, js))
+    }
+}
+
+#[pymethods]
+impl FloatingTable {
+    #[new]
+    fn new(
+        table: &HydrostaticTable,
+        points: PyReadonlyArray2<f64>,
+        weights: PyReadonlyArray1<f64>,
+        scale: PyReadonlyArray1<f64>,
+    ) -> PyResult<Self> {
+        guard(|| {
+            let (points, weights) = point_loads(&points, &weights)?;
+            let scale = svec::<3>("scale", scale.as_slice()?)?;
+            if !scale.iter().all(|v| v.is_finite() && *v > 0.0) {
+                return Err(input_error(format!("scale must be positive and finite, got {:?}", scale.as_slice())));
+            }
+            Ok(FloatingTable { table: table.inner.clone(), points, weights, scale: [scale[0], scale[1], scale[2]] })
+        })
+    }
+
+    /// (residuals (m, 3), jacobians (m, 3, 3)) at poses (m, 3), scaled.
+    fn __call__<'py>(&self, py: Python<'py>, poses: PyReadonlyArray2<f64>) -> PyResult<PyResidual<'py>> {
+        guard(|| {
+            let poses = poses.as_array();
+            if poses.ncols() != 3 {
+                return Err(input_error(format!("poses must have shape (m, 3), got {:?}", poses.shape())));
+            }
+            let xs: Vec<[f64; 3]> = poses.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect();
+            let (rs, js) = self.evaluate(&xs).map_err(CoreError)?;
+            let n = xs.len();
+            let r = Array2::from_shape_fn((n, 3), |(k, a)| rs[k][a]).into_pyarray(py);
+            let j = numpy::ndarray::Array3::from_shape_fn((n, 3, 3), |(k, a, b)| js[k][a][b]).into_pyarray(py);
+            Ok((r, j))
+        })
+    }
+}
+
+type PyResidual<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, numpy::PyArray3<f64>>);
+
 /// The package's one damped Newton (lol_core::newton) on poses (heave, heel, trim):
 /// `residual(poses (m, 3)) -> (residuals (m, 3), jacobians (m, 3, 3))` (scaled by the
 /// caller), starts `x0` (n, 3), the `free` unknowns. Returns (x (n, 3), residual (n, 3),
-/// iterations (n,)). An exception in `residual` propagates.
+/// iterations (n,)). An exception in `residual` propagates. A `FloatingTable` residual is
+/// evaluated in lol-core, without calls into Python.
 #[pyfunction]
 #[pyo3(signature = (residual, x0, free, tol, max_iter, max_step, halvings=7, accept_worse=true))]
 #[allow(clippy::too_many_arguments)]
@@ -1218,7 +1345,11 @@ fn newton<'py>(
         }
         let starts: Vec<[f64; 3]> = x0.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect();
         let failed: std::cell::RefCell<Option<PyErr>> = std::cell::RefCell::new(None);
+        let in_rust = residual.cast::<FloatingTable>().ok().map(|f| f.get().clone());
         let mut eval = |poses: &[[f64; 3]]| -> lol_core::Result<lol_core::newton::Evaluated> {
+            if let Some(f) = &in_rust {
+                return f.evaluate(poses);
+            }
             let run = || -> PyResult<lol_core::newton::Evaluated> {
                 let arr = Array2::from_shape_fn((poses.len(), 3), |(k, c)| poses[k][c]).into_pyarray(py);
                 let out = residual.call1((arr,))?;
@@ -1301,6 +1432,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(clipped_integrals, m)?)?;
     m.add_class::<Simulator>()?;
     m.add_function(wrap_pyfunction!(newton, m)?)?;
+    m.add_function(wrap_pyfunction!(point_load_net, m)?)?;
+    m.add_class::<FloatingTable>()?;
     m.add_function(wrap_pyfunction!(level_search, m)?)?;
     Ok(())
 }

@@ -13,6 +13,7 @@ crane tip acts at the tip). A negative value is an upward pull.
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -107,28 +108,38 @@ class _Floating:
 
     def net(self, z, heel, trim, jacobian=False):
         """(..., 3) net (Fz, Mx, My): hydrostatics minus weights, moments about the
-        reference point; with ``jacobian`` also d/d(z, heel, trim), (..., 3, 3)."""
+        reference point; with ``jacobian`` also d/d(z, heel, trim), (..., 3, 3). The
+        weights' part is lol-core's (``statics::point_load_net``)."""
         z, heel, trim = np.broadcast_arrays(*(np.asarray(a, float) for a in (z, heel, trim)))
+        shape = z.shape
         out = self.hydro(z, heel, trim, jacobian)
         h, dh = out if jacobian else (out, None)
-        d = self.weight_positions(heel, trim)
-        w = self.weights
-        fz = h[..., 0] - self.total_weight
-        mx = h[..., 1] - np.einsum("...w,w->...", d[..., 1], w)  # d x (0, 0, -w)
-        my = h[..., 2] + np.einsum("...w,w->...", d[..., 0], w)
-        r = np.stack([fz, mx, my], -1)
+        flat = (lambda a, n: np.ascontiguousarray(np.reshape(a, (-1,) + n), dtype=float))
+        res = _core.point_load_net(flat(h, (3,)), None if dh is None else flat(dh, (3, 3)), self._points,
+                                   np.ascontiguousarray(self.weights, dtype=float), flat(heel, ()), flat(trim, ()))
         if not jacobian:
-            return r
-        # weights: d moves with omega x d for heel and trim, not with heave
-        c, s = np.cos(trim), np.sin(trim)
-        dx, dy, dz = d[..., 0], d[..., 1], d[..., 2]
-        # heel axis (c, 0, -s): (omega x d)_x = s dy, (omega x d)_y = -s dx - c dz
-        # trim axis e_y:        (omega x d)_x = dz,   (omega x d)_y = 0
-        jac = dh.copy()
-        jac[..., 1, 1] -= np.einsum("...w,w->...", -s[..., None] * dx - c[..., None] * dz, w)
-        jac[..., 2, 1] += np.einsum("...w,w->...", s[..., None] * dy, w)
-        jac[..., 2, 2] += np.einsum("...w,w->...", dz, w)
-        return r, jac
+            return res.reshape(shape + (3,))
+        r, jac = res
+        return r.reshape(shape + (3,)), jac.reshape(shape + (3, 3))
+
+    @functools.cached_property
+    def _points(self) -> np.ndarray:
+        return np.ascontiguousarray(self.points, dtype=float)
+
+    @functools.cached_property
+    def residual(self):
+        """The scaled residual and its Jacobian at poses (m, 3) for `_newton`: for a table
+        lol-core's own (``_core.FloatingTable``: the Newton runs without calls into Python),
+        for the exact hull `scaled` with the analytic Jacobian."""
+        if self.table is not None:
+            return _core.FloatingTable(self.table._core, self._points, np.ascontiguousarray(self.weights, dtype=float),
+                                       np.ascontiguousarray(self.scale, dtype=float))
+
+        def resid(xx):
+            r, j = self.scaled(xx[:, 0], xx[:, 1], xx[:, 2], True)
+            return np.ascontiguousarray(r, dtype=float), np.ascontiguousarray(j, dtype=float)
+
+        return resid
 
     @property
     def scale(self):
@@ -192,12 +203,8 @@ def _newton(problem: _Floating, x0, free, tol, max_iter, max_step):
     spline's own (table); a step that does not lower the residual is halved up to 7
     times, then taken."""
 
-    def resid(xx):
-        r, j = problem.scaled(xx[:, 0], xx[:, 1], xx[:, 2], True)
-        return np.ascontiguousarray(r, dtype=float), np.ascontiguousarray(j, dtype=float)
-
     step = (float(max_step[0]), float(max_step[1]), float(max_step[2]))
-    x, r, it = _core.newton(resid, np.ascontiguousarray(np.array(x0, float).reshape(-1, 3)), list(free),
+    x, r, it = _core.newton(problem.residual, np.ascontiguousarray(np.array(x0, float).reshape(-1, 3)), list(free),
                             float(tol), int(max_iter), step)
     return x, r[:, list(free)], it
 
