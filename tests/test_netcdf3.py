@@ -62,6 +62,18 @@ def test_what_xarray_encodes_for_netcdf3_reads_back_the_same(tmp_path):
     assert ours.attrs["empty"] == ""
 
 
+def test_object_strings_big_endian_data_and_names_netcdf_c_reserves_are_written_as_xarray_writes_them(tmp_path):
+    """pandas' object strings with a missing value, non-native byte order, a variable
+    named like a CDL type: what xarray's SciPy path writes, ours writes the same."""
+    import pandas as pd
+
+    for ds in (pd.DataFrame({"name": ["a", "bc", None], "v": [1.0, 2.0, 3.0]}).to_xarray(),
+               xr.Dataset({"s": ("x", np.array(["a", "", "abc"], dtype=object))}),
+               xr.Dataset({"v": ("x", np.arange(3, dtype=">f8")), "int": ("x", np.arange(3, dtype=">i4"))})):
+        ours, theirs = _both(ds, tmp_path)
+        xr.testing.assert_identical(ours, theirs)
+
+
 def test_an_empty_dataset_and_a_dataset_without_dimensions(tmp_path):
     for ds in (xr.Dataset(), xr.Dataset({"v": ((), 1.0)}, attrs={"a": "b"})):
         ours, theirs = _both(ds, tmp_path)
@@ -71,7 +83,7 @@ def test_an_empty_dataset_and_a_dataset_without_dimensions(tmp_path):
 def test_what_netcdf3_cannot_hold_is_refused_with_the_way_out(tmp_path, monkeypatch):
     cases = [
         (xr.Dataset({"v": ("t", np.array([2**40]))}), "variable 'v'"),  # int64 beyond int32
-        (xr.Dataset({"a/b": ("t", np.zeros(2))}), "not valid NetCDF3 names"),
+        (xr.Dataset({"a/b": ("t", np.zeros(2))}), "not NetCDF3 names"),
         (xr.Dataset({"v": ("t", np.zeros(0))}), "length 0"),
         (xr.Dataset({"v": ("t", np.zeros(2, dtype=complex))}), "complex"),
     ]

@@ -364,7 +364,8 @@ class HydrostaticTable:
 
     @classmethod
     def load(cls, path, engine=None) -> HydrostaticTable:
-        with xr.open_dataset(path, engine=engine or _netcdf_engine()) as ds:
+        # lossofload's NetCDF3 writer ("netcdf3") writes what SciPy's reader reads
+        with xr.open_dataset(path, engine="scipy" if engine == "netcdf3" else engine or _netcdf_engine()) as ds:
             return cls.from_dataset(ds.load())
 
     def __repr__(self) -> str:

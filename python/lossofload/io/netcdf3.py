@@ -18,8 +18,10 @@ Specification", NetCDF Users Guide, Appendix: file format; big-endian throughout
     var     = name ndims [dimid ...] vatt_list nc_type vsize begin (8-byte offset)
     data    = each variable's values at its begin, in order, padded to 4 bytes
 
-Any reader of NetCDF3 reads it (tests/test_netcdf3.py reads it with xarray through
-SciPy and compares it with xarray's own SciPy-written file).
+Names are UTF-8, as the specification has them (netCDF-C reads them so; SciPy's reader
+decodes them as latin-1, so a non-ASCII name comes back garbled through it, and SciPy's
+writer cannot write most of them). tests/test_netcdf3.py reads the files with xarray
+through SciPy and compares them with xarray's own SciPy-written ones.
 """
 from __future__ import annotations
 
@@ -58,7 +60,7 @@ def _values(value: Any, what: str) -> tuple[int, int, bytes]:
     if isinstance(value, bytes):
         return _NC_CHAR, len(value), value + b"\0" * _pad(len(value))
     array = np.asarray(value)
-    nc_type = _NC_TYPES.get(array.dtype)
+    nc_type = _NC_TYPES.get(array.dtype.newbyteorder("="))
     if nc_type is None:
         raise InputError(f"NetCDF3 writer: {what} has dtype {array.dtype}, which NetCDF3 cannot hold after xarray's "
                          "encoding; convert it (e.g. to float64 or int32), or write NetCDF4 with "
@@ -77,19 +79,32 @@ def _attributes(attrs: dict[str, Any], what: str) -> bytes:
     return b"".join(out)
 
 
+def _not_object(variable, name):
+    """xarray's ensure_dtype_not_object (in xarray.backends.common since 2025; before, in
+    xarray.conventions, where cf_encoder applied it itself)."""
+    try:
+        from xarray.backends.common import ensure_dtype_not_object
+    except ImportError:  # pragma: no cover - older xarray
+        from xarray.conventions import ensure_dtype_not_object
+    return ensure_dtype_not_object(variable, name=name)
+
+
 def _encoded(ds: xr.Dataset) -> tuple[dict[str, Any], dict[str, Any]]:
     """Variables and attributes as xarray's SciPy backend encodes them for NetCDF3."""
     from xarray import conventions
-    from xarray.backends.netcdf3 import encode_nc3_attr_value, encode_nc3_variable, is_valid_nc3_name
+    from xarray.backends.netcdf3 import encode_nc3_attr_value, encode_nc3_variable
 
     variables, attrs = conventions.encode_dataset_coordinates(ds)
     variables, attrs = conventions.cf_encoder(variables, attrs)
+    # what xarray's writable stores do after cf_encoder: object arrays (pandas' strings,
+    # None among them) to a native dtype
+    variables = {k: _not_object(v, name=k) for k, v in variables.items()}
     names = [str(k) for k in variables] + [str(d) for v in variables.values() for d in v.dims]
     names += [str(k) for k in attrs] + [str(k) for v in variables.values() for k in v.attrs]
-    bad = sorted({n for n in names if not (n and is_valid_nc3_name(n))})
+    bad = sorted({n for n in names if not n or "/" in n})
     if bad:
-        raise InputError(f"NetCDF3 writer: {bad} are not valid NetCDF3 names (not empty, no '/', no control "
-                         "characters, no trailing space); rename them with ds.rename(...)")
+        raise InputError(f"NetCDF3 writer: {bad} are not NetCDF3 names (empty, or with a '/'); rename them with "
+                         "ds.rename(...)")
 
     def encode(what, f, value):
         try:
