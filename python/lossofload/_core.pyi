@@ -7,7 +7,8 @@ import numpy as np
 import numpy.typing as npt
 from typing_extensions import Self, final
 
-__all__ = ["ConvolutionRadiation", "FloatingTable", "HydrostaticTable", "LinearHydrostatics", "PROBE_FACTOR",
+__all__ = ["ConvolutionRadiation", "FloatingTable", "HydrostaticTable", "INTERRUPTIBLE_STEPS", "LinearHydrostatics",
+           "PROBE_FACTOR",
            "RollDamping", "STOP_MARGIN", "Simulator", "StateSpaceRadiation", "System", "__version__", "channels",
            "check_rigid_body", "clipped_integrals", "hanging_load", "level_search", "newton", "point_load_net",
            "rotation_heel_trim", "state_channels", "tait_bryan_angles"]
@@ -19,6 +20,8 @@ __version__: str
 STOP_MARGIN: float
 #: The margin over the probe run's energy error (lol_core::sweep::PROBE_FACTOR).
 PROBE_FACTOR: float
+#: Runs of at least this many steps watch for Ctrl-C (the one process-wide stop request).
+INTERRUPTIBLE_STEPS: float
 
 _F64 = npt.NDArray[np.float64]
 

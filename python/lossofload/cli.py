@@ -21,7 +21,6 @@ def _demo(args: argparse.Namespace) -> int:
 
     from . import demo, simulate
     from .io.netcdf import to_netcdf
-    from .plot.results import energy_split
 
     def step(text):
         print(f"[{time.perf_counter() - t_start:6.1f} s] {text}", flush=True)
@@ -60,31 +59,23 @@ def _demo(args: argparse.Namespace) -> int:
     step(f"simulating {args.duration:g} s at dt = {args.dt:g} s ...")
     from concurrent.futures import ThreadPoolExecutor
 
-    # the elastic runs of _demo_elastic in a second thread meanwhile: lol-core runs without
-    # the GIL, so on two cores the three runs take about the time of two
-    with ThreadPoolExecutor(1) as pool:
-        elastic = pool.submit(_elastic_runs, args)
+    from . import _core
+
+    # the elastic runs of _demo_elastic in a second thread meanwhile (lol-core runs without
+    # the GIL, so on two cores the three runs take about the time of two), when they are
+    # short enough not to watch for Ctrl-C: a long run watches the one process-wide stop
+    # request, which two runs at once would share
+    pool = ThreadPoolExecutor(1) if args.duration / args.dt < _core.INTERRUPTIBLE_STEPS else None
+    try:
+        elastic = pool.submit(_elastic_runs, args) if pool is not None else None
         t0 = time.perf_counter()
         res = simulate(lc.lift, delay=args.delay, duration=args.duration, dt=args.dt)
         step(f"done in {(time.perf_counter() - t0) * 1e3:.0f} ms")
-        elastic_runs = elastic.result()
-    roll = np.degrees(res.ship_attitude.sel(angle="roll").values)
-    i = int(np.argmax(roll))
-    t = res.time.values
-    print(f"  roll at the second failure phi(td): {np.degrees(res.attrs.get('roll_at_delay', np.nan)):8.2f} deg")
-    print(f"  peak roll phi_max:                  {roll[i]:8.2f} deg at t = {t[i]:.2f} s "
-          f"({t[i] - args.delay:.2f} s after td)")
-    print(f"  peak rope tension:                  {float(res.rope_tension.max()) / 1e6:8.3f} MN "
-          f"(load weight {lc.lift.load.mass * lc.lift.gravity / 1e6:.3f} MN)")
-    print(f"  final heel:                         {roll[-1]:8.2f} deg (phi2 of the lever-arm curve "
-          f"{np.degrees(lc.report.phi2):.2f} deg)")
-    split = energy_split(res)
-    e0 = split.attrs["reference_energy"]
-    parts = ", ".join(f"{str(name).replace('_', ' ')} {float(split[name][i]) / e0:.0%}" for name in split.data_vars)
-    print(f"  ship energy at phi_max, of its energy at td: {parts}")
-    report = lc.report.with_phi_max(float(np.radians(roll[i])))
-    print(report)
-    _demo_elastic(args, res, elastic_runs)
+        report = _demo_rigid_summary(args, lc, res)
+        _demo_elastic(args, res, elastic.result() if elastic is not None else _elastic_runs(args))
+    finally:
+        if pool is not None:
+            pool.shutdown(wait=True, cancel_futures=True)
     # NetCDF3 by lossofload's writer (lossofload.io.netcdf3: the file xarray writes through
     # SciPy, without importing SciPy): the result's float64, int32 and text variables are
     # held exactly (tests/test_demo.py reads it back), and it is written in a tenth of
@@ -117,6 +108,32 @@ def _plots_available() -> None:
     if importlib.util.find_spec("matplotlib") is None:
         raise InputError("--plots needs matplotlib, which is not installed: pip install 'lossofload[plot]', or run "
                          "the demo without --plots")
+
+
+def _demo_rigid_summary(args: argparse.Namespace, lc, res):
+    """The demo's printed answer for the rigid ropes (the dissertation's case); returns the
+    criteria report with the simulated phi_max."""
+    import numpy as np
+
+    from .plot.results import energy_split
+
+    roll = np.degrees(res.ship_attitude.sel(angle="roll").values)
+    i = int(np.argmax(roll))
+    t = res.time.values
+    print(f"  roll at the second failure phi(td): {np.degrees(res.attrs.get('roll_at_delay', np.nan)):8.2f} deg")
+    print(f"  peak roll phi_max:                  {roll[i]:8.2f} deg at t = {t[i]:.2f} s "
+          f"({t[i] - args.delay:.2f} s after td)")
+    print(f"  peak rope tension:                  {float(res.rope_tension.max()) / 1e6:8.3f} MN "
+          f"(load weight {lc.lift.load.mass * lc.lift.gravity / 1e6:.3f} MN)")
+    print(f"  final heel:                         {roll[-1]:8.2f} deg (phi2 of the lever-arm curve "
+          f"{np.degrees(lc.report.phi2):.2f} deg)")
+    split = energy_split(res)
+    e0 = split.attrs["reference_energy"]
+    parts = ", ".join(f"{str(name).replace('_', ' ')} {float(split[name][i]) / e0:.0%}" for name in split.data_vars)
+    print(f"  ship energy at phi_max, of its energy at td: {parts}")
+    report = lc.report.with_phi_max(float(np.radians(roll[i])))
+    print(report)
+    return report
 
 
 def _elastic_runs(args: argparse.Namespace) -> list[tuple[str, Any]]:

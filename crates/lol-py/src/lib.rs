@@ -1416,6 +1416,7 @@ fn channels() -> Vec<(&'static str, usize)> {
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("STOP_MARGIN", sweep::STOP_MARGIN)?;
+    m.add("INTERRUPTIBLE_STEPS", INTERRUPTIBLE_STEPS)?;
     m.add("PROBE_FACTOR", sweep::PROBE_FACTOR)?;
     m.add_class::<LinearHydrostatics>()?;
     m.add_class::<HydrostaticTable>()?;
