@@ -12,6 +12,7 @@ The table goes between the README's ``<!-- speed table -->`` markers.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import datetime
 import os
 import re
@@ -37,6 +38,29 @@ def median_time(f, repeat=3):
         f()
         times.append(time.perf_counter() - t0)
     return statistics.median(times)
+
+
+@contextlib.contextmanager
+def python_residual():
+    """The baseline of the KG row: the table's equilibrium residual evaluated in Python
+    (`_Floating.scaled`, NumPy) and called back at each Newton iteration, instead of
+    lol-core's `_core.FloatingTable`."""
+    import importlib
+
+    equilibrium = importlib.import_module("lossofload.hydrostatics.equilibrium")  # the module, not its function
+    own = equilibrium._Floating.__dict__["residual"]
+
+    def resid_of(problem):
+        def resid(xx):
+            r, j = problem.scaled(xx[:, 0], xx[:, 1], xx[:, 2], True)
+            return np.ascontiguousarray(r, dtype=float), np.ascontiguousarray(j, dtype=float)
+        return resid
+
+    equilibrium._Floating.residual = property(resid_of)
+    try:
+        yield
+    finally:
+        equilibrium._Floating.residual = own
 
 
 def rows() -> list[tuple[str, str, str]]:
@@ -67,8 +91,11 @@ def rows() -> list[tuple[str, str, str]]:
                     f"{t_core:.2f} s", f"{t_np:.1f} s with the former vectorised NumPy kernel ({t_np / t_core:.1f}x)"))
 
         t_kg = median_time(lambda: lol.demo._demo_condition.__wrapped__(14, False, True), repeat=1)
+        with python_residual():
+            t_kg_py = median_time(lambda: lol.demo._demo_condition.__wrapped__(14, False, True), repeat=1)
         out.append(("KG for A2/A1 = 1 with the demo openings (the brentq search of `loading_condition`)",
-                    f"{t_kg:.2f} s", "1.36 s before the lever-curve refinement was batched (2026-12-17)"))
+                    f"{t_kg:.2f} s", f"{t_kg_py:.2f} s with the table's equilibrium residual called back into Python "
+                    f"at each Newton iteration ({t_kg_py / t_kg:.1f}x)"))
 
         n = 20000
         sim = lol.Simulator(lift, 0.01, delay=6.6)
