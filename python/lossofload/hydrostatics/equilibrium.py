@@ -115,16 +115,12 @@ class _Floating:
         out = self.hydro(z, heel, trim, jacobian)
         h, dh = out if jacobian else (out, None)
         flat = (lambda a, n: np.ascontiguousarray(np.reshape(a, (-1,) + n), dtype=float))
-        res = _core.point_load_net(flat(h, (3,)), None if dh is None else flat(dh, (3, 3)), self._points,
-                                   np.ascontiguousarray(self.weights, dtype=float), flat(heel, ()), flat(trim, ()))
+        res = _core.point_load_net(flat(h, (3,)), None if dh is None else flat(dh, (3, 3)), self.points,
+                                   self.weights, flat(heel, ()), flat(trim, ()))
         if not jacobian:
             return res.reshape(shape + (3,))
         r, jac = res
         return r.reshape(shape + (3,)), jac.reshape(shape + (3, 3))
-
-    @functools.cached_property
-    def _points(self) -> np.ndarray:
-        return np.ascontiguousarray(self.points, dtype=float)
 
     @functools.cached_property
     def residual(self):
@@ -132,8 +128,7 @@ class _Floating:
         lol-core's own (``_core.FloatingTable``: the Newton runs without calls into Python),
         for the exact hull `scaled` with the analytic Jacobian."""
         if self.table is not None:
-            return _core.FloatingTable(self.table._core, self._points, np.ascontiguousarray(self.weights, dtype=float),
-                                       np.ascontiguousarray(self.scale, dtype=float))
+            return _core.FloatingTable(self.table._core, self.points, self.weights, self.scale)
 
         def resid(xx):
             r, j = self.scaled(xx[:, 0], xx[:, 1], xx[:, 2], True)
