@@ -117,6 +117,35 @@ def test_netcdf_round_trip(table, tmp_path):
     assert list(ds["component"].values) == ["fz", "mx", "my"]
 
 
+@pytest.mark.parametrize("writer", ["h5netcdf", "netcdf3", "scipy"])
+def test_a_saved_table_loads_whichever_writer_wrote_it(table, tmp_path, writer):
+    """``load`` reads the format the file is in (the default writer is h5netcdf when it is
+    installed, as in the test extras, where SciPy's reader cannot read the file)."""
+    if writer == "h5netcdf":
+        pytest.importorskip("h5netcdf")
+    p = tmp_path / f"{writer}.nc"
+    table.save(p, engine=writer)
+    back = HydrostaticTable.load(p)
+    np.testing.assert_array_equal(back.hermite, table.hermite)
+    np.testing.assert_array_equal(back.potential_hermite, table.potential_hermite)
+    np.testing.assert_array_equal(back.reference_point, table.reference_point)
+
+
+def test_a_file_that_cannot_be_read_is_refused_with_the_way_out(table, tmp_path, monkeypatch):
+    from lossofload.io import netcdf
+
+    p = tmp_path / "h5.nc"
+    pytest.importorskip("h5netcdf")
+    table.save(p, engine="h5netcdf")
+    monkeypatch.setattr(netcdf, "_installed", lambda *modules: False)
+    with pytest.raises(InputError, match=r"NetCDF4 \(HDF5\) file.*lossofload\[netcdf\]"):
+        HydrostaticTable.load(p)
+    junk = tmp_path / "junk.nc"
+    junk.write_bytes(b"not a table")
+    with pytest.raises(InputError, match="junk.nc: not a NetCDF file"):
+        HydrostaticTable.load(junk)
+
+
 def test_grid_validation():
     with pytest.raises(InputError, match="uniform"):
         HydrostaticTable([0, 1, 3, 4], -np.pi + np.arange(4) * np.pi / 2, [0, 1, 2, 3], np.zeros((4, 4, 4, 3)))

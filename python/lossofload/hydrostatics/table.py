@@ -137,14 +137,6 @@ def _node_derivatives(values, axis, x, periodic):
     return np.moveaxis(np.tensordot(d, values, axes=([1], [axis])), 0, axis)
 
 
-def _netcdf_engine() -> NetCDFEngine:
-    try:
-        import netCDF4  # noqa: F401
-        return "netcdf4"
-    except ImportError:
-        return "scipy"
-
-
 class HydrostaticTable:
     """Tabulated still-water wrench W(z, heel, trim) = (fz, mx, my) about the hull
     reference point, yaw-aligned frame; see the module docstring for the exact layout and
@@ -356,16 +348,21 @@ class HydrostaticTable:
                    attrs={k: v for k, v in ds.attrs.items() if k in ("hull", "hull_faces")})
 
     def save(self, path, engine: NetCDFEngine | None = None) -> None:
-        """Write to NetCDF. ``engine`` as in `lossofload.io.to_netcdf`; default netCDF4 if
-        installed, else scipy (NetCDF3, which needs nothing beyond the hard dependencies)."""
+        """Write to NetCDF by `lossofload.io.to_netcdf` (``engine`` as there; default: the
+        first installed of netCDF4, h5netcdf, lossofload's NetCDF3 writer)."""
         from ..io.netcdf import to_netcdf
 
-        to_netcdf(self.to_dataset(), path, engine=engine or _netcdf_engine())
+        to_netcdf(self.to_dataset(), path, engine=engine)
 
     @classmethod
-    def load(cls, path, engine=None) -> HydrostaticTable:
-        # lossofload's NetCDF3 writer ("netcdf3") writes what SciPy's reader reads
-        with xr.open_dataset(path, engine="scipy" if engine == "netcdf3" else engine or _netcdf_engine()) as ds:
+    def load(cls, path, engine: str | None = None) -> HydrostaticTable:
+        """Read a table that `save` wrote, with any of its writers: by default with the
+        reader the file's format needs (`lossofload.io.netcdf.read_engine`), else with the
+        xarray engine ``engine`` ("netcdf3", lossofload's writer, is read by "scipy")."""
+        from ..io.netcdf import read_engine
+
+        engine = "scipy" if engine == "netcdf3" else engine or read_engine(path)
+        with xr.open_dataset(path, engine=engine) as ds:
             return cls.from_dataset(ds.load())
 
     def __repr__(self) -> str:

@@ -1,7 +1,8 @@
 """Write results as NetCDF with whatever writer is installed: NetCDF4 through netCDF4
 or h5netcdf (with h5py) when present, else NetCDF3 through lossofload's own writer
 (`lossofload.io.netcdf3`: the file xarray writes through SciPy, without SciPy's
-0.15-0.25 s import)."""
+0.15-0.25 s import). Read them back with the reader their format needs
+(`read_engine`: NetCDF3 by SciPy, NetCDF4 by h5netcdf or netCDF4), whichever wrote them."""
 from __future__ import annotations
 
 import importlib.util
@@ -15,12 +16,38 @@ if TYPE_CHECKING:
 NetCDFEngine = Literal["netcdf4", "h5netcdf", "netcdf3", "scipy"]
 
 
+def _installed(*modules: str) -> bool:
+    return all(importlib.util.find_spec(m) is not None for m in modules)
+
+
 def _engine() -> NetCDFEngine:
-    if importlib.util.find_spec("netCDF4"):
+    if _installed("netCDF4"):
         return "netcdf4"
-    if importlib.util.find_spec("h5netcdf") and importlib.util.find_spec("h5py"):
+    if _installed("h5netcdf", "h5py"):
         return "h5netcdf"
     return "netcdf3"
+
+
+def read_engine(path: str | Path) -> str:
+    """The xarray engine that reads the NetCDF file ``path``, from its first bytes: SciPy
+    for NetCDF3 (classic and 64-bit offset, whoever wrote it), h5netcdf or netCDF4 for
+    NetCDF4 (HDF5), netCDF4 for CDF-5. Raises InputError when the file is not NetCDF,
+    or when the reader its format needs is not installed (with what to install)."""
+    from ..errors import InputError
+
+    with open(path, "rb") as f:
+        magic = f.read(8)
+    if magic[:3] == b"CDF" and magic[3:4] in (b"\x01", b"\x02"):
+        return "scipy"
+    if magic == b"\x89HDF\r\n\x1a\n" or magic[:4] == b"CDF\x05":
+        kind = "NetCDF4 (HDF5)" if magic[:1] == b"\x89" else "NetCDF3 64-bit data (CDF-5)"
+        if magic[:1] == b"\x89" and _installed("h5netcdf", "h5py"):
+            return "h5netcdf"
+        if _installed("netCDF4"):
+            return "netcdf4"
+        need = "h5netcdf: pip install 'lossofload[netcdf]'" if magic[:1] == b"\x89" else "netCDF4: pip install netCDF4"
+        raise InputError(f"{path}: a {kind} file, and no reader for it is installed; reading it needs {need}")
+    raise InputError(f"{path}: not a NetCDF file (it starts with {magic!r}, not CDF or HDF5)")
 
 
 def to_netcdf(ds: xr.Dataset, path: str | Path, engine: NetCDFEngine | None = None) -> Path:
