@@ -23,7 +23,8 @@ def test_the_demo_fits_and_searches_nothing_and_plots_only_when_asked(tmp_path):
     """With the table in the cache, the demo runs with every search and fit replaced by
     an error: the KG search (loading_condition), the lever arms (righting_lever), Ikeda,
     the radiation fit and the table's spline; without --plots matplotlib is never
-    imported, and SciPy's NetCDF writer (0.15-0.25 s of import) never."""
+    imported, and SciPy's NetCDF writer and reader (0.15-0.35 s of import) never, not even
+    in the first run, which reads the table's node values."""
     import os
 
     env = dict(os.environ, LOSSOFLOAD_CACHE_DIR=str(tmp_path / "cache"))
@@ -32,7 +33,8 @@ def test_the_demo_fits_and_searches_nothing_and_plots_only_when_asked(tmp_path):
         from lossofload.cli import main
         assert main(["demo", "--out", {str(tmp_path)!r}, "--duration", "8"]) == 0
         """
-    _run(run, env)  # fills the cache
+    # the first run fills the cache, reading the demo's NetCDF3 files by lossofload's reader
+    assert _run(run + 'print("scipy.io" in sys.modules)\n', env).splitlines()[-1] == "False"
     guarded = """
         from importlib import import_module
         eq, table, fit, ikeda, lc = (import_module(f"lossofload.{m}") for m in (

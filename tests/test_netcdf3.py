@@ -1,6 +1,7 @@
-"""lossofload's NetCDF3 writer (lossofload.io.netcdf3) against xarray's own NetCDF3
-writer (SciPy's): both files are read back by xarray through SciPy's reader, an
-implementation independent of ours, and must give the same Dataset."""
+"""lossofload's NetCDF3 writer and reader (lossofload.io.netcdf3) against xarray's own
+NetCDF3 writer and reader (SciPy's, an implementation independent of ours): our file and
+SciPy's are read back by xarray through SciPy and must give the same Dataset, and our
+reader must give what xarray through SciPy gives, for both files."""
 import warnings
 
 import lossofload as lol
@@ -19,7 +20,10 @@ def _both(ds: xr.Dataset, tmp_path) -> tuple[xr.Dataset, xr.Dataset]:
     netcdf3.write_netcdf3(ds, ours)
     ds.to_netcdf(theirs, engine="scipy", format="NETCDF3_64BIT")
     with xr.open_dataset(ours, engine="scipy") as a, xr.open_dataset(theirs, engine="scipy") as b:
-        return a.load(), b.load()
+        a, b = a.load(), b.load()
+    xr.testing.assert_identical(netcdf3.read_netcdf3(ours), a)
+    xr.testing.assert_identical(netcdf3.read_netcdf3(theirs), b)
+    return a, b
 
 
 @pytest.fixture(scope="module")
@@ -106,3 +110,34 @@ def test_to_netcdf_falls_back_to_our_writer_without_a_netcdf4_library(demo_resul
     path = netcdf.to_netcdf(demo_result, tmp_path / "r.nc")
     with xr.open_dataset(path, engine="scipy") as back:
         xr.testing.assert_identical(back.load(), demo_result)
+
+
+def test_our_reader_reads_record_variables_and_the_classic_format_as_scipy_does(tmp_path):
+    """Files lossofload's writer never makes but others do: an unlimited (record)
+    dimension shared by several variables (one slab a record each), and CDF-1."""
+    ds = xr.Dataset({"x": ("t", np.arange(5.0)), "n": (("t", "k"), np.arange(10, dtype="int32").reshape(5, 2)),
+                     "c": ("t", np.array(list("abcde"))), "s": ((), np.int8(3))},
+                    coords={"t": np.arange(5) * 0.5}, attrs={"title": "h\u00e9", "v": [1.0, 2.0]})
+    for name, kwargs in [("record.nc", {"unlimited_dims": ["t"]}), ("classic.nc", {"format": "NETCDF3_CLASSIC"}),
+                         ("one_record_variable.nc", {"unlimited_dims": ["t"]})]:
+        data = ds[["x"]] if name.startswith("one") else ds
+        data.to_netcdf(tmp_path / name, engine="scipy", **kwargs)
+        with xr.open_dataset(tmp_path / name, engine="scipy") as theirs:
+            xr.testing.assert_identical(netcdf3.read_netcdf3(tmp_path / name), theirs.load())
+
+
+def test_a_file_our_reader_cannot_read_is_refused_with_the_reason(tmp_path):
+    good = tmp_path / "good.nc"
+    netcdf3.write_netcdf3(xr.Dataset({"x": ("t", np.arange(100.0))}), good)
+    cut = tmp_path / "cut.nc"
+    cut.write_bytes(good.read_bytes()[:-200])
+    with pytest.raises(InputError, match="cut.nc.*'x' runs past the end"):
+        netcdf3.read_netcdf3(cut)
+    head = tmp_path / "head.nc"
+    head.write_bytes(good.read_bytes()[:30])
+    with pytest.raises(InputError, match="head.nc.*the header ends early"):
+        netcdf3.read_netcdf3(head)
+    other = tmp_path / "hdf5.nc"
+    other.write_bytes(b"\x89HDF\r\n\x1a\n" + bytes(100))
+    with pytest.raises(InputError, match="not CDF 1 or CDF 2"):
+        netcdf3.read_netcdf3(other)

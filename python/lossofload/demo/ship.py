@@ -417,13 +417,11 @@ def table_cache_key() -> str:
 
 def _table_from_file():
     """The demo table from the committed node values, the spline's node derivatives computed."""
-    import xarray as xr
-
     from ..hydrostatics.table import HydrostaticTable
+    from ..io.netcdf3 import read_netcdf3
 
     with resources.as_file(data_path(TABLE_FILE)) as path:
-        with xr.open_dataset(path, engine="scipy") as ds:
-            ds = ds.load()
+        ds = read_netcdf3(path)
     potential = ds["potential"].transpose("z", "heel", "trim").values if "potential" in ds else None
     return HydrostaticTable(ds["z"].values, ds["heel"].values, ds["trim"].values,
                             ds["wrench"].transpose("z", "heel", "trim", "component").values,
@@ -465,13 +463,11 @@ def demo_table():
 
 @functools.cache
 def _hydrodata():
-    import xarray as xr
-
     from ..io.bem import read_capytaine
+    from ..io.netcdf3 import read_netcdf3
 
     with resources.as_file(data_path(BEM_FILE)) as path:
-        with xr.open_dataset(path, engine="scipy") as ds:
-            ds = ds.load()
+        ds = read_netcdf3(path)
     # Capytaine's frame has z = 0 on the design waterline: the reference point (the
     # rotation centre) is given in hull coordinates (z from BL) like every other point of
     # the demo ship

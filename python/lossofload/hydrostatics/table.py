@@ -357,11 +357,15 @@ class HydrostaticTable:
     @classmethod
     def load(cls, path, engine: str | None = None) -> HydrostaticTable:
         """Read a table that `save` wrote, with any of its writers: by default with the
-        reader the file's format needs (`lossofload.io.netcdf.read_engine`), else with the
-        xarray engine ``engine`` ("netcdf3", lossofload's writer, is read by "scipy")."""
-        from ..io.netcdf import read_engine
+        reader the file's format needs (`lossofload.io.netcdf.open_netcdf`), else with the
+        xarray engine ``engine`` ("netcdf3": lossofload's NetCDF3 reader)."""
+        from ..io.netcdf import open_netcdf
+        from ..io.netcdf3 import read_netcdf3
 
-        engine = "scipy" if engine == "netcdf3" else engine or read_engine(path)
+        if engine is None:
+            return cls.from_dataset(open_netcdf(path))
+        if engine == "netcdf3":
+            return cls.from_dataset(read_netcdf3(path))
         with xr.open_dataset(path, engine=engine) as ds:
             return cls.from_dataset(ds.load())
 

@@ -1,8 +1,8 @@
 """Write results as NetCDF with whatever writer is installed: NetCDF4 through netCDF4
 or h5netcdf (with h5py) when present, else NetCDF3 through lossofload's own writer
 (`lossofload.io.netcdf3`: the file xarray writes through SciPy, without SciPy's
-0.15-0.25 s import). Read them back with the reader their format needs
-(`read_engine`: NetCDF3 by SciPy, NetCDF4 by h5netcdf or netCDF4), whichever wrote them."""
+0.15-0.25 s import). Read them back by `open_netcdf`, with the reader their format needs (NetCDF3 by
+lossofload's own reader, NetCDF4 by h5netcdf or netCDF4), whichever wrote them."""
 from __future__ import annotations
 
 import importlib.util
@@ -48,6 +48,21 @@ def read_engine(path: str | Path) -> str:
         need = "h5netcdf: pip install 'lossofload[netcdf]'" if magic[:1] == b"\x89" else "netCDF4: pip install netCDF4"
         raise InputError(f"{path}: a {kind} file, and no reader for it is installed; reading it needs {need}")
     raise InputError(f"{path}: not a NetCDF file (it starts with {magic!r}, not CDF or HDF5)")
+
+
+def open_netcdf(path: str | Path) -> xr.Dataset:
+    """The NetCDF file ``path`` as an xarray Dataset, loaded, by the reader its format
+    needs (`read_engine`); NetCDF3 by lossofload's reader (`lossofload.io.netcdf3`: what
+    xarray gives through SciPy, without SciPy's import)."""
+    import xarray as xr
+
+    engine = read_engine(path)
+    if engine == "scipy":
+        from .netcdf3 import read_netcdf3
+
+        return read_netcdf3(path)
+    with xr.open_dataset(path, engine=engine) as ds:
+        return ds.load()
 
 
 def to_netcdf(ds: xr.Dataset, path: str | Path, engine: NetCDFEngine | None = None) -> Path:

@@ -1,8 +1,11 @@
-"""A NetCDF3 writer of our own: the classic format with 64-bit offsets (CDF-2, what
-SciPy's writer gives xarray as ``NETCDF3_64BIT``), for the results of a run or a study.
+"""A NetCDF3 writer and reader of our own. The writer makes the classic format with
+64-bit offsets (CDF-2, what SciPy's writer gives xarray as ``NETCDF3_64BIT``), for the
+results of a run or a study; the reader (`read_netcdf3`) reads CDF-1 and CDF-2 files,
+record variables included, whoever wrote them, and gives the Dataset that xarray gives
+through SciPy (the same CF decoding, ``xarray.decode_cf``).
 
 Why not SciPy's: ``import scipy.io`` loads its MATLAB reader, ``scipy.sparse`` and the
-array-API layer (which imports ``numpy.f2py`` and ``numpy.testing``): 0.15-0.25 s of a
+array-API layer (which imports ``numpy.f2py`` and ``numpy.testing``): 0.15-0.35 s of a
 1.5 s demo, against about 2 ms for this module. The file is the same NetCDF3 that
 xarray writes through SciPy: the variables and attributes are encoded by xarray's own CF
 and NetCDF3 encoders (``xarray.conventions``, ``xarray.backends.netcdf3``), and only the
@@ -166,3 +169,102 @@ def write_netcdf3(ds: xr.Dataset, path: str | Path) -> Path:
         for *_, raw in payloads:
             f.write(raw)
     return path
+
+
+_DTYPES = {code: dtype.newbyteorder(">") for dtype, code in _NC_TYPES.items()}
+
+
+class _Header:
+    """The cursor of the header of a classic or 64-bit offset file being read."""
+
+    def __init__(self, data: bytes, path: Path):
+        self.data, self.at, self.path = data, 4, path
+
+    def fail(self, why: str):
+        return InputError(f"{self.path}: not a NetCDF3 file that can be read ({why})")
+
+    def take(self, n: int) -> bytes:
+        if self.at + n > len(self.data):
+            raise self.fail("the header ends early")
+        out = self.data[self.at:self.at + n]
+        self.at += n
+        return out
+
+    def integer(self, fmt: str = ">i") -> int:
+        return struct.unpack(fmt, self.take(struct.calcsize(fmt)))[0]
+
+    def name(self) -> str:
+        n = self.integer()
+        return self.take(n + _pad(n))[:n].decode("utf-8", "replace")
+
+    def items(self, tag: int, read):
+        found, n = self.integer(), self.integer()
+        if (found, n) == (0, 0):
+            return []
+        if found != tag or n < 0:
+            raise self.fail(f"list tag {found:#x} where {tag:#x} belongs")
+        return [read() for _ in range(n)]
+
+    def attribute(self) -> tuple[str, Any]:
+        name, code, n = self.name(), self.integer(), self.integer()
+        if code not in _DTYPES:
+            raise self.fail(f"attribute {name!r} of type {code}")
+        size = n * _DTYPES[code].itemsize
+        raw = self.take(size + _pad(size))
+        if code == _NC_CHAR:
+            # as SciPy's reader gives them to xarray (bytes without the trailing NULs),
+            # decoded the way xarray's SciPy backend decodes them
+            return name, raw[:n].rstrip(b"\x00").decode("utf-8", "replace")
+        values = np.frombuffer(raw, _DTYPES[code], n).astype(_DTYPES[code].newbyteorder("="))
+        return name, values[0] if n == 1 else values
+
+
+def read_netcdf3(path: str | Path) -> xr.Dataset:
+    """Read a NetCDF3 file (classic or 64-bit offset, whoever wrote it) into an xarray
+    Dataset, decoded by xarray's CF decoder (`xarray.decode_cf`) just as
+    ``xarray.open_dataset(path, engine="scipy")`` gives it, without importing SciPy.
+    The data are read at once (the files lossofload reads are small)."""
+    import xarray as xr
+
+    path = Path(path)
+    data = path.read_bytes()
+    head = _Header(data, path)
+    if data[:3] != b"CDF" or data[3:4] not in (b"\x01", b"\x02"):
+        raise head.fail(f"it starts with {data[:4]!r}, not CDF 1 or CDF 2")
+    offset = ">i" if data[3] == 1 else ">q"
+    numrecs = head.integer(">I")
+    dims = head.items(_NC_DIMENSION, lambda: (head.name(), head.integer()))
+    gattrs = dict(head.items(_NC_ATTRIBUTE, head.attribute))
+
+    def variable():
+        name, n = head.name(), head.integer()
+        ids = [head.integer() for _ in range(n)]
+        if any(not 0 <= i < len(dims) for i in ids):
+            raise head.fail(f"variable {name!r} has a dimension id out of range")
+        attrs = dict(head.items(_NC_ATTRIBUTE, head.attribute))
+        code, vsize, begin = head.integer(), head.integer(), head.integer(offset)
+        if code not in _DTYPES:
+            raise head.fail(f"variable {name!r} of type {code}")
+        return name, ids, attrs, _DTYPES[code], vsize, begin
+
+    variables = head.items(_NC_VARIABLE, variable)
+    if numrecs == 0xFFFFFFFF:
+        raise head.fail("streaming (numrecs unknown), which lossofload does not read")
+    is_record = [bool(ids) and dims[ids[0]][1] == 0 for _, ids, *_ in variables]
+    n_record_vars = sum(is_record)
+    record_size = sum(v[4] for v, rec in zip(variables, is_record) if rec)
+    out = {}
+    for (name, ids, attrs, dtype, _, begin), rec in zip(variables, is_record):
+        shape = [numrecs if (rec and k == 0) else dims[i][1] for k, i in enumerate(ids)]
+        count = int(np.prod(shape[1:] if rec else shape, dtype=np.int64))
+        # a record variable among others: one slab a record, at its begin in each record
+        # (of record_size bytes); alone, its records follow each other unpadded
+        step = record_size if (rec and n_record_vars > 1) else count * dtype.itemsize
+        starts = [begin + r * step for r in range(numrecs if rec else 1)]
+        if starts and starts[-1] + count * dtype.itemsize > len(data):
+            raise head.fail(f"variable {name!r} runs past the end of the file")
+        chunks = [np.frombuffer(data, dtype, count, at) for at in starts]
+        values = np.concatenate(chunks) if chunks else np.zeros(0, dtype)
+        values = values.reshape(shape).astype(dtype.newbyteorder("="))
+        out[name] = xr.Variable([dims[i][0] for i in ids], values, attrs)
+    return xr.decode_cf(xr.Dataset(out, attrs=gattrs))
