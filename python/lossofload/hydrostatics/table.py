@@ -355,19 +355,12 @@ class HydrostaticTable:
         to_netcdf(self.to_dataset(), path, engine=engine)
 
     @classmethod
-    def load(cls, path, engine: str | None = None) -> HydrostaticTable:
-        """Read a table that `save` wrote, with any of its writers: by default with the
-        reader the file's format needs (`lossofload.io.netcdf.open_netcdf`), else with the
-        xarray engine ``engine`` ("netcdf3": lossofload's NetCDF3 reader)."""
+    def load(cls, path, engine: NetCDFEngine | None = None) -> HydrostaticTable:
+        """Read a table that `save` wrote, with any of its writers (`lossofload.io.netcdf.open_netcdf`:
+        by default the reader the file's format needs)."""
         from ..io.netcdf import open_netcdf
-        from ..io.netcdf3 import read_netcdf3
 
-        if engine is None:
-            return cls.from_dataset(open_netcdf(path))
-        if engine == "netcdf3":
-            return cls.from_dataset(read_netcdf3(path))
-        with xr.open_dataset(path, engine=engine) as ds:
-            return cls.from_dataset(ds.load())
+        return cls.from_dataset(open_netcdf(path, engine))
 
     def __repr__(self) -> str:
         return (f"HydrostaticTable(z: {len(self.z)} in [{self.z[0]:g}, {self.z[-1]:g}] m, "

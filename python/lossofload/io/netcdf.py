@@ -1,8 +1,8 @@
 """Write results as NetCDF with whatever writer is installed: NetCDF4 through netCDF4
 or h5netcdf (with h5py) when present, else NetCDF3 through lossofload's own writer
 (`lossofload.io.netcdf3`: the file xarray writes through SciPy, without SciPy's
-0.15-0.25 s import). Read them back by `open_netcdf`, with the reader their format needs (NetCDF3 by
-lossofload's own reader, NetCDF4 by h5netcdf or netCDF4), whichever wrote them."""
+0.15-0.35 s import). `open_netcdf` reads them back, whichever wrote them, with the reader
+their format needs: NetCDF3 by lossofload's own, NetCDF4 by h5netcdf or netCDF4."""
 from __future__ import annotations
 
 import importlib.util
@@ -28,36 +28,37 @@ def _engine() -> NetCDFEngine:
     return "netcdf3"
 
 
-def read_engine(path: str | Path) -> str:
-    """The xarray engine that reads the NetCDF file ``path``, from its first bytes: SciPy
-    for NetCDF3 (classic and 64-bit offset, whoever wrote it), h5netcdf or netCDF4 for
-    NetCDF4 (HDF5), netCDF4 for CDF-5. Raises InputError when the file is not NetCDF,
-    or when the reader its format needs is not installed (with what to install)."""
+def read_engine(path: str | Path) -> NetCDFEngine:
+    """The reader of the NetCDF file ``path``, from its first bytes: "netcdf3"
+    (lossofload's, `lossofload.io.netcdf3`) for NetCDF3 classic and 64-bit offset files,
+    whoever wrote them; "h5netcdf" or "netcdf4" for NetCDF4 (HDF5); "netcdf4" for CDF-5.
+    Raises InputError when the file is not NetCDF, or when the reader its format needs is
+    not installed (with what to install)."""
     from ..errors import InputError
 
     with open(path, "rb") as f:
         magic = f.read(8)
     if magic[:3] == b"CDF" and magic[3:4] in (b"\x01", b"\x02"):
-        return "scipy"
-    if magic == b"\x89HDF\r\n\x1a\n" or magic[:4] == b"CDF\x05":
-        kind = "NetCDF4 (HDF5)" if magic[:1] == b"\x89" else "NetCDF3 64-bit data (CDF-5)"
-        if magic[:1] == b"\x89" and _installed("h5netcdf", "h5py"):
+        return "netcdf3"
+    hdf5 = magic == b"\x89HDF\r\n\x1a\n"
+    if hdf5 or magic[:4] == b"CDF\x05":
+        if hdf5 and _installed("h5netcdf", "h5py"):
             return "h5netcdf"
         if _installed("netCDF4"):
             return "netcdf4"
-        need = "h5netcdf: pip install 'lossofload[netcdf]'" if magic[:1] == b"\x89" else "netCDF4: pip install netCDF4"
+        kind, need = (("NetCDF4 (HDF5)", "h5netcdf: pip install 'lossofload[netcdf]'") if hdf5 else
+                      ("NetCDF3 64-bit data (CDF-5)", "netCDF4: pip install netCDF4"))
         raise InputError(f"{path}: a {kind} file, and no reader for it is installed; reading it needs {need}")
     raise InputError(f"{path}: not a NetCDF file (it starts with {magic!r}, not CDF or HDF5)")
 
 
-def open_netcdf(path: str | Path) -> xr.Dataset:
-    """The NetCDF file ``path`` as an xarray Dataset, loaded, by the reader its format
-    needs (`read_engine`); NetCDF3 by lossofload's reader (`lossofload.io.netcdf3`: what
-    xarray gives through SciPy, without SciPy's import)."""
+def open_netcdf(path: str | Path, engine: NetCDFEngine | None = None) -> xr.Dataset:
+    """The NetCDF file ``path`` as an xarray Dataset, loaded, read by ``engine`` (an
+    xarray engine, or "netcdf3": lossofload's NetCDF3 reader; default: `read_engine`)."""
     import xarray as xr
 
-    engine = read_engine(path)
-    if engine == "scipy":
+    engine = engine or read_engine(path)
+    if engine == "netcdf3":
         from .netcdf3 import read_netcdf3
 
         return read_netcdf3(path)
