@@ -137,6 +137,11 @@ def test_a_file_our_reader_cannot_read_is_refused_with_the_reason(tmp_path):
     head.write_bytes(good.read_bytes()[:30])
     with pytest.raises(InputError, match="head.nc.*the header ends early"):
         netcdf3.read_netcdf3(head)
+    bad = bytearray(good.read_bytes())
+    bad[16:20] = (-5).to_bytes(4, "big", signed=True)  # the first dimension's name length
+    (tmp_path / "bad.nc").write_bytes(bytes(bad))
+    with pytest.raises(InputError, match="bad.nc.*a negative length"):
+        netcdf3.read_netcdf3(tmp_path / "bad.nc")
     other = tmp_path / "hdf5.nc"
     other.write_bytes(b"\x89HDF\r\n\x1a\n" + bytes(100))
     with pytest.raises(InputError, match="not CDF 1 or CDF 2"):

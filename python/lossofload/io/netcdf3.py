@@ -184,6 +184,8 @@ class _Header:
         return InputError(f"{self.path}: not a NetCDF3 file that can be read ({why})")
 
     def take(self, n: int) -> bytes:
+        if n < 0:
+            raise self.fail(f"a negative length ({n}) at byte {self.at}")
         if self.at + n > len(self.data):
             raise self.fail("the header ends early")
         out = self.data[self.at:self.at + n]
@@ -234,6 +236,8 @@ def read_netcdf3(path: str | Path) -> xr.Dataset:
     offset = ">i" if data[3] == 1 else ">q"
     numrecs = head.integer(">I")
     dims = head.items(_NC_DIMENSION, lambda: (head.name(), head.integer()))
+    if any(length < 0 for _, length in dims):
+        raise head.fail("a dimension of negative length")
     gattrs = dict(head.items(_NC_ATTRIBUTE, head.attribute))
 
     def variable():
