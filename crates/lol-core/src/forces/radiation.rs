@@ -291,26 +291,12 @@ impl ShipForce for StateSpaceRadiation {
     fn stored_energy(&self, states: &[f64]) -> f64 {
         let Some(s) = &self.storage else { return 0.0 };
         let xi: Vec<f64> = s.index.iter().map(|&i| states[i]).collect();
-        // row . xi[a..] in four independent lanes (they vectorise; a single running sum would not)
-        let dot = |row: &[f64], x: &[f64]| {
-            let mut acc = [0.0; 4];
-            let n = row.len() - row.len() % 4;
-            for (r, x) in row[..n].chunks_exact(4).zip(x[..n].chunks_exact(4)) {
-                for l in 0..4 {
-                    acc[l] += r[l] * x[l];
-                }
-            }
-            let t: f64 = row[n..].iter().zip(&x[n..]).map(|(r, x)| r * x).sum();
-            (acc[0] + acc[1]) + (acc[2] + acc[3]) + t
-        };
-        let mut rest = s.upper.as_slice();
-        let mut v = 0.0;
-        for a in 0..xi.len() {
-            let (row, tail) = rest.split_at(xi.len() - a);
-            v += xi[a] * dot(row, &xi[a..]);
-            rest = tail;
+        #[cfg(target_arch = "x86_64")]
+        if self.simd == Simd::Avx2Fma {
+            // SAFETY: `Simd::detect` found these features on this CPU.
+            return unsafe { upper_form_avx2(&s.upper, &xi) };
         }
-        v
+        upper_form(&s.upper, &xi)
     }
 
     fn scratch_len(&self) -> usize {
@@ -501,6 +487,59 @@ impl Simd {
         }
         Simd::Portable
     }
+}
+
+/// Lanes of [`upper_form`]'s dot products: four AVX2 registers, so that four
+/// additions are in flight (one running sum waits on each addition's latency).
+const FORM_LANES: usize = 16;
+
+/// `sum_a xi_a (row_a . xi[a..])` over the rows of [`Storage::upper`]: each dot product
+/// in [`FORM_LANES`] fixed lanes (element b of a row in lane b mod 16), the lanes summed
+/// in a fixed tree, then the row's tail; products and sums rounded apart (no fused
+/// multiply-add), so that [`upper_form_avx2`], the same source compiled for AVX2, gives
+/// the same bits.
+#[inline(always)]
+fn upper_form_body(upper: &[f64], xi: &[f64]) -> f64 {
+    let mut rest = upper;
+    let mut v = 0.0;
+    for a in 0..xi.len() {
+        let (row, tail) = rest.split_at(xi.len() - a);
+        v += xi[a] * lane_dot(row, &xi[a..]);
+        rest = tail;
+    }
+    v
+}
+
+/// `row . x` in [`FORM_LANES`] fixed lanes, the lanes summed in a fixed tree, then the tail.
+#[inline(always)]
+fn lane_dot(row: &[f64], x: &[f64]) -> f64 {
+    let mut acc = [0.0; FORM_LANES];
+    let n = row.len() - row.len() % FORM_LANES;
+    for (r, x) in row[..n].chunks_exact(FORM_LANES).zip(x[..n].chunks_exact(FORM_LANES)) {
+        for l in 0..FORM_LANES {
+            acc[l] += r[l] * x[l];
+        }
+    }
+    let mut w = FORM_LANES;
+    while w > 1 {
+        w /= 2;
+        for l in 0..w {
+            acc[l] += acc[l + w];
+        }
+    }
+    let tail: f64 = row[n..].iter().zip(&x[n..]).map(|(r, x)| r * x).sum();
+    acc[0] + tail
+}
+
+fn upper_form(upper: &[f64], xi: &[f64]) -> f64 {
+    upper_form_body(upper, xi)
+}
+
+/// [`upper_form`] compiled for AVX2 (the same operations, so the same bits).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn upper_form_avx2(upper: &[f64], xi: &[f64]) -> f64 {
+    upper_form_body(upper, xi)
 }
 
 type Parts<'a> = (&'a [f64], &'a [f64]);
@@ -761,6 +800,28 @@ mod tests {
                 ((s >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10f64.powi((s % 7) as i32 - 3)
             })
             .collect()
+    }
+
+    #[test]
+    fn the_storage_form_gives_the_same_bits_compiled_for_avx2_and_is_the_quadratic_form() {
+        // 37 coordinates: rows of every length mod 16, and whole lane blocks
+        let m = 37;
+        let (upper, xi) = (values(m * (m + 1) / 2, 7), values(m, 8));
+        let portable = upper_form(&upper, &xi);
+        // the form as written: sum_a xi_a sum_{b >= a} upper[a][b - a] xi_b, in plain order
+        let (mut plain, mut at) = (0.0, 0);
+        for a in 0..m {
+            plain += xi[a] * (a..m).map(|b| upper[at + b - a] * xi[b]).sum::<f64>();
+            at += m - a;
+        }
+        let scale: f64 = (0..m).map(|a| xi[a].abs()).sum::<f64>().powi(2) * 1e3;
+        assert!((portable - plain).abs() <= 1e-14 * scale, "{portable} against {plain}");
+        #[cfg(target_arch = "x86_64")]
+        if Simd::detect() == Simd::Avx2Fma {
+            // SAFETY: the CPU has AVX2 and FMA
+            let wide = unsafe { upper_form_avx2(&upper, &xi) };
+            assert_eq!(wide.to_bits(), portable.to_bits());
+        }
     }
 
     #[test]
