@@ -9,7 +9,9 @@ with mu from either
 
 - the state-space model (`simulate_state_space`): states of `RadiationModel.state_arrays`,
   ``s_k' = a_k s_k + v[radiating_k]``, ``mu_i = sum weight_k Re(c_k s_k)``, integrated
-  with the classic RK4 together with x and v -- the update the Rust core performs; or
+  together with x and v by RK4: the states by the integrating-factor (Lawson) RK4 on
+  the body's stages, the update the Rust core performs (``scheme="lawson"``), or all
+  by the classic RK4 of the same equations (``scheme="rk4"``); or
 - the convolution (`simulate_convolution`): K sampled at the time step over a stated
   memory length, trapezoidal rule in tau, and the implicit trapezoidal rule (Newmark,
   average acceleration) in t, solved exactly per step since everything is linear.
@@ -38,9 +40,14 @@ def state_space_force(states: np.ndarray, arrays: dict, n_dofs: int) -> np.ndarr
     return np.bincount(arrays["influenced"], weights=contrib, minlength=n_dofs)
 
 
-def simulate_state_space(model: RadiationModel, mass, stiffness, x0, v0=None, *, t_end: float, dt: float):
+def simulate_state_space(model: RadiationModel, mass, stiffness, x0, v0=None, *, t_end: float, dt: float,
+                         scheme: str = "lawson"):
     """RK4 of the Cummins equation with the state-space memory. Returns (t, x, v), x and v
-    of shape (n_t, n)."""
+    of shape (n_t, n). ``scheme``: "lawson" steps the states relative to their free
+    response (RK4 on ``e^(-a (t - t_n)) s``, exact without input), "rk4" steps them with
+    the body by the classic RK4."""
+    if scheme not in ("lawson", "rk4"):
+        raise ValueError(f"scheme must be 'lawson' or 'rk4', got {scheme!r}")
     n = model.n_dofs
     m_total = _as_matrix(mass, n) + model.added_mass_inf
     m_inv = np.linalg.inv(m_total)
@@ -55,19 +62,34 @@ def simulate_state_space(model: RadiationModel, mass, stiffness, x0, v0=None, *,
     s = np.zeros(arrays["pole"].size, dtype=complex)
     xs, vs = np.empty((n_steps + 1, n)), np.empty((n_steps + 1, n))
     xs[0], vs[0] = x, v
+    e, e_half = np.exp(arrays["pole"] * dt), np.exp(arrays["pole"] * dt / 2)
+    rad = arrays["radiating"]
 
-    def rates(x, v, s):
-        mu = state_space_force(s, arrays, n)
-        return v, m_inv @ (-c @ x - mu), state_space_rates(s, v, arrays)
+    def body(x, v, s):
+        return v, m_inv @ (-c @ x - state_space_force(s, arrays, n))
 
     for k in range(n_steps):
-        k1 = rates(x, v, s)
-        k2 = rates(x + 0.5 * dt * k1[0], v + 0.5 * dt * k1[1], s + 0.5 * dt * k1[2])
-        k3 = rates(x + 0.5 * dt * k2[0], v + 0.5 * dt * k2[1], s + 0.5 * dt * k2[2])
-        k4 = rates(x + dt * k3[0], v + dt * k3[1], s + dt * k3[2])
+        if scheme == "rk4":
+            def rates(x, v, s):
+                return (*body(x, v, s), state_space_rates(s, v, arrays))
+
+            k1 = rates(x, v, s)
+            k2 = rates(x + 0.5 * dt * k1[0], v + 0.5 * dt * k1[1], s + 0.5 * dt * k1[2])
+            k3 = rates(x + 0.5 * dt * k2[0], v + 0.5 * dt * k2[1], s + 0.5 * dt * k2[2])
+            k4 = rates(x + dt * k3[0], v + dt * k3[1], s + dt * k3[2])
+            s = s + dt / 6 * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2])
+        else:
+            # the states at each stage from their free response and the stage velocities
+            k1 = body(x, v, s)
+            v1 = v + 0.5 * dt * k1[1]
+            k2 = body(x + 0.5 * dt * k1[0], v1, e_half * (s + 0.5 * dt * v[rad]))
+            v2 = v + 0.5 * dt * k2[1]
+            k3 = body(x + 0.5 * dt * k2[0], v2, e_half * s + 0.5 * dt * v1[rad])
+            v3 = v + dt * k3[1]
+            k4 = body(x + dt * k3[0], v3, e * s + dt * e_half * v2[rad])
+            s = e * (s + dt / 6 * v[rad]) + e_half * (dt / 3) * (v1[rad] + v2[rad]) + dt / 6 * v3[rad]
         x = x + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
         v = v + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
-        s = s + dt / 6 * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2])
         xs[k + 1], vs[k + 1] = x, v
     return np.arange(n_steps + 1) * dt, xs, vs
 

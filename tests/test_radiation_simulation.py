@@ -45,6 +45,15 @@ def test_state_space_update_equals_the_numpy_reference(model):
     _, x_ref, _ = simulate_state_space(model, MASS, STIFFNESS, [R], t_end=t_end, dt=dt)
     z = res.ship_position.sel(axis="z").values
     assert np.abs(z - x_ref[:, 0]).max() / R < 1e-10
+    # the classic RK4 of the same equations converges to the same heave: two fourth-order
+    # schemes, 9.5e-10 of R apart at this dt, 16.0 times less at half of it (measured)
+    gap = {}
+    for h in (dt, dt / 2):
+        zh = decay(model, t_end, h).ship_position.sel(axis="z").values
+        _, x_rk4, _ = simulate_state_space(model, MASS, STIFFNESS, [R], t_end=t_end, dt=h, scheme="rk4")
+        gap[h] = np.abs(zh - x_rk4[:, 0]).max() / R
+    assert gap[dt] < 2e-9
+    assert 10 < gap[dt] / gap[dt / 2] < 25, gap
     assert z.min() / R < -0.3  # it really oscillates and decays
     # the other DOF stay at rest: heave is uncoupled for this body
     assert np.abs(res.ship_attitude.values).max() < 1e-12

@@ -86,15 +86,16 @@ impl Flops {
     /// 8 corner nodes (128), the sum of 64 weights times 3 components (384), the lanes'
     /// sums (21), the wrench moved to the COG and into ship axes (27).
     const TABLE_STAGE: usize = 26 + 15 + 45 + 128 + 384 + 21 + 27;
-    /// The radiation of one step, per model state: the four moments at the first stage
-    /// (z = a h, u = cw x, u z, u z^2, Re u z^3, their sums: 27) and the advance
-    /// (Horner in z of the input, R(z) x: 25); R(z) and z are kept while h stays.
-    const RADIATION_PER_STATE: usize = 27 + 25;
+    /// The radiation of one step, per model state: the three history values at the
+    /// first stage (Re g x for three weights g, and their sums: 12) and the advance
+    /// (`e^z (x + s0) + e^(z/2) s12 + s3`: 12); the weights, e^z and e^(z/2) are kept
+    /// while h stays.
+    const RADIATION_PER_STATE: usize = 12 + 12;
     /// The radiation of one step, independent of the states: reference velocities
-    /// (4 x 27), the moments' lane sums (72), the stage outputs from the moments and the
-    /// element sums (91 + 183 + 270), the power (4 x 11), the wrench (4 x 27), the
-    /// advance's input sums (96).
-    const RADIATION_FIXED: usize = 108 + 72 + 544 + 44 + 108 + 96;
+    /// (4 x 27), the history values' lane sums (54), the stage outputs from them and the
+    /// element sums (3 x 84), the power (4 x 11), the wrench (4 x 27), the advance's
+    /// input sums (42).
+    const RADIATION_FIXED: usize = 108 + 54 + 252 + 44 + 108 + 42;
     /// Everything else of a step (the glue): the bodies' rates of four stages (4 x 317: rotation
     /// matrix 40, wrench sum 19, quaternion rates 48, load 39, ship accelerations 165,
     /// roll damping 6), the RK4 combination of 26 + 2 states (370), the quaternion

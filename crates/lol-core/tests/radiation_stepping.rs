@@ -1,20 +1,25 @@
-//! The radiation state-space advances its own states over an RK4 step in closed form
-//! (`forces/radiation.rs`, "Time stepping"). These tests run the same system twice: once so,
-//! once with the same model behind a wrapper that hides the closed form, so the
-//! generic RK4 forms stage vectors and combines rates for every state. The two must
-//! agree to rounding, through both failures and across a step split at the delay.
+//! The radiation state-space advances its own states over a step in closed form
+//! (`forces/radiation.rs`, "Time stepping": RK4 on the states relative to their free
+//! response, exact without input). These tests check one step against the exact
+//! solution of `x' = a x + v`, and the whole system against the generic RK4 of the same
+//! equations (the model behind a wrapper that hides the closed form, so the stepper
+//! forms stage vectors and combines rates for every state): both must converge to one
+//! solution, ours at fourth order, through both failures and across a step split at
+//! the delay.
 use lol_core::forces::radiation::StateSpaceRadiation;
 use lol_core::forces::{ShipForce, ShipKinematics};
 use lol_core::model::System;
 use lol_core::statics::{static_state, Support};
 use lol_core::stepper::{initial_extra, run, Mech, RunSpec, SimState};
 use lol_core::test_case::{dissertation_system_with, GenericRk4};
-use nalgebra::{Matrix3, Matrix6, Vector3};
+use nalgebra::{Complex, Matrix3, Matrix6, Vector3};
 use rand::{Rng, SeedableRng};
 
 /// A random stable model on all 36 elements: 1-5 poles each, pairs and real poles,
 /// with rates up to 40 1/s so that z = a dt reaches 0.4 (the polynomials matter).
-fn radiation(seed: u64) -> StateSpaceRadiation {
+type Inputs = (Vec<usize>, Vec<usize>, Vec<(f64, f64)>, Vec<(f64, f64)>, Vec<f64>);
+
+fn inputs(seed: u64) -> Inputs {
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
     let (mut inf, mut rad, mut poles, mut res, mut w) = (vec![], vec![], vec![], vec![], vec![]);
     for i in 0..6 {
@@ -42,6 +47,11 @@ fn radiation(seed: u64) -> StateSpaceRadiation {
             }
         }
     }
+    (inf, rad, poles, res, w)
+}
+
+fn radiation(seed: u64) -> StateSpaceRadiation {
+    let (inf, rad, poles, res, w) = inputs(seed);
     let mut a = Matrix6::from_diagonal(&nalgebra::Vector6::new(2e6, 4e6, 1e7, 3e9, 5e10, 5e10));
     a[(1, 3)] = 1e7;
     a[(3, 1)] = 1e7;
@@ -55,98 +65,147 @@ fn system(generic: bool, seed: u64) -> System {
     dissertation_system_with(9.81, true, vec![rad])
 }
 
-fn outputs(sys: &System, delay: f64, dt: f64) -> (Vec<f64>, SimState) {
+fn outputs(sys: &System, delay: f64, dt: f64, duration: f64) -> (Vec<f64>, SimState) {
     let (x, _) = static_state(sys, Support::BothRopes).unwrap();
     let mech = Mech::Coupled(x);
     let start = SimState { time: 0.0, mech, extra: initial_extra(sys, 0.0, &mech) };
-    let spec = RunSpec { delay: Some(delay), duration: 20.0, dt, output_every: 1, record_states: true };
+    let spec = RunSpec { delay: Some(delay), duration, dt, output_every: 1, record_states: true };
     let out = run(sys, &start, &spec).unwrap();
     (out.records, out.final_state)
 }
 
+/// The largest difference between two runs' records at the coarser run's rows (`every`
+/// rows of the finer run to one of the coarser), over every channel, relative to the
+/// channel's range.
+fn worst_difference(sys: &System, coarse: &[f64], fine: &[f64], every: usize) -> f64 {
+    let width = lol_core::records::record_width(sys, true);
+    let rows = coarse.len() / width;
+    assert_eq!((fine.len() / width - 1), (rows - 1) * every);
+    let mut worst = 0.0_f64;
+    for c in 0..width {
+        let at = |r: usize| fine[r * every * width + c];
+        let scale = (0..rows).map(|r| at(r).abs()).filter(|v| v.is_finite()).fold(1e-300, f64::max);
+        for r in 0..rows {
+            let (p, q) = (coarse[r * width + c], at(r));
+            if p.is_nan() && q.is_nan() {
+                continue;
+            }
+            worst = worst.max((p - q).abs() / scale);
+        }
+    }
+    worst
+}
+
 #[test]
-fn closed_form_stepping_is_the_rk4_step() {
+fn closed_form_stepping_converges_at_fourth_order_to_the_generic_rk4_solution() {
+    // The closed form (the states' own step, exact without input) and the generic RK4 of
+    // the same equations are two fourth-order schemes of one ODE: both must converge to
+    // one solution, ours at fourth order, through both failures and across a step split
+    // at the delay (a delay off every grid: the split steps use other step sizes).
     for seed in [1, 2, 3] {
         let fast = system(false, seed);
         let generic = system(true, seed);
         // only the radiation's work accumulator is left to the generic RK4
         assert_eq!(fast.rk_ranges, vec![fast.n_extra - 1..fast.n_extra]);
         assert_eq!(generic.rk_ranges, vec![0..generic.n_extra]);
-        // a delay off the grid: the split step uses two other step sizes
-        let (a, sa) = outputs(&fast, 3.337, 0.01);
-        let (b, sb) = outputs(&generic, 3.337, 0.01);
-        assert_eq!(a.len(), b.len());
-        let width = lol_core::records::record_width(&fast, true);
-        let mut worst = 0.0_f64;
-        for c in 0..width {
-            let scale =
-                (0..a.len() / width).map(|r| b[r * width + c].abs()).filter(|v| v.is_finite()).fold(1e-300, f64::max);
-            for r in 0..a.len() / width {
-                let (p, q) = (a[r * width + c], b[r * width + c]);
-                if p.is_nan() && q.is_nan() {
-                    continue;
-                }
-                worst = worst.max((p - q).abs() / scale);
-            }
-        }
-        // every channel (poses, rope, energies, work, all radiation states) over 20 s;
-        // measured 2e-15 to 5e-15
-        assert!(worst < 1e-12, "seed {seed}: closed form and generic RK4 differ by {worst:e} of a channel's range");
+        let (delay, duration) = (3.337, 10.0);
+        let (a1, _) = outputs(&fast, delay, 0.02, duration);
+        let (a2, _) = outputs(&fast, delay, 0.01, duration);
+        let (a8, s8) = outputs(&fast, delay, 0.0025, duration);
+        let (b8, g8) = outputs(&generic, delay, 0.0025, duration);
+        // every channel (poses, rope, energies, work, all radiation states)
+        let (e1, e2) = (worst_difference(&fast, &a1, &a8, 8), worst_difference(&fast, &a2, &a8, 4));
+        // measured: ratios 15.67 to 15.73 (the 0.0025 reference's own error is about
+        // 1/256 of e1), e2 1.9e-5 to 2.6e-5; a second-order slip would give a ratio of 4
+        assert!(e1 / e2 > 11.0 && e1 / e2 < 22.0, "seed {seed}: error ratio {} ({e1:e}, {e2:e})", e1 / e2);
+        assert!(e2 < 5e-5, "seed {seed}: dt 0.01 off by {e2:e} of a channel's range");
+        // the generic RK4 at 0.0025 lands on our solution far within our dt = 0.01 error
+        // (measured 7.6e-8 to 1.0e-7)
+        let eg = worst_difference(&fast, &a8, &b8, 1);
+        assert!(eg < e2 / 20.0, "seed {seed}: generic RK4 {eg:e} from the closed form at dt 0.0025, dt 0.01: {e2:e}");
         // the motion is not trivial: the states moved
-        let moved = sa.extra.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        let moved = s8.extra.iter().map(|v| v.abs()).fold(0.0, f64::max);
         assert!(moved > 1e-3, "radiation states stayed at {moved}");
-        assert!(sa.extra.iter().zip(&sb.extra).all(|(p, q)| (p - q).abs() <= 1e-12 * moved));
+        assert!(s8.extra.iter().zip(&g8.extra).all(|(p, q)| (p - q).abs() <= 1e-6 * moved));
     }
 }
 
-#[test]
-fn one_step_from_rest_is_rk4_not_euler() {
-    // One step of the states alone against the generic RK4 of the same equations; an
-    // Euler step (what a wrong polynomial could give) lies far outside the tolerance.
-    let r = radiation(1);
-    let n = r.n_states();
+/// One step of the states alone of [`StateSpaceRadiation`] at a constant reference-point
+/// velocity (surge `u`), from `start`; returns the new states.
+fn one_step(r: &StateSpaceRadiation, start: &[f64], u: f64, h: f64) -> Vec<f64> {
     let mut sc = vec![0.0; r.scratch_len()];
-    let h = 0.01;
-    // states driven from rest by a unit surge velocity in all stages: RK4 gives
-    // x = h (1 + z/2 + z^2/6 + z^3/24), Euler h (surge-radiating states only)
-    let mut states = vec![0.0; n];
     let kin = ShipKinematics {
         time: 0.0,
         position: Vector3::zeros(),
         rotation: Matrix3::identity(),
-        velocity: Vector3::new(1.0, 0.0, 0.0),
+        velocity: Vector3::new(u, 0.0, 0.0),
         angular_velocity: Vector3::zeros(),
     };
-    let start = states.clone();
-    let mut rates = vec![0.0; n];
+    let mut states = start.to_vec();
+    let mut rates = vec![0.0; start.len()];
     for index in 0..4 {
-        let stage = lol_core::forces::Stage { index, h, start: &start, scratch: &mut sc };
+        let stage = lol_core::forces::Stage { index, h, start, scratch: &mut sc };
         r.stage_wrench(&kin, &states, &mut rates, stage).unwrap();
     }
     r.finish_step(h, &mut states, &mut sc);
+    states
+}
+
+#[test]
+fn one_step_is_exact_without_input_and_simpson_exact_with_it() {
+    // x' = a x + v: without input the step is x e^(a h), exactly, whatever a h (the
+    // test model's poles reach z = a h = 0.4 at h = 0.01 and 4 at h = 0.1); from rest
+    // at a constant surge velocity it is Simpson's rule of the exact response
+    // (e^(a h) - 1) / a, whose error falls as h^5.
+    let r = radiation(1);
+    let n = r.n_states();
     let np = (n - 1) / 2;
-    let mut generic = vec![0.0; n];
-    // the generic RK4 of the same equations on the states alone (velocity constant)
-    let mut k = vec![vec![0.0; n]; 4];
-    let mut tmp = vec![0.0; n];
-    for s in 0..4 {
-        let c = [0.0, 0.5, 0.5, 1.0][s];
-        for i in 0..n {
-            tmp[i] = if s == 0 { 0.0 } else { c * h * k[s - 1][i] };
+    let slots = r.model_state_slots().to_vec();
+    let mut rng = rand::rngs::StdRng::seed_from_u64(9);
+    let start: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
+    // the model's poles by slot, and which slots are driven by surge (radiating DOF 0)
+    let (_, rad, poles, _, _) = inputs(1);
+    let (mut pole, mut surge) = (vec![None; np], vec![false; np]);
+    for (k, &slot) in slots.iter().enumerate() {
+        pole[slot] = Some(Complex::new(poles[k].0, poles[k].1));
+        surge[slot] = rad[k] == 0;
+    }
+    for h in [0.01, 0.1] {
+        let got = one_step(&r, &start, 0.0, h);
+        let mut worst = 0.0_f64;
+        for s in 0..np {
+            let x = Complex::new(start[s], start[np + s]);
+            let want = match pole[s] {
+                Some(a) => x * (a * h).exp(),
+                None => x, // an inert padding state: it stays as it is only at zero; skip
+            };
+            if pole[s].is_some() {
+                worst = worst.max((Complex::new(got[s], got[np + s]) - want).norm() / x.norm());
+            }
         }
-        let mut d = vec![0.0; n];
-        r.wrench(&kin, &tmp, &mut d).unwrap();
-        k[s] = d;
+        assert!(worst < 1e-14, "h = {h}: the free step differs from x e^(a h) by {worst:e} relative");
     }
-    for i in 0..2 * np {
-        generic[i] = h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
-    }
-    let worst = (0..2 * np).map(|i| (states[i] - generic[i]).abs()).fold(0.0, f64::max);
-    assert!(worst < 1e-15, "closed form differs from RK4 on the states by {worst:e}");
-    // Euler from rest: x = h times the rates at rest (h for surge-driven states, else 0)
-    assert!((0..2 * np).any(|i| k[0][i] == 1.0), "some states are driven by surge");
-    let euler_gap = (0..2 * np).map(|i| (h * k[0][i] - generic[i]).abs()).fold(0.0, f64::max);
-    assert!(euler_gap > 1e-5, "Euler would differ by {euler_gap:e} only");
+    // from rest at a unit surge velocity: error against the exact response, and
+    // Simpson's bound of it, h^5 |a|^4 / 2880 (Re a < 0), relative to the response
+    let rest = vec![0.0; n];
+    let error = |h: f64| {
+        let got = one_step(&r, &rest, 1.0, h);
+        let (mut worst, mut bound) = (0.0_f64, 0.0_f64);
+        for s in (0..np).filter(|&s| surge[s]) {
+            let a = pole[s].unwrap();
+            let exact = ((a * h).exp() - 1.0) / a;
+            worst = worst.max((Complex::new(got[s], got[np + s]) - exact).norm() / exact.norm());
+            bound = bound.max(h.powi(5) * a.norm().powi(4) / 2880.0 / exact.norm());
+        }
+        (worst, bound)
+    };
+    assert!(surge.iter().any(|&d| d), "some states are driven by surge");
+    let ((e1, b1), (e2, b2)) = (error(0.02), error(0.01));
+    // an RK4 polynomial in place of e^(a h) would miss by |a h|^4 / 120 relative, 24 times
+    // Simpson's bound (3.4e-3 at |a h| = 0.8)
+    assert!(e1 <= b1 && e2 <= b2, "errors {e1:e}, {e2:e} beyond Simpson's bounds {b1:e}, {b2:e}");
+    assert!(e1 > b1 / 10.0, "h = 0.02: {e1:e}, bound {b1:e}: the input moved nothing");
+    assert!(e1 / e2 > 12.0 && e1 / e2 < 20.0, "relative error ratio {} ({e1:e}, {e2:e})", e1 / e2);
 }
 
 #[test]

@@ -3,7 +3,8 @@
 //!
 //! Gravity on ship and load is built into the dynamics; everything else acting on the
 //! ship is a [`ShipForce`]. A force may carry internal states (radiation state-space):
-//! they are integrated by the same RK4 step as the bodies and survive the second
+//! they are integrated on the same RK4 stages as the bodies (the radiation's own
+//! states by its closed form, [`ShipForce::n_own_states`]) and survive the second
 //! failure. Frames: force in E, moment in ship axes S about the ship COG
 //! (`docs/conventions.md`).
 
@@ -117,11 +118,12 @@ pub trait ShipForce: Send + Sync {
         None
     }
     /// Number of leading states `[0, n)` that the force advances itself over an RK4
-    /// step, because it knows their RK4 step in closed form (linear states driven by
-    /// the ship's velocity: the radiation state-space). RK4 neither forms stage values
-    /// nor combines rates for them; [`ShipForce::stage_wrench`] reads them from
-    /// `Stage::start` and [`ShipForce::finish_step`] advances them. The result must be
-    /// the RK4 step of the same equations (it is, in exact arithmetic).
+    /// step, because it knows a step of them in closed form (linear states driven by
+    /// the ship's velocity: the radiation state-space, by the integrating-factor RK4 on
+    /// the body's stages). RK4 neither forms stage values nor combines rates for them;
+    /// [`ShipForce::stage_wrench`] reads them from `Stage::start` and
+    /// [`ShipForce::finish_step`] advances them. The result must be a step of at least
+    /// fourth order of the same equations, on the body's four stages.
     fn n_own_states(&self) -> usize {
         0
     }

@@ -17,38 +17,32 @@
 //! `dW/dt = -v . mu` (for the energy audit).
 //!
 //! Time stepping. The states are linear and diagonal with the ship velocity as input,
-//! so their RK4 step is known in closed form. With `z = a h` and the reference-point
-//! velocities `v_0..v_3` of the four stages, the stage values are
-//! `X_s = P_s(z) x_n + sum_{r<s} q_sr(z) v_r` (`P_1 = 1 + z/2`,
-//! `P_2 = 1 + z/2 + z^2/4`, `P_3 = 1 + z + z^2/2 + z^3/4`; `q_10 = q_21 = h/2`,
-//! `q_20 = h z/4`, `q_30 = h z^2/4`, `q_31 = h z/2`, `q_32 = h`), and the step is
-//! `x_{n+1} = sum_{m<=4} z^m x_n / m! + h sum_{m<=3} z^m U_m` with
-//! `U_0 = (v_0 + 2 v_1 + 2 v_2 + v_3)/6`, `U_1 = (v_0 + v_1 + v_2)/6`,
-//! `U_2 = (v_0 + v_1)/12`, `U_3 = v_0/24`. So the four stage outputs need only the
-//! moments `Y_m,i = Re sum_{k of DOF i} w c z^m x_n` (m = 0..3, one pass at the first
-//! stage) and per-element sums of `Re w c a^m` (constants); the update is one Horner
-//! pass. These states are the force's own (`ShipForce::n_own_states`): each step reads
-//! them twice instead of forming four stage vectors and combining four rate vectors.
-//! It is the same RK4 step; only the rounding differs (`tests/radiation_stepping.rs`
-//! compares it with the generic RK4 of the same equations). The work accumulator is
-//! integrated by RK4 like any other state.
+//! so they are stepped relative to their free response: RK4 on `y = e^(-a (t - t_n)) x`,
+//! whose rate `e^(-a (t - t_n)) v_j` has no state in it (Lawson's integrating-factor
+//! RK4, a fourth-order scheme that is exact without input, whatever `a h`). With
+//! `z = a h` and the reference-point velocities `v_0..v_3` of the body's four RK4
+//! stages, the stage values are
+//! `X_0 = x_n`, `X_1 = e^(z/2) (x_n + h v_0 / 2)`, `X_2 = e^(z/2) x_n + h v_1 / 2`,
+//! `X_3 = e^z x_n + h e^(z/2) v_2`, and the step is
+//! `x_{n+1} = e^z (x_n + h v_0 / 6) + e^(z/2) h (v_1 + v_2) / 3 + h v_3 / 6`.
+//! So the four stage outputs need the history values `H_q,i = Re sum_{k of DOF i} g_q x_n`
+//! for `g = (w c, w c e^(z/2), w c e^z)` (one pass at the first stage; stages 1 and 2
+//! share the middle one) and the per-element sums `E = Re sum w c` and
+//! `G = Re sum w c e^(z/2)` (kept per step size); the update is one pass. Against the
+//! classical RK4 of the same states (four moments `Re sum w c z^m x_n` and a Horner
+//! pass, kept until this change): a 60 s demo-sized free run 0.80-0.83x
+//! (free_step bench, alternating pairs), the radiation's share of a step 0.6-0.7x. The
+//! states are the force's own (`ShipForce::n_own_states`): each step reads them twice
+//! instead of forming four stage vectors and combining four rate vectors.
+//! `tests/radiation_stepping.rs` checks one step against the exact solution of
+//! `x' = a x + v` (exact without input, Simpson's rule of the response with it) and
+//! the whole system against the generic RK4 of the same equations (both converge to
+//! one solution, ours at fourth order). The work accumulator is integrated by RK4 like
+//! any other state, from the stage outputs.
 //!
-//! Measured and not taken (free_step bench, radiation share of a step, min of 6-8
-//! alternating runs, 0.82-0.86 us as is): the moments of the new states summed in the
-//! advance's pass (one read of the states a step instead of two) with a bitwise copy of
-//! the states to know at the next step that they are unchanged: 1.26 us; without the
-//! copy (not safe) 1.07 us, software-pipelined 0.92 us; the moments from kept
-//! `cw z^m` (12 flops a state instead of 27, but 8 n more values read): 1.01 us. The
-//! states are in L1; the longer dependency chain per vector and the extra stores cost
-//! more than the second read saves.
-//!
-//! The two kernels in AVX2 intrinsics (`moments_avx2`, `advance_avx2`; before, the
-//! portable code compiled for AVX2, whose advance gathered the inputs through
-//! bounds-checked loads): 93 -> 39 instructions a vector in the advance, 48 -> 33 in the
-//! moments, 19.8k -> 14.6k a free step (callgrind). Time (40 alternating pairs): the
-//! same at the machine's fast clock (minima 0.81-0.83 us), 1.30x faster in its usual
-//! slower state (medians 1.37 -> 1.06 us). Moments from the kept `z = a h` instead of
-//! `a` times h (two arrays and two products a vector fewer): no faster, not taken.
+//! The two kernels in AVX2 intrinsics (`history_avx2`, `advance_avx2`, the advance
+//! gathering each vector's inputs by a precomputed permutation), with the portable
+//! code as their reference: the same operations lane by lane, so the same bits.
 
 use crate::error::{Error, Result};
 use crate::forces::{ShipForce, ShipKinematics, Stage, Wrench};
@@ -81,8 +75,9 @@ pub struct StateSpaceRadiation {
     a_im: Vec<f64>,
     cw_re: Vec<f64>,
     cw_im: Vec<f64>,
-    /// `E_m[i, j] = Re sum_{k of element (i, j)} w c a^m`, m = 0..2.
-    e_sums: [Matrix6<f64>; 3],
+    /// `E[i, j] = Re sum_{k of element (i, j)} w c`: the memory force's response to a
+    /// velocity step, at its start.
+    e0: Matrix6<f64>,
     /// The instructions of the step kernels (same numbers whichever).
     simd: Simd,
     /// From the ship COG to the data's reference point, ship axes.
@@ -202,18 +197,9 @@ impl StateSpaceRadiation {
             return Err(Error::invalid("added_mass_inf", "must be symmetric"));
         }
         let sym = (added_mass_inf + added_mass_inf.transpose()) * 0.5;
-        let mut e_sums = [Matrix6::zeros(); 3];
-        for row in &rows {
-            for k in (row.start..row.end).filter(|&k| input[k] != NO_INPUT) {
-                let (a, cw) = (Complex::new(a_re[k], a_im[k]), Complex::new(cw_re[k], cw_im[k]));
-                let j = input[k] as usize;
-                e_sums[0][(row.influenced, j)] += cw.re;
-                e_sums[1][(row.influenced, j)] += (cw * a).re;
-                e_sums[2][(row.influenced, j)] += (cw * a * a).re;
-            }
-        }
+        let e0 = element_sums(&rows, &input, &cw_re);
         Ok(StateSpaceRadiation {
-            e_sums,
+            e0,
             simd: Simd::detect(),
             rows,
             gather: gather_indices(&input),
@@ -300,44 +286,40 @@ impl ShipForce for StateSpaceRadiation {
     }
 
     fn scratch_len(&self) -> usize {
-        // the stage velocities v_r (4 x 6), the moments Y_m (4 x 6), the step size the
-        // rest is for, then R(z) and z = a h per state (re, im: 4 x n)
-        49 + 4 * self.n_poles()
+        // the stage velocities v_r (4 x 6), the history values H_q (3 x 6), G (6 x 6),
+        // the step size the rest is for, then per state e^z, e^(z/2), cw e^(z/2) and
+        // cw e^z (re, im: 8 x n)
+        HEAD + 8 * self.n_poles()
     }
 
     fn stage_wrench(&self, kin: &ShipKinematics, _states: &[f64], rates: &mut [f64], stage: Stage) -> Result<Wrench> {
         let v = self.reference_velocity(kin);
         let n = self.n_poles();
-        let Stage { index, h, start, scratch: sc } = stage;
-        sc[6 * index..6 * index + 6].copy_from_slice(v.as_slice());
+        let Stage { index, h, start, scratch } = stage;
+        let (head, per) = scratch.split_at_mut(HEAD);
+        head[6 * index..6 * index + 6].copy_from_slice(v.as_slice());
         if index == 0 {
-            let y = moments(
+            self.prepare(h, head, per);
+            let part = |q: usize| (&per[2 * q * n..(2 * q + 1) * n], &per[(2 * q + 1) * n..(2 * q + 2) * n]);
+            let f = history(
                 self.simd,
                 &self.rows,
-                (&self.cw_re, &self.cw_im),
-                (&self.a_re, &self.a_im),
-                h,
+                [(&self.cw_re, &self.cw_im), part(2), part(3)],
                 (&start[..n], &start[n..2 * n]),
             );
-            for (m, ym) in y.iter().enumerate() {
-                sc[24 + 6 * m..30 + 6 * m].copy_from_slice(ym);
+            for (q, fq) in f.iter().enumerate() {
+                head[24 + 6 * q..30 + 6 * q].copy_from_slice(fq);
             }
         }
-        let y = |m: usize| Vector6::from_column_slice(&sc[24 + 6 * m..30 + 6 * m]);
-        let vr = |r: usize| Vector6::from_column_slice(&sc[6 * r..6 * r + 6]);
-        let [e0, e1, e2] = &self.e_sums;
+        let f = |q: usize| Vector6::from_column_slice(&head[24 + 6 * q..30 + 6 * q]);
+        let vr = |r: usize| Vector6::from_column_slice(&head[6 * r..6 * r + 6]);
+        let g = || Matrix6::from_column_slice(&head[42..78]);
+        // the stage values of the states (module doc, "Time stepping") through the output
         let mu = match index {
-            0 => y(0),
-            1 => y(0) + y(1) * 0.5 + e0 * vr(0) * (0.5 * h),
-            2 => y(0) + y(1) * 0.5 + y(2) * 0.25 + e1 * vr(0) * (0.25 * h * h) + e0 * vr(1) * (0.5 * h),
-            _ => {
-                y(0) + y(1)
-                    + y(2) * 0.5
-                    + y(3) * 0.25
-                    + e2 * vr(0) * (0.25 * h * h * h)
-                    + e1 * vr(1) * (0.5 * h * h)
-                    + e0 * vr(2) * h
-            }
+            0 => f(0),
+            1 => f(1) + g() * vr(0) * (0.5 * h),
+            2 => f(1) + self.e0 * vr(1) * (0.5 * h),
+            _ => f(2) + g() * vr(2) * h,
         };
         rates[2 * n] = -v.dot(&mu);
         Ok(self.wrench_of(kin, &mu))
@@ -345,24 +327,12 @@ impl ShipForce for StateSpaceRadiation {
 
     fn finish_step(&self, h: f64, states: &mut [f64], sc: &mut [f64]) {
         let n = self.n_poles();
-        let (head, per_state) = sc.split_at_mut(49);
-        if head[48] != h || h == 0.0 {
-            // R(z) and z for this step size (kept while h stays; a split step changes it;
-            // a fresh workspace holds 0, which is never taken for a cached step)
-            for k in 0..n {
-                let z = Complex::new(self.a_re[k], self.a_im[k]) * h;
-                let r = Complex::new(1.0, 0.0) + z * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z / 24.0)));
-                per_state[k] = r.re;
-                per_state[n + k] = r.im;
-                per_state[2 * n + k] = z.re;
-                per_state[3 * n + k] = z.im;
-            }
-            head[48] = h;
-        }
-        let (r, z) = per_state.split_at(2 * n);
+        let (head, per) = sc.split_at_mut(HEAD);
+        self.prepare(h, head, per);
         let (re, rest) = states.split_at_mut(n);
         let x = (re, &mut rest[..n]);
-        advance(self.simd, &self.input, &self.gather, (&r[..n], &r[n..]), (&z[..n], &z[n..]), h, &head[..24], x);
+        let (ez, ezh) = ((&per[..n], &per[n..2 * n]), (&per[2 * n..3 * n], &per[3 * n..4 * n]));
+        advance(self.simd, &self.input, &self.gather, ez, ezh, h, &head[..24], x);
     }
 
     fn wrench(&self, kin: &ShipKinematics, states: &[f64], rates: &mut [f64]) -> Result<Wrench> {
@@ -396,6 +366,29 @@ impl StateSpaceRadiation {
         let w = kin.angular_velocity;
         let v = kin.rotation.transpose() * kin.velocity + w.cross(&self.cog_to_reference);
         Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z)
+    }
+
+    /// The constants of a step of size `h` in `head` (G) and `per` (per state `e^z`,
+    /// `e^(z/2)`, `cw e^(z/2)`, `cw e^z`, z = a h), kept while h stays (a split step
+    /// changes it; a fresh workspace holds h = 0, which is never taken as kept).
+    fn prepare(&self, h: f64, head: &mut [f64], per: &mut [f64]) {
+        if head[HEAD - 1] == h && h != 0.0 {
+            return;
+        }
+        let n = self.n_poles();
+        for k in 0..n {
+            let z = Complex::new(self.a_re[k], self.a_im[k]) * h;
+            let cw = Complex::new(self.cw_re[k], self.cw_im[k]);
+            let (e, e_half) = (z.exp(), (z * 0.5).exp());
+            let (g_half, g) = (cw * e_half, cw * e);
+            for (q, v) in [e, e_half, g_half, g].into_iter().enumerate() {
+                per[2 * q * n + k] = v.re;
+                per[(2 * q + 1) * n + k] = v.im;
+            }
+        }
+        let g = element_sums(&self.rows, &self.input, &per[4 * n..5 * n]);
+        head[42..78].copy_from_slice(g.as_slice());
+        head[HEAD - 1] = h;
     }
 
     /// The wrench of the memory force `-mu` (reference point, ship axes) on the ship.
@@ -457,16 +450,30 @@ impl StateSpaceRadiation {
 }
 
 /// Vector width of the step kernels: each row (influenced DOF) is padded to a multiple
-/// of it, and the moments are summed in these lanes (a fixed order, so the numbers do
+/// of it, and the history values are summed in these lanes (a fixed order, so the numbers do
 /// not depend on the CPU).
 const LANES: usize = 4;
+/// The radiation's scratch before its per-state part: the stage velocities (24), the
+/// history values (18), G (36, column-major), the step size.
+const HEAD: usize = 79;
+
+/// `S[i, j] = sum_{k of element (i, j)} values[k]`, in state order.
+fn element_sums(rows: &[Row], input: &[u8], values: &[f64]) -> Matrix6<f64> {
+    let mut s = Matrix6::zeros();
+    for row in rows {
+        for k in (row.start..row.end).filter(|&k| input[k] != NO_INPUT) {
+            s[(row.influenced, input[k] as usize)] += values[k];
+        }
+    }
+    s
+}
 
 /// The `input` of an inert padding state: no radiating DOF, no input.
 const NO_INPUT: u8 = 6;
 
 /// Which instructions the step kernels use. The portable kernels are written with fused
 /// multiply-adds (`f64::mul_add`, exactly rounded everywhere) and fixed lanes; the AVX2
-/// kernels (`moments_avx2`, `advance_avx2`) do the very same operations lane by lane
+/// kernels (`history_avx2`, `advance_avx2`) do the very same operations lane by lane
 /// in registers, the advance gathering each lane's input by a permutation, so both give
 /// the same numbers to the bit (a unit test and `tests/radiation_stepping.rs` check it);
 /// only the speed differs. Without hardware FMA, `mul_add` is a (slow) library call.
@@ -544,23 +551,26 @@ unsafe fn upper_form_avx2(upper: &[f64], xi: &[f64]) -> f64 {
 
 type Parts<'a> = (&'a [f64], &'a [f64]);
 
-/// The moments `Y[m][i] = Re sum_{k of DOF i} cw_k (a_k h)^m x_k`, m = 0..3.
-fn moments(simd: Simd, rows: &[Row], cw: Parts, a: Parts, h: f64, x: Parts) -> [[f64; 6]; 4] {
-    let n = cw.0.len();
-    assert!([cw.1.len(), a.0.len(), a.1.len(), x.0.len(), x.1.len()].iter().all(|&m| m == n));
+/// The history values `H[q][i] = Re sum_{k of DOF i} g_q,k x_k` of the states x at a
+/// step's start, for the three weights `g = (cw, cw e^(z/2), cw e^z)`: the memory force
+/// at the step's start, and that of the states carried without input to its middle and
+/// its end.
+fn history(simd: Simd, rows: &[Row], g: [Parts; 3], x: Parts) -> [[f64; 6]; 3] {
+    let n = x.0.len();
+    assert!(g.iter().all(|p| p.0.len() == n && p.1.len() == n) && x.1.len() == n);
     assert!(rows.iter().all(|r| r.end <= n && r.start.is_multiple_of(LANES) && r.end.is_multiple_of(LANES)));
     #[cfg(target_arch = "x86_64")]
     if simd == Simd::Avx2Fma {
         // SAFETY: `Simd::detect` found these features on this CPU; the rows are whole
         // vectors within the arrays (asserted above).
-        return unsafe { moments_avx2(rows, cw, a, h, x) };
+        return unsafe { history_avx2(rows, g, x) };
     }
     let _ = simd;
-    moments_portable(rows, cw, a, h, x)
+    history_portable(rows, g, x)
 }
 
-/// The lanes' sums of [`moments`], per influenced DOF: `(v0 + v2) + (v1 + v3)`.
-fn moments_of_lanes(acc: &[[[f64; LANES]; 4]; 6]) -> [[f64; 6]; 4] {
+/// The lanes' sums of [`history`], per influenced DOF: `(v0 + v2) + (v1 + v3)`.
+fn history_of_lanes(acc: &[[[f64; LANES]; 3]; 6]) -> [[f64; 6]; 3] {
     std::array::from_fn(|q| {
         std::array::from_fn(|i| {
             let v = &acc[i][q];
@@ -569,132 +579,106 @@ fn moments_of_lanes(acc: &[[[f64; LANES]; 4]; 6]) -> [[f64; 6]; 4] {
     })
 }
 
-/// [`moments`] lane by lane: the reference arithmetic of the AVX2 kernel.
-fn moments_portable(rows: &[Row], cw: Parts, a: Parts, h: f64, x: Parts) -> [[f64; 6]; 4] {
-    // one state's four terms Re(u z^m), u = cw x
-    #[inline(always)]
-    fn terms(cr: f64, ci: f64, ar: f64, ai: f64, h: f64, xr: f64, xi: f64) -> [f64; 4] {
-        let (zr, zi) = (ar * h, ai * h);
-        let (ur, ui) = (cr.mul_add(xr, -(ci * xi)), cr.mul_add(xi, ci * xr));
-        let (u1r, u1i) = (ur.mul_add(zr, -(ui * zi)), ur.mul_add(zi, ui * zr));
-        let (u2r, u2i) = (u1r.mul_add(zr, -(u1i * zi)), u1r.mul_add(zi, u1i * zr));
-        [ur, u1r, u2r, u2r.mul_add(zr, -(u2i * zi))]
-    }
-    let mut acc = [[[0.0f64; LANES]; 4]; 6];
+/// [`history`] lane by lane: the reference arithmetic of the AVX2 kernel.
+fn history_portable(rows: &[Row], g: [Parts; 3], x: Parts) -> [[f64; 6]; 3] {
+    let mut acc = [[[0.0f64; LANES]; 3]; 6];
     for row in rows {
-        let mut sum = [[0.0f64; LANES]; 4];
+        let mut sum = [[0.0f64; LANES]; 3];
         for c in (row.start..row.end).step_by(LANES) {
             for l in 0..LANES {
                 let k = c + l;
-                let r = terms(cw.0[k], cw.1[k], a.0[k], a.1[k], h, x.0[k], x.1[k]);
-                for q in 0..4 {
-                    sum[q][l] += r[q];
+                for q in 0..3 {
+                    sum[q][l] += g[q].0[k].mul_add(x.0[k], -(g[q].1[k] * x.1[k]));
                 }
             }
         }
         acc[row.influenced] = sum;
     }
-    moments_of_lanes(&acc)
+    history_of_lanes(&acc)
 }
 
-/// [`moments_portable`] in AVX2 registers, one vector of `LANES` states at a time: the
+/// [`history_portable`] in AVX2 registers, one vector of `LANES` states at a time: the
 /// same operations lane by lane (`fmsub(a, b, c)` is `a.mul_add(b, -c)`), so the same bits.
 ///
 /// # Safety
-/// The CPU has AVX2 and FMA; every row is whole vectors within the six arrays.
+/// The CPU has AVX2 and FMA; every row is whole vectors within the arrays.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn moments_avx2(rows: &[Row], cw: Parts, a: Parts, h: f64, x: Parts) -> [[f64; 6]; 4] {
+unsafe fn history_avx2(rows: &[Row], g: [Parts; 3], x: Parts) -> [[f64; 6]; 3] {
     use std::arch::x86_64::*;
-    let hv = _mm256_set1_pd(h);
-    let mut acc = [[[0.0f64; LANES]; 4]; 6];
+    let mut acc = [[[0.0f64; LANES]; 3]; 6];
     for row in rows {
-        let mut sum = [_mm256_setzero_pd(); 4];
+        let mut sum = [_mm256_setzero_pd(); 3];
         for c in (row.start..row.end).step_by(LANES) {
             let ld = |v: &[f64]| _mm256_loadu_pd(v.as_ptr().add(c));
-            let (cr, ci, xr, xi) = (ld(cw.0), ld(cw.1), ld(x.0), ld(x.1));
-            let (zr, zi) = (_mm256_mul_pd(ld(a.0), hv), _mm256_mul_pd(ld(a.1), hv));
-            let ur = _mm256_fmsub_pd(cr, xr, _mm256_mul_pd(ci, xi));
-            let ui = _mm256_fmadd_pd(cr, xi, _mm256_mul_pd(ci, xr));
-            let u1r = _mm256_fmsub_pd(ur, zr, _mm256_mul_pd(ui, zi));
-            let u1i = _mm256_fmadd_pd(ur, zi, _mm256_mul_pd(ui, zr));
-            let u2r = _mm256_fmsub_pd(u1r, zr, _mm256_mul_pd(u1i, zi));
-            let u2i = _mm256_fmadd_pd(u1r, zi, _mm256_mul_pd(u1i, zr));
-            let u3r = _mm256_fmsub_pd(u2r, zr, _mm256_mul_pd(u2i, zi));
-            for (s, t) in sum.iter_mut().zip([ur, u1r, u2r, u3r]) {
-                *s = _mm256_add_pd(*s, t);
+            let (xr, xi) = (ld(x.0), ld(x.1));
+            for (s, gq) in sum.iter_mut().zip(&g) {
+                *s = _mm256_add_pd(*s, _mm256_fmsub_pd(ld(gq.0), xr, _mm256_mul_pd(ld(gq.1), xi)));
             }
         }
         for (q, s) in sum.iter().enumerate() {
             _mm256_storeu_pd(acc[row.influenced][q].as_mut_ptr(), *s);
         }
     }
-    moments_of_lanes(&acc)
+    history_of_lanes(&acc)
 }
 
-/// The four input sums `h U_m` of each radiating DOF j (row j; row `NO_INPUT` zero) from
-/// the stage velocities `v` (`v[6 r + j]`, stage r), for [`advance`].
-fn input_sums(h: f64, v: &[f64]) -> [[f64; 4]; 7] {
+/// The three input sums of each radiating DOF j (row j; row `NO_INPUT` zero) from the
+/// stage velocities `v` (`v[6 r + j]`, stage r), for [`advance`]:
+/// `(h v_0 / 6, h (v_1 + v_2) / 3, h v_3 / 6)`.
+fn input_sums(h: f64, v: &[f64]) -> [[f64; 3]; 7] {
     const SIXTH: f64 = 1.0 / 6.0;
-    const TWENTY_FOURTH: f64 = 1.0 / 24.0;
+    const THIRD: f64 = 1.0 / 3.0;
     std::array::from_fn(|j| {
         if j == NO_INPUT as usize {
-            return [0.0; 4];
+            return [0.0; 3];
         }
         let vr: [f64; 4] = std::array::from_fn(|r| v[6 * r + j]);
-        [
-            h * (vr[0] + 2.0 * vr[1] + 2.0 * vr[2] + vr[3]) * SIXTH,
-            h * (vr[0] + vr[1] + vr[2]) * SIXTH,
-            h * (vr[0] + vr[1]) * (0.5 * SIXTH),
-            h * vr[0] * TWENTY_FOURTH,
-        ]
+        [h * vr[0] * SIXTH, h * (vr[1] + vr[2]) * THIRD, h * vr[3] * SIXTH]
     })
 }
 
-/// The RK4 step of the states, `x <- R(z) x + h sum_{m<=3} z^m U_m` with z = a h,
-/// `R(z) = sum_{m<=4} z^m / m!` given, the input sum by Horner's rule, and `U_m` of
-/// the stage velocities of each state's radiating DOF (`input`; `NO_INPUT` for the
-/// inert states, which stay zero). `gather` is [`gather_indices`] of `input`.
+/// The step of the states (module doc, "Time stepping"):
+/// `x <- e^z (x + h v_0 / 6) + e^(z/2) h (v_1 + v_2) / 3 + h v_3 / 6`, `ez` = e^z and
+/// `ezh` = e^(z/2) given, the stage velocities of each state's radiating DOF (`input`;
+/// `NO_INPUT` for the inert states, which stay zero). `gather` is [`gather_indices`] of `input`.
 #[allow(clippy::too_many_arguments)]
 fn advance(
     simd: Simd,
     input: &[u8],
     gather: &[[i32; 2 * LANES]],
-    r: Parts,
-    z: Parts,
+    ez: Parts,
+    ezh: Parts,
     h: f64,
     v: &[f64],
     x: (&mut [f64], &mut [f64]),
 ) {
     let n = input.len();
-    assert!([r.0.len(), r.1.len(), z.0.len(), z.1.len(), x.0.len(), x.1.len()].iter().all(|&m| m == n));
+    assert!([ez.0.len(), ez.1.len(), ezh.0.len(), ezh.1.len(), x.0.len(), x.1.len()].iter().all(|&m| m == n));
     assert!(n.is_multiple_of(LANES) && gather.len() == n / LANES);
     let hu = input_sums(h, v);
     #[cfg(target_arch = "x86_64")]
     if simd == Simd::Avx2Fma {
         // SAFETY: `Simd::detect` found these features on this CPU; all arrays hold
         // `n` values, a whole number of vectors (asserted above).
-        return unsafe { advance_avx2(gather, &hu, r, z, x) };
+        return unsafe { advance_avx2(gather, &hu, ez, ezh, x) };
     }
     let _ = (simd, gather);
-    advance_portable(input, &hu, r, z, x)
+    advance_portable(input, &hu, ez, ezh, x)
 }
 
-/// One state's step of [`advance`]: `R x + q` with `q = u0 + z(u1 + z(u2 + z u3))`.
-/// Returns the new (re, im).
+/// One state's step of [`advance`]; returns the new (re, im).
 #[inline(always)]
-fn advance_state(rr: f64, ri: f64, zr: f64, zi: f64, hu: &[f64; 4], x: f64, y: f64) -> (f64, f64) {
-    let (mut qr, mut qi) = (zr.mul_add(hu[3], hu[2]), zi * hu[3]);
-    (qr, qi) = (zr.mul_add(qr, (-zi).mul_add(qi, hu[1])), zr.mul_add(qi, zi * qr));
-    (qr, qi) = (zr.mul_add(qr, (-zi).mul_add(qi, hu[0])), zr.mul_add(qi, zi * qr));
-    (rr.mul_add(x, (-ri).mul_add(y, qr)), rr.mul_add(y, ri.mul_add(x, qi)))
+fn advance_state(er: f64, ei: f64, hr: f64, hi: f64, hu: &[f64; 3], x: f64, y: f64) -> (f64, f64) {
+    let t = x + hu[0];
+    (er.mul_add(t, (-ei).mul_add(y, hr.mul_add(hu[1], hu[2]))), er.mul_add(y, ei.mul_add(t, hi * hu[1])))
 }
 
 /// [`advance`] state by state: the reference arithmetic of the AVX2 kernel.
-fn advance_portable(input: &[u8], hu: &[[f64; 4]; 7], r: Parts, z: Parts, x: (&mut [f64], &mut [f64])) {
+fn advance_portable(input: &[u8], hu: &[[f64; 3]; 7], ez: Parts, ezh: Parts, x: (&mut [f64], &mut [f64])) {
     let (re, im) = x;
     for k in 0..input.len() {
-        (re[k], im[k]) = advance_state(r.0[k], r.1[k], z.0[k], z.1[k], &hu[input[k] as usize], re[k], im[k]);
+        (re[k], im[k]) = advance_state(ez.0[k], ez.1[k], ezh.0[k], ezh.1[k], &hu[input[k] as usize], re[k], im[k]);
     }
 }
 
@@ -728,14 +712,14 @@ fn gather_indices(input: &[u8]) -> Vec<[i32; 2 * LANES]> {
 #[target_feature(enable = "avx2,fma")]
 unsafe fn advance_avx2(
     gather: &[[i32; 2 * LANES]],
-    hu: &[[f64; 4]; 7],
-    r: Parts,
-    z: Parts,
+    hu: &[[f64; 3]; 7],
+    ez: Parts,
+    ezh: Parts,
     x: (&mut [f64], &mut [f64]),
 ) {
     use std::arch::x86_64::*;
     // the input sums by m, over the eight DOF slots (slot 7 unused)
-    let table: [[__m256d; 2]; 4] = std::array::from_fn(|m| {
+    let table: [[__m256d; 2]; 3] = std::array::from_fn(|m| {
         let col: [f64; 8] = std::array::from_fn(|j| if j < 7 { hu[j][m] } else { 0.0 });
         [_mm256_loadu_pd(col.as_ptr()), _mm256_loadu_pd(col.as_ptr().add(4))]
     });
@@ -747,17 +731,13 @@ unsafe fn advance_avx2(
             let perm = |reg: __m256d| _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(reg), idx));
             _mm256_blendv_pd(perm(t[0]), perm(t[1]), _mm256_castsi256_pd(idx))
         };
-        let (u0, u1, u2, u3) = (pick(&table[0]), pick(&table[1]), pick(&table[2]), pick(&table[3]));
+        let (u0, u1, u2) = (pick(&table[0]), pick(&table[1]), pick(&table[2]));
         let ld = |p: &[f64]| _mm256_loadu_pd(p.as_ptr().add(c));
-        let (rr, ri, zr, zi) = (ld(r.0), ld(r.1), ld(z.0), ld(z.1));
+        let (er, ei, hr, hi) = (ld(ez.0), ld(ez.1), ld(ezh.0), ld(ezh.1));
         let (xr, xi) = (_mm256_loadu_pd(re.add(c)), _mm256_loadu_pd(im.add(c)));
-        let (mut qr, mut qi) = (_mm256_fmadd_pd(zr, u3, u2), _mm256_mul_pd(zi, u3));
-        (qr, qi) =
-            (_mm256_fmadd_pd(zr, qr, _mm256_fnmadd_pd(zi, qi, u1)), _mm256_fmadd_pd(zr, qi, _mm256_mul_pd(zi, qr)));
-        (qr, qi) =
-            (_mm256_fmadd_pd(zr, qr, _mm256_fnmadd_pd(zi, qi, u0)), _mm256_fmadd_pd(zr, qi, _mm256_mul_pd(zi, qr)));
-        _mm256_storeu_pd(re.add(c), _mm256_fmadd_pd(rr, xr, _mm256_fnmadd_pd(ri, xi, qr)));
-        _mm256_storeu_pd(im.add(c), _mm256_fmadd_pd(rr, xi, _mm256_fmadd_pd(ri, xr, qi)));
+        let t = _mm256_add_pd(xr, u0);
+        _mm256_storeu_pd(re.add(c), _mm256_fmadd_pd(er, t, _mm256_fnmadd_pd(ei, xi, _mm256_fmadd_pd(hr, u1, u2))));
+        _mm256_storeu_pd(im.add(c), _mm256_fmadd_pd(er, xi, _mm256_fmadd_pd(ei, t, _mm256_mul_pd(hi, u1))));
     }
 }
 
@@ -834,11 +814,12 @@ mod tests {
         let input: Vec<u8> = (0..7 * LANES * 3).map(|k| ((k * 5 + k / 7) % 7) as u8).collect();
         let n = input.len();
         let gather = gather_indices(&input);
-        let (r, z, v) = (values(2 * n, 1), values(2 * n, 2), values(24, 3));
+        let (ez, ezh, v) = (values(2 * n, 1), values(2 * n, 2), values(24, 3));
         let x0 = values(2 * n, 4);
         let run = |simd: Simd| {
             let (mut re, mut im) = (x0[..n].to_vec(), x0[n..].to_vec());
-            advance(simd, &input, &gather, (&r[..n], &r[n..]), (&z[..n], &z[n..]), 0.37, &v, (&mut re, &mut im));
+            let (e, eh) = ((&ez[..n], &ez[n..]), (&ezh[..n], &ezh[n..]));
+            advance(simd, &input, &gather, e, eh, 0.37, &v, (&mut re, &mut im));
             (re, im)
         };
         let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
@@ -846,14 +827,19 @@ mod tests {
         assert_eq!(bits(&wide.0), bits(&portable.0), "real parts");
         assert_eq!(bits(&wide.1), bits(&portable.1), "imaginary parts");
         assert!(wide.0.iter().zip(&x0).any(|(a, b)| a != b), "the states moved");
-        // the moments of rows of several lengths
+        // the history values of rows of several lengths
         let rows = [Row { influenced: 4, start: 0, end: 8 }, Row { influenced: 1, start: 8, end: n }];
-        let (cw, a) = (values(2 * n, 5), values(2 * n, 6));
-        let y = |simd: Simd| moments(simd, &rows, (&cw[..n], &cw[n..]), (&a[..n], &a[n..]), 0.37, (&x0[..n], &x0[n..]));
+        let g: Vec<Vec<f64>> = (5..8).map(|seed| values(2 * n, seed)).collect();
+        let parts = |v: &[f64]| -> (Vec<f64>, Vec<f64>) { (v[..n].to_vec(), v[n..].to_vec()) };
+        let g: Vec<(Vec<f64>, Vec<f64>)> = g.iter().map(|v| parts(v)).collect();
+        let y = |simd: Simd| {
+            let gp: [Parts; 3] = std::array::from_fn(|q| (&g[q].0[..], &g[q].1[..]));
+            history(simd, &rows, gp, (&x0[..n], &x0[n..]))
+        };
         let (wide, portable) = (y(Simd::Avx2Fma), y(Simd::Portable));
-        for m in 0..4 {
-            assert_eq!(bits(&wide[m]), bits(&portable[m]), "moment {m}");
-            assert!(wide[m][4] != 0.0 && wide[m][1] != 0.0 && wide[m][0] == 0.0);
+        for q in 0..3 {
+            assert_eq!(bits(&wide[q]), bits(&portable[q]), "history value {q}");
+            assert!(wide[q][4] != 0.0 && wide[q][1] != 0.0 && wide[q][0] == 0.0);
         }
     }
 }
