@@ -26,11 +26,15 @@ def latency(call, after: float) -> float:
         fired.append(time.perf_counter())
         os.kill(os.getpid(), signal.SIGINT)
 
+    # a shell starts background jobs with SIGINT ignored: the signal would then never arrive
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     threading.Thread(target=fire, daemon=True).start()
     try:
         call()
     except KeyboardInterrupt:
         return time.perf_counter() - fired[0]
+    finally:
+        signal.signal(signal.SIGINT, previous)
     raise RuntimeError("the call ended before the signal: make it longer")
 
 

@@ -32,9 +32,16 @@ LONG_SWEEP = textwrap.dedent("""
 """)
 
 
+def _default_sigint():
+    # a shell starts background jobs with SIGINT ignored, and Python keeps an ignored
+    # SIGINT ignored: tests run as `.ci/run &` would then never see the interrupt
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _child(code_or_args, **kw):
     args = [sys.executable, "-c", code_or_args] if isinstance(code_or_args, str) else code_or_args
-    return subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
+    return subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=_default_sigint, **kw)
 
 
 def test_sigint_stops_a_single_call_sweep():
