@@ -496,8 +496,9 @@ impl Simd {
     }
 }
 
-/// Lanes of [`upper_form`]'s dot products: four AVX2 registers, so that four
-/// additions are in flight (one running sum waits on each addition's latency).
+/// Lanes of [`upper_form`]'s dot products: 16 independent sums, so that many additions
+/// are in flight (one running sum waits on each addition's latency; the compiler keeps
+/// them in eight SSE registers, with AVX2 too).
 const FORM_LANES: usize = 16;
 
 /// `sum_a xi_a (row_a . xi[a..])` over the rows of [`Storage::upper`]: each dot product
