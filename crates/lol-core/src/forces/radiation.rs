@@ -277,11 +277,6 @@ impl ShipForce for StateSpaceRadiation {
     fn stored_energy(&self, states: &[f64]) -> f64 {
         let Some(s) = &self.storage else { return 0.0 };
         let xi: Vec<f64> = s.index.iter().map(|&i| states[i]).collect();
-        #[cfg(target_arch = "x86_64")]
-        if self.simd == Simd::Avx2Fma {
-            // SAFETY: `Simd::detect` found these features on this CPU.
-            return unsafe { upper_form_avx2(&s.upper, &xi) };
-        }
         upper_form(&s.upper, &xi)
     }
 
@@ -497,17 +492,17 @@ impl Simd {
 }
 
 /// Lanes of [`upper_form`]'s dot products: 16 independent sums, so that many additions
-/// are in flight (one running sum waits on each addition's latency; the compiler keeps
-/// them in eight SSE registers, with AVX2 too).
+/// are in flight (one running sum waits on each addition's latency). The compiler keeps
+/// them in eight SSE registers; built for AVX2 it makes the same code (measured), so
+/// there is one build. Against the four lanes before (two SSE sums and lane shuffles):
+/// one V of the demo's 518 coordinates 72 -> 38 us, reading the 1.07 MB upper triangle
+/// of P from L3.
 const FORM_LANES: usize = 16;
 
 /// `sum_a xi_a (row_a . xi[a..])` over the rows of [`Storage::upper`]: each dot product
 /// in [`FORM_LANES`] fixed lanes (element b of a row in lane b mod 16), the lanes summed
-/// in a fixed tree, then the row's tail; products and sums rounded apart (no fused
-/// multiply-add), so that [`upper_form_avx2`], the same source compiled for AVX2, gives
-/// the same bits.
-#[inline(always)]
-fn upper_form_body(upper: &[f64], xi: &[f64]) -> f64 {
+/// in a fixed tree, then the row's tail.
+fn upper_form(upper: &[f64], xi: &[f64]) -> f64 {
     let mut rest = upper;
     let mut v = 0.0;
     for a in 0..xi.len() {
@@ -537,17 +532,6 @@ fn lane_dot(row: &[f64], x: &[f64]) -> f64 {
     }
     let tail: f64 = row[n..].iter().zip(&x[n..]).map(|(r, x)| r * x).sum();
     acc[0] + tail
-}
-
-fn upper_form(upper: &[f64], xi: &[f64]) -> f64 {
-    upper_form_body(upper, xi)
-}
-
-/// [`upper_form`] compiled for AVX2 (the same operations, so the same bits).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn upper_form_avx2(upper: &[f64], xi: &[f64]) -> f64 {
-    upper_form_body(upper, xi)
 }
 
 type Parts<'a> = (&'a [f64], &'a [f64]);
@@ -784,11 +768,11 @@ mod tests {
     }
 
     #[test]
-    fn the_storage_form_gives_the_same_bits_compiled_for_avx2_and_is_the_quadratic_form() {
+    fn the_storage_form_in_lanes_is_the_quadratic_form() {
         // 37 coordinates: rows of every length mod 16, and whole lane blocks
         let m = 37;
         let (upper, xi) = (values(m * (m + 1) / 2, 7), values(m, 8));
-        let portable = upper_form(&upper, &xi);
+        let lanes = upper_form(&upper, &xi);
         // the form as written: sum_a xi_a sum_{b >= a} upper[a][b - a] xi_b, in plain order
         let (mut plain, mut at) = (0.0, 0);
         for a in 0..m {
@@ -796,13 +780,7 @@ mod tests {
             at += m - a;
         }
         let scale: f64 = (0..m).map(|a| xi[a].abs()).sum::<f64>().powi(2) * 1e3;
-        assert!((portable - plain).abs() <= 1e-14 * scale, "{portable} against {plain}");
-        #[cfg(target_arch = "x86_64")]
-        if Simd::detect() == Simd::Avx2Fma {
-            // SAFETY: the CPU has AVX2 and FMA
-            let wide = unsafe { upper_form_avx2(&upper, &xi) };
-            assert_eq!(wide.to_bits(), portable.to_bits());
-        }
+        assert!((lanes - plain).abs() <= 1e-14 * scale, "{lanes} against {plain}");
     }
 
     #[test]
