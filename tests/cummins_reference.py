@@ -68,11 +68,11 @@ def simulate_state_space(model: RadiationModel, mass, stiffness, x0, v0=None, *,
     def body(x, v, s):
         return v, m_inv @ (-c @ x - state_space_force(s, arrays, n))
 
+    def rates(x, v, s):
+        return (*body(x, v, s), state_space_rates(s, v, arrays))
+
     for k in range(n_steps):
         if scheme == "rk4":
-            def rates(x, v, s):
-                return (*body(x, v, s), state_space_rates(s, v, arrays))
-
             k1 = rates(x, v, s)
             k2 = rates(x + 0.5 * dt * k1[0], v + 0.5 * dt * k1[1], s + 0.5 * dt * k1[2])
             k3 = rates(x + 0.5 * dt * k2[0], v + 0.5 * dt * k2[1], s + 0.5 * dt * k2[2])

@@ -173,15 +173,11 @@ fn one_step_is_exact_without_input_and_simpson_exact_with_it() {
     for h in [0.01, 0.1] {
         let got = one_step(&r, &start, 0.0, h);
         let mut worst = 0.0_f64;
-        for s in 0..np {
+        // the model's states (inert padding states have no pole and are skipped)
+        for (s, a) in pole.iter().enumerate().filter_map(|(s, a)| a.map(|a| (s, a))) {
             let x = Complex::new(start[s], start[np + s]);
-            let want = match pole[s] {
-                Some(a) => x * (a * h).exp(),
-                None => x, // an inert padding state: it stays as it is only at zero; skip
-            };
-            if pole[s].is_some() {
-                worst = worst.max((Complex::new(got[s], got[np + s]) - want).norm() / x.norm());
-            }
+            let want = x * (a * h).exp();
+            worst = worst.max((Complex::new(got[s], got[np + s]) - want).norm() / x.norm());
         }
         assert!(worst < 1e-14, "h = {h}: the free step differs from x e^(a h) by {worst:e} relative");
     }
