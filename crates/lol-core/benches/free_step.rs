@@ -25,7 +25,7 @@ use lol_core::forces::radiation::StateSpaceRadiation;
 use lol_core::forces::table::HydrostaticTable;
 use lol_core::forces::{RollDamping, ShipForce, ShipKinematics, Stage};
 use lol_core::model::System;
-use lol_core::stepper::{initial_extra, step_free, Mech, Workspace};
+use lol_core::stepper::{initial_extra, step_free, Carry, Mech, Workspace};
 use lol_core::test_case::{dissertation_system_with, synthetic_radiation};
 use nalgebra::Vector3;
 use std::hint::black_box;
@@ -158,11 +158,11 @@ fn start_state() -> FreeState {
 fn time_steps(sys: &System, n: usize) -> (f64, f64) {
     let x0 = start_state();
     let mut e = initial_extra(sys, 0.0, &Mech::Free(x0));
-    let mut ws = Workspace::new(sys);
+    let (mut ws, mut carry) = (Workspace::new(sys), Carry::default());
     let mut x = x0;
     let t0 = std::time::Instant::now();
     for k in 0..n {
-        x = step_free(sys, k as f64 * 0.01, &x, &mut e, 0.01, &mut ws).unwrap();
+        x = step_free(sys, k as f64 * 0.01, &x, &mut e, 0.01, &mut ws, &mut carry).unwrap();
     }
     (t0.elapsed().as_secs_f64() / n as f64 * 1e9, x[17])
 }
@@ -198,11 +198,13 @@ fn time_radiation(rad: &StateSpaceRadiation, n: usize) -> f64 {
     }
     let mut rates = vec![0.0; rad.n_states()];
     let mut scratch = vec![0.0; rad.scratch_len()];
+    // the stages read the start states (held fixed: the cost is the same), and each step
+    // but the first continues the last (the history values come from its advance)
     let start = states.clone();
     let t0 = std::time::Instant::now();
-    for _ in 0..n {
+    for step in 0..n {
         for index in 0..4 {
-            let stage = Stage { index, h: 0.01, start: &start, scratch: &mut scratch };
+            let stage = Stage { index, h: 0.01, start: &start, scratch: &mut scratch, continued: step > 0 };
             black_box(rad.stage_wrench(black_box(&kin), &states, &mut rates, stage).unwrap());
         }
         rad.finish_step(0.01, &mut states, &mut scratch);

@@ -4,7 +4,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use lol_core::dynamics::release_load;
 use lol_core::statics::{static_state, Support};
-use lol_core::stepper::{step_coupled, step_free, Workspace};
+use lol_core::stepper::{step_coupled, step_free, Carry, Workspace};
 use lol_core::test_case::dissertation_system;
 use std::hint::black_box;
 
@@ -15,14 +15,14 @@ fn bench(c: &mut Criterion) {
     // a moving state: 1 s into the coupled phase
     let mut x = x0;
     for k in 0..100 {
-        x = step_coupled(&sys, k as f64 * 0.01, &x, &mut [], 0.01, &mut ws).unwrap().0;
+        x = step_coupled(&sys, k as f64 * 0.01, &x, &mut [], 0.01, &mut ws, &mut Carry::default()).unwrap().0;
     }
     c.bench_function("rk4 step, coupled phase (11 DOF)", |b| {
-        b.iter(|| step_coupled(&sys, 1.0, black_box(&x), &mut [], 0.01, &mut ws).unwrap())
+        b.iter(|| step_coupled(&sys, 1.0, black_box(&x), &mut [], 0.01, &mut ws, &mut Carry::default()).unwrap())
     });
     let f = release_load(&sys, &x);
     c.bench_function("rk4 step, free phase", |b| {
-        b.iter(|| step_free(&sys, 1.0, black_box(&f), &mut [], 0.01, &mut ws).unwrap())
+        b.iter(|| step_free(&sys, 1.0, black_box(&f), &mut [], 0.01, &mut ws, &mut Carry::default()).unwrap())
     });
 }
 

@@ -176,7 +176,14 @@ pub fn velocity_product(k: &CoupledKinematics) -> SVector<f64, 12> {
 /// read them from the step's start and keep stage data in the step workspace.
 pub enum At<'a> {
     Instant,
-    Stage { index: usize, h: f64, start: &'a [f64], scratch: &'a mut [f64] },
+    /// `continued`: the step continues the last one on this scratch ([`Stage::continued`]).
+    Stage {
+        index: usize,
+        h: f64,
+        start: &'a [f64],
+        scratch: &'a mut [f64],
+        continued: bool,
+    },
 }
 
 /// Ship wrench of all applied ship forces plus gravity; writes extra-state rates.
@@ -197,12 +204,13 @@ pub fn ship_wrench_at(
         let (states, rates) = (&extra[slots.states.clone()], &mut extra_rates[slots.states.clone()]);
         w += match at {
             At::Instant => f.wrench(kin, states, rates)?,
-            At::Stage { index, h, start, scratch } => {
+            At::Stage { index, h, start, scratch, continued } => {
                 let stage = Stage {
                     index: *index,
                     h: *h,
                     start: &start[slots.states.clone()],
                     scratch: &mut scratch[slots.scratch.clone()],
+                    continued: *continued && slots.continues,
                 };
                 f.stage_wrench(kin, states, rates, stage)?
             }

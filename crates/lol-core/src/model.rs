@@ -110,6 +110,10 @@ pub struct ForceSlots {
     pub scratch: std::ops::Range<usize>,
     /// Whether it advances own states ([`ShipForce::n_own_states`] > 0).
     pub owns_states: bool,
+    /// Whether its stages may be told that a step continues the last one
+    /// ([`crate::forces::Stage::continued`]): it owns states and has no
+    /// [`ShipForce::after_step`] that changes them between steps.
+    pub continues: bool,
 }
 
 /// One crane rope: rigid, or an elastic force element with an optional compliant crane
@@ -257,6 +261,7 @@ impl System {
                 states: n_extra..n_extra + f.n_states(),
                 scratch: scratch_len..scratch_len + f.scratch_len(),
                 owns_states: f.n_own_states() > 0,
+                continues: f.n_own_states() > 0 && !f.has_after_step(),
             });
             scratch_len += f.scratch_len();
             if let Some(w) = f.work_state() {

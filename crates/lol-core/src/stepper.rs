@@ -110,28 +110,50 @@ pub fn roll_of(mech: &Mech) -> f64 {
 }
 
 /// Preallocated buffers for the force models' internal states and their per-step
-/// workspaces.
+/// workspaces, and which step's end the workspaces' caches belong to ([`Carry`]).
 pub struct Workspace {
     k: [Vec<f64>; 4],
     tmp: Vec<f64>,
     scratch: Vec<f64>,
+    /// This workspace's identity and the number of steps finished on it: the tokens it hands out.
+    id: u64,
+    finished: u64,
+    /// The token of the states its scratch was last left for, if that step finished.
+    cached: Option<(u64, u64)>,
 }
 
 impl Workspace {
     pub fn new(sys: &System) -> Self {
+        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
         let n = sys.n_extra;
         Workspace {
             k: [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]],
             tmp: vec![0.0; n],
             scratch: vec![0.0; sys.scratch_len],
+            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+            finished: 0,
+            cached: None,
         }
     }
 }
+
+/// Which step's end a set of force-model states is: the token of the step that made
+/// them, on the workspace that took it. A step that starts from states whose carry
+/// matches its workspace's last finished step continues it ([`crate::forces::Stage::continued`]),
+/// and the force models may use what they kept for it (the radiation's history values
+/// of its new states, summed in the same pass that advanced them). Each finished step
+/// gets a token no other step has (the workspace's identity and its count of steps),
+/// so a clone of the states (a branch) may continue on the workspace that made them
+/// and nowhere else. Whoever changes the states otherwise must start a new carry
+/// ([`Carry::default`]): a carry that matches nothing only costs the recomputation.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Carry(Option<(u64, u64)>);
 
 /// One classical RK4 step of `x' = f(t, x)` together with the extra states `e`.
 /// Returns the new state and what the first stage reported about the start state.
 /// The extra states in `sys.rk_ranges` are integrated here; the force models advance
 /// their own states themselves (`ShipForce::finish_step`) from the four stages.
+#[allow(clippy::too_many_arguments)]
 fn rk4<const N: usize, I>(
     sys: &System,
     f: impl Fn(f64, &SVector<f64, N>, &[f64], &mut [f64], &mut At) -> Result<(SVector<f64, N>, I)>,
@@ -140,32 +162,38 @@ fn rk4<const N: usize, I>(
     e: &mut [f64],
     h: f64,
     ws: &mut Workspace,
+    carry: &mut Carry,
 ) -> Result<(SVector<f64, N>, I)> {
-    let Workspace { k, tmp, scratch } = ws;
+    // the scratch is this step's from here on: it is left for the new states only once
+    // the step has finished (an error in a stage leaves no cache behind)
+    let continued = carry.0.is_some() && carry.0 == ws.cached;
+    ws.cached = None;
+    *carry = Carry::default();
+    let Workspace { k, tmp, scratch, .. } = ws;
     let [k1e, k2e, k3e, k4e] = k;
     let start: &[f64] = e;
-    fn stage<'a>(index: usize, h: f64, start: &'a [f64], scratch: &'a mut [f64]) -> At<'a> {
-        At::Stage { index, h, start, scratch }
+    fn stage<'a>(index: usize, h: f64, start: &'a [f64], scratch: &'a mut [f64], continued: bool) -> At<'a> {
+        At::Stage { index, h, start, scratch, continued }
     }
-    let (k1, info) = f(t, x, start, k1e, &mut stage(0, h, start, scratch))?;
+    let (k1, info) = f(t, x, start, k1e, &mut stage(0, h, start, scratch, continued))?;
     for r in &sys.rk_ranges {
         for i in r.clone() {
             tmp[i] = start[i] + 0.5 * h * k1e[i];
         }
     }
-    let (k2, _) = f(t + 0.5 * h, &(x + k1 * (0.5 * h)), tmp, k2e, &mut stage(1, h, start, scratch))?;
+    let (k2, _) = f(t + 0.5 * h, &(x + k1 * (0.5 * h)), tmp, k2e, &mut stage(1, h, start, scratch, continued))?;
     for r in &sys.rk_ranges {
         for i in r.clone() {
             tmp[i] = start[i] + 0.5 * h * k2e[i];
         }
     }
-    let (k3, _) = f(t + 0.5 * h, &(x + k2 * (0.5 * h)), tmp, k3e, &mut stage(2, h, start, scratch))?;
+    let (k3, _) = f(t + 0.5 * h, &(x + k2 * (0.5 * h)), tmp, k3e, &mut stage(2, h, start, scratch, continued))?;
     for r in &sys.rk_ranges {
         for i in r.clone() {
             tmp[i] = start[i] + h * k3e[i];
         }
     }
-    let (k4, _) = f(t + h, &(x + k3 * h), tmp, k4e, &mut stage(3, h, start, scratch))?;
+    let (k4, _) = f(t + h, &(x + k3 * h), tmp, k4e, &mut stage(3, h, start, scratch, continued))?;
     for r in &sys.rk_ranges {
         for i in r.clone() {
             e[i] += h / 6.0 * (k1e[i] + 2.0 * k2e[i] + 2.0 * k3e[i] + k4e[i]);
@@ -174,6 +202,9 @@ fn rk4<const N: usize, I>(
     for (f, slots) in sys.forces.iter().zip(&sys.slots).filter(|(_, s)| s.owns_states) {
         f.finish_step(h, &mut e[slots.states.clone()], &mut scratch[slots.scratch.clone()]);
     }
+    ws.finished += 1;
+    ws.cached = Some((ws.id, ws.finished));
+    *carry = Carry(ws.cached);
     Ok((x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0), info))
 }
 
@@ -230,6 +261,8 @@ fn after_step(sys: &System, t: f64, mech: &Mech, e: &mut [f64]) {
 }
 
 /// One coupled RK4 step; returns the new state and the rope tension at the start.
+/// `e` are the force-model states (advanced in place) and `carry` which step's end
+/// they are ([`Carry`]; updated): the step functions all take both.
 pub fn step_coupled(
     sys: &System,
     t: f64,
@@ -237,6 +270,7 @@ pub fn step_coupled(
     e: &mut [f64],
     h: f64,
     ws: &mut Workspace,
+    carry: &mut Carry,
 ) -> Result<(CoupledState, f64)> {
     let (mut xn, tension) = rk4(
         sys,
@@ -246,6 +280,7 @@ pub fn step_coupled(
         e,
         h,
         ws,
+        carry,
     )?;
     quat_normalize(&mut xn.as_mut_slice()[coupled::SHIP_QUAT..]);
     quat_normalize(&mut xn.as_mut_slice()[coupled::LOAD_QUAT..]);
@@ -263,8 +298,9 @@ pub fn step_hanging(
     e: &mut [f64],
     h: f64,
     ws: &mut Workspace,
+    carry: &mut Carry,
 ) -> Result<(FreeState, f64)> {
-    let (mut xn, tension) = rk4(sys, |t, x, e, de, at| hanging_rates_at(sys, t, x, e, de, at), t, x, e, h, ws)?;
+    let (mut xn, tension) = rk4(sys, |t, x, e, de, at| hanging_rates_at(sys, t, x, e, de, at), t, x, e, h, ws, carry)?;
     quat_normalize(&mut xn.as_mut_slice()[free::SHIP_QUAT..]);
     quat_normalize(&mut xn.as_mut_slice()[free::LOAD_QUAT..]);
     check_finite(sys, &xn, e, t + h)?;
@@ -273,9 +309,17 @@ pub fn step_hanging(
 }
 
 /// One free-phase RK4 step.
-pub fn step_free(sys: &System, t: f64, x: &FreeState, e: &mut [f64], h: f64, ws: &mut Workspace) -> Result<FreeState> {
+pub fn step_free(
+    sys: &System,
+    t: f64,
+    x: &FreeState,
+    e: &mut [f64],
+    h: f64,
+    ws: &mut Workspace,
+    carry: &mut Carry,
+) -> Result<FreeState> {
     let (mut xn, ()) =
-        rk4(sys, |t, x, e, de, at| free_rates_at(sys, t, x, e, de, at).map(|r| (r, ())), t, x, e, h, ws)?;
+        rk4(sys, |t, x, e, de, at| free_rates_at(sys, t, x, e, de, at).map(|r| (r, ())), t, x, e, h, ws, carry)?;
     quat_normalize(&mut xn.as_mut_slice()[free::SHIP_QUAT..]);
     quat_normalize(&mut xn.as_mut_slice()[free::LOAD_QUAT..]);
     check_finite(sys, &xn, e, t + h)?;
@@ -627,6 +671,8 @@ pub struct Suspended {
     end: Option<f64>,
     /// Since when (grid time) the remaining rope's tension has exceeded its breaking load.
     above_since: Option<f64>,
+    /// Which step's end `extra` is.
+    carry: Carry,
 }
 
 impl<'s> Stepper<'s> {
@@ -647,7 +693,16 @@ impl<'s> Stepper<'s> {
         let failure = if mech.holding() { grid.failure_time(delay) } else { None };
         Stepper {
             sys,
-            run: Suspended { grid, k: 0, mech, extra: start.extra.clone(), failure, end: None, above_since: None },
+            run: Suspended {
+                grid,
+                k: 0,
+                mech,
+                extra: start.extra.clone(),
+                failure,
+                end: None,
+                above_since: None,
+                carry: Carry::default(),
+            },
         }
     }
 
@@ -766,31 +821,35 @@ impl<'s> Stepper<'s> {
         self.run.mech = match self.run.mech {
             Mech::Coupled(x) => match self.run.failure {
                 Some(td) if td < t_next => {
-                    let (xa, tension) = step_coupled(sys, t, &x, &mut self.run.extra, td - t, ws)?;
+                    let (xa, tension) = step_coupled(sys, t, &x, &mut self.run.extra, td - t, ws, &mut self.run.carry)?;
                     obs.tension(tension);
                     let xf = self.release(td, &Mech::Coupled(xa), None, ws, obs)?;
-                    Mech::Free(step_free(sys, td, &xf, &mut self.run.extra, t_next - td, ws)?)
+                    Mech::Free(step_free(sys, td, &xf, &mut self.run.extra, t_next - td, ws, &mut self.run.carry)?)
                 }
                 _ => {
-                    let (xn, tension) = step_coupled(sys, t, &x, &mut self.run.extra, self.run.grid.dt, ws)?;
+                    let (xn, tension) =
+                        step_coupled(sys, t, &x, &mut self.run.extra, self.run.grid.dt, ws, &mut self.run.carry)?;
                     obs.tension(tension);
                     Mech::Coupled(xn)
                 }
             },
             Mech::Hanging(x) => match self.run.failure {
                 Some(td) if td < t_next => {
-                    let (xa, tension) = step_hanging(sys, t, &x, &mut self.run.extra, td - t, ws)?;
+                    let (xa, tension) = step_hanging(sys, t, &x, &mut self.run.extra, td - t, ws, &mut self.run.carry)?;
                     obs.tension(tension);
                     let xf = self.release(td, &Mech::Hanging(xa), None, ws, obs)?;
-                    Mech::Free(step_free(sys, td, &xf, &mut self.run.extra, t_next - td, ws)?)
+                    Mech::Free(step_free(sys, td, &xf, &mut self.run.extra, t_next - td, ws, &mut self.run.carry)?)
                 }
                 _ => {
-                    let (xn, tension) = step_hanging(sys, t, &x, &mut self.run.extra, self.run.grid.dt, ws)?;
+                    let (xn, tension) =
+                        step_hanging(sys, t, &x, &mut self.run.extra, self.run.grid.dt, ws, &mut self.run.carry)?;
                     obs.tension(tension);
                     Mech::Hanging(xn)
                 }
             },
-            Mech::Free(x) => Mech::Free(step_free(sys, t, &x, &mut self.run.extra, self.run.grid.dt, ws)?),
+            Mech::Free(x) => {
+                Mech::Free(step_free(sys, t, &x, &mut self.run.extra, self.run.grid.dt, ws, &mut self.run.carry)?)
+            }
         };
         self.run.k += 1;
         Ok(Flow::Continue)

@@ -92,8 +92,8 @@ use crate::error::{Error, Result};
 use crate::model::System;
 use crate::statics::start_mech;
 use crate::stepper::{
-    initial_extra, roll_of, validate_delay, validate_run, Flow, Grid, Mech, Observer, RunSpec, SimState, Stepper,
-    Workspace,
+    initial_extra, roll_of, validate_delay, validate_run, Carry, Flow, Grid, Mech, Observer, RunSpec, SimState,
+    Stepper, Workspace,
 };
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -308,7 +308,7 @@ pub fn probe_error(sys: &System, pose: &Vector3<f64>, u_min: f64, dt: f64) -> f6
     let load = Vector3::new(0.0, 0.0, pose.x - 100.0);
     let mut x = crate::statics::free_state_at_rest(pose, &load, &nalgebra::Matrix3::identity());
     let mut e = initial_extra(sys, 0.0, &Mech::Free(x));
-    let mut ws = Workspace::new(sys);
+    let (mut ws, mut carry) = (Workspace::new(sys), Carry::default());
     let energy = |t: f64, x: &crate::dynamics::FreeState, e: &[f64]| -> Option<(f64, f64)> {
         let mechanical = mechanical_energy(sys, t, x, u_min)?;
         let work: f64 = sys.work_indices.iter().map(|&i| e[i]).sum();
@@ -319,7 +319,7 @@ pub fn probe_error(sys: &System, pose: &Vector3<f64>, u_min: f64, dt: f64) -> f6
     let n = (PROBE_DURATION / dt).round() as usize;
     for k in 0..n {
         let t = k as f64 * dt;
-        let Ok(xn) = crate::stepper::step_free(sys, t, &x, &mut e, dt, &mut ws) else { break };
+        let Ok(xn) = crate::stepper::step_free(sys, t, &x, &mut e, dt, &mut ws, &mut carry) else { break };
         x = xn;
         let Some(row) = energy(t + dt, &x, &e) else { break };
         rows.push(row);

@@ -144,7 +144,7 @@ fn one_step(r: &StateSpaceRadiation, start: &[f64], u: f64, h: f64) -> Vec<f64> 
     let mut states = start.to_vec();
     let mut rates = vec![0.0; start.len()];
     for index in 0..4 {
-        let stage = lol_core::forces::Stage { index, h, start, scratch: &mut sc };
+        let stage = lol_core::forces::Stage { index, h, start, scratch: &mut sc, continued: false };
         r.stage_wrench(&kin, &states, &mut rates, stage).unwrap();
     }
     r.finish_step(h, &mut states, &mut sc);
@@ -288,17 +288,17 @@ fn overflowing_radiation_states_end_the_stepping_with_a_non_finite_error() {
     // force of ~1e299 N at the start; a run would refuse the start for its time step,
     // so the steps are taken one by one) make the motion overflow within steps: every
     // step must either give finite states or stop with NonFinite.
-    use lol_core::stepper::{step_coupled, Workspace};
+    use lol_core::stepper::{step_coupled, Carry, Workspace};
     let sys = system(false, 1);
     let (mut x, _) = static_state(&sys, Support::BothRopes).unwrap();
     let mut e = initial_extra(&sys, 0.0, &Mech::Coupled(x));
     let off = sys.slots[1].states.start;
     e[off..off + sys.forces[1].n_own_states()].fill(1e290);
-    let mut ws = Workspace::new(&sys);
+    let (mut ws, mut carry) = (Workspace::new(&sys), Carry::default());
     let h = 0.01;
     let mut stopped = None;
     for k in 0..1000 {
-        match step_coupled(&sys, k as f64 * h, &x, &mut e, h, &mut ws) {
+        match step_coupled(&sys, k as f64 * h, &x, &mut e, h, &mut ws, &mut carry) {
             Ok((next, _)) => {
                 x = next;
                 assert!(x.iter().chain(&e).all(|v| v.is_finite()), "step {k} returned a non-finite state");
@@ -314,4 +314,63 @@ fn overflowing_radiation_states_end_the_stepping_with_a_non_finite_error() {
         Some((k, err)) => panic!("step {k} failed with another error: {err}"),
         None => panic!("1000 steps from states of 1e290 stayed finite: the test does not overflow"),
     }
+}
+
+/// The bits of a state: time, body state, force-model states.
+fn bits_of(s: &SimState) -> Vec<u64> {
+    let body = match &s.mech {
+        Mech::Coupled(x) => x.as_slice().to_vec(),
+        Mech::Free(x) | Mech::Hanging(x) => x.as_slice().to_vec(),
+    };
+    std::iter::once(s.time).chain(body).chain(s.extra.iter().copied()).map(f64::to_bits).collect()
+}
+
+#[test]
+fn history_values_kept_from_the_advance_are_those_of_the_new_states_and_only_for_them() {
+    // A step that continues the last one on its workspace takes the history values of
+    // its start states from that step's advance, which summed them on its way
+    // (`Stage::continued`, `stepper::Carry`). They must be the values the first stage
+    // would sum itself: a run that continues gives the same bits as one whose every
+    // step starts on a fresh workspace (and sums them). And a workspace must not hand
+    // them to another run: a trunk and its branch stepped in turn on one workspace give
+    // the bits of each stepped alone. Through the split step at an off-grid delay, the
+    // change of step size there, and the free phase.
+    use lol_core::stepper::{Grid, Stepper, Watch, Workspace};
+    let sys = system(false, 3);
+    let (x, _) = static_state(&sys, Support::BothRopes).unwrap();
+    let mech = Mech::Coupled(x);
+    let start = SimState { time: 0.0, mech, extra: initial_extra(&sys, 0.0, &mech) };
+    let grid = Grid { t0: 0.0, dt: 0.01, n_steps: 150 };
+    let states = |delay: f64, fresh: bool| -> Vec<Vec<u64>> {
+        let mut s = Stepper::new(&sys, &start, grid, Some(delay));
+        let mut ws = Workspace::new(&sys);
+        (0..grid.n_steps)
+            .map(|_| {
+                if fresh {
+                    ws = Workspace::new(&sys);
+                }
+                s.step(&mut ws, &mut Watch::default()).unwrap();
+                bits_of(&s.state())
+            })
+            .collect()
+    };
+    let (kept, summed) = (states(0.733, false), states(0.733, true));
+    let first = kept.iter().zip(&summed).position(|(a, b)| a != b);
+    assert_eq!(first, None, "the run with kept history values departs at step {first:?}");
+    // a trunk and its branch in turn on one workspace
+    let alone = states(1.105, false);
+    let mut ws = Workspace::new(&sys);
+    let mut trunk = Stepper::new(&sys, &start, grid, Some(0.733));
+    for _ in 0..40 {
+        trunk.step(&mut ws, &mut Watch::default()).unwrap();
+    }
+    let mut branch = trunk.branch(Some(1.105));
+    for k in 40..grid.n_steps {
+        // the branch first: it starts from the trunk's states and may continue from them
+        branch.step(&mut ws, &mut Watch::default()).unwrap();
+        trunk.step(&mut ws, &mut Watch::default()).unwrap();
+        assert!(bits_of(&branch.state()) == alone[k], "the branch departs at step {k}");
+        assert!(bits_of(&trunk.state()) == kept[k], "the trunk departs at step {k}");
+    }
+    assert!(alone[100] != kept[100], "the two delays make two runs");
 }

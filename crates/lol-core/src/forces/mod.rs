@@ -37,6 +37,12 @@ pub struct Stage<'a> {
     /// The force's per-step workspace ([`ShipForce::scratch_len`]): what it keeps from
     /// one stage to the next and to [`ShipForce::finish_step`].
     pub scratch: &'a mut [f64],
+    /// Whether this step continues the last one taken on this scratch: the force's
+    /// states at `start` are the very values its [`ShipForce::finish_step`] left there,
+    /// with this scratch as it left it (the stepper knows: [`crate::stepper::Carry`]).
+    /// Then what `finish_step` computed for the next step may be used; never true for a
+    /// force with [`ShipForce::after_step`], which changes its states after it.
+    pub continued: bool,
 }
 
 /// Force (E coordinates) and moment about the ship COG (S coordinates).

@@ -26,13 +26,19 @@
 //! `X_3 = e^z x_n + h e^(z/2) v_2`, and the step is
 //! `x_{n+1} = e^z (x_n + h v_0 / 6) + e^(z/2) h (v_1 + v_2) / 3 + h v_3 / 6`.
 //! So the four stage outputs need the history values `H_q,i = Re sum_{k of DOF i} g_q x_n`
-//! for `g = (w c, w c e^(z/2), w c e^z)` (one pass at the first stage; stages 1 and 2
-//! share the middle one) and the per-element sums `E = Re sum w c` and
-//! `G = Re sum w c e^(z/2)` (kept per step size); the update is one pass. Against the
+//! for `g = (w c, w c e^(z/2), w c e^z)` (stages 1 and 2 share the middle one) and the
+//! per-element sums `E = Re sum w c` and `G = Re sum w c e^(z/2)` (kept per step size).
+//! The update is one pass over the states, and it sums the history values of the new
+//! states on its way: a next step of the same size that continues this one
+//! (`Stage::continued`, which the stepper's `Carry` vouches for) takes them from the
+//! scratch, so a step reads the states once; any other step sums them at its first
+//! stage (a pass of its own). One pass instead of two: the radiation's share of a
+//! demo-sized step 0.85-0.88x, a 60 s free run about 0.96x (free_step bench,
+//! alternating pairs; the same bits). Against the
 //! classical RK4 of the same states (four moments `Re sum w c z^m x_n` and a Horner
 //! pass, kept until this change): a 60 s demo-sized free run 0.80-0.83x
 //! (free_step bench, alternating pairs), the radiation's share of a step 0.6-0.7x. The
-//! states are the force's own (`ShipForce::n_own_states`): each step reads them twice
+//! states are the force's own (`ShipForce::n_own_states`): each step reads them once
 //! instead of forming four stage vectors and combining four rate vectors.
 //! `tests/radiation_stepping.rs` checks one step against the exact solution of
 //! `x' = a x + v` (exact without input, Simpson's rule of the response with it) and
@@ -41,8 +47,9 @@
 //! any other state, from the stage outputs.
 //!
 //! The two kernels in AVX2 intrinsics (`history_avx2`, `advance_avx2`, the advance
-//! gathering each vector's inputs by a precomputed permutation), with the portable
-//! code as their reference: the same operations lane by lane, so the same bits.
+//! gathering each vector's inputs by a precomputed permutation and summing the new
+//! states' history values as `history` does), with the portable code as their
+//! reference: the same operations lane by lane, so the same bits.
 
 use crate::error::{Error, Result};
 use crate::forces::{ShipForce, ShipKinematics, Stage, Wrench};
@@ -282,18 +289,20 @@ impl ShipForce for StateSpaceRadiation {
 
     fn scratch_len(&self) -> usize {
         // the stage velocities v_r (4 x 6), the history values H_q (3 x 6), G (6 x 6),
-        // the step size the rest is for, then per state e^z, e^(z/2), cw e^(z/2) and
-        // cw e^z (re, im: 8 x n)
+        // the step size the history values are for (0: none), the step size the rest is
+        // for, then per state e^z, e^(z/2), cw e^(z/2) and cw e^z (re, im: 8 x n)
         HEAD + 8 * self.n_poles()
     }
 
     fn stage_wrench(&self, kin: &ShipKinematics, _states: &[f64], rates: &mut [f64], stage: Stage) -> Result<Wrench> {
         let v = self.reference_velocity(kin);
         let n = self.n_poles();
-        let Stage { index, h, start, scratch } = stage;
+        let Stage { index, h, start, scratch, continued } = stage;
         let (head, per) = scratch.split_at_mut(HEAD);
         head[6 * index..6 * index + 6].copy_from_slice(v.as_slice());
-        if index == 0 {
+        // the history values of the start states: summed by the last step's advance if
+        // this step continues it at the same step size, else here
+        if index == 0 && !(continued && head[KEPT_FOR] == h) {
             self.prepare(h, head, per);
             let part = |q: usize| (&per[2 * q * n..(2 * q + 1) * n], &per[(2 * q + 1) * n..(2 * q + 2) * n]);
             let f = history(
@@ -320,14 +329,22 @@ impl ShipForce for StateSpaceRadiation {
         Ok(self.wrench_of(kin, &mu))
     }
 
+    /// The advance, and in the same pass the history values of the new states for a
+    /// next step of the same size (kept in the scratch for its first stage).
     fn finish_step(&self, h: f64, states: &mut [f64], sc: &mut [f64]) {
         let n = self.n_poles();
         let (head, per) = sc.split_at_mut(HEAD);
         self.prepare(h, head, per);
         let (re, rest) = states.split_at_mut(n);
         let x = (re, &mut rest[..n]);
-        let (ez, ezh) = ((&per[..n], &per[n..2 * n]), (&per[2 * n..3 * n], &per[3 * n..4 * n]));
-        advance(self.simd, &self.input, &self.gather, ez, ezh, h, &head[..24], x);
+        let part = |q: usize| (&per[2 * q * n..(2 * q + 1) * n], &per[(2 * q + 1) * n..(2 * q + 2) * n]);
+        let steps = Steps { input: &self.input, gather: &self.gather, rows: &self.rows, ez: part(0), ezh: part(1) };
+        let g = [(&self.cw_re[..], &self.cw_im[..]), part(2), part(3)];
+        let f = advance(self.simd, &steps, g, h, &head[..24], x);
+        for (q, fq) in f.iter().enumerate() {
+            head[24 + 6 * q..30 + 6 * q].copy_from_slice(fq);
+        }
+        head[KEPT_FOR] = h;
     }
 
     fn wrench(&self, kin: &ShipKinematics, states: &[f64], rates: &mut [f64]) -> Result<Wrench> {
@@ -449,8 +466,12 @@ impl StateSpaceRadiation {
 /// not depend on the CPU).
 const LANES: usize = 4;
 /// The radiation's scratch before its per-state part: the stage velocities (24), the
-/// history values (18), G (36, column-major), the step size.
-const HEAD: usize = 79;
+/// history values (18), G (36, column-major), the step size of the history values
+/// ([`KEPT_FOR`]), the step size of G and the per-state part.
+const HEAD: usize = 80;
+/// Where the scratch keeps the step size that the history values were summed for by
+/// [`ShipForce::finish_step`] (0: they were not).
+const KEPT_FOR: usize = 78;
 
 /// `S[i, j] = sum_{k of element (i, j)} values[k]`, in state order.
 fn element_sums(rows: &[Row], input: &[u8], values: &[f64]) -> Matrix6<f64> {
@@ -623,33 +644,37 @@ fn input_sums(h: f64, v: &[f64]) -> [[f64; 3]; 7] {
     })
 }
 
+/// What the step of the states needs besides their values: each state's radiating DOF
+/// (`input`; `NO_INPUT` for the inert states, which stay zero), its AVX2 gather
+/// ([`gather_indices`] of `input`), the rows, `e^z` and `e^(z/2)`.
+struct Steps<'a> {
+    input: &'a [u8],
+    gather: &'a [[i32; 2 * LANES]],
+    rows: &'a [Row],
+    ez: Parts<'a>,
+    ezh: Parts<'a>,
+}
+
 /// The step of the states (module doc, "Time stepping"):
-/// `x <- e^z (x + h v_0 / 6) + e^(z/2) h (v_1 + v_2) / 3 + h v_3 / 6`, `ez` = e^z and
-/// `ezh` = e^(z/2) given, the stage velocities of each state's radiating DOF (`input`;
-/// `NO_INPUT` for the inert states, which stay zero). `gather` is [`gather_indices`] of `input`.
-#[allow(clippy::too_many_arguments)]
-fn advance(
-    simd: Simd,
-    input: &[u8],
-    gather: &[[i32; 2 * LANES]],
-    ez: Parts,
-    ezh: Parts,
-    h: f64,
-    v: &[f64],
-    x: (&mut [f64], &mut [f64]),
-) {
-    let n = input.len();
-    assert!([ez.0.len(), ez.1.len(), ezh.0.len(), ezh.1.len(), x.0.len(), x.1.len()].iter().all(|&m| m == n));
-    assert!(n.is_multiple_of(LANES) && gather.len() == n / LANES);
+/// `x <- e^z (x + h v_0 / 6) + e^(z/2) h (v_1 + v_2) / 3 + h v_3 / 6` from the stage
+/// velocities `v` of each state's radiating DOF; returns the [`history`] values of the
+/// new states for the weights `g`, summed in the same pass (the same numbers as
+/// [`history`] of them, one pass over the states a step instead of two).
+fn advance(simd: Simd, s: &Steps, g: [Parts; 3], h: f64, v: &[f64], x: (&mut [f64], &mut [f64])) -> [[f64; 6]; 3] {
+    let n = s.input.len();
+    let parts = [s.ez, s.ezh, g[0], g[1], g[2]];
+    assert!(parts.iter().all(|p| p.0.len() == n && p.1.len() == n) && x.0.len() == n && x.1.len() == n);
+    assert!(n.is_multiple_of(LANES) && s.gather.len() == n / LANES);
+    assert!(s.rows.iter().all(|r| r.end <= n && r.start.is_multiple_of(LANES) && r.end.is_multiple_of(LANES)));
     let hu = input_sums(h, v);
     #[cfg(target_arch = "x86_64")]
     if simd == Simd::Avx2Fma {
         // SAFETY: `Simd::detect` found these features on this CPU; all arrays hold
-        // `n` values, a whole number of vectors (asserted above).
-        return unsafe { advance_avx2(gather, &hu, ez, ezh, x) };
+        // `n` values, a whole number of vectors, and so do the rows (asserted above).
+        return unsafe { advance_avx2(s, &hu, g, x) };
     }
-    let _ = (simd, gather);
-    advance_portable(input, &hu, ez, ezh, x)
+    let _ = simd;
+    advance_portable(s, &hu, g, x)
 }
 
 /// One state's step of [`advance`]; returns the new (re, im).
@@ -659,12 +684,27 @@ fn advance_state(er: f64, ei: f64, hr: f64, hi: f64, hu: &[f64; 3], x: f64, y: f
     (er.mul_add(t, (-ei).mul_add(y, hr.mul_add(hu[1], hu[2]))), er.mul_add(y, ei.mul_add(t, hi * hu[1])))
 }
 
-/// [`advance`] state by state: the reference arithmetic of the AVX2 kernel.
-fn advance_portable(input: &[u8], hu: &[[f64; 3]; 7], ez: Parts, ezh: Parts, x: (&mut [f64], &mut [f64])) {
+/// [`advance`] state by state, row by row: the reference arithmetic of the AVX2 kernel
+/// (the history sums as [`history_portable`] forms them).
+fn advance_portable(s: &Steps, hu: &[[f64; 3]; 7], g: [Parts; 3], x: (&mut [f64], &mut [f64])) -> [[f64; 6]; 3] {
     let (re, im) = x;
-    for k in 0..input.len() {
-        (re[k], im[k]) = advance_state(ez.0[k], ez.1[k], ezh.0[k], ezh.1[k], &hu[input[k] as usize], re[k], im[k]);
+    let (ez, ezh) = (s.ez, s.ezh);
+    let mut acc = [[[0.0f64; LANES]; 3]; 6];
+    for row in s.rows {
+        let mut sum = [[0.0f64; LANES]; 3];
+        for c in (row.start..row.end).step_by(LANES) {
+            for l in 0..LANES {
+                let k = c + l;
+                let u = &hu[s.input[k] as usize];
+                (re[k], im[k]) = advance_state(ez.0[k], ez.1[k], ezh.0[k], ezh.1[k], u, re[k], im[k]);
+                for q in 0..3 {
+                    sum[q][l] += g[q].0[k].mul_add(re[k], -(g[q].1[k] * im[k]));
+                }
+            }
+        }
+        acc[row.influenced] = sum;
     }
+    history_of_lanes(&acc)
 }
 
 /// Per vector of `LANES` states, the indices that gather each lane's input sums from a
@@ -689,19 +729,14 @@ fn gather_indices(input: &[u8]) -> Vec<[i32; 2 * LANES]> {
 
 /// [`advance_portable`] in AVX2 registers, the inputs gathered by a permutation (no
 /// arithmetic): the same operations lane by lane (`fnmadd(a, b, c)` is
-/// `(-a).mul_add(b, c)`), so the same bits.
+/// `(-a).mul_add(b, c)`, `fmsub(a, b, c)` is `a.mul_add(b, -c)`), so the same bits.
 ///
 /// # Safety
-/// The CPU has AVX2 and FMA; the arrays hold `LANES * gather.len()` values.
+/// The CPU has AVX2 and FMA; the arrays hold `LANES * gather.len()` values and the rows
+/// are whole vectors within them.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn advance_avx2(
-    gather: &[[i32; 2 * LANES]],
-    hu: &[[f64; 3]; 7],
-    ez: Parts,
-    ezh: Parts,
-    x: (&mut [f64], &mut [f64]),
-) {
+unsafe fn advance_avx2(s: &Steps, hu: &[[f64; 3]; 7], g: [Parts; 3], x: (&mut [f64], &mut [f64])) -> [[f64; 6]; 3] {
     use std::arch::x86_64::*;
     // the input sums by m, over the eight DOF slots (slot 7 unused)
     let table: [[__m256d; 2]; 3] = std::array::from_fn(|m| {
@@ -709,21 +744,33 @@ unsafe fn advance_avx2(
         [_mm256_loadu_pd(col.as_ptr()), _mm256_loadu_pd(col.as_ptr().add(4))]
     });
     let (re, im) = (x.0.as_mut_ptr(), x.1.as_mut_ptr());
-    for (v, idx) in gather.iter().enumerate() {
-        let c = LANES * v;
-        let idx = _mm256_loadu_si256(idx.as_ptr() as *const __m256i);
-        let pick = |t: &[__m256d; 2]| {
-            let perm = |reg: __m256d| _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(reg), idx));
-            _mm256_blendv_pd(perm(t[0]), perm(t[1]), _mm256_castsi256_pd(idx))
-        };
-        let (u0, u1, u2) = (pick(&table[0]), pick(&table[1]), pick(&table[2]));
-        let ld = |p: &[f64]| _mm256_loadu_pd(p.as_ptr().add(c));
-        let (er, ei, hr, hi) = (ld(ez.0), ld(ez.1), ld(ezh.0), ld(ezh.1));
-        let (xr, xi) = (_mm256_loadu_pd(re.add(c)), _mm256_loadu_pd(im.add(c)));
-        let t = _mm256_add_pd(xr, u0);
-        _mm256_storeu_pd(re.add(c), _mm256_fmadd_pd(er, t, _mm256_fnmadd_pd(ei, xi, _mm256_fmadd_pd(hr, u1, u2))));
-        _mm256_storeu_pd(im.add(c), _mm256_fmadd_pd(er, xi, _mm256_fmadd_pd(ei, t, _mm256_mul_pd(hi, u1))));
+    let mut acc = [[[0.0f64; LANES]; 3]; 6];
+    for row in s.rows {
+        let mut sum = [_mm256_setzero_pd(); 3];
+        for c in (row.start..row.end).step_by(LANES) {
+            let idx = _mm256_loadu_si256(s.gather[c / LANES].as_ptr() as *const __m256i);
+            let pick = |t: &[__m256d; 2]| {
+                let perm = |reg: __m256d| _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(reg), idx));
+                _mm256_blendv_pd(perm(t[0]), perm(t[1]), _mm256_castsi256_pd(idx))
+            };
+            let (u0, u1, u2) = (pick(&table[0]), pick(&table[1]), pick(&table[2]));
+            let ld = |p: &[f64]| _mm256_loadu_pd(p.as_ptr().add(c));
+            let (er, ei, hr, hi) = (ld(s.ez.0), ld(s.ez.1), ld(s.ezh.0), ld(s.ezh.1));
+            let (xr, xi) = (_mm256_loadu_pd(re.add(c)), _mm256_loadu_pd(im.add(c)));
+            let t = _mm256_add_pd(xr, u0);
+            let yr = _mm256_fmadd_pd(er, t, _mm256_fnmadd_pd(ei, xi, _mm256_fmadd_pd(hr, u1, u2)));
+            let yi = _mm256_fmadd_pd(er, xi, _mm256_fmadd_pd(ei, t, _mm256_mul_pd(hi, u1)));
+            _mm256_storeu_pd(re.add(c), yr);
+            _mm256_storeu_pd(im.add(c), yi);
+            for (s, gq) in sum.iter_mut().zip(&g) {
+                *s = _mm256_add_pd(*s, _mm256_fmsub_pd(ld(gq.0), yr, _mm256_mul_pd(ld(gq.1), yi)));
+            }
+        }
+        for (q, s) in sum.iter().enumerate() {
+            _mm256_storeu_pd(acc[row.influenced][q].as_mut_ptr(), *s);
+        }
     }
+    history_of_lanes(&acc)
 }
 
 /// `Re(sum_k a_k x_k)` for complex a, x given as parts, in four lanes (so that it
@@ -795,30 +842,39 @@ mod tests {
         let gather = gather_indices(&input);
         let (ez, ezh, v) = (values(2 * n, 1), values(2 * n, 2), values(24, 3));
         let x0 = values(2 * n, 4);
+        // rows of several lengths
+        let rows = [Row { influenced: 4, start: 0, end: 8 }, Row { influenced: 1, start: 8, end: n }];
+        let g: Vec<Vec<f64>> = (5..8).map(|seed| values(2 * n, seed)).collect();
+        let g: [Parts; 3] = std::array::from_fn(|q| (&g[q][..n], &g[q][n..]));
         let run = |simd: Simd| {
             let (mut re, mut im) = (x0[..n].to_vec(), x0[n..].to_vec());
-            let (e, eh) = ((&ez[..n], &ez[n..]), (&ezh[..n], &ezh[n..]));
-            advance(simd, &input, &gather, e, eh, 0.37, &v, (&mut re, &mut im));
-            (re, im)
+            let steps = Steps {
+                input: &input,
+                gather: &gather,
+                rows: &rows,
+                ez: (&ez[..n], &ez[n..]),
+                ezh: (&ezh[..n], &ezh[n..]),
+            };
+            let f = advance(simd, &steps, g, 0.37, &v, (&mut re, &mut im));
+            (re, im, f)
         };
         let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
         let (wide, portable) = (run(Simd::Avx2Fma), run(Simd::Portable));
         assert_eq!(bits(&wide.0), bits(&portable.0), "real parts");
         assert_eq!(bits(&wide.1), bits(&portable.1), "imaginary parts");
         assert!(wide.0.iter().zip(&x0).any(|(a, b)| a != b), "the states moved");
-        // the history values of rows of several lengths
-        let rows = [Row { influenced: 4, start: 0, end: 8 }, Row { influenced: 1, start: 8, end: n }];
-        let g: Vec<Vec<f64>> = (5..8).map(|seed| values(2 * n, seed)).collect();
-        let parts = |v: &[f64]| -> (Vec<f64>, Vec<f64>) { (v[..n].to_vec(), v[n..].to_vec()) };
-        let g: Vec<(Vec<f64>, Vec<f64>)> = g.iter().map(|v| parts(v)).collect();
-        let y = |simd: Simd| {
-            let gp: [Parts; 3] = std::array::from_fn(|q| (&g[q].0[..], &g[q].1[..]));
-            history(simd, &rows, gp, (&x0[..n], &x0[n..]))
-        };
-        let (wide, portable) = (y(Simd::Avx2Fma), y(Simd::Portable));
+        // the history values: of the start states, and those of the new states that
+        // the advance summed on its way, which are the history of the new states
+        let y = |simd: Simd, x: Parts| history(simd, &rows, g, x);
+        let (start_wide, start_portable) =
+            (y(Simd::Avx2Fma, (&x0[..n], &x0[n..])), y(Simd::Portable, (&x0[..n], &x0[n..])));
+        let after = y(Simd::Portable, (&portable.0, &portable.1));
         for q in 0..3 {
-            assert_eq!(bits(&wide[q]), bits(&portable[q]), "history value {q}");
-            assert!(wide[q][4] != 0.0 && wide[q][1] != 0.0 && wide[q][0] == 0.0);
+            assert_eq!(bits(&start_wide[q]), bits(&start_portable[q]), "history value {q}");
+            assert!(start_wide[q][4] != 0.0 && start_wide[q][1] != 0.0 && start_wide[q][0] == 0.0);
+            assert_eq!(bits(&wide.2[q]), bits(&portable.2[q]), "history value {q} of the advance");
+            assert_eq!(bits(&portable.2[q]), bits(&after[q]), "history value {q} of the new states");
+            assert!(after[q][4] != start_portable[q][4], "the history moved with the states");
         }
     }
 }
