@@ -25,7 +25,7 @@ use lol_core::forces::radiation::StateSpaceRadiation;
 use lol_core::forces::table::HydrostaticTable;
 use lol_core::forces::{RollDamping, ShipForce, ShipKinematics, Stage};
 use lol_core::model::System;
-use lol_core::stepper::{initial_extra, step_free, Carry, Mech, Workspace};
+use lol_core::stepper::{initial_extra, step_free, ForceStates, Mech, Workspace};
 use lol_core::test_case::{dissertation_system_with, synthetic_radiation};
 use nalgebra::Vector3;
 use std::hint::black_box;
@@ -157,12 +157,12 @@ fn start_state() -> FreeState {
 #[inline(never)]
 fn time_steps(sys: &System, n: usize) -> (f64, f64) {
     let x0 = start_state();
-    let mut e = initial_extra(sys, 0.0, &Mech::Free(x0));
-    let (mut ws, mut carry) = (Workspace::new(sys), Carry::default());
+    let mut e = ForceStates::new(initial_extra(sys, 0.0, &Mech::Free(x0)));
+    let mut ws = Workspace::new(sys);
     let mut x = x0;
     let t0 = std::time::Instant::now();
     for k in 0..n {
-        x = step_free(sys, k as f64 * 0.01, &x, &mut e, 0.01, &mut ws, &mut carry).unwrap();
+        x = step_free(sys, k as f64 * 0.01, &x, &mut e, 0.01, &mut ws).unwrap();
     }
     (t0.elapsed().as_secs_f64() / n as f64 * 1e9, x[17])
 }

@@ -8,7 +8,7 @@ use lol_core::dynamics::FreeState;
 use lol_core::forces::radiation::{Simd, StateSpaceRadiation};
 use lol_core::forces::ShipForce;
 use lol_core::model::System;
-use lol_core::stepper::{initial_extra, step_free, Carry, Mech, Workspace};
+use lol_core::stepper::{initial_extra, step_free, ForceStates, Mech, Workspace};
 use lol_core::test_case::{dissertation_system_with, synthetic_radiation, GenericRk4};
 
 fn radiation() -> StateSpaceRadiation {
@@ -26,13 +26,13 @@ fn time(sys: &System, n: usize) -> (f64, f64) {
     x[17] = 0.05; // roll rate
     x[16] = 0.3; // heave velocity
     let mech = Mech::Free(x);
-    let mut e = initial_extra(sys, 0.0, &mech);
-    let (mut ws, mut carry) = (Workspace::new(sys), Carry::default());
+    let mut e = ForceStates::new(initial_extra(sys, 0.0, &mech));
+    let mut ws = Workspace::new(sys);
     let t0 = std::time::Instant::now();
     for k in 0..n {
-        x = step_free(sys, k as f64 * 0.01, &x, &mut e, 0.01, &mut ws, &mut carry).unwrap();
+        x = step_free(sys, k as f64 * 0.01, &x, &mut e, 0.01, &mut ws).unwrap();
     }
-    (t0.elapsed().as_secs_f64() / n as f64 * 1e6, x[3] + e[0])
+    (t0.elapsed().as_secs_f64() / n as f64 * 1e6, x[3] + e.values()[0])
 }
 
 fn main() {

@@ -138,39 +138,65 @@ impl Workspace {
 }
 
 /// Which step's end a set of force-model states is: the token of the step that made
-/// them, on the workspace that took it. A step that starts from states whose carry
-/// matches its workspace's last finished step continues it ([`crate::forces::Stage::continued`]),
-/// and the force models may use what they kept for it (the radiation's history values
-/// of its new states, summed in the same pass that advanced them). Each finished step
-/// gets a token no other step has (the workspace's identity and its count of steps),
-/// so a clone of the states (a branch) may continue on the workspace that made them
-/// and nowhere else. Whoever changes the states otherwise must start a new carry
-/// ([`Carry::default`]): a carry that matches nothing only costs the recomputation.
+/// them, on the workspace that took it (none for states from elsewhere). A step that
+/// starts from states whose carry matches its workspace's last finished step continues
+/// it ([`crate::forces::Stage::continued`]), and the force models may use what they kept
+/// for it (the radiation's history values of its new states, summed in the same pass
+/// that advanced them). Each finished step gets a token no other step has (the
+/// workspace's identity and its count of steps), so a clone of the states (a branch)
+/// may continue on the workspace that made them and nowhere else; a carry that matches
+/// nothing only costs the recomputation.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct Carry(Option<(u64, u64)>);
+struct Carry(Option<(u64, u64)>);
+
+/// Force-model states (`System::n_extra` of them) together with which finished step
+/// they are ([`Carry`]): what the step functions advance. Reading them is free; writing
+/// them through [`ForceStates::values_mut`] forgets the carry, so that no step can take
+/// what the force models kept for other values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForceStates {
+    values: Vec<f64>,
+    carry: Carry,
+}
+
+impl ForceStates {
+    /// States from elsewhere (a start state, a user's): no step's end.
+    pub fn new(values: Vec<f64>) -> Self {
+        ForceStates { values, carry: Carry::default() }
+    }
+
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// The states to write: they are then no step's end.
+    pub fn values_mut(&mut self) -> &mut [f64] {
+        self.carry = Carry::default();
+        &mut self.values
+    }
+}
 
 /// One classical RK4 step of `x' = f(t, x)` together with the extra states `e`.
 /// Returns the new state and what the first stage reported about the start state.
 /// The extra states in `sys.rk_ranges` are integrated here; the force models advance
 /// their own states themselves (`ShipForce::finish_step`) from the four stages.
-#[allow(clippy::too_many_arguments)]
 fn rk4<const N: usize, I>(
     sys: &System,
     f: impl Fn(f64, &SVector<f64, N>, &[f64], &mut [f64], &mut At) -> Result<(SVector<f64, N>, I)>,
     t: f64,
     x: &SVector<f64, N>,
-    e: &mut [f64],
+    states: &mut ForceStates,
     h: f64,
     ws: &mut Workspace,
-    carry: &mut Carry,
 ) -> Result<(SVector<f64, N>, I)> {
     // the scratch is this step's from here on: it is left for the new states only once
     // the step has finished (an error in a stage leaves no cache behind)
-    let continued = carry.0.is_some() && carry.0 == ws.cached;
+    let continued = states.carry.0.is_some() && states.carry.0 == ws.cached;
     ws.cached = None;
-    *carry = Carry::default();
+    states.carry = Carry::default();
     let Workspace { k, tmp, scratch, .. } = ws;
     let [k1e, k2e, k3e, k4e] = k;
+    let e = &mut states.values;
     let start: &[f64] = e;
     fn stage<'a>(index: usize, h: f64, start: &'a [f64], scratch: &'a mut [f64], continued: bool) -> At<'a> {
         At::Stage { index, h, start, scratch, continued }
@@ -204,7 +230,7 @@ fn rk4<const N: usize, I>(
     }
     ws.finished += 1;
     ws.cached = Some((ws.id, ws.finished));
-    *carry = Carry(ws.cached);
+    states.carry = Carry(ws.cached);
     Ok((x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0), info))
 }
 
@@ -261,16 +287,14 @@ fn after_step(sys: &System, t: f64, mech: &Mech, e: &mut [f64]) {
 }
 
 /// One coupled RK4 step; returns the new state and the rope tension at the start.
-/// `e` are the force-model states (advanced in place) and `carry` which step's end
-/// they are ([`Carry`]; updated): the step functions all take both.
+/// The force-model states `e` are advanced in place (in all step functions).
 pub fn step_coupled(
     sys: &System,
     t: f64,
     x: &CoupledState,
-    e: &mut [f64],
+    e: &mut ForceStates,
     h: f64,
     ws: &mut Workspace,
-    carry: &mut Carry,
 ) -> Result<(CoupledState, f64)> {
     let (mut xn, tension) = rk4(
         sys,
@@ -280,12 +304,11 @@ pub fn step_coupled(
         e,
         h,
         ws,
-        carry,
     )?;
     quat_normalize(&mut xn.as_mut_slice()[coupled::SHIP_QUAT..]);
     quat_normalize(&mut xn.as_mut_slice()[coupled::LOAD_QUAT..]);
-    check_finite(sys, &xn, e, t + h)?;
-    after_step(sys, t + h, &Mech::Coupled(xn), e);
+    check_finite(sys, &xn, &e.values, t + h)?;
+    after_step(sys, t + h, &Mech::Coupled(xn), &mut e.values);
     Ok((xn, tension))
 }
 
@@ -295,16 +318,15 @@ pub fn step_hanging(
     sys: &System,
     t: f64,
     x: &FreeState,
-    e: &mut [f64],
+    e: &mut ForceStates,
     h: f64,
     ws: &mut Workspace,
-    carry: &mut Carry,
 ) -> Result<(FreeState, f64)> {
-    let (mut xn, tension) = rk4(sys, |t, x, e, de, at| hanging_rates_at(sys, t, x, e, de, at), t, x, e, h, ws, carry)?;
+    let (mut xn, tension) = rk4(sys, |t, x, e, de, at| hanging_rates_at(sys, t, x, e, de, at), t, x, e, h, ws)?;
     quat_normalize(&mut xn.as_mut_slice()[free::SHIP_QUAT..]);
     quat_normalize(&mut xn.as_mut_slice()[free::LOAD_QUAT..]);
-    check_finite(sys, &xn, e, t + h)?;
-    after_step(sys, t + h, &Mech::Hanging(xn), e);
+    check_finite(sys, &xn, &e.values, t + h)?;
+    after_step(sys, t + h, &Mech::Hanging(xn), &mut e.values);
     Ok((xn, tension))
 }
 
@@ -313,17 +335,16 @@ pub fn step_free(
     sys: &System,
     t: f64,
     x: &FreeState,
-    e: &mut [f64],
+    e: &mut ForceStates,
     h: f64,
     ws: &mut Workspace,
-    carry: &mut Carry,
 ) -> Result<FreeState> {
     let (mut xn, ()) =
-        rk4(sys, |t, x, e, de, at| free_rates_at(sys, t, x, e, de, at).map(|r| (r, ())), t, x, e, h, ws, carry)?;
+        rk4(sys, |t, x, e, de, at| free_rates_at(sys, t, x, e, de, at).map(|r| (r, ())), t, x, e, h, ws)?;
     quat_normalize(&mut xn.as_mut_slice()[free::SHIP_QUAT..]);
     quat_normalize(&mut xn.as_mut_slice()[free::LOAD_QUAT..]);
-    check_finite(sys, &xn, e, t + h)?;
-    after_step(sys, t + h, &Mech::Free(xn), e);
+    check_finite(sys, &xn, &e.values, t + h)?;
+    after_step(sys, t + h, &Mech::Free(xn), &mut e.values);
     Ok(xn)
 }
 
@@ -665,14 +686,12 @@ pub struct Suspended {
     grid: Grid,
     k: usize,
     mech: Mech,
-    extra: Vec<f64>,
+    extra: ForceStates,
     failure: Option<f64>,
     /// Where the run ended: the end of the grid, or the row an observer stopped at.
     end: Option<f64>,
     /// Since when (grid time) the remaining rope's tension has exceeded its breaking load.
     above_since: Option<f64>,
-    /// Which step's end `extra` is.
-    carry: Carry,
 }
 
 impl<'s> Stepper<'s> {
@@ -697,11 +716,10 @@ impl<'s> Stepper<'s> {
                 grid,
                 k: 0,
                 mech,
-                extra: start.extra.clone(),
+                extra: ForceStates::new(start.extra.clone()),
                 failure,
                 end: None,
                 above_since: None,
-                carry: Carry::default(),
             },
         }
     }
@@ -722,7 +740,7 @@ impl<'s> Stepper<'s> {
         if !self.run.mech.holding() {
             return Ok(None);
         }
-        let tension = holding_tension(self.sys, t, &self.run.mech, &self.run.extra, ws)?;
+        let tension = holding_tension(self.sys, t, &self.run.mech, self.run.extra.values(), ws)?;
         if tension > limit {
             let since = *self.run.above_since.get_or_insert(t);
             if t - since >= rope.breaking_duration - 1e-9 * self.run.grid.dt {
@@ -763,7 +781,7 @@ impl<'s> Stepper<'s> {
     /// The state now: at the next row's time while running, at the end time after.
     pub fn state(&self) -> SimState {
         let time = self.run.end.unwrap_or(self.run.grid.time(self.run.k));
-        SimState { time, mech: self.run.mech, extra: self.run.extra.clone() }
+        SimState { time, mech: self.run.mech, extra: self.run.extra.values().to_vec() }
     }
 
     /// The second failure at `t` of the holding state `mech`: the rope's force (rigid:
@@ -778,9 +796,9 @@ impl<'s> Stepper<'s> {
     ) -> Result<FreeState> {
         let tension = match tension {
             Some(v) => v,
-            None => holding_tension(self.sys, t, mech, &self.run.extra, ws)?,
+            None => holding_tension(self.sys, t, mech, self.run.extra.values(), ws)?,
         };
-        obs.failure(t, mech, &self.run.extra, tension);
+        obs.failure(t, mech, self.run.extra.values(), tension);
         self.run.failure = None;
         self.run.above_since = None;
         Ok(match mech {
@@ -808,10 +826,10 @@ impl<'s> Stepper<'s> {
             let mech = self.run.mech;
             self.run.mech = Mech::Free(self.release(t, &mech, Some(tension), ws, obs)?);
         }
-        let flow = obs.row(k, t, &self.run.mech, &self.run.extra)?;
+        let flow = obs.row(k, t, &self.run.mech, self.run.extra.values())?;
         let last = k == self.run.grid.n_steps;
         if last && self.run.mech.holding() {
-            obs.tension(holding_tension(sys, t, &self.run.mech, &self.run.extra, ws)?);
+            obs.tension(holding_tension(sys, t, &self.run.mech, self.run.extra.values(), ws)?);
         }
         if flow == Flow::Stop || last {
             self.run.end = Some(t);
@@ -821,35 +839,31 @@ impl<'s> Stepper<'s> {
         self.run.mech = match self.run.mech {
             Mech::Coupled(x) => match self.run.failure {
                 Some(td) if td < t_next => {
-                    let (xa, tension) = step_coupled(sys, t, &x, &mut self.run.extra, td - t, ws, &mut self.run.carry)?;
+                    let (xa, tension) = step_coupled(sys, t, &x, &mut self.run.extra, td - t, ws)?;
                     obs.tension(tension);
                     let xf = self.release(td, &Mech::Coupled(xa), None, ws, obs)?;
-                    Mech::Free(step_free(sys, td, &xf, &mut self.run.extra, t_next - td, ws, &mut self.run.carry)?)
+                    Mech::Free(step_free(sys, td, &xf, &mut self.run.extra, t_next - td, ws)?)
                 }
                 _ => {
-                    let (xn, tension) =
-                        step_coupled(sys, t, &x, &mut self.run.extra, self.run.grid.dt, ws, &mut self.run.carry)?;
+                    let (xn, tension) = step_coupled(sys, t, &x, &mut self.run.extra, self.run.grid.dt, ws)?;
                     obs.tension(tension);
                     Mech::Coupled(xn)
                 }
             },
             Mech::Hanging(x) => match self.run.failure {
                 Some(td) if td < t_next => {
-                    let (xa, tension) = step_hanging(sys, t, &x, &mut self.run.extra, td - t, ws, &mut self.run.carry)?;
+                    let (xa, tension) = step_hanging(sys, t, &x, &mut self.run.extra, td - t, ws)?;
                     obs.tension(tension);
                     let xf = self.release(td, &Mech::Hanging(xa), None, ws, obs)?;
-                    Mech::Free(step_free(sys, td, &xf, &mut self.run.extra, t_next - td, ws, &mut self.run.carry)?)
+                    Mech::Free(step_free(sys, td, &xf, &mut self.run.extra, t_next - td, ws)?)
                 }
                 _ => {
-                    let (xn, tension) =
-                        step_hanging(sys, t, &x, &mut self.run.extra, self.run.grid.dt, ws, &mut self.run.carry)?;
+                    let (xn, tension) = step_hanging(sys, t, &x, &mut self.run.extra, self.run.grid.dt, ws)?;
                     obs.tension(tension);
                     Mech::Hanging(xn)
                 }
             },
-            Mech::Free(x) => {
-                Mech::Free(step_free(sys, t, &x, &mut self.run.extra, self.run.grid.dt, ws, &mut self.run.carry)?)
-            }
+            Mech::Free(x) => Mech::Free(step_free(sys, t, &x, &mut self.run.extra, self.run.grid.dt, ws)?),
         };
         self.run.k += 1;
         Ok(Flow::Continue)

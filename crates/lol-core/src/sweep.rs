@@ -92,7 +92,7 @@ use crate::error::{Error, Result};
 use crate::model::System;
 use crate::statics::start_mech;
 use crate::stepper::{
-    initial_extra, roll_of, validate_delay, validate_run, Carry, Flow, Grid, Mech, Observer, RunSpec, SimState,
+    initial_extra, roll_of, validate_delay, validate_run, Flow, ForceStates, Grid, Mech, Observer, RunSpec, SimState,
     Stepper, Workspace,
 };
 use nalgebra::Vector3;
@@ -307,21 +307,21 @@ pub fn probe_error(sys: &System, pose: &Vector3<f64>, u_min: f64, dt: f64) -> f6
     // the load, released, falls clear below (it does not act on the ship)
     let load = Vector3::new(0.0, 0.0, pose.x - 100.0);
     let mut x = crate::statics::free_state_at_rest(pose, &load, &nalgebra::Matrix3::identity());
-    let mut e = initial_extra(sys, 0.0, &Mech::Free(x));
-    let (mut ws, mut carry) = (Workspace::new(sys), Carry::default());
+    let mut e = ForceStates::new(initial_extra(sys, 0.0, &Mech::Free(x)));
+    let mut ws = Workspace::new(sys);
     let energy = |t: f64, x: &crate::dynamics::FreeState, e: &[f64]| -> Option<(f64, f64)> {
         let mechanical = mechanical_energy(sys, t, x, u_min)?;
         let work: f64 = sys.work_indices.iter().map(|&i| e[i]).sum();
         Some((mechanical - work, mechanical))
     };
-    let Some(first) = energy(0.0, &x, &e) else { return f64::NAN };
+    let Some(first) = energy(0.0, &x, e.values()) else { return f64::NAN };
     let mut rows = vec![first];
     let n = (PROBE_DURATION / dt).round() as usize;
     for k in 0..n {
         let t = k as f64 * dt;
-        let Ok(xn) = crate::stepper::step_free(sys, t, &x, &mut e, dt, &mut ws, &mut carry) else { break };
+        let Ok(xn) = crate::stepper::step_free(sys, t, &x, &mut e, dt, &mut ws) else { break };
         x = xn;
-        let Some(row) = energy(t + dt, &x, &e) else { break };
+        let Some(row) = energy(t + dt, &x, e.values()) else { break };
         rows.push(row);
     }
     // a probe that left a force model's range (or failed) before half its duration

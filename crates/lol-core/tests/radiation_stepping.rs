@@ -288,20 +288,20 @@ fn overflowing_radiation_states_end_the_stepping_with_a_non_finite_error() {
     // force of ~1e299 N at the start; a run would refuse the start for its time step,
     // so the steps are taken one by one) make the motion overflow within steps: every
     // step must either give finite states or stop with NonFinite.
-    use lol_core::stepper::{step_coupled, Carry, Workspace};
+    use lol_core::stepper::{step_coupled, ForceStates, Workspace};
     let sys = system(false, 1);
     let (mut x, _) = static_state(&sys, Support::BothRopes).unwrap();
-    let mut e = initial_extra(&sys, 0.0, &Mech::Coupled(x));
+    let mut e = ForceStates::new(initial_extra(&sys, 0.0, &Mech::Coupled(x)));
     let off = sys.slots[1].states.start;
-    e[off..off + sys.forces[1].n_own_states()].fill(1e290);
-    let (mut ws, mut carry) = (Workspace::new(&sys), Carry::default());
+    e.values_mut()[off..off + sys.forces[1].n_own_states()].fill(1e290);
+    let mut ws = Workspace::new(&sys);
     let h = 0.01;
     let mut stopped = None;
     for k in 0..1000 {
-        match step_coupled(&sys, k as f64 * h, &x, &mut e, h, &mut ws, &mut carry) {
+        match step_coupled(&sys, k as f64 * h, &x, &mut e, h, &mut ws) {
             Ok((next, _)) => {
                 x = next;
-                assert!(x.iter().chain(&e).all(|v| v.is_finite()), "step {k} returned a non-finite state");
+                assert!(x.iter().chain(e.values()).all(|v| v.is_finite()), "step {k} returned a non-finite state");
             }
             Err(err) => {
                 stopped = Some((k, err));
@@ -329,12 +329,13 @@ fn bits_of(s: &SimState) -> Vec<u64> {
 fn history_values_kept_from_the_advance_are_those_of_the_new_states_and_only_for_them() {
     // A step that continues the last one on its workspace takes the history values of
     // its start states from that step's advance, which summed them on its way
-    // (`Stage::continued`, `stepper::Carry`). They must be the values the first stage
+    // (`Stage::continued`, `stepper::ForceStates`). They must be the values the first stage
     // would sum itself: a run that continues gives the same bits as one whose every
     // step starts on a fresh workspace (and sums them). And a workspace must not hand
     // them to another run: a trunk and its branch stepped in turn on one workspace give
     // the bits of each stepped alone. Through the split step at an off-grid delay, the
-    // change of step size there, and the free phase.
+    // change of step size there, and the free phase. Nor may it hand them to states
+    // written over between steps (`ForceStates::values_mut`).
     use lol_core::stepper::{Grid, Stepper, Watch, Workspace};
     let sys = system(false, 3);
     let (x, _) = static_state(&sys, Support::BothRopes).unwrap();
@@ -373,4 +374,24 @@ fn history_values_kept_from_the_advance_are_those_of_the_new_states_and_only_for
         assert!(bits_of(&trunk.state()) == kept[k], "the trunk departs at step {k}");
     }
     assert!(alone[100] != kept[100], "the two delays make two runs");
+    // states written between steps are no step's end: the next step sums the history
+    // values of the written states, on the same workspace as on a fresh one
+    use lol_core::stepper::{step_free, ForceStates};
+    let free = lol_core::dynamics::release_load(&sys, &x);
+    let written = |fresh: bool| -> Vec<u64> {
+        let mut ws = Workspace::new(&sys);
+        let mut e = ForceStates::new(initial_extra(&sys, 0.0, &Mech::Free(free)));
+        let mut y = free;
+        for k in 0..20 {
+            if k == 10 {
+                e.values_mut().iter_mut().for_each(|v| *v *= 0.5);
+                if fresh {
+                    ws = Workspace::new(&sys);
+                }
+            }
+            y = step_free(&sys, k as f64 * 0.01, &y, &mut e, 0.01, &mut ws).unwrap();
+        }
+        y.iter().chain(e.values()).map(|v| v.to_bits()).collect()
+    };
+    assert!(written(false) == written(true), "a step took history values of states written over");
 }

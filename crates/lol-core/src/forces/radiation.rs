@@ -30,7 +30,7 @@
 //! per-element sums `E = Re sum w c` and `G = Re sum w c e^(z/2)` (kept per step size).
 //! The update is one pass over the states, and it sums the history values of the new
 //! states on its way: a next step of the same size that continues this one
-//! (`Stage::continued`, which the stepper's `Carry` vouches for) takes them from the
+//! (`Stage::continued`, which the stepper's `ForceStates` vouch for) takes them from the
 //! scratch, so a step reads the states once; any other step sums them at its first
 //! stage (a pass of its own). One pass instead of two: the radiation's share of a
 //! demo-sized step 0.85-0.88x, a 60 s free run about 0.96x (free_step bench,
