@@ -322,12 +322,25 @@ pub fn step_hanging(
     h: f64,
     ws: &mut Workspace,
 ) -> Result<(FreeState, f64)> {
-    let (mut xn, tension) = rk4(sys, |t, x, e, de, at| hanging_rates_at(sys, t, x, e, de, at), t, x, e, h, ws)?;
+    let (xn, tension) = rk4(sys, |t, x, e, de, at| hanging_rates_at(sys, t, x, e, de, at), t, x, e, h, ws)?;
+    Ok((end_of_free_step(sys, t + h, xn, e, Mech::Hanging)?, tension))
+}
+
+/// The end of a step of a free state (hanging or free) at `t`: unit quaternions, the
+/// finiteness check, the force models' after-step.
+#[inline(always)]
+fn end_of_free_step(
+    sys: &System,
+    t: f64,
+    mut xn: FreeState,
+    e: &mut ForceStates,
+    phase: impl Fn(FreeState) -> Mech,
+) -> Result<FreeState> {
     quat_normalize(&mut xn.as_mut_slice()[free::SHIP_QUAT..]);
     quat_normalize(&mut xn.as_mut_slice()[free::LOAD_QUAT..]);
-    check_finite(sys, &xn, &e.values, t + h)?;
-    after_step(sys, t + h, &Mech::Hanging(xn), &mut e.values);
-    Ok((xn, tension))
+    check_finite(sys, &xn, &e.values, t)?;
+    after_step(sys, t, &phase(xn), &mut e.values);
+    Ok(xn)
 }
 
 /// One free-phase RK4 step.
@@ -339,13 +352,8 @@ pub fn step_free(
     h: f64,
     ws: &mut Workspace,
 ) -> Result<FreeState> {
-    let (mut xn, ()) =
-        rk4(sys, |t, x, e, de, at| free_rates_at(sys, t, x, e, de, at).map(|r| (r, ())), t, x, e, h, ws)?;
-    quat_normalize(&mut xn.as_mut_slice()[free::SHIP_QUAT..]);
-    quat_normalize(&mut xn.as_mut_slice()[free::LOAD_QUAT..]);
-    check_finite(sys, &xn, &e.values, t + h)?;
-    after_step(sys, t + h, &Mech::Free(xn), &mut e.values);
-    Ok(xn)
+    let (xn, ()) = rk4(sys, |t, x, e, de, at| free_rates_at(sys, t, x, e, de, at).map(|r| (r, ())), t, x, e, h, ws)?;
+    end_of_free_step(sys, t + h, xn, e, Mech::Free)
 }
 
 fn coupled_tension(sys: &System, t: f64, x: &CoupledState, e: &[f64], ws: &mut Workspace) -> Result<f64> {
