@@ -666,6 +666,8 @@ fn advance(simd: Simd, s: &Steps, g: [Parts; 3], h: f64, v: &[f64], x: (&mut [f6
     assert!(parts.iter().all(|p| p.0.len() == n && p.1.len() == n) && x.0.len() == n && x.1.len() == n);
     assert!(n.is_multiple_of(LANES) && s.gather.len() == n / LANES);
     assert!(s.rows.iter().all(|r| r.end <= n && r.start.is_multiple_of(LANES) && r.end.is_multiple_of(LANES)));
+    // the rows tile the states, so that the pass over them advances every state
+    assert!(s.rows.iter().try_fold(0, |at, r| (r.start == at).then_some(r.end)) == Some(n));
     let hu = input_sums(h, v);
     #[cfg(target_arch = "x86_64")]
     if simd == Simd::Avx2Fma {
