@@ -279,26 +279,46 @@ def test_package_data_are_small():
 
 def test_the_shipped_radiation_fit_is_what_a_fresh_fit_gives():
     """demo_radiation(14) loads data/demo_ship_radiation.npz instead of fitting: it must be
-    the fit of the shipped BEM data by today's code (else run scripts/make_demo_radiation.py)."""
+    the fit of the shipped BEM data by today's code (else run scripts/make_demo_radiation.py).
+
+    Checked against what the artefact must satisfy, not against the bits one NumPy or SciPy
+    produces (the refinement's least squares round differently from release to release):
+    the input key; every element's stated errors are its errors against the shipped data;
+    a fresh fit differs from it by less than a thousandth of those errors, so the two are
+    the same fit at the accuracy either claims (a change of the fitting code moves a fit
+    by a fraction of its error, far above this); and the shipped model is passive."""
     import warnings
 
     from lossofload.radiation.fit import fit_radiation
     from lossofload.radiation.model import load_model
+    from lossofload.radiation.refine import ElementData
 
     with resources.as_file(demo_ship.data_path(demo_ship.RADIATION_FILE)) as path:
         shipped, extra = load_model(path)
     assert extra["data_key"] == demo_ship.radiation_data_key(demo_ship.RADIATION_ORDER)
+    hydro = demo_ship.demo_hydrodata()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        fresh = fit_radiation(demo_ship.demo_hydrodata(), order=demo_ship.RADIATION_ORDER)
+        fresh = fit_radiation(hydro, order=demo_ship.RADIATION_ORDER)
     assert demo_ship.demo_radiation(14) is not fresh and demo_ship.demo_radiation(14).n_states == fresh.n_states
-    w = fresh.omega_check
-    scale = np.abs(fresh.transfer(w)).max(axis=0) + 1e-300
-    assert np.max(np.abs(shipped.transfer(w) - fresh.transfer(w)) / scale) < 1e-9
-    np.testing.assert_array_equal(shipped.added_mass_inf, fresh.added_mass_inf)
+    a_inf_scale = np.max(np.abs(np.diag(fresh.added_mass_inf)))
+    np.testing.assert_allclose(shipped.added_mass_inf, fresh.added_mass_inf, rtol=0, atol=1e-12 * a_inf_scale)
+    assert len(shipped.elements) == len(fresh.elements)
     for a, b in zip(shipped.elements, fresh.elements):
         assert (a.influenced, a.radiating, list(a.origin)) == (b.influenced, b.radiating, list(b.origin))
-        assert a.damping_error == pytest.approx(b.damping_error, rel=1e-6, abs=1e-12)
+        i, j = a.influenced, a.radiating
+        # the kernel samples do not enter the two errors checked here
+        data = ElementData(hydro.omega, hydro.radiation_damping[:, i, j],
+                           hydro.added_mass[:, i, j] - fresh.added_mass_inf[i, j], [0.0], [1.0])
+        damping_error, added_mass_error, _ = data.errors(a.poles, a.residues, a.pair)
+        assert damping_error == pytest.approx(a.damping_error, rel=1e-9)
+        assert added_mass_error == pytest.approx(a.added_mass_error, rel=1e-9)
+        b_peak, a_peak, _ = data.peaks
+        h_a, h_b = a.transfer(hydro.omega), b.transfer(hydro.omega)
+        assert np.max(np.abs(h_a.real - h_b.real)) < 1e-3 * a.damping_error * b_peak
+        assert np.max(np.abs(h_a.imag - h_b.imag) / hydro.omega) < 1e-3 * a.added_mass_error * a_peak
+        assert b.damping_error == pytest.approx(a.damping_error, rel=1e-3)
+    assert shipped.is_passive()
 
 
 def test_a_model_survives_save_and_load_bit_for_bit(tmp_path):
