@@ -374,7 +374,9 @@ def _raise_diagonals(model: RadiationModel, elements: dict, max_iter: int, tol: 
             bumps = _coupled_bumps(np.where(deficit[i] > margin * 1e-3, deficit[i], 0.0), omega)
             if not bumps:
                 continue
-            total = sum(b[2] for b in bumps)
+            total = np.zeros(omega.size)
+            for bump in bumps:
+                total = total + bump[2]
             added[i] += float(np.max(total[in_band])) if np.any(in_band) else 0.0
             elements[(i, i)] = elements[(i, i)].with_states(
                 [b[0] for b in bumps], [b[1] * scale2[i] for b in bumps], [True] * len(bumps),
