@@ -1,5 +1,5 @@
 """The built-in demo: the synthetic heavy-lift ship (lossofload.demo.ship) in the
-dissertation's tandem lift (MODEL.md "Test case"), assembled into a loading condition:
+dissertation's tandem lift (docs/model.md, "Test case"), assembled into a loading condition:
 the 1200 t load on the two crane tips swung to port, counter-ballast for upright and
 level, KG such that the IMO area ratio A2/A1 is 1.00 (sheltered waters) with A2 ending
 at the downflooding angle of the demo's openings (`OPENINGS`) or the angle of vanishing

@@ -1,6 +1,6 @@
 """The demo heavy-lift ship: a synthetic hull with the particulars of the seed's test case.
 
-The dissertation's ship (Hatecke 2016, Chapter 3; MODEL.md, "Test case") is not public;
+The dissertation's ship (Hatecke 2016, Chapter 3; docs/model.md, "Test case") is not public;
 its main particulars are. This module builds a parametric hull with those particulars
 and loads the data made from it that ship with the package (``lossofload/demo/data/``,
 described in its README):

@@ -1,6 +1,6 @@
 """Exact still-water hydrostatics of a closed hull mesh in any pose.
 
-Method (dissertation eqs. 2.74, 2.75; MODEL.md, "Applied forces" item 2). The hull is a
+Method (dissertation eqs. 2.74, 2.75; docs/model.md, "Still-water hydrostatics"). The hull is a
 closed polyhedron. Its triangles are placed in the pose, clipped by the calm-water plane
 z = 0 (each clipped piece is a triangle or a quadrilateral, split into two triangles),
 and the submerged solid is integrated with the divergence theorem. All vector fields are

@@ -1,4 +1,4 @@
-"""Frequency-domain refinement of a Prony fit (issue 11): the poles and residues of
+"""Frequency-domain refinement of a Prony fit: the poles and residues of
 one element adjusted by least squares against the BEM damping B(w), the BEM added
 mass A(w) - A_inf and the retardation function K(t), with the number of states
 unchanged and every pole stable by construction.

@@ -1,8 +1,8 @@
 """Stability criteria for the loss of a crane load (dissertation Section 1.1.1, Table 1.1)
 and their adjustment for tandem lifts (Section 4.4).
 
-Definitions (Fig. 1.5; ``design/MODEL.md``, "Stability criteria")
------------------------------------------------------------------
+Definitions (Fig. 1.5; docs/model.md, "Loss-of-load criteria")
+--------------------------------------------------------------
 - ``h1(phi)``: lever-arm curve before the loss, the ship with the load acting at the
   crane tip(s) (righting lever minus heeling lever); ``h2(phi)`` after the loss, the ship
   alone (with its counter-ballast). Both as returned by
@@ -36,7 +36,7 @@ phi_c with amplitude ``|phi_c - phi1|`` between phi1 and
 
 (the seed's eq. 4.2, ``phi_x = phi1 - 2 phi_a`` with ``phi_a = phi_c - phi1`` of eq. 4.1,
 holds only with phi_a read as a magnitude towards the load side and heel positive
-towards the load; with signed angles it puts phi_x on the wrong side, MODEL.md). The
+towards the load; with signed angles it puts phi_x on the wrong side, docs/model.md). The
 second rope may fail at any moment of that swing; at the extremes the ship is at rest,
 and the energy available after the failure is largest at the extreme further from phi2
 (the load's moment, which the ship loses, does monotonic work over the swing). The

@@ -1,4 +1,4 @@
-"""Loading condition of a tandem lift (issue 5, item 4): the load on the two crane tips,
+"""Loading condition of a tandem lift: the load on the two crane tips,
 the ship's COG in plan set so that ship and load float upright on even keel
 (counter-ballast), and its KG set so that the IMO area ratio A2/A1 takes a target
 value (1.00 for sheltered waters), the way the dissertation chose its test condition.
