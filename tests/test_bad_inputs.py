@@ -230,3 +230,70 @@ def test_a_simulation_that_ends_before_its_delay_says_so():
         many = lol.simulate_many(_lift(), [0.5, 5.0], duration=1.0, dt=0.01)
     assert np.isfinite(many.roll_at_delay.values[0]) and np.isnan(many.roll_at_delay.values[1])
     assert "NaN where the delay is after the end of the run" in many.roll_at_delay.attrs["description"]
+
+
+# ------------------------------------------------------------------ studies: delays, durations, results files, samples
+def test_one_delay_as_a_number_is_a_sweep_of_one_delay():
+    lift = _lift()
+    one = lol.sweep_delay(lift, 0.5, 1.0, 0.01)
+    listed = lol.sweep_delay(lift, [0.5], 1.0, 0.01)
+    assert one.roll_max.dims == ("delay",) and one.sizes["delay"] == 1
+    np.testing.assert_array_equal(one.roll_max.values, listed.roll_max.values)
+    assert bool(one.failed[0])
+
+
+def _study_calls(duration, dt):
+    import scipy.stats
+
+    def make_lift(kg):
+        pytest.fail("gm_threshold built a lift before checking its inputs")
+
+    return {
+        "simulate": lambda: lol.simulate(_lift(), 0.5, duration, dt),
+        "simulate_many": lambda: lol.simulate_many(_lift(), [0.5], duration, dt),
+        "sweep_delay": lambda: lol.sweep_delay(_lift(), [0.5], duration, dt),
+        "sweep_breaking_load": lambda: lol.sweep_breaking_load(_lift(), [1e8], duration, dt),
+        "monte_carlo": lambda: lol.monte_carlo(_lift(), scipy.stats.uniform(0, 1), 2, 1, duration, dt),
+        "sweep_configurations": lambda: lol.sweep_configurations(_lift(), [14.89], [np.pi], [0.5], duration, dt),
+        "compare_configurations": lambda: lol.compare_configurations(_lift(), [14.89], [np.pi], [0.5], duration, dt),
+        "gm_threshold": lambda: lol.gm_threshold(make_lift, [5.0], [0.5], duration, dt),
+    }
+
+
+@pytest.mark.parametrize("entry", sorted(_study_calls(1.0, 0.01)))
+@pytest.mark.parametrize("name, duration, dt", [("duration", "ten", 0.01), ("dt", 1.0, "a hundredth")])
+def test_a_duration_or_step_that_is_not_a_number_is_named_by_every_run_and_study(entry, name, duration, dt):
+    with pytest.raises(InputError, match=rf"^{name} must be a number, got '"):
+        _study_calls(duration, dt)[entry]()
+
+
+def test_a_results_file_in_a_missing_folder_is_refused_before_any_run(tmp_path, monkeypatch):
+    from lossofload.studies import sweep
+
+    def no_run(*args, **kwargs):
+        raise AssertionError("a chunk of the sweep ran before the results file was checked")
+
+    monkeypatch.setattr(sweep, "_sweep_chunk", no_run)
+    path = tmp_path / "no such folder" / "r.npz"
+    with pytest.raises(InputError, match=r"^results_file .*r\.npz: the folder .*no such folder does not exist"):
+        lol.sweep_delay(_lift(), [0.5, 0.6], 1.0, 0.01, chunk_size=1, results_file=path)
+    with pytest.raises(InputError, match="^results_file .* is a folder: give a file name"):
+        lol.sweep_delay(_lift(), [0.5, 0.6], 1.0, 0.01, chunk_size=1, results_file=tmp_path)
+
+
+@pytest.mark.parametrize("run", ["sweep_delay", "simulate_many"])
+def test_a_nan_or_none_delay_of_many_is_refused_without_offering_none(run):
+    call = getattr(lol, run)
+    with pytest.raises(InputError, match=r"^delays\[1\] must be finite, got nan") as err:
+        call(_lift(), [0.5, np.nan], 1.0, 0.01)
+    assert "None" not in str(err.value) and "at or after the end of the run" in str(err.value)
+    with pytest.raises(InputError, match=r"^delays\[1\] must be a number, got None"):
+        call(_lift(), [0.5, None], 1.0, 0.01)
+
+
+def test_simulate_many_offers_no_delay_none_for_a_delay_past_the_run():
+    with pytest.warns(UserWarning, match=r"delays\[1\] = 5 s is after the end of the run") as record:
+        lol.simulate_many(_lift(), [0.5, 5.0], duration=1.0, dt=0.01)
+    assert not any("None" in str(w.message) for w in record)
+    with pytest.warns(UserWarning, match=r"or give delay=None for a run without it"):
+        lol.simulate(_lift(), 5.0, duration=1.0, dt=0.01)

@@ -64,7 +64,7 @@ def test_results_are_identical_with_one_and_two_threads():
 
 def test_sweep_refuses_bad_input():
     lift = damped_lift()
-    with pytest.raises(InputError, match=r"delays\[0\] must be finite and >= 0"):
+    with pytest.raises(InputError, match=r"^delays\[0\] must be >= 0, got -1"):
         lol.sweep_delay(lift, [-1.0], 10.0, 0.01)
     with pytest.raises(InputError, match="delays is empty"):
         lol.sweep_delay(lift, [], 10.0, 0.01)

@@ -1,6 +1,10 @@
 """Input checks shared by the user-facing classes: each error names the input."""
 from __future__ import annotations
 
+import os
+from collections.abc import Iterable
+from pathlib import Path
+
 import numpy as np
 
 from .errors import InputError
@@ -60,12 +64,53 @@ def finite_scalar(name: str, value, *, positive: bool = False, nonnegative: bool
     return v
 
 
+def finite_values(name: str, values, *, positive: bool = False, nonnegative: bool = False,
+                  hint: str = "") -> np.ndarray:
+    """``values``, one number or a sequence of numbers, as a 1-D float array (one number:
+    length 1), each as :func:`finite_scalar` has it; an error names the element
+    (``delays[1]``) and ends with ``hint``. An empty sequence is refused."""
+    if isinstance(values, np.ndarray) and values.ndim > 1:
+        raise InputError(f"{name} must be one number or a 1-D sequence of numbers, got shape {values.shape}")
+    single = isinstance(values, (str, bytes)) or not isinstance(values, Iterable) or (
+        isinstance(values, np.ndarray) and values.ndim == 0)
+    items = [values] if single else list(values)
+    if not items:
+        raise InputError(f"{name} is empty{hint}")
+    try:
+        return np.array([finite_scalar(name if single else f"{name}[{i}]", v, positive=positive,
+                                       nonnegative=nonnegative) for i, v in enumerate(items)], dtype=float)
+    except InputError as exc:
+        raise InputError(f"{exc}{hint}") from None
+
+
+def delay_times(delays) -> np.ndarray:
+    """The delays [s] of many runs (``delays``: one number or a sequence): finite, >= 0."""
+    return finite_values("delays", delays, nonnegative=True,
+                         hint=" (a delay is the time of the second failure [s]; one at or after the end of the run "
+                              "means that the remaining rope does not fail within it)")
+
+
+def writable_file(name: str, path, way_out: str = "choose another path") -> Path:
+    """``path`` as a file to be written, checked before any computation, so that no result
+    is lost at the end: not a folder, in a folder that exists and is writable."""
+    try:
+        path = Path(os.fspath(path))
+    except TypeError:
+        raise InputError(f"{name} must be a file path, got {path!r}") from None
+    if path.is_dir():
+        raise InputError(f"{name} {path} is a folder: give a file name")
+    folder = path.parent
+    if not folder.is_dir():
+        raise InputError(f"{name} {path}: the folder {folder} does not exist: create it or {way_out}")
+    if not os.access(folder, os.W_OK):
+        raise InputError(f"{name} {path}: the folder {folder} is not writable: {way_out}")
+    return path
+
+
 def text_of(path, what: str) -> str:
     """The text of the file ``path`` (a ``what``: "WAMIT .1 file", "case file", ...),
     or an InputError that names the file and says what is wrong: missing, a folder,
     unreadable, or not text (a binary or garbage file)."""
-    import os
-
     path = os.fspath(path)
     if os.path.isdir(path):
         raise InputError(f"{what} {path} is a folder, not a file")

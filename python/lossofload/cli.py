@@ -551,19 +551,16 @@ def _error(exc: Exception) -> tuple[int, str]:
 def _writable(path) -> Path:
     """An output path whose folder exists (created if missing) and is writable, checked
     before any computation, so that no result is lost at the end."""
+    from ._validate import writable_file
     from .errors import InputError
 
     path = Path(path)
-    if path.is_dir():
-        raise InputError(f"output {path} is a folder: give a file name")
-    folder = path.parent
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"output folder {folder} cannot be created: {exc.strerror}") from None
-    if not os.access(folder, os.W_OK):
-        raise InputError(f"output folder {folder} is not writable: choose another --out")
-    return path
+    if not path.is_dir():
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise InputError(f"output folder {path.parent} cannot be created: {exc.strerror}") from None
+    return writable_file("output", path, "choose another --out")
 
 
 if __name__ == "__main__":

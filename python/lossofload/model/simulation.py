@@ -13,7 +13,7 @@ import numpy as np
 import xarray as xr
 
 from .. import _core
-from .._validate import as_float
+from .._validate import as_float, delay_times
 from ..errors import InputError
 from ..results import describe
 from .lift import TandemLift
@@ -159,12 +159,14 @@ def _check_run(lift, delay, duration, dt, output_every):
 def _delay_within(name: str, delay, start: State, duration: float) -> None:
     """A simulation whose delay falls after its end has no second failure: legitimate
     for a run resumed later from its final state, a mistake otherwise, so it is said
-    (a sweep's delays beyond the run are outcomes: the rope does not fail)."""
+    (a sweep's delays beyond the run are outcomes: the rope does not fail). The way out
+    delay=None is offered where it is taken (simulate's ``delay``)."""
     end = start.time + duration
     if delay is not None and np.isfinite(delay) and np.isfinite(end) and delay > end + 1e-9 * max(1.0, abs(end)):
+        without = ", or give delay=None for a run without it" if name == "delay" else ""
         warnings.warn(f"{name} = {delay:g} s is after the end of the run (t = {end:g} s): the run ends before the "
                       "second failure (roll_at_delay is NaN); resume from its final state to reach it (lol.Simulator "
-                      "steps a run in pieces), or give delay=None for a run without it", UserWarning, stacklevel=3)
+                      f"steps a run in pieces){without}", UserWarning, stacklevel=3)
 
 
 def _finish(ds: xr.Dataset, lift, delay, dt, at_failure, start: State) -> xr.Dataset:
@@ -246,9 +248,7 @@ def simulate_many(lift: TandemLift, delays: Sequence[float], duration: float, dt
     """Many runs that differ in the delay, in one call: lol-core runs them in parallel
     threads without Python in the loop. Returns a Dataset on ``(delay, time)``; each
     run is the same as ``simulate`` with that delay."""
-    delays = [as_float("delays", d) for d in delays]
-    if not delays:
-        raise InputError("delays is empty")
+    delays = delay_times(delays).tolist()
     _, duration, dt, output_every = _check_run(lift, None, duration, dt, output_every)
     start = _start(lift, initial)
     for i, d in enumerate(delays):

@@ -8,11 +8,17 @@ from collections.abc import Sequence
 import numpy as np
 import xarray as xr
 
-from .._validate import finite_scalar
+from .._validate import as_float, delay_times, finite_values
 from ..errors import InputError
 from ..model.lift import TandemLift, load_cog_plan
 from ..results import describe
 from .sweep import part_results, sweep_delay
+
+
+def _study_inputs(hook_lengths, yaws, delays, duration, dt) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, float]:
+    """The inputs of a study of configurations, checked before its first run."""
+    return (finite_values("hook_lengths", hook_lengths, positive=True), finite_values("yaws", yaws),
+            delay_times(delays), as_float("duration", duration), as_float("dt", dt))
 
 
 def compare_configurations(lift: TandemLift, hook_lengths: Sequence[float] | np.ndarray,
@@ -26,9 +32,8 @@ def compare_configurations(lift: TandemLift, hook_lengths: Sequence[float] | np.
 
     Returns a Dataset on ``configuration`` with ``coupled_roll`` (configuration, time), and
     ``roll_max``, ``roll_at_delay``, ``capsized`` (configuration, delay)."""
-    hook_lengths = np.array([finite_scalar("hook_lengths", h, positive=True) for h in hook_lengths])
-    yaws = np.array([finite_scalar("yaws", y) for y in yaws])
-    if hook_lengths.size != yaws.size or hook_lengths.size == 0:
+    hook_lengths, yaws, delays, duration, dt = _study_inputs(hook_lengths, yaws, delays, duration, dt)
+    if hook_lengths.size != yaws.size:
         raise InputError(f"hook_lengths and yaws are pairs: got {hook_lengths.size} lengths and {yaws.size} yaws")
     from ..model.simulation import simulate
 
@@ -84,8 +89,7 @@ def sweep_configurations(lift: TandemLift, hook_lengths: Sequence[float] | np.nd
     [m] and load yaw e0 [rad] (:func:`load_yaw`), the highest phi_max over ``delays``
     (a delay sweep with branching per configuration). Tip height and the load COG's
     plan position stay those of ``lift``."""
-    hook_lengths = np.array([finite_scalar("hook_lengths", h, positive=True) for h in hook_lengths])
-    yaws = np.array([finite_scalar("yaws", y) for y in yaws])
+    hook_lengths, yaws, delays, duration, dt = _study_inputs(hook_lengths, yaws, delays, duration, dt)
     shape = (hook_lengths.size, yaws.size)
     roll_max, capsized, worst_delay = np.zeros(shape), np.zeros(shape, bool), np.zeros(shape)
     for i, length in enumerate(hook_lengths):
@@ -102,4 +106,4 @@ def sweep_configurations(lift: TandemLift, hook_lengths: Sequence[float] | np.nd
          "capsized": (("hook_length", "yaw"), capsized, {"description": "capsized for some delay"})},
         coords={"hook_length": ("hook_length", hook_lengths, {"units": "m"}),
                 "yaw": ("yaw", yaws, {"units": "rad", "description": "load yaw e0 (studies.load_yaw)"})},
-        attrs={"delays": np.asarray(delays, float), "dt": float(dt), "duration": float(duration)}))
+        attrs={"delays": delays, "dt": dt, "duration": duration}))

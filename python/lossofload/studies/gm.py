@@ -10,7 +10,7 @@ import numpy as np
 import xarray as xr
 
 from .. import _core
-from .._validate import finite_scalar
+from .._validate import as_float, delay_times, finite_scalar, finite_values
 from ..model.lift import TandemLift
 from ..results import describe
 from .sweep import part_results, sweep_delay
@@ -53,8 +53,9 @@ def gm_threshold(make_lift, kgs: Sequence[float] | np.ndarray, delays: Sequence[
     is swept beside it: it shows no jump. The result is on dimension ``gm``, with
     ``kg`` as a coordinate beside it.
     """
-    kgs = np.sort(np.array([finite_scalar("kgs", k) for k in kgs]))
+    kgs = np.sort(finite_values("kgs", kgs))
     tolerance = finite_scalar("tolerance", tolerance, positive=True)
+    delays, duration, dt = delay_times(delays), as_float("duration", duration), as_float("dt", dt)
 
     def outcome(kg, lin=False):
         lift = make_lift(float(kg))
@@ -74,8 +75,8 @@ def gm_threshold(make_lift, kgs: Sequence[float] | np.ndarray, delays: Sequence[
         data["roll_max_linear"] = ("kg", np.array([r[0] for r in lin_rows]), {
             "units": "rad", "description": "the same with linearised hydrostatics"})
         data["capsized_linear"] = ("kg", np.array([r[1] for r in lin_rows]))
-    attrs: dict[str, Any] = {"tolerance": tolerance, "kg_cap": np.nan, "gm_cap": np.nan, "dt": float(dt),
-                             "duration": float(duration)}
+    attrs: dict[str, Any] = {"tolerance": tolerance, "kg_cap": np.nan, "gm_cap": np.nan, "dt": dt,
+                             "duration": duration}
     safe = np.flatnonzero(~capsized)
     bad = np.flatnonzero(capsized)
     if safe.size and bad.size and bad.min() == safe.max() + 1:

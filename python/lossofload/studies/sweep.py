@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from .._validate import as_float
+from .._validate import as_float, delay_times, writable_file
 from ..errors import InputError
 from ..model.lift import TandemLift
 from ..model.state import Phase, State
@@ -301,6 +301,7 @@ def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: f
         raise InputError("breaking_loads is empty")
     if delay is not None:
         delay = as_float("delay", delay)
+    duration, dt = as_float("duration", duration), as_float("dt", dt)
     capsize_angle = as_float("capsize_angle", capsize_angle)
     start = _holding_start(lift, initial)
     side = roll_sign(lift)
@@ -319,13 +320,14 @@ def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: f
     return describe(ds)
 
 
-def sweep_delay(lift: TandemLift, delays: Sequence[float] | np.ndarray, duration: float, dt: float, *,
+def sweep_delay(lift: TandemLift, delays: float | Sequence[float] | np.ndarray, duration: float, dt: float, *,
                 initial: State | None = None, capsize_angle: float = np.pi / 2, early_stop: bool = True,
                 executor=None, chunk_size: int | None = None,
                 results_file=None, progress: bool = False) -> xr.Dataset:
     """Outcome of the loss of load for each delay time [s].
 
-    Returns a Dataset on ``delay`` with ``roll_max`` (phi_max: the largest roll away
+    ``delays``: a sequence of delays, or one number (one delay: the Dataset is then on a
+    ``delay`` of length 1). Returns a Dataset on ``delay`` with ``roll_max`` (phi_max: the largest roll away
     from the load side, clipped at ``capsize_angle``), ``time_of_roll_max``, ``failed``
     (a delay at or beyond the end of the run means the rope does not fail within it),
     ``roll_at_delay`` (phi(td)), ``rope_tension_at_delay``, ``capsized``,
@@ -350,19 +352,20 @@ def sweep_delay(lift: TandemLift, delays: Sequence[float] | np.ndarray, duration
     threads). ``executor``: a ``dask.distributed.Client``; the delays go out in chunks
     of ``chunk_size`` (each chunk repeats the coupled phase), a chunk lost with its
     worker is run again. ``results_file`` (.npz) keeps completed chunks: an interrupted
-    sweep called again with the same file resumes. ``progress`` shows a tqdm bar.
+    sweep called again with the same file resumes. Its folder must exist and be writable
+    (checked before any run). ``progress`` shows a tqdm bar.
     Outcomes are the same, bit for bit, whatever the executor, chunking or threads.
     """
     if not isinstance(lift, TandemLift):
         raise InputError(f"lift must be a TandemLift, got {type(lift).__name__}")
-    delay_values = np.array([as_float("delays", d) for d in delays], dtype=float)
-    if delay_values.size == 0:
-        raise InputError("delays is empty")
+    delay_values = delay_times(delays)
+    duration, dt = as_float("duration", duration), as_float("dt", dt)
     capsize_angle = as_float("capsize_angle", capsize_angle)
+    if results_file is not None:
+        results_file = writable_file("results_file", results_file)
     start = _holding_start(lift, initial)
     side = roll_sign(lift)
     lift, stop = _stop(lift, early_stop)
-    duration, dt = float(duration), float(dt)
     if stop:
         _margin_note(lift, side, capsize_angle, dt)
     if executor is None and results_file is None and not progress and chunk_size is None:
