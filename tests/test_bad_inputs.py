@@ -1,6 +1,7 @@
 """Bad inputs where they enter (issue 14, item 5): each raises InputError whose message
 names the argument. Grows with every entry point checked."""
 import math
+import re
 from pathlib import Path
 
 import lossofload as lol
@@ -279,6 +280,95 @@ def test_a_results_file_in_a_missing_folder_is_refused_before_any_run(tmp_path, 
         lol.sweep_delay(_lift(), [0.5, 0.6], 1.0, 0.01, chunk_size=1, results_file=path)
     with pytest.raises(InputError, match="^results_file .* is a folder: give a file name"):
         lol.sweep_delay(_lift(), [0.5, 0.6], 1.0, 0.01, chunk_size=1, results_file=tmp_path)
+
+
+@pytest.mark.parametrize("levels, match", [([0.1, np.nan], r"^roll_levels\[1\] must be finite"),
+                                           ([0.1, np.inf], r"^roll_levels\[1\] must be finite"),
+                                           ([-0.1, 0.2], r"^roll_levels\[0\] must be >= 0"),
+                                           ([], "^roll_levels is empty"),
+                                           (np.zeros((2, 2)), "^roll_levels must be one number or a 1-D")])
+def test_roll_levels_are_finite_angles_of_at_least_zero(levels, match):
+    import scipy.stats
+
+    with pytest.raises(InputError, match=match):
+        lol.monte_carlo(_lift(), scipy.stats.uniform(0, 1), 2, 1, 1.0, 0.01, roll_levels=levels)
+
+
+class _OneNumber:
+    """Has .rvs, but draws one number whatever the size asked for."""
+
+    def rvs(self, size=None, random_state=None):
+        return 1.0
+
+
+@pytest.mark.parametrize("what", ["delay_distribution", "breaking_load_distribution", "inputs['yaw']"])
+@pytest.mark.parametrize("distribution", [
+    lambda st: st.multivariate_normal([1.0, 2.0], np.eye(2)),  # two variables
+    lambda st: st.uniform(0.0, [1.0, 2.0]),  # parameters that do not broadcast to the size
+    lambda st: _OneNumber(),
+    lambda st: [1.0, 2.0],
+], ids=["two variables", "vector parameters", "one number", "a list"])
+def test_what_is_not_a_distribution_of_one_number_is_refused_saying_what_one_is(what, distribution):
+    import scipy.stats
+
+    kwargs = {"delay_distribution": scipy.stats.uniform(0, 1)}
+    bad = distribution(scipy.stats)
+    if what == "inputs['yaw']":
+        kwargs["inputs"] = {"yaw": bad}
+    else:
+        kwargs[what] = bad
+    with pytest.raises(InputError, match=rf"^{re.escape(what)} must be a frozen scipy.stats distribution of one "
+                                         r"variable \(e\.g\. scipy\.stats\.uniform\(0, 10\)\)"):
+        lol.monte_carlo(_lift(), n=4, seed=1, duration=1.0, dt=0.01, **kwargs)
+
+
+def test_monte_carlo_inputs_must_be_a_dict():
+    import scipy.stats
+
+    with pytest.raises(InputError, match="^inputs must be a dict of frozen distributions"):
+        lol.monte_carlo(_lift(), scipy.stats.uniform(0, 1), 2, 1, 1.0, 0.01, inputs=[scipy.stats.uniform(0, 1)])
+
+
+def test_samples_whose_delay_is_past_the_run_are_counted_apart_from_the_probabilities():
+    import scipy.stats
+
+    n, duration, angle = 24, 8.0, np.radians(20.0)  # a low capsize angle, so that some runs reach it
+    with pytest.warns(UserWarning) as record:
+        mc = lol.monte_carlo(_lift(), scipy.stats.uniform(0, 20), n, 3, duration, 0.05, capsize_angle=angle,
+                             roll_levels=np.radians([5.0, 15.0]))
+    within = mc.delay.values < duration
+    beyond = n - int(within.sum())
+    assert 0 < beyond < n
+    assert int(mc.n_no_second_failure) == beyond
+    assert np.array_equal(mc.failed.values, within)  # no sample capsizes before its delay here
+    said = [str(w.message) for w in record if "sampled delays" in str(w.message)]
+    assert len(said) == 1 and said[0].startswith(f"{beyond} of {n} sampled delays are at or after the end of the run")
+    assert "duration that reaches past the largest sampled delay" in said[0]
+    # the probabilities are those of the samples with an outcome, intervals on their number (scipy's exact CI)
+    k = int(mc.capsized.values[within].sum())
+    assert 0 < k < n - beyond
+    assert float(mc.capsize_probability) == k / (n - beyond)
+    ci = scipy.stats.binomtest(k, n - beyond).proportion_ci(0.95, method="exact")
+    assert float(mc.capsize_probability_lower) == pytest.approx(ci.low, rel=1e-9)
+    assert float(mc.capsize_probability_upper) == pytest.approx(ci.high, rel=1e-9)
+    for level, p in zip(mc.roll_level.values, mc.exceedance.values):
+        assert p == np.mean(mc.roll_max.values[within] > level)
+    # a longer run brings them in: no sample is left out, no warning
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        longer = lol.monte_carlo(_lift(), scipy.stats.uniform(0, 20), n, 3, 21.0, 0.05, capsize_angle=angle)
+    assert int(longer.n_no_second_failure) == 0 and bool(longer.failed.all())
+
+
+def test_a_sample_that_capsizes_before_its_delay_keeps_its_outcome():
+    import scipy.stats
+
+    # at 1.5 deg the coupled phase alone reaches the capsize angle (its roll peaks at 1.74 deg)
+    mc = lol.monte_carlo(_lift(), scipy.stats.uniform(0, 20), 24, 3, 8.0, 0.05, capsize_angle=np.radians(1.5))
+    assert np.any(mc.delay.values >= 8.0) and np.any(~mc.failed.values)
+    assert int(mc.n_no_second_failure) == 0 and float(mc.capsize_probability) == 1.0
 
 
 @pytest.mark.parametrize("run", ["sweep_delay", "simulate_many"])

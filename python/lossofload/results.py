@@ -82,6 +82,8 @@ VARIABLES: dict[str, dict[str, str]] = {
     "capsize_probability": {"long_name": "probability of capsizing", "units": "1"},
     "capsize_probability_lower": {"long_name": "lower confidence bound of the capsize probability", "units": "1"},
     "capsize_probability_upper": {"long_name": "upper confidence bound of the capsize probability", "units": "1"},
+    "n_no_second_failure": {"long_name": "number of samples whose delay is at or after the end of the run",
+                            "units": "1"},
     "hook_length": {"long_name": "suspended length of the rope (crane tip to load eye)", "units": "m"},
     "yaw": {"long_name": "load yaw e0 of the lifting configuration", "units": "rad"},
     "configuration": {"long_name": "lifting configuration"},

@@ -4,10 +4,13 @@ Clopper-Pearson intervals of the exceedance and capsize probabilities.
 """
 from __future__ import annotations
 
+import warnings
+from collections.abc import Mapping
+
 import numpy as np
 import xarray as xr
 
-from .._validate import finite_scalar, whole_number
+from .._validate import as_float, finite_scalar, finite_values, whole_number
 from ..errors import InputError
 from ..model.lift import TandemLift
 from ..results import describe
@@ -51,6 +54,23 @@ def _sample_breaking_loads(lift, delays, loads, duration, dt, *, initial=None, c
     return xr.Dataset(outcome_variables(outcome_columns(out), "delay", capsize_angle))
 
 
+def _draw(name: str, distribution, n: int, rng: np.random.Generator) -> np.ndarray:
+    """``n`` samples of ``distribution`` (the input ``name``), drawn from ``rng``; an
+    InputError says what a distribution must be when it is not one."""
+    what = (f"{name} must be a frozen scipy.stats distribution of one variable (e.g. scipy.stats.uniform(0, 10)), "
+            f"or an object whose .rvs(size=n, random_state=rng) returns n numbers")
+    rvs = getattr(distribution, "rvs", None)
+    if not callable(rvs):
+        raise InputError(f"{what}; got {type(distribution).__name__}")
+    try:
+        values = np.asarray(rvs(size=n, random_state=rng), dtype=float)
+    except (TypeError, ValueError, IndexError, AttributeError) as exc:
+        raise InputError(f"{what}; its .rvs(size={n}) failed ({type(exc).__name__}: {exc})") from None
+    if values.shape != (n,):
+        raise InputError(f"{what}; its .rvs(size={n}) gave shape {values.shape}")
+    return values
+
+
 def _binomial_interval(k: np.ndarray, n: int, confidence: float) -> tuple[np.ndarray, np.ndarray]:
     """Clopper-Pearson (exact) interval of a binomial proportion."""
     from scipy.stats import beta
@@ -66,6 +86,10 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
                 breaking_load_distribution=None, **sweep_kw) -> xr.Dataset:
     """Monte Carlo over the timing of the second failure (and other inputs).
 
+    A distribution here is a frozen scipy.stats distribution of one variable (e.g.
+    ``scipy.stats.uniform(0, 10)``), or any object whose ``.rvs(size=n,
+    random_state=rng)`` returns ``n`` numbers.
+
     ``delay_distribution`` is a frozen scipy.stats distribution of the delay [s]; ``n``
     samples are drawn with ``numpy.random.default_rng(seed)`` (reproducible, and the
     outcomes do not depend on the number of threads). ``inputs`` optionally maps
@@ -74,7 +98,18 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
     own configuration (no shared coupled phase). Returns the samples on dimension
     ``sample`` and, on ``roll_level`` [rad], the exceedance probability
     P(phi_max > level) with its Clopper-Pearson ``confidence`` interval, and the capsize
-    probability with its interval.
+    probability with its interval. ``roll_levels`` [rad]: one level or a sequence, each
+    finite and >= 0 (default 0, 1, ..., 90 deg).
+
+    A sample whose delay lies at or after the end of the run has no outcome: its
+    remaining rope never failed within the run, and what the roll would have done after
+    a later failure is unknown. Such samples are counted apart, ``n_no_second_failure``
+    (a warning says how many), and left out of both probabilities, which are then those
+    of the other ``n - n_no_second_failure`` samples: the probabilities for the delay
+    distribution truncated at the end of the run (their intervals on that number of
+    samples; NaN and [0, 1] when none is left). A longer ``duration`` brings them in.
+    A sample that capsized before its delay keeps its outcome, and where the tension
+    alone decides (no delay) a rope that held to the end of the run counts as holding.
 
     ``breaking_load_distribution``: a frozen distribution of the remaining rope's
     breaking load [N] (e.g. the scatter of its minimum breaking load), drawn after the
@@ -88,16 +123,18 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
     if seed is None:
         raise InputError("seed must be a whole number, got None: a seed makes the samples reproducible (e.g. 1)")
     seed = whole_number("seed", seed, minimum=0)
+    duration, dt = as_float("duration", duration), as_float("dt", dt)
     confidence = finite_scalar("confidence", confidence)
     if not 0.0 < confidence < 1.0:
         raise InputError(f"confidence must lie strictly between 0 and 1 (e.g. 0.95), got {confidence}")
-    if breaking_load_distribution is not None and not hasattr(breaking_load_distribution, "rvs"):
-        raise InputError("breaking_load_distribution must be a frozen scipy.stats distribution (with .rvs) or None")
+    levels = np.radians(np.arange(0.0, 91.0, 1.0)) if roll_levels is None \
+        else finite_values("roll_levels", roll_levels, nonnegative=True)
     if delay_distribution is None and breaking_load_distribution is None:
         raise InputError("delay_distribution may be None only with a breaking_load_distribution (the tension "
                          "then decides when the remaining rope fails)")
-    if delay_distribution is not None and not hasattr(delay_distribution, "rvs"):
-        raise InputError("delay_distribution must be a frozen scipy.stats distribution (with .rvs)")
+    if inputs is not None and not isinstance(inputs, Mapping):
+        raise InputError(f"inputs must be a dict of frozen distributions by name ('hook_length', 'yaw'), got "
+                         f"{type(inputs).__name__}")
     inputs = dict(inputs or {})
     if inputs and breaking_load_distribution is not None:
         raise InputError("monte_carlo takes inputs= (configurations) or breaking_load_distribution=, not both")
@@ -105,20 +142,22 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
     if unknown:
         raise InputError(f"inputs can be 'hook_length' and 'yaw', got {sorted(unknown)}")
     rng = np.random.default_rng(seed)
-    delays = np.full(n, np.nan) if delay_distribution is None \
-        else np.asarray(delay_distribution.rvs(size=n, random_state=rng), float)
+    delays = np.full(n, np.nan) if delay_distribution is None else _draw("delay_distribution", delay_distribution,
+                                                                          n, rng)
     if delay_distribution is not None and (np.any(~np.isfinite(delays)) or np.any(delays < 0)):
         raise InputError("delay_distribution gave negative or non-finite delays: truncate it at 0 "
                          "(e.g. scipy.stats.truncnorm)")
     drawn = {}
     for name in ("hook_length", "yaw"):
         if name in inputs:
-            drawn[name] = np.asarray(inputs[name].rvs(size=n, random_state=rng), float)
+            drawn[name] = _draw(f"inputs['{name}']", inputs[name], n, rng)
     if "hook_length" in drawn and np.any(~(drawn["hook_length"] > 0)):
         raise InputError("the hook_length distribution gave non-positive lengths: truncate it")
+    if "yaw" in drawn and np.any(~np.isfinite(drawn["yaw"])):
+        raise InputError("the yaw distribution gave non-finite yaws")
     loads = None
     if breaking_load_distribution is not None:
-        loads = np.asarray(breaking_load_distribution.rvs(size=n, random_state=rng), float)
+        loads = _draw("breaking_load_distribution", breaking_load_distribution, n, rng)
         if np.any(~(loads > 0)) or np.any(~np.isfinite(loads)):
             raise InputError("breaking_load_distribution gave non-positive or non-finite loads: truncate it at 0")
         execution = sorted(set(sweep_kw) & {"executor", "chunk_size", "results_file", "progress"})
@@ -137,11 +176,21 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
     else:
         sw = sweep_delay(lift, delays, duration, dt, **sweep_kw)
     roll = sw.roll_max.values
-    levels = np.radians(np.arange(0.0, 91.0, 1.0)) if roll_levels is None else np.asarray(roll_levels, float)
-    k = (roll[None, :] > levels[:, None]).sum(axis=1)
-    lo, hi = _binomial_interval(k, n, confidence)
-    kc = int(sw.capsized.values.sum())
-    clo, chi = _binomial_interval(np.array(kc), n, confidence)
+    # no outcome: the run ended before the sample's delay (nothing failed, nothing capsized)
+    beyond = ~sw.failed.values & ~sw.capsized.values & np.isfinite(delays)
+    m = n - int(beyond.sum())
+    if m < n:
+        end = float(np.max(sw.end_time.values[beyond]))
+        warnings.warn(f"{n - m} of {n} sampled delays are at or after the end of the run (t = {end:g} s): their "
+                      f"remaining rope never failed, so they have no outcome; the exceedance and capsize probabilities "
+                      f"are those of the other {m} samples (n_no_second_failure counts them apart). A duration "
+                      f"that reaches past the largest sampled delay ({np.max(delays[beyond]):g} s) brings them in",
+                      UserWarning, stacklevel=2)
+    k = (roll[None, ~beyond] > levels[:, None]).sum(axis=1)
+    lo, hi = _binomial_interval(k, m, confidence)
+    kc = int(sw.capsized.values[~beyond].sum())
+    clo, chi = _binomial_interval(np.array(kc), m, confidence)
+    exceedance, capsize_probability = (k / m, kc / m) if m else (np.full(levels.shape, np.nan), np.nan)
     extra = {name: ("sample", values, {"units": "m" if name == "hook_length" else "rad"})
              for name, values in drawn.items()}
     if loads is not None:
@@ -154,12 +203,16 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
          "roll_at_delay": ("sample", sw.roll_at_delay.values),
          "rope_tension_at_delay": ("sample", sw.rope_tension_at_delay.values),
          "failure_time": ("sample", sw.failure_time.values, {"units": "s"}),
-         "exceedance": ("roll_level", k / n, {"description": "P(phi_max > roll_level)"}),
+         "exceedance": ("roll_level", exceedance, {"description": "P(phi_max > roll_level) over the samples "
+                                                                  "with an outcome (all but n_no_second_failure)"}),
          "exceedance_lower": ("roll_level", lo), "exceedance_upper": ("roll_level", hi),
-         "capsize_probability": ((), kc / n),
+         "capsize_probability": ((), capsize_probability, {"description": "over the samples with an outcome (all "
+                                                                           "but n_no_second_failure)"}),
+         "n_no_second_failure": ((), n - m, {"description": "samples whose delay is at or after the end of the run: "
+                                                            "no second failure, no outcome; not in the probabilities"}),
          "capsize_probability_lower": ((), float(clo)), "capsize_probability_upper": ((), float(chi))},
         coords={"sample": np.arange(n), "roll_level": ("roll_level", levels, {"units": "rad"})},
         attrs={"seed": int(seed), "n": n, "confidence": float(confidence), "distribution": repr(delay_distribution),
                "breaking_load_distribution": repr(breaking_load_distribution),
-               "dt": float(dt), "duration": float(duration)})
+               "dt": dt, "duration": duration})
     return describe(ds)
