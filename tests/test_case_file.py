@@ -239,3 +239,14 @@ def test_check_states_the_axial_mode_and_the_step_limit_of_elastic_ropes(tmp_pat
     out = capsys.readouterr().out
     assert f"axial mode {omega:.3g} rad/s, RK4 needs dt <= {dt_max:.3g} s" in out
     assert "breaking load 10 MN" in out
+
+
+def test_monte_carlo_verb_says_over_how_many_samples_its_probability_is(tmp_path, capsys):
+    # delays U(0, 40) in a 20 s run: some samples have no second failure within it
+    path = write(tmp_path, STUDY.replace("distribution_args = [0.0, 6.0]", "distribution_args = [0.0, 40.0]"))
+    with pytest.warns(UserWarning, match="sampled delays are at or after the end of the run"):
+        assert main(["monte-carlo", str(path)]) == 0
+    with xr.open_dataset(tmp_path / "out.nc") as saved:
+        within = 12 - int(saved.n_no_second_failure)
+        assert within == int(np.sum(saved.delay.values < 20.0)) and 0 < within < 12
+    assert f"over the {within} whose delay is within the run" in capsys.readouterr().out

@@ -460,8 +460,10 @@ def _study(args: argparse.Namespace) -> int:
                             "lossofload monte-carlo")
         res = studies.monte_carlo(lift, dist, n=opt["n"], seed=opt["seed"], duration=duration, dt=dt,
                                   breaking_load_distribution=breaking, **sweep_kw)
+        left_out = int(res.n_no_second_failure)
         print(f"{opt['n']} samples: P(capsize) = {float(res.capsize_probability):.4f} "
-              f"[{float(res.capsize_probability_lower):.4f}, {float(res.capsize_probability_upper):.4f}]")
+              f"[{float(res.capsize_probability_lower):.4f}, {float(res.capsize_probability_upper):.4f}]"
+              + (f" over the {opt['n'] - left_out} whose delay is within the run" if left_out else ""))
         plot = "plot_exceedance"
     print(f"  in {time.perf_counter() - t0:.2f} s")
     if out is not None:
