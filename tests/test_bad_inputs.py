@@ -387,3 +387,19 @@ def test_simulate_many_offers_no_delay_none_for_a_delay_past_the_run():
     assert not any("None" in str(w.message) for w in record)
     with pytest.warns(UserWarning, match=r"or give delay=None for a run without it"):
         lol.simulate(_lift(), 5.0, duration=1.0, dt=0.01)
+
+
+def test_one_breaking_load_is_one_run_and_a_bad_one_is_named():
+    one = lol.sweep_breaking_load(_lift(), 4e7, duration=1.0, dt=0.01)
+    many = lol.sweep_breaking_load(_lift(), [4e7], duration=1.0, dt=0.01)
+    assert one.sizes == many.sizes
+    for name in one.data_vars:
+        np.testing.assert_array_equal(one[name].values, many[name].values)
+    with pytest.raises(InputError, match=r"^breaking_loads\[1\] must be a number, got 'x'"):
+        lol.sweep_breaking_load(_lift(), [4e7, "x"], duration=1.0, dt=0.01)
+
+
+@pytest.mark.parametrize("chunk", [0, 2.5, "4", True])
+def test_a_chunk_size_that_is_not_a_whole_number_of_at_least_one_is_refused(chunk):
+    with pytest.raises(InputError, match=r"^chunk_size must be"):
+        lol.sweep_delay(_lift(), [0.5, 1.0], 1.0, 0.01, chunk_size=chunk)

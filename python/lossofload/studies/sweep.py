@@ -7,13 +7,13 @@ in parallel threads. Each outcome equals that of a full ``simulate`` with that d
 from __future__ import annotations
 
 import warnings
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
-from .._validate import as_float, delay_times, writable_file
+from .._validate import as_float, delay_times, whole_number, writable_file
 from ..errors import InputError
 from ..model.lift import TandemLift
 from ..model.state import Phase, State
@@ -289,16 +289,20 @@ def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: f
     Each run fails where the remaining rope's tension first exceeds its breaking load
     (for the rope's ``breaking_duration``; checked at step ends, so to one step ``dt``),
     or at ``delay`` [s] if that comes first (``None``: only by tension); a breaking
-    load ``None`` (or NaN) never breaks it. The failure time is an outcome
+    load ``None`` (or NaN) never breaks it; one number is one run. The failure time is an outcome
     (``failure_time``), with ``roll_max`` and the rest as in :func:`sweep_delay`. Runs
     are independent, in parallel threads, each the same, bit for bit, as ``simulate``
     of ``lift.replace(ropes=...)`` with that breaking load.
     """
     if not isinstance(lift, TandemLift):
         raise InputError(f"lift must be a TandemLift, got {type(lift).__name__}")
-    loads = np.array([np.nan if b is None else as_float("breaking_loads", b) for b in breaking_loads], dtype=float)
-    if loads.size == 0:
+    single = isinstance(breaking_loads, (str, bytes)) or not isinstance(breaking_loads, Iterable)
+    items = [breaking_loads] if single else list(breaking_loads)
+    if not items:
         raise InputError("breaking_loads is empty")
+    # None (or NaN) is a rope that tension never breaks
+    loads = np.array([np.nan if b is None else as_float("breaking_loads" if single else f"breaking_loads[{i}]", b)
+                      for i, b in enumerate(items)], dtype=float)
     if delay is not None:
         delay = as_float("delay", delay)
     duration, dt = as_float("duration", duration), as_float("dt", dt)
@@ -363,6 +367,8 @@ def sweep_delay(lift: TandemLift, delays: float | Sequence[float] | np.ndarray, 
     capsize_angle = as_float("capsize_angle", capsize_angle)
     if results_file is not None:
         results_file = writable_file("results_file", results_file)
+    if chunk_size is not None:
+        chunk_size = whole_number("chunk_size", chunk_size, minimum=1)
     start = _holding_start(lift, initial)
     side = roll_sign(lift)
     lift, stop = _stop(lift, early_stop)
