@@ -14,7 +14,7 @@ import xarray as xr
 
 from .. import _core
 from .._validate import as_float
-from ..errors import InputError
+from ..errors import InputError, SimulationError
 from ..results import describe
 from .lift import TandemLift
 from .state import COORDINATES, Phase, SeedState, State
@@ -167,7 +167,22 @@ def _delay_within(name: str, delay, start: State, duration: float) -> None:
                       "steps a run in pieces), or give delay=None for a run without it", UserWarning, stacklevel=3)
 
 
-def _finish(ds: xr.Dataset, lift, delay, dt, at_failure, start: State) -> xr.Dataset:
+def _static_tension(lift: TandemLift, initial, start: State) -> float:
+    """The first rope's tension when it fails at t = 0, where the run starts at the static
+    start (``initial`` None, or a given state equal to it): NaN otherwise. A given state
+    needs no static start: where that is refused or has no solution, it is not this one."""
+    if start.time != 0.0 or start.phase is Phase.FREE or lift.hydrostatics is None:
+        return np.nan
+    if initial is not None:
+        try:
+            if not np.array_equal(start.vector, lift.static_state().vector):
+                return np.nan
+        except (InputError, SimulationError):
+            return np.nan
+    return float(lift.static_rope_tensions[0])
+
+
+def _finish(ds: xr.Dataset, lift, delay, dt, at_failure, first_tension: float) -> xr.Dataset:
     ds.attrs.update({
         "delay": np.nan if delay is None else delay,
         "dt": dt,
@@ -177,11 +192,8 @@ def _finish(ds: xr.Dataset, lift, delay, dt, at_failure, start: State) -> xr.Dat
         "ropes": "elastic" if lift.elastic else "rigid",
         "conventions": "docs/conventions.md",
     })
-    # the first failure at t = 0: its tension is the static one when the run starts there
-    static_start = start.time == 0.0 and start.phase is not Phase.FREE and lift.hydrostatics is not None \
-        and np.array_equal(start.vector, lift.static_state().vector)
     ds.attrs["first_failure_time"] = 0.0
-    ds.attrs["first_failure_tension"] = float(lift.static_rope_tensions[0]) if static_start else np.nan
+    ds.attrs["first_failure_tension"] = first_tension
     ds.attrs["failure_time"] = np.nan
     if at_failure is not None:
         ch = _split(at_failure[None, :])
@@ -226,7 +238,7 @@ def simulate(lift: TandemLift, delay: float | None, duration: float, dt: float, 
     (records, at_failure, _final), capsize_time, ended = lift._system.run(
         start.phase.value, start.vector, start.extra, start.time, delay, duration, dt, output_every,
         bool(save_states), angle, bool(keep_partial))
-    ds = _finish(_dataset(records, lift), lift, delay, dt, at_failure, start)
+    ds = _finish(_dataset(records, lift), lift, delay, dt, at_failure, _static_tension(lift, initial, start))
     ds.attrs.update(capsized=int(capsize_time is not None),
                     capsize_time=np.nan if capsize_time is None else float(capsize_time),
                     capsize_angle=np.nan if angle is None else angle, ended_early=ended or "",

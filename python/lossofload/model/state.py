@@ -94,7 +94,20 @@ class State:
 
     @classmethod
     def from_result(cls, result, time: float | None = None) -> State:
-        """The state at an output time of a ``simulate`` result (default: the last)."""
+        """The state at an output time of a ``simulate`` result (default: the last). A
+        result of many runs (``simulate_many``) gives the state of one run once it is
+        chosen: ``State.from_result(result.sel(delay=d))``."""
+        phase = getattr(result, "data_vars", {}).get("phase")
+        if phase is None:
+            raise InputError(f"result must be the Dataset of a simulate run, got {type(result).__name__}")
+        runs = [d for d in phase.dims if d != "time"]
+        if runs:
+            labelled = all(d in result.coords and result.sizes[d] for d in runs)
+            how = "sel" if labelled else "isel"
+            choice = ", ".join(f"{d}={result[d].values[0].item() if labelled else 0!r}" for d in runs)
+            raise InputError(f"result holds {int(np.prod([phase.sizes[d] for d in runs]))} runs on {runs} besides "
+                             "time (a simulate_many result): choose one first, e.g. "
+                             f"State.from_result(result.{how}({choice}))")
         if time is None:
             row = result.isel(time=-1)
         else:
