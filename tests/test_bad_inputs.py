@@ -230,3 +230,53 @@ def test_a_simulation_that_ends_before_its_delay_says_so():
         many = lol.simulate_many(_lift(), [0.5, 5.0], duration=1.0, dt=0.01)
     assert np.isfinite(many.roll_at_delay.values[0]) and np.isnan(many.roll_at_delay.values[1])
     assert "NaN where the delay is after the end of the run" in many.roll_at_delay.attrs["description"]
+
+
+# ------------------------------------------------------------------ linear hydrostatics and start coordinates
+def _linear_lift(stiffness, **kwargs):
+    import cases
+
+    return cases.dissertation_lift().replace(hydrostatics=lol.LinearHydrostatics(stiffness, BUOYANCY, **kwargs))
+
+
+@pytest.mark.parametrize("stiffness, dofs", [(np.zeros((3, 3)), "heave, roll and pitch"),
+                                             (np.diag([3.3e7, 0.0, 4.6e10]), "roll"),
+                                             (np.diag([3.3e7, 1.03e9, 0.0]), "pitch")])
+def test_a_stiffness_that_restores_nothing_is_named_as_the_cause(stiffness, dofs):
+    # it was refused as a load too heavy or a counter-ballast wrong, or its Newton solve
+    # did not converge
+    with pytest.raises(InputError, match=rf"stiffness .* restores nothing in {dofs}: .* no static start") as err:
+        _linear_lift(stiffness).static_state()
+    assert "counter-ballast" not in str(err.value) and "converge" not in str(err.value)
+
+
+def test_a_negative_roll_stiffness_warns_with_the_gm_it_implies():
+    import pickle
+    import re
+    import warnings
+
+    import cases
+
+    k = np.diag([3.3e7, -1.03e9, 4.6e10])
+    with pytest.warns(UserWarning, match=rf"roll stiffness is -1.03e\+09 N m/rad .*GM = roll stiffness / buoyancy = "
+                                         rf"{-1.03e9 / BUOYANCY:.3g} m\): the ship is statically unstable upright"):
+        lift = _linear_lift(k, **cases.counter_ballast_refs(cases.CRANE_TIPS, cases.LOAD_MASS * 9.81, k))
+    # the run is legal (the linear twin of an unstable hull): it rolls away and capsizes
+    assert lol.simulate(lift, delay=6.6, duration=30.0, dt=0.01).attrs["capsized"] == 1
+    # coupled to pitch: the roll stiffness with heave and pitch free, k_rr - k_rp^2 / k_pp, decides
+    coupled = np.array([[3.3e7, 0.0, 0.0], [0.0, 1.03e9, 8e9], [0.0, 8e9, 4.6e10]])
+    with pytest.warns(UserWarning, match=f"roll stiffness is {re.escape(f'{1.03e9 - 8e9**2 / 4.6e10:.4g}')} N m/rad"):
+        lol.LinearHydrostatics(coupled, BUOYANCY)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        lol.LinearHydrostatics(cases.LINEAR_STIFFNESS, BUOYANCY)  # stable: not a word
+        pickled = pickle.loads(pickle.dumps(lift.hydrostatics))  # said where it was made, not again
+    np.testing.assert_array_equal(pickled.stiffness, k)
+
+
+def test_a_static_start_without_weight_names_gravity():
+    import cases
+
+    with pytest.raises(InputError, match=r"gravity = 0: nothing hangs on the ropes") as err:
+        lol.simulate(cases.dissertation_lift(gravity=0.0), delay=1.0, duration=1.0, dt=0.01)
+    assert "inf times" not in str(err.value)

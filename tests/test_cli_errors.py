@@ -195,9 +195,16 @@ def test_sweep_with_results_resumes_after_an_interruption(tmp_path, capsys, monk
     ("[run]", "[radiation]\norder = 14\n\n[run]", r"\[radiation\] file is required"),
     ("[run]", "[radiation]\nfile = \"x.nc\"\nkind = \"fast\"\n\n[run]", r"\[radiation\] file .*x.nc not found"),
     ("gravity = 9.81", "gravity = -9.81", "gravity must be >= 0"),
+    # the static start: the stiffness and the gravity are named, not the hull, the COG or the cranes
+    ("stiffness = [3.3e7, 1.03e9, 4.6e10]", "stiffness = [0.0, 0.0, 0.0]",
+     r"stiffness .* restores nothing in heave, roll and pitch: .* no static start"),
+    ("stiffness = [3.3e7, 1.03e9, 4.6e10]", "stiffness = [3.3e7, 0.0, 4.6e10]",
+     r"stiffness .* restores nothing in roll"),
+    ("gravity = 9.81", "gravity = 0.0", "gravity = 0: nothing hangs on the ropes"),
 ])
 def test_bad_case_keys_are_one_line_naming_the_key(tmp_path, capsys, old, new, key):
     assert old in CASE
     code, err, _ = run(capsys, "simulate", str(write(tmp_path, CASE.replace(old, new, 1))))
     assert code == 2
     assert __import__("re").search(key, one_line(err)), err
+

@@ -14,7 +14,7 @@ from .._validate import finite_array, finite_scalar
 from ..constants import GRAVITY
 from ..errors import InputError
 from .bodies import RigidBody
-from .linear import LinearHydrostatics
+from .linear import LinearHydrostatics, free_roll_stiffness, unrestrained
 from .rope import RIGID, Rope
 from .state import Phase, SeedState, State, Support
 
@@ -33,6 +33,10 @@ def load_cog_plan(crane_tips, eyes) -> np.ndarray:
     eye = finite_array("eyes", eyes, (2, 3))
     position, _r_el, _shares = _core.hanging_load(tips, eye, 1.0)
     return np.asarray(position[:2], float)
+
+
+def _listed(words: list[str]) -> str:
+    return words[0] if len(words) == 1 else f"{', '.join(words[:-1])} and {words[-1]}"
 
 
 def _ropes(ropes) -> tuple[Rope, Rope]:
@@ -268,23 +272,37 @@ class TandemLift:
     def _static(self) -> tuple[np.ndarray, tuple[float, float]]:
         if self.hydrostatics is None:
             raise InputError("hydrostatics is None: there is no static start without water; pass initial=")
-        self._check_buoyancy()
+        if self.gravity == 0.0:
+            raise InputError("gravity = 0: nothing hangs on the ropes, so the static start is no lifting condition "
+                             "(losing the ropes changes nothing); give gravity > 0 (lossofload.constants.GRAVITY), "
+                             "or start a weightless run from a state (initial=)")
+        self._check_linear()
         static = self._system.static_state("both")
         self._check_attitude(np.asarray(static[0]))
         return static
 
-    def _check_buoyancy(self) -> None:
-        """Linear hydrostatics carry the weight at their reference heave; a buoyancy far
-        from the weight of ship and load floats the ship far above or below it."""
+    def _check_linear(self) -> None:
+        """Linear hydrostatics carry the weight at their reference heave, and their
+        stiffness balances the load's moments: a buoyancy far from the weight of ship
+        and load floats the ship far above or below it, and a stiffness that restores
+        nothing in heave, roll or pitch balances nothing there."""
         h = self.hydrostatics
-        if isinstance(h, LinearHydrostatics):
-            weight = (self.ship.mass + self.load.mass) * self.gravity
-            ratio = h.buoyancy / weight if weight > 0 else np.inf
-            if not 0.5 <= ratio <= 2.0:
-                raise InputError(f"the linear hydrostatics' buoyancy {h.buoyancy:.4g} N is {ratio:.3g} times the "
-                                 f"weight of ship and load ({weight:.4g} N): the static start would float the ship "
-                                 "far off its reference heave; give the buoyancy at the reference heave (the "
-                                 "displacement of ship with load times g)")
+        if not isinstance(h, LinearHydrostatics):
+            return
+        weight = (self.ship.mass + self.load.mass) * self.gravity
+        ratio = h.buoyancy / weight
+        if not 0.5 <= ratio <= 2.0:
+            raise InputError(f"the linear hydrostatics' buoyancy {h.buoyancy:.4g} N is {ratio:.3g} times the "
+                             f"weight of ship and load ({weight:.4g} N): the static start would float the ship "
+                             "far off its reference heave; give the buoyancy at the reference heave (the "
+                             "displacement of ship with load times g)")
+        free = unrestrained(h.stiffness)
+        if free:
+            raise InputError(f"the linear hydrostatics' stiffness {h.stiffness.tolist()} restores nothing in "
+                             f"{_listed(free)}: it cannot balance the load on the crane tips, so there is no "
+                             "static start; give the stiffness in heave [N/m], roll and pitch [N m/rad] (roll: "
+                             f"buoyancy x GM, {h.buoyancy:.4g} N m/rad per metre of GM here), or start from a state "
+                             "(initial=)")
 
     def _check_attitude(self, state: np.ndarray) -> None:
         """A static start heeled beyond MAX_STATIC_HEEL (either way), heeled away from the
@@ -296,14 +314,22 @@ class TandemLift:
         if abs(roll) <= MAX_STATIC_HEEL and away <= MAX_HEEL_AWAY and abs(pitch) <= MAX_STATIC_TRIM:
             return
         moment = self.load.mass * self.gravity * abs(arm)
+        h = self.hydrostatics
+        if isinstance(h, LinearHydrostatics):
+            k_roll = free_roll_stiffness(h.stiffness)
+            ballast = (f" (roll stiffness {k_roll:.4g} N m/rad, GM {k_roll / h.buoyancy:.3g} m), or its "
+                       "counter-ballast (roll_ref, pitch_ref of the linear hydrostatics: where their moments vanish) "
+                       "is missing, too large or on the wrong side")
+        else:
+            ballast = (", or the counter-ballast (the ship COG's y) is missing, too large or on the wrong side; "
+                       "lossofload.stability.loading.loading_condition sets it")
         raise InputError(
             f"the static start with the load on both ropes is heeled {np.degrees(roll):.1f} deg"
             f"{' away from the load' if away > MAX_HEEL_AWAY else ''} and trimmed {np.degrees(pitch):.1f} deg (limits: "
             f"{np.degrees(MAX_STATIC_HEEL):.0f} deg of heel, {np.degrees(MAX_HEEL_AWAY):.0f} deg away from the load, "
             f"{np.degrees(MAX_STATIC_TRIM):.0f} deg of trim): no lifting condition starts there. Likely causes: the "
             f"load ({self.load.mass / 1e3:.0f} t, heeling moment {moment / 1e6:.4g} MN m at the tips) is too heavy "
-            "for this condition, or the counter-ballast (the ship COG's y) is missing, too large or on the wrong "
-            "side; lossofload.stability.loading.loading_condition sets it")
+            f"for this condition{ballast}")
 
     def static_state(self, support: Support | str = Support.BOTH) -> State:
         """The ship and load at rest in static equilibrium, as a state at t = 0: coupled
