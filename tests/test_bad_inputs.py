@@ -280,3 +280,26 @@ def test_a_static_start_without_weight_names_gravity():
     with pytest.raises(InputError, match=r"gravity = 0: nothing hangs on the ropes") as err:
         lol.simulate(cases.dissertation_lift(gravity=0.0), delay=1.0, duration=1.0, dt=0.01)
     assert "inf times" not in str(err.value)
+
+
+@pytest.mark.parametrize("index, words", [(4, r"the ship's pitch is 90.0000 deg, where the Tait-Bryan roll and pitch "
+                                              "that the linear hydrostatics act on are singular"),
+                                          (6, "the rope angle alpha is 90.0000 deg, where the rope angles are "
+                                              "singular")])
+def test_a_start_at_singular_coordinates_names_them(index, words):
+    # it was refused as a time step too large (dt <= 3.4e-14 s for the pitch)
+    import cases
+
+    lift = cases.dissertation_lift()
+    y = np.zeros(11)
+    y[index] = np.pi / 2
+    seed = lol.SeedState(y, np.zeros(11))
+    for initial in (seed, lift.seed(seed)):
+        with pytest.raises(InputError, match=f"singular coordinates: {words}"):
+            lol.simulate(lift, delay=None, duration=1.0, dt=0.01, initial=initial)
+        with pytest.raises(InputError, match="singular coordinates"):
+            lol.Simulator(lift, 0.01, initial=initial)
+    y[index] = np.pi / 2 - 1e-3  # near it the run goes (the time-step check judges the step)
+    sim = lol.Simulator(lift, 0.01, initial=lol.SeedState(y, np.zeros(11)))
+    sim.step(10)
+    assert np.all(np.isfinite(sim.state.vector))

@@ -17,6 +17,7 @@ from .._validate import as_float
 from ..errors import InputError, SimulationError
 from ..results import describe
 from .lift import TandemLift
+from .linear import LinearHydrostatics
 from .state import COORDINATES, Phase, SeedState, State
 
 _CHANNELS = _core.channels()
@@ -133,10 +134,42 @@ def _start(lift: TandemLift, initial) -> State:
     if initial is None:
         return lift.static_state("both")
     if isinstance(initial, SeedState):
-        return lift.seed(initial)
-    if isinstance(initial, State):
-        return initial
-    raise InputError(f"initial must be None, a SeedState or a State, got {type(initial).__name__}")
+        start = lift.seed(initial)
+    elif isinstance(initial, State):
+        start = initial
+    else:
+        raise InputError(f"initial must be None, a SeedState or a State, got {type(initial).__name__}")
+    _check_coordinates(lift, start)
+    return start
+
+
+#: How near [rad] to +-90 deg the angles below may start. Nearer, the rates' linearisation
+#: behind the time-step check is rounding noise (it asked for dt <= 1e-12 s at 1e-6 rad
+#: from a pitch of 90 deg, 1e-14 s at 1e-8 rad), so the state is refused for what it is.
+SINGULAR_MARGIN = 1e-6
+_ROPE_ALPHA = int(np.cumsum([0] + [dict(_CHANNELS)[n] for n in _core.state_channels("coupled")])[
+    _core.state_channels("coupled").index("rope_angles")])
+
+
+def _check_coordinates(lift: TandemLift, start: State) -> None:
+    """A given start at a singular point of the coordinates the model works in: the
+    ship's Tait-Bryan pitch of +-90 deg with linear hydrostatics (they act on roll and
+    pitch; roll and yaw turn about one axis there and the moment is unbounded), or a
+    rigid rope's alpha of +-90 deg (the rope lies along the ship's y axis, and beta no
+    longer moves it)."""
+    singular = []
+    if isinstance(lift.hydrostatics, LinearHydrostatics):
+        _roll, pitch, _yaw = _core.tait_bryan_angles(np.ascontiguousarray(start.vector[None, 3:7]))[0]
+        if abs(np.cos(pitch)) < SINGULAR_MARGIN:
+            singular.append(f"the ship's pitch is {np.degrees(pitch):.4f} deg, where the Tait-Bryan roll and pitch "
+                            "that the linear hydrostatics act on are singular (gimbal lock: roll and yaw turn about "
+                            "one axis)")
+    if start.phase is Phase.COUPLED and abs(np.cos(start.vector[_ROPE_ALPHA])) < SINGULAR_MARGIN:
+        singular.append(f"the rope angle alpha is {np.degrees(start.vector[_ROPE_ALPHA]):.4f} deg, where the rope "
+                        "angles are singular (the rope lies along the ship's y axis and beta no longer moves it)")
+    if singular:
+        raise InputError(f"the start state is at singular coordinates: {'; '.join(singular)}. Start at least "
+                         f"{SINGULAR_MARGIN:g} rad away from +-90 deg")
 
 
 def _check_run(lift, delay, duration, dt, output_every):
