@@ -262,7 +262,8 @@ def test_a_negative_roll_stiffness_warns_with_the_gm_it_implies():
                                          rf"{-1.03e9 / BUOYANCY:.3g} m\): the ship is statically unstable upright"):
         lift = _linear_lift(k, **cases.counter_ballast_refs(cases.CRANE_TIPS, cases.LOAD_MASS * 9.81, k))
     # the run is legal (the linear twin of an unstable hull): it rolls away and capsizes
-    assert lol.simulate(lift, delay=6.6, duration=30.0, dt=0.01).attrs["capsized"] == 1
+    with pytest.warns(UserWarning, match="capsized"):
+        assert lol.simulate(lift, delay=6.6, duration=30.0, dt=0.01).attrs["capsized"] == 1
     # coupled to pitch: the roll stiffness with heave and pitch free, k_rr - k_rp^2 / k_pp, decides
     coupled = np.array([[3.3e7, 0.0, 0.0], [0.0, 1.03e9, 8e9], [0.0, 8e9, 4.6e10]])
     with pytest.warns(UserWarning, match=f"roll stiffness is {re.escape(f'{1.03e9 - 8e9**2 / 4.6e10:.4g}')} N m/rad"):

@@ -1,6 +1,8 @@
 """The command line's errors (issue 14, item 3): one line on stderr naming the input and
 the way out, exit code 2 for an input that can never work and 1 for a run that could not
 go on, no traceback unless --debug; output paths checked before any computation."""
+import warnings
+
 import pytest
 import test_case_file
 from lossofload import cli
@@ -208,3 +210,14 @@ def test_bad_case_keys_are_one_line_naming_the_key(tmp_path, capsys, old, new, k
     assert code == 2
     assert __import__("re").search(key, one_line(err)), err
 
+
+def test_a_capsize_is_said_once_in_the_summary(tmp_path, capsys):
+    # negative GM: the run stops where the ship capsizes; the summary says so, without
+    # the library's warning about it beside
+    text = CASE.replace("stiffness = [3.3e7, 1.03e9, 4.6e10]", "stiffness = [3.3e7, -1.03e9, 4.6e10]")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        code, _, out = run(capsys, "simulate", str(write(tmp_path, text)))
+    said = [str(w.message) for w in caught]
+    assert code == 0 and "CAPSIZED: |roll| reached 90 deg at t = " in out
+    assert any("statically unstable upright" in m for m in said) and not any("capsized" in m for m in said), said

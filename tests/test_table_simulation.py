@@ -87,7 +87,11 @@ def test_a_capsize_ends_the_run_there_by_default_as_in_the_sweep():
     # issue 14: simulate rolled through 180 deg with no capsize flag; the sweep of the
     # same run reports it, at the same time
     lift, _, _ = barge_lift(kg=8.0, load_fraction=0.08, cog_y=-0.8, z_span=8.0)
-    res = lol.simulate(lift, delay=0.0, duration=60.0, dt=0.01)
+    # the run is cut short by a default, so it is said, with the way to run on
+    with pytest.warns(UserWarning, match=r"the ship capsized: \|roll\| reached 90 deg at t = \d+\.\d+ s, where the "
+                                         r"run stopped \(it was to end at t = 60 s\); give capsize_angle=None") as said:
+        res = lol.simulate(lift, delay=0.0, duration=60.0, dt=0.01)
+    assert any(f"t = {res.attrs['capsize_time']:.3f} s" in str(w.message) for w in said)
     roll = np.abs(res.ship_attitude.sel(angle="roll").values)
     assert res.attrs["capsized"] == 1 and res.attrs["ended_early"] == ""
     assert np.degrees(roll[-1]) >= 90.0 and np.all(np.degrees(roll[:-1]) < 90.0)

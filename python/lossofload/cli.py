@@ -170,6 +170,8 @@ def _demo_elastic(args: argparse.Namespace, rigid, elastic: list[tuple[str, Any]
 
 
 def _simulate(args: argparse.Namespace) -> int:
+    import warnings
+
     import numpy as np
 
     from . import simulate
@@ -181,7 +183,10 @@ def _simulate(args: argparse.Namespace) -> int:
     if out is not None:
         out = _writable(out)
     t0 = time.perf_counter()
-    res = simulate(lift, **kwargs)
+    with warnings.catch_warnings():
+        # said below, in the words of the case file (which has no capsize angle to change)
+        warnings.filterwarnings("ignore", "the ship capsized", UserWarning)
+        res = simulate(lift, **kwargs)
     roll = np.degrees(res.ship_attitude.sel(angle="roll").values)
     i = int(np.argmax(np.abs(roll)))
     print(f"{args.case}: simulated {kwargs['duration']:g} s at dt = {kwargs['dt']:g} s in "

@@ -259,10 +259,11 @@ def simulate(lift: TandemLift, delay: float | None, duration: float, dt: float, 
 
     The run stops where the ship capsizes, at the first step with |roll| >= ``capsize_angle``
     [rad] (default 90 deg, as the sweeps; ``None``: run through), attributes ``capsized``
-    (1/0) and ``capsize_time``. A step that cannot be taken (the ship leaves its table, the
-    state becomes non-finite) ends the run with what was computed, attribute
-    ``ended_early`` (the reason) and a RuntimeWarning, unless ``keep_partial=False``
-    (then SimulationError). ``end_time``: where the run ended.
+    (1/0) and ``capsize_time``, and a UserWarning where that cuts the run short. A step
+    that cannot be taken (the ship leaves its table, the state becomes non-finite) ends
+    the run with what was computed, attribute ``ended_early`` (the reason) and a
+    RuntimeWarning, unless ``keep_partial=False`` (then SimulationError). ``end_time``:
+    where the run ended.
     """
     delay, duration, dt, output_every = _check_run(lift, delay, duration, dt, output_every)
     start = _start(lift, initial)
@@ -279,6 +280,11 @@ def simulate(lift: TandemLift, delay: float | None, duration: float, dt: float, 
     if ended:
         warnings.warn(f"the run ended early at t = {ds.attrs['end_time']:.3f} s, keeping what was computed: {ended}",
                       RuntimeWarning, stacklevel=2)
+    end = start.time + duration
+    if capsize_time is not None and capsize_time < end - 1e-9 * max(1.0, abs(end)):
+        warnings.warn(f"the ship capsized: |roll| reached {np.degrees(ds.attrs['capsize_angle']):g} deg at "
+                      f"t = {capsize_time:.3f} s, where the run stopped (it was to end at t = {end:g} s); give "
+                      "capsize_angle=None to run on", UserWarning, stacklevel=2)
     if ds.attrs["rope_slack"] and not lift.elastic:
         warnings.warn(f"the rope tension fell to {ds.attrs['min_rope_tension']:.4g} N: the rope would go slack, "
                       "which the rigid-rope model cannot represent; results after that are outside its validity",
