@@ -403,3 +403,77 @@ def test_one_breaking_load_is_one_run_and_a_bad_one_is_named():
 def test_a_chunk_size_that_is_not_a_whole_number_of_at_least_one_is_refused(chunk):
     with pytest.raises(InputError, match=r"^chunk_size must be"):
         lol.sweep_delay(_lift(), [0.5, 1.0], 1.0, 0.01, chunk_size=chunk)
+
+
+# ------------------------------------------------------------------ linear hydrostatics and start coordinates
+def _linear_lift(stiffness, **kwargs):
+    import cases
+
+    return cases.dissertation_lift().replace(hydrostatics=lol.LinearHydrostatics(stiffness, BUOYANCY, **kwargs))
+
+
+@pytest.mark.parametrize("stiffness, dofs", [(np.zeros((3, 3)), "heave, roll and pitch"),
+                                             (np.diag([3.3e7, 0.0, 4.6e10]), "roll"),
+                                             (np.diag([3.3e7, 1.03e9, 0.0]), "pitch")])
+def test_a_stiffness_that_restores_nothing_is_named_as_the_cause(stiffness, dofs):
+    # it was refused as a load too heavy or a counter-ballast wrong, or its Newton solve
+    # did not converge
+    with pytest.raises(InputError, match=rf"stiffness .* restores nothing in {dofs}: .* no static start") as err:
+        _linear_lift(stiffness).static_state()
+    assert "counter-ballast" not in str(err.value) and "converge" not in str(err.value)
+
+
+def test_a_negative_roll_stiffness_warns_with_the_gm_it_implies():
+    import pickle
+    import re
+    import warnings
+
+    import cases
+
+    k = np.diag([3.3e7, -1.03e9, 4.6e10])
+    with pytest.warns(UserWarning, match=rf"roll stiffness is -1.03e\+09 N m/rad .*GM = roll stiffness / buoyancy = "
+                                         rf"{-1.03e9 / BUOYANCY:.3g} m\): the ship is statically unstable upright"):
+        lift = _linear_lift(k, **cases.counter_ballast_refs(cases.CRANE_TIPS, cases.LOAD_MASS * 9.81, k))
+    # the run is legal (the linear twin of an unstable hull): it rolls away and capsizes
+    with pytest.warns(UserWarning, match="capsized"):
+        assert lol.simulate(lift, delay=6.6, duration=30.0, dt=0.01).attrs["capsized"] == 1
+    # coupled to pitch: the roll stiffness with heave and pitch free, k_rr - k_rp^2 / k_pp, decides
+    coupled = np.array([[3.3e7, 0.0, 0.0], [0.0, 1.03e9, 8e9], [0.0, 8e9, 4.6e10]])
+    with pytest.warns(UserWarning, match=f"roll stiffness is {re.escape(f'{1.03e9 - 8e9**2 / 4.6e10:.4g}')} N m/rad"):
+        lol.LinearHydrostatics(coupled, BUOYANCY)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        lol.LinearHydrostatics(cases.LINEAR_STIFFNESS, BUOYANCY)  # stable: not a word
+        pickled = pickle.loads(pickle.dumps(lift.hydrostatics))  # said where it was made, not again
+    np.testing.assert_array_equal(pickled.stiffness, k)
+
+
+def test_a_static_start_without_weight_names_gravity():
+    import cases
+
+    with pytest.raises(InputError, match=r"gravity = 0: nothing hangs on the ropes") as err:
+        lol.simulate(cases.dissertation_lift(gravity=0.0), delay=1.0, duration=1.0, dt=0.01)
+    assert "inf times" not in str(err.value)
+
+
+@pytest.mark.parametrize("index, words", [(4, r"the ship's pitch is 90.0000 deg, where the Tait-Bryan roll and pitch "
+                                              "that the linear hydrostatics act on are singular"),
+                                          (6, "the rope angle alpha is 90.0000 deg, where the rope angles are "
+                                              "singular")])
+def test_a_start_at_singular_coordinates_names_them(index, words):
+    # it was refused as a time step too large (dt <= 3.4e-14 s for the pitch)
+    import cases
+
+    lift = cases.dissertation_lift()
+    y = np.zeros(11)
+    y[index] = np.pi / 2
+    seed = lol.SeedState(y, np.zeros(11))
+    for initial in (seed, lift.seed(seed)):
+        with pytest.raises(InputError, match=f"singular coordinates: {words}"):
+            lol.simulate(lift, delay=None, duration=1.0, dt=0.01, initial=initial)
+        with pytest.raises(InputError, match="singular coordinates"):
+            lol.Simulator(lift, 0.01, initial=initial)
+    y[index] = np.pi / 2 - 1e-3  # near it the run goes (the time-step check judges the step)
+    sim = lol.Simulator(lift, 0.01, initial=lol.SeedState(y, np.zeros(11)))
+    sim.step(10)
+    assert np.all(np.isfinite(sim.state.vector))

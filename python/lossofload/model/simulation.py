@@ -14,9 +14,10 @@ import xarray as xr
 
 from .. import _core
 from .._validate import as_float, delay_times
-from ..errors import InputError
+from ..errors import InputError, SimulationError
 from ..results import describe
 from .lift import TandemLift
+from .linear import LinearHydrostatics
 from .state import COORDINATES, Phase, SeedState, State
 
 _CHANNELS = _core.channels()
@@ -133,10 +134,42 @@ def _start(lift: TandemLift, initial) -> State:
     if initial is None:
         return lift.static_state("both")
     if isinstance(initial, SeedState):
-        return lift.seed(initial)
-    if isinstance(initial, State):
-        return initial
-    raise InputError(f"initial must be None, a SeedState or a State, got {type(initial).__name__}")
+        start = lift.seed(initial)
+    elif isinstance(initial, State):
+        start = initial
+    else:
+        raise InputError(f"initial must be None, a SeedState or a State, got {type(initial).__name__}")
+    _check_coordinates(lift, start)
+    return start
+
+
+#: How near [rad] to +-90 deg the angles below may start. Nearer, the rates' linearisation
+#: behind the time-step check is rounding noise (it asked for dt <= 1e-12 s at 1e-6 rad
+#: from a pitch of 90 deg, 1e-14 s at 1e-8 rad), so the state is refused for what it is.
+SINGULAR_MARGIN = 1e-6
+_ROPE_ALPHA = int(np.cumsum([0] + [dict(_CHANNELS)[n] for n in _core.state_channels("coupled")])[
+    _core.state_channels("coupled").index("rope_angles")])
+
+
+def _check_coordinates(lift: TandemLift, start: State) -> None:
+    """A given start at a singular point of the coordinates the model works in: the
+    ship's Tait-Bryan pitch of +-90 deg with linear hydrostatics (they act on roll and
+    pitch; roll and yaw turn about one axis there and the moment is unbounded), or a
+    rigid rope's alpha of +-90 deg (the rope lies along the ship's y axis, and beta no
+    longer moves it)."""
+    singular = []
+    if isinstance(lift.hydrostatics, LinearHydrostatics):
+        _roll, pitch, _yaw = _core.tait_bryan_angles(np.ascontiguousarray(start.vector[None, 3:7]))[0]
+        if abs(np.cos(pitch)) < SINGULAR_MARGIN:
+            singular.append(f"the ship's pitch is {np.degrees(pitch):.4f} deg, where the Tait-Bryan roll and pitch "
+                            "that the linear hydrostatics act on are singular (gimbal lock: roll and yaw turn about "
+                            "one axis)")
+    if start.phase is Phase.COUPLED and abs(np.cos(start.vector[_ROPE_ALPHA])) < SINGULAR_MARGIN:
+        singular.append(f"the rope angle alpha is {np.degrees(start.vector[_ROPE_ALPHA]):.4f} deg, where the rope "
+                        "angles are singular (the rope lies along the ship's y axis and beta no longer moves it)")
+    if singular:
+        raise InputError(f"the start state is at singular coordinates: {'; '.join(singular)}. Start at least "
+                         f"{SINGULAR_MARGIN:g} rad away from +-90 deg")
 
 
 def _check_run(lift, delay, duration, dt, output_every):
@@ -169,7 +202,22 @@ def _delay_within(name: str, delay, start: State, duration: float) -> None:
                       f"steps a run in pieces){without}", UserWarning, stacklevel=3)
 
 
-def _finish(ds: xr.Dataset, lift, delay, dt, at_failure, start: State) -> xr.Dataset:
+def _static_tension(lift: TandemLift, initial, start: State) -> float:
+    """The first rope's tension when it fails at t = 0, where the run starts at the static
+    start (``initial`` None, or a given state equal to it): NaN otherwise. A given state
+    needs no static start: where that is refused or has no solution, it is not this one."""
+    if start.time != 0.0 or start.phase is Phase.FREE or lift.hydrostatics is None:
+        return np.nan
+    if initial is not None:
+        try:
+            if not np.array_equal(start.vector, lift.static_state().vector):
+                return np.nan
+        except (InputError, SimulationError):
+            return np.nan
+    return float(lift.static_rope_tensions[0])
+
+
+def _finish(ds: xr.Dataset, lift, delay, dt, at_failure, first_tension: float) -> xr.Dataset:
     ds.attrs.update({
         "delay": np.nan if delay is None else delay,
         "dt": dt,
@@ -179,11 +227,8 @@ def _finish(ds: xr.Dataset, lift, delay, dt, at_failure, start: State) -> xr.Dat
         "ropes": "elastic" if lift.elastic else "rigid",
         "conventions": "docs/conventions.md",
     })
-    # the first failure at t = 0: its tension is the static one when the run starts there
-    static_start = start.time == 0.0 and start.phase is not Phase.FREE and lift.hydrostatics is not None \
-        and np.array_equal(start.vector, lift.static_state().vector)
     ds.attrs["first_failure_time"] = 0.0
-    ds.attrs["first_failure_tension"] = float(lift.static_rope_tensions[0]) if static_start else np.nan
+    ds.attrs["first_failure_tension"] = first_tension
     ds.attrs["failure_time"] = np.nan
     if at_failure is not None:
         ch = _split(at_failure[None, :])
@@ -216,10 +261,11 @@ def simulate(lift: TandemLift, delay: float | None, duration: float, dt: float, 
 
     The run stops where the ship capsizes, at the first step with |roll| >= ``capsize_angle``
     [rad] (default 90 deg, as the sweeps; ``None``: run through), attributes ``capsized``
-    (1/0) and ``capsize_time``. A step that cannot be taken (the ship leaves its table, the
-    state becomes non-finite) ends the run with what was computed, attribute
-    ``ended_early`` (the reason) and a RuntimeWarning, unless ``keep_partial=False``
-    (then SimulationError). ``end_time``: where the run ended.
+    (1/0) and ``capsize_time``, and a UserWarning where that cuts the run short. A step
+    that cannot be taken (the ship leaves its table, the state becomes non-finite) ends
+    the run with what was computed, attribute ``ended_early`` (the reason) and a
+    RuntimeWarning, unless ``keep_partial=False`` (then SimulationError). ``end_time``:
+    where the run ended.
     """
     delay, duration, dt, output_every = _check_run(lift, delay, duration, dt, output_every)
     start = _start(lift, initial)
@@ -228,7 +274,7 @@ def simulate(lift: TandemLift, delay: float | None, duration: float, dt: float, 
     (records, at_failure, _final), capsize_time, ended = lift._system.run(
         start.phase.value, start.vector, start.extra, start.time, delay, duration, dt, output_every,
         bool(save_states), angle, bool(keep_partial))
-    ds = _finish(_dataset(records, lift), lift, delay, dt, at_failure, start)
+    ds = _finish(_dataset(records, lift), lift, delay, dt, at_failure, _static_tension(lift, initial, start))
     ds.attrs.update(capsized=int(capsize_time is not None),
                     capsize_time=np.nan if capsize_time is None else float(capsize_time),
                     capsize_angle=np.nan if angle is None else angle, ended_early=ended or "",
@@ -236,6 +282,11 @@ def simulate(lift: TandemLift, delay: float | None, duration: float, dt: float, 
     if ended:
         warnings.warn(f"the run ended early at t = {ds.attrs['end_time']:.3f} s, keeping what was computed: {ended}",
                       RuntimeWarning, stacklevel=2)
+    end = start.time + duration
+    if capsize_time is not None and capsize_time < end - 1e-9 * max(1.0, abs(end)):
+        warnings.warn(f"the ship capsized: |roll| reached {np.degrees(ds.attrs['capsize_angle']):g} deg at "
+                      f"t = {capsize_time:.3f} s, where the run stopped (it was to end at t = {end:g} s); give "
+                      "capsize_angle=None to run on", UserWarning, stacklevel=2)
     if ds.attrs["rope_slack"] and not lift.elastic:
         warnings.warn(f"the rope tension fell to {ds.attrs['min_rope_tension']:.4g} N: the rope would go slack, "
                       "which the rigid-rope model cannot represent; results after that are outside its validity",
