@@ -34,6 +34,7 @@ edge used by more than two faces          ValueError (non-manifold)
 inconsistent orientation within a shell   faces flipped to agree, warned
 shell with inward normals                 shell flipped, warned
 non-orientable shell / zero volume        ValueError
+flat mesh (all vertices in one plane)     ValueError
 ========================================  =========================================
 
 Readers: :meth:`Hull.from_file` reads STL and OBJ through ``trimesh`` (optional
@@ -50,7 +51,7 @@ from typing import cast
 import numpy as np
 
 from ..errors import InputError
-from ..io.mesh import read_gdf_mesh, read_nemoh_mesh
+from ..io.mesh import check_stl_or_obj, read_gdf_mesh, read_nemoh_mesh
 
 __all__ = ["Hull", "MeshRepairWarning"]
 
@@ -290,9 +291,8 @@ class Hull:
                 import trimesh
             except ImportError as exc:  # pragma: no cover - depends on the environment
                 raise ImportError("reading STL/OBJ needs trimesh: pip install 'lossofload[mesh]'") from exc
+            check_stl_or_obj(path, fmt)
             # force="mesh" makes it a Trimesh; trimesh annotates load() as the base Geometry
-            if not os.path.isfile(path):
-                raise InputError(f"hull mesh {path} " + ("is a folder" if os.path.isdir(path) else "not found"))
             try:
                 mesh = cast("trimesh.Trimesh", trimesh.load(path, file_type=fmt, force="mesh", process=False))
                 vertices, faces = np.asarray(mesh.vertices, float), np.asarray(mesh.faces, np.int64)
@@ -308,7 +308,10 @@ class Hull:
             raise InputError(f"unknown hull mesh format {fmt!r} of {path!r}; "
                              "expected stl, obj, gdf or nemoh/dat")
         kwargs.setdefault("quiet_merge", True)  # these formats store corners separately
-        return cls(vertices, faces, reference_point, name=name, **kwargs)
+        try:
+            return cls(vertices, faces, reference_point, name=name, **kwargs)
+        except InputError as exc:
+            raise InputError(f"hull mesh {path}: {exc}") from None
 
 
 def _warn_unlike_a_ship(name: str, vertices: np.ndarray) -> None:
@@ -376,6 +379,13 @@ def _check_and_repair(v: np.ndarray, f: np.ndarray, merge_tolerance, quiet_merge
         remap = np.full(len(v), -1, np.int64)
         remap[used] = np.arange(len(used))
         v, f = v[used], remap[f]
+    # a flat mesh bounds no solid (its faces would pair up or leave open edges below)
+    centred = v - v.mean(0)
+    normal = np.linalg.svd(centred, full_matrices=False)[2][-1]
+    if np.abs(centred @ normal).max() <= 1e-9 * diag:
+        raise InputError(f"the mesh is flat: all its {len(v)} vertices lie in one plane, so it encloses no "
+                         "volume; a hull is a closed surface around a solid, every edge shared by two "
+                         "triangles facing out")
 
     # 2. degenerate faces
     repeated = (f[:, 0] == f[:, 1]) | (f[:, 1] == f[:, 2]) | (f[:, 2] == f[:, 0])
@@ -415,7 +425,9 @@ def _check_and_repair(v: np.ndarray, f: np.ndarray, merge_tolerance, quiet_merge
         rep["removed_internal"] = len(internal) // 2
         f = np.delete(f, internal, axis=0)
         if len(f) < 4:
-            raise InputError("no faces remain after removing internal walls")
+            raise InputError(f"{len(f)} faces remain after removing {len(internal) // 2} internal walls (pairs of "
+                             "coincident faces facing opposite ways): the mesh encloses no volume; a hull is a "
+                             "closed surface around a solid")
 
     # 4. edge topology: every undirected edge in exactly two faces
     m = len(f)

@@ -82,8 +82,12 @@ if TYPE_CHECKING:
 __all__ = ["HydrostaticTable", "TableRangeError"]
 
 COMPONENTS = ("fz", "mx", "my")
-
-
+#: what `HydrostaticTable.to_dataset` always writes, variables with their dimensions (the
+#: potential is optional)
+TABLE_VARIABLES = {"z": ("z",), "heel": ("heel",), "trim": ("trim",),
+                   "wrench": ("z", "heel", "trim", "component"),
+                   "hermite": ("d_z", "d_heel", "d_trim", "z", "heel", "trim", "component")}
+TABLE_ATTRIBUTES = ("reference_point", "rho", "g")
 
 
 def _uniform(name, values, minimum):
@@ -335,7 +339,24 @@ class HydrostaticTable:
         return describe(ds)
 
     @classmethod
-    def from_dataset(cls, ds: xr.Dataset) -> HydrostaticTable:
+    def from_dataset(cls, ds: xr.Dataset, *, source: str = "the dataset") -> HydrostaticTable:
+        """The table of a Dataset that `to_dataset` made (``source`` names it in errors)."""
+        wrong = [f"no variable {k!r}" if k not in ds.variables else
+                 f"variable {k!r} over {ds[k].dims}, not {dims}"
+                 for k, dims in TABLE_VARIABLES.items() if k not in ds.variables or set(ds[k].dims) != set(dims)]
+        wrong += [f"no attribute {k!r}" for k in TABLE_ATTRIBUTES if k not in ds.attrs]
+        if wrong:
+            raise InputError(f"{source} is not a hydrostatic table: it has {', '.join(wrong)}. A table file is what "
+                             "HydrostaticTable.save writes (variables wrench and hermite over z, heel, trim and "
+                             "component; attributes reference_point, rho, g): make one with "
+                             "HydrostaticTable.from_hull(hull).save(path)")
+        try:
+            return cls._from_table_dataset(ds)
+        except InputError as exc:
+            raise InputError(f"{source}: {exc}") from None
+
+    @classmethod
+    def _from_table_dataset(cls, ds: xr.Dataset) -> HydrostaticTable:
         return cls(ds["z"].values, ds["heel"].values, ds["trim"].values,
                    ds["wrench"].transpose("z", "heel", "trim", "component").values,
                    reference_point=np.asarray(ds.attrs["reference_point"], float),
@@ -357,10 +378,15 @@ class HydrostaticTable:
     @classmethod
     def load(cls, path, engine: NetCDFEngine | None = None) -> HydrostaticTable:
         """Read a table that `save` wrote, with any of its writers (`lossofload.io.netcdf.open_netcdf`:
-        by default the reader the file's format needs)."""
+        by default the reader the file's format needs). A NetCDF file that holds no table:
+        InputError naming what it lacks."""
+        import os
+
         from ..io.netcdf import open_netcdf
 
-        return cls.from_dataset(open_netcdf(path, engine))
+        if not os.path.isfile(path):
+            raise InputError(f"table file {path} " + ("is a folder" if os.path.isdir(path) else "not found"))
+        return cls.from_dataset(open_netcdf(path, engine), source=f"NetCDF file {path}")
 
     def __repr__(self) -> str:
         return (f"HydrostaticTable(z: {len(self.z)} in [{self.z[0]:g}, {self.z[-1]:g}] m, "

@@ -1,15 +1,46 @@
 """Mesh files: WAMIT ``.gdf`` and Nemoh ``.dat``/``.nemoh`` readers and writers (own
 parsers, no dependency). :meth:`lossofload.hydrostatics.Hull.from_file` reads them
-(and STL/OBJ through ``trimesh``); the readers return ``(vertices, faces)``.
+(and STL/OBJ through ``trimesh``, after `check_stl_or_obj`); the readers return
+``(vertices, faces)``.
 """
 from __future__ import annotations
+
+import os
 
 import numpy as np
 
 from .._validate import text_of
 from ..errors import InputError
 
-__all__ = ["read_gdf_mesh", "read_nemoh_mesh", "write_gdf_mesh", "write_nemoh_mesh"]
+__all__ = ["check_stl_or_obj", "read_gdf_mesh", "read_nemoh_mesh", "write_gdf_mesh", "write_nemoh_mesh"]
+
+
+def check_stl_or_obj(path, fmt: str) -> None:
+    """Refuse, saying what is wrong with it, a file that cannot be a ``fmt`` ("stl" or
+    "obj") mesh, before trimesh reads it (on a file that is not UTF-8 text trimesh guesses
+    an encoding through a module that is none of its own dependencies, and reports that
+    module missing). A binary STL is an 80-byte header, the triangle count n (uint32,
+    little-endian) and 50 bytes per triangle, 84 + 50 n bytes in all; an ASCII STL is text
+    starting with ``solid``; an OBJ is text."""
+    if fmt == "obj":
+        text_of(path, "OBJ mesh")
+        return
+    if not os.path.isfile(path):
+        raise InputError(f"hull mesh {path} " + ("is a folder" if os.path.isdir(path) else "not found"))
+    size = os.path.getsize(path)
+    with open(path, "rb") as fh:
+        head = fh.read(84)
+    n = int.from_bytes(head[80:84], "little") if size >= 84 else 0
+    if size >= 84 and size == 84 + 50 * n:
+        return
+    if head.lstrip()[:5].lower() == b"solid":
+        text_of(path, "ASCII STL mesh (a file starting with 'solid')")
+        return
+    binary = (f"as a binary STL its header counts {n} triangles, which take 84 + 50 x {n} = {84 + 50 * n} bytes, "
+              f"but the file has {size} (cut short, or not an STL)" if size >= 84 else
+              f"a binary STL has at least 84 bytes (header and triangle count), the file {size}")
+    raise InputError(f"hull mesh {path} is not an STL file: {binary}; nor is it an ASCII STL, "
+                     "text starting with 'solid'. Is it the right file, and whole?")
 
 
 def _quads_to_triangles(vertices: np.ndarray, quads: np.ndarray) -> np.ndarray:
