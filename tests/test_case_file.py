@@ -239,3 +239,24 @@ def test_check_states_the_axial_mode_and_the_step_limit_of_elastic_ropes(tmp_pat
     out = capsys.readouterr().out
     assert f"axial mode {omega:.3g} rad/s, RK4 needs dt <= {dt_max:.3g} s" in out
     assert "breaking load 10 MN" in out
+
+
+def test_a_hull_case_says_where_the_free_surface_is_in_the_mesh(tmp_path):
+    """[hydrostatics] waterline: the free surface's z in the mesh file. A BEM mesh that
+    ends there (a box's wetted surface, lid at z = 2 m, body origin 2 m under water) is
+    refused for the table; without the key its flat top is flagged."""
+    from lossofload.errors import InputError
+    from lossofload.hydrostatics.hull import MeshWarning
+    from lossofload.io.mesh import write_gdf_mesh
+
+    box = lol.Hull.box(20.0, 8.0, 6.0)
+    write_gdf_mesh(tmp_path / "lid.gdf", box.vertices - np.array([0.0, 0.0, 4.0]), box.faces)  # z in [-4, 2]
+    hull_case = CASE.replace("mass = 2.21e7\n", "mass = 2.21e7\ncog = [10.0, 0.0, 1.0]\n", 1).replace(
+        'kind = "linear"\nstiffness = [3.3e7, 1.03e9, 4.6e10]\nbuoyancy = 2.286e8\n',
+        'kind = "hull"\nfile = "lid.gdf"\nheel_nodes = 8\n')
+    with pytest.raises(InputError, match=r"'lid' ends at its waterline z = 2 m \(no freeboard.*a hydrostatic table "
+                                         r"needs the hull above water"):
+        load_case(write(tmp_path, hull_case.replace('heel_nodes = 8\n', 'heel_nodes = 8\nwaterline = 2.0\n')))
+    with pytest.warns(MeshWarning, match=r"lid.gdf: its top is one flat plane, z = 2 m"):
+        lift, _, _ = load_case(write(tmp_path, hull_case))
+    assert isinstance(lift.hydrostatics, lol.HydrostaticTable)

@@ -1,4 +1,5 @@
 """Hull mesh: validation, repair, and readers (issue 3)."""
+import re
 import warnings
 
 import numpy as np
@@ -111,7 +112,7 @@ def test_gdf_round_trip(tmp_path):
     write_gdf_mesh(p, h.vertices, h.faces)
     with warnings.catch_warnings():
         warnings.simplefilter("error", MeshRepairWarning)  # merging GDF corners is no defect
-        h2 = Hull.from_file(p)
+        h2 = Hull.from_file(p, waterline=D / 2)  # the box's deck above the water: not flagged
     assert h2.repairs["merged_vertices"] > 0 and h2.repairs["removed_degenerate"] == 0
     assert h2.volume == pytest.approx(h.volume, rel=1e-12)
     np.testing.assert_allclose(h2.centroid, h.centroid, atol=1e-12)
@@ -137,7 +138,7 @@ def test_gdf_quads_and_isy_symmetry(tmp_path):
     p.write_text(half_box_gdf(1))
     v, f = read_gdf_mesh(p)
     assert len(f) == 2 * 5 * 2  # two triangles per quad, mirrored
-    h = Hull.from_file(p)
+    h = Hull.from_file(p, waterline=D / 2)
     assert h.volume == pytest.approx(L * B * D, rel=1e-13)
     np.testing.assert_allclose(h.centroid, [L / 2, 0, D / 2], atol=1e-12)
 
@@ -157,7 +158,7 @@ def test_nemoh_round_trip_and_symmetry(tmp_path):
     write_nemoh_mesh(p, h.vertices, h.faces)
     with warnings.catch_warnings():
         warnings.simplefilter("error", MeshRepairWarning)  # triangles stored as quads: no defect
-        h2 = Hull.from_file(p, file_format="nemoh")
+        h2 = Hull.from_file(p, file_format="nemoh", waterline=D / 2)
     assert h2.volume == pytest.approx(h.volume, rel=1e-12)
     # half box in Nemoh format with ISYM = 1
     nodes = [(0, 0, 0), (0, B / 2, 0), (L, B / 2, 0), (L, 0, 0),
@@ -167,7 +168,7 @@ def test_nemoh_round_trip_and_symmetry(tmp_path):
     lines += [" ".join(map(str, q)) for q in panels] + ["0 0 0 0"]
     q = tmp_path / "half.nemoh"
     q.write_text("\n".join(lines) + "\n")
-    h3 = Hull.from_file(q)
+    h3 = Hull.from_file(q, waterline=D / 2)
     assert h3.repairs["merged_vertices"] == 4  # the nodes on the plane of symmetry
     assert h3.volume == pytest.approx(L * B * D, rel=1e-13)
 
@@ -209,14 +210,20 @@ def test_touching_bodies_lose_their_internal_wall():
 
 def test_a_gdf_bem_mesh_with_a_lid_is_refused_naming_the_lid(tmp_path):
     """A WAMIT mesh of the wetted surface closed by lid panels at z = 0 looks closed, but
-    has no freeboard: refused, naming the lid; the whole hull (above water too) loads."""
+    has no freeboard: refused, naming the lid; the whole hull (above water too) loads,
+    its flat deck flagged as a possible lid until the waterline is given."""
+    from lossofload.hydrostatics.hull import MeshWarning
     from lossofload.io.mesh import write_gdf_mesh
 
     box = Hull.box(20.0, 8.0, 6.0, reference_point=(10.0, 0.0, 2.0))
     v = box.vertices - np.array([0.0, 0.0, 2.0])  # free surface at z = 0: 2 m draught, 4 m freeboard
     whole = tmp_path / "whole.gdf"
     write_gdf_mesh(whole, v, box.faces)
-    assert Hull.from_file(whole).volume == pytest.approx(20.0 * 8.0 * 6.0, rel=1e-12)
+    with pytest.warns(MeshWarning, match=r"flat plane, z = 4 m, with 160 m\^2"):
+        assert Hull.from_file(whole).volume == pytest.approx(20.0 * 8.0 * 6.0, rel=1e-12)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", MeshWarning)
+        assert Hull.from_file(whole, waterline=0.0).volume == pytest.approx(20.0 * 8.0 * 6.0, rel=1e-12)
     wetted = np.where(v[:, 2:] > 0, np.c_[v[:, :2], np.zeros(len(v))], v)  # the part above water folded down
     lid = tmp_path / "lid.gdf"
     write_gdf_mesh(lid, wetted, box.faces)
@@ -236,3 +243,97 @@ def test_a_hull_along_y_or_in_millimetres_gets_a_warning():
     with warnings.catch_warnings():
         warnings.simplefilter("error", MeshWarning)
         Hull(box.vertices, box.faces)
+
+
+# ---------------------------------------------------------------------- the free surface of a BEM mesh
+def cylinder_gdf(radius, draft, waterline, segments, freeboard=0.0, layers=2):
+    """A vertical cylinder as WAMIT quads, half of it (y >= 0, ISY = 1), in the body
+    coordinates of a body origin ``waterline`` under the free surface (WAMIT's XBODY(3) =
+    -waterline): the wetted surface from z = waterline - draft up to the free surface at
+    z = waterline, closed by a lid there (freeboard 0, like WEC-Sim's RM3 float.gdf) or,
+    with a freeboard, the whole hull up to a deck at z = waterline + freeboard. Bottom and
+    top are fans of triangles written as quads with a repeated corner."""
+    m = segments // 2
+    ang = np.pi * np.arange(m + 1) / m
+    zb, zt = waterline - draft, waterline + freeboard
+    zs = np.linspace(zb, zt, layers + 1)
+
+    def p(a, z):
+        return (radius * np.cos(a), radius * np.sin(a), z)
+
+    quads = []
+    for j in range(m):  # counter-clockwise seen from outside
+        a0, a1 = ang[j], ang[j + 1]
+        quads += [[p(a0, z0), p(a1, z0), p(a1, z1), p(a0, z1)] for z0, z1 in zip(zs[:-1], zs[1:])]
+        quads.append([(0.0, 0.0, zb), p(a1, zb), p(a0, zb), p(a0, zb)])  # bottom, -z
+        quads.append([(0.0, 0.0, zt), p(a0, zt), p(a1, zt), p(a1, zt)])  # lid or deck, +z
+    return (f"vertical cylinder, body origin {waterline:g} m under water\n1 9.80665\n0 1\n{len(quads)}\n"
+            + "\n".join(" ".join(f"{c:.15g}" for c in corner) for q in quads for corner in q) + "\n")
+
+
+R, T, H, N = 5.0, 4.0, 0.72, 64  # radius, draft, height of the waterline above the file's origin, sides
+
+
+def polygon_area(n=N):
+    return 0.5 * n * R ** 2 * np.sin(2 * np.pi / n)
+
+
+def test_a_gdf_whose_top_is_a_lid_above_its_origin_is_flagged(tmp_path):
+    """RM3's case: a wetted surface closed by its lid at z = +0.72 m, the body origin
+    under water. It reads as a closed hull with 0.72 m of freeboard unless flagged: the
+    warning names the plane's z and area. The lid is the inscribed 64-gon, whose area is
+    pi R^2 (1 - x^2/6 + ...), x = 2 pi / 64: 1.6e-3 below the circle's."""
+    from lossofload.hydrostatics.hull import MeshWarning
+
+    p = tmp_path / "float.gdf"
+    p.write_text(cylinder_gdf(R, T, H, N))
+    with pytest.warns(MeshWarning, match="top is one flat plane") as record:
+        hull = Hull.from_file(p)
+    message = str(record[0].message)
+    z, area = (float(s) for s in re.search(r"z = (\S+) m, with (\S+) m\^2", message).groups())
+    assert z == pytest.approx(H, rel=1e-6)
+    assert area == pytest.approx(polygon_area(), rel=1e-5)  # the whole lid: both mirrored halves
+    assert area == pytest.approx(np.pi * R ** 2, rel=(2 * np.pi / N) ** 2 / 6 * 1.01)
+    assert area != pytest.approx(np.pi * R ** 2, rel=1e-3)  # the polygon's error, not zero
+    assert "XBODY(3) = -0.72" in message and "waterline=" in message and "needs the hull above water" in message
+    assert hull.volume == pytest.approx(polygon_area() * T, rel=1e-12)  # the displacement
+    assert hull.waterline is None
+
+
+def test_waterline_keeps_the_frame_and_refuses_a_hull_without_freeboard_for_a_table(tmp_path):
+    """waterline= says where the free surface is: no warning, the mesh stays in the file's
+    coordinates, and a hull that ends at its waterline is refused for a table."""
+    from lossofload import HydrostaticTable
+    from lossofload.hydrostatics.hull import MeshWarning
+
+    p = tmp_path / "float.gdf"
+    p.write_text(cylinder_gdf(R, T, H, N))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", MeshWarning)
+        hull = Hull.from_file(p, waterline=H)
+    assert hull.waterline == H
+    np.testing.assert_allclose(hull.bounds[:, 2], [H - T, H], atol=1e-12)
+    with pytest.raises(InputError, match=r"'float' ends at its waterline z = 0.72 m \(no freeboard.*a hydrostatic "
+                                         r"table needs the hull above water.*Give the closed hull up to the deck"):
+        HydrostaticTable.from_hull(hull)
+    with pytest.raises(InputError, match="ends at its waterline"):  # the reference point changes nothing
+        HydrostaticTable.from_hull(hull.with_reference_point((0.0, 0.0, H)))
+
+
+def test_a_whole_hull_above_its_waterline_makes_a_table_that_floats_it_there(tmp_path):
+    """The whole cylinder, deck 2 m above the waterline of z = 0.72: no warning with
+    waterline=, and with the file's origin 0.72 m under water (table heave -0.72 of the
+    reference point at that origin) the buoyancy is rho g A T, A the 64-gon's area (at
+    a grid node the table holds the exact integral)."""
+    from lossofload import HydrostaticTable
+    from lossofload.hydrostatics.hull import MeshWarning
+
+    p = tmp_path / "whole.gdf"
+    p.write_text(cylinder_gdf(R, T, H, N, freeboard=2.0))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", MeshWarning)
+        hull = Hull.from_file(p, waterline=H)
+    table = HydrostaticTable.from_hull(hull, z=(-H - 1.0, -H + 1.0, 3), n_heel=8, trim=(-0.01, 0.01, 3))
+    fz, mx, my = table.evaluate(-H, 0.0, 0.0)
+    assert fz == pytest.approx(table.rho * table.g * polygon_area() * T, rel=1e-12)
+    assert abs(mx) < 1e-9 * fz * R and abs(my) < 1e-9 * fz * R

@@ -178,7 +178,7 @@ def test_the_mesh_is_the_closed_box():
     """The GDF holds the whole hull to the deck, in hull coordinates (transom, CL, base)."""
     from lossofload import Hull
 
-    hull = Hull.from_file(EXAMPLE / "barge.gdf")
+    hull = Hull.from_file(EXAMPLE / "barge.gdf", waterline=4.0)  # the design draught, as in case.toml
     assert hull.volume == pytest.approx(LENGTH * BEAM * DEPTH, rel=1e-12)
     np.testing.assert_allclose(hull.bounds, [[0.0, -BEAM / 2, 0.0], [LENGTH, BEAM / 2, DEPTH]], atol=1e-12)
 

@@ -40,6 +40,16 @@ flat mesh (all vertices in one plane)     ValueError
 Readers: :meth:`Hull.from_file` reads STL and OBJ through ``trimesh`` (optional
 dependency, extra ``mesh``), WAMIT ``.gdf`` and Nemoh ``.dat``/``.nemoh`` (own parsers in :mod:`lossofload.io.mesh`,
 no dependency).
+
+The free surface: a BEM mesh is the wetted surface, in the BEM program's body
+coordinates, and those put the free surface at z = 0 unless the program is told
+otherwise (WAMIT: XBODY(3) in the .pot, the height of the body origin above the free
+surface; a body origin below the water puts the waterline at z = -XBODY(3) > 0 in the
+file). ``Hull(..., waterline=z)`` and ``Hull.from_file(..., waterline=z)`` say where the
+free surface is, in hull coordinates; the mesh is not moved (hull coordinates stay the
+file's, in which the BEM program's reference point and centre of gravity are given
+too). A hull that ends at its waterline (no freeboard: a wetted surface closed by a lid)
+is refused for a :class:`~lossofload.hydrostatics.table.HydrostaticTable`.
 """
 from __future__ import annotations
 
@@ -50,6 +60,7 @@ from typing import cast
 
 import numpy as np
 
+from .._validate import finite_scalar
 from ..errors import InputError
 from ..io.mesh import check_stl_or_obj, read_gdf_mesh, read_nemoh_mesh
 
@@ -61,11 +72,20 @@ class MeshRepairWarning(UserWarning):
 
 
 class MeshWarning(UserWarning):
-    """A hull mesh that reads, but whose axes or units look unlike a ship's in metres."""
+    """A hull mesh that reads, but whose axes or units look unlike a ship's in metres, or
+    a BEM mesh whose top is one flat plane (the lid of a wetted surface, or a deck)."""
 
 
 #: A ship's largest dimension [m] beyond which a mesh is taken to be in millimetres.
 LARGEST_SHIP = 1500.0
+
+#: Distance from a plane, relative to the mesh's bounding-box diagonal, within which a
+#: vertex lies in it (the free surface, a flat top).
+PLANE_TOLERANCE = 1e-6
+
+
+def _plane_tolerance(vertices: np.ndarray) -> float:
+    return PLANE_TOLERANCE * float(np.linalg.norm(np.ptp(vertices, axis=0))) if vertices.size else 0.0
 
 
 @dataclass(frozen=True)
@@ -98,6 +118,10 @@ class Hull:
         Vertices closer than this are merged. Default ``1e-9`` times the bounding-box
         diagonal.
     name : str, optional
+    waterline : float, optional
+        Height of the free surface in hull coordinates [m] for which the mesh was made
+        (a BEM mesh's still waterline), when known. The mesh is not moved; a hull that
+        ends there (no freeboard) is refused for a hydrostatic table.
 
     Attributes
     ----------
@@ -105,11 +129,12 @@ class Hull:
         The checked (and possibly repaired) mesh.
     repairs : dict
         What was repaired (counts), empty values when nothing was.
+    waterline : float or None
     """
 
     def __init__(self, vertices, faces, reference_point=(0.0, 0.0, 0.0), *,
                  merge_tolerance: float | None = None, quiet_merge: bool = False,
-                 name: str = "hull"):
+                 name: str = "hull", waterline: float | None = None):
         v = np.array(vertices, dtype=float)
         f = np.array(faces)
         if v.ndim != 2 or v.shape[1] != 3 or v.shape[0] < 4:
@@ -133,6 +158,7 @@ class Hull:
             raise InputError(f"reference_point must be 3 finite numbers, got {reference_point!r}")
         self.name = name
         self.reference_point = ref
+        self.waterline = None if waterline is None else finite_scalar("waterline", waterline)
         self.vertices, self.faces, report = _check_and_repair(v, f, merge_tolerance, quiet_merge)
         self.repairs = report.__dict__.copy()
         _warn_unlike_a_ship(name, self.vertices)
@@ -180,7 +206,19 @@ class Hull:
 
     def with_reference_point(self, reference_point) -> Hull:
         """Same mesh, another reference point."""
-        return Hull(self.vertices, self.faces, reference_point, name=self.name)
+        return Hull(self.vertices, self.faces, reference_point, name=self.name, waterline=self.waterline)
+
+    def _refuse_without_freeboard(self, use: str) -> None:
+        """InputError when the hull ends at its known waterline: a ``use`` (a hydrostatic
+        table) heels and heaves the hull, which moves the waterline up its sides."""
+        if self.waterline is None:
+            return
+        if abs(float(self.vertices[:, 2].max()) - self.waterline) > _plane_tolerance(self.vertices):
+            return
+        raise InputError(f"hull {self.name!r} ends at its waterline z = {self.waterline:.6g} m (no freeboard: a BEM "
+                         f"mesh of the wetted surface, closed by a lid): {use} needs the hull above water too, as "
+                         "heel and heave move the waterline up its sides. Give the closed hull up to the deck "
+                         "(Hull.from_file of a mesh of the whole hull, with waterline= where the free surface is)")
 
     # ------------------------------------------------------------------ simple shapes
     @classmethod
@@ -273,7 +311,7 @@ class Hull:
     # ------------------------------------------------------------------ readers
     @classmethod
     def from_file(cls, path, reference_point=(0.0, 0.0, 0.0), *, file_format: str | None = None,
-                  name: str | None = None, **kwargs) -> Hull:
+                  name: str | None = None, waterline: float | None = None, **kwargs) -> Hull:
         """Read a hull mesh from a file.
 
         ``file_format`` is taken from the extension unless given: ``stl``, ``obj``
@@ -282,6 +320,13 @@ class Hull:
         mesh ``.dat`` / ``.nemoh``: header ``2 ISYM``, nodes, ``0`` line, panels, ``0``
         line; ISYM = 1 mirrors about y = 0).
         Coordinates are used as they are (hull coordinates, metres).
+
+        ``waterline``: the free surface's z in the file's coordinates (see
+        :class:`Hull`; WAMIT: -XBODY(3) of the .pot). Without it a GDF or Nemoh mesh
+        (BEM formats, free surface at z = 0) that ends at z = 0 is refused, and one whose
+        top is one flat plane gets a :class:`MeshWarning` naming the plane: it may be
+        the lid of a wetted surface whose body origin lies below the water. With it the
+        mesh loads as it is and a hull without freeboard is refused for a table.
         """
         path = os.fspath(path)
         fmt = (file_format or os.path.splitext(path)[1].lstrip(".")).lower()
@@ -303,15 +348,19 @@ class Hull:
                 raise InputError(f"hull mesh {path} holds no triangles as {fmt.upper()}: is it the right file?")
         elif fmt in ("gdf", "nemoh", "dat"):
             vertices, faces = read_gdf_mesh(path) if fmt == "gdf" else read_nemoh_mesh(path)
-            _refuse_a_wetted_surface(path, vertices, faces)
+            if waterline is None:
+                _refuse_a_wetted_surface(path, vertices, faces)
         else:
             raise InputError(f"unknown hull mesh format {fmt!r} of {path!r}; "
                              "expected stl, obj, gdf or nemoh/dat")
         kwargs.setdefault("quiet_merge", True)  # these formats store corners separately
         try:
-            return cls(vertices, faces, reference_point, name=name, **kwargs)
+            hull = cls(vertices, faces, reference_point, name=name, waterline=waterline, **kwargs)
         except InputError as exc:
             raise InputError(f"hull mesh {path}: {exc}") from None
+        if waterline is None and fmt not in ("stl", "obj"):
+            _warn_a_flat_top(path, hull)
+        return hull
 
 
 def _warn_unlike_a_ship(name: str, vertices: np.ndarray) -> None:
@@ -328,22 +377,43 @@ def _warn_unlike_a_ship(name: str, vertices: np.ndarray) -> None:
                       MeshWarning, stacklevel=3)
 
 
+def _warn_a_flat_top(path, hull: Hull) -> None:
+    """Warn when the top of a BEM-format mesh is one flat horizontal plane: the faces
+    whose corners all lie at the highest z hold some area. A BEM mesh's lid at a
+    waterline above the file's z = 0 looks so (RM3's float in WEC-Sim: body origin 0.72 m
+    under water, lid at z = 0.72), and so does a flat deck: only the user knows which."""
+    v, t = hull.vertices, hull.triangles
+    top = float(v[:, 2].max())
+    on_top = np.all(np.abs(t[..., 2] - top) <= _plane_tolerance(v), axis=1)
+    if not on_top.any():
+        return
+    e1, e2 = t[on_top, 1] - t[on_top, 0], t[on_top, 2] - t[on_top, 0]
+    area = float(0.5 * np.linalg.norm(np.cross(e1, e2), axis=1).sum())
+    warnings.warn(f"hull mesh {path}: its top is one flat plane, z = {top:.6g} m, with {area:.6g} m^2 of faces in it. "
+                  "So looks a BEM mesh of the wetted surface closed by a lid at its waterline, its body origin "
+                  f"below the free surface (WAMIT: XBODY(3) = {-top:.6g} in the .pot), and so does a flat deck. A "
+                  "hydrostatic table needs the hull above water too. Say where the free surface is with "
+                  "Hull.from_file(..., waterline=z), its z in the file (no warning then; a hull that ends there "
+                  "is refused for a table)", MeshWarning, stacklevel=3)
+
+
 def _refuse_a_wetted_surface(path, vertices: np.ndarray, faces: np.ndarray) -> None:
     """BEM formats put the free surface at z = 0. A mesh that ends there is a BEM mesh of
     the wetted surface (closed or not by a lid of interior free-surface panels): it has
     no freeboard, so its hydrostatics at any heel are wrong. Refused, naming the lid."""
     v = np.asarray(vertices, float)
-    size = float(np.linalg.norm(v.max(0) - v.min(0))) if v.size else 0.0
+    tol = _plane_tolerance(v)
     top = float(v[:, 2].max()) if v.size else 0.0
-    if size == 0.0 or top > 1e-6 * size:
+    if tol == 0.0 or top > tol:
         return
     tri = np.asarray(faces)
-    lid = int(np.count_nonzero(np.all(np.abs(v[tri][..., 2]) <= 1e-6 * size, axis=1)))
+    lid = int(np.count_nonzero(np.all(np.abs(v[tri][..., 2]) <= tol, axis=1)))
     what = (f"{lid} of its {len(tri)} triangles lie in the plane z = 0 (an interior lid)" if lid
             else "it is open there")
     raise InputError(f"{path}: the mesh ends at the free surface z = 0 (highest vertex z = {top:.3g} m) and {what}: "
                      "a BEM mesh of the wetted surface has no freeboard, so hydrostatics at heel would be wrong. "
-                     "Give the closed hull including the part above water (up to the deck)")
+                     "Give the closed hull including the part above water (up to the deck); if the free surface "
+                     "is not at z = 0 in the file, say where with waterline=")
 
 
 # ---------------------------------------------------------------------- checking

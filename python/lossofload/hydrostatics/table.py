@@ -196,7 +196,12 @@ class HydrostaticTable:
 
         lol-core integrates the poses, in parallel over the attitudes (all cores; set
         ``RAYON_NUM_THREADS`` to limit them).
+
+        A hull that ends at its known waterline (``Hull(..., waterline=)``: a BEM mesh of
+        the wetted surface closed by a lid) is refused: the table needs the hull above
+        water.
         """
+        hull._refuse_without_freeboard("a hydrostatic table")
         trim = np.linspace(*trim) if isinstance(trim, tuple) else np.asarray(trim, float)
         heel = -np.pi + 2 * np.pi * np.arange(int(n_heel)) / int(n_heel)
         hh, tt = np.meshgrid(heel, trim, indexing="ij")

@@ -32,6 +32,7 @@ linear hydrostatics)::
     stiffness = [3.3e7, 1.03e9, 4.6e10]
     buoyancy = 2.286e8
     # z_ref, roll_ref, pitch_ref (linear); heel_nodes, z = [lo, hi, n], trim = [lo, hi, n] (hull)
+    # waterline = z                    # hull: the free surface's z in the mesh's coordinates (Hull.from_file)
 
     # [radiation]                      # optional: BEM data -> fitted state-space (or "convolution")
     # file = "bem.nc"; order = 14; kind = "state-space"; memory = 30.0
@@ -103,7 +104,7 @@ _SCHEMA: dict[str, dict[str, str]] = {
               "breaking_duration": "number"},
     "hydrostatics": {"kind": "string", "stiffness": "vector3|matrix3", "buoyancy": "number", "z_ref": "number",
                      "roll_ref": "number", "pitch_ref": "number", "file": "string", "heel_nodes": "integer",
-                     "z": "range", "trim": "range", "rho": "number"},
+                     "z": "range", "trim": "range", "rho": "number", "waterline": "number"},
     "radiation": {"file": "string", "order": "integer", "kind": "string", "memory": "number",
                   "body": "string|integer", "reference_point": "vector3", "format": "string", "rho": "number",
                   "nonpassive": "string"},
@@ -311,7 +312,8 @@ def read_case(path: str | Path) -> Case:
                 kw["trim"] = (trim[0], trim[1], int(trim[2]))
             if "rho" in h:
                 kw["rho"] = _get(h, "hydrostatics", "rho", "number")
-            hydro = HydrostaticTable.from_hull(Hull.from_file(file), g=gravity, **kw)
+            hull = Hull.from_file(file, waterline=_get(h, "hydrostatics", "waterline", "number"))
+            hydro = HydrostaticTable.from_hull(hull, g=gravity, **kw)
     else:
         raise CaseError(f"[hydrostatics] kind must be 'linear', 'table' or 'hull', got {kind!r}")
     radiation: RadiationModel | ConvolutionRadiation | None = None
