@@ -51,6 +51,31 @@ def test_kernel_of_an_analytic_spectrum():
     assert err < 2e-4  # the linear low-frequency gap and the interpolation only
 
 
+def test_taper_share_of_k0_of_an_analytic_spectrum_cut_at_its_peak():
+    """B(w) = 100 w^2 exp(-w^2) peaks at 1 rad/s; data 0.05 .. 1 rad/s. The half-cosine taper
+    over [1, 1.5] rad/s adds B(1) 0.5 / 2 to int_0^1 B dw = 100 (sqrt(pi) erf(1) / 4 - exp(-1) / 2),
+    and K(0) is (2/pi) times the sum; the share of the taper is 0.327 (warned), against 1e-12
+    for data up to 6 rad/s (not warned)."""
+    import warnings
+
+    from lossofload.radiation.retardation import TAPER_SHARE_WARN
+
+    hydro = _analytic_hydro(np.arange(1, 21) * 0.05)
+    data = 100.0 * (math.sqrt(math.pi) * math.erf(1.0) / 4 - math.exp(-1.0) / 2)
+    tail = 100.0 * math.exp(-1.0) * 0.5 / 2
+    with pytest.warns(RadiationWarning, match=r"analytic: the BEM frequencies \(0\.05 \.\. 1 rad/s\) stop before the "
+                                              r"damping has fallen off \(Heave: B at 1 rad/s is 100% of its peak in "
+                                              r"the data \(still rising\), the taper makes 33% of K\(0\)\)"):
+        k = retardation_functions(hydro, t_max=12.0, dt=0.05)
+    assert k.kernel[0, 0, 0] == pytest.approx((2 / np.pi) * (data + tail), rel=1e-3)
+    assert k.spectrum.taper_share()[0] == pytest.approx(tail / (data + tail), rel=1e-3)
+    assert tail / (data + tail) == pytest.approx(0.327, abs=1e-3) and TAPER_SHARE_WARN == 0.05
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        whole = retardation_functions(_analytic_hydro(np.arange(1, 121) * 0.05), t_max=12.0, dt=0.05)
+    assert whole.spectrum.taper_share()[0] < 1e-10
+
+
 def test_cylinder_kernel_decays_and_matches_ogilvie(cylinder, kernel):
     assert kernel.decayed.all()
     k = kernel.kernel[:, 0, 0]

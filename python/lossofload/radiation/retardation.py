@@ -40,6 +40,11 @@ class RadiationWarning(UserWarning):
     """A result that is usable but that a user should look at."""
 
 
+#: `retardation_functions` warns when the taper above the last BEM frequency (assumed,
+#: not computed) makes more than this share of a diagonal K_ii(0) = (2/pi) int B_ii dw.
+TAPER_SHARE_WARN = 0.05
+
+
 @dataclass
 class DampingSpectrum:
     """Piecewise-linear B(w) (nodes, values) from which K(t) is computed exactly."""
@@ -48,6 +53,14 @@ class DampingSpectrum:
     damping: np.ndarray  # (n_f, n, n)
     omega_bem_max: float
     taper_end: float
+
+    def taper_share(self) -> np.ndarray:
+        """Per DOF, the share of K_ii(0) = (2/pi) int B_ii dw that the taper above the
+        last BEM frequency makes (0 where B_ii has no positive integral)."""
+        b = np.diagonal(self.damping, axis1=1, axis2=2)
+        area = 0.5 * (b[1:] + b[:-1]) * np.diff(self.omega)[:, None]
+        tail, total = area[self.omega[1:] > self.omega_bem_max].sum(axis=0), area.sum(axis=0)
+        return np.where(total > 0, tail / np.where(total > 0, total, 1.0), 0.0)
 
     def kernel(self, t: np.ndarray) -> np.ndarray:
         """K(t) = (2/pi) int B cos(w t) dw of the piecewise-linear B, shape (n_t, n, n).
@@ -145,14 +158,24 @@ def retardation_functions(hydro: HydroData, t_max: float | None = None, dt: floa
     Elements smaller than `drop_tol` times the geometric mean of their diagonal peaks
     are not checked. Isolated bad BEM points (`HydroData.spikes`) are reported by a
     `RadiationWarning` as well: they are fitted like good ones.
+
+    A `RadiationWarning` also says when the BEM frequencies stop short: when the taper
+    above the last BEM frequency makes more than `TAPER_SHARE_WARN` (5 %) of a diagonal
+    K_ii(0) = (2/pi) int B_ii dw. K(0) is the integral of the whole damping spectrum, and
+    the first instants of K(t) (and the model's damping above the data) follow its high
+    frequencies, so that share of them comes from the assumed half-cosine, not from the
+    BEM; the data end where the damping still has that much weight (B_ii at the last
+    frequency a fair part of its peak, or still rising). Well-resolved data end with B
+    at a few per cent of its peak or less (the cylinder of the tests: 1e-5, share 0).
     """
+    spectrum = damping_spectrum(hydro, refine=refine, taper=taper)
     if warn:
         spikes = hydro.spikes()
         if spikes:
             listed = ", ".join(f"{q} {el} at {w:.4g} rad/s" for w, q, el in spikes[:6])
             warnings.warn(f"{hydro.source}: isolated bad BEM points (irregular frequencies?): {listed}"
                           + (" ..." if len(spikes) > 6 else ""), RadiationWarning, stacklevel=2)
-    spectrum = damping_spectrum(hydro, refine=refine, taper=taper)
+        _warn_short_range(hydro, spectrum)
     if dt is None:
         dt = np.pi / (4.0 * spectrum.taper_end)
     resolvable = np.pi / float(np.median(np.diff(hydro.omega)))
@@ -178,6 +201,30 @@ def retardation_functions(hydro: HydroData, t_max: float | None = None, dt: floa
                       f"{decay_tol:.0%} of their peak within t_max = {time[-1]:.3g} s; the BEM frequency "
                       "range or resolution may be too coarse for this memory", RadiationWarning, stacklevel=2)
     return RetardationFunctions(time=time, kernel=kernel, dofs=hydro.dofs, spectrum=spectrum, decayed=decayed)
+
+
+def _warn_short_range(hydro: HydroData, spectrum: DampingSpectrum) -> None:
+    """The warning of `retardation_functions` on a frequency range that stops short."""
+    from .hydrodata import UNDAMPED_RTOL
+
+    share = spectrum.taper_share()
+    b = np.diagonal(hydro.radiation_damping, axis1=1, axis2=2)
+    peak = np.max(np.abs(b), axis=0)
+    damped = peak > UNDAMPED_RTOL * np.max(peak) if np.max(peak) > 0 else np.zeros(peak.size, dtype=bool)
+    short = np.nonzero(damped & (share > TAPER_SHARE_WARN))[0]
+    if short.size == 0:
+        return
+    w_last = spectrum.omega_bem_max
+    listed = "; ".join(f"{hydro.dofs[i]}: B at {w_last:.4g} rad/s is {b[-1, i] / peak[i]:.0%} of its peak in the data"
+                       + (" (still rising)" if b[-1, i] >= b[-2, i] and b[-1, i] >= peak[i] else "")
+                       + f", the taper makes {share[i]:.0%} of K(0)" for i in short)
+    warnings.warn(f"{hydro.source}: the BEM frequencies ({hydro.omega[0]:.4g} .. {w_last:.4g} rad/s) stop before the "
+                  f"damping has fallen off ({listed}). Above {w_last:.4g} rad/s the damping is an assumed taper to "
+                  f"zero at {spectrum.taper_end:.4g} rad/s, which makes more than {TAPER_SHARE_WARN:.0%} of "
+                  "K_ii(0) = (2/pi) int B_ii dw: the first instants of these retardation functions and the fitted "
+                  f"damping above {w_last:.4g} rad/s come from that assumption, not from the BEM. Compute the BEM "
+                  "data up to higher frequencies, until the damping is a few per cent of its peak",
+                  RadiationWarning, stacklevel=3)
 
 
 def _sine_transform(kernel: RetardationFunctions, omega: np.ndarray) -> np.ndarray:
