@@ -125,9 +125,16 @@ def read_capytaine(data, *, body: str | None = None, reference_point: Sequence[f
     Wave headings (``wave_direction``) do not enter radiation coefficients: several are
     fine, and a heading dimension of A or B is accepted when the values agree along it.
     ``rho``: only when the dataset has none (Capytaine always writes it); never guessed.
+    ``reference_point``: the point the file's moments are about, in body axes; by default
+    Capytaine's ``rotation_center`` coordinate (in the mesh's frame). A rotation centre
+    only as an attribute is refused, and a dataset without one is read about (0, 0, 0)
+    of the mesh with a warning; both messages say what to pass
+    (`_capytaine_rotation_center`).
 
     Reading a NetCDF4 file (Capytaine's default) needs an HDF5 backend of xarray
-    (``h5netcdf`` or ``netCDF4``); NetCDF3 files need only scipy.
+    (``h5netcdf`` or ``netCDF4``); NetCDF3 files are read by lossofload's own reader. A
+    truncated file is refused with its size and the size it should have
+    (`lossofload.io.netcdf.open_netcdf`).
     """
     import xarray as xr
 
@@ -135,8 +142,12 @@ def read_capytaine(data, *, body: str | None = None, reference_point: Sequence[f
         source = Path(data).name
         if not Path(data).is_file():
             raise InputError(f"Capytaine file {data} " + ("is a folder" if Path(data).is_dir() else "not found"))
-        try:
-            opened = xr.open_dataset(data)
+        from .netcdf import open_netcdf
+
+        try:  # NetCDF3 by lossofload's reader, NetCDF4 by the HDF5 backend installed; sizes checked
+            ds = open_netcdf(data)
+        except InputError:
+            raise
         except OSError as exc:  # HDF5 and NetCDF libraries raise OSError on a file that is not theirs
             raise InputError(f"Capytaine file {data} cannot be read as NetCDF ({type(exc).__name__}: {exc}): is it "
                              "the right file?") from None
@@ -144,8 +155,6 @@ def read_capytaine(data, *, body: str | None = None, reference_point: Sequence[f
             raise InputError(f"{source}: xarray cannot open it ({exc}). Capytaine writes NetCDF4 (HDF5) "
                              "by default; reading that needs an HDF5 backend: pip install 'h5netcdf[h5py]' "
                              "(or netCDF4)") from exc
-        with opened:
-            ds = opened.load()
     elif isinstance(data, xr.Dataset):
         source = data.attrs.get("source", "<capytaine dataset>")
         ds = data
@@ -197,6 +206,7 @@ def read_capytaine(data, *, body: str | None = None, reference_point: Sequence[f
     radiating, influenced = names("radiating_dof"), names("influenced_dof")
     # multi-body files: DOFs named <body>__<dof>
     bodies = sorted({n.split("__", 1)[0] for n in radiating + influenced if "__" in n})
+    chosen: str | None = None
     if bodies:
         if body is None and len(bodies) > 1:
             raise InputError(f"{source}: the file holds the bodies {bodies}; pick one with body=")
@@ -236,17 +246,58 @@ def read_capytaine(data, *, body: str | None = None, reference_point: Sequence[f
     finite = ~(is_inf | is_zero)
     point: Sequence[float] | np.ndarray | None = reference_point
     if point is None:
-        if "rotation_center" in ds.coords or "rotation_center" in ds:
-            point = np.asarray(ds["rotation_center"].values, dtype=float).reshape(3)
-        else:
-            point = np.zeros(3)
-            if any(_DOF_INDEX[d.lower()] >= 3 for d in dofs):  # irrelevant for translations only
-                warnings.warn(f"{source}: no rotation_center in the dataset; the reference point is "
-                              "taken as the origin of the mesh", HydroDataWarning, stacklevel=2)
+        point = _capytaine_rotation_center(ds, source, chosen, any(_DOF_INDEX[d.lower()] >= 3 for d in dofs))
     return _assemble(source, omega[finite], a_all[finite], b_all[finite], a_inf=a_inf, a_zero=a_zero,
                      dofs=dofs, rho=_density(source, extra.get("rho"), rho), g=extra.get("g", GRAVITY),
                      water_depth=extra.get("water_depth", math.inf), reference_point=point,
                      estimate_inf=estimate_inf, symmetry_rtol=symmetry_rtol)
+
+
+def _capytaine_rotation_center(ds, source: str, body: str | None, rotations: bool) -> np.ndarray:
+    """The reference point of a Capytaine dataset given no ``reference_point=``: its
+    ``rotation_center`` coordinate (Capytaine's, in the frame of the mesh it solved; of
+    ``body`` in a multi-body file). A ``rotation_center`` that is only an attribute (not
+    Capytaine's layout, its frame unknown) is refused; without either, (0, 0, 0) of the
+    mesh's frame with a HydroDataWarning (only when there are rotational DOFs, the only
+    ones it matters for). The messages give the point to pass, in body axes, with the
+    dataset's ``mesh_x_shift`` .. ``mesh_z_shift`` attributes (hull = mesh + shift) added
+    where it has them."""
+    shift = np.array([float(ds.attrs.get(f"mesh_{c}_shift", 0.0)) for c in "xyz"])
+    shifted = [f"mesh_{c}_shift = {v:g}" for c, v in zip("xyz", shift) if f"mesh_{c}_shift" in ds.attrs]
+
+    def advice(point: np.ndarray) -> str:
+        if shifted:
+            return (f"reference_point={tuple(float(v) for v in point + shift)} if the dataset's "
+                    f"{', '.join(shifted)} are the shift from the mesh's frame to the body axes")
+        return f"reference_point={tuple(float(v) for v in point)} if the body axes are the mesh's"
+
+    if "rotation_center" in ds.coords or "rotation_center" in ds.data_vars:
+        rc = ds["rotation_center"]
+        if "body" in rc.dims:
+            names = [v.decode() if isinstance(v, bytes) else str(v) for v in np.asarray(rc["body"].values)]
+            if body not in names:
+                raise InputError(f"{source}: rotation_center is given for the bodies {names}, not for "
+                                 f"{body!r}: pass reference_point= (body axes)")
+            rc = rc.isel(body=names.index(body))
+        values = np.asarray(rc.values, dtype=float)
+        if values.shape != (3,) or not np.all(np.isfinite(values)):
+            raise InputError(f"{source}: rotation_center is not one point (x, y, z) but {values.tolist()}: "
+                             "pass reference_point= (body axes)")
+        return values
+    if "rotation_center" in ds.attrs:
+        values = np.asarray(ds.attrs["rotation_center"], dtype=float).ravel()
+        if values.shape != (3,):
+            raise InputError(f"{source}: the attribute rotation_center = {values.tolist()} is not one point "
+                             "(x, y, z): pass reference_point= (body axes)")
+        raise InputError(f"{source}: no reference_point given, and the dataset states its rotation centre only "
+                         f"as an attribute, rotation_center = {tuple(float(v) for v in values)}, in the frame of "
+                         "the mesh it was computed on (not as Capytaine's rotation_center coordinate): pass "
+                         f"reference_point= that point in body axes, e.g. {advice(values)}")
+    if rotations:
+        warnings.warn(f"{source}: no rotation_center in the dataset; the reference point is taken as (0, 0, 0) "
+                      "in the frame of the mesh. Pass reference_point= the point the moments were taken about, in "
+                      f"body axes (for (0, 0, 0) of the mesh: {advice(np.zeros(3))})", HydroDataWarning, stacklevel=3)
+    return np.zeros(3)
 
 
 # -- WAMIT -------------------------------------------------------------------------
@@ -636,6 +687,15 @@ def write_wamit(hydro: HydroData, path, *, ulen: float = 1.0, added_mass_zero=No
 
 _ZONE_DOF = re.compile(r"dof\s*(\d+)", re.IGNORECASE)
 _ZONE_BODY = re.compile(r"body\s*(\d+)", re.IGNORECASE)
+_ZONE_POINTS = re.compile(r"\bI\s*=\s*(\d+)", re.IGNORECASE)
+
+
+def _is_number(token: str) -> bool:
+    try:
+        float(token.replace("D", "E"))
+    except ValueError:
+        return False
+    return True
 
 
 def _nemoh_frequency_to_omega(variables_line: str | None, values: np.ndarray, source: str) -> np.ndarray:
@@ -651,6 +711,42 @@ def _nemoh_frequency_to_omega(variables_line: str | None, values: np.ndarray, so
     if label.strip().startswith("t") or "(s)" in label:
         return 2.0 * np.pi / values
     raise InputError(f"{source}: cannot tell the frequency unit from {variables_line.strip()!r}")
+
+
+def _nemoh_cal_count(cal: Path) -> int | None:
+    """The number of wave frequencies a Nemoh.cal asks for: the first number of the line
+    after ``--- Load cases to be solved ---`` (Nemoh 2: ``n min max``), the second when
+    that line has four (Nemoh 3: ``type n min max``); None when it has no such line."""
+    lines = text_of(cal, "Nemoh.cal").splitlines()
+    for k, line in enumerate(lines[:-1]):
+        if line.lstrip().startswith("---") and "load case" in line.lower():
+            tokens = lines[k + 1].split("!")[0].split()
+            if len(tokens) in (3, 4) and all(_is_number(t) for t in tokens):
+                return int(float(tokens[len(tokens) - 3]))
+    return None
+
+
+def _check_nemoh_count(path: Path, source: str, n_read: int, omega: np.ndarray, declared: list[int],
+                       n_zones: int) -> None:
+    """A file cut short at the end of a line reads without a fault: its count of frequencies
+    is checked against the Nemoh.cal of its case folder (``results/..`` or beside it) when
+    there is one; when neither it nor the zone lines (``I=``, checked by the reader) give a
+    count, a HydroDataWarning says what was read."""
+    folder = path.parent.parent if path.parent.name.lower() == "results" else path.parent
+    cal = folder / "Nemoh.cal"
+    asked = _nemoh_cal_count(cal) if cal.is_file() else None
+    if asked is not None and asked != n_read:
+        raise InputError(f"{source}: {n_read} frequencies in each zone, but {folder.name}/Nemoh.cal asks for "
+                         f"{asked}: " + ("the file is cut short (or from another run)" if n_read < asked else
+                                         "is it from another run?"))
+    if asked is None and not declared:
+        where = (f"{folder.name}/Nemoh.cal gives no number of wave frequencies" if cal.is_file()
+                 else "no Nemoh.cal beside it")
+        warnings.warn(f"{source}: read {n_read} frequencies, omega = {omega.min():.6g} .. {omega.max():.6g} rad/s, "
+                      f"in {n_zones} zone(s). Neither the file (no I= on its zone lines) nor its case folder "
+                      f"({where}) states how many there should be, so a file cut short at the end of a line "
+                      "cannot be told from a whole one: check that this is the range you computed",
+                      HydroDataWarning, stacklevel=3)
 
 
 def read_nemoh(path, *, rho: float, reference_point: Sequence[float], body: int = 1, g: float = GRAVITY,
@@ -670,6 +766,10 @@ def read_nemoh(path, *, rho: float, reference_point: Sequence[float], body: int 
     first n of surge .. yaw, n the number of (A, B) pairs per line).
 
     ``path``: the ``.tec`` file, or a Nemoh case folder (its ``results/`` holds the file).
+    A file cut short is refused where it can be told: a zone with fewer lines than its
+    ``I=``, zones of different lengths, a last line without its end of line, or fewer
+    frequencies than the case folder's ``Nemoh.cal`` asks for; where nothing states the
+    count (Capytaine's export without a Nemoh.cal), a HydroDataWarning says what was read.
     A multi-body file (zones ``Motion of body k in DoF j``, each line over the DOFs of
     all bodies in zone order): ``body`` (from 1) picks one, and its own block is read
     (the coupling with the other bodies' motions is left out).
@@ -691,7 +791,10 @@ def read_nemoh(path, *, rho: float, reference_point: Sequence[float], body: int 
     variables = None
     zones: list[tuple[int | None, list[list[float]]]] = []
     zone_body: list[int] = []
-    for line_no, line in enumerate(text_of(path, "Nemoh result").splitlines(), start=1):
+    zone_points: list[int | None] = []  # the I= of each zone line: its number of frequencies
+    text_all = text_of(path, "Nemoh result")
+    lines = text_all.splitlines()
+    for line_no, line in enumerate(lines, start=1):
         text = line.strip()
         if not text:
             continue
@@ -703,27 +806,49 @@ def read_nemoh(path, *, rho: float, reference_point: Sequence[float], body: int 
             values = [float(t.replace("D", "E")) for t in tokens]
         except ValueError:
             values = None
+            if _is_number(tokens[0]):  # a line of numbers with a damaged one: never a header line
+                raise InputError(f"{source}, line {line_no}: {text!r} is not a line of numbers; is the file "
+                                 "damaged or cut short?") from None
         if values is not None:
             if not zones:
                 raise InputError(f"{source}, line {line_no}: data before the first zone")
             if len(values) < 3 or len(values) % 2 != 1:
                 raise InputError(f"{source}, line {line_no}: expected 'w' and (A, B) pairs, "
                                  f"got {len(values)} numbers")
+            if line_no == len(lines) and not text_all.endswith(("\n", "\r")):
+                raise InputError(f"{source}: the file ends inside its last line, {line_no} (no end of line after "
+                                 f"{text!r}): it looks cut short, and that line's last number may be cut. If the "
+                                 "line is whole, end the file with a newline")
             zones[-1][1].append(values)
             continue
         if text.lower().startswith("zone"):
             match_body = _ZONE_BODY.search(text)
             match = _ZONE_DOF.search(text)
+            points = _ZONE_POINTS.search(text)
             zones.append((int(match.group(1)) - 1 if match else None, []))
             zone_body.append(int(match_body.group(1)) if match_body else 1)
+            zone_points.append(int(points.group(1)) if points else None)
         elif text.strip('"').strip().lower() in _DOF_INDEX:
             zones.append((_DOF_INDEX[text.strip('"').strip().lower()], []))
             zone_body.append(1)
+            zone_points.append(None)
         # anything else ("...", '"A 1 1" "B 1 1"') is a header line
+    if len(zones) > 1 and not zones[-1][1] and any(rows for _, rows in zones):
+        raise InputError(f"{source}: its last zone ({len(zones)}) has no lines of data: the file is cut short")
+    for (dof, rows), declared, zone_no in zip(zones, zone_points, range(1, len(zones) + 1)):
+        if declared is not None and len(rows) != declared:
+            raise InputError(f"{source}: zone {zone_no} (DOF {dof + 1 if dof is not None else '?'}) has "
+                             f"{len(rows)} lines of data, but its zone line says I={declared} frequencies: "
+                             + ("the file is cut short" if len(rows) < declared else "is the zone line wrong?"))
     kept = [k for k, z in enumerate(zones) if z[1]]
     zones, zone_body = [zones[k] for k in kept], [zone_body[k] for k in kept]
+    declared_counts = [zone_points[k] for k in kept]
     if not zones:
         raise InputError(f"{source}: no zones with data")
+    if len({len(rows) for _, rows in zones}) > 1:
+        counts = [len(rows) for _, rows in zones]
+        raise InputError(f"{source}: its zones have different numbers of frequencies ({counts}, one zone per "
+                         "radiating DOF in file order): the file is cut short or damaged")
     widths = {len(row) for _, rows in zones for row in rows}
     if len(widths) != 1:
         raise InputError(f"{source}: lines have different lengths {sorted(widths)}")
@@ -768,6 +893,8 @@ def read_nemoh(path, *, rho: float, reference_point: Sequence[float], body: int 
         a[:, :, j] = table[:, 1::2]
         b[:, :, j] = table[:, 2::2]
     omega = _nemoh_frequency_to_omega(variables, w_raw, source)
+    _check_nemoh_count(path, source, w_raw.size, omega, [c for c in declared_counts if c is not None],
+                       len(zones))
     return _assemble(source, omega, a, b, a_inf=None, a_zero=None, dofs=dofs, rho=rho, g=g,
                      water_depth=water_depth, reference_point=reference_point,
                      estimate_inf=estimate_inf, symmetry_rtol=symmetry_rtol)

@@ -14,6 +14,7 @@ if TYPE_CHECKING:
 
 #: the NetCDF writers: xarray's ``to_netcdf`` engines, and "netcdf3", ours
 NetCDFEngine = Literal["netcdf4", "h5netcdf", "netcdf3", "scipy"]
+_HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
 
 
 def _installed(*modules: str) -> bool:
@@ -40,7 +41,7 @@ def read_engine(path: str | Path) -> NetCDFEngine:
         magic = f.read(8)
     if magic[:3] == b"CDF" and magic[3:4] in (b"\x01", b"\x02"):
         return "netcdf3"
-    hdf5 = magic == b"\x89HDF\r\n\x1a\n"
+    hdf5 = magic == _HDF5_SIGNATURE
     if hdf5 or magic[:4] == b"CDF\x05":
         if hdf5 and _installed("h5netcdf", "h5py"):
             return "h5netcdf"
@@ -52,16 +53,52 @@ def read_engine(path: str | Path) -> NetCDFEngine:
     raise InputError(f"{path}: not a NetCDF file (it starts with {magic!r}, not CDF or HDF5)")
 
 
+def _hdf5_described_size(path: str | Path) -> int | None:
+    """The size in bytes an HDF5 file's superblock gives it (base address + end-of-file
+    address; "HDF5 File Format Specification", Superblock, versions 0-3), or None when the
+    superblock is not found (at 0, 512, 1024, ... bytes) or the file is too short for it."""
+    with open(path, "rb") as f:
+        data = f.read(4096)  # a user block is at most 2 kB in practice; the superblock is small
+    at = 0
+    while at + 8 <= len(data) and data[at:at + 8] != _HDF5_SIGNATURE:
+        at = 512 if at == 0 else 2 * at
+    if at + 8 > len(data):
+        return None
+    version = data[at + 8]
+    if version in (0, 1):
+        size, fields = data[at + 13], at + (24 if version == 0 else 28)
+    elif version in (2, 3):
+        size, fields = data[at + 9], at + 12
+    else:
+        return None
+    if size not in (2, 4, 8) or fields + 3 * size > len(data):
+        return None
+    base = int.from_bytes(data[fields:fields + size], "little")
+    end = int.from_bytes(data[fields + 2 * size:fields + 3 * size], "little")
+    return base + end
+
+
 def open_netcdf(path: str | Path, engine: NetCDFEngine | None = None) -> xr.Dataset:
     """The NetCDF file ``path`` as an xarray Dataset, loaded, read by ``engine`` (an
-    xarray engine, or "netcdf3": lossofload's NetCDF3 reader; default: `read_engine`)."""
+    xarray engine, or "netcdf3": lossofload's NetCDF3 reader; default: `read_engine`).
+    A truncated file (shorter than its NetCDF3 header or HDF5 superblock says) raises an
+    InputError with both sizes, whichever engines are installed: by default NetCDF3 goes to
+    lossofload's reader, which checks it (xarray's netCDF4 engine reads a cut NetCDF3 file
+    without a word), and the HDF5 superblock's size is checked here before any engine."""
     import xarray as xr
+
+    from ..errors import InputError
 
     engine = engine or read_engine(path)
     if engine == "netcdf3":
         from .netcdf3 import read_netcdf3
 
         return read_netcdf3(path)
+    described, actual = _hdf5_described_size(path), Path(path).stat().st_size
+    if described is not None and actual < described:
+        raise InputError(f"{path}: the NetCDF4 (HDF5) file is truncated ({actual} bytes, where its superblock "
+                         f"describes {described}): it was cut short (an interrupted copy, download or write?); "
+                         "get the whole file again")
     with xr.open_dataset(path, engine=engine) as ds:
         return ds.load()
 

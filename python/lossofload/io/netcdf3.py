@@ -183,11 +183,15 @@ class _Header:
     def fail(self, why: str):
         return InputError(f"{self.path}: not a NetCDF3 file that can be read ({why})")
 
+    def truncated(self, why: str):
+        return InputError(f"{self.path}: the NetCDF3 file is truncated ({why}): it was cut short (an "
+                          "interrupted copy, download or write?); get the whole file again")
+
     def take(self, n: int) -> bytes:
         if n < 0:
             raise self.fail(f"a negative length ({n}) at byte {self.at}")
         if self.at + n > len(self.data):
-            raise self.fail("the header ends early")
+            raise self.truncated(f"the header ends early: it goes on past the file's {len(self.data)} bytes")
         out = self.data[self.at:self.at + n]
         self.at += n
         return out
@@ -225,7 +229,10 @@ def read_netcdf3(path: str | Path) -> xr.Dataset:
     """Read a NetCDF3 file (classic or 64-bit offset, whoever wrote it) into an xarray
     Dataset, decoded by xarray's CF decoder (`xarray.decode_cf`) just as
     ``xarray.open_dataset(path, engine="scipy")`` gives it, without importing SciPy.
-    The data are read at once (the files lossofload reads are small)."""
+    The data are read at once (the files lossofload reads are small). A file shorter than
+    its header says (its last variable's data end past the end of the file, or the header
+    itself does) is refused as truncated, with both sizes: it is never read with the
+    missing values left out or made up."""
     import xarray as xr
 
     path = Path(path)
@@ -257,7 +264,7 @@ def read_netcdf3(path: str | Path) -> xr.Dataset:
     is_record = [bool(ids) and dims[ids[0]][1] == 0 for _, ids, *_ in variables]
     n_record_vars = sum(is_record)
     record_size = sum(v[4] for v, rec in zip(variables, is_record) if rec)
-    out = {}
+    layout = []
     for (name, ids, attrs, dtype, _, begin), rec in zip(variables, is_record):
         shape = [numrecs if (rec and k == 0) else dims[i][1] for k, i in enumerate(ids)]
         count = int(np.prod(shape[1:] if rec else shape, dtype=np.int64))
@@ -265,8 +272,15 @@ def read_netcdf3(path: str | Path) -> xr.Dataset:
         # (of record_size bytes); alone, its records follow each other unpadded
         step = record_size if (rec and n_record_vars > 1) else count * dtype.itemsize
         starts = [begin + r * step for r in range(numrecs if rec else 1)]
-        if starts and starts[-1] + count * dtype.itemsize > len(data):
-            raise head.fail(f"variable {name!r} runs past the end of the file")
+        layout.append((name, ids, attrs, dtype, shape, count, starts))
+    # the size the header describes: the end of the data of its last variable (unpadded)
+    ends = [(starts[-1] + count * dtype.itemsize, name) for name, _, _, dtype, _, count, starts in layout if starts]
+    if ends and max(ends)[0] > len(data):
+        expected, last = max(ends)
+        raise head.truncated(f"{len(data)} bytes, where its header describes {expected}: variable {last!r} runs "
+                             "past the end of the file")
+    out = {}
+    for name, ids, attrs, dtype, shape, count, starts in layout:
         chunks = [np.frombuffer(data, dtype, count, at) for at in starts]
         values = np.concatenate(chunks) if chunks else np.zeros(0, dtype)
         values = values.reshape(shape).astype(dtype.newbyteorder("="))
