@@ -230,3 +230,82 @@ def test_a_simulation_that_ends_before_its_delay_says_so():
         many = lol.simulate_many(_lift(), [0.5, 5.0], duration=1.0, dt=0.01)
     assert np.isfinite(many.roll_at_delay.values[0]) and np.isnan(many.roll_at_delay.values[1])
     assert "NaN where the delay is after the end of the run" in many.roll_at_delay.attrs["description"]
+
+
+# waves
+WAVE_CASES = {
+    "Jonswap hs 0": (lambda: lol.Jonswap(0.0, 10.0), r"Jonswap hs \[m\] must be positive"),
+    "Jonswap hs nan": (lambda: lol.Jonswap(math.nan, 10.0), r"Jonswap hs \[m\] must be finite"),
+    "Jonswap tp -1": (lambda: lol.Jonswap(4.0, -1.0), r"Jonswap tp \[s\] must be positive"),
+    "Jonswap tp inf": (lambda: lol.Jonswap(4.0, math.inf), r"Jonswap tp \[s\] must be finite"),
+    "Jonswap gamma 0.5": (lambda: lol.Jonswap(4.0, 10.0, gamma=0.5), r"Jonswap gamma must be >= 1"),
+    "Jonswap gamma text": (lambda: lol.Jonswap(4.0, 10.0, gamma="3.3x"), r"Jonswap gamma must be a number"),
+    "PiersonMoskowitz hs -1": (lambda: lol.PiersonMoskowitz(-1.0, 10.0), r"PiersonMoskowitz hs \[m\] must be positive"),
+    "PiersonMoskowitz tp True": (lambda: lol.PiersonMoskowitz(4.0, True),
+                                 r"PiersonMoskowitz tp \[s\] must be a number"),
+    "TabulatedSpectrum unsorted": (lambda: lol.TabulatedSpectrum([0.5, 0.3, 0.8], [1.0, 2.0, 0.0]),
+                                   r"omega must increase strictly \(sort the table\): omega\[0\] = 0.5"),
+    "TabulatedSpectrum negative": (lambda: lol.TabulatedSpectrum([0.3, 0.5, 0.8], [1.0, -2.0, 0.0]),
+                                   r"TabulatedSpectrum density must be >= 0, got -2 at omega = 0.5"),
+    "TabulatedSpectrum nan": (lambda: lol.TabulatedSpectrum([0.3, 0.5], [1.0, math.nan]),
+                              r"TabulatedSpectrum density \[m\^2 s/rad\] contains NaN"),
+    "TabulatedSpectrum inf omega": (lambda: lol.TabulatedSpectrum([0.3, math.inf], [1.0, 1.0]),
+                                    r"TabulatedSpectrum omega \[rad/s\] contains NaN or infinite"),
+    "TabulatedSpectrum lengths": (lambda: lol.TabulatedSpectrum([0.3, 0.5, 0.7], [1.0, 1.0]),
+                                  r"TabulatedSpectrum density must have one value per frequency \(3\)"),
+    "TabulatedSpectrum one point": (lambda: lol.TabulatedSpectrum([0.3], [1.0]), r"at least two frequencies"),
+    "TabulatedSpectrum zero": (lambda: lol.TabulatedSpectrum([0.3, 0.5], [0.0, 0.0]), r"density is zero everywhere"),
+    "TabulatedSpectrum 2-D": (lambda: lol.TabulatedSpectrum(np.ones((2, 2)), np.ones((2, 2))), r"one-dimensional"),
+    "TabulatedSpectrum peak at 0": (lambda: lol.TabulatedSpectrum([0.0, 0.5], [1.0, 0.5]), r"largest at omega = 0"),
+    "TabulatedSpectrum omega < 0": (lambda: lol.TabulatedSpectrum([-0.1, 0.5], [1.0, 1.0]), r"omega must be >= 0"),
+    "moment order 3": (lambda: lol.Jonswap(4.0, 10.0).moment(3), r"moment's order n must be 0, 1 or 2"),
+    "quantile above m0": (lambda: lol.Jonswap(4.0, 10.0).quantile(2.0),
+                          r"energy must lie between 0 and the spectrum's m0"),
+    "quantile nan": (lambda: lol.PiersonMoskowitz(4.0, 10.0).quantile([0.5, math.nan]), r"energy must lie between"),
+    "RegularWave amplitude -1": (lambda: lol.RegularWave(-1.0, 0.5), r"RegularWave amplitude \[m\] must be >= 0"),
+    "RegularWave omega 0": (lambda: lol.RegularWave(1.0, 0.0), r"RegularWave omega \[rad/s\] must be positive"),
+    "RegularWave heading degrees": (lambda: lol.RegularWave(1.0, 0.5, heading=90.0),
+                                    r"RegularWave heading is in radians .* math.radians\(90\)"),
+    "RegularWave phase nan": (lambda: lol.RegularWave(1.0, 0.5, phase=math.nan), r"RegularWave phase \[rad\] must be"),
+    "RegularWave ramp -1": (lambda: lol.RegularWave(1.0, 0.5, ramp=-1.0),
+                            r"RegularWave ramp \[s\] \(0 for none\) must"),
+    "RegularWave ramp_start inf": (lambda: lol.RegularWave(1.0, 0.5, ramp_start=math.inf),
+                                   r"RegularWave ramp_start \[s\] must be finite"),
+    "RegularWave depth 0": (lambda: lol.RegularWave(1.0, 0.5, depth=0.0), r"depth \[m\] \(None for deep water\) must"),
+    "RegularWave gravity 0": (lambda: lol.RegularWave(1.0, 0.5, gravity=0.0), r"RegularWave gravity \[m/s\^2\] must"),
+    "IrregularWave spectrum": (lambda: lol.IrregularWave((4.0, 10.0)), r"IrregularWave spectrum must be a Jonswap"),
+    "IrregularWave seed -1": (lambda: lol.IrregularWave(lol.Jonswap(4.0, 10.0), seed=-1),
+                              r"IrregularWave seed must be >= 0"),
+    "IrregularWave seed 1.5": (lambda: lol.IrregularWave(lol.Jonswap(4.0, 10.0), seed=1.5),
+                               r"IrregularWave seed must be a whole number"),
+    "IrregularWave n_components 0": (lambda: lol.IrregularWave(lol.Jonswap(4.0, 10.0), n_components=0),
+                                     r"IrregularWave n_components must be >= 1"),
+    "IrregularWave n_components 2.5": (lambda: lol.IrregularWave(lol.Jonswap(4.0, 10.0), n_components=2.5),
+                                       r"IrregularWave n_components must be a whole number"),
+    "IrregularWave heading degrees": (lambda: lol.IrregularWave(lol.Jonswap(4.0, 10.0), heading=-180.0),
+                                      r"IrregularWave heading is in radians"),
+    "IrregularWave omega_range one": (lambda: lol.IrregularWave(lol.Jonswap(4.0, 10.0), omega_range=0.5),
+                                      r"IrregularWave omega_range must be two frequencies"),
+    "IrregularWave omega_range reversed": (lambda: lol.IrregularWave(lol.Jonswap(4.0, 10.0), omega_range=(2.0, 0.5)),
+                                           r"omega_max must be above omega_min = 2 rad/s"),
+    "IrregularWave omega_range empty": (lambda: lol.IrregularWave(lol.TabulatedSpectrum([0.3, 0.5], [1.0, 1.0]),
+                                                                  omega_range=(1.0, 2.0)),
+                                        r"omega_range \[1, 2\] rad/s holds none of the spectrum's energy"),
+    "energy_outside negative": (lambda: lol.Jonswap(4.0, 10.0).energy_outside(-1.0, 2.0),
+                                r"omega_min \[rad/s\] must be >= 0"),
+    "energy_outside nan": (lambda: lol.PiersonMoskowitz(4.0, 10.0).energy_outside(0.2, math.nan),
+                           r"omega_max must be above omega_min"),
+    "warn_outside threshold": (lambda: lol.Jonswap(4.0, 10.0).warn_outside(0.2, 2.0, threshold=-0.1),
+                               r"threshold must be >= 0"),
+    "elevation t nan": (lambda: lol.RegularWave(1.0, 0.5).elevation([0.0, math.nan]), r"t \[s\] contains NaN"),
+    "elevation x text": (lambda: lol.RegularWave(1.0, 0.5).elevation(0.0, x="a"), r"x \[m\] must be numeric"),
+    "wave_number omega 0": (lambda: lol.wave_number([0.5, 0.0]), r"omega must be positive and finite \[rad/s\]"),
+    "wave_number depth -5": (lambda: lol.wave_number(0.5, depth=-5.0), r"depth \[m\] \(None for deep water\) must"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(WAVE_CASES))
+def test_every_bad_wave_argument_names_itself(name):
+    call, match = WAVE_CASES[name]
+    with pytest.raises(InputError, match=match):
+        call()

@@ -11,7 +11,7 @@ from ._lazy import attach
 from .errors import InputError, LossOfLoadError, PassivityError, SimulationError, TableRangeError
 
 if TYPE_CHECKING:
-    from . import constants, demo
+    from . import constants, demo, waves
     from .demo import ship as demo_ship
     from .hydrostatics import (
         Equilibrium,
@@ -66,12 +66,21 @@ if TYPE_CHECKING:
     from .studies import compare_configurations, gm_threshold, load_yaw, sweep_configurations, sweep_delay
     from .studies.monte_carlo import monte_carlo
     from .studies.sweep import sweep_breaking_load
+    from .waves import (
+        IrregularWave,
+        Jonswap,
+        PiersonMoskowitz,
+        RegularWave,
+        TabulatedSpectrum,
+        WaveWarning,
+        wave_number,
+    )
 
 # everything else is imported at its first use (lossofload._lazy): `import lossofload`
 # and `lossofload --help` do not load xarray, SciPy or the fitting code
 _SOURCES = {
     **{name: f"module:.{name}" for name in ("constants", "demo", "model", "io", "radiation", "stability", "studies",
-                                             "plot", "results", "cli")},
+                                             "plot", "results", "cli", "waves")},
     "demo_ship": "module:.demo.ship", "case": "module:.io.case", "criteria": "module:.stability.criteria",
     "ikeda": "module:.stability.ikeda", "loading": "module:.stability.loading",
     **dict.fromkeys(["Equilibrium", "Hull", "HydrostaticState", "HydrostaticTable", "Linearization",
@@ -90,6 +99,8 @@ _SOURCES = {
     **dict.fromkeys(["compare_configurations", "gm_threshold", "load_yaw", "monte_carlo", "sweep_configurations",
                      "sweep_delay"], ".studies"),
     "sweep_breaking_load": ".studies.sweep",
+    **dict.fromkeys(["IrregularWave", "Jonswap", "PiersonMoskowitz", "RegularWave", "TabulatedSpectrum", "WaveWarning",
+                     "wave_number"], ".waves"),
 }
 __getattr__, __dir__ = attach(__name__, _SOURCES, shadowed=("hydrostatics",))
 
@@ -163,4 +174,12 @@ __all__ = [
     "BilgeKeel",
     "demo_bilge_keels",
     "ikeda_roll_damping",
+    "waves",
+    "RegularWave",
+    "IrregularWave",
+    "Jonswap",
+    "PiersonMoskowitz",
+    "TabulatedSpectrum",
+    "WaveWarning",
+    "wave_number",
 ]

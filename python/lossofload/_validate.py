@@ -6,13 +6,19 @@ import numpy as np
 from .errors import InputError
 
 
-def finite_array(name: str, value, shape: tuple[int, ...]) -> np.ndarray:
+def float_array(name: str, value) -> np.ndarray:
+    """``value`` as a new float array, or an InputError naming it (bools are refused:
+    True as a number is a mistake)."""
     if isinstance(value, (bool, np.bool_)) or (isinstance(value, np.ndarray) and value.dtype == bool):
         raise InputError(f"{name} must be numeric, got {value!r}")
     try:
-        a = np.array(value, dtype=float)
+        return np.array(value, dtype=float)
     except (TypeError, ValueError) as exc:
         raise InputError(f"{name} must be numeric, got {value!r}") from exc
+
+
+def finite_array(name: str, value, shape: tuple[int, ...]) -> np.ndarray:
+    a = float_array(name, value)
     if a.shape != shape:
         raise InputError(f"{name} must have shape {shape}, got {a.shape}")
     if not np.all(np.isfinite(a)):
