@@ -230,3 +230,21 @@ def test_a_simulation_that_ends_before_its_delay_says_so():
         many = lol.simulate_many(_lift(), [0.5, 5.0], duration=1.0, dt=0.01)
     assert np.isfinite(many.roll_at_delay.values[0]) and np.isnan(many.roll_at_delay.values[1])
     assert "NaN where the delay is after the end of the run" in many.roll_at_delay.attrs["description"]
+
+
+# the exact passivity test of a radiation model
+@pytest.mark.parametrize("eps", [0.0, -1e-9, float("nan"), float("inf")])
+def test_passivity_certificate_needs_a_positive_eps(eps):
+    from lossofload.demo.ship import demo_radiation
+
+    model = demo_radiation(14)
+    with pytest.raises(InputError, match=r"eps must be a positive fraction of the damping scales .*H \+ eps I"):
+        model.passivity(eps)
+
+
+def test_enforcement_needs_a_whole_number_of_rounds():
+    from lossofload.demo.ship import demo_radiation
+    from lossofload.radiation.passivity import enforce_passivity
+
+    with pytest.raises(InputError, match="max_rounds must be >= 0, got -1"):
+        enforce_passivity(demo_radiation(14), max_rounds=-1)

@@ -23,6 +23,7 @@ from lossofload.io.bem import read_capytaine
 from lossofload.radiation.fit import fit_radiation
 from lossofload.radiation.hydrodata import NONPASSIVE_TOL, HydroData, HydroDataWarning, passive_data
 from lossofload.radiation.retardation import retardation_functions
+from passivity_reference import assert_certificate_agrees
 
 DATA = Path(__file__).parent / "data"
 OMEGA = np.linspace(0.2, 4.0, 39)  # step 0.1
@@ -140,7 +141,7 @@ def test_fit_refuses_data_made_non_passive_at_one_frequency_and_drops_it_on_requ
         fit_radiation(bad, order=14)
     with pytest.warns(HydroDataWarning, match=r"dropped omega = 5 rad/s, where the damping data are not passive"):
         model = fit_radiation(bad, order=14, nonpassive="drop")
-    assert model.is_passive()
+    assert model.is_passive() and assert_certificate_agrees(model).passive
     assert 5.0 not in model.omega_data and model.omega_data.size == h.omega.size - 1
     with pytest.raises(InputError, match="nonpassive must be 'raise' or 'drop'"):
         fit_radiation(bad, nonpassive="ignore")
@@ -159,7 +160,7 @@ def test_real_data_untilted_barge_is_not_passive_at_3_rad_s():
     with pytest.raises(PassivityError, match=r"at omega = 3 rad/s: smallest eigenvalue -0\.0013\d \(DOFs Roll"):
         fit_radiation(h, order=14)
     with pytest.warns(HydroDataWarning, match="dropped omega = 3 rad/s"):
-        assert fit_radiation(h, order=14, nonpassive="drop").is_passive()
+        assert assert_certificate_agrees(fit_radiation(h, order=14, nonpassive="drop")).passive
 
 
 def test_real_irregular_frequency_of_a_cylinder_without_lid():
@@ -176,7 +177,7 @@ def test_real_irregular_frequency_of_a_cylinder_without_lid():
         fit_radiation(h, order=6)
     with pytest.warns(HydroDataWarning, match=r"dropped omega = 7\.8, 7\.85, .*, 8\.4 rad/s"):
         model = fit_radiation(h, order=6, nonpassive="drop")
-    assert model.is_passive() and model.omega_data.size == h.omega.size - 13
+    assert assert_certificate_agrees(model).passive and model.omega_data.size == h.omega.size - 13
     lid = quiet(read_capytaine, DATA / "cylinder_heave.nc")
     with warnings.catch_warnings():
         warnings.simplefilter("error")

@@ -16,6 +16,7 @@ from lossofload.demo import ship as demo_ship
 from lossofload.hydrostatics.equilibrium import equilibrium, linearize, righting_lever
 from lossofload.hydrostatics.exact import hydrostatics
 from lossofload.radiation.hydrodata import DOF_NAMES
+from passivity_reference import assert_certificate_agrees
 
 KG = 11.61  # m, Table 3.3, with the load
 GM_DISSERTATION = 4.49  # m, free trim
@@ -255,11 +256,11 @@ def test_order_14_fit_is_passive(hydro):
     t0 = time.perf_counter()
     model = demo_ship.demo_radiation(14)
     dt = time.perf_counter() - t0
-    margin = float(min(np.min(model.passivity()), model.asymptotic_margin()))
+    margin = float(min(np.min(model.min_eigenvalue()), model.asymptotic_margin()))
     worst = max(r["damping_error"] for r in model.fit_report() if r["element"][0] == r["element"][1])
     print(f"\norder-14 fit: {dt:.2f} s, {model.n_states} states, passivity margin {margin:.3g}, "
           f"worst diagonal damping error {worst:.3f}")
-    assert model.is_passive()
+    assert assert_certificate_agrees(model).passive  # the shipped fit, as loaded: proven (is_passive)
     assert worst < 0.05
     assert demo_ship.demo_radiation(14) is model  # cached
 

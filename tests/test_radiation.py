@@ -19,6 +19,7 @@ from lossofload.radiation.retardation import (
     estimate_added_mass_inf,
     retardation_functions,
 )
+from passivity_reference import assert_certificate_agrees
 
 RHO, G, R, MASS = 1000.0, 9.81, 0.35, 242.0
 
@@ -130,8 +131,7 @@ def test_fits_are_stable_and_passive(fits):
     for order, model in fits.items():
         assert model.is_passive(), order
         assert all(np.all(e.poles.real < 0) for e in model.elements)
-        lam = model.passivity(np.geomspace(1e-3, 100.0, 20000))  # denser than the check grid
-        assert np.min(lam) > -1e-9, order
+        assert assert_certificate_agrees(model).passive, order
         assert model.asymptotic_margin() >= 0.0
 
 
@@ -204,8 +204,9 @@ def test_convolution_reference_against_analytic_damper():
 def test_enforcement_repairs_a_non_passive_fit(cylinder, kernel):
     raw = fit_radiation(cylinder, order=6, kernel=kernel, passivity=False)
     assert not raw.is_passive()  # order 6 as fitted goes negative at high frequency (s > 0)
+    assert not assert_certificate_agrees(raw).passive
     fixed = enforce_passivity(raw)
-    assert fixed.is_passive()
+    assert fixed.is_passive() and assert_certificate_agrees(fixed).passive
     w = cylinder.omega
     change = np.max(np.abs(fixed.damping(w) - raw.damping(w))) / np.max(cylinder.radiation_damping)
     assert change < 0.01
@@ -223,7 +224,7 @@ def test_impossible_enforcement_raises():
     hydro = HydroData(omega=omega, added_mass=a, radiation_damping=b, added_mass_inf=a[0],
                       dofs=("Surge", "Sway"), source="non-passive data")
     raw = fit_radiation(hydro, order=6, passivity=False)
-    assert not raw.is_passive()
+    assert not raw.is_passive() and assert_certificate_agrees(raw).bands
     with pytest.raises(PassivityError, match="changes the .* damping"):
         enforce_passivity(raw)
     with pytest.raises(PassivityError, match="not passive after 0 iterations"):
@@ -281,7 +282,7 @@ def test_dof_without_damping_gets_no_memory(cylinder):
                       added_mass_inf=np.diag([cylinder.added_mass_inf[0, 0], 3.0]), dofs=("Heave", "Yaw"))
     model = fit_radiation(hydro, order=6)
     assert [(e.influenced, e.radiating) for e in model.elements] == [(0, 0)]
-    assert model.is_passive()
+    assert model.is_passive() and assert_certificate_agrees(model).passive
 
 
 def test_plots(cylinder, kernel, fits, tmp_path):

@@ -18,6 +18,7 @@ from lossofload.radiation.fit import fit_radiation
 from lossofload.radiation.hydrodata import HydroDataWarning
 from lossofload.radiation.passivity import PassivityError, enforce_passivity
 from lossofload.radiation.retardation import retardation_functions
+from passivity_reference import assert_certificate_agrees
 
 DATA = Path(__file__).parent / "data"
 POINT = np.array([0.3, 0.1, 0.02])  # "COG" of the barge in the data's axes [m]
@@ -62,9 +63,7 @@ def test_every_significant_element_fitted_at_order_14(barge, kernel, model):
 
 def test_coupled_model_is_stable_and_passive(model):
     assert all(np.all(e.poles.real < 0) for e in model.elements)
-    assert model.is_passive()
-    dense = np.geomspace(1e-3, 10 * model.omega_data[-1], 30000)
-    assert np.min(model.passivity(dense)) > -1e-9
+    assert assert_certificate_agrees(model).passive  # proven (is_passive), and the dense scan agrees
     assert model.damping_change < 0.1
 
 
@@ -81,9 +80,10 @@ def test_enforcement_repairs_a_deliberately_non_passive_coupling(raw, barge):
     damping falls to -0.018 (the fit as it comes: -0.0024); the policy must restore
     passivity while changing no diagonal damping by more than 5 % of its peak."""
     broken = _scaled(raw, {1, 3}, 1.3)
-    assert np.min(broken.passivity()) < -0.01
+    assert np.min(broken.min_eigenvalue()) < -0.01
+    assert assert_certificate_agrees(broken).worst < -0.01
     fixed = enforce_passivity(broken)
-    assert fixed.is_passive()
+    assert assert_certificate_agrees(fixed).passive
     w = barge.omega
     before = np.diagonal(broken.damping(w), axis1=1, axis2=2)
     after = np.diagonal(fixed.damping(w), axis1=1, axis2=2)
@@ -132,3 +132,35 @@ def test_roll_decay_state_space_against_convolution(barge, kernel, model):
     roll_ss, roll_cv = np.degrees(x_ss[:, 3]), np.degrees(x_cv[:, 3])
     assert np.max(np.abs(roll_ss - roll_cv)) < 0.05  # deg, on a 5 deg decay
     assert np.min(roll_cv) < -1.0  # it does swing through
+
+
+OFF_CENTRE = np.array([0.0, 0.2, 0.0])  # on the deck of the untilted box, off its centre line [m]
+
+
+def test_exact_test_finds_the_band_between_the_check_frequencies_and_enforcement_removes_it():
+    """The untilted box (barge_6dof.nc, 3 rad/s dropped: its damping data are not passive
+    there) about a point off the centre line, order 14. One round of the enforcement on the
+    4001-point check grid leaves the smallest scaled eigenvalue at +9.7e-6 or more on the
+    grid, but below -9e-6 between 7.841 and 7.854 rad/s, inside one step of the grid
+    (0.022 rad/s there). The exact test finds that band, as the dense scan does;
+    enforce_passivity refines the grid there and proves its result passive."""
+    from lossofload.radiation.hydrodata import NONPASSIVE_TOL, passive_data
+    from lossofload.radiation.passivity import _enforce_on_grid
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", HydroDataWarning)
+        hydro = passive_data(read_capytaine(DATA / "barge_6dof.nc").transferred(OFF_CENTRE), "drop", NONPASSIVE_TOL)
+    raw = fit_radiation(hydro, order=14, passivity=False)
+    one_round = _enforce_on_grid(raw, max_iter=40, tol=1e-9, margin=1e-6, max_damping_change=0.1, cover=2.0,
+                                 clearance=1e-5)
+    assert np.min(one_round.min_eigenvalue()) > 9e-6
+    cert = assert_certificate_agrees(one_round)
+    assert len(cert.bands) == 1
+    band = cert.bands[0]
+    assert 7.84 < band.lo < band.omega_worst < band.hi < 7.855 and band.worst < -9e-6
+    grid = one_round.omega_check
+    assert np.count_nonzero((grid > band.lo) & (grid < band.hi)) == 0
+    fixed = enforce_passivity(raw)
+    assert assert_certificate_agrees(fixed).passive
+    assert fixed.omega_check.size > grid.size  # the band's frequencies joined the grid
+    assert fixed.coupling_change < 0.02

@@ -27,6 +27,7 @@ from lossofload.radiation.passivity import _ldp
 from lossofload.radiation.prony import prony_step
 from lossofload.radiation.refine import ElementData, refine_element
 from lossofload.radiation.retardation import _significant, ogilvie_added_mass_inf, retardation_functions
+from passivity_reference import assert_certificate_agrees
 
 DATA = Path(__file__).parent / "data"
 CRANE_SIDE = np.array([-20.0, 12.0, 8.0])  # on the full-scale barge's deck, off the centre line [m]
@@ -75,9 +76,7 @@ def _check_common(hydro, kernel, model, prony):
     """Passive, stable, every significant element fitted, no more states than the
     text's policy allows on top of Prony's (one pole pair and one real pole per DOF),
     and the recorded errors are the model's."""
-    assert model.is_passive()
-    dense = np.geomspace(1e-3, 10 * hydro.omega[-1], 30000)
-    assert np.min(model.passivity(dense)) > -1e-9
+    assert assert_certificate_agrees(model).passive  # proven (is_passive), and the dense scan agrees
     peak = np.max(np.abs(kernel.kernel), axis=0)
     np.testing.assert_array_equal(_fitted(model), _significant(np.diagonal(peak), peak, 1e-3))
     assert model.n_states <= prony.n_states + 2 * model.n_dofs
@@ -222,9 +221,9 @@ def test_least_change_adds_no_states_and_records_its_change(tilted):
     raw = fit_radiation(hydro, order=14, kernel=kernel, passivity=False)
     broken = replace(raw, elements=[replace(e, residues=e.residues * 1.3) if {e.influenced, e.radiating} == {1, 3}
                                     else e for e in raw.elements])
-    assert np.min(broken.passivity()) < -0.01
+    assert np.min(broken.min_eigenvalue()) < -0.01
     fixed = enforce_passivity(broken)
-    assert fixed.is_passive()
+    assert assert_certificate_agrees(fixed).passive
     for before in broken.elements:
         after = fixed.element(before.influenced, before.radiating)
         np.testing.assert_array_equal(after.poles[:before.n_states], before.poles)

@@ -18,9 +18,10 @@ This package
    data lack it (`estimate_added_mass_inf`), also in :mod:`.retardation`;
 4. fits every element K_ij(t) by Prony's method (eqs. 2.89-2.92, :mod:`.prony`), flips
    unstable poles (2.93-2.94), enforces passivity of the coupled system (2.96-2.113 and
-   the iterative policy of Section 2.5.4, :mod:`.passivity`) and checks it
-   (`fit_radiation`, :mod:`.fit`), returning a `RadiationModel` (:mod:`.model`, with
-   the state-space layout handed to the Rust core);
+   the iterative policy of Section 2.5.4, :mod:`.passivity`) and proves it by the exact
+   test of :mod:`.certificate` (`fit_radiation`, :mod:`.fit`), returning a
+   `RadiationModel` (:mod:`.model`, with the state-space layout handed to the Rust
+   core; `RadiationModel.passivity` gives its `PassivityCertificate`);
 5. offers the direct convolution of K(t) as a force model (`ConvolutionRadiation`,
    :mod:`.convolution`).
 """
@@ -29,6 +30,7 @@ from typing import TYPE_CHECKING
 from .._lazy import attach
 
 if TYPE_CHECKING:
+    from .certificate import PassivityBand, PassivityCertificate
     from .convolution import ConvolutionRadiation
     from .fit import fit_radiation
     from .hydrodata import DOF_NAMES, SYMMETRY_RTOL, HydroData, HydroDataWarning
@@ -50,6 +52,7 @@ if TYPE_CHECKING:
 # imported at first use (lossofload._lazy): loading a shipped RadiationModel does not load the fitting code
 __getattr__, __dir__ = attach(__name__, {
     "ConvolutionRadiation": ".convolution", "fit_radiation": ".fit",
+    **dict.fromkeys(["PassivityBand", "PassivityCertificate"], ".certificate"),
     **dict.fromkeys(["DOF_NAMES", "SYMMETRY_RTOL", "HydroData", "HydroDataWarning"], ".hydrodata"),
     **dict.fromkeys(["ElementFit", "RadiationModel", "real_state_space", "write_hydrodyn_ss"], ".model"),
     **dict.fromkeys(["PassivityError", "enforce_passivity"], ".passivity"),
@@ -65,7 +68,7 @@ __all__ = [
     "damping_spectrum", "estimate_added_mass_inf", "ogilvie_added_mass_inf", "retardation_functions",
     "flip_unstable", "prony", "prony_step",
     "ElementFit", "RadiationModel", "real_state_space", "write_hydrodyn_ss",
-    "PassivityError", "enforce_passivity",
+    "PassivityError", "enforce_passivity", "PassivityBand", "PassivityCertificate",
     "fit_radiation",
     "ConvolutionRadiation",
 ]

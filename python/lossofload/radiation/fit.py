@@ -124,7 +124,7 @@ def fit_radiation(hydro: HydroData, order: int | Sequence[Sequence[int]] = 14, *
     model = RadiationModel(dofs=hydro.dofs, elements=elements, added_mass_inf=hydro.added_mass_inf.copy(),
                            reference_point=hydro.reference_point.copy(), omega_check=omega_check,
                            damping_scale=np.sqrt(b_diag), omega_data=hydro.omega.copy(), source=hydro.source)
-    model.passivity_margin = float(min(np.min(model.passivity()), model.asymptotic_margin()))
+    model.passivity_margin = float(min(np.min(model.min_eigenvalue()), model.asymptotic_margin()))
     _measure(model, hydro, t_fit, k_fit, prony=True)
     if passivity:
         model = enforce_passivity(model, max_iter=max_iter, max_damping_change=max_damping_change)

@@ -26,11 +26,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .storage import StorageFunction
+
+if TYPE_CHECKING:
+    from .certificate import PassivityCertificate
 
 
 def _transfer(poles, residues, pair, omega):
@@ -104,7 +107,7 @@ class RadiationModel:
     reference_point: np.ndarray
     omega_check: np.ndarray  # the grid of the passivity check
     damping_scale: np.ndarray  # (n,) sqrt of the peak diagonal BEM damping, for the check
-    passivity_margin: float = math.nan  # min eigenvalue of D Re H D over omega_check
+    passivity_margin: float = math.nan  # min_eigenvalue over omega_check (a scan; the proof: passivity())
     passivity_iterations: int = 0
     diagonal_shift: np.ndarray = field(default_factory=lambda: np.zeros(0))  # damping added by step 6 per DOF
     damping_change: float = 0.0  # max change of B_ii by the enforcement over omega_data / peak B_ii
@@ -176,11 +179,22 @@ class RadiationModel:
         """max |a_k| [1/s]: an explicit integrator needs dt well below 2.8 / this for RK4."""
         return float(max((np.max(np.abs(e.poles)) for e in self.elements if e.n_states), default=0.0))
 
-    def passivity(self, omega=None) -> np.ndarray:
-        """Smallest eigenvalue of the symmetric part of D Re H(w) D per frequency, with
-        D = diag(1 / damping_scale) so that mixed units do not weigh in."""
+    def min_eigenvalue(self, omega=None) -> np.ndarray:
+        """Smallest eigenvalue of the Hermitian part of D H(i w) D per frequency (default:
+        the check grid `omega_check`), D = diag(1 / damping_scale) so that mixed units do
+        not weigh in; for a symmetric model (as `fit_radiation` makes them) the symmetric
+        part of D Re H D. A scan: `passivity` is the proof."""
         omega = self.omega_check if omega is None else np.asarray(omega, dtype=float)
-        return _min_eig(self.damping(omega), self.damping_scale)
+        return _min_eig(self.transfer(omega), self.damping_scale)
+
+    def passivity(self, eps: float = 1e-9) -> PassivityCertificate:
+        """The exact passivity test (:mod:`lossofload.radiation.certificate`): the bands
+        where `min_eigenvalue` is below ``-eps`` (a fraction of the damping scales) at any
+        frequency, from the imaginary-axis eigenvalues of the Hamiltonian pencil of
+        ``D H D + eps I``, each with its worst point; ``.passive`` when there are none."""
+        from .certificate import certify
+
+        return certify(self, eps)
 
     def asymptotic_margin(self) -> float:
         """Smallest eigenvalue of -D S D, S_ij = sum Re(a c) of element ij: Re H ~ -S/w^2."""
@@ -190,10 +204,10 @@ class RadiationModel:
         return float(_min_eig(-s[None], self.damping_scale)[0])
 
     def is_passive(self, tol: float = 1e-9) -> bool:
-        """Re H(w) positive semi-definite on the check grid (dense, logarithmic, from 1e-3 to
-        10 x the BEM range, plus w = 0), and as w -> inf; all poles stable."""
-        stable = all(np.all(e.poles.real < 0) for e in self.elements)
-        return bool(stable and np.min(self.passivity()) >= -tol and self.asymptotic_margin() >= -tol)
+        """Proven passive to within ``tol`` of the damping scales (`passivity`): all poles
+        stable, the smallest eigenvalue of the Hermitian part of D H(i w) D at least -tol at
+        every frequency (not only on a grid), and the asymptote -D S D as well."""
+        return self.passivity(tol).passive
 
     def fit_report(self) -> list[dict]:
         """One row per element: DOFs, order, states, kernel and damping error, corrections."""
@@ -360,7 +374,13 @@ def write_hydrodyn_ss(model: RadiationModel, path) -> None:
     Path(path).write_text("\n".join(lines) + "\n")
 
 
-def _min_eig(re_h: np.ndarray, scale: np.ndarray) -> np.ndarray:
+def _min_eig(h: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    """Smallest eigenvalue of the Hermitian part of D h D per frequency (h (n_omega, n, n),
+    complex or real), D = diag(1 / scale). Where Im h is symmetric (a symmetric model)
+    that part is real: the symmetric part of D Re h D, computed as a real matrix."""
     d = 1.0 / scale
-    m = re_h * d[None, :, None] * d[None, None, :]
+    if np.iscomplexobj(h) and not np.array_equal(h.imag, np.swapaxes(h.imag, 1, 2)):
+        m = h * d[None, :, None] * d[None, None, :]
+        return np.linalg.eigvalsh(0.5 * (m + np.conj(np.swapaxes(m, 1, 2))))[:, 0]
+    m = h.real * d[None, :, None] * d[None, None, :]
     return np.linalg.eigvalsh(0.5 * (m + np.swapaxes(m, 1, 2)))[:, 0]

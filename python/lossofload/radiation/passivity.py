@@ -1,7 +1,8 @@
 """Passivity of the radiation model: its enforcement (`enforce_passivity`: the one-DOF
 policy of Section 2.5.4, eqs. 2.96-2.113, then the least change of the residues that
-makes the coupled system passive, `_perturb_residues`) and `PassivityError` when it
-fails.
+makes the coupled system passive, `_perturb_residues`) on the check grid, each
+round's result proven by the exact test (:mod:`lossofload.radiation.certificate`) and
+the bands it finds added to the grid, and `PassivityError` when it fails.
 """
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ from dataclasses import replace
 import numpy as np
 
 from ..errors import InputError, PassivityError
+from .certificate import PassivityCertificate, true_runs
 from .model import ElementFit, RadiationModel
 
 
@@ -115,18 +117,9 @@ def _coupled_bumps(deficit: np.ndarray, omega: np.ndarray):
     per contiguous band where it is positive: centred at the band's largest deficit,
     half-width that of the band (at least 10 % of the centre frequency, and at least
     the first positive grid frequency), scaled to cover the band."""
-    on = deficit > 0
     first = float(np.min(omega[omega > 0]))
     bumps = []
-    k = 0
-    while k < omega.size:
-        if not on[k]:
-            k += 1
-            continue
-        lo = k
-        while k + 1 < omega.size and on[k + 1]:
-            k += 1
-        hi = k
+    for lo, hi in true_runs(deficit > 0):
         band = slice(lo, hi + 1)
         centre = lo + int(np.argmax(deficit[band]))
         omega0 = float(omega[centre])
@@ -134,7 +127,6 @@ def _coupled_bumps(deficit: np.ndarray, omega: np.ndarray):
         phi = _lorentz_pair(sigma, omega0, omega)
         c_r = float(np.max(deficit[band] / phi[band]))
         bumps.append((-sigma + 1j * omega0, c_r, c_r * phi))
-        k += 1
     return bumps
 
 
@@ -282,7 +274,7 @@ def _perturb_residues(model: RadiationModel, elements: dict, max_iter: int, tol:
                     if key in elements:
                         elements[key] = part.apply(elements[key])
             candidate = _candidate(model, elements, it)
-            return (candidate if candidate.is_passive(tol) else None), candidate
+            return (candidate if _grid_passive(candidate, tol) else None), candidate
         active = np.union1d(active, _constraint_points(vals[:, 0], 2.0 * clearance))
         absolute = it == 0  # the first step from the fit itself, then the least further steps
         # the two smallest eigenvalues: where they are close, the smallest one's
@@ -321,13 +313,21 @@ def _perturb_residues(model: RadiationModel, elements: dict, max_iter: int, tol:
     raise AssertionError("unreachable")
 
 
+def _grid_passive(model: RadiationModel, tol: float) -> bool:
+    """Passive on the check grid: stable poles, `min_eigenvalue` >= -tol on `omega_check`
+    and the asymptote likewise (what the iterations of one round aim at; the proof of a
+    round's result is `RadiationModel.passivity`)."""
+    stable = all(np.all(e.poles.real < 0) for e in model.elements)
+    return bool(stable and np.min(model.min_eigenvalue()) >= -tol and model.asymptotic_margin() >= -tol)
+
+
 def _candidate(model: RadiationModel, elements: dict, it: int, shift: np.ndarray | None = None) -> RadiationModel:
     candidate = RadiationModel(
         dofs=model.dofs, elements=list(elements.values()), added_mass_inf=model.added_mass_inf,
         reference_point=model.reference_point, omega_check=model.omega_check, damping_scale=model.damping_scale,
         passivity_iterations=it, diagonal_shift=np.zeros(model.n_dofs) if shift is None else shift,
         omega_data=model.omega_data, source=model.source)
-    candidate.passivity_margin = float(min(np.min(candidate.passivity()), candidate.asymptotic_margin()))
+    candidate.passivity_margin = float(min(np.min(candidate.min_eigenvalue()), candidate.asymptotic_margin()))
     return candidate
 
 
@@ -350,7 +350,7 @@ def _raise_diagonals(model: RadiationModel, elements: dict, max_iter: int, tol: 
     spread = max(1, int(round(math.log(1.1) / log_step)))
     for it in range(max_iter + 1):
         candidate = _candidate(model, elements, it, added * scale2)
-        if candidate.is_passive(tol):
+        if _grid_passive(candidate, tol):
             return candidate, candidate
         if it == max_iter:
             break
@@ -374,7 +374,7 @@ def _raise_diagonals(model: RadiationModel, elements: dict, max_iter: int, tol: 
             bumps = _coupled_bumps(np.where(deficit[i] > margin * 1e-3, deficit[i], 0.0), omega)
             if not bumps:
                 continue
-            total = sum(b[2] for b in bumps)
+            total = sum((b[2] for b in bumps), np.zeros(omega.size))
             added[i] += float(np.max(total[in_band])) if np.any(in_band) else 0.0
             elements[(i, i)] = elements[(i, i)].with_states(
                 [b[0] for b in bumps], [b[1] * scale2[i] for b in bumps], [True] * len(bumps),
@@ -391,42 +391,10 @@ def _change(model: RadiationModel, candidate: RadiationModel) -> tuple[np.ndarra
     return np.diagonal(change).copy(), change
 
 
-def enforce_passivity(model: RadiationModel, *, max_iter: int = 40, tol: float = 1e-9,
-                      margin: float = 1e-6, max_damping_change: float = 0.1,
-                      cover: float = 2.0, clearance: float = 1e-5) -> RadiationModel:
-    """Make `model` passive; raise PassivityError if it fails.
-
-    Steps 1-5 of Section 2.5.4 with Delta b_ii = 0: the one-DOF enforcement of every
-    diagonal element, b_ii(w) >= 0 (`_diagonal_corrections`, eqs. 2.96-2.113).
-
-    Step 6, the coupled system, departs from the text: while the smallest eigenvalue of
-    D Re H D (D = diag(1 / damping_scale)) on the check grid is negative, the residues of
-    all elements (poles and number of states kept) are set nearest the fit, in the
-    measure of its accuracy (dB / max|B| and dA / max|A - A_inf| at the BEM frequencies,
-    dB above them, dK; `_Perturbation`), such that it is at least `clearance` at the
-    frequencies where it was short of that (`_perturb_residues`, iterated on the
-    linearised two smallest eigenvalues). The first step is measured from the fit
-    without the one-DOF corrections, so these shrink to what passivity needs (their
-    states stay). On the full-scale barge of the tests (tests/test_radiation_accuracy.py)
-    this changes no B_ij by more than 0.08 % of its scale and adds 6 states to Prony's
-    168; the pole pairs of our earlier step 6 changed the surge damping by 4.4 % and the
-    enforcement added 47 states. The text raises a
-    constant Delta b_ii and re-runs the one-DOF enforcement on b_ii - Delta b_ii, which
-    piles damping onto every diagonal up to the end of the grid; an earlier version of
-    ours added pole pairs on the diagonals over the violating bands, which cost up to
-    7 % of the roll damping on a 6-DOF barge and added states. That remains the
-    fallback (`_raise_diagonals`) where the least change fails: when the asymptote is
-    not passive, or the linearised constraints are inconsistent.
-
-    A result that changes some B_ij by more than `max_damping_change` of
-    sqrt(max B_ii max B_jj) over the BEM frequencies (`omega_data`) is refused with
-    PassivityError: the correction would then be the model rather than a repair of it.
-    `damping_change` records the largest change of a diagonal, `coupling_change` that
-    of any element. `margin` is the clearance the one-DOF stage aims at, in the scaled
-    units.
-    """
-    if max_iter < 0:
-        raise InputError(f"max_iter must be >= 0, got {max_iter}")
+def _enforce_on_grid(model: RadiationModel, max_iter: int, tol: float, margin: float,
+                     max_damping_change: float, cover: float, clearance: float) -> RadiationModel:
+    """One round of `enforce_passivity`: passive on the model's check grid `omega_check`
+    (`_grid_passive`), or PassivityError."""
     scale2 = model.damping_scale ** 2
     omega = model.omega_check
     band_max = float(model.omega_data[-1]) if model.omega_data.size else float(omega[-1]) / 10.0
@@ -462,3 +430,74 @@ def enforce_passivity(model: RadiationModel, *, max_iter: int = 40, tol: float =
     raise PassivityError(
         f"{model.source}: radiation model not passive after {max_iter} iterations of the policy of "
         f"Section 2.5.4 (margin {last.passivity_margin:.3g}); try another order or t_max")
+
+
+def enforce_passivity(model: RadiationModel, *, max_iter: int = 40, tol: float = 1e-9,
+                      margin: float = 1e-6, max_damping_change: float = 0.1,
+                      cover: float = 2.0, clearance: float = 1e-5, max_rounds: int = 4) -> RadiationModel:
+    """Make `model` passive; raise PassivityError if it fails.
+
+    Steps 1-5 of Section 2.5.4 with Delta b_ii = 0: the one-DOF enforcement of every
+    diagonal element, b_ii(w) >= 0 (`_diagonal_corrections`, eqs. 2.96-2.113).
+
+    Step 6, the coupled system, departs from the text: while the smallest eigenvalue of
+    D Re H D (D = diag(1 / damping_scale)) on the check grid is negative, the residues of
+    all elements (poles and number of states kept) are set nearest the fit, in the
+    measure of its accuracy (dB / max|B| and dA / max|A - A_inf| at the BEM frequencies,
+    dB above them, dK; `_Perturbation`), such that it is at least `clearance` at the
+    frequencies where it was short of that (`_perturb_residues`, iterated on the
+    linearised two smallest eigenvalues). The first step is measured from the fit
+    without the one-DOF corrections, so these shrink to what passivity needs (their
+    states stay). On the full-scale barge of the tests (tests/test_radiation_accuracy.py)
+    this changes no B_ij by more than 0.08 % of its scale and adds 6 states to Prony's
+    168; the pole pairs of our earlier step 6 changed the surge damping by 4.4 % and the
+    enforcement added 47 states. The text raises a
+    constant Delta b_ii and re-runs the one-DOF enforcement on b_ii - Delta b_ii, which
+    piles damping onto every diagonal up to the end of the grid; an earlier version of
+    ours added pole pairs on the diagonals over the violating bands, which cost up to
+    7 % of the roll damping on a 6-DOF barge and added states. That remains the
+    fallback (`_raise_diagonals`) where the least change fails: when the asymptote is
+    not passive, or the linearised constraints are inconsistent.
+
+    A result that changes some B_ij by more than `max_damping_change` of
+    sqrt(max B_ii max B_jj) over the BEM frequencies (`omega_data`) is refused with
+    PassivityError: the correction would then be the model rather than a repair of it.
+    `damping_change` records the largest change of a diagonal, `coupling_change` that
+    of any element. `margin` is the clearance the one-DOF stage aims at, in the scaled
+    units.
+
+    The iterations above make the model passive at the frequencies of its check grid
+    only; the result is then proven (`RadiationModel.passivity` with eps = `tol`, the
+    exact test of :mod:`lossofload.radiation.certificate`). Where the test finds bands
+    between the grid points (narrow features of slow poles), their frequencies are
+    added to the check grid (`_band_points`) and the enforcement runs again from
+    `model` on the finer grid, at most `max_rounds` times; PassivityError names the
+    bands if they remain. The result's `omega_check` is the grid it was proven on.
+    """
+    if max_iter < 0:
+        raise InputError(f"max_iter must be >= 0, got {max_iter}")
+    if max_rounds < 0:
+        raise InputError(f"max_rounds must be >= 0, got {max_rounds}")
+    grid = model
+    for done in range(max_rounds + 1):
+        passive = _enforce_on_grid(grid, max_iter, tol, margin, max_damping_change, cover, clearance)
+        certificate = passive.passivity(tol)
+        if certificate.passive:
+            return passive
+        if not certificate.bands or done == max_rounds:
+            break
+        grid = replace(model, omega_check=np.union1d(grid.omega_check, _band_points(certificate)))
+    raise PassivityError(
+        f"{model.source}: radiation model passive on its check grid but, by the exact test, "
+        f"{certificate.describe()}, after {done + 1} round{'s' if done else ''} of enforcement (the check grid "
+        f"refined on the bands found, max_rounds = {max_rounds}); try another order or t_max")
+
+
+def _band_points(certificate: PassivityCertificate) -> np.ndarray:
+    """Frequencies that cover the bands of a certificate for the check grid: 33 across each
+    band widened by half its width on either side, and its worst point."""
+    points: list[np.ndarray] = []
+    for band in certificate.bands:
+        half = 0.5 * max(band.hi - band.lo, 1e-6 * max(band.hi, 1.0))
+        points += [np.linspace(max(band.lo - half, 0.0), band.hi + half, 33), np.array([band.omega_worst])]
+    return np.concatenate(points) if points else np.zeros(0)

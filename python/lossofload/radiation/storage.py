@@ -15,9 +15,10 @@ Riccati form. We take instead the storage of ``H + E`` with a small feed-through
 
     A^T P + P A + (P B - C^T) (2 E)^-1 (B^T P - C) = 0,
 
-which exists exactly when ``H + E`` is passive (a Hamiltonian without imaginary
-eigenvalues, so the solve is also a passivity test between the check frequencies), is
-the available storage of ``H + E`` (``P >= 0``), and gives
+which exists exactly when ``H + E`` is strictly passive (its Hamiltonian has no
+imaginary eigenvalues: the exact test of :mod:`lossofload.radiation.certificate` with
+eps = epsilon; a model proven passive to 1e-9, as `fit_radiation` makes them, has it at
+the first epsilon), is the available storage of ``H + E`` (``P >= 0``), and gives
 
     dV/dt <= v . mu + sum_i eps_i v_i^2.
 
