@@ -805,3 +805,21 @@ def test_every_bad_wave_argument_names_itself(name):
     call, match = WAVE_CASES[name]
     with pytest.raises(InputError, match=match):
         call()
+
+
+# the exact passivity test of a radiation model
+@pytest.mark.parametrize("eps", [0.0, -1e-9, float("nan"), float("inf")])
+def test_passivity_certificate_needs_a_positive_eps(eps):
+    from lossofload.demo.ship import demo_radiation
+
+    model = demo_radiation(14)
+    with pytest.raises(InputError, match=r"eps must be a positive fraction of the damping scales .*H \+ eps I"):
+        model.passivity(eps)
+
+
+def test_enforcement_needs_a_whole_number_of_rounds():
+    from lossofload.demo.ship import demo_radiation
+    from lossofload.radiation.passivity import enforce_passivity
+
+    with pytest.raises(InputError, match="max_rounds must be >= 0, got -1"):
+        enforce_passivity(demo_radiation(14), max_rounds=-1)
