@@ -5,12 +5,16 @@
   ``capytaine.export_dataset`` (3.x: complex arrays split along a ``complex``
   dimension, DOF coordinates as strings, NaN rows where the Green function failed,
   a row at ``omega = inf``);
-- `read_wamit`: a WAMIT ``.1`` file (+ optional ``.hst``), non-dimensional;
-- `read_nemoh`: a Nemoh ``RadiationCoefficients.tec`` file, dimensional;
-- `read_hams`: a HAMS case folder (``Input/ControlFile.in`` and the WAMIT-format ``.1``);
+- `read_wamit`: a WAMIT ``.1`` file (+ optional ``.hst``, + the ``.3`` beside it), non-dimensional;
+- `read_nemoh`: a Nemoh ``RadiationCoefficients.tec`` file (+ ``ExcitationForce.tec``), dimensional;
+- `read_hams`: a HAMS case folder (``Input/ControlFile.in`` and the WAMIT-format ``.1``, ``.3``);
 - `write_wamit`: a WAMIT ``.1`` file.
 
-Conventions: those of `HydroData` (docs/conventions.md).
+Conventions: those of `HydroData` (docs/conventions.md). Each reader converts the format's
+first-order excitation, where the file has it, to the package's: a wave of elevation
+``a cos(omega t + p)`` at the reference point exerts ``Re(a e^{ip} X e^{i omega t})``, headings
+the direction the waves travel to. A file without excitation reads as before
+(``excitation = None``).
 
 Rows where every coefficient is NaN are dropped with a warning (Capytaine returns
 them in finite depth for k h below about 0.1).  A NaN or inf among finite values,
@@ -40,11 +44,19 @@ from ..radiation.hydrodata import _DOF_INDEX, DOF_NAMES, HydroData, HydroDataWar
 def _assemble(source: str, omega: np.ndarray, a: np.ndarray, b: np.ndarray, *,
               a_inf: np.ndarray | None, a_zero: np.ndarray | None, dofs, rho, g, water_depth,
               reference_point, hydrostatic_stiffness=None, estimate_inf: bool = True,
-              symmetry_rtol: float | None = None) -> HydroData:
-    """Sort, drop all-NaN rows (warn), build, and estimate A_inf if missing (warn)."""
+              symmetry_rtol: float | None = None, excitation: np.ndarray | None = None,
+              headings: np.ndarray | None = None, wave_point: Sequence[float] | np.ndarray = (0.0, 0.0)) -> HydroData:
+    """Sort, drop all-NaN rows (warn), build, and estimate A_inf if missing (warn).
+
+    ``excitation`` (n_omega, n_headings, n), in the package's convention but with its phase
+    that of the wave at the plan position ``wave_point`` (the file's phase reference, in the
+    reference point's axes): it is moved to the reference point's plan position
+    (`HydroData.excitation_phase_shift`)."""
     omega = np.asarray(omega, dtype=float)
     order = np.argsort(omega, kind="stable")
     omega, a, b = omega[order], a[order], b[order]
+    if excitation is not None:
+        excitation = np.asarray(excitation, dtype=complex)[order]
     if np.any(np.diff(omega) == 0):
         k = int(np.nonzero(np.diff(omega) == 0)[0][0])
         raise InputError(f"{source}: frequency omega = {omega[k]:.6g} rad/s appears twice")
@@ -54,11 +66,17 @@ def _assemble(source: str, omega: np.ndarray, a: np.ndarray, b: np.ndarray, *,
                       f"omega = {', '.join(f'{w:.4g}' for w in omega[empty])} rad/s",
                       HydroDataWarning, stacklevel=3)
         omega, a, b = omega[~empty], a[~empty], b[~empty]
+        if excitation is not None:
+            excitation = excitation[~empty]
     hydro = HydroData(omega=omega, added_mass=a, radiation_damping=b, added_mass_inf=a_inf,
                       added_mass_zero=a_zero, dofs=tuple(dofs), rho=float(rho), g=float(g),
                       water_depth=float(water_depth), reference_point=reference_point,
                       hydrostatic_stiffness=hydrostatic_stiffness, source=source,
-                      symmetry_rtol=symmetry_rtol)
+                      symmetry_rtol=symmetry_rtol, excitation=excitation, headings=headings)
+    if hydro.excitation is not None:
+        shift = hydro.reference_point[:2] - np.asarray(wave_point, dtype=float)
+        if np.any(shift):
+            hydro.excitation = hydro.excitation * hydro.excitation_phase_shift(shift)
     if hydro.added_mass_inf is None and estimate_inf:
         from ..radiation.retardation import estimate_added_mass_inf
 
@@ -245,12 +263,68 @@ def read_capytaine(data, *, body: str | None = None, reference_point: Sequence[f
         a_zero = a_all[np.nonzero(is_zero)[0][0]]
     finite = ~(is_inf | is_zero)
     point: Sequence[float] | np.ndarray | None = reference_point
+    # the excitation's phase is that of the wave at (0, 0) of the mesh (airy_waves.py): in the
+    # mesh's frame when the point is its rotation centre, at the mesh shift in body axes otherwise
+    wave_point = np.zeros(2)
     if point is None:
         point = _capytaine_rotation_center(ds, source, chosen, any(_DOF_INDEX[d.lower()] >= 3 for d in dofs))
+    else:
+        wave_point = np.array([float(ds.attrs.get(f"mesh_{c}_shift", 0.0)) for c in "xy"])
+    excitation, headings = _capytaine_excitation(ds, source, None if chosen is None else f"{chosen}__", dofs)
     return _assemble(source, omega[finite], a_all[finite], b_all[finite], a_inf=a_inf, a_zero=a_zero,
                      dofs=dofs, rho=_density(source, extra.get("rho"), rho), g=extra.get("g", GRAVITY),
                      water_depth=extra.get("water_depth", math.inf), reference_point=point,
-                     estimate_inf=estimate_inf, symmetry_rtol=symmetry_rtol)
+                     estimate_inf=estimate_inf, symmetry_rtol=symmetry_rtol,
+                     excitation=None if excitation is None else excitation[finite], headings=headings,
+                     wave_point=wave_point)
+
+
+def _capytaine_excitation(ds, source: str, prefix: str | None, dofs: list[str]):
+    """The excitation of a Capytaine dataset in the package's convention, (n_omega of the
+    dataset, n_headings, n_dofs), and its headings; (None, None) when it has none.
+
+    ``excitation_force``, else ``Froude_Krylov_force + diffraction_force``; complex values, or
+    split along a ``complex`` dimension (``re``, ``im``; Capytaine's
+    ``separate_complex_values``) wherever it stands. Capytaine's phasors are
+    ``x(t) = Re(X e^{-i omega t})`` and its incident wave ``Phi_0 = -i g/omega e^{kz}
+    e^{ik(x cos beta + y sin beta)}`` (bem/airy_waves.py), of elevation ``cos(omega t)`` at
+    (0, 0) travelling towards ``wave_direction`` (docs/user_manual/conventions.rst): the
+    package's X is the complex conjugate."""
+    if "excitation_force" in ds:
+        name, da = "excitation_force", ds["excitation_force"]
+    elif "Froude_Krylov_force" in ds and "diffraction_force" in ds:
+        name, da = "Froude_Krylov_force + diffraction_force", ds["Froude_Krylov_force"] + ds["diffraction_force"]
+    else:
+        return None, None
+    if "complex" in da.dims:
+        parts = [v.decode() if isinstance(v, bytes) else str(v) for v in np.asarray(da["complex"].values)]
+        if sorted(parts) != ["im", "re"]:
+            raise InputError(f"{source}: {name} has a 'complex' dimension with {parts}, not ['re', 'im']")
+        da = da.isel(complex=parts.index("re"), drop=True) + 1j * da.isel(complex=parts.index("im"), drop=True)
+    if "wave_direction" not in da.dims:
+        if "wave_direction" not in da.coords:
+            raise InputError(f"{source}: {name} has no wave_direction: the headings are unknown")
+        da = da.expand_dims("wave_direction")
+    keep = ("omega", "wave_direction", "influenced_dof")
+    for d in [d for d in da.dims if d not in keep]:
+        if da.sizes[d] != 1:
+            raise InputError(f"{source}: {name} has a dimension {d!r} of {da.sizes[d]} values; select one first")
+        da = da.squeeze(d, drop=True)
+    names = [v.decode() if isinstance(v, bytes) else str(v) for v in np.asarray(da["influenced_dof"].values)]
+    if prefix is not None:
+        names = [n[len(prefix):] if n.startswith(prefix) else f"<other body> {n}" for n in names]
+    pos = {}
+    for k, n in enumerate(names):
+        try:
+            pos[_dof_name(n)] = k
+        except InputError:
+            continue  # another body's DOF, or a generalised mode
+    missing = [d for d in dofs if d not in pos]
+    if missing:
+        raise InputError(f"{source}: {name} lacks the DOFs {missing} of the radiation data")
+    values = np.asarray(da.transpose(*keep).values)[:, :, [pos[d] for d in dofs]]
+    headings = np.asarray(da["wave_direction"].values, dtype=float).reshape(-1)
+    return np.conj(values.astype(complex)), headings
 
 
 def _capytaine_rotation_center(ds, source: str, body: str | None, rotations: bool) -> np.ndarray:
@@ -388,12 +462,100 @@ def _parse_wamit_1(path: Path, source: str, body: int) -> _WamitLines:
     return records, limits, used
 
 
+#: The lines ``X BETA I Mod Pha Re Im`` of a ``.3`` file: {(X, BETA [deg], 0-based mode): Re + i Im}.
+_Wamit3Lines = dict[tuple[float, float, int], complex]
+
+
+def _parse_wamit_3(path: Path, source: str, body: int) -> _Wamit3Lines:
+    """The lines ``X BETA I Mod Pha Re Im`` of a ``.3`` file (modes of `body`), as ``Re + i Im``;
+    ``Mod e^{i Pha}`` (Pha in degrees) must agree with it (to 1e-3 of Mod, the precision the
+    writers print Pha with), otherwise the line's phase convention is not the one read here.
+    Lines that do not start with a number are headers."""
+    out: _Wamit3Lines = {}
+    peak = 0.0
+    checks = []
+    for line_no, line in enumerate(text_of(path, "WAMIT .3 file").splitlines(), start=1):
+        tokens = line.split()
+        if not tokens or not _is_number(tokens[0]):
+            continue
+        if len(tokens) != 7:
+            raise InputError(f"{source}, line {line_no}: expected 'PER BETA I Mod Pha Re Im', got {line.strip()!r}")
+        try:
+            mode = int(tokens[2])
+        except ValueError:
+            raise InputError(f"{source}, line {line_no}: mode index {tokens[2]!r} is not an integer") from None
+        x, beta, mod, pha, re_, im_ = (_as_float(t, source, line_no) for t in (*tokens[:2], *tokens[3:]))
+        if not all(math.isfinite(v) for v in (x, beta, mod, pha, re_, im_)):
+            raise InputError(f"{source}, line {line_no}: a value is not finite: {line.strip()!r}")
+        i0 = mode - 1 - 6 * (body - 1)
+        if mode < 1:
+            raise InputError(f"{source}, line {line_no}: mode indices must be >= 1, got {mode}")
+        if not 0 <= i0 < 6:
+            continue  # another body
+        key = (x, beta, i0)
+        if key in out:
+            raise InputError(f"{source}, line {line_no}: period/frequency {x:g}, heading {beta:g} deg, mode {mode} "
+                             "appears twice")
+        out[key] = complex(re_, im_)
+        peak = max(peak, mod)
+        checks.append((line_no, mod, pha, complex(re_, im_)))
+    for line_no, mod, pha, value in checks:
+        polar = mod * complex(math.cos(math.radians(pha)), math.sin(math.radians(pha)))
+        if abs(polar - value) > 1e-3 * mod + 1e-9 * peak:
+            raise InputError(f"{source}, line {line_no}: Mod e^(i Pha) = {mod:g} e^(i {pha:g} deg) is not Re + i Im = "
+                             f"{value.real:g} + {value.imag:g} i: the file's phase is not the angle of (Re, Im) "
+                             "(a phase lag, or a damaged file?)")
+    if not out:
+        raise InputError(f"{source}: no lines 'PER BETA I Mod Pha Re Im' found")
+    return out
+
+
+def _wamit_excitation(source: str, lines: _Wamit3Lines, labels: list[float], index: list[int], *, scale,
+                      conjugate: bool) -> tuple[np.ndarray, np.ndarray]:
+    """The excitation (len(labels), n_headings, len(index)) from `_parse_wamit_3` lines:
+    ``X = value * scale(mode)`` (conjugated where the file is in exp(-i omega t)), and the
+    headings [rad]. Every frequency of the ``.1`` and every mode, for every heading, must be
+    there (a missing one is not taken as zero)."""
+    betas = sorted({beta for _, beta, _ in lines})
+    # the two files print the first column each with its own digits: match to 1e-5
+    written = np.array(labels, dtype=float)
+    match: dict[float, float] = {}
+    extra = []
+    for x in sorted({x for x, _, _ in lines}):
+        k = int(np.argmin(np.abs(written - x)))
+        if abs(written[k] - x) <= 1e-5 * abs(x):
+            match[x] = labels[k]
+        else:
+            extra.append(x)
+    lines = {(match[x], beta, i0): v for (x, beta, i0), v in lines.items() if x in match}
+    found = set(match.values())
+    missing = [x for x in labels if x not in found]
+    if missing or extra:
+        listed = ([f"missing {_list(np.array(missing))}"] if missing else []) + (
+            [f"not in the .1: {_list(np.array(extra))}"] if extra else [])
+        raise InputError(f"{source}: its frequencies (first column) are not those of the .1 file: "
+                         + "; ".join(listed))
+    out = np.zeros((len(labels), len(betas), len(index)), dtype=complex)
+    for m, x in enumerate(labels):
+        for b, beta in enumerate(betas):
+            for n, i0 in enumerate(index):
+                value = lines.get((x, beta, i0))
+                if value is None:
+                    raise InputError(f"{source}: no line for period/frequency {x:g}, heading {beta:g} deg, mode "
+                                     f"{i0 + 1} ({DOF_NAMES[i0]}), a DOF of the .1 file: pass excitation=False to "
+                                     "read without the excitation")
+                out[m, b, n] = (value.conjugate() if conjugate else value) * scale(i0)
+    return out, np.radians(np.array(betas))
+
+
 def _wamit_hydro(source: str, parsed: _WamitLines, omega_of, limit_kind, *, rho: float, g: float, ulen: float,
                  water_depth: float, reference_point, stiffness6, estimate_inf: bool,
-                 symmetry_rtol: float | None) -> HydroData:
+                 symmetry_rtol: float | None, exc3: tuple[str, _Wamit3Lines] | None = None,
+                 exc_conjugate: bool = False, wave_point: Sequence[float] | np.ndarray = (0.0, 0.0)) -> HydroData:
     """HydroData from parsed ``.1`` lines: ``omega_of(X)`` the circular frequency of a finite
     record, ``limit_kind(X)`` "zero" or "inf" for a limit record.
-    ``A = Abar rho L^k``, ``B = Bbar rho L^k omega`` (k = `_wamit_k`)."""
+    ``A = Abar rho L^k``, ``B = Bbar rho L^k omega`` (k = `_wamit_k`); the ``.3`` lines `exc3`
+    (its name, its lines) ``X = Xbar rho g L^m``, m = 2 for forces, 3 for moments."""
     records, limits, used = parsed
     index = sorted(used)
     pos = {k: n for n, k in enumerate(index)}
@@ -415,16 +577,22 @@ def _wamit_hydro(source: str, parsed: _WamitLines, omega_of, limit_kind, *, rho:
         for (i0, j0), abar in entries.items():
             lim[pos[i0], pos[j0]] = abar * rho * ulen ** _wamit_k(i0, j0)
     stiffness = None if stiffness6 is None else stiffness6[np.ix_(index, index)]
+    excitation = headings = None
+    if exc3 is not None:
+        excitation, headings = _wamit_excitation(exc3[0], exc3[1], labels, index, conjugate=exc_conjugate,
+                                                 scale=lambda i0: rho * g * ulen ** (2 + (i0 >= 3)))
     return _assemble(source, omega, a, b, a_inf=a_lim.get("inf"), a_zero=a_lim.get("zero"),
                      dofs=[DOF_NAMES[k] for k in index], rho=rho, g=g, water_depth=water_depth,
                      reference_point=reference_point, hydrostatic_stiffness=stiffness,
-                     estimate_inf=estimate_inf, symmetry_rtol=symmetry_rtol)
+                     estimate_inf=estimate_inf, symmetry_rtol=symmetry_rtol, excitation=excitation,
+                     headings=headings, wave_point=wave_point)
 
 
 def read_wamit(path, *, rho: float, reference_point: Sequence[float], g: float = GRAVITY, ulen: float = 1.0,
                water_depth: float = math.inf,
                hst=None, body: int = 1, hams_limits: bool | None = None,
-               estimate_inf: bool = True, symmetry_rtol: float | None = None) -> HydroData:
+               estimate_inf: bool = True, symmetry_rtol: float | None = None, excitation=None,
+               wave_point: Sequence[float] = (0.0, 0.0)) -> HydroData:
     """Read a WAMIT ``.1`` file: lines ``PER I J Abar [Bbar]``.
 
     ``A = Abar rho L^k``, ``B = Bbar rho L^k omega`` with omega = 2 pi / PER, k = 3, 4, 5
@@ -447,10 +615,23 @@ def read_wamit(path, *, rho: float, reference_point: Sequence[float], g: float =
     (zero frequency 0 and infinite -1 for wave numbers and frequencies, but -1 and 0,
     as WAMIT, for periods and wave lengths), which this file alone does not state.
     Use `read_hams` on the HAMS case folder, which reads the type from ControlFile.in.
+
+    Excitation: ``excitation`` the ``.3`` file (default: the ``.3`` beside the ``.1``, if there
+    is one; False: none), lines ``PER BETA I Mod Pha Re Im`` (WAMIT User Manual Sec. 5.3;
+    PER as in the ``.1``, BETA the heading in degrees, Pha in degrees, ``Mod e^{i Pha} = Re
+    + i Im`` is checked), ``X = (Re + i Im) rho g ULEN^m``, m = 2 for forces and 3 for moments.
+    WAMIT's phasors are ``Re(X e^{+i omega t})`` and its incident potential ``i g A/omega
+    e^{kz} e^{-ik(x cos beta + y sin beta)}`` (WAMIT Manual v7.2 eq. 15.4, as Capytaine's
+    docs/user_manual/conventions.rst quotes it), of elevation ``A cos(omega t)`` at the origin,
+    travelling towards beta: the package's convention, so X is taken as it is. The phase is
+    that of the wave at ``wave_point`` (x, y) of the body axes, default the origin (WAMIT's
+    global origin; with XBODY != 0 the body origin is elsewhere: pass that point), and is moved
+    to the reference point. ``body`` picks the modes ``6 (body - 1) + 1 .. 6`` here too.
     """
     _body_number(body)
     rho, g, ulen = _positive(rho=rho, g=g, ulen=ulen)
     finite_array("reference_point", reference_point, (3,))
+    wave_xy = finite_array("wave_point", wave_point, (2,))
     if hams_limits is not None:
         raise InputError("read_wamit(hams_limits=...) was removed: it swapped the zero- and infinite-frequency "
                          "rows, which is wrong for HAMS output in periods or wave lengths. Read HAMS output with "
@@ -460,10 +641,20 @@ def read_wamit(path, *, rho: float, reference_point: Sequence[float], g: float =
     source = path.name
     parsed = _parse_wamit_1(path, source, body)
     stiffness6 = None if hst is None else read_wamit_hst(hst, rho=rho, g=g, ulen=ulen, body=body)
+    exc3 = None
+    if excitation is None:
+        beside = path.with_suffix(".3")
+        excitation = beside if beside.is_file() else False
+    if excitation is not False:
+        exc_path = Path(excitation)
+        if not exc_path.is_file():
+            raise InputError(f"{exc_path}: no such WAMIT .3 file (excitation=)")
+        exc3 = (exc_path.name, _parse_wamit_3(exc_path, exc_path.name, body))
     return _wamit_hydro(source, parsed, lambda per: 2.0 * np.pi / per,
                         lambda per: "zero" if per < 0 else "inf", rho=rho, g=g, ulen=ulen,
                         water_depth=water_depth, reference_point=reference_point, stiffness6=stiffness6,
-                        estimate_inf=estimate_inf, symmetry_rtol=symmetry_rtol)
+                        estimate_inf=estimate_inf, symmetry_rtol=symmetry_rtol, exc3=exc3,
+                        wave_point=wave_xy)
 
 
 # -- HAMS --------------------------------------------------------------------------
@@ -547,8 +738,25 @@ def _hams_control(path: Path) -> dict:
     return out
 
 
+def _hams_wave_point(folder: Path, source: str) -> np.ndarray:
+    """The point HAMS measures the incident wave at (XW of PatclVelct.f90 VINP), as HAMS prints it
+    in the header of its HydroStar-format files (``Ref.pt incident wave : ( x y)``); without one,
+    (0, 0) with a HydroDataWarning."""
+    for rao in sorted((folder / "Output" / "Hydrostar_format").glob("Excitation_*.rao")):
+        for line in text_of(rao, "HAMS HydroStar-format file").splitlines()[:40]:
+            if "Ref.pt incident wave" in line:
+                numbers = re.findall(r"[-+]?\d*\.?\d+(?:[EeDd][-+]?\d+)?", line.split(":", 1)[-1])
+                if len(numbers) >= 2:
+                    return np.array([_as_float(t, rao.name, 0) for t in numbers[:2]])
+    warnings.warn(f"{source}: the excitation's phase is taken as that of the wave at (0, 0) of the mesh axes: "
+                  "no Output/Hydrostar_format/Excitation_*.rao states HAMS's 'Ref.pt incident wave'. Pass "
+                  "wave_point=(x, y) if HAMS measured the wave elsewhere", HydroDataWarning, stacklevel=3)
+    return np.zeros(2)
+
+
 def read_hams(case_folder, *, rho: float, reference_point: Sequence[float], g: float = HAMS_GRAVITY,
-              body: int = 1, estimate_inf: bool = True, symmetry_rtol: float | None = None) -> HydroData:
+              body: int = 1, estimate_inf: bool = True, symmetry_rtol: float | None = None,
+              excitation: bool = True, wave_point: Sequence[float] | None = None) -> HydroData:
     """Read the radiation coefficients of a HAMS run from its case folder.
 
     Reads ``Input/ControlFile.in`` and the WAMIT-format ``Output/Wamit_format/Buoy.1``
@@ -582,6 +790,23 @@ def read_hams(case_folder, *, rho: float, reference_point: Sequence[float], g: f
     value gets a warning (right only if the mesh axes are not the body axes). ``body``:
     in a multi-body run, the body whose own 6x6 block is read (modes 6 (body-1) + 1..6).
     ``Buoy.hst`` is not read.
+
+    Excitation (``excitation=False``: not read): ``Output/Wamit_format/Buoy.3`` beside ``Buoy.1``,
+    lines ``X BETA I MOD PHS NREL NIMG`` written by PotentWavForce.f90 EFORCE (FORMAT(2ES14.6,
+    I6,4ES14.6)): X the frequency in the output type as in the ``.1``, BETA in degrees, the
+    heading the waves travel to (VINP in PatclVelct.f90: ``e^{ik((x-XW) cos beta + (y-YW) sin
+    beta)}``). HAMS's phasors are ``Re(F e^{-i omega t})`` (SolveMotion.f90 solves
+    ``(-omega^2 (M + A) - i omega B + C) xi = EXFC``), its incident potential is Capytaine's
+    ``-i g A/omega Z(z) e^{ik...}`` divided by i (VINP), so its force EXFC is ``-i`` times the
+    force for a wave of elevation ``A cos(omega t)`` at (XW, YW); EFORCE writes ``NREL + i NIMG
+    = i EXFC / (rho g A)``, with no length scale: that force over ``rho g A``, in exp(-i omega
+    t). Hence ``X = rho g conj(NREL + i NIMG)`` (the conjugate of a WAMIT ``.3`` by
+    `read_wamit`; HAMS's CertTest cylinder shows it: surge at heading 0 written at -90 deg, which
+    is +90 deg in WAMIT's and the package's convention, the crest of a long wave pushing
+    forward a quarter period before it passes). Older HAMS (``ExcForce.3`` beside
+    ``AmssDamp.1``) wrote ``-i conj(EXFC) / (rho g A)`` instead; that file is not read. The
+    phase is that of the wave at XW, YW (``wave_point``; by default as HAMS prints it in its
+    HydroStar-format headers, else (0, 0) with a warning), moved to the reference point.
     """
     _body_number(body)
     rho, g = _positive(rho=rho, g=g)
@@ -636,10 +861,22 @@ def read_hams(case_folder, *, rho: float, reference_point: Sequence[float], g: f
                       f"reference_point = {tuple(float(v) for v in reference_point)} is used as that point in "
                       "body axes. Right only if the mesh axes are not the body axes; otherwise pass "
                       f"reference_point={tuple(center)}", HydroDataWarning, stacklevel=2)
+    exc3 = None
+    point = np.zeros(2)
+    if excitation:
+        buoy3 = path.with_suffix(".3")
+        if path.name == "Buoy.1" and buoy3.is_file():
+            exc3 = (f"{folder.name}/{buoy3.name}", _parse_wamit_3(buoy3, f"{folder.name}/{buoy3.name}", body))
+            point = (_hams_wave_point(folder, source) if wave_point is None
+                     else finite_array("wave_point", wave_point, (2,)))
+        elif (path.parent / "ExcForce.3").is_file():
+            warnings.warn(f"{source}: ExcForce.3 of an older HAMS is not read (its phase convention differs from "
+                          "Buoy.3's); the data carry no excitation", HydroDataWarning, stacklevel=2)
     return _wamit_hydro(source, parsed, lambda x: float(_hams_omega([x], kind, depth, g, source)[0]),
                         lambda x: "zero" if x == zero_label else "inf", rho=rho, g=g, ulen=1.0,
                         water_depth=depth, reference_point=reference_point, stiffness6=None,
-                        estimate_inf=estimate_inf, symmetry_rtol=symmetry_rtol)
+                        estimate_inf=estimate_inf, symmetry_rtol=symmetry_rtol, exc3=exc3, exc_conjugate=True,
+                        wave_point=point if exc3 is not None else (0.0, 0.0))
 
 
 def _list(values: np.ndarray, n: int = 6) -> str:
@@ -749,10 +986,120 @@ def _check_nemoh_count(path: Path, source: str, n_read: int, omega: np.ndarray, 
                       HydroDataWarning, stacklevel=3)
 
 
+_FORCE_COLUMN = re.compile(r"abs\(F\s*(\d+)\s+(\d+)\s*\)", re.IGNORECASE)
+_ZONE_BETA = re.compile(r"beta\s*=\s*([-+0-9.eEdD]+)\s*deg", re.IGNORECASE)
+
+
+def _parse_nemoh_force(path: Path):
+    """A Nemoh force file (``ExcitationForce.tec``, ``DiffractionForce.tec``, ``FKForce.tec``), as
+    Common/Results.f90 SaveTResults writes it: ``VARIABLES="w (rad/s)"``, a line ``"abs(F b d)"
+    "angle(F b d)"`` per force column (body b, DOF d), then one zone per heading
+    (``Zone t="... - beta = X deg"``), each line ``w |F1| arg(F1) |F2| arg(F2) ...`` with the
+    phase in radians; Capytaine's export writes ``...`` headers and a zone line ``angle=<rad>``.
+    Returns (headings [rad], [(body, 0-based DOF)] or None, tables (heading, omega, 1 + 2 n))."""
+    source = path.name
+    columns: list[tuple[int, int]] = []
+    headings: list[float] = []
+    tables: list[list[list[float]]] = []
+    for line_no, line in enumerate(text_of(path, "Nemoh force file").splitlines(), start=1):
+        text = line.strip()
+        if not text:
+            continue
+        tokens = text.split()
+        if _is_number(tokens[0]):
+            if not tables:
+                raise InputError(f"{source}, line {line_no}: data before the first zone")
+            values = [_as_float(t, source, line_no) for t in tokens]
+            if len(values) < 3 or len(values) % 2 != 1:
+                raise InputError(f"{source}, line {line_no}: expected 'w' and (|F|, phase) pairs, got {len(values)} "
+                                 "numbers")
+            tables[-1].append(values)
+            continue
+        columns += [(int(b), int(d) - 1) for b, d in _FORCE_COLUMN.findall(text)]
+        if text.lower().startswith("angle="):
+            headings.append(_as_float(text.split("=", 1)[1].strip(), source, line_no))
+            tables.append([])
+        elif text.lower().startswith("zone"):
+            match = _ZONE_BETA.search(text)
+            if match is None:
+                raise InputError(f"{source}, line {line_no}: a zone without its heading ('beta = ... deg'): {text!r}")
+            headings.append(math.radians(_as_float(match.group(1), source, line_no)))
+            tables.append([])
+    if not tables or not all(tables):
+        raise InputError(f"{source}: no zones with data (one zone per wave heading)")
+    if len({len(t) for t in tables}) != 1 or len({len(r) for t in tables for r in t}) != 1:
+        raise InputError(f"{source}: its zones differ in their numbers of lines or columns: the file is cut short "
+                         "or damaged")
+    return np.array(headings), (columns or None), np.array(tables)
+
+
+def _nemoh_wave_point(folder: Path, source: str) -> np.ndarray:
+    """XEFF, YEFF of the case folder's Nemoh.cal (the fourth line of its ``--- Environment``
+    block: where Nemoh measures the incident wave, Common/Environment.f90); without a Nemoh.cal
+    (Capytaine's export) (0, 0), with a HydroDataWarning."""
+    cal = folder / "Nemoh.cal"
+    if cal.is_file():
+        lines = text_of(cal, "Nemoh.cal").splitlines()
+        for k, line in enumerate(lines):
+            if line.lstrip().startswith("---") and "environment" in line.lower() and k + 4 < len(lines):
+                tokens = lines[k + 4].split("!")[0].split()
+                if len(tokens) >= 2 and _is_number(tokens[0]) and _is_number(tokens[1]):
+                    return np.array([_as_float(t, cal.name, k + 5) for t in tokens[:2]])
+        raise InputError(f"{folder.name}/Nemoh.cal: no 'XEFF YEFF' line (the fourth of its Environment block): the "
+                         "point the excitation's phase refers to is unknown; pass wave_point=(x, y)")
+    warnings.warn(f"{source}: no Nemoh.cal in its case folder: the excitation's phase is taken as that of the wave at "
+                  "(0, 0) (Nemoh's default XEFF, YEFF; Capytaine's export). Pass wave_point=(x, y) otherwise",
+                  HydroDataWarning, stacklevel=3)
+    return np.zeros(2)
+
+
+def _nemoh_excitation(path: Path, source: str, w_raw: np.ndarray, body: int, dofs: list[str], n_columns: int,
+                      folder: Path, wave_point):
+    """The excitation beside a RadiationCoefficients.tec, (n_omega, n_headings, n_dofs) in the
+    package's convention, its headings, and the point its phase refers to; (None, None, None)
+    when the folder has no force file."""
+    parts = [path.parent / "ExcitationForce.tec"]
+    if not parts[0].is_file():
+        parts = [path.parent / "DiffractionForce.tec", path.parent / "FKForce.tec"]
+        if not all(q.is_file() for q in parts):
+            return None, None, None
+    total: np.ndarray | None = None
+    headings: np.ndarray | None = None
+    for part in parts:
+        betas, columns, table = _parse_nemoh_force(part)
+        if table.shape[1] != w_raw.size or not np.allclose(table[0, :, 0], w_raw, rtol=1e-6, atol=0):
+            raise InputError(f"{part.name}: its frequencies are not those of {source}: is it from another run?")
+        n = (table.shape[2] - 1) // 2
+        if columns is None:  # Capytaine's export: the columns are the radiation file's influenced DOFs
+            if n != n_columns or n != len(dofs):
+                raise InputError(f"{part.name}: {n} force columns, its header does not name them ('abs(F body dof)'), "
+                                 f"and {source} has {n_columns} influenced DOFs per line")
+            columns = [(body, _DOF_INDEX[d.lower()]) for d in dofs]
+        if len(columns) != n:
+            raise InputError(f"{part.name}: {n} force columns but {len(columns)} named in its header")
+        pos = {DOF_NAMES[d]: k for k, (b, d) in enumerate(columns) if b == body and 0 <= d < 6}
+        missing = [d for d in dofs if d not in pos]
+        if missing:
+            raise InputError(f"{part.name}: no columns for the DOFs {missing} of body {body}")
+        cols = np.array([pos[d] for d in dofs])
+        force = table[:, :, 1 + 2 * cols] * np.exp(1j * table[:, :, 2 + 2 * cols])
+        if headings is not None and not np.allclose(betas, headings, rtol=0, atol=1e-9):
+            raise InputError(f"{part.name}: its headings are not those of {parts[0].name}")
+        headings = betas
+        total = force if total is None else total + force
+    if total is None or headings is None:
+        return None, None, None
+    point = _nemoh_wave_point(folder, source) if wave_point is None else finite_array("wave_point", wave_point, (2,))
+    # Nemoh's phasors are Re(F e^{-i omega t}) for the wave of Compute_Wave (elevation cos(omega t) at
+    # XEFF, YEFF): the package's X is the conjugate
+    return np.conj(np.transpose(total, (1, 0, 2))), headings, point
+
+
 def read_nemoh(path, *, rho: float, reference_point: Sequence[float], body: int = 1, g: float = GRAVITY,
                water_depth: float = math.inf,
                dofs: Sequence[str] | None = None, estimate_inf: bool = True,
-               symmetry_rtol: float | None = None) -> HydroData:
+               symmetry_rtol: float | None = None, excitation: bool = True,
+               wave_point: Sequence[float] | None = None) -> HydroData:
     """Read a Nemoh ``RadiationCoefficients.tec`` file (dimensional, single body).
 
     Layout: a ``VARIABLES=`` line (its first entry names the frequency and its unit:
@@ -773,6 +1120,18 @@ def read_nemoh(path, *, rho: float, reference_point: Sequence[float], body: int 
     A multi-body file (zones ``Motion of body k in DoF j``, each line over the DOFs of
     all bodies in zone order): ``body`` (from 1) picks one, and its own block is read
     (the coupling with the other bodies' motions is left out).
+
+    Excitation (``excitation=False``: not read): ``ExcitationForce.tec`` beside the radiation file,
+    else the sum of ``DiffractionForce.tec`` and ``FKForce.tec`` (`_parse_nemoh_force`): |F| and
+    its phase in radians per unit wave amplitude, dimensional, one zone per heading (the
+    direction the waves travel to). Nemoh's phasors are ``Re(F e^{-i omega t})`` and its
+    incident wave (Common/Environment.f90 Compute_Wave) ``Phi = -i g/omega CIH e^{ik((x - XEFF)
+    cos beta + (y - YEFF) sin beta)}``, of elevation ``cos(omega t)`` at (XEFF, YEFF) (its
+    comment there, "eta = sin(k wbar - wt)", is not what that Phi gives), Capytaine's
+    convention: X is the complex conjugate. Nemoh's test cylinder (Tests/Cylinder_test) shows
+    surge at heading 0 at phase -pi/2, which is +pi/2 here, as for Capytaine. The phase is
+    that of the wave at XEFF, YEFF of the case folder's ``Nemoh.cal`` (``wave_point`` to give
+    it; without a Nemoh.cal (0, 0) with a warning), moved to the reference point.
     """
     _body_number(body)
     rho, g = _positive(rho=rho, g=g)
@@ -853,6 +1212,7 @@ def read_nemoh(path, *, rho: float, reference_point: Sequence[float], body: int 
     if len(widths) != 1:
         raise InputError(f"{source}: lines have different lengths {sorted(widths)}")
     n_infl = (widths.pop() - 1) // 2
+    width_all = n_infl  # influenced DOFs per line of the file, all bodies
     bodies = sorted(set(zone_body))
     if len(bodies) > 1 or body != 1:
         if body not in bodies:
@@ -895,6 +1255,11 @@ def read_nemoh(path, *, rho: float, reference_point: Sequence[float], body: int 
     omega = _nemoh_frequency_to_omega(variables, w_raw, source)
     _check_nemoh_count(path, source, w_raw.size, omega, [c for c in declared_counts if c is not None],
                        len(zones))
+    force = headings = point = None
+    if excitation:
+        folder = path.parent.parent if path.parent.name.lower() == "results" else path.parent
+        force, headings, point = _nemoh_excitation(path, source, w_raw, body, dofs, width_all, folder, wave_point)
     return _assemble(source, omega, a, b, a_inf=None, a_zero=None, dofs=dofs, rho=rho, g=g,
                      water_depth=water_depth, reference_point=reference_point,
-                     estimate_inf=estimate_inf, symmetry_rtol=symmetry_rtol)
+                     estimate_inf=estimate_inf, symmetry_rtol=symmetry_rtol, excitation=force, headings=headings,
+                     wave_point=(0.0, 0.0) if point is None else point)

@@ -1,4 +1,5 @@
-"""Frequency-domain radiation data of a rigid body: A(omega), B(omega), A_inf.
+"""Frequency-domain hydrodynamic data of a rigid body: A(omega), B(omega), A_inf and the
+first-order wave excitation X(omega, heading).
 
 One class, `HydroData`, with its quality report (`HydroData.quality`) and the passivity
 pre-check of the fit (`passive_data`); the readers that fill it from the files BEM codes
@@ -8,7 +9,9 @@ write (`read_capytaine`, `read_wamit`, `read_nemoh`, `read_hams`) are in
 Conventions (docs/conventions.md): DOF order surge, sway, heave, roll, pitch, yaw,
 in body axes about the data's reference point; SI units; matrices are indexed
 ``[influenced, radiating]`` -- element (i, j) is the force on DOF i due to motion
-of DOF j, Capytaine's (influenced_dof, radiating_dof) and WAMIT's (I, J).
+of DOF j, Capytaine's (influenced_dof, radiating_dof) and WAMIT's (I, J). The excitation X
+is the package's (docs/conventions.md, "Waves and excitation"): a wave of elevation
+``a cos(omega t + p)`` at the reference point exerts ``Re(a e^{ip} X e^{i omega t})``.
 """
 from __future__ import annotations
 
@@ -84,6 +87,15 @@ class HydroData:
         A at zero frequency, if the source gives it (kept, not used by the fits).
     hydrostatic_stiffness : (n, n) float or None
         Linear hydrostatic stiffness if the source gives it (WAMIT ``.hst``).
+    excitation : (n_omega, n_headings, n) complex or None
+        First-order wave excitation (Froude-Krylov plus diffraction) per unit wave amplitude
+        [N/m, N m/m] about `reference_point`, in the package's convention: a regular wave
+        of heading beta whose elevation at the reference point's plan position is
+        ``a cos(omega t + p)`` exerts ``Re(a e^{ip} X e^{i omega t})``. None: the source
+        holds none.
+    headings : (n_headings,) float or None
+        The excitation's wave headings [rad], the direction the waves travel to (0 towards
+        +x, pi/2 towards +y of the data's axes); distinct; given with `excitation` only.
     source : str
         Where the data came from (file name), quoted in error messages.
     """
@@ -100,6 +112,8 @@ class HydroData:
     added_mass_zero: np.ndarray | None = None
     hydrostatic_stiffness: np.ndarray | None = None
     source: str = "<memory>"
+    excitation: np.ndarray | None = None
+    headings: np.ndarray | None = None
     symmetry_rtol: float | None = field(default=None, repr=False, compare=False)
     # relative asymmetry |X_ij - X_ji| / sqrt(s_i s_j) per frequency of the matrices as given,
     # before symmetrisation (see _check_symmetric), for `quality`
@@ -137,8 +151,28 @@ class HydroData:
                 if value.shape != (n, n):
                     raise InputError(f"{self.source}: {name} has shape {value.shape}, expected {(n, n)}")
                 setattr(self, name, value)
+        self._check_excitation()
         self._check_finite()
         self._check_symmetric()
+
+    def _check_excitation(self) -> None:
+        if (self.excitation is None) != (self.headings is None):
+            raise InputError(f"{self.source}: excitation and headings go together: give both or neither")
+        if self.excitation is None or self.headings is None:
+            return
+        self.headings = np.asarray(self.headings, dtype=float).reshape(-1)
+        self.excitation = np.asarray(self.excitation, dtype=complex)
+        shape = (self.omega.size, self.headings.size, self.n_dofs)
+        if self.excitation.shape != shape:
+            raise InputError(f"{self.source}: excitation has shape {self.excitation.shape}, expected {shape} "
+                             "(frequencies, headings, DOFs)")
+        if not np.all(np.isfinite(self.headings)) or np.unique(self.headings).size != self.headings.size:
+            raise InputError(f"{self.source}: headings must be finite and distinct [rad], got {self.headings}")
+        bad = np.argwhere(~np.isfinite(self.excitation))
+        if bad.size:
+            k, m, i = bad[0]
+            raise InputError(f"{self.source}: excitation is not finite at omega = {self.omega[k]:.6g} rad/s, "
+                             f"heading {np.degrees(self.headings[m]):.6g} deg, DOF {self.dofs[i]}")
 
     # -- validation ---------------------------------------------------------------
 
@@ -220,7 +254,8 @@ class HydroData:
                            radiation_damping=self.radiation_damping[:, idx][:, :, idx],
                            added_mass_inf=pick(self.added_mass_inf),
                            added_mass_zero=pick(self.added_mass_zero),
-                           hydrostatic_stiffness=pick(self.hydrostatic_stiffness))
+                           hydrostatic_stiffness=pick(self.hydrostatic_stiffness),
+                           excitation=None if self.excitation is None else self.excitation[:, :, idx])
         sub_data._asymmetry = {k: v[:, idx][:, :, idx] for k, v in self._asymmetry.items()}
         return sub_data
 
@@ -232,6 +267,12 @@ class HydroData:
         Hence X_Q = T^T X_P T for X = A(omega), B(omega), A_inf, A_0 (the
         hydrostatic stiffness is not a tensor of this kind -- its gravity terms
         depend on the point -- and is dropped). All six DOFs are required unless the shift is zero.
+
+        The excitation wrench moves the same way, ``f_Q = T^T f_P``: the force stays, the moment
+        becomes ``M_Q = M_P + (P - Q) x F``. Its phase is that of the wave at the reference
+        point's plan position, so it is moved too: ``X_Q = X_P exp(i k (dx cos beta + dy sin
+        beta))`` with (dx, dy) the horizontal shift Q - P and k the wave number of omega at
+        the data's g and depth (`lossofload.waves.wave_number`).
         """
         new_point = np.asarray(point, dtype=float).reshape(3)
         r = self.reference_point - new_point
@@ -246,12 +287,33 @@ class HydroData:
         def move(m):
             return None if m is None else t.T @ m @ t
 
+        excitation = None
+        if self.excitation is not None and self.headings is not None:
+            # row vectors: f_Q = T^T f_P is f_P @ T; then the phase to the new plan position
+            excitation = (self.excitation @ t) * self.excitation_phase_shift(new_point - self.reference_point)
         return replace(self, reference_point=new_point,
                        added_mass=t.T @ self.added_mass @ t,
                        radiation_damping=t.T @ self.radiation_damping @ t,
                        added_mass_inf=move(self.added_mass_inf),
                        added_mass_zero=move(self.added_mass_zero),
-                       hydrostatic_stiffness=None)
+                       hydrostatic_stiffness=None, excitation=excitation)
+
+    def excitation_phase_shift(self, shift: Sequence[float]) -> np.ndarray:
+        """The factor ``exp(i k (dx cos beta + dy sin beta))``, shape (n_omega, n_headings, 1),
+        that takes an excitation whose phase is that of the wave at a point P to the phase
+        of the wave at P + shift (only the horizontal dx, dy count): a wave of elevation
+        ``a cos(omega t)`` at P + shift has ``a cos(omega t + k s)`` at P (s the shift along
+        the heading: the crest passes P first), so it exerts ``Re(a e^{i k s} X_P e^{i omega
+        t})``. k from the data's omega, g and water depth."""
+        from ..waves.dispersion import wave_number
+
+        if self.headings is None:
+            raise InputError(f"{self.source}: the data hold no excitation headings")
+        d = np.asarray(shift, dtype=float).reshape(-1)[:2]
+        depth = None if math.isinf(self.water_depth) else self.water_depth
+        k = wave_number(self.omega, depth=depth, gravity=self.g)
+        along = d[0] * np.cos(self.headings) + d[1] * np.sin(self.headings)
+        return np.exp(1j * k[:, None] * along[None, :])[:, :, None]
 
     def drop_frequencies(self, omega_or_mask, *, rtol: float = 1e-6) -> HydroData:
         """A copy without some frequencies: ``omega_or_mask`` is either a boolean mask over
@@ -278,7 +340,8 @@ class HydroData:
             raise InputError(f"{self.source}: dropping {np.count_nonzero(drop)} of {self.omega.size} frequencies "
                              "leaves fewer than two")
         out = replace(self, omega=self.omega[keep], added_mass=self.added_mass[keep],
-                      radiation_damping=self.radiation_damping[keep])
+                      radiation_damping=self.radiation_damping[keep],
+                      excitation=None if self.excitation is None else self.excitation[keep])
         out._asymmetry = {k: v[keep] for k, v in self._asymmetry.items()}
         return out
 
@@ -384,6 +447,8 @@ class HydroData:
           the measure at w_{k+-2}, w_{k+-3}); irregular frequencies show as spikes;
         - ``damping_min_eigenvalue`` (omega): the smallest eigenvalue of D^-1/2 B D^-1/2
           over the damped DOFs, and ``damping_psd`` where it is >= -`nonpassive_tol`;
+        - ``excitation_max`` (influenced_dof): max |X_i| over frequency and heading, where the
+          data carry an excitation (N/m, N m/m), with its ``headings`` [rad] as an attribute;
         - ``kernel_tail`` (influenced, radiating): max |K_ij| over the last 10 % of
           `retardation_functions`'s default t_max over max |K_ij|, and ``kernel_decayed``
           where it is <= `decay_tol` (or the element is insignificant); ``kernel_significant``
@@ -432,6 +497,10 @@ class HydroData:
         data["kernel_decayed"] = (dims2, kernel.decayed, {
             "long_name": "retardation function decayed within t_max",
             "description": f"kernel_tail <= {decay_tol:g}, or the element is insignificant"})
+        if self.excitation is not None and self.headings is not None:
+            data["excitation_max"] = ("influenced_dof", np.max(np.abs(self.excitation), axis=(0, 1)), {
+                "long_name": "largest first-order wave excitation over frequency and heading",
+                "units": "N/m or N m/m", "headings": self.headings.tolist()})
         ds = xr.Dataset(data, coords={"omega": self.omega, "influenced_dof": list(self.dofs),
                                       "radiating_dof": list(self.dofs)},
                         attrs={"source": self.source, "kernel_t_max": float(kernel.time[-1]),
@@ -440,23 +509,35 @@ class HydroData:
         return describe(ds)
 
     def to_dataset(self):
-        """The data as an `xarray.Dataset` in Capytaine's layout (omega = inf row last)."""
+        """The data as an `xarray.Dataset` in Capytaine's layout (omega = inf row last). The
+        excitation, where there is one, is ``excitation_force`` (omega, wave_direction,
+        influenced_dof) in Capytaine's convention, the complex conjugate of X (NaN at omega =
+        inf), so that `read_capytaine` reads it back."""
         import xarray as xr
 
         omega = self.omega
         a, b = self.added_mass, self.radiation_damping
+        force = None if self.excitation is None else np.conj(self.excitation)
         if self.added_mass_inf is not None:
             omega = np.append(omega, np.inf)
             a = np.concatenate([a, self.added_mass_inf[None]])
             b = np.concatenate([b, np.zeros((1,) + b.shape[1:])])
+            if force is not None:
+                force = np.concatenate([force, np.full((1,) + force.shape[1:], np.nan + 0j)])
         dims = ("omega", "influenced_dof", "radiating_dof")
+        variables = {"added_mass": (dims, a, {"units": "SI (kg, kg m, kg m^2)"}),
+                     "radiation_damping": (dims, b, {"units": "SI (N s/m, N s, N m s)"})}
+        coords = {}
+        if force is not None and self.headings is not None:
+            variables["excitation_force"] = (("omega", "wave_direction", "influenced_dof"), force, {
+                "units": "N/m, N m/m", "description": "per unit wave amplitude, Capytaine's Re(F e^{-i omega t})"})
+            coords["wave_direction"] = self.headings
         return describe(xr.Dataset(
-            {"added_mass": (dims, a, {"units": "SI (kg, kg m, kg m^2)"}),
-             "radiation_damping": (dims, b, {"units": "SI (N s/m, N s, N m s)"})},
+            variables,
             coords={"omega": omega, "influenced_dof": list(self.dofs), "radiating_dof": list(self.dofs),
                     "rho": self.rho, "g": self.g, "water_depth": self.water_depth,
                     "rotation_center": ("space_coordinate", self.reference_point),
-                    "space_coordinate": ["x", "y", "z"]},
+                    "space_coordinate": ["x", "y", "z"], **coords},
             attrs={"source": self.source}))
 
 
