@@ -130,8 +130,9 @@ def read_capytaine(data, *, body: str | None = None, reference_point: Sequence[f
     """Read a Capytaine dataset (`xarray.Dataset`) or a NetCDF file it wrote.
 
     Handles Capytaine 2.x/3.x output: dims ``(omega, influenced_dof, radiating_dof)``;
-    complex variables split along a ``complex`` dimension (ignored here, only the real
-    A and B are read); DOF coordinates as strings or bytes; all-NaN rows (dropped
+    complex variables split along a ``complex`` dimension (the excitation, converted to
+    the package's convention by `_capytaine_excitation`: X = conj(F)); DOF coordinates as
+    strings or bytes; all-NaN rows (dropped
     with a warning); rows at omega = inf (A_inf) and omega = 0 (A_0). The rho, g,
     water depth and rotation centre come from the dataset's coordinates. Only
     rigid-body DOFs of one body are read; when the radiating DOFs are a subset of
