@@ -5,10 +5,12 @@
 //!
 //!     cargo bench -p lol-core --bench radiation_step [-- steps [variant]]
 use lol_core::dynamics::FreeState;
-use lol_core::forces::radiation::{Simd, StateSpaceRadiation};
+use lol_core::forces::radiation::StateSpaceRadiation;
 use lol_core::forces::ShipForce;
+use lol_core::integrator::{step_free, ForceStates, Workspace};
 use lol_core::model::System;
-use lol_core::stepper::{initial_extra, step_free, ForceStates, Mech, Workspace};
+use lol_core::simd::Simd;
+use lol_core::state::{initial_extra, Mech};
 use lol_core::test_case::{dissertation_system_with, synthetic_radiation, GenericRk4};
 
 fn radiation() -> StateSpaceRadiation {

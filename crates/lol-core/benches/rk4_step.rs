@@ -3,8 +3,8 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use lol_core::dynamics::release_load;
+use lol_core::integrator::{step_coupled, step_free, ForceStates, Workspace};
 use lol_core::statics::{static_state, Support};
-use lol_core::stepper::{step_coupled, step_free, ForceStates, Workspace};
 use lol_core::test_case::dissertation_system;
 use std::hint::black_box;
 

@@ -1,6 +1,6 @@
 //! Runs many coupled RK4 steps of the test case, for profilers (callgrind, perf).
+use lol_core::integrator::{step_coupled, ForceStates, Workspace};
 use lol_core::statics::{static_state, Support};
-use lol_core::stepper::{step_coupled, ForceStates, Workspace};
 use lol_core::test_case::dissertation_system;
 
 fn main() {

@@ -15,18 +15,28 @@
 
 pub mod coordinates;
 pub mod dynamics;
+pub mod early_stop;
 pub mod error;
 pub mod forces;
+pub mod hang;
 pub mod hull;
+pub mod integrator;
 pub mod interrupt;
+pub mod mass;
 pub mod model;
 pub mod newton;
+pub mod point_loads;
 pub mod records;
+pub mod roots;
 pub mod rope;
 pub mod rotations;
+pub mod simd;
+pub mod stability;
+pub mod state;
 pub mod statics;
 pub mod stepper;
 pub mod sweep;
+pub mod validate;
 
 pub use error::{Error, Result};
 /// The dissertation's test case, for tests, benchmarks and examples only.

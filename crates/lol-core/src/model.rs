@@ -272,7 +272,7 @@ impl System {
                 ship_mass_body += a;
             }
         }
-        let ship_mass_body_inv = crate::forces::radiation::invert_body_mass(&ship_mass_body)?;
+        let ship_mass_body_inv = crate::mass::invert_body_mass(&ship_mass_body)?;
         let any_after_step = forces.iter().any(|f| f.has_after_step());
         Ok(System {
             ship,

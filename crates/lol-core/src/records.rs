@@ -13,7 +13,8 @@ use crate::dynamics::{CoupledState, FreeState};
 use crate::error::{Error, Result};
 use crate::model::System;
 use crate::rotations::{quat_to_matrix, tait_bryan_angles};
-use crate::stepper::{Flow, Grid, Mech, Observer};
+use crate::state::Mech;
+use crate::stepper::{Flow, Grid, Observer};
 
 /// Output channels: (name, width). One record is their concatenation, in this order,
 /// followed by the force models' work accumulators (`System::work_indices`) and, with
@@ -361,7 +362,7 @@ impl Observer for Recorder<'_> {
     fn row(&mut self, k: usize, t: f64, mech: &Mech, extra: &[f64]) -> Result<Flow> {
         self.pending_tension = None;
         // the capsize row is always written: the run ends there
-        let capsized = self.capsize_angle.is_some_and(|a| crate::stepper::capsized(crate::stepper::roll_of(mech), a));
+        let capsized = self.capsize_angle.is_some_and(|a| crate::state::capsized(crate::state::roll_of(mech), a));
         if capsized || k.is_multiple_of(self.output_every) || k == self.grid.n_steps {
             match mech {
                 Mech::Coupled(x) => {

@@ -162,6 +162,16 @@ pub fn quat_normalize(q: &mut [f64]) {
     }
 }
 
+/// The rotation matrix of a rotation vector (Rodrigues).
+pub fn rotation_vector(v: &Vector3<f64>) -> Matrix3<f64> {
+    let angle = v.norm();
+    if angle < 1e-300 {
+        return Matrix3::identity();
+    }
+    let kx = skew(&(v / angle));
+    Matrix3::identity() + kx * angle.sin() + kx * kx * (1.0 - angle.cos())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

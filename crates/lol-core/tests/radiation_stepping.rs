@@ -9,8 +9,9 @@
 use lol_core::forces::radiation::StateSpaceRadiation;
 use lol_core::forces::{ShipForce, ShipKinematics};
 use lol_core::model::System;
+use lol_core::state::{initial_extra, Mech, SimState};
 use lol_core::statics::{static_state, Support};
-use lol_core::stepper::{initial_extra, run, Mech, RunSpec, SimState};
+use lol_core::stepper::{run, RunSpec};
 use lol_core::test_case::{dissertation_system_with, GenericRk4};
 use nalgebra::{Complex, Matrix3, Matrix6, Vector3};
 use rand::{Rng, SeedableRng};
@@ -208,7 +209,7 @@ fn one_step_is_exact_without_input_and_simpson_exact_with_it() {
 fn the_instruction_set_does_not_change_a_bit() {
     // The kernels use fused multiply-adds and fixed lanes: AVX2 and the portable code
     // must give the same records to the last bit (sweeps on mixed clusters rely on it).
-    use lol_core::forces::radiation::Simd;
+    use lol_core::simd::Simd;
     let build = |simd: Simd| {
         let mut sys = system(false, 7);
         let r = radiation(7).with_simd(simd);
@@ -288,7 +289,7 @@ fn overflowing_radiation_states_end_the_stepping_with_a_non_finite_error() {
     // force of ~1e299 N at the start; a run would refuse the start for its time step,
     // so the steps are taken one by one) make the motion overflow within steps: every
     // step must either give finite states or stop with NonFinite.
-    use lol_core::stepper::{step_coupled, ForceStates, Workspace};
+    use lol_core::integrator::{step_coupled, ForceStates, Workspace};
     let sys = system(false, 1);
     let (mut x, _) = static_state(&sys, Support::BothRopes).unwrap();
     let mut e = ForceStates::new(initial_extra(&sys, 0.0, &Mech::Coupled(x)));
@@ -329,14 +330,15 @@ fn bits_of(s: &SimState) -> Vec<u64> {
 fn history_values_kept_from_the_advance_are_those_of_the_new_states_and_only_for_them() {
     // A step that continues the last one on its workspace takes the history values of
     // its start states from that step's advance, which summed them on its way
-    // (`Stage::continued`, `stepper::ForceStates`). They must be the values the first stage
+    // (`Stage::continued`, `lol_core::integrator::ForceStates`). They must be the values the first stage
     // would sum itself: a run that continues gives the same bits as one whose every
     // step starts on a fresh workspace (and sums them). And a workspace must not hand
     // them to another run: a trunk and its branch stepped in turn on one workspace give
     // the bits of each stepped alone. Through the split step at an off-grid delay, the
     // change of step size there, and the free phase. Nor may it hand them to states
     // written over between steps (`ForceStates::values_mut`).
-    use lol_core::stepper::{Grid, Stepper, Watch, Workspace};
+    use lol_core::integrator::Workspace;
+    use lol_core::stepper::{Grid, Stepper, Watch};
     let sys = system(false, 3);
     let (x, _) = static_state(&sys, Support::BothRopes).unwrap();
     let mech = Mech::Coupled(x);
@@ -376,7 +378,7 @@ fn history_values_kept_from_the_advance_are_those_of_the_new_states_and_only_for
     assert!(alone[100] != kept[100], "the two delays make two runs");
     // states written between steps are no step's end: the next step sums the history
     // values of the written states, on the same workspace as on a fresh one
-    use lol_core::stepper::{step_free, ForceStates};
+    use lol_core::integrator::{step_free, ForceStates};
     let free = lol_core::dynamics::release_load(&sys, &x);
     let written = |fresh: bool| -> Vec<u64> {
         let mut ws = Workspace::new(&sys);

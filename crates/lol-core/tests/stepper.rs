@@ -8,10 +8,12 @@ use lol_core::forces::damping::RollDamping;
 use lol_core::forces::{ShipForce, ShipKinematics, Wrench};
 use lol_core::records::channel_offset;
 use lol_core::records::record_width;
+use lol_core::state::{initial_extra, Mech, SimState};
 use lol_core::statics::{static_state, Support};
-use lol_core::stepper::{initial_extra, run, Mech, RunSpec, SimState, QUATERNION_TOLERANCE};
+use lol_core::stepper::{run, RunSpec};
 use lol_core::sweep::{sweep_delays, SweepSpec};
 use lol_core::test_case::{dissertation_system, dissertation_system_with};
+use lol_core::validate::QUATERNION_TOLERANCE;
 use lol_core::Error;
 use rand::{Rng, SeedableRng};
 use std::sync::Arc;
@@ -133,7 +135,7 @@ fn the_probe_of_an_exact_potential_sees_only_rk4_and_keeps_the_least_margin() {
     // linear hydrostatics: the potential is the wrench's own, so the probe's energy budget
     // drifts by RK4's error alone; a model whose potential disagrees with its wrench by a
     // few percent (a stiffer roll moment than its potential) gets a margin 40 times that
-    use lol_core::sweep::{Barrier, PROBE_FACTOR, STOP_MARGIN};
+    use lol_core::early_stop::{Barrier, PROBE_FACTOR, STOP_MARGIN};
     let damping: Arc<dyn ShipForce> = Arc::new(RollDamping::new(6e8, 2e9).unwrap());
     let sys = dissertation_system_with(9.81, true, vec![damping.clone()]);
     let b = Barrier::new(&sys, 1.0, 1.5, DT).unwrap();

@@ -1,10 +1,10 @@
 //! The hydrostatic table's lookup: exact for data a tricubic Hermite spline
 //! reproduces, the same bits with and without AVX2, and the pose taken from the ship's
 //! rotation as the lookup at the ship's Tait-Bryan heel and trim.
-use lol_core::forces::radiation::Simd;
 use lol_core::forces::table::HydrostaticTable;
 use lol_core::forces::{ShipForce, ShipKinematics};
 use lol_core::rotations::{rot_x, rot_y, tait_bryan_matrix};
+use lol_core::simd::Simd;
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 

@@ -8,8 +8,9 @@ use lol_core::forces::{ConvolutionRadiation as CoreConvolution, StateSpaceRadiat
 use lol_core::forces::{LinearHydrostatics as CoreLinear, ShipForce};
 use lol_core::model::{RigidBody, Rope, System as CoreSystem, REMAINING_ROPE};
 use lol_core::records::{self, CHANNELS};
+use lol_core::state::{Mech, SimState};
 use lol_core::statics::{self, Support};
-use lol_core::stepper::{self, Mech, RunOutput, RunSpec, SimState};
+use lol_core::stepper::{self, RunOutput, RunSpec};
 use lol_core::sweep::{self, Configuration, Outcome, SweepSpec};
 use nalgebra::{Matrix3, SVector, Vector3};
 use numpy::ndarray::Array2;
@@ -510,18 +511,18 @@ fn ropes_from(ropes: Option<Vec<PyRope>>, tips: Option<Vec<Option<PyReadonlyArra
 struct System {
     inner: Arc<CoreSystem>,
     /// The early stop's barriers built so far, one per (side, capsize angle, dt): a sweep in
-    /// chunks solves for the floor once (lol_core::sweep::Barrier).
-    barriers: std::sync::Mutex<Vec<Arc<sweep::Barrier>>>,
+    /// chunks solves for the floor once (lol_core::early_stop::Barrier).
+    barriers: std::sync::Mutex<Vec<Arc<lol_core::early_stop::Barrier>>>,
 }
 
 impl System {
     /// The early stop's barrier kept for `spec`'s side, capsize angle and dt, if any.
-    fn kept_barrier(&self, spec: &SweepSpec) -> Option<Arc<sweep::Barrier>> {
+    fn kept_barrier(&self, spec: &SweepSpec) -> Option<Arc<lol_core::early_stop::Barrier>> {
         self.barriers.lock().ok().and_then(|b| b.iter().find(|b| b.fits(spec)).cloned())
     }
 
     /// Keeps `barrier` for later sweeps (once).
-    fn keep_barrier(&self, barrier: &Arc<sweep::Barrier>) {
+    fn keep_barrier(&self, barrier: &Arc<lol_core::early_stop::Barrier>) {
         if let Ok(mut kept) = self.barriers.lock() {
             if !kept.iter().any(|k| Arc::ptr_eq(k, barrier)) {
                 kept.push(barrier.clone());
@@ -583,7 +584,7 @@ impl System {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         guard(|| {
             let s = state_from(kind, state.as_slice()?, vec![], time)?;
-            Ok(stepper::initial_extra(&self.inner, time, &s.mech).into_pyarray(py))
+            Ok(lol_core::state::initial_extra(&self.inner, time, &s.mech).into_pyarray(py))
         })
     }
 
@@ -595,7 +596,7 @@ impl System {
 
     /// Checks that both ropes can hang vertically (tip and eye distances agree).
     fn check_tandem_geometry(&self) -> PyResult<()> {
-        fenced(|| Ok(statics::check_tandem_geometry(&self.inner)?))
+        fenced(|| Ok(lol_core::hang::check_tandem_geometry(&self.inner)?))
     }
 
     /// Whether the ropes are elastic (their states are "hanging" states of two free bodies).
@@ -620,7 +621,7 @@ impl System {
             let kin = lol_core::dynamics::ship_kinematics_free(0.0, &x);
             let (_, load) = lol_core::dynamics::body_motions(&kin, &x);
             let omega = lol_core::rope::axial_frequency(&self.inner, REMAINING_ROPE, &kin.rotation, &load.rotation);
-            Ok((omega, if omega > 0.0 { stepper::MAX_DT_TIMES_RATE / omega } else { f64::INFINITY }))
+            Ok((omega, if omega > 0.0 { lol_core::validate::MAX_DT_TIMES_RATE / omega } else { f64::INFINITY }))
         })
     }
 
@@ -655,12 +656,12 @@ impl System {
     /// Why a sweep's early stop cannot bound this system's energy (the first force model
     /// without an energy bound, lol_core::forces::EnergyRole), or None.
     fn early_stop_blocker(&self) -> Option<String> {
-        sweep::energy_blocker(&self.inner)
+        lol_core::early_stop::energy_blocker(&self.inner)
     }
 
     /// The early stop's margin for this ship in a sweep of `side`, `capsize_angle` and
     /// `dt`, and the relative energy error of its probe run that sets it (NaN: none)
-    /// (lol_core::sweep::Barrier::margin); the barrier is kept for later sweeps.
+    /// (lol_core::early_stop::Barrier::margin); the barrier is kept for later sweeps.
     fn early_stop_margin(&self, py: Python<'_>, side: f64, capsize_angle: f64, dt: f64) -> PyResult<(f64, f64)> {
         let spec = sweep_spec(1.0, dt, side, capsize_angle, true);
         let barrier = match self.kept_barrier(&spec) {
@@ -668,7 +669,9 @@ impl System {
             None => {
                 let sys = self.inner.clone();
                 let b = py.detach(|| {
-                    fenced(|| Ok(Arc::new(sweep::Barrier::new(&sys, spec.side, spec.capsize_angle, spec.dt)?)))
+                    fenced(|| {
+                        Ok(Arc::new(lol_core::early_stop::Barrier::new(&sys, spec.side, spec.capsize_angle, spec.dt)?))
+                    })
                 })?;
                 self.keep_barrier(&b);
                 b
@@ -685,7 +688,7 @@ impl System {
             return Err(input_error("rolls must be finite and strictly ascending".into()));
         }
         let sys = self.inner.clone();
-        let (u, floor) = py.detach(|| fenced(|| Ok(statics::roll_energy_floor(&sys, &rolls)?)))?;
+        let (u, floor) = py.detach(|| fenced(|| Ok(lol_core::early_stop::roll_energy_floor(&sys, &rolls)?)))?;
         Ok((u, floor.into_iter().map(|v| v.unwrap_or(f64::NAN)).collect::<Vec<_>>().into_pyarray(py)))
     }
 
@@ -709,13 +712,13 @@ impl System {
         Ok(out.into_pyarray(py))
     }
 
-    /// GM at the static state (lol_core::statics::metacentric_height): returns
+    /// GM at the static state (lol_core::stability::metacentric_height): returns
     /// (gm [m], stiffness (3, 3) about the ship COG, asymmetry before symmetrising,
     /// pose (heave, roll, pitch)).
     fn metacentric_height<'py>(&self, py: Python<'py>, support: &str) -> PyResult<PyStability<'py>> {
         let support = support_from(support)?;
         let sys = self.inner.clone();
-        let st = py.detach(|| fenced(|| Ok(statics::metacentric_height(&sys, support)?)))?;
+        let st = py.detach(|| fenced(|| Ok(lol_core::stability::metacentric_height(&sys, support)?)))?;
         let k = Array2::from_shape_fn((3, 3), |(i, j)| st.stiffness[(i, j)]);
         Ok((st.gm, k.into_pyarray(py), st.asymmetry, st.pose.as_slice().to_vec().into_pyarray(py)))
     }
@@ -794,7 +797,9 @@ impl System {
                 let barrier = match (spec.early_stop, cached) {
                     (false, _) => return Ok((sweep::sweep_delays(&sys, &start, &delays, &spec)?, None)),
                     (true, Some(b)) => b,
-                    (true, None) => Arc::new(sweep::Barrier::new(&sys, spec.side, spec.capsize_angle, spec.dt)?),
+                    (true, None) => {
+                        Arc::new(lol_core::early_stop::Barrier::new(&sys, spec.side, spec.capsize_angle, spec.dt)?)
+                    }
                 };
                 Ok((sweep::sweep_delays_with_barrier(&sys, &start, &delays, &spec, &barrier)?, Some(barrier)))
             })
@@ -917,7 +922,7 @@ struct Simulator {
     run: Option<stepper::Suspended>,
     /// After an error: the run as it was at the start of the failing call.
     ended: Option<stepper::Suspended>,
-    ws: stepper::Workspace,
+    ws: lol_core::integrator::Workspace,
     watch: stepper::Watch,
 }
 
@@ -940,10 +945,10 @@ impl Simulator {
         fenced(|| {
             // the checks of a run (start state, delay, the time step against the fastest mode), once
             let spec = RunSpec { delay, duration: dt, dt, output_every: 1, record_states: false };
-            stepper::validate_run(&sys, &start, &spec, true)?;
-            let grid = stepper::Grid { t0: start.time, dt, n_steps: stepper::MAX_STEPS };
+            lol_core::validate::validate_run(&sys, &start, &spec, true)?;
+            let grid = stepper::Grid { t0: start.time, dt, n_steps: lol_core::validate::MAX_STEPS };
             let run = stepper::Stepper::new(&sys, &start, grid, delay).suspend();
-            let ws = stepper::Workspace::new(&sys);
+            let ws = lol_core::integrator::Workspace::new(&sys);
             Ok(Simulator { sys: sys.clone(), run: Some(run), ended: None, ws, watch: stepper::Watch::default() })
         })
     }
@@ -966,7 +971,7 @@ impl Simulator {
                     Ok(stepper::Flow::Stop) => {
                         result = Err(package_error(
                             "SimulationError",
-                            format!("the simulator ran its {:.0e} steps", stepper::MAX_STEPS as f64),
+                            format!("the simulator ran its {:.0e} steps", lol_core::validate::MAX_STEPS as f64),
                         ));
                         break;
                     }
@@ -1044,7 +1049,7 @@ fn check_rigid_body(name: &str, mass: f64, inertia: PyReadonlyArray2<f64>) -> Py
 }
 
 /// The load hanging at rest on both vertical ropes below an upright ship at the origin
-/// (lol_core::statics::hang_load): (load COG (3,) in ship axes from the ship COG,
+/// (lol_core::hang::hang_load): (load COG (3,) in ship axes from the ship COG,
 /// R_EL (3, 3), the two ropes' shares of the weight (2,)).
 #[pyfunction]
 fn hanging_load<'py>(
@@ -1055,7 +1060,7 @@ fn hanging_load<'py>(
 ) -> PyResult<PyHanging<'py>> {
     guard(|| {
         let (tips, eyes) = (vec3_pair("crane_tips", crane_tips)?, vec3_pair("eyes", eyes)?);
-        let h = statics::hang_load(&tips, &eyes, hook_length, 1.0, &Vector3::zeros(), &Matrix3::identity())
+        let h = lol_core::hang::hang_load(&tips, &eyes, hook_length, 1.0, &Vector3::zeros(), &Matrix3::identity())
             .map_err(CoreError)?;
         let r = Array2::from_shape_fn((3, 3), |(i, j)| h.r_el[(i, j)]);
         Ok((h.position.as_slice().to_vec().into_pyarray(py), r.into_pyarray(py), h.tensions.to_vec().into_pyarray(py)))
@@ -1158,7 +1163,7 @@ fn clipped_integrals<'py>(
     })
 }
 
-/// The package's one level-floating search (lol_core::statics::level_search):
+/// The package's one level-floating search (lol_core::roots::level_search):
 /// `f(brackets (m,) int, z (m,)) -> (values (m,), slopes (m,))`, decreasing in z,
 /// positive at `lo`, negative at `hi` (n brackets), from `guess` (or the midpoints), done
 /// at `|f| <= tol`; the roots (n,).
@@ -1185,7 +1190,8 @@ fn level_search<'py>(
                 lol_core::Error::Numerical("the level-search callback raised".into())
             })
         };
-        let out = statics::level_search(&mut eval, lo, hi, guess, tol, "the level-floating search (from Python)");
+        let out =
+            lol_core::roots::level_search(&mut eval, lo, hi, guess, tol, "the level-floating search (from Python)");
         if let Some(e) = failed.borrow_mut().take() {
             return Err(e);
         }
@@ -1193,7 +1199,7 @@ fn level_search<'py>(
     })
 }
 
-/// The vertical point loads' net (lol_core::statics::point_load_net) at n poses:
+/// The vertical point loads' net (lol_core::point_loads::point_load_net) at n poses:
 /// hydrostatics `h` (n, 3) and, if given, its derivatives `dh` (n, 3, 3), weights
 /// `weights` (m,) [N] at `points` (m, 3) from the reference point; returns the net
 /// (n, 3), and with `dh` also its derivatives (n, 3, 3).
@@ -1221,7 +1227,7 @@ fn point_load_net<'py>(
         for k in 0..n {
             let hk = [h[[k, 0]], h[[k, 1]], h[[k, 2]]];
             let dk = dh.as_ref().map(|d| [0, 1, 2].map(|a| [d[[k, a, 0]], d[[k, a, 1]], d[[k, a, 2]]]));
-            let (net, jac) = statics::point_load_net(&hk, dk.as_ref(), &pts, &w, heel[k], trim[k]);
+            let (net, jac) = lol_core::point_loads::point_load_net(&hk, dk.as_ref(), &pts, &w, heel[k], trim[k]);
             for a in 0..3 {
                 r[[k, a]] = net[a];
                 for b in 0..3 {
@@ -1273,7 +1279,8 @@ impl FloatingTable {
                 .table
                 .evaluate_with_gradient(z, heel, trim)
                 .map_err(|reason| lol_core::Error::TableRange { time: None, reason: format!("point {i}: {reason}") })?;
-            let (net, jac) = statics::point_load_net(&h, Some(&dh), &self.points, &self.weights, heel, trim);
+            let (net, jac) =
+                lol_core::point_loads::point_load_net(&h, Some(&dh), &self.points, &self.weights, heel, trim);
             rs.push(std::array::from_fn(|a| net[a] / self.scale[a]));
             js.push(std::array::from_fn(|a| jac[a].map(|v| v / self.scale[a])));
         }
@@ -1415,9 +1422,9 @@ fn channels() -> Vec<(&'static str, usize)> {
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add("STOP_MARGIN", sweep::STOP_MARGIN)?;
+    m.add("STOP_MARGIN", lol_core::early_stop::STOP_MARGIN)?;
     m.add("INTERRUPTIBLE_STEPS", INTERRUPTIBLE_STEPS)?;
-    m.add("PROBE_FACTOR", sweep::PROBE_FACTOR)?;
+    m.add("PROBE_FACTOR", lol_core::early_stop::PROBE_FACTOR)?;
     m.add_class::<LinearHydrostatics>()?;
     m.add_class::<HydrostaticTable>()?;
     m.add_class::<StateSpaceRadiation>()?;

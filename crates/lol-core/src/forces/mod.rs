@@ -39,7 +39,7 @@ pub struct Stage<'a> {
     pub scratch: &'a mut [f64],
     /// Whether this step continues the last one taken on this scratch: the force's
     /// states at `start` are the very values its [`ShipForce::finish_step`] left there,
-    /// with this scratch as it left it (the stepper knows: [`crate::stepper::ForceStates`]).
+    /// with this scratch as it left it (the stepper knows: [`crate::integrator::ForceStates`]).
     /// Then what `finish_step` computed for the next step may be used; never true for a
     /// force with [`ShipForce::after_step`], which changes its states after it.
     pub continued: bool,

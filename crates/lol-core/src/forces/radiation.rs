@@ -53,7 +53,8 @@
 
 use crate::error::{Error, Result};
 use crate::forces::{ShipForce, ShipKinematics, Stage, Wrench};
-use crate::rotations::skew;
+use crate::mass::transfer_to_cog;
+use crate::simd::Simd;
 use nalgebra::{Complex, Matrix6, Vector3, Vector6};
 
 /// The states of one influenced DOF (a row of the 6 x 6 elements), contiguous.
@@ -110,14 +111,6 @@ struct Storage {
     /// half the memory of the dense form.
     upper: Vec<f64>,
     epsilon: Vector6<f64>,
-}
-
-/// The rigid-body transfer of a 6x6 mass matrix given about point P to the COG G:
-/// `v_P = T v_G` with `T = [[E, -skew(r_GP)], [0, E]]`, so `A_G = T^T A_P T`.
-pub fn transfer_to_cog(a_p: &Matrix6<f64>, cog_to_reference: &Vector3<f64>) -> Matrix6<f64> {
-    let mut t = Matrix6::identity();
-    t.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-skew(cog_to_reference)));
-    t.transpose() * a_p * t
 }
 
 impl StateSpaceRadiation {
@@ -487,31 +480,6 @@ fn element_sums(rows: &[Row], input: &[u8], values: &[f64]) -> Matrix6<f64> {
 /// The `input` of an inert padding state: no radiating DOF, no input.
 const NO_INPUT: u8 = 6;
 
-/// Which instructions the step kernels use. The portable kernels are written with fused
-/// multiply-adds (`f64::mul_add`, exactly rounded everywhere) and fixed lanes; the AVX2
-/// kernels (`history_avx2`, `advance_avx2`) do the very same operations lane by lane
-/// in registers, the advance gathering each lane's input by a permutation, so both give
-/// the same numbers to the bit (a unit test and `tests/radiation_stepping.rs` check it);
-/// only the speed differs. Without hardware FMA, `mul_add` is a (slow) library call.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Simd {
-    Portable,
-    Avx2Fma,
-}
-
-impl Simd {
-    /// The widest this CPU supports.
-    pub fn detect() -> Simd {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-                return Simd::Avx2Fma;
-            }
-        }
-        Simd::Portable
-    }
-}
-
 /// Lanes of [`upper_form`]'s dot products: 16 independent sums, so that many additions
 /// are in flight (one running sum waits on each addition's latency). The compiler keeps
 /// them in eight SSE registers; built for AVX2 it makes the same code (measured), so
@@ -792,13 +760,6 @@ fn dot_re(a_re: &[f64], a_im: &[f64], x_re: &[f64], x_im: &[f64]) -> f64 {
         s += a_re[k] * x_re[k] - a_im[k] * x_im[k];
     }
     s
-}
-
-/// Checks a 6x6 body mass matrix and returns its inverse (Cholesky).
-pub fn invert_body_mass(m: &Matrix6<f64>) -> Result<Matrix6<f64>> {
-    nalgebra::Cholesky::new(*m)
-        .map(|c| c.inverse())
-        .ok_or_else(|| Error::invalid("ship mass with added mass", "is not positive definite"))
 }
 
 #[cfg(test)]

@@ -10,9 +10,9 @@
 //! Out-of-range heave or trim stops the run with an error naming time and value.
 
 use crate::error::{Error, Result};
-use crate::forces::radiation::Simd;
 use crate::forces::{ShipForce, ShipKinematics, Wrench};
 use crate::rotations::heel_trim_attitude;
+use crate::simd::Simd;
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -162,7 +162,7 @@ impl HydrostaticTable {
     /// The heave of the reference point [m] at which the table's buoyancy carries
     /// `weight` [N] at this heel and trim: bracketed over the table's heave range and
     /// searched by Newton-bisection with the spline's slope
-    /// ([`crate::statics::level_search`]). An error names the weight the range cannot carry.
+    /// ([`crate::roots::level_search`]). An error names the weight the range cannot carry.
     pub fn level_heave(&self, weight: f64, heel: f64, trim: f64) -> Result<f64> {
         if !(weight.is_finite() && weight > 0.0) {
             return Err(Error::invalid("weight", format!("must be positive and finite, got {weight} N")));
@@ -182,7 +182,7 @@ impl HydrostaticTable {
             let (w, g) = self.evaluate_with_gradient(z[0], heel, trim).map_err(range)?;
             Ok((vec![(w[0] - weight) / weight], vec![g[0][0] / weight]))
         };
-        Ok(crate::statics::level_search(&mut f, vec![lo], vec![hi], None, 1e-15, "the table's level heave")?[0])
+        Ok(crate::roots::level_search(&mut f, vec![lo], vec![hi], None, 1e-15, "the table's level heave")?[0])
     }
 
     /// The trim nodes' range `(first, last)` [rad].
