@@ -27,7 +27,7 @@ use lol_core::forces::{RollDamping, ShipForce, ShipKinematics, Stage};
 use lol_core::integrator::{step_free, ForceStates, Workspace};
 use lol_core::model::System;
 use lol_core::state::{initial_extra, Mech};
-use lol_core::test_case::{dissertation_system_with, synthetic_radiation};
+use lol_core::test_case::{analytic_table, dissertation_system_with, synthetic_radiation, TableNodes};
 use nalgebra::Vector3;
 use std::hint::black_box;
 use std::sync::Arc;
@@ -38,29 +38,8 @@ const STIFFNESS: [f64; 3] = [3.3e7, 1.03e9, 4.6e10];
 
 /// `fz = W - k_z z`, `mx = -k_44 sin(heel)`, `my = -k_55 sin(trim)`, as Hermite node data.
 fn table() -> HydrostaticTable {
-    let (nz, nh, nt) = (41, 72, 21);
-    let (z0, dz, t0, dt) = (-5.0, 0.25, -0.2, 0.02);
-    let n = nz * nh * nt;
-    let mut data = vec![0.0; 8 * n * 3];
-    for i in 0..nz {
-        for j in 0..nh {
-            for k in 0..nt {
-                let (z, heel) =
-                    (z0 + i as f64 * dz, -std::f64::consts::PI + j as f64 * 2.0 * std::f64::consts::PI / nh as f64);
-                let trim = t0 + k as f64 * dt;
-                let node = (i * nh + j) * nt + k;
-                let mut put =
-                    |p: usize, q: usize, r: usize, c: usize, v: f64| data[((p * 4 + q * 2 + r) * n + node) * 3 + c] = v;
-                put(0, 0, 0, 0, SHIP_WEIGHT - STIFFNESS[0] * z);
-                put(1, 0, 0, 0, -STIFFNESS[0]);
-                put(0, 0, 0, 1, -STIFFNESS[1] * heel.sin());
-                put(0, 1, 0, 1, -STIFFNESS[1] * heel.cos());
-                put(0, 0, 0, 2, -STIFFNESS[2] * trim.sin());
-                put(0, 0, 1, 2, -STIFFNESS[2] * trim.cos());
-            }
-        }
-    }
-    HydrostaticTable::new(z0, dz, nz, nh, t0, dt, nt, &data, None, Vector3::new(1.0, 0.0, -2.0)).unwrap()
+    let nodes = TableNodes { n: (41, 72, 21), z0: -5.0, dz: 0.25, trim0: -0.2, dtrim: 0.02 };
+    analytic_table(nodes, SHIP_WEIGHT, STIFFNESS, Vector3::new(1.0, 0.0, -2.0))
 }
 
 /// The demo's element sizes (diagonals, couplings) at order 14 (260 states) and at

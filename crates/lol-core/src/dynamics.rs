@@ -105,9 +105,9 @@ pub fn coupled_kinematics(sys: &System, x: &CoupledState) -> CoupledKinematics {
     let (alpha, beta) = (x[ROPE], x[ROPE + 1]);
     let (ad, bd) = (x[ROPE_RATES], x[ROPE_RATES + 1]);
     let r_sr = rope_rotation(alpha, beta);
-    let l = sys.hook_length;
+    let l = sys.hook_length();
     let hook_from_tip = Vector3::new(-l * r_sr[(0, 2)], -l * r_sr[(1, 2)], -l * r_sr[(2, 2)]);
-    let hook_from_ship = sys.crane_tips[REMAINING_ROPE] + hook_from_tip;
+    let hook_from_ship = sys.crane_tips()[REMAINING_ROPE] + hook_from_tip;
     let r_hl = sys.r_hook_load();
     let ws = v3(x, SHIP_OMEGA);
     let wl = v3(x, LOAD_OMEGA);
@@ -199,8 +199,8 @@ pub fn ship_wrench_at(
     extra_rates: &mut [f64],
     at: &mut At,
 ) -> Result<Wrench> {
-    let mut w = Wrench { force: Vector3::new(0.0, 0.0, -sys.ship.mass * sys.gravity), moment: Vector3::zeros() };
-    for (f, slots) in sys.forces.iter().zip(&sys.slots) {
+    let mut w = Wrench { force: Vector3::new(0.0, 0.0, -sys.ship().mass() * sys.gravity()), moment: Vector3::zeros() };
+    for (f, slots) in sys.forces().iter().zip(sys.slots()) {
         let (states, rates) = (&extra[slots.states.clone()], &mut extra_rates[slots.states.clone()]);
         w += match at {
             At::Instant => f.wrench(kin, states, rates)?,
@@ -231,14 +231,14 @@ pub fn ship_kinematics_coupled(t: f64, x: &CoupledState, k: &CoupledKinematics) 
 
 /// Generalized mass matrix `M_y = J^T M_t J` (eq. 2.46).
 pub fn generalized_mass(sys: &System, k: &CoupledKinematics) -> SMatrix<f64, 11, 11> {
-    let mut m = (k.g.transpose() * k.g) * sys.load.mass;
+    let mut m = (k.g.transpose() * k.g) * sys.load().mass();
     for i in 0..3 {
-        m[(i, i)] += sys.ship.mass;
+        m[(i, i)] += sys.ship().mass();
     }
     let mut b = m.fixed_view_mut::<3, 3>(3, 3);
-    b += sys.ship.inertia;
+    b += sys.ship().inertia();
     let mut b = m.fixed_view_mut::<3, 3>(8, 8);
-    b += sys.load.inertia;
+    b += sys.load().inertia();
     m
 }
 
@@ -291,11 +291,11 @@ pub fn coupled_rates_at(
 /// `[T, alpha_ddot, beta_ddot]`. About 200 flops instead of an 11 x 11 factorisation;
 /// `tests/kinematics.rs` checks it against the literal solve of eq. (2.44).
 pub fn solve_coupled(sys: &System, k: &CoupledKinematics, w: &Wrench, t: f64) -> Result<(Speeds, f64)> {
-    let load = &sys.load;
-    let e = -(k.r_es * k.hook_from_tip) / sys.hook_length; // rope direction, hook -> tip, E
+    let load = &sys.load();
+    let e = -(k.r_es * k.hook_from_tip) / sys.hook_length(); // rope direction, hook -> tip, E
     let wl = k.load_omega;
-    let n_load = -wl.cross(&(load.inertia * wl)); // L axes
-                                                  // Moments of a unit rope force e about each COG (body axes): A^T e and C^T e.
+    let n_load = -wl.cross(&(load.inertia() * wl)); // L axes
+                                                    // Moments of a unit rope force e about each COG (body axes): A^T e and C^T e.
     let arm_ship = k.hook_from_ship.cross(&(k.r_es.transpose() * e));
     let arm_load = sys.r_hook_load().cross(&(k.r_el.transpose() * e));
     // Body accelerations = free part + T * per-unit-tension part.
@@ -303,18 +303,18 @@ pub fn solve_coupled(sys: &System, k: &CoupledKinematics, w: &Wrench, t: f64) ->
     let (vsd0, wsd0) = ship_accelerations(sys, &k.r_es, &v_ship, &k.ship_omega, w);
     let rope_on_ship = Wrench { force: -e, moment: -arm_ship };
     let (vsd1, wsd1) = ship_accelerations_linear(sys, &k.r_es, &rope_on_ship);
-    let wld0 = load.inertia_inv * n_load;
-    let wld1 = -(load.inertia_inv * arm_load);
+    let wld0 = load.inertia_inv() * n_load;
+    let wld1 = -(load.inertia_inv() * arm_load);
     // Load COG acceleration G udot + Jdot u, without the rope-angle terms.
     let g_ship_rot = k.g.fixed_view::<3, 3>(0, 3);
     let g_load_rot = k.g.fixed_view::<3, 3>(0, 8);
     let acc0 = vsd0 + g_ship_rot * wsd0 + g_load_rot * wld0 + k.bias;
     let acc1 = vsd1 + g_ship_rot * wsd1 + g_load_rot * wld1;
     // Load Newton: m_L (acc0 + T acc1 + B rope_ddot) = T e + f_gravity.
-    let gravity = Vector3::new(0.0, 0.0, -sys.gravity);
+    let gravity = Vector3::new(0.0, 0.0, -sys.gravity());
     let b_alpha = k.g.column(6).into_owned();
     let b_beta = k.g.column(7).into_owned();
-    let m = Matrix3::from_columns(&[e / load.mass - acc1, b_alpha, b_beta]);
+    let m = Matrix3::from_columns(&[e / load.mass() - acc1, b_alpha, b_beta]);
     let sol = m.lu().solve(&(acc0 - gravity)).ok_or_else(|| {
         Error::Numerical(format!(
             "at t = {t:.6} s the rope equations are singular: the rope lies along the ship's y axis (alpha = +-90 deg)"
@@ -344,9 +344,9 @@ pub fn ship_accelerations(
     w: &Wrench,
 ) -> (Vector3<f64>, Vector3<f64>) {
     let vb = r_es.transpose() * v;
-    let f_b = r_es.transpose() * w.force - omega.cross(&vb) * sys.ship.mass;
-    let n_b = w.moment - omega.cross(&(sys.ship.inertia * omega));
-    let ub = sys.ship_mass_body_inv * nalgebra::Vector6::new(f_b.x, f_b.y, f_b.z, n_b.x, n_b.y, n_b.z);
+    let f_b = r_es.transpose() * w.force - omega.cross(&vb) * sys.ship().mass();
+    let n_b = w.moment - omega.cross(&(sys.ship().inertia() * omega));
+    let ub = sys.ship_mass_body_inv() * nalgebra::Vector6::new(f_b.x, f_b.y, f_b.z, n_b.x, n_b.y, n_b.z);
     let vbd = Vector3::new(ub[0], ub[1], ub[2]) + omega.cross(&vb);
     (r_es * vbd, Vector3::new(ub[3], ub[4], ub[5]))
 }
@@ -354,7 +354,7 @@ pub fn ship_accelerations(
 /// The part of [`ship_accelerations`] linear in an applied wrench (no velocity terms).
 fn ship_accelerations_linear(sys: &System, r_es: &Matrix3<f64>, w: &Wrench) -> (Vector3<f64>, Vector3<f64>) {
     let f_b = r_es.transpose() * w.force;
-    let ub = sys.ship_mass_body_inv * nalgebra::Vector6::new(f_b.x, f_b.y, f_b.z, w.moment.x, w.moment.y, w.moment.z);
+    let ub = sys.ship_mass_body_inv() * nalgebra::Vector6::new(f_b.x, f_b.y, f_b.z, w.moment.x, w.moment.y, w.moment.z);
     (r_es * Vector3::new(ub[0], ub[1], ub[2]), Vector3::new(ub[3], ub[4], ub[5]))
 }
 
@@ -362,11 +362,11 @@ fn ship_accelerations_linear(sys: &System, r_es: &Matrix3<f64>, w: &Wrench) -> (
 /// generalized forces (eqs. 2.47, 2.48), by Cholesky. The reference for
 /// [`solve_coupled`] for a ship without added mass; not used in the time loop.
 pub fn solve_coupled_reference(sys: &System, k: &CoupledKinematics, w: &Wrench) -> Option<Speeds> {
-    let ml = sys.load.mass;
-    let load_gravity = Vector3::new(0.0, 0.0, -ml * sys.gravity);
+    let ml = sys.load().mass();
+    let load_gravity = Vector3::new(0.0, 0.0, -ml * sys.gravity());
     let mut rhs: Speeds = k.g.transpose() * (load_gravity - k.bias * ml);
-    let ship_moment = w.moment - k.ship_omega.cross(&(sys.ship.inertia * k.ship_omega));
-    let load_moment = -k.load_omega.cross(&(sys.load.inertia * k.load_omega));
+    let ship_moment = w.moment - k.ship_omega.cross(&(sys.ship().inertia() * k.ship_omega));
+    let load_moment = -k.load_omega.cross(&(sys.load().inertia() * k.load_omega));
     for i in 0..3 {
         rhs[i] += w.force[i];
         rhs[3 + i] += ship_moment[i];
@@ -446,12 +446,12 @@ fn bodies_rates_at(
         let pull = f.direction * f.tension; // on the ship at the tip; its opposite on the load at the eye
         w.force += pull;
         w.moment += f.ship_point.cross(&(kin.rotation.transpose() * pull));
-        let moment_load = sys.eyes[REMAINING_ROPE].cross(&(load.rotation.transpose() * (-pull)));
-        put3(&mut r, LOAD_VEL, &(Vector3::new(0.0, 0.0, -sys.gravity) - pull / sys.load.mass));
-        put3(&mut r, LOAD_OMEGA, &(sys.load.inertia_inv * (moment_load - wl.cross(&(sys.load.inertia * wl)))));
+        let moment_load = sys.eyes()[REMAINING_ROPE].cross(&(load.rotation.transpose() * (-pull)));
+        put3(&mut r, LOAD_VEL, &(Vector3::new(0.0, 0.0, -sys.gravity()) - pull / sys.load().mass()));
+        put3(&mut r, LOAD_OMEGA, &(sys.load().inertia_inv() * (moment_load - wl.cross(&(sys.load().inertia() * wl)))));
     } else {
-        put3(&mut r, LOAD_VEL, &Vector3::new(0.0, 0.0, -sys.gravity));
-        put3(&mut r, LOAD_OMEGA, &(sys.load.inertia_inv * (-wl.cross(&(sys.load.inertia * wl)))));
+        put3(&mut r, LOAD_VEL, &Vector3::new(0.0, 0.0, -sys.gravity()));
+        put3(&mut r, LOAD_OMEGA, &(sys.load().inertia_inv() * (-wl.cross(&(sys.load().inertia() * wl)))));
     }
     let (a, wd) = ship_accelerations(sys, &kin.rotation, &kin.velocity, &ws, &w);
     put3(&mut r, SHIP_VEL, &a);
@@ -503,22 +503,22 @@ pub fn ship_kinetic_energy(sys: &System, ship: &ShipKinematics) -> f64 {
     let vb = ship.rotation.transpose() * ship.velocity;
     let w = ship.angular_velocity;
     let ub = nalgebra::Vector6::new(vb.x, vb.y, vb.z, w.x, w.y, w.z);
-    0.5 * ub.dot(&(sys.ship_mass_body * ub))
+    0.5 * ub.dot(&(sys.ship_mass_body() * ub))
 }
 
 /// The energy held in the force models' states (`extra`, the system's extra-state
 /// vector): the radiation's storage function, 0 for models that hold none.
 pub fn stored_energy(sys: &System, extra: &[f64]) -> f64 {
-    sys.forces.iter().zip(&sys.slots).map(|(f, s)| f.stored_energy(&extra[s.states.clone()])).sum()
+    sys.forces().iter().zip(sys.slots()).map(|(f, s)| f.stored_energy(&extra[s.states.clone()])).sum()
 }
 
 /// The ship's potential energy: gravity plus the potentials of its force models, and
 /// whether it is whole (every conservative model, [`crate::forces::EnergyRole::Potential`],
 /// has its potential here; a table has none out of its range).
 pub fn ship_potential(sys: &System, ship: &ShipKinematics) -> (f64, bool) {
-    let mut pe = sys.ship.mass * sys.gravity * ship.position.z;
+    let mut pe = sys.ship().mass() * sys.gravity() * ship.position.z;
     let mut whole = true;
-    for f in &sys.forces {
+    for f in sys.forces() {
         match f.potential_energy(ship) {
             Some(v) => pe += v,
             None => whole &= f.energy_role() != crate::forces::EnergyRole::Potential,
@@ -537,10 +537,54 @@ pub fn energies(
     load_vel: &Vector3<f64>,
     load_omega: &Vector3<f64>,
 ) -> [f64; 4] {
-    let l = &sys.load;
+    let l = &sys.load();
     let ke_s = ship_kinetic_energy(sys, ship);
     let (pe_s, _) = ship_potential(sys, ship);
-    let ke_l = 0.5 * l.mass * load_vel.norm_squared() + 0.5 * load_omega.dot(&(l.inertia * load_omega));
-    let pe_l = l.mass * sys.gravity * load_pos.z;
+    let ke_l = 0.5 * l.mass() * load_vel.norm_squared() + 0.5 * load_omega.dot(&(l.inertia() * load_omega));
+    let pe_l = l.mass() * sys.gravity() * load_pos.z;
     [ke_s, pe_s, ke_l, pe_l]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::statics::{static_state, Support};
+
+    /// The load at rest on the remaining rope below a ship in equilibrium: no body
+    /// accelerates, and the rope carries the load's weight.
+    #[test]
+    fn a_load_at_rest_on_its_rope_has_no_acceleration_and_its_weight_as_tension() {
+        let sys = crate::test_case::dissertation_system(9.81, true);
+        let (x, _) = static_state(&sys, Support::RemainingRope).unwrap();
+        let mut extra_rates = vec![0.0; sys.n_extra()];
+        let r = coupled_rates(&sys, 0.0, &x, &[], &mut extra_rates).unwrap();
+        let weight = sys.load().mass() * sys.gravity();
+        assert!((r.tension - weight).abs() < 1e-9 * weight, "tension {} vs weight {weight}", r.tension);
+        for (i, a) in r.rates.as_slice()[coupled::SPEEDS..].iter().enumerate() {
+            assert!(a.abs() < 1e-8, "speed {i} accelerates at {a}");
+        }
+    }
+
+    /// In free space both bodies fall at g without turning, at rest or spinning slowly
+    /// about a principal axis (no gyroscopic moment there).
+    #[test]
+    fn free_bodies_in_free_space_fall_at_g_without_turning() {
+        let g = 9.81;
+        let sys = crate::test_case::dissertation_system(g, false);
+        let mut x = FreeState::zeros();
+        x[free::SHIP_QUAT] = 1.0;
+        x[free::LOAD_QUAT] = 1.0;
+        x[free::LOAD_POS + 2] = -20.0;
+        x[free::SHIP_OMEGA] = 0.01;
+        let r = free_rates(&sys, 0.0, &x, &[], &mut []).unwrap();
+        for vel in [free::SHIP_VEL, free::LOAD_VEL] {
+            assert_eq!([r[vel], r[vel + 1]], [0.0, 0.0]);
+            assert!((r[vel + 2] + g).abs() < 1e-12, "vertical acceleration {}", r[vel + 2]);
+        }
+        for omega in [free::SHIP_OMEGA, free::LOAD_OMEGA] {
+            assert!(r.fixed_rows::<3>(omega).norm() < 1e-15, "angular acceleration {}", r.fixed_rows::<3>(omega));
+        }
+        // the ship's quaternion turns at omega / 2 about x
+        assert!((r[free::SHIP_QUAT + 1] - 0.005).abs() < 1e-15);
+    }
 }

@@ -130,8 +130,12 @@ pub fn roll_energy_floor(sys: &System, rolls: &[f64]) -> Result<(f64, Vec<Option
 /// the pose of each floor value (heave of the COG, roll, pitch).
 pub type FloorPoses = (f64, Vector3<f64>, Vec<Option<(f64, Vector3<f64>)>>);
 
-/// [`roll_energy_floor`] with the poses ([`FloorPoses`]).
+/// [`roll_energy_floor`] with the poses ([`FloorPoses`]). The rolls must be finite and
+/// strictly ascending.
 pub fn roll_energy_floor_poses(sys: &System, rolls: &[f64]) -> Result<FloorPoses> {
+    if rolls.iter().any(|r| !r.is_finite()) || rolls.windows(2).any(|w| w[1] <= w[0]) {
+        return Err(Error::invalid("rolls", "must be finite and strictly ascending"));
+    }
     let potential = |p: &Vector3<f64>| -> Option<f64> {
         let kin = ShipKinematics {
             time: 0.0,
@@ -168,7 +172,7 @@ pub fn roll_energy_floor_poses(sys: &System, rolls: &[f64]) -> Result<FloorPoses
 /// Why the early stop cannot bound `sys`'s energy: the first force model without an
 /// energy bound ([`crate::forces::EnergyRole::Unknown`]), or None.
 pub fn energy_blocker(sys: &System) -> Option<String> {
-    sys.forces.iter().find_map(|f| match f.energy_role() {
+    sys.forces().iter().find_map(|f| match f.energy_role() {
         crate::forces::EnergyRole::Unknown(why) => Some(why),
         _ => None,
     })
@@ -222,14 +226,14 @@ impl Barrier {
             return Err(Error::invalid("dt", format!("must be positive and finite, got {dt}")));
         }
         let mut kappa = 0.0;
-        let chol = sys.ship_mass_body.cholesky().ok_or_else(|| {
+        let chol = sys.ship_mass_body().cholesky().ok_or_else(|| {
             Error::invalid("early stop", "the ship's mass matrix (with added mass) is not positive definite")
         })?;
         let l_inv = chol.l().try_inverse().ok_or_else(|| Error::Numerical("singular ship mass matrix".into()))?;
         if let Some(why) = energy_blocker(sys) {
             return Err(Error::invalid("early_stop", format!("{why}; run without the early stop")));
         }
-        for f in &sys.forces {
+        for f in sys.forces() {
             if let EnergyRole::Storage { epsilon, cog_to_reference } = f.energy_role() {
                 // sum eps_i v_i^2 = u^T T^T E T u with v = T u the reference point's velocity:
                 // E moved to the COG like a mass matrix
@@ -308,6 +312,40 @@ impl Barrier {
     }
 }
 
+/// The early stop's barriers built so far for one ship, one per side, capsize angle and
+/// dt ([`Barrier::fits`]), shared between threads: a caller that sweeps in chunks (the
+/// binding keeps one per `System`) solves for each floor once.
+#[derive(Debug, Default)]
+pub struct BarrierCache {
+    kept: std::sync::Mutex<Vec<std::sync::Arc<Barrier>>>,
+}
+
+impl BarrierCache {
+    /// The barrier kept for `spec`'s side, capsize angle and dt, if any.
+    pub fn get(&self, spec: &SweepSpec) -> Option<std::sync::Arc<Barrier>> {
+        self.kept.lock().ok().and_then(|b| b.iter().find(|b| b.fits(spec)).cloned())
+    }
+
+    /// Keeps `barrier` for later sweeps (once).
+    pub fn keep(&self, barrier: &std::sync::Arc<Barrier>) {
+        if let Ok(mut kept) = self.kept.lock() {
+            if !kept.iter().any(|k| std::sync::Arc::ptr_eq(k, barrier)) {
+                kept.push(barrier.clone());
+            }
+        }
+    }
+
+    /// The barrier kept for `spec`, else one built for `sys`'s ship and kept.
+    pub fn get_or_build(&self, sys: &System, spec: &SweepSpec) -> Result<std::sync::Arc<Barrier>> {
+        if let Some(b) = self.get(spec) {
+            return Ok(b);
+        }
+        let b = std::sync::Arc::new(Barrier::new(sys, spec.side, spec.capsize_angle, spec.dt)?);
+        self.keep(&b);
+        Ok(b)
+    }
+}
+
 /// The free ship's `T + U - U_min` (kinetic energy with its added mass, potential above
 /// `u_min`), None where the potential is not whole (outside a table's range).
 fn mechanical_energy(sys: &System, t: f64, x: &crate::dynamics::FreeState, u_min: f64) -> Option<f64> {
@@ -332,7 +370,7 @@ pub fn probe_error(sys: &System, pose: &Vector3<f64>, u_min: f64, dt: f64) -> f6
     let mut ws = Workspace::new(sys);
     let energy = |t: f64, x: &crate::dynamics::FreeState, e: &[f64]| -> Option<(f64, f64)> {
         let mechanical = mechanical_energy(sys, t, x, u_min)?;
-        let work: f64 = sys.work_indices.iter().map(|&i| e[i]).sum();
+        let work: f64 = sys.work_indices().iter().map(|&i| e[i]).sum();
         Some((mechanical - work, mechanical))
     };
     let Some(first) = energy(0.0, &x, e.values()) else { return f64::NAN };

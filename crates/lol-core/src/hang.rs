@@ -30,8 +30,8 @@ pub(crate) struct RopePulls {
 
 /// Checks that the eyes can hang vertically below the tips: equal distances.
 pub fn check_tandem_geometry(sys: &System) -> Result<()> {
-    let d_tips = (sys.crane_tips[1] - sys.crane_tips[0]).norm();
-    let d_eyes = (sys.eyes[1] - sys.eyes[0]).norm();
+    let d_tips = (sys.crane_tips()[1] - sys.crane_tips()[0]).norm();
+    let d_eyes = (sys.eyes()[1] - sys.eyes()[0]).norm();
     if (d_tips - d_eyes).abs() > 1e-6 * d_tips.max(1.0) {
         return Err(Error::invalid(
             "crane_tips and eyes",
@@ -59,8 +59,8 @@ fn any_perpendicular(a: &Vector3<f64>) -> Vector3<f64> {
 
 /// The load on both vertical ropes below the tips of a ship in pose (position, R_ES).
 pub fn hang_on_both(sys: &System, ship_pos: &Vector3<f64>, r_es: &Matrix3<f64>) -> Result<HangingLoad> {
-    let w = sys.load.mass * sys.gravity;
-    hang_load(&sys.crane_tips, &sys.eyes, sys.hook_length, w, ship_pos, r_es)
+    let w = sys.load().mass() * sys.gravity();
+    hang_load(sys.crane_tips(), sys.eyes(), sys.hook_length(), w, ship_pos, r_es)
 }
 
 /// The load of weight `weight` [N] hanging at rest on both vertical ropes of length
@@ -112,7 +112,7 @@ pub fn hang_load(
 /// attitude is the both-ropes attitude turned by the shortest arc about the eye.
 pub fn hang_on_remaining(sys: &System, ship_pos: &Vector3<f64>, r_es: &Matrix3<f64>) -> Result<HangingLoad> {
     let both = hang_on_both(sys, ship_pos, r_es).map(|h| h.r_el).unwrap_or_else(|_| *r_es);
-    let hook = ship_pos + r_es * sys.crane_tips[REMAINING_ROPE] - Vector3::new(0.0, 0.0, sys.hook_length);
+    let hook = ship_pos + r_es * sys.crane_tips()[REMAINING_ROPE] - Vector3::new(0.0, 0.0, sys.hook_length());
     let r_hl = sys.r_hook_load();
     let d = r_hl.norm();
     let r_el = if d < 1e-12 {
@@ -123,7 +123,7 @@ pub fn hang_on_remaining(sys: &System, ship_pos: &Vector3<f64>, r_es: &Matrix3<f
         shortest_arc(&from, &to) * both
     };
     let mut tensions = [0.0; 2];
-    tensions[REMAINING_ROPE] = sys.load.mass * sys.gravity;
+    tensions[REMAINING_ROPE] = sys.load().mass() * sys.gravity();
     Ok(HangingLoad { r_el, position: hook + r_el * r_hl, tensions })
 }
 
@@ -163,7 +163,7 @@ pub(crate) fn hang_elastic(
     support: Support,
 ) -> Result<(HangingLoad, RopePulls)> {
     let ship = motion_at_rest(*ship_pos, *r_es);
-    let w = sys.load.mass * sys.gravity;
+    let w = sys.load().mass() * sys.gravity();
     let forces = |pos: &Vector3<f64>, r_el: &Matrix3<f64>, ropes: &[usize]| -> Result<[crate::rope::RopeForce; 2]> {
         let load = motion_at_rest(*pos, *r_el);
         let mut out = [crate::rope::RopeForce {
@@ -179,7 +179,7 @@ pub(crate) fn hang_elastic(
         }
         for (i, o) in out.iter_mut().enumerate() {
             if !ropes.contains(&i) {
-                o.ship_point = sys.crane_tips[i];
+                o.ship_point = sys.crane_tips()[i];
             }
         }
         Ok(out)
@@ -189,14 +189,14 @@ pub(crate) fn hang_elastic(
         points: [0, 1].map(|i| f[i].ship_point),
     };
     if support == Support::RemainingRope {
-        let rope = &sys.ropes[REMAINING_ROPE];
-        let k = rope.hook_stiffness(sys.hook_length).unwrap_or(f64::INFINITY);
+        let rope = &sys.ropes()[REMAINING_ROPE];
+        let k = rope.hook_stiffness(sys.hook_length()).unwrap_or(f64::INFINITY);
         let pull = Vector3::new(0.0, 0.0, -w);
         let d = rope.tip_compliance.map_or(Vector3::zeros(), |c| c * (r_es.transpose() * pull));
-        let eye =
-            ship_pos + r_es * (sys.crane_tips[REMAINING_ROPE] + d) - Vector3::new(0.0, 0.0, sys.hook_length + w / k);
+        let eye = ship_pos + r_es * (sys.crane_tips()[REMAINING_ROPE] + d)
+            - Vector3::new(0.0, 0.0, sys.hook_length() + w / k);
         let r_el = hang_on_remaining(sys, ship_pos, r_es)?.r_el;
-        let position = eye - r_el * sys.eyes[REMAINING_ROPE];
+        let position = eye - r_el * sys.eyes()[REMAINING_ROPE];
         let f = forces(&position, &r_el, &[REMAINING_ROPE])?;
         let hang = HangingLoad { r_el, position, tensions: [0.0, f[REMAINING_ROPE].tension] };
         return Ok((hang, pulls_of(&f)));
@@ -204,15 +204,15 @@ pub(crate) fn hang_elastic(
     let rigid = hang_on_both(sys, ship_pos, r_es)?;
     let sag: f64 = (0..2)
         .map(|i| {
-            let rope = &sys.ropes[i];
-            let k = rope.hook_stiffness(sys.hook_length).unwrap_or(f64::INFINITY);
+            let rope = &sys.ropes()[i];
+            let k = rope.hook_stiffness(sys.hook_length()).unwrap_or(f64::INFINITY);
             let u = r_es.transpose() * Vector3::z();
             let tip = rope.tip_compliance.map_or(0.0, |c| u.dot(&(c * u)));
             rigid.tensions[i] * (1.0 / k + tip)
         })
         .sum::<f64>()
         / 2.0;
-    let span = (sys.eyes[1] - sys.eyes[0]).norm().max(1.0);
+    let span = (sys.eyes()[1] - sys.eyes()[0]).norm().max(1.0);
     let scale = nalgebra::Vector6::new(w, w, w, w * span, w * span, w * span);
     let resid = |x: &nalgebra::Vector6<f64>| -> Result<nalgebra::Vector6<f64>> {
         let pos = rigid.position + Vector3::new(x[0], x[1], x[2]);
@@ -223,11 +223,11 @@ pub(crate) fn hang_elastic(
         for i in 0..2 {
             let on_load = -(f[i].direction * f[i].tension);
             force += on_load;
-            moment += (r_el * sys.eyes[i]).cross(&on_load);
+            moment += (r_el * sys.eyes()[i]).cross(&on_load);
         }
         Ok(nalgebra::Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z).component_div(&scale))
     };
-    let steps = nalgebra::Vector6::new(1e-7, 1e-7, 1e-7, 1e-8, 1e-8, 1e-8) * sys.hook_length.max(1.0);
+    let steps = nalgebra::Vector6::new(1e-7, 1e-7, 1e-7, 1e-8, 1e-8, 1e-8) * sys.hook_length().max(1.0);
     // central differences for the Jacobian: an evaluation error (a rope model refusing a
     // pose) ends the solve with that error
     let mut eval = |poses: &[[f64; 6]]| -> Result<newton::Evaluated<6>> {

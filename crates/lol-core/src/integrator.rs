@@ -31,11 +31,11 @@ pub struct Workspace {
 impl Workspace {
     pub fn new(sys: &System) -> Self {
         static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-        let n = sys.n_extra;
+        let n = sys.n_extra();
         Workspace {
             k: [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]],
             tmp: vec![0.0; n],
-            scratch: vec![0.0; sys.scratch_len],
+            scratch: vec![0.0; sys.scratch_len()],
             id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             finished: 0,
             cached: None,
@@ -108,30 +108,30 @@ fn rk4<const N: usize, I>(
         At::Stage { index, h, start, scratch, continued }
     }
     let (k1, info) = f(t, x, start, k1e, &mut stage(0, h, start, scratch, continued))?;
-    for r in &sys.rk_ranges {
+    for r in sys.rk_ranges() {
         for i in r.clone() {
             tmp[i] = start[i] + 0.5 * h * k1e[i];
         }
     }
     let (k2, _) = f(t + 0.5 * h, &(x + k1 * (0.5 * h)), tmp, k2e, &mut stage(1, h, start, scratch, continued))?;
-    for r in &sys.rk_ranges {
+    for r in sys.rk_ranges() {
         for i in r.clone() {
             tmp[i] = start[i] + 0.5 * h * k2e[i];
         }
     }
     let (k3, _) = f(t + 0.5 * h, &(x + k2 * (0.5 * h)), tmp, k3e, &mut stage(2, h, start, scratch, continued))?;
-    for r in &sys.rk_ranges {
+    for r in sys.rk_ranges() {
         for i in r.clone() {
             tmp[i] = start[i] + h * k3e[i];
         }
     }
     let (k4, _) = f(t + h, &(x + k3 * h), tmp, k4e, &mut stage(3, h, start, scratch, continued))?;
-    for r in &sys.rk_ranges {
+    for r in sys.rk_ranges() {
         for i in r.clone() {
             e[i] += h / 6.0 * (k1e[i] + 2.0 * k2e[i] + 2.0 * k3e[i] + k4e[i]);
         }
     }
-    for (f, slots) in sys.forces.iter().zip(&sys.slots).filter(|(_, s)| s.owns_states) {
+    for (f, slots) in sys.forces().iter().zip(sys.slots()).filter(|(_, s)| s.owns_states) {
         f.finish_step(h, &mut e[slots.states.clone()], &mut scratch[slots.scratch.clone()]);
     }
     ws.finished += 1;
@@ -149,7 +149,7 @@ fn check_finite<const N: usize>(sys: &System, x: &SVector<f64, N>, e: &[f64], t:
         return Err(Error::NonFinite { time: t, what: "body state".into() });
     }
     let mut finite = true;
-    for r in &sys.finite_ranges {
+    for r in sys.finite_ranges() {
         finite &= e[r.clone()].iter().fold(true, |ok, v| ok & v.is_finite());
     }
     if !finite {
@@ -159,11 +159,11 @@ fn check_finite<const N: usize>(sys: &System, x: &SVector<f64, N>, e: &[f64], t:
 }
 
 fn after_step(sys: &System, t: f64, mech: &Mech, e: &mut [f64]) {
-    if !sys.any_after_step {
+    if !sys.any_after_step() {
         return;
     }
     let kin = ship_kinematics(t, mech);
-    for (f, slots) in sys.forces.iter().zip(&sys.slots).filter(|(f, _)| f.has_after_step()) {
+    for (f, slots) in sys.forces().iter().zip(sys.slots()).filter(|(f, _)| f.has_after_step()) {
         f.after_step(&kin, &mut e[slots.states.clone()]);
     }
 }

@@ -9,9 +9,9 @@ use std::sync::Arc;
 /// Mass and inertia tensor about the body's COG in body axes.
 #[derive(Debug, Clone, Copy)]
 pub struct RigidBody {
-    pub mass: f64,
-    pub inertia: Matrix3<f64>,
-    pub inertia_inv: Matrix3<f64>,
+    mass: f64,
+    inertia: Matrix3<f64>,
+    inertia_inv: Matrix3<f64>,
 }
 
 impl RigidBody {
@@ -37,6 +37,24 @@ impl RigidBody {
         }
         let inertia_inv = inertia.try_inverse().ok_or_else(|| Error::invalid(&iname, "is singular"))?;
         Ok(RigidBody { mass, inertia, inertia_inv })
+    }
+
+    /// Its mass [kg].
+    #[inline]
+    pub fn mass(&self) -> f64 {
+        self.mass
+    }
+
+    /// Its inertia tensor about the COG in body axes [kg m^2].
+    #[inline]
+    pub fn inertia(&self) -> &Matrix3<f64> {
+        &self.inertia
+    }
+
+    /// The inverse of [`RigidBody::inertia`].
+    #[inline]
+    pub fn inertia_inv(&self) -> &Matrix3<f64> {
+        &self.inertia_inv
     }
 }
 
@@ -65,40 +83,40 @@ pub const FIRST_ROPE: usize = 0;
 pub const REMAINING_ROPE: usize = 1;
 
 pub struct System {
-    pub ship: RigidBody,
-    pub load: RigidBody,
+    ship: RigidBody,
+    load: RigidBody,
     /// Crane tips in ship axes, from the ship COG: [first to fail, remaining].
-    pub crane_tips: [Vector3<f64>; 2],
+    crane_tips: [Vector3<f64>; 2],
     /// Lifting eyes in load axes, from the load COG: [first to fail, remaining].
-    pub eyes: [Vector3<f64>; 2],
+    eyes: [Vector3<f64>; 2],
     /// Suspended length l from crane tip to hook (eq. 2.7).
-    pub hook_length: f64,
-    pub gravity: f64,
+    hook_length: f64,
+    gravity: f64,
     /// Shared: systems built from one another ([`System::with_geometry`]) hold the same models.
-    pub forces: Vec<Arc<dyn ShipForce>>,
+    forces: Vec<Arc<dyn ShipForce>>,
     /// The ship's 6x6 mass matrix in ship axes about its COG, `[surge .. yaw]`: rigid
     /// mass and inertia plus the added mass of its force models (radiation A_inf).
-    pub ship_mass_body: Matrix6<f64>,
-    pub ship_mass_body_inv: Matrix6<f64>,
+    ship_mass_body: Matrix6<f64>,
+    ship_mass_body_inv: Matrix6<f64>,
     /// Extra-state indices of the forces' work accumulators, in force order.
-    pub work_indices: Vec<usize>,
-    pub n_extra: usize,
+    work_indices: Vec<usize>,
+    n_extra: usize,
     /// Ranges of the extra states that RK4 integrates (the forces' own states excluded).
-    pub rk_ranges: Vec<std::ops::Range<usize>>,
+    rk_ranges: Vec<std::ops::Range<usize>>,
     /// The total length of the forces' per-step workspaces.
-    pub scratch_len: usize,
+    scratch_len: usize,
     /// Where each force's states and workspace lie, in force order: the one record of
     /// the layout (so the time loop asks no model for its sizes).
-    pub slots: Vec<ForceSlots>,
+    slots: Vec<ForceSlots>,
     /// The extra states scanned for non-finite values after each step: all but the own
     /// states of the forces whose update keeps them finite
     /// ([`ShipForce::own_states_stay_finite`]).
-    pub finite_ranges: Vec<std::ops::Range<usize>>,
+    finite_ranges: Vec<std::ops::Range<usize>>,
     /// Whether some force has an [`ShipForce::after_step`].
-    pub any_after_step: bool,
+    any_after_step: bool,
     /// The two ropes, `[first to fail, remaining]`: rigid (the dissertation's constrained
     /// rods) unless [`System::with_ropes`] makes them elastic ([`crate::rope`]).
-    pub ropes: [Rope; 2],
+    ropes: [Rope; 2],
 }
 
 /// Where one force model's data lie in a [`System`]'s buffers.
@@ -309,6 +327,109 @@ impl System {
         Ok(self)
     }
 
+    /// The ship's rigid body.
+    #[inline]
+    pub fn ship(&self) -> &RigidBody {
+        &self.ship
+    }
+
+    /// The load's rigid body.
+    #[inline]
+    pub fn load(&self) -> &RigidBody {
+        &self.load
+    }
+
+    /// Crane tips in ship axes, from the ship COG: [first to fail, remaining].
+    #[inline]
+    pub fn crane_tips(&self) -> &[Vector3<f64>; 2] {
+        &self.crane_tips
+    }
+
+    /// Lifting eyes in load axes, from the load COG: [first to fail, remaining].
+    #[inline]
+    pub fn eyes(&self) -> &[Vector3<f64>; 2] {
+        &self.eyes
+    }
+
+    /// Suspended length l from crane tip to hook (eq. 2.7) [m].
+    #[inline]
+    pub fn hook_length(&self) -> f64 {
+        self.hook_length
+    }
+
+    /// The acceleration of gravity [m/s^2].
+    #[inline]
+    pub fn gravity(&self) -> f64 {
+        self.gravity
+    }
+
+    /// The ship's force models, in the order of their states.
+    #[inline]
+    pub fn forces(&self) -> &[Arc<dyn ShipForce>] {
+        &self.forces
+    }
+
+    /// The two ropes, `[first to fail, remaining]` (checked by [`System::with_ropes`]).
+    #[inline]
+    pub fn ropes(&self) -> &[Rope; 2] {
+        &self.ropes
+    }
+
+    /// The ship's 6x6 mass matrix in ship axes about its COG, `[surge .. yaw]`: rigid
+    /// mass and inertia plus the added mass of its force models (radiation A_inf).
+    #[inline]
+    pub fn ship_mass_body(&self) -> &Matrix6<f64> {
+        &self.ship_mass_body
+    }
+
+    /// The inverse of [`System::ship_mass_body`].
+    #[inline]
+    pub fn ship_mass_body_inv(&self) -> &Matrix6<f64> {
+        &self.ship_mass_body_inv
+    }
+
+    /// Extra-state indices of the forces' work accumulators, in force order.
+    #[inline]
+    pub fn work_indices(&self) -> &[usize] {
+        &self.work_indices
+    }
+
+    /// The number of force-model states (the extra states of a [`crate::state::SimState`]).
+    #[inline]
+    pub fn n_extra(&self) -> usize {
+        self.n_extra
+    }
+
+    /// Ranges of the extra states that RK4 integrates (the forces' own states excluded).
+    #[inline]
+    pub fn rk_ranges(&self) -> &[std::ops::Range<usize>] {
+        &self.rk_ranges
+    }
+
+    /// The total length of the forces' per-step workspaces.
+    #[inline]
+    pub fn scratch_len(&self) -> usize {
+        self.scratch_len
+    }
+
+    /// Where each force's states and workspace lie, in force order.
+    #[inline]
+    pub fn slots(&self) -> &[ForceSlots] {
+        &self.slots
+    }
+
+    /// The extra states scanned for non-finite values after each step.
+    #[inline]
+    pub fn finite_ranges(&self) -> &[std::ops::Range<usize>] {
+        &self.finite_ranges
+    }
+
+    /// Whether some force has an [`ShipForce::after_step`].
+    #[inline]
+    pub fn any_after_step(&self) -> bool {
+        self.any_after_step
+    }
+
     /// Whether the ropes are elastic force elements (else rigid constraints).
     #[inline]
     pub fn elastic(&self) -> bool {
@@ -326,5 +447,71 @@ impl System {
     #[inline]
     pub fn r_hook_load(&self) -> Vector3<f64> {
         -self.eyes[REMAINING_ROPE]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn body(mass: f64, inertia: [f64; 3]) -> Result<RigidBody> {
+        RigidBody::new("load", mass, Matrix3::from_diagonal(&Vector3::from(inertia)))
+    }
+
+    fn system(tips: [Vector3<f64>; 2], hook_length: f64) -> Result<System> {
+        let ship = RigidBody::new("ship", 2.0e7, Matrix3::from_diagonal(&Vector3::new(3e9, 3e10, 3e10)))?;
+        let eyes = [Vector3::new(5.0, 0.0, 2.0), Vector3::new(-5.0, 0.0, 2.0)];
+        System::new(ship, body(1e6, [2e6, 2e6, 3e6])?, tips, eyes, hook_length, 9.81, vec![])
+    }
+
+    const TIPS: [Vector3<f64>; 2] = [Vector3::new(5.0, 30.0, 40.0), Vector3::new(-5.0, 30.0, 40.0)];
+
+    /// Principal moments that no mass distribution has (one above the sum of the
+    /// others), a non-positive mass and a non-symmetric tensor are refused by name.
+    #[test]
+    fn a_body_no_mass_distribution_has_is_refused() {
+        assert!(body(1.0, [1.0, 1.0, 1.9]).is_ok());
+        let err = body(1.0, [1.0, 1.0, 2.1]).unwrap_err();
+        assert!(
+            matches!(&err, Error::InvalidInput { name, reason } if name == "load inertia" && reason.contains("triangle"))
+        );
+        assert!(matches!(body(0.0, [1.0; 3]), Err(Error::InvalidInput { name, .. }) if name == "load mass"));
+        let skew = Matrix3::new(1.0, 0.1, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0);
+        assert!(RigidBody::new("", 1.0, skew).is_err());
+    }
+
+    /// The hook's stiffness is `falls EA / L`; ropes are both rigid or both elastic, a
+    /// compliant tip needs an elastic rope, and the tip's compliance is its inverse.
+    #[test]
+    fn ropes_are_checked_and_their_hook_stiffness_is_falls_ea_over_l() {
+        let elastic = Rope { ea: Some(2.0e9), falls: 4, ..Rope::RIGID };
+        assert_eq!(elastic.hook_stiffness(20.0), Some(4.0 * 2.0e9 / 20.0));
+        assert_eq!(Rope::RIGID.hook_stiffness(20.0), None);
+        let sys = system(TIPS, 20.0).unwrap();
+        assert!(!sys.elastic());
+        assert!(
+            matches!(system(TIPS, 20.0).unwrap().with_ropes([elastic, Rope::RIGID]), Err(Error::InvalidInput { name, .. }) if name == "ropes")
+        );
+        let tip = Matrix3::from_diagonal(&Vector3::new(1e7, 2e7, 4e7));
+        let stiff_tip = Rope { tip_stiffness: Some(tip), ..Rope::RIGID };
+        assert!(system(TIPS, 20.0).unwrap().with_ropes([stiff_tip; 2]).is_err());
+        let soft = Rope { tip_stiffness: Some(tip), ..elastic };
+        let sys = system(TIPS, 20.0).unwrap().with_ropes([soft; 2]).unwrap();
+        assert!(sys.elastic());
+        let c = sys.ropes[REMAINING_ROPE].tip_compliance.unwrap();
+        assert!((c * tip - Matrix3::identity()).abs().max() < 1e-15);
+    }
+
+    /// Non-finite geometry and a non-positive suspended length are refused by name.
+    #[test]
+    fn bad_geometry_is_refused_by_name() {
+        let mut tips = TIPS;
+        tips[1].z = f64::NAN;
+        assert!(matches!(system(tips, 20.0), Err(Error::InvalidInput { name, .. }) if name == "crane_tips[1]"));
+        assert!(matches!(system(TIPS, 0.0), Err(Error::InvalidInput { name, .. }) if name == "hook_length"));
+        // another geometry keeps the ship, load and force models
+        let sys = system(TIPS, 20.0).unwrap();
+        let other = sys.with_geometry([TIPS[0] * 0.5, TIPS[1] * 0.5], 12.0).unwrap();
+        assert_eq!((other.hook_length, other.ship.mass, other.load.mass), (12.0, sys.ship.mass, sys.load.mass));
     }
 }

@@ -137,12 +137,12 @@ fn push(rec: &mut Vec<f64>, v: &[f64]) {
 
 /// Width of a record of this system.
 pub fn record_width(sys: &System, record_states: bool) -> usize {
-    RECORD_WIDTH + sys.work_indices.len() + if record_states { sys.n_extra } else { 0 }
+    RECORD_WIDTH + sys.work_indices().len() + if record_states { sys.n_extra() } else { 0 }
 }
 
 /// The record's tail: work accumulators, then (optionally) all force-model states.
 fn push_tail(sys: &System, e: &[f64], record_states: bool, out: &mut Vec<f64>) {
-    out.extend(sys.work_indices.iter().map(|&i| e[i]));
+    out.extend(sys.work_indices().iter().map(|&i| e[i]));
     if record_states {
         out.extend_from_slice(e);
     }

@@ -59,13 +59,13 @@ impl RopeForce {
 
 /// Rope `i` of an elastic system between ship and load in these motions.
 pub fn rope_force(sys: &System, i: usize, ship: &BodyMotion, load: &BodyMotion) -> Result<RopeForce> {
-    let rope = &sys.ropes[i];
+    let rope = &sys.ropes()[i];
     let k = rope
-        .hook_stiffness(sys.hook_length)
+        .hook_stiffness(sys.hook_length())
         .ok_or_else(|| Error::Numerical(format!("internal: rope {i} is rigid, not a force element")))?;
-    let l0 = sys.hook_length;
-    let tip = sys.crane_tips[i];
-    let eye_body = sys.eyes[i];
+    let l0 = sys.hook_length();
+    let tip = sys.crane_tips()[i];
+    let eye_body = sys.eyes()[i];
     let eye = load.position + load.rotation * eye_body;
     // eye from the undeflected tip, ship axes
     let q = ship.rotation.transpose() * (eye - ship.position) - tip;
@@ -165,16 +165,16 @@ fn tip_equilibrium(
 /// (translation and rotation, the ship with its added mass). RK4's step limit is
 /// `dt < MAX_DT_TIMES_RATE / omega`.
 pub fn axial_frequency(sys: &System, i: usize, ship_rotation: &Matrix3<f64>, load_rotation: &Matrix3<f64>) -> f64 {
-    let rope = &sys.ropes[i];
-    let Some(k) = rope.hook_stiffness(sys.hook_length) else { return 0.0 };
+    let rope = &sys.ropes()[i];
+    let Some(k) = rope.hook_stiffness(sys.hook_length()) else { return 0.0 };
     let u_e = Vector3::z();
     let u_s = ship_rotation.transpose() * u_e;
     let k_eff = rope.tip_compliance.map_or(k, |c| 1.0 / (1.0 / k + u_s.dot(&(c * u_s))));
     let u_l = load_rotation.transpose() * u_e;
-    let arm_l = sys.eyes[i].cross(&u_l);
-    let inv_load = 1.0 / sys.load.mass + arm_l.dot(&(sys.load.inertia_inv * arm_l));
-    let arm_s = sys.crane_tips[i].cross(&u_s);
+    let arm_l = sys.eyes()[i].cross(&u_l);
+    let inv_load = 1.0 / sys.load().mass() + arm_l.dot(&(sys.load().inertia_inv() * arm_l));
+    let arm_s = sys.crane_tips()[i].cross(&u_s);
     let g = nalgebra::Vector6::new(u_s.x, u_s.y, u_s.z, arm_s.x, arm_s.y, arm_s.z);
-    let inv_ship = g.dot(&(sys.ship_mass_body_inv * g));
+    let inv_ship = g.dot(&(sys.ship_mass_body_inv() * g));
     (k_eff * (inv_load + inv_ship)).sqrt()
 }

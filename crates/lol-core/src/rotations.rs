@@ -5,6 +5,7 @@
 //! quaternion `q = [w, x, y, z]` stands for the same `R_XY`; its kinematics with the
 //! angular velocity in body (Y) axes is `qdot = q (x) [0, omega] / 2`.
 
+use crate::error::{Error, Result};
 use nalgebra::{Matrix3, Vector3};
 
 pub type Quat = [f64; 4];
@@ -46,6 +47,50 @@ pub fn tait_bryan_angles(r: &Matrix3<f64>) -> Vector3<f64> {
     let pitch = -r[(2, 0)].clamp(-1.0, 1.0).asin();
     let yaw = r[(1, 0)].atan2(r[(0, 0)]);
     Vector3::new(roll, pitch, yaw)
+}
+
+/// The hull attitude without yaw at a heel and trim [rad], `Ry(trim) Rx(heel)` (DIN ISO
+/// 8855): how a hydrostatic table and the point loads place the hull.
+///
+/// ```
+/// use lol_core::rotations::{hull_attitude, tait_bryan_angles};
+/// let r = hull_attitude(0.3, -0.1);
+/// let angles = tait_bryan_angles(&r);
+/// assert!((angles.x - 0.3).abs() < 1e-15 && (angles.y + 0.1).abs() < 1e-15 && angles.z.abs() < 1e-15);
+/// ```
+#[inline]
+pub fn hull_attitude(heel: f64, trim: f64) -> Matrix3<f64> {
+    rot_y(trim) * rot_x(heel)
+}
+
+/// [`tait_bryan_angles`] `[roll, pitch, yaw]` of quaternions `[w, x, y, z]` of any
+/// finite, nonzero length: each is divided by its largest component first, so that a
+/// tiny or huge one neither under- nor overflows. A quaternion without a finite,
+/// nonzero component is no attitude: an error naming its index.
+///
+/// ```
+/// use lol_core::rotations::tait_bryan_angles_of_quats;
+/// let half = 0.25_f64; // a roll of 0.5 rad about x, at two lengths
+/// let q = [half.cos(), half.sin(), 0.0, 0.0];
+/// let angles = tait_bryan_angles_of_quats(&[q, q.map(|c| 1e-200 * c)]).unwrap();
+/// assert!((angles[0].x - 0.5).abs() < 1e-15 && angles[1] == angles[0]);
+/// assert!(tait_bryan_angles_of_quats(&[[0.0; 4]]).is_err());
+/// ```
+pub fn tait_bryan_angles_of_quats(quats: &[Quat]) -> Result<Vec<Vector3<f64>>> {
+    quats
+        .iter()
+        .enumerate()
+        .map(|(i, q)| {
+            let big = q.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            if !(big.is_finite() && big > 0.0) {
+                return Err(Error::invalid(
+                    &format!("quaternion {i}"),
+                    format!("has largest component {big}: it is no attitude"),
+                ));
+            }
+            Ok(tait_bryan_angles(&quat_to_matrix(&q.map(|c| c / big))))
+        })
+        .collect()
 }
 
 /// Roll and pitch of [`tait_bryan_angles`] alone (no yaw: one atan2 less).

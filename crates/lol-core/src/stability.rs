@@ -40,7 +40,7 @@ pub fn metacentric_height(sys: &System, support: Support) -> Result<Stability> {
         let (sp, cp) = x.z.sin_cos();
         Ok(Vector3::new(w.force.z, cp * m.x - sp * m.z, m.y))
     };
-    let reach = sys.crane_tips.iter().map(|t| t.norm()).fold(1.0, f64::max);
+    let reach = sys.crane_tips().iter().map(|t| t.norm()).fold(1.0, f64::max);
     let steps = [1e-4 * reach, 1e-5, 1e-5];
     let mut k = Matrix3::zeros();
     for (c, &h) in steps.iter().enumerate() {
@@ -57,9 +57,9 @@ pub fn metacentric_height(sys: &System, support: Support) -> Result<Stability> {
         Error::Numerical("the heave-pitch hydrostatic stiffness is singular: no GM with heave and pitch free".into())
     })?;
     let k44 = k[(1, 1)] - coupling.dot(&solved);
-    let upsetting: f64 = hang.tensions.iter().zip(&sys.crane_tips).map(|(t, tip)| t * tip.z).sum();
-    let load = if support == Support::ShipAlone { 0.0 } else { sys.load.mass };
-    let weight = (sys.ship.mass + load) * sys.gravity;
+    let upsetting: f64 = hang.tensions.iter().zip(sys.crane_tips()).map(|(t, tip)| t * tip.z).sum();
+    let load = if support == Support::ShipAlone { 0.0 } else { sys.load().mass() };
+    let weight = (sys.ship().mass() + load) * sys.gravity();
     if weight.is_nan() || weight <= 0.0 {
         return Err(Error::invalid("gravity", "must be positive for a GM"));
     }

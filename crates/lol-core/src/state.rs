@@ -76,8 +76,8 @@ pub fn ship_kinematics(t: f64, mech: &Mech) -> ShipKinematics {
 /// The force models' internal states at the start of a run from `mech` at `time`.
 pub fn initial_extra(sys: &System, time: f64, mech: &Mech) -> Vec<f64> {
     let kin = ship_kinematics(time, mech);
-    let mut e = vec![0.0; sys.n_extra];
-    for (f, slots) in sys.forces.iter().zip(&sys.slots) {
+    let mut e = vec![0.0; sys.n_extra()];
+    for (f, slots) in sys.forces().iter().zip(sys.slots()) {
         f.init_states(&kin, &mut e[slots.states.clone()]);
     }
     e

@@ -40,8 +40,8 @@ pub(crate) fn wrench_at_rest(
         velocity: Vector3::zeros(),
         angular_velocity: Vector3::zeros(),
     };
-    let zeros = vec![0.0; sys.n_extra];
-    let mut rates = vec![0.0; sys.n_extra];
+    let zeros = vec![0.0; sys.n_extra()];
+    let mut rates = vec![0.0; sys.n_extra()];
     ship_wrench(sys, &kin, &zeros, &mut rates)
 }
 
@@ -61,7 +61,7 @@ pub(crate) fn residual(sys: &System, p: &Vector3<f64>, support: Support) -> Resu
             }
         };
         let pulls = [0, 1].map(|i| Vector3::new(0.0, 0.0, -hang.tensions[i]));
-        (hang, RopePulls { pulls, points: sys.crane_tips })
+        (hang, RopePulls { pulls, points: *sys.crane_tips() })
     };
     let w = wrench_at_rest(sys, &pos, &r_es)?;
     let mut f = w.force;
@@ -84,9 +84,9 @@ pub(crate) struct Newton<'a> {
 impl<'a> Newton<'a> {
     /// Scaled by the weight carried (and its lever, the cranes' reach).
     pub(crate) fn new(sys: &'a System, support: Support) -> Self {
-        let load = if support == Support::ShipAlone { 0.0 } else { sys.load.mass };
-        let weight = ((sys.ship.mass + load) * sys.gravity).max(f64::MIN_POSITIVE);
-        let reach = sys.crane_tips.iter().map(|t| t.norm()).fold(1.0, f64::max);
+        let load = if support == Support::ShipAlone { 0.0 } else { sys.load().mass() };
+        let weight = ((sys.ship().mass() + load) * sys.gravity()).max(f64::MIN_POSITIVE);
+        let reach = sys.crane_tips().iter().map(|t| t.norm()).fold(1.0, f64::max);
         Newton {
             sys,
             support,
@@ -169,14 +169,14 @@ pub fn static_state(sys: &System, support: Support) -> Result<(CoupledState, [f6
 /// [`crate::roots::LEVEL_ITERATIONS`]. `None` when no model bounds the heave (linear hydrostatics).
 pub fn level_heave(sys: &System, support: Support) -> Result<Option<f64>> {
     let range = sys
-        .forces
+        .forces()
         .iter()
         .filter_map(|f| f.level_heave_range())
         .fold(None, |acc: Option<(f64, f64)>, r| Some(acc.map_or(r, |a| (a.0.max(r.0), a.1.min(r.1)))));
     let Some((lo, hi)) = range else { return Ok(None) };
     let lift = |z: f64| residual(sys, &Vector3::new(z, 0.0, 0.0), support).map(|(r, _)| r.x);
     let (f_lo, f_hi) = (lift(lo)?, lift(hi)?);
-    let weight = (sys.ship.mass + sys.load.mass) * sys.gravity;
+    let weight = (sys.ship().mass() + sys.load().mass()) * sys.gravity();
     if f_lo < 0.0 {
         return Err(Error::invalid(
             "hydrostatics",
@@ -274,10 +274,23 @@ pub fn free_state_at_rest(
 /// The start of a run (both ropes holding, at rest): the coupled static state for rigid
 /// ropes, the hanging one for elastic ropes.
 pub fn start_mech(sys: &System) -> Result<crate::state::Mech> {
+    Ok(static_mech(sys, Support::BothRopes, None)?.0)
+}
+
+/// The static state of the system's rope model with the load as `support` says, and the
+/// two rope tensions: coupled for rigid ropes ([`static_state_from`]), hanging for
+/// elastic ones ([`static_state_elastic`]); `start` as there.
+pub fn static_mech(
+    sys: &System,
+    support: Support,
+    start: Option<Vector3<f64>>,
+) -> Result<(crate::state::Mech, [f64; 2])> {
     Ok(if sys.elastic() {
-        crate::state::Mech::Hanging(static_state_elastic(sys, Support::BothRopes, None)?.0)
+        let (x, t) = static_state_elastic(sys, support, start)?;
+        (crate::state::Mech::Hanging(x), t)
     } else {
-        crate::state::Mech::Coupled(static_state(sys, Support::BothRopes)?.0)
+        let (x, t) = static_state_from(sys, support, start)?;
+        (crate::state::Mech::Coupled(x), t)
     })
 }
 

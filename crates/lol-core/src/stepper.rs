@@ -193,7 +193,7 @@ impl<'s> Stepper<'s> {
     /// exceeded its breaking load for its breaking duration (checked at grid rows only,
     /// so the failure time is known to one step).
     fn breaks(&mut self, t: f64, ws: &mut Workspace) -> Result<Option<f64>> {
-        let rope = &self.sys.ropes[crate::model::REMAINING_ROPE];
+        let rope = &self.sys.ropes()[crate::model::REMAINING_ROPE];
         let Some(limit) = rope.breaking_load else { return Ok(None) };
         if !self.run.mech.holding() {
             return Ok(None);
@@ -344,6 +344,73 @@ impl<'s> Stepper<'s> {
     }
 }
 
+/// A run stepped by its caller, `n` steps of dt at a time, kept between calls (the
+/// binding's `Simulator`): the checks of a run (start state, delay, the time step against
+/// the fastest mode) once, at construction; each [`SteppedRun::step`] takes the same
+/// steps as [`run`]. An error ends the run: later calls refuse, and its state stays the
+/// one at the start of the failing call.
+pub struct SteppedRun {
+    sys: std::sync::Arc<System>,
+    /// Where the run is; after an error, where the failing call started.
+    run: Suspended,
+    ended: bool,
+    ws: Workspace,
+    watch: Watch,
+}
+
+impl SteppedRun {
+    /// A run of `sys` from `start` at time step `dt`, the remaining rope failing at `delay`.
+    pub fn new(sys: std::sync::Arc<System>, start: &SimState, dt: f64, delay: Option<f64>) -> Result<Self> {
+        let spec = RunSpec { delay, duration: dt, dt, output_every: 1, record_states: false };
+        validate_run(&sys, start, &spec, true)?;
+        let grid = Grid { t0: start.time, dt, n_steps: crate::validate::MAX_STEPS };
+        let run = Stepper::new(&sys, start, grid, delay).suspend();
+        let ws = Workspace::new(&sys);
+        Ok(SteppedRun { sys, run, ended: false, ws, watch: Watch::default() })
+    }
+
+    /// Advances `n` steps; an error (a pose outside a table, a non-finite state, the
+    /// grid's [`crate::validate::MAX_STEPS`] taken) ends the run.
+    pub fn step(&mut self, n: usize) -> Result<()> {
+        if self.ended {
+            return Err(Error::Numerical("the simulator's run ended with an error".into()));
+        }
+        // the run stays where this call started until the call succeeds
+        let start = self.run.clone();
+        let mut st = Stepper::resume(&self.sys, std::mem::replace(&mut self.run, start));
+        let mut result = Ok(());
+        for _ in 0..n {
+            match st.step(&mut self.ws, &mut self.watch) {
+                Ok(Flow::Continue) => {}
+                Ok(Flow::Stop) => {
+                    let steps = crate::validate::MAX_STEPS as f64;
+                    result = Err(Error::Numerical(format!("the simulator ran its {steps:.0e} steps")));
+                    break;
+                }
+                Err(e) => {
+                    result = Err(e);
+                    break;
+                }
+            }
+        }
+        match result {
+            Ok(()) => self.run = st.suspend(),
+            Err(_) => self.ended = true,
+        }
+        result
+    }
+
+    /// The state now (after an error: at the start of the failing call).
+    pub fn state(&self) -> SimState {
+        Stepper::resume(&self.sys, self.run.clone()).state()
+    }
+
+    /// (time, rope tension) of the second failure, or None before it.
+    pub fn failure(&self) -> Option<(f64, f64)> {
+        self.watch.failure
+    }
+}
+
 /// Runs one simulation from `start` over `spec.duration`.
 pub fn run(sys: &System, start: &SimState, spec: &RunSpec) -> Result<RunOutput> {
     run_with(sys, start, spec, &RunEnd::default())
@@ -382,4 +449,63 @@ pub fn run_many(sys: &System, starts: &[SimState], specs: &[RunSpec]) -> Result<
         return Err(Error::invalid("run_many", format!("got {} starts for {} specs", starts.len(), specs.len())));
     }
     Ok(starts.par_iter().zip(specs.par_iter()).map(|(s, p)| run(sys, s, p)).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::statics::{static_state, Support};
+    use std::sync::Arc;
+
+    fn start(sys: &System) -> SimState {
+        let mech = Mech::Coupled(static_state(sys, Support::BothRopes).unwrap().0);
+        SimState { time: 0.0, mech, extra: crate::state::initial_extra(sys, 0.0, &mech) }
+    }
+
+    /// A run stepped in pieces (through the failure, split off the grid) ends in the bits
+    /// of one `run` of the same length; after an error it refuses to go on and keeps the
+    /// state where the failing call started.
+    #[test]
+    fn a_run_stepped_in_pieces_is_the_run_and_an_error_rolls_back_to_the_call() {
+        let sys = Arc::new(crate::test_case::dissertation_system(9.81, true));
+        let start = start(&sys);
+        let (dt, delay) = (0.01, Some(0.537));
+        let whole = run(&sys, &start, &RunSpec { delay, duration: 1.5, dt, output_every: 1, record_states: false })
+            .unwrap()
+            .final_state;
+        let mut stepped = SteppedRun::new(sys.clone(), &start, dt, delay).unwrap();
+        for n in [1, 52, 0, 97] {
+            stepped.step(n).unwrap();
+        }
+        assert_eq!(stepped.state(), whole);
+        let failure = stepped.failure().expect("the rope failed at the delay");
+        assert_eq!(failure.0, 0.537);
+        // a state that the time step cannot carry: a far too large dt is refused at once
+        assert!(matches!(SteppedRun::new(sys.clone(), &start, 5.0, delay), Err(Error::InvalidInput { .. })));
+        // non-finite force-model states halfway: the step fails, the run keeps its state
+        let mut broken = SteppedRun::new(sys.clone(), &start, dt, delay).unwrap();
+        broken.step(10).unwrap();
+        let before = broken.state();
+        let mut bad = broken.run.clone();
+        if let Mech::Coupled(x) = &mut bad.mech {
+            x[coupled::SHIP_VEL] = f64::INFINITY;
+        }
+        broken.run = bad.clone();
+        assert!(matches!(broken.step(5), Err(Error::NonFinite { .. })));
+        let expected = Stepper::resume(&sys, bad).state();
+        assert_eq!(broken.state(), expected, "the state where the failing call started");
+        assert_ne!(broken.state(), before);
+        assert!(broken.step(1).is_err(), "an ended run refuses");
+    }
+
+    /// A delay within 1e-9 dt of a grid point is that point; one at or beyond the end
+    /// does not fail within the run.
+    #[test]
+    fn the_failure_time_snaps_to_the_grid_and_ends_with_it() {
+        let g = Grid { t0: 0.5, dt: 0.01, n_steps: 100 };
+        assert_eq!(g.failure_time(Some(0.5 + 37.0 * 0.01 + 1e-12)), Some(g.time(37)));
+        assert_eq!(g.failure_time(Some(0.5123)), Some(0.5123));
+        assert_eq!(g.failure_time(Some(g.end())), None);
+        assert_eq!(g.failure_time(None), None);
+    }
 }

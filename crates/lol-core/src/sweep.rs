@@ -14,7 +14,7 @@
 //!
 //! Early stopping (optional, after the second failure): [`crate::early_stop`].
 
-use crate::early_stop::{certificate, certificate_with, Barrier, Certificate};
+use crate::early_stop::{certificate, certificate_with, Barrier, BarrierCache, Certificate};
 use crate::error::{Error, Result};
 use crate::integrator::Workspace;
 use crate::model::System;
@@ -65,6 +65,35 @@ pub struct Outcome {
     pub peak_tension: f64,
     /// Time the run ended (the duration's end, or an early stop).
     pub end_time: f64,
+}
+
+/// A column of outcomes ([`Outcome::columns`]): numbers or flags, one a run.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Column {
+    Number(Vec<f64>),
+    Flag(Vec<bool>),
+}
+
+impl Outcome {
+    /// The outcomes of runs as named columns, one a field, in this order: `delay`,
+    /// `failed`, `roll_max`, `time_of_roll_max`, `roll_at_delay`, `tension_at_delay`,
+    /// `failure_time`, `capsized`, `peak_tension`, `end_time` (the binding's named arrays).
+    pub fn columns(outcomes: &[Outcome]) -> Vec<(&'static str, Column)> {
+        let number = |f: fn(&Outcome) -> f64| Column::Number(outcomes.iter().map(f).collect());
+        let flag = |f: fn(&Outcome) -> bool| Column::Flag(outcomes.iter().map(f).collect());
+        vec![
+            ("delay", number(|o| o.delay)),
+            ("failed", flag(|o| o.failed)),
+            ("roll_max", number(|o| o.roll_max)),
+            ("time_of_roll_max", number(|o| o.time_of_roll_max)),
+            ("roll_at_delay", number(|o| o.roll_at_delay)),
+            ("tension_at_delay", number(|o| o.tension_at_delay)),
+            ("failure_time", number(|o| o.failure_time)),
+            ("capsized", flag(|o| o.capsized)),
+            ("peak_tension", number(|o| o.peak_tension)),
+            ("end_time", number(|o| o.end_time)),
+        ]
+    }
 }
 
 /// The running outcome of a run: an [`Observer`] of the stepper.
@@ -200,6 +229,28 @@ pub fn sweep_delays_with_barrier(
     }
     let cert = certificate_with(sys, spec, Some(barrier))?;
     sweep_delays_with(sys, start, delays, spec, cert.as_ref())
+}
+
+/// [`sweep_delays`] with the early stop's barrier kept in `kept` for `spec`'s side,
+/// capsize angle and dt, built and kept there when there is none yet (after the sweep
+/// succeeded): a sweep in chunks solves for the floor once. The same outcomes, bit for bit.
+pub fn sweep_delays_kept(
+    sys: &System,
+    start: &SimState,
+    delays: &[f64],
+    spec: &SweepSpec,
+    kept: &BarrierCache,
+) -> Result<Vec<Outcome>> {
+    if !spec.early_stop {
+        return sweep_delays(sys, start, delays, spec);
+    }
+    let barrier = match kept.get(spec) {
+        Some(b) => b,
+        None => std::sync::Arc::new(Barrier::new(sys, spec.side, spec.capsize_angle, spec.dt)?),
+    };
+    let out = sweep_delays_with_barrier(sys, start, delays, spec, &barrier)?;
+    kept.keep(&barrier);
+    Ok(out)
 }
 
 /// [`sweep_delays`] with the certificate of a system whose ship is `sys`'s.
@@ -392,7 +443,7 @@ pub fn sweep_breaking_loads(
         .zip(delays.par_iter())
         .enumerate()
         .map(|(i, (&b, &delay))| {
-            let mut ropes = sys.ropes;
+            let mut ropes = *sys.ropes();
             ropes[crate::model::REMAINING_ROPE].breaking_load = b;
             let named = |e: Error| match e {
                 Error::InvalidInput { name, reason } if name.contains("breaking_load") => {
@@ -403,7 +454,7 @@ pub fn sweep_breaking_loads(
                 }
                 other => other,
             };
-            let s = sys.with_geometry(sys.crane_tips, sys.hook_length)?.with_ropes(ropes).map_err(named)?;
+            let s = sys.with_geometry(*sys.crane_tips(), sys.hook_length())?.with_ropes(ropes).map_err(named)?;
             // "no prescribed failure" is a delay at the end of the run (it does not fail within it)
             let d = delay.unwrap_or(start.time + spec.duration);
             let cert = cert.as_ref().map(|c| c.on(&s));
@@ -413,4 +464,78 @@ pub fn sweep_breaking_loads(
         .collect::<Vec<Result<Outcome>>>()
         .into_iter()
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::forces::{RollDamping, ShipForce};
+    use crate::statics::{static_state, Support};
+    use std::sync::Arc;
+
+    fn damped() -> System {
+        let damping: Arc<dyn ShipForce> = Arc::new(RollDamping::new(6e8, 2e9).unwrap());
+        crate::test_case::dissertation_system_with(9.81, true, vec![damping])
+    }
+
+    fn start(sys: &System) -> SimState {
+        let mech = Mech::Coupled(static_state(sys, Support::BothRopes).unwrap().0);
+        SimState { time: 0.0, mech, extra: initial_extra(sys, 0.0, &mech) }
+    }
+
+    /// A sweep with its barrier kept gives the bits of one that builds its own, keeps the
+    /// barrier for a later sweep of the same side, capsize angle and dt, and none for another.
+    #[test]
+    fn a_kept_barrier_gives_the_same_outcomes_and_is_kept_for_its_spec_only() {
+        let sys = damped();
+        let s = start(&sys);
+        let spec = SweepSpec { duration: 12.0, dt: 0.02, side: 1.0, capsize_angle: 1.5, early_stop: true };
+        let kept = BarrierCache::default();
+        let delays = [0.4, 2.0];
+        let fresh = sweep_delays(&sys, &s, &delays, &spec).unwrap();
+        assert!(kept.get(&spec).is_none());
+        let first = sweep_delays_kept(&sys, &s, &delays, &spec, &kept).unwrap();
+        let barrier = kept.get(&spec).expect("kept after the sweep");
+        let again = sweep_delays_kept(&sys, &s, &delays, &spec, &kept).unwrap();
+        assert!(Arc::ptr_eq(&barrier, &kept.get(&spec).unwrap()), "the same barrier, not a second one");
+        assert_eq!(fresh, first);
+        assert_eq!(fresh, again);
+        assert!(fresh.iter().all(|o| o.end_time < spec.duration), "the early stop ends the damped runs");
+        assert!(kept.get(&SweepSpec { side: -1.0, ..spec }).is_none());
+        assert!(kept.get(&SweepSpec { dt: 0.01, ..spec }).is_none());
+    }
+
+    /// The named columns hold every field of every outcome, in the documented order.
+    #[test]
+    fn the_outcome_columns_are_the_fields_in_order() {
+        let sys = damped();
+        let s = start(&sys);
+        let spec = SweepSpec { duration: 3.0, dt: 0.02, side: -1.0, capsize_angle: 1.5, early_stop: false };
+        let out = sweep_delays(&sys, &s, &[1.0, 5.0], &spec).unwrap();
+        let cols = Outcome::columns(&out);
+        let names: Vec<&str> = cols.iter().map(|c| c.0).collect();
+        assert_eq!(
+            names,
+            [
+                "delay",
+                "failed",
+                "roll_max",
+                "time_of_roll_max",
+                "roll_at_delay",
+                "tension_at_delay",
+                "failure_time",
+                "capsized",
+                "peak_tension",
+                "end_time"
+            ]
+        );
+        let number = |name: &str| match &cols.iter().find(|c| c.0 == name).unwrap().1 {
+            Column::Number(v) => v.clone(),
+            Column::Flag(_) => panic!("{name} is a flag"),
+        };
+        assert_eq!(number("delay"), [1.0, 5.0]);
+        assert_eq!(number("roll_max"), out.iter().map(|o| o.roll_max).collect::<Vec<_>>());
+        assert_eq!(cols[1].1, Column::Flag(vec![true, false]), "the second delay lies beyond the run");
+        assert_eq!(number("end_time"), [3.0, 3.0]);
+    }
 }

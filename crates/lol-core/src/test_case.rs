@@ -3,6 +3,7 @@
 //! package's `lossofload.cases` is the user-facing copy of the same numbers.
 
 use crate::error::Result;
+use crate::forces::table::HydrostaticTable;
 use crate::forces::{LinearHydrostatics, ShipForce, ShipKinematics, StateSpaceRadiation, Wrench};
 use crate::model::{RigidBody, System};
 use nalgebra::{Matrix3, Matrix6, Vector3};
@@ -98,4 +99,48 @@ pub fn synthetic_radiation(states: impl Fn(usize, usize) -> usize, magnitude: f6
     }
     let a = Matrix6::from_diagonal(&nalgebra::Vector6::new(2e6, 4e6, 1e7, 3e9, 5e10, 5e10));
     StateSpaceRadiation::new(&inf, &rad, &poles, &res, &w, a, Vector3::new(-2.0, 1.5, -3.0)).expect("a valid model")
+}
+
+/// The nodes of a hydrostatic table: `(nz, nheel, ntrim)` nodes from heave `z0` and trim
+/// `trim0` in steps `dz`, `dtrim` (heel all round).
+#[derive(Debug, Clone, Copy)]
+pub struct TableNodes {
+    pub n: (usize, usize, usize),
+    pub z0: f64,
+    pub dz: f64,
+    pub trim0: f64,
+    pub dtrim: f64,
+}
+
+/// An analytic hydrostatic table of a wall-sided hull, as Hermite node data:
+/// `fz = weight - k_z z`, `mx = -k_44 sin(heel)`, `my = -k_55 sin(trim)` with
+/// `stiffness = [k_z, k_44, k_55]`, about a reference point at `cog_to_reference`.
+pub fn analytic_table(
+    nodes: TableNodes,
+    weight: f64,
+    stiffness: [f64; 3],
+    cog_to_reference: Vector3<f64>,
+) -> HydrostaticTable {
+    let TableNodes { n: (nz, nh, nt), z0, dz, trim0: t0, dtrim: dt } = nodes;
+    let n = nz * nh * nt;
+    let mut data = vec![0.0; 8 * n * 3];
+    for i in 0..nz {
+        for j in 0..nh {
+            for k in 0..nt {
+                let (z, heel) =
+                    (z0 + i as f64 * dz, -std::f64::consts::PI + j as f64 * 2.0 * std::f64::consts::PI / nh as f64);
+                let trim = t0 + k as f64 * dt;
+                let node = (i * nh + j) * nt + k;
+                let mut put =
+                    |p: usize, q: usize, r: usize, c: usize, v: f64| data[((p * 4 + q * 2 + r) * n + node) * 3 + c] = v;
+                put(0, 0, 0, 0, weight - stiffness[0] * z);
+                put(1, 0, 0, 0, -stiffness[0]);
+                put(0, 0, 0, 1, -stiffness[1] * heel.sin());
+                put(0, 1, 0, 1, -stiffness[1] * heel.cos());
+                put(0, 0, 0, 2, -stiffness[2] * trim.sin());
+                put(0, 0, 1, 2, -stiffness[2] * trim.cos());
+            }
+        }
+    }
+    HydrostaticTable::new(z0, dz, nz, nh, t0, dt, nt, &data, None, cog_to_reference).expect("a valid table")
 }

@@ -8,7 +8,7 @@ use crate::dynamics::{coupled, coupled_rates, free, free_rates, hanging_rates_at
 use crate::error::{Error, Result};
 use crate::model::System;
 use crate::rotations::quat_to_matrix;
-use crate::state::{ship_kinematics, Mech, SimState};
+use crate::state::{Mech, SimState};
 use crate::stepper::RunSpec;
 use nalgebra::SVector;
 
@@ -58,16 +58,16 @@ pub fn validate_state(sys: &System, start: &SimState) -> Result<()> {
             ));
         }
     }
-    if start.extra.len() != sys.n_extra {
+    if start.extra.len() != sys.n_extra() {
         return Err(Error::invalid(
             "initial",
-            format!("has {} force-model states but the system needs {}", start.extra.len(), sys.n_extra),
+            format!("has {} force-model states but the system needs {}", start.extra.len(), sys.n_extra()),
         ));
     }
     if let Some(i) = start.extra.iter().position(|x| !x.is_finite()) {
         return Err(Error::invalid("initial", format!("has a non-finite force-model state at index {i}")));
     }
-    for (f, slots) in sys.forces.iter().zip(&sys.slots) {
+    for (f, slots) in sys.forces().iter().zip(sys.slots()) {
         f.check_states(&start.extra[slots.states.clone()]).map_err(|reason| {
             Error::invalid("initial", format!("has force-model states that {} cannot take: {reason}", f.name()))
         })?;
@@ -139,7 +139,7 @@ pub fn validate_run(sys: &System, start: &SimState, spec: &RunSpec, check_dt: bo
             ),
         ));
     }
-    for f in &sys.forces {
+    for f in sys.forces() {
         f.check_time_step(spec.dt)?;
     }
     if check_dt {
@@ -179,7 +179,7 @@ fn rates_jacobian<const N: usize>(
 /// The largest |eigenvalue| [1/s] of the linearised body dynamics at `start`, or of
 /// any force model's internal dynamics.
 pub fn fastest_rate(sys: &System, start: &SimState) -> Result<f64> {
-    let mut scratch = vec![0.0; sys.n_extra];
+    let mut scratch = vec![0.0; sys.n_extra()];
     let e = &start.extra;
     let t = start.time;
     let j = match start.mech {
@@ -211,16 +211,25 @@ pub fn fastest_rate(sys: &System, start: &SimState) -> Result<f64> {
             detail: "the Schur iteration did not converge".into(),
         })?;
     let body = schur.complex_eigenvalues().iter().map(|l| l.norm()).fold(0.0, f64::max);
-    Ok(sys.forces.iter().map(|f| f.fastest_rate()).fold(body, f64::max))
+    Ok(sys.forces().iter().map(|f| f.fastest_rate()).fold(body, f64::max))
+}
+
+/// The remaining rope's axial mode in a state of two free bodies (hanging or free):
+/// its angular frequency `omega = sqrt(k_eff / m_eff)` [rad/s]
+/// ([`crate::rope::axial_frequency`]) and RK4's step limit from it,
+/// `MAX_DT_TIMES_RATE / omega` [s]; `(0, inf)` for rigid ropes and coupled states.
+pub fn axial_mode(sys: &System, mech: &Mech) -> (f64, f64) {
+    let (Mech::Hanging(x) | Mech::Free(x)) = mech else { return (0.0, f64::INFINITY) };
+    let r_es = quat_to_matrix(&q4(x, free::SHIP_QUAT));
+    let r_el = quat_to_matrix(&q4(x, free::LOAD_QUAT));
+    let omega = crate::rope::axial_frequency(sys, crate::model::REMAINING_ROPE, &r_es, &r_el);
+    (omega, if omega > 0.0 { MAX_DT_TIMES_RATE / omega } else { f64::INFINITY })
 }
 
 fn check_time_step(sys: &System, start: &SimState, dt: f64) -> Result<()> {
     if sys.elastic() && start.mech.holding() {
         // the rope's axial mode, also when the rope starts slack (the linearisation misses it)
-        let kin = ship_kinematics(start.time, &start.mech);
-        let (Mech::Hanging(x) | Mech::Free(x)) = start.mech else { unreachable!("elastic starts are free states") };
-        let r_el = quat_to_matrix(&q4(&x, free::LOAD_QUAT));
-        let omega = crate::rope::axial_frequency(sys, crate::model::REMAINING_ROPE, &kin.rotation, &r_el);
+        let (omega, limit) = axial_mode(sys, &start.mech);
         if dt * omega > MAX_DT_TIMES_RATE {
             return Err(Error::invalid(
                 "dt",
@@ -229,7 +238,7 @@ fn check_time_step(sys: &System, start: &SimState, dt: f64) -> Result<()> {
                      {omega:.4} rad/s (period {:.4e} s); RK4 needs dt <= {:.4e} s (dt omega <= \
                      {MAX_DT_TIMES_RATE}); reduce dt, or soften the rope (ea, falls) or the tip",
                     2.0 * std::f64::consts::PI / omega,
-                    MAX_DT_TIMES_RATE / omega
+                    limit
                 ),
             ));
         }

@@ -81,8 +81,8 @@ fn accelerations_satisfy_newton_euler_of_each_body_with_the_rope_force() {
         let k = coupled_kinematics(&sys, &x);
         let ud = r.rates.fixed_rows::<11>(coupled::SPEEDS).into_owned();
         let acc_l = k.g * ud + k.bias;
-        let m_l = sys.load.mass;
-        let f_c = acc_l * m_l - Vector3::new(0.0, 0.0, -m_l * sys.gravity);
+        let m_l = sys.load().mass();
+        let f_c = acc_l * m_l - Vector3::new(0.0, 0.0, -m_l * sys.gravity());
         let rope_up = -(k.r_es * k.hook_from_tip).normalize();
         let perp = (f_c - rope_up * f_c.dot(&rope_up)).norm();
         assert!(perp < 1e-9 * f_c.norm(), "seed {seed}: rope force not along the rope ({perp:e})");
@@ -91,19 +91,19 @@ fn accelerations_satisfy_newton_euler_of_each_body_with_the_rope_force() {
         let kin = lol_core::dynamics::ship_kinematics_coupled(0.0, &x, &k);
         let w = lol_core::dynamics::ship_wrench(&sys, &kin, &[], &mut []).unwrap();
         let a_s = Vector3::new(ud[0], ud[1], ud[2]);
-        let res_f = a_s * sys.ship.mass - (w.force - f_c);
+        let res_f = a_s * sys.ship().mass() - (w.force - f_c);
         assert!(res_f.norm() < 1e-8 * (w.force.norm() + f_c.norm()), "seed {seed}: ship force residual {res_f:?}");
         let ws = k.ship_omega;
         let wsd = Vector3::new(ud[3], ud[4], ud[5]);
-        let tip = sys.crane_tips[1];
+        let tip = sys.crane_tips()[1];
         let n_c = tip.cross(&(k.r_es.transpose() * -f_c));
-        let res_m = sys.ship.inertia * wsd + ws.cross(&(sys.ship.inertia * ws)) - (w.moment + n_c);
+        let res_m = sys.ship().inertia() * wsd + ws.cross(&(sys.ship().inertia() * ws)) - (w.moment + n_c);
         assert!(res_m.norm() < 1e-8 * (w.moment.norm() + n_c.norm()), "seed {seed}: ship moment residual {res_m:?}");
         // Load: I wdot + w x I w = r_{COG->eye} x f_c (load axes)
         let wl = k.load_omega;
         let wld = Vector3::new(ud[8], ud[9], ud[10]);
-        let n_l = sys.eyes[1].cross(&(k.r_el.transpose() * f_c));
-        let res_l = sys.load.inertia * wld + wl.cross(&(sys.load.inertia * wl)) - n_l;
+        let n_l = sys.eyes()[1].cross(&(k.r_el.transpose() * f_c));
+        let res_l = sys.load().inertia() * wld + wl.cross(&(sys.load().inertia() * wl)) - n_l;
         assert!(res_l.norm() < 1e-8 * n_l.norm().max(1.0), "seed {seed}: load moment residual {res_l:?}");
     }
 }

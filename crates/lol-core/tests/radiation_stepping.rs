@@ -107,8 +107,8 @@ fn closed_form_stepping_converges_at_fourth_order_to_the_generic_rk4_solution() 
         let fast = system(false, seed);
         let generic = system(true, seed);
         // only the radiation's work accumulator is left to the generic RK4
-        assert_eq!(fast.rk_ranges, vec![fast.n_extra - 1..fast.n_extra]);
-        assert_eq!(generic.rk_ranges, vec![0..generic.n_extra]);
+        assert_eq!(fast.rk_ranges(), vec![fast.n_extra() - 1..fast.n_extra()]);
+        assert_eq!(generic.rk_ranges(), vec![0..generic.n_extra()]);
         let (delay, duration) = (3.337, 10.0);
         let (a1, _) = outputs(&fast, delay, 0.02, duration);
         let (a2, _) = outputs(&fast, delay, 0.01, duration);
@@ -210,12 +210,8 @@ fn the_instruction_set_does_not_change_a_bit() {
     // The kernels use fused multiply-adds and fixed lanes: AVX2 and the portable code
     // must give the same records to the last bit (sweeps on mixed clusters rely on it).
     use lol_core::simd::Simd;
-    let build = |simd: Simd| {
-        let mut sys = system(false, 7);
-        let r = radiation(7).with_simd(simd);
-        sys.forces[1] = std::sync::Arc::new(r);
-        sys
-    };
+    let build =
+        |simd: Simd| dissertation_system_with(9.81, true, vec![std::sync::Arc::new(radiation(7).with_simd(simd))]);
     let (fast, portable) = (build(Simd::detect()), build(Simd::Portable));
     let run_of = |sys: &System| {
         let (x, _) = static_state(sys, Support::BothRopes).unwrap();
@@ -293,8 +289,8 @@ fn overflowing_radiation_states_end_the_stepping_with_a_non_finite_error() {
     let sys = system(false, 1);
     let (mut x, _) = static_state(&sys, Support::BothRopes).unwrap();
     let mut e = ForceStates::new(initial_extra(&sys, 0.0, &Mech::Coupled(x)));
-    let off = sys.slots[1].states.start;
-    e.values_mut()[off..off + sys.forces[1].n_own_states()].fill(1e290);
+    let off = sys.slots()[1].states.start;
+    e.values_mut()[off..off + sys.forces()[1].n_own_states()].fill(1e290);
     let mut ws = Workspace::new(&sys);
     let h = 0.01;
     let mut stopped = None;

@@ -65,7 +65,7 @@ fn hanging_at(sys: &System, below: f64, vz: f64) -> SimState {
     let mut x = FreeState::zeros();
     x.fixed_rows_mut::<4>(free::SHIP_QUAT).copy_from_slice(&matrix_to_quat(&Matrix3::identity()));
     x.fixed_rows_mut::<4>(free::LOAD_QUAT).copy_from_slice(&matrix_to_quat(&Matrix3::identity()));
-    let cog = sys.crane_tips[REMAINING_ROPE] - Vector3::new(0.0, 0.0, below) - sys.eyes[REMAINING_ROPE];
+    let cog = sys.crane_tips()[REMAINING_ROPE] - Vector3::new(0.0, 0.0, below) - sys.eyes()[REMAINING_ROPE];
     x.fixed_rows_mut::<3>(free::LOAD_POS).copy_from(&cog);
     x[free::LOAD_VEL + 2] = vz;
     let mech = Mech::Hanging(x);
@@ -107,7 +107,7 @@ fn a_hanging_load_oscillates_at_sqrt_k_over_m() {
     let w = M_LOAD * G;
     let static_below = L + w / k;
     let start = hanging_at(&sys, static_below + 0.3 * w / k, 0.0); // taut all the time
-    let omega = measured_omega(&sys, &start, 6.0, 1e-3, sys.crane_tips[1].z - static_below);
+    let omega = measured_omega(&sys, &start, 6.0, 1e-3, sys.crane_tips()[1].z - static_below);
     let exact = (k / M_LOAD).sqrt();
     assert!((omega / exact - 1.0).abs() < 1e-5, "omega {omega} vs sqrt(k/m) {exact}");
 }
@@ -123,7 +123,7 @@ fn a_compliant_tip_acts_in_series_with_the_rope() {
     // static: the tip deflects w / k_tip down, the rope stretches w / k
     let static_below = L + w / k + w / k;
     let start = hanging_at(&sys, static_below + 0.3 * w / k_eff, 0.0);
-    let omega = measured_omega(&sys, &start, 8.0, 1e-3, sys.crane_tips[1].z - static_below);
+    let omega = measured_omega(&sys, &start, 8.0, 1e-3, sys.crane_tips()[1].z - static_below);
     let exact = (k_eff / M_LOAD).sqrt();
     assert!((omega / exact - 1.0).abs() < 1e-5, "omega {omega} vs sqrt(k_eff/m) {exact}");
 }
@@ -137,7 +137,7 @@ fn the_tip_deflection_solves_the_tip_equilibrium_for_a_full_stiffness() {
     let sys = fixed_crane(G, elastic(EA, FALLS, Some(tip)));
     let w = M_LOAD * G;
     let d = tip.try_inverse().unwrap() * Vector3::new(0.0, 0.0, -w);
-    let eye = sys.crane_tips[1] + d - Vector3::new(0.0, 0.0, L + w / k);
+    let eye = sys.crane_tips()[1] + d - Vector3::new(0.0, 0.0, L + w / k);
     let ship = BodyMotion {
         position: Vector3::zeros(),
         rotation: Matrix3::identity(),
@@ -154,7 +154,7 @@ fn the_tip_deflection_solves_the_tip_equilibrium_for_a_full_stiffness() {
     // and the series formula to first order: 1/k_eff = 1/k + u^T K^-1 u
     let u = Vector3::z();
     let series = 1.0 / (1.0 / k + u.dot(&(tip.try_inverse().unwrap() * u)));
-    let drop = (sys.crane_tips[1].z - L) - eye.z;
+    let drop = (sys.crane_tips()[1].z - L) - eye.z;
     assert!((w / drop / series - 1.0).abs() < 1e-12, "{} vs {series}", w / drop);
 }
 
@@ -182,7 +182,7 @@ fn momentum(sys: &System, rec: &[f64]) -> Vector3<f64> {
         let a = channel_offset(name);
         Vector3::new(rec[a], rec[a + 1], rec[a + 2])
     };
-    v("ship_velocity") * sys.ship.mass + v("load_velocity") * sys.load.mass
+    v("ship_velocity") * sys.ship().mass() + v("load_velocity") * sys.load().mass()
 }
 
 #[test]
@@ -291,7 +291,7 @@ fn the_elastic_static_start_balances_both_bodies_and_tends_to_the_rigid_one() {
             let f = rope_force(&sys, i, &ship, &load).unwrap();
             assert!(f.stretch > 0.0 && f.tip_deflection.norm() > 0.0);
             force -= f.direction * f.tension;
-            moment += (load.rotation * sys.eyes[i]).cross(&(-f.direction * f.tension));
+            moment += (load.rotation * sys.eyes()[i]).cross(&(-f.direction * f.tension));
         }
         assert!(force.norm() < 1e-9 * w && moment.norm() < 1e-9 * w * 12.64, "{force:?} {moment:?}");
         // the ship's pose and the shares tend to the rigid ones as 1/ea
@@ -401,7 +401,7 @@ fn a_breaking_load_sweep_equals_separate_runs_bit_for_bit() {
     let swept = sweep_breaking_loads(&sys, &start, &loads, &[Some(8.0); 5], &spec, None).unwrap();
     let mut failure_times = Vec::new();
     for (b, o) in loads.iter().zip(&swept) {
-        let mut ropes = sys.ropes;
+        let mut ropes = *sys.ropes();
         ropes[REMAINING_ROPE].breaking_load = *b;
         let alone = test_case_elastic(2.5e9, Some(tip), 1e6).with_ropes(ropes).unwrap();
         let single = sweep_delays(&alone, &start, &[8.0], &spec).unwrap()[0];
@@ -477,7 +477,7 @@ fn rope_damping_decays_the_axial_oscillation_at_its_damping_ratio() {
     let static_below = L + w / k;
     let start = hanging_at(&sys, static_below + 0.5 * w / k, 0.0);
     let out = run(&sys, &start, &spec(4.0, 1e-4)).unwrap();
-    let z_eq = sys.crane_tips[1].z - static_below;
+    let z_eq = sys.crane_tips()[1].z - static_below;
     let z: Vec<f64> = column(&out.records, &sys, "load_position", 2).iter().map(|z| z_eq - z).collect();
     let t = column(&out.records, &sys, "time", 0);
     // successive maxima of the displacement below equilibrium, by a parabola through three rows
@@ -509,7 +509,7 @@ fn the_elastic_static_state_on_the_remaining_rope_is_at_rest() {
     let (x, t) = static_state_elastic(&sys, Support::RemainingRope, None).unwrap();
     assert_eq!(t[0], 0.0);
     assert!((t[1] / (M_LOAD * G) - 1.0).abs() < 1e-12);
-    let mut rates = vec![0.0; sys.n_extra];
+    let mut rates = vec![0.0; sys.n_extra()];
     let (r, tension) =
         lol_core::dynamics::hanging_rates_at(&sys, 0.0, &x, &[], &mut rates, &mut lol_core::dynamics::At::Instant)
             .unwrap();

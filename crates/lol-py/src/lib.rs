@@ -2,16 +2,18 @@
 //! No physics here: array conversion, error mapping, GIL release, panic fencing.
 
 use lol_core::dynamics::{CoupledState, N_COUPLED, N_FREE};
+use lol_core::early_stop::{self, BarrierCache};
 use lol_core::forces::damping::RollDamping as CoreRollDamping;
 use lol_core::forces::table::HydrostaticTable as CoreTable;
 use lol_core::forces::{ConvolutionRadiation as CoreConvolution, StateSpaceRadiation as CoreRadiation};
 use lol_core::forces::{LinearHydrostatics as CoreLinear, ShipForce};
-use lol_core::model::{RigidBody, Rope, System as CoreSystem, REMAINING_ROPE};
+use lol_core::model::{RigidBody, Rope, System as CoreSystem};
 use lol_core::records::{self, CHANNELS};
 use lol_core::state::{Mech, SimState};
 use lol_core::statics::{self, Support};
 use lol_core::stepper::{self, RunOutput, RunSpec};
-use lol_core::sweep::{self, Configuration, Outcome, SweepSpec};
+use lol_core::sweep::{self, Column, Configuration, Outcome, SweepSpec};
+use lol_core::{hang, point_loads, roots, stability};
 use nalgebra::{Matrix3, SVector, Vector3};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3};
@@ -379,8 +381,8 @@ impl StateSpaceRadiation {
     /// Number of real states: two per complex state (each element padded to a multiple
     /// of 4 with inert states, docs/conventions.md), plus the work accumulator.
     #[getter]
-    fn n_states(&self) -> usize {
-        self.inner.n_states()
+    fn n_states(&self) -> PyResult<usize> {
+        guard(|| Ok(self.inner.n_states()))
     }
 }
 
@@ -455,12 +457,19 @@ fn state_from(kind: &str, state: &[f64], extra: Vec<f64>, time: f64) -> PyResult
 type PyState<'py> = (&'static str, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, f64);
 
 fn state_to<'py>(py: Python<'py>, s: SimState) -> PyState<'py> {
-    let (kind, v) = match s.mech {
-        Mech::Coupled(x) => ("coupled", x.as_slice().to_vec()),
-        Mech::Free(x) => ("free", x.as_slice().to_vec()),
-        Mech::Hanging(x) => ("hanging", x.as_slice().to_vec()),
+    let kind = match s.mech {
+        Mech::Coupled(_) => "coupled",
+        Mech::Free(_) => "free",
+        Mech::Hanging(_) => "hanging",
     };
-    (kind, v.into_pyarray(py), s.extra.into_pyarray(py), s.time)
+    (kind, mech_vector(&s.mech).into_pyarray(py), s.extra.into_pyarray(py), s.time)
+}
+
+fn mech_vector(mech: &Mech) -> Vec<f64> {
+    match mech {
+        Mech::Coupled(x) => x.as_slice().to_vec(),
+        Mech::Free(x) | Mech::Hanging(x) => x.as_slice().to_vec(),
+    }
 }
 
 /// GM, stiffness, asymmetry, pose.
@@ -510,25 +519,8 @@ fn ropes_from(ropes: Option<Vec<PyRope>>, tips: Option<Vec<Option<PyReadonlyArra
 #[pyclass(frozen, module = "lossofload._core")]
 struct System {
     inner: Arc<CoreSystem>,
-    /// The early stop's barriers built so far, one per (side, capsize angle, dt): a sweep in
-    /// chunks solves for the floor once (lol_core::early_stop::Barrier).
-    barriers: std::sync::Mutex<Vec<Arc<lol_core::early_stop::Barrier>>>,
-}
-
-impl System {
-    /// The early stop's barrier kept for `spec`'s side, capsize angle and dt, if any.
-    fn kept_barrier(&self, spec: &SweepSpec) -> Option<Arc<lol_core::early_stop::Barrier>> {
-        self.barriers.lock().ok().and_then(|b| b.iter().find(|b| b.fits(spec)).cloned())
-    }
-
-    /// Keeps `barrier` for later sweeps (once).
-    fn keep_barrier(&self, barrier: &Arc<lol_core::early_stop::Barrier>) {
-        if let Ok(mut kept) = self.barriers.lock() {
-            if !kept.iter().any(|k| Arc::ptr_eq(k, barrier)) {
-                kept.push(barrier.clone());
-            }
-        }
-    }
+    /// The early stop's barriers built so far: a sweep in chunks solves for the floor once.
+    barriers: BarrierCache,
 }
 
 #[pymethods]
@@ -565,13 +557,13 @@ impl System {
             )
             .and_then(|s| s.with_ropes(ropes))
             .map_err(CoreError)?;
-            Ok(System { inner: Arc::new(sys), barriers: Default::default() })
+            Ok(System { inner: Arc::new(sys), barriers: BarrierCache::default() })
         })
     }
 
     #[getter]
-    fn n_extra(&self) -> usize {
-        self.inner.n_extra
+    fn n_extra(&self) -> PyResult<usize> {
+        guard(|| Ok(self.inner.n_extra()))
     }
 
     /// The force models' internal states for a run that starts from this state.
@@ -590,25 +582,25 @@ impl System {
 
     /// Offsets of each force model's states in the extra-state vector.
     #[getter]
-    fn state_offsets(&self) -> Vec<usize> {
-        self.inner.slots.iter().map(|s| s.states.start).collect()
+    fn state_offsets(&self) -> PyResult<Vec<usize>> {
+        guard(|| Ok(self.inner.slots().iter().map(|s| s.states.start).collect()))
     }
 
     /// Checks that both ropes can hang vertically (tip and eye distances agree).
     fn check_tandem_geometry(&self) -> PyResult<()> {
-        fenced(|| Ok(lol_core::hang::check_tandem_geometry(&self.inner)?))
+        fenced(|| Ok(hang::check_tandem_geometry(&self.inner)?))
     }
 
     /// Whether the ropes are elastic (their states are "hanging" states of two free bodies).
     #[getter]
-    fn elastic(&self) -> bool {
-        self.inner.elastic()
+    fn elastic(&self) -> PyResult<bool> {
+        guard(|| Ok(self.inner.elastic()))
     }
 
     /// The hooks' axial stiffness `falls EA / L` [N/m] of [first, remaining] (None: rigid).
     #[getter]
-    fn hook_stiffness(&self) -> Vec<Option<f64>> {
-        self.inner.ropes.iter().map(|r| r.hook_stiffness(self.inner.hook_length)).collect()
+    fn hook_stiffness(&self) -> PyResult<Vec<Option<f64>>> {
+        guard(|| Ok(self.inner.ropes().iter().map(|r| r.hook_stiffness(self.inner.hook_length())).collect()))
     }
 
     /// The remaining rope's axial angular frequency [rad/s] in this state
@@ -617,11 +609,7 @@ impl System {
     fn axial_mode(&self, kind: &str, state: PyReadonlyArray1<f64>) -> PyResult<(f64, f64)> {
         guard(|| {
             let s = state_from(kind, state.as_slice()?, vec![], 0.0)?;
-            let (Mech::Hanging(x) | Mech::Free(x)) = s.mech else { return Ok((0.0, f64::INFINITY)) };
-            let kin = lol_core::dynamics::ship_kinematics_free(0.0, &x);
-            let (_, load) = lol_core::dynamics::body_motions(&kin, &x);
-            let omega = lol_core::rope::axial_frequency(&self.inner, REMAINING_ROPE, &kin.rotation, &load.rotation);
-            Ok((omega, if omega > 0.0 { lol_core::validate::MAX_DT_TIMES_RATE / omega } else { f64::INFINITY }))
+            Ok(lol_core::validate::axial_mode(&self.inner, &s.mech))
         })
     }
 
@@ -636,91 +624,77 @@ impl System {
         support: &str,
         start: Option<(f64, f64, f64)>,
     ) -> PyResult<PyStatic<'py>> {
-        let support = support_from(support)?;
-        let sys = self.inner.clone();
-        let p0 = start.map(|s| Vector3::new(s.0, s.1, s.2));
-        let (x, t) = py.detach(|| {
-            fenced(|| {
-                Ok(if sys.elastic() {
-                    let (x, t) = statics::static_state_elastic(&sys, support, p0)?;
-                    (x.as_slice().to_vec(), t)
-                } else {
-                    let (x, t) = statics::static_state_from(&sys, support, p0)?;
-                    (x.as_slice().to_vec(), t)
-                })
-            })
-        })?;
-        Ok((x.into_pyarray(py), (t[0], t[1])))
+        guard(|| {
+            let support = support_from(support)?;
+            let sys = self.inner.clone();
+            let p0 = start.map(|s| Vector3::new(s.0, s.1, s.2));
+            let (mech, t) = py.detach(|| fenced(|| Ok(statics::static_mech(&sys, support, p0)?)))?;
+            Ok((mech_vector(&mech).into_pyarray(py), (t[0], t[1])))
+        })
     }
 
     /// Why a sweep's early stop cannot bound this system's energy (the first force model
     /// without an energy bound, lol_core::forces::EnergyRole), or None.
-    fn early_stop_blocker(&self) -> Option<String> {
-        lol_core::early_stop::energy_blocker(&self.inner)
+    fn early_stop_blocker(&self) -> PyResult<Option<String>> {
+        guard(|| Ok(early_stop::energy_blocker(&self.inner)))
     }
 
     /// The early stop's margin for this ship in a sweep of `side`, `capsize_angle` and
     /// `dt`, and the relative energy error of its probe run that sets it (NaN: none)
-    /// (lol_core::early_stop::Barrier::margin); the barrier is kept for later sweeps.
+    /// (early_stop::Barrier::margin); the barrier is kept for later sweeps.
     fn early_stop_margin(&self, py: Python<'_>, side: f64, capsize_angle: f64, dt: f64) -> PyResult<(f64, f64)> {
-        let spec = sweep_spec(1.0, dt, side, capsize_angle, true);
-        let barrier = match self.kept_barrier(&spec) {
-            Some(b) => b,
-            None => {
-                let sys = self.inner.clone();
-                let b = py.detach(|| {
-                    fenced(|| {
-                        Ok(Arc::new(lol_core::early_stop::Barrier::new(&sys, spec.side, spec.capsize_angle, spec.dt)?))
-                    })
-                })?;
-                self.keep_barrier(&b);
-                b
-            }
-        };
-        Ok((barrier.margin(), barrier.probe_error()))
+        guard(|| {
+            let spec = sweep_spec(1.0, dt, side, capsize_angle, true);
+            let (sys, kept) = (self.inner.clone(), &self.barriers);
+            let barrier = py.detach(|| fenced(|| Ok(kept.get_or_build(&sys, &spec)?)))?;
+            Ok((barrier.margin(), barrier.probe_error()))
+        })
     }
 
     /// The floor of the ship's potential energy at fixed roll (lol_core::statics::
     /// roll_energy_floor): (potential at the free-floating equilibrium [J], the least
     /// potential over heave and pitch at each of `rolls` [rad], ascending; NaN where not found).
     fn roll_energy_floor<'py>(&self, py: Python<'py>, rolls: Vec<f64>) -> PyResult<(f64, Bound<'py, PyArray1<f64>>)> {
-        if rolls.iter().any(|r| !r.is_finite()) || rolls.windows(2).any(|w| w[1] <= w[0]) {
-            return Err(input_error("rolls must be finite and strictly ascending".into()));
-        }
-        let sys = self.inner.clone();
-        let (u, floor) = py.detach(|| fenced(|| Ok(lol_core::early_stop::roll_energy_floor(&sys, &rolls)?)))?;
-        Ok((u, floor.into_iter().map(|v| v.unwrap_or(f64::NAN)).collect::<Vec<_>>().into_pyarray(py)))
+        guard(|| {
+            let sys = self.inner.clone();
+            let (u, floor) = py.detach(|| fenced(|| Ok(early_stop::roll_energy_floor(&sys, &rolls)?)))?;
+            Ok((u, floor.into_iter().map(|v| v.unwrap_or(f64::NAN)).collect::<Vec<_>>().into_pyarray(py)))
+        })
     }
 
     /// The energy held in the force models' states (the radiation storage function), for
     /// each row of `extra` (n_rows, n_extra): the force-model states of records.
     fn stored_energy<'py>(&self, py: Python<'py>, extra: PyReadonlyArray2<f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let e = extra.as_array();
-        let sys = &self.inner;
-        if e.ncols() != sys.n_extra {
-            return Err(input_error(format!(
-                "extra needs {} columns (the force-model states), got {}",
-                sys.n_extra,
-                e.ncols()
-            )));
-        }
-        let out: Vec<f64> = e
-            .rows()
-            .into_iter()
-            .map(|row| lol_core::dynamics::stored_energy(sys, &row.iter().copied().collect::<Vec<f64>>()))
-            .collect();
-        Ok(out.into_pyarray(py))
+        guard(|| {
+            let e = extra.as_array();
+            let sys = &self.inner;
+            if e.ncols() != sys.n_extra() {
+                return Err(input_error(format!(
+                    "extra needs {} columns (the force-model states), got {}",
+                    sys.n_extra(),
+                    e.ncols()
+                )));
+            }
+            let out: Vec<f64> = e
+                .rows()
+                .into_iter()
+                .map(|row| lol_core::dynamics::stored_energy(sys, &row.iter().copied().collect::<Vec<f64>>()))
+                .collect();
+            Ok(out.into_pyarray(py))
+        })
     }
 
     /// GM at the static state (lol_core::stability::metacentric_height): returns
     /// (gm [m], stiffness (3, 3) about the ship COG, asymmetry before symmetrising,
     /// pose (heave, roll, pitch)).
     fn metacentric_height<'py>(&self, py: Python<'py>, support: &str) -> PyResult<PyStability<'py>> {
-        let support = support_from(support)?;
-        let sys = self.inner.clone();
-        let st = py.detach(|| fenced(|| Ok(lol_core::stability::metacentric_height(&sys, support)?)))?;
-        let k = Array2::from_shape_fn((3, 3), |(i, j)| st.stiffness[(i, j)]);
-        Ok((st.gm, k.into_pyarray(py), st.asymmetry, st.pose.as_slice().to_vec().into_pyarray(py)))
+        guard(|| {
+            let support = support_from(support)?;
+            let sys = self.inner.clone();
+            let st = py.detach(|| fenced(|| Ok(stability::metacentric_height(&sys, support)?)))?;
+            let k = Array2::from_shape_fn((3, 3), |(i, j)| st.stiffness[(i, j)]);
+            Ok((st.gm, k.into_pyarray(py), st.asymmetry, st.pose.as_slice().to_vec().into_pyarray(py)))
+        })
     }
 
     /// Coupled state from the dissertation's 11 coordinates and their rates.
@@ -759,15 +733,17 @@ impl System {
         capsize_angle: Option<f64>,
         keep_on_error: bool,
     ) -> PyResult<(PyRun<'py>, Option<f64>, Option<String>)> {
-        let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
-        let spec = RunSpec { delay, duration, dt, output_every, record_states };
-        let end = stepper::RunEnd { capsize_angle, keep_on_error };
-        let sys = self.inner.clone();
-        let run = || fenced(|| Ok(stepper::run_with(&sys, &start, &spec, &end)?));
-        // a long run is interruptible (Ctrl-C); a short one is not worth the thread
-        let mut out = if duration / dt >= INTERRUPTIBLE_STEPS { interruptible(py, run)? } else { py.detach(run)? };
-        let (capsize, ended) = (out.capsize_time, out.ended_early.take());
-        Ok((output_to(py, &sys, record_states, out)?, capsize, ended))
+        guard(|| {
+            let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
+            let spec = RunSpec { delay, duration, dt, output_every, record_states };
+            let end = stepper::RunEnd { capsize_angle, keep_on_error };
+            let sys = self.inner.clone();
+            let run = || fenced(|| Ok(stepper::run_with(&sys, &start, &spec, &end)?));
+            // a long run is interruptible (Ctrl-C); a short one is not worth the thread
+            let mut out = if duration / dt >= INTERRUPTIBLE_STEPS { interruptible(py, run)? } else { py.detach(run)? };
+            let (capsize, ended) = (out.capsize_time, out.ended_early.take());
+            Ok((output_to(py, &sys, record_states, out)?, capsize, ended))
+        })
     }
 
     /// Delay sweep: the coupled phase once, a branch per delay in parallel (GIL
@@ -788,27 +764,14 @@ impl System {
         early_stop: bool,
         kind: &str,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
-        let spec = sweep_spec(duration, dt, side, capsize_angle, early_stop);
-        let sys = self.inner.clone();
-        let cached = self.kept_barrier(&spec);
-        let out = interruptible(py, || {
-            fenced(|| {
-                let barrier = match (spec.early_stop, cached) {
-                    (false, _) => return Ok((sweep::sweep_delays(&sys, &start, &delays, &spec)?, None)),
-                    (true, Some(b)) => b,
-                    (true, None) => {
-                        Arc::new(lol_core::early_stop::Barrier::new(&sys, spec.side, spec.capsize_angle, spec.dt)?)
-                    }
-                };
-                Ok((sweep::sweep_delays_with_barrier(&sys, &start, &delays, &spec, &barrier)?, Some(barrier)))
-            })
-        })?;
-        let (out, barrier) = out;
-        if let Some(b) = barrier {
-            self.keep_barrier(&b);
-        }
-        outcomes_to(py, &out)
+        guard(|| {
+            let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
+            let spec = sweep_spec(duration, dt, side, capsize_angle, early_stop);
+            let (sys, kept) = (self.inner.clone(), &self.barriers);
+            let out =
+                interruptible(py, || fenced(|| Ok(sweep::sweep_delays_kept(&sys, &start, &delays, &spec, kept)?)))?;
+            outcomes_to(py, &out)
+        })
     }
 
     /// One run per breaking load of the remaining rope (None: never by tension), run i
@@ -831,14 +794,18 @@ impl System {
         capsize_angle: f64,
         early_stop: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
-        let spec = sweep_spec(duration, dt, side, capsize_angle, early_stop);
-        let sys = self.inner.clone();
-        let kept = self.kept_barrier(&spec);
-        let out = interruptible(py, || {
-            fenced(|| Ok(sweep::sweep_breaking_loads(&sys, &start, &breaking_loads, &delays, &spec, kept.as_ref())?))
-        })?;
-        outcomes_to(py, &out)
+        guard(|| {
+            let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
+            let spec = sweep_spec(duration, dt, side, capsize_angle, early_stop);
+            let sys = self.inner.clone();
+            let kept = self.barriers.get(&spec);
+            let out = interruptible(py, || {
+                fenced(|| {
+                    Ok(sweep::sweep_breaking_loads(&sys, &start, &breaking_loads, &delays, &spec, kept.as_ref())?)
+                })
+            })?;
+            outcomes_to(py, &out)
+        })
     }
 
     /// One run per sampled configuration (crane tips (n, 2, 3), suspended lengths (n,),
@@ -858,29 +825,32 @@ impl System {
         capsize_angle: f64,
         early_stop: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let tips = crane_tips.as_array();
-        let (lengths, delays) = (hook_lengths.as_slice()?, delays.as_slice()?);
-        let n = lengths.len();
-        if tips.shape() != [n, 2, 3] || delays.len() != n {
-            return Err(input_error(format!(
-                "crane_tips must have shape (n, 2, 3) and hook_lengths, delays n values; got {:?}, {n}, {}",
-                tips.shape(),
-                delays.len()
-            )));
-        }
-        let samples: Vec<Configuration> = (0..n)
-            .map(|i| Configuration {
-                crane_tips: [0, 1].map(|r| Vector3::new(tips[[i, r, 0]], tips[[i, r, 1]], tips[[i, r, 2]])),
-                hook_length: lengths[i],
-                delay: delays[i],
-            })
-            .collect();
-        let spec = sweep_spec(duration, dt, side, capsize_angle, early_stop);
-        let sys = self.inner.clone();
-        let kept = self.kept_barrier(&spec);
-        let out =
-            interruptible(py, || fenced(|| Ok(sweep::sample_configurations(&sys, &samples, &spec, kept.as_ref())?)))?;
-        outcomes_to(py, &out)
+        guard(|| {
+            let tips = crane_tips.as_array();
+            let (lengths, delays) = (hook_lengths.as_slice()?, delays.as_slice()?);
+            let n = lengths.len();
+            if tips.shape() != [n, 2, 3] || delays.len() != n {
+                return Err(input_error(format!(
+                    "crane_tips must have shape (n, 2, 3) and hook_lengths, delays n values; got {:?}, {n}, {}",
+                    tips.shape(),
+                    delays.len()
+                )));
+            }
+            let samples: Vec<Configuration> = (0..n)
+                .map(|i| Configuration {
+                    crane_tips: [0, 1].map(|r| Vector3::new(tips[[i, r, 0]], tips[[i, r, 1]], tips[[i, r, 2]])),
+                    hook_length: lengths[i],
+                    delay: delays[i],
+                })
+                .collect();
+            let spec = sweep_spec(duration, dt, side, capsize_angle, early_stop);
+            let sys = self.inner.clone();
+            let kept = self.barriers.get(&spec);
+            let out = interruptible(py, || {
+                fenced(|| Ok(sweep::sample_configurations(&sys, &samples, &spec, kept.as_ref())?))
+            })?;
+            outcomes_to(py, &out)
+        })
     }
 
     /// Many runs from one start state, one per delay, in parallel (GIL released).
@@ -899,17 +869,22 @@ impl System {
         output_every: usize,
         record_states: bool,
     ) -> PyResult<Vec<PyRun<'py>>> {
-        let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
-        let starts = vec![start; delays.len()];
-        let specs: Vec<RunSpec> =
-            delays.iter().map(|&delay| RunSpec { delay, duration, dt, output_every, record_states }).collect();
-        let sys = self.inner.clone();
-        let outs = interruptible(py, || {
-            fenced(|| {
-                stepper::run_many(&sys, &starts, &specs)?.into_iter().collect::<Result<Vec<_>, _>>().map_err(CoreError)
-            })
-        })?;
-        outs.into_iter().map(|o| output_to(py, &sys, record_states, o)).collect()
+        guard(|| {
+            let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
+            let starts = vec![start; delays.len()];
+            let specs: Vec<RunSpec> =
+                delays.iter().map(|&delay| RunSpec { delay, duration, dt, output_every, record_states }).collect();
+            let sys = self.inner.clone();
+            let outs = interruptible(py, || {
+                fenced(|| {
+                    stepper::run_many(&sys, &starts, &specs)?
+                        .into_iter()
+                        .collect::<Result<Vec<_>, _>>()
+                        .map_err(CoreError)
+                })
+            })?;
+            outs.into_iter().map(|o| output_to(py, &sys, record_states, o)).collect()
+        })
     }
 }
 
@@ -918,12 +893,7 @@ impl System {
 /// steps as `System.run`), keeping the run between calls.
 #[pyclass(module = "lossofload._core")]
 struct Simulator {
-    sys: Arc<CoreSystem>,
-    run: Option<stepper::Suspended>,
-    /// After an error: the run as it was at the start of the failing call.
-    ended: Option<stepper::Suspended>,
-    ws: lol_core::integrator::Workspace,
-    watch: stepper::Watch,
+    inner: stepper::SteppedRun,
 }
 
 #[pymethods]
@@ -940,16 +910,10 @@ impl Simulator {
         dt: f64,
         delay: Option<f64>,
     ) -> PyResult<Self> {
-        let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
-        let sys = system.inner.clone();
-        fenced(|| {
-            // the checks of a run (start state, delay, the time step against the fastest mode), once
-            let spec = RunSpec { delay, duration: dt, dt, output_every: 1, record_states: false };
-            lol_core::validate::validate_run(&sys, &start, &spec, true)?;
-            let grid = stepper::Grid { t0: start.time, dt, n_steps: lol_core::validate::MAX_STEPS };
-            let run = stepper::Stepper::new(&sys, &start, grid, delay).suspend();
-            let ws = lol_core::integrator::Workspace::new(&sys);
-            Ok(Simulator { sys: sys.clone(), run: Some(run), ended: None, ws, watch: stepper::Watch::default() })
+        guard(|| {
+            let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
+            let inner = stepper::SteppedRun::new(system.inner.clone(), &start, dt, delay).map_err(CoreError)?;
+            Ok(Simulator { inner })
         })
     }
 
@@ -957,51 +921,19 @@ impl Simulator {
     /// run: later calls refuse, and the state is the one at the start of the failing call.
     #[pyo3(signature = (n=1))]
     fn step(&mut self, n: usize) -> PyResult<()> {
-        let Simulator { sys, run, ended, ws, watch } = self;
-        let Some(suspended) = run.take() else {
-            return Err(package_error("SimulationError", "the simulator's run ended with an error".into()));
-        };
-        guard(|| {
-            let before = suspended.clone();
-            let mut st = stepper::Stepper::resume(sys, suspended);
-            let mut result = Ok(());
-            for _ in 0..n {
-                match st.step(ws, watch) {
-                    Ok(stepper::Flow::Continue) => {}
-                    Ok(stepper::Flow::Stop) => {
-                        result = Err(package_error(
-                            "SimulationError",
-                            format!("the simulator ran its {:.0e} steps", lol_core::validate::MAX_STEPS as f64),
-                        ));
-                        break;
-                    }
-                    Err(e) => {
-                        result = Err(PyErr::from(CoreError(e)));
-                        break;
-                    }
-                }
-            }
-            *run = Some(st.suspend());
-            if result.is_err() {
-                *ended = Some(before);
-                *run = None;
-            }
-            result
-        })
+        fenced(|| Ok(self.inner.step(n)?))
     }
 
     /// The state now (kind, state vector, force-model states, time).
     #[getter]
     fn state<'py>(&self, py: Python<'py>) -> PyResult<PyState<'py>> {
-        let run = self.run.clone().or_else(|| self.ended.clone());
-        let run = run.ok_or_else(|| package_error("SimulationError", "no run".into()))?;
-        Ok(state_to(py, stepper::Stepper::resume(&self.sys, run).state()))
+        guard(|| Ok(state_to(py, self.inner.state())))
     }
 
     /// (time, rope tension) of the second failure, or None before it.
     #[getter]
-    fn failure(&self) -> Option<(f64, f64)> {
-        self.watch.failure
+    fn failure(&self) -> PyResult<Option<(f64, f64)>> {
+        guard(|| Ok(self.inner.failure()))
     }
 }
 
@@ -1018,21 +950,15 @@ fn sweep_spec(duration: f64, dt: f64, side: f64, capsize_angle: f64, early_stop:
     SweepSpec { duration, dt, side, capsize_angle, early_stop }
 }
 
-/// Sweep outcomes as named arrays: the field names of `lol_core::sweep::Outcome`.
+/// Sweep outcomes as named arrays (lol_core::sweep::Outcome::columns).
 fn outcomes_to<'py>(py: Python<'py>, out: &[Outcome]) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    let col = |f: fn(&Outcome) -> f64| out.iter().map(f).collect::<Vec<f64>>().into_pyarray(py);
-    let flag = |f: fn(&Outcome) -> bool| out.iter().map(f).collect::<Vec<bool>>().into_pyarray(py);
-    d.set_item("delay", col(|o| o.delay))?;
-    d.set_item("failed", flag(|o| o.failed))?;
-    d.set_item("roll_max", col(|o| o.roll_max))?;
-    d.set_item("time_of_roll_max", col(|o| o.time_of_roll_max))?;
-    d.set_item("roll_at_delay", col(|o| o.roll_at_delay))?;
-    d.set_item("tension_at_delay", col(|o| o.tension_at_delay))?;
-    d.set_item("failure_time", col(|o| o.failure_time))?;
-    d.set_item("capsized", flag(|o| o.capsized))?;
-    d.set_item("peak_tension", col(|o| o.peak_tension))?;
-    d.set_item("end_time", col(|o| o.end_time))?;
+    for (name, column) in Outcome::columns(out) {
+        match column {
+            Column::Number(v) => d.set_item(name, v.into_pyarray(py))?,
+            Column::Flag(v) => d.set_item(name, v.into_pyarray(py))?,
+        }
+    }
     Ok(d)
 }
 
@@ -1049,7 +975,7 @@ fn check_rigid_body(name: &str, mass: f64, inertia: PyReadonlyArray2<f64>) -> Py
 }
 
 /// The load hanging at rest on both vertical ropes below an upright ship at the origin
-/// (lol_core::hang::hang_load): (load COG (3,) in ship axes from the ship COG,
+/// (hang::hang_load): (load COG (3,) in ship axes from the ship COG,
 /// R_EL (3, 3), the two ropes' shares of the weight (2,)).
 #[pyfunction]
 fn hanging_load<'py>(
@@ -1060,7 +986,7 @@ fn hanging_load<'py>(
 ) -> PyResult<PyHanging<'py>> {
     guard(|| {
         let (tips, eyes) = (vec3_pair("crane_tips", crane_tips)?, vec3_pair("eyes", eyes)?);
-        let h = lol_core::hang::hang_load(&tips, &eyes, hook_length, 1.0, &Vector3::zeros(), &Matrix3::identity())
+        let h = hang::hang_load(&tips, &eyes, hook_length, 1.0, &Vector3::zeros(), &Matrix3::identity())
             .map_err(CoreError)?;
         let r = Array2::from_shape_fn((3, 3), |(i, j)| h.r_el[(i, j)]);
         Ok((h.position.as_slice().to_vec().into_pyarray(py), r.into_pyarray(py), h.tensions.to_vec().into_pyarray(py)))
@@ -1079,20 +1005,9 @@ fn tait_bryan_angles<'py>(py: Python<'py>, quaternions: PyReadonlyArray2<f64>) -
         if q.ncols() != 4 {
             return Err(input_error(format!("quaternions must have shape (n, 4), got {:?}", q.shape())));
         }
-        let mut out = Array2::<f64>::zeros((q.nrows(), 3));
-        for (i, row) in q.rows().into_iter().enumerate() {
-            let big = row.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-            if !(big.is_finite() && big > 0.0) {
-                return Err(input_error(format!("quaternion {i} has largest component {big}: it is no attitude")));
-            }
-            // scaled first, so that a tiny or huge quaternion does not under- or overflow
-            let quat = [row[0] / big, row[1] / big, row[2] / big, row[3] / big];
-            let a = lol_core::rotations::tait_bryan_angles(&lol_core::rotations::quat_to_matrix(&quat));
-            for c in 0..3 {
-                out[[i, c]] = a[c];
-            }
-        }
-        Ok(PyArray2::from_owned_array(py, out))
+        let quats: Vec<[f64; 4]> = q.rows().into_iter().map(|r| [r[0], r[1], r[2], r[3]]).collect();
+        let angles = lol_core::rotations::tait_bryan_angles_of_quats(&quats).map_err(CoreError)?;
+        Ok(Array2::from_shape_fn((angles.len(), 3), |(i, c)| angles[i][c]).into_pyarray(py))
     })
 }
 
@@ -1109,7 +1024,7 @@ fn rotation_heel_trim<'py>(
         let (heel, trim) = (heel.as_slice()?, trim.as_slice()?);
         same_lengths(&[("heel", heel.len()), ("trim", trim.len())])?;
         let out = numpy::ndarray::Array3::from_shape_fn((heel.len(), 3, 3), |(k, i, j)| {
-            (lol_core::rotations::rot_y(trim[k]) * lol_core::rotations::rot_x(heel[k]))[(i, j)]
+            lol_core::rotations::hull_attitude(heel[k], trim[k])[(i, j)]
         });
         Ok(out.into_pyarray(py))
     })
@@ -1190,8 +1105,7 @@ fn level_search<'py>(
                 lol_core::Error::Numerical("the level-search callback raised".into())
             })
         };
-        let out =
-            lol_core::roots::level_search(&mut eval, lo, hi, guess, tol, "the level-floating search (from Python)");
+        let out = roots::level_search(&mut eval, lo, hi, guess, tol, "the level-floating search (from Python)");
         if let Some(e) = failed.borrow_mut().take() {
             return Err(e);
         }
@@ -1227,7 +1141,7 @@ fn point_load_net<'py>(
         for k in 0..n {
             let hk = [h[[k, 0]], h[[k, 1]], h[[k, 2]]];
             let dk = dh.as_ref().map(|d| [0, 1, 2].map(|a| [d[[k, a, 0]], d[[k, a, 1]], d[[k, a, 2]]]));
-            let (net, jac) = lol_core::point_loads::point_load_net(&hk, dk.as_ref(), &pts, &w, heel[k], trim[k]);
+            let (net, jac) = point_loads::point_load_net(&hk, dk.as_ref(), &pts, &w, heel[k], trim[k]);
             for a in 0..3 {
                 r[[k, a]] = net[a];
                 for b in 0..3 {
@@ -1263,29 +1177,8 @@ fn point_loads(
 /// (net / scale (m, 3), its derivatives / scale (m, 3, 3)), and `newton` evaluates it
 /// without calling back into Python.
 #[pyclass(frozen, skip_from_py_object, module = "lossofload._core")]
-#[derive(Clone)]
 struct FloatingTable {
-    table: Arc<CoreTable>,
-    points: Vec<Vector3<f64>>,
-    weights: Vec<f64>,
-    scale: [f64; 3],
-}
-
-impl FloatingTable {
-    fn evaluate(&self, poses: &[[f64; 3]]) -> lol_core::Result<lol_core::newton::Evaluated> {
-        let (mut rs, mut js) = (Vec::with_capacity(poses.len()), Vec::with_capacity(poses.len()));
-        for (i, &[z, heel, trim]) in poses.iter().enumerate() {
-            let (h, dh) = self
-                .table
-                .evaluate_with_gradient(z, heel, trim)
-                .map_err(|reason| lol_core::Error::TableRange { time: None, reason: format!("point {i}: {reason}") })?;
-            let (net, jac) =
-                lol_core::point_loads::point_load_net(&h, Some(&dh), &self.points, &self.weights, heel, trim);
-            rs.push(std::array::from_fn(|a| net[a] / self.scale[a]));
-            js.push(std::array::from_fn(|a| jac[a].map(|v| v / self.scale[a])));
-        }
-        Ok((rs, js))
-    }
+    inner: point_loads::FloatingTable,
 }
 
 #[pymethods]
@@ -1300,10 +1193,9 @@ impl FloatingTable {
         guard(|| {
             let (points, weights) = point_loads(&points, &weights)?;
             let scale = svec::<3>("scale", scale.as_slice()?)?;
-            if !scale.iter().all(|v| v.is_finite() && *v > 0.0) {
-                return Err(input_error(format!("scale must be positive and finite, got {:?}", scale.as_slice())));
-            }
-            Ok(FloatingTable { table: table.inner.clone(), points, weights, scale: [scale[0], scale[1], scale[2]] })
+            let inner = point_loads::FloatingTable::new(table.inner.clone(), points, weights, scale.into())
+                .map_err(CoreError)?;
+            Ok(FloatingTable { inner })
         })
     }
 
@@ -1315,7 +1207,7 @@ impl FloatingTable {
                 return Err(input_error(format!("poses must have shape (m, 3), got {:?}", poses.shape())));
             }
             let xs: Vec<[f64; 3]> = poses.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect();
-            let (rs, js) = self.evaluate(&xs).map_err(CoreError)?;
+            let (rs, js) = self.inner.evaluate(&xs).map_err(CoreError)?;
             let n = xs.len();
             let r = Array2::from_shape_fn((n, 3), |(k, a)| rs[k][a]).into_pyarray(py);
             let j = numpy::ndarray::Array3::from_shape_fn((n, 3, 3), |(k, a, b)| js[k][a][b]).into_pyarray(py);
@@ -1352,7 +1244,7 @@ fn newton<'py>(
         }
         let starts: Vec<[f64; 3]> = x0.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect();
         let failed: std::cell::RefCell<Option<PyErr>> = std::cell::RefCell::new(None);
-        let in_rust = residual.cast::<FloatingTable>().ok().map(|f| f.get().clone());
+        let in_rust = residual.cast::<FloatingTable>().ok().map(|f| f.get().inner.clone());
         let mut eval = |poses: &[[f64; 3]]| -> lol_core::Result<lol_core::newton::Evaluated> {
             if let Some(f) = &in_rust {
                 return f.evaluate(poses);
@@ -1406,25 +1298,25 @@ type PyNewton<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Boun
 /// The record channels that make up a state of `phase` ("coupled", "free"), in order.
 #[pyfunction]
 fn state_channels(phase: &str) -> PyResult<Vec<&'static str>> {
-    match phase {
+    guard(|| match phase {
         "coupled" => Ok(records::COUPLED_STATE_CHANNELS.to_vec()),
         "free" | "hanging" => Ok(records::FREE_STATE_CHANNELS.to_vec()),
         _ => Err(input_error(format!("phase must be 'coupled', 'free' or 'hanging', got {phase:?}"))),
-    }
+    })
 }
 
 /// The output channels of a record: [(name, width)], in record order.
 #[pyfunction]
-fn channels() -> Vec<(&'static str, usize)> {
-    CHANNELS.to_vec()
+fn channels() -> PyResult<Vec<(&'static str, usize)>> {
+    guard(|| Ok(CHANNELS.to_vec()))
 }
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add("STOP_MARGIN", lol_core::early_stop::STOP_MARGIN)?;
+    m.add("STOP_MARGIN", early_stop::STOP_MARGIN)?;
     m.add("INTERRUPTIBLE_STEPS", INTERRUPTIBLE_STEPS)?;
-    m.add("PROBE_FACTOR", lol_core::early_stop::PROBE_FACTOR)?;
+    m.add("PROBE_FACTOR", early_stop::PROBE_FACTOR)?;
     m.add_class::<LinearHydrostatics>()?;
     m.add_class::<HydrostaticTable>()?;
     m.add_class::<StateSpaceRadiation>()?;
