@@ -233,18 +233,10 @@ pub(crate) fn hang_elastic(
     let mut eval = |poses: &[[f64; 6]]| -> Result<newton::Evaluated<6>> {
         let mut rs = Vec::with_capacity(poses.len());
         let mut js = Vec::with_capacity(poses.len());
+        let mut probe = |p: &[f64; 6]| resid(&nalgebra::Vector6::from(*p)).map(|r| Some(r.into()));
         for q in poses {
-            let x = nalgebra::Vector6::from(*q);
-            let mut jac = [[0.0; 6]; 6];
-            for c in 0..6 {
-                let mut dx = nalgebra::Vector6::zeros();
-                dx[c] = steps[c];
-                let d = (resid(&(x + dx))? - resid(&(x - dx))?) / (2.0 * steps[c]);
-                for (row, v) in jac.iter_mut().zip(d.iter()) {
-                    row[c] = *v;
-                }
-            }
-            rs.push(resid(&x)?.into());
+            let jac = newton::central_jacobian(&mut probe, q, &steps.into(), &[0, 1, 2, 3, 4, 5])?;
+            rs.push(resid(&nalgebra::Vector6::from(*q))?.into());
             js.push(jac);
         }
         Ok((rs, js))

@@ -21,6 +21,8 @@ use nalgebra::{DMatrix, DVector};
 pub type Triple = [f64; 3];
 /// A Jacobian, `jac[equation][unknown]`.
 pub type Jac<const N: usize = 3> = [[f64; N]; N];
+/// A residual at one point for [`central_jacobian`]; `None` where it cannot be evaluated.
+pub type Probe<'a, const N: usize> = dyn FnMut(&[f64; N]) -> Result<Option<[f64; N]>> + 'a;
 /// Residuals and Jacobians of a batch of poses.
 pub type Evaluated<const N: usize = 3> = (Vec<[f64; N]>, Vec<Jac<N>>);
 
@@ -68,8 +70,57 @@ fn step<const N: usize>(r: &[f64; N], jac: &Jac<N>, free: &[usize]) -> Option<[f
     out.iter().all(|v| v.is_finite()).then_some(out)
 }
 
+/// The Jacobian `jac[equation][unknown]` of `f` at `x` by central differences in the
+/// unknowns `columns`, steps `h`: column c is `(f(x + h_c e_c) - f(x - h_c e_c)) / (2 h_c)`.
+/// The other columns are NaN, and so is a column where `f` cannot evaluate a probe
+/// (`Ok(None)`): no Newton step from there. An error of `f` ends it. The Jacobian of the
+/// lift's static start and of the load's rest on elastic ropes.
+pub fn central_jacobian<const N: usize>(
+    f: &mut Probe<N>,
+    x: &[f64; N],
+    h: &[f64; N],
+    columns: &[usize],
+) -> Result<Jac<N>> {
+    let mut jac = [[f64::NAN; N]; N];
+    for &c in columns {
+        // x -+ h_c e_c component by component, as a vector sum with a zero elsewhere
+        let shifted = |sign: f64| -> [f64; N] {
+            std::array::from_fn(|i| {
+                if sign > 0.0 {
+                    x[i] + if i == c { h[c] } else { 0.0 }
+                } else {
+                    x[i] - if i == c { h[c] } else { 0.0 }
+                }
+            })
+        };
+        if let (Some(rp), Some(rm)) = (f(&shifted(1.0))?, f(&shifted(-1.0))?) {
+            for i in 0..N {
+                jac[i][c] = (rp[i] - rm[i]) / (2.0 * h[c]);
+            }
+        }
+    }
+    Ok(jac)
+}
+
 /// Solves from each start of `x0`; `residual(poses)` returns the residuals and Jacobians
 /// of the poses it is given (a subset, in order).
+///
+/// ```
+/// use lol_core::newton::{solve, Evaluated, Settings, Triple};
+/// // r = (x - 1, y^2 - 4, z + y): a root at (1, 2, -2) from (0, 1, 0)
+/// let mut residual = |poses: &[Triple]| -> lol_core::Result<Evaluated> {
+///     Ok(poses
+///         .iter()
+///         .map(|&[x, y, z]| ([x - 1.0, y * y - 4.0, z + y], [[1.0, 0.0, 0.0], [0.0, 2.0 * y, 0.0], [0.0, 1.0, 1.0]]))
+///         .unzip())
+/// };
+/// let settings =
+///     Settings { tol: 1e-14, max_iter: 50, max_step: [1.0; 3], halvings: 7, accept_worse: false, stall_tol: 1e-14 };
+/// let sol = solve(&mut residual, &[[0.0, 1.0, 0.0]], &[0, 1, 2], &settings)?;
+/// assert!(sol.converged[0]);
+/// assert!((sol.x[0][1] - 2.0).abs() < 1e-14 && (sol.x[0][2] + 2.0).abs() < 1e-14);
+/// # Ok::<(), lol_core::Error>(())
+/// ```
 pub fn solve<const N: usize>(
     residual: &mut dyn FnMut(&[[f64; N]]) -> Result<Evaluated<N>>,
     x0: &[[f64; N]],
@@ -240,5 +291,27 @@ mod tests {
             assert!((v - r).abs() < 1e-12, "{:?}", sol.x[0]);
         }
         assert!(solve(&mut eval, &[[0.0; 6]], &[6], &s).is_err(), "an unknown outside 0..5 is refused");
+    }
+
+    /// Central differences of the cubic's residual against its analytic Jacobian (second
+    /// order in the step); the columns not asked for, and one whose probe cannot be
+    /// evaluated (beyond heave 0.9 here), are NaN.
+    #[test]
+    fn the_central_jacobian_is_the_analytic_one_to_second_order() {
+        let x = [0.9, -0.4, 0.35];
+        let (_, analytic) = cubic(&[x]).unwrap();
+        let mut f = |p: &Triple| Ok(Some(cubic(&[*p])?.0[0]));
+        let h = [1e-5; 3];
+        let jac = central_jacobian(&mut f, &x, &h, &[0, 2]).unwrap();
+        for i in 0..3 {
+            for c in [0, 2] {
+                let want = analytic[0][i][c];
+                assert!((jac[i][c] - want).abs() < 1e-9, "[{i}][{c}] {} vs {want}", jac[i][c]);
+            }
+            assert!(jac[i][1].is_nan());
+        }
+        let mut outside = |p: &Triple| Ok((p[0] <= 0.9).then(|| cubic(&[*p]).unwrap().0[0]));
+        let jac = central_jacobian(&mut outside, &x, &h, &[0, 1]).unwrap();
+        assert!(jac.iter().all(|row| row[0].is_nan() && row[1].is_finite()));
     }
 }

@@ -119,16 +119,8 @@ impl<'a> Newton<'a> {
                     js.push([[f64::NAN; 3]; 3]);
                     continue;
                 };
-                let mut jac = [[f64::NAN; 3]; 3];
-                for &c in free {
-                    let mut dp = Vector3::zeros();
-                    dp[c] = self.steps[c];
-                    if let (Some(rp), Some(rm)) = (scaled(&(x + dp)), scaled(&(x - dp))) {
-                        for i in 0..3 {
-                            jac[i][c] = (rp[i] - rm[i]) / (2.0 * self.steps[c]);
-                        }
-                    }
-                }
+                let mut probe = |p: &newton::Triple| Ok(scaled(&Vector3::from(*p)).map(|r| [r.x, r.y, r.z]));
+                let jac = newton::central_jacobian(&mut probe, q, &self.steps.into(), free)?;
                 rs.push([r.x, r.y, r.z]);
                 js.push(jac);
             }
