@@ -37,7 +37,7 @@
 //!
 //! [`STOP_MARGIN`] = 0.013 is 20 times their sum (6.31e-4); the test
 //! `test_the_stop_margin_covers_20_times_the_measured_energy_errors` fails if it drops
-//! below that (it was 0.05, a guess).
+//! below that.
 //!
 //! That error is the demo table's: a coarser table interpolates its potential further
 //! apart from its wrench. The demo hull's table at the library's default heel spacing

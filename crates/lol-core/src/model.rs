@@ -171,6 +171,12 @@ impl Rope {
     /// The hook's axial stiffness `k = falls EA / L` [N/m] for a suspended length `L`
     /// (`falls` parallel parts of length L, each carrying T / falls; the lead to the
     /// winch ignored); `None` for a rigid rope.
+    ///
+    /// ```
+    /// use lol_core::model::Rope;
+    /// let rope = Rope { ea: Some(2.0e9), falls: 4, ..Rope::RIGID };
+    /// assert_eq!(rope.hook_stiffness(20.0), Some(4.0e8));
+    /// ```
     pub fn hook_stiffness(&self, hook_length: f64) -> Option<f64> {
         self.ea.map(|ea| self.falls as f64 * ea / hook_length)
     }

@@ -22,6 +22,14 @@ use std::sync::Arc;
 /// (`d x (0, 0, -w)`). With `dh`, the derivatives `d/d(z, heel, trim)` of `h` (rows the
 /// components), also those of the net: a weight moves with `omega x d`, the heel axis
 /// being `(cos trim, 0, -sin trim)` and the trim axis `e_y`, and not with heave.
+///
+/// ```
+/// use lol_core::point_loads::point_load_net;
+/// use nalgebra::Vector3;
+/// // 1e6 N at 10 m forward on a level hull whose buoyancy carries it: the trim moment remains
+/// let (net, _) = point_load_net(&[1e6, 0.0, 0.0], None, &[Vector3::new(10.0, 0.0, 0.0)], &[1e6], 0.0, 0.0);
+/// assert_eq!(net, [0.0, 0.0, 1e7]);
+/// ```
 pub fn point_load_net(
     h: &[f64; 3],
     dh: Option<&[[f64; 3]; 3]>,

@@ -26,6 +26,17 @@ pub type BatchFunction<'a> = dyn FnMut(&[usize], &[f64]) -> Result<(Vec<f64>, Ve
 /// bounded by [`LEVEL_ITERATIONS`]. `f(brackets, zs)` evaluates the open brackets (their
 /// indices). Serves the lift's static start, a table's level heave and, through the
 /// binding, the exact hull's sinkage in Python.
+///
+/// ```
+/// use lol_core::roots::level_search;
+/// // buoyancy minus weight of a wall-sided hull: 2e8 N at z = 0, 3.3e7 N/m less a metre
+/// let mut f = |_: &[usize], z: &[f64]| {
+///     Ok((z.iter().map(|z| 2e8 - 3.3e7 * z).collect(), vec![-3.3e7; z.len()]))
+/// };
+/// let z = level_search(&mut f, vec![0.0, 5.0], vec![10.0, 7.0], None, 1e-6, "an example")?;
+/// assert!((z[0] - 2e8 / 3.3e7).abs() < 1e-12 && (z[1] - 2e8 / 3.3e7).abs() < 1e-12);
+/// # Ok::<(), lol_core::Error>(())
+/// ```
 pub fn level_search(
     f: &mut BatchFunction,
     mut lo: Vec<f64>,

@@ -1,6 +1,10 @@
 //! Radiation forces on the ship (Cummins, eq. 2.76): infinite-frequency added mass and
 //! the memory force by the complex-diagonal state-space of eq. (2.85).
 //!
+//! Longer than 600 lines for a reason: the model, its step kernels in portable and in
+//! AVX2 form and their bit-for-bit tests stay side by side, since the AVX2 kernels must
+//! do the portable code's operations lane by lane.
+//!
 //! Frame (`docs/conventions.md`, "Hydrodynamic data"): the velocity input and the
 //! force output are in ship axes about the point to which the data refer, DOF order
 //! `[surge, sway, heave, roll, pitch, yaw]`; the force acts as `-mu`. For each carried
@@ -30,16 +34,11 @@
 //! per-element sums `E = Re sum w c` and `G = Re sum w c e^(z/2)` (kept per step size).
 //! The update is one pass over the states, and it sums the history values of the new
 //! states on its way: a next step of the same size that continues this one
-//! (`Stage::continued`, which the stepper's `ForceStates` vouch for) takes them from the
+//! (`Stage::continued`, which `integrator::ForceStates` vouch for) takes them from the
 //! scratch, so a step reads the states once; any other step sums them at its first
-//! stage (a pass of its own). One pass instead of two: the radiation's share of a
-//! demo-sized step 0.85-0.88x, a 60 s free run about 0.96x (free_step bench,
-//! alternating pairs; the same bits). Against the
-//! classical RK4 of the same states (four moments `Re sum w c z^m x_n` and a Horner
-//! pass, kept until this change): a 60 s demo-sized free run 0.80-0.83x
-//! (free_step bench, alternating pairs), the radiation's share of a step 0.6-0.7x. The
-//! states are the force's own (`ShipForce::n_own_states`): each step reads them once
-//! instead of forming four stage vectors and combining four rate vectors.
+//! stage (a pass of its own). The states are the force's own
+//! (`ShipForce::n_own_states`): each step reads them once instead of forming four stage
+//! vectors and combining four rate vectors, as the classical RK4 of the same states would.
 //! `tests/radiation_stepping.rs` checks one step against the exact solution of
 //! `x' = a x + v` (exact without input, Simpson's rule of the response with it) and
 //! the whole system against the generic RK4 of the same equations (both converge to
@@ -483,9 +482,7 @@ const NO_INPUT: u8 = 6;
 /// Lanes of [`upper_form`]'s dot products: 16 independent sums, so that many additions
 /// are in flight (one running sum waits on each addition's latency). The compiler keeps
 /// them in eight SSE registers; built for AVX2 it makes the same code (measured), so
-/// there is one build. Against the four lanes before (two SSE sums and lane shuffles):
-/// one V of the demo's 518 coordinates 72 -> 38 us, reading the 1.07 MB upper triangle
-/// of P from L3.
+/// there is one build.
 const FORM_LANES: usize = 16;
 
 /// `sum_a xi_a (row_a . xi[a..])` over the rows of [`Storage::upper`]: each dot product
