@@ -13,7 +13,8 @@ use crate::dynamics::{CoupledState, FreeState};
 use crate::error::{Error, Result};
 use crate::model::System;
 use crate::rotations::{quat_to_matrix, tait_bryan_angles};
-use crate::stepper::{Flow, Grid, Mech, Observer};
+use crate::state::Mech;
+use crate::stepper::{Flow, Grid, Observer};
 
 /// Output channels: (name, width). One record is their concatenation, in this order,
 /// followed by the force models' work accumulators (`System::work_indices`) and, with
@@ -136,12 +137,12 @@ fn push(rec: &mut Vec<f64>, v: &[f64]) {
 
 /// Width of a record of this system.
 pub fn record_width(sys: &System, record_states: bool) -> usize {
-    RECORD_WIDTH + sys.work_indices.len() + if record_states { sys.n_extra } else { 0 }
+    RECORD_WIDTH + sys.work_indices().len() + if record_states { sys.n_extra() } else { 0 }
 }
 
 /// The record's tail: work accumulators, then (optionally) all force-model states.
 fn push_tail(sys: &System, e: &[f64], record_states: bool, out: &mut Vec<f64>) {
-    out.extend(sys.work_indices.iter().map(|&i| e[i]));
+    out.extend(sys.work_indices().iter().map(|&i| e[i]));
     if record_states {
         out.extend_from_slice(e);
     }
@@ -361,7 +362,7 @@ impl Observer for Recorder<'_> {
     fn row(&mut self, k: usize, t: f64, mech: &Mech, extra: &[f64]) -> Result<Flow> {
         self.pending_tension = None;
         // the capsize row is always written: the run ends there
-        let capsized = self.capsize_angle.is_some_and(|a| crate::stepper::capsized(crate::stepper::roll_of(mech), a));
+        let capsized = self.capsize_angle.is_some_and(|a| crate::state::capsized(crate::state::roll_of(mech), a));
         if capsized || k.is_multiple_of(self.output_every) || k == self.grid.n_steps {
             match mech {
                 Mech::Coupled(x) => {

@@ -9,46 +9,15 @@
 //! or beyond the end of the run means the second rope does not fail within it. The
 //! hot loop allocates nothing: the extra-state buffers live in a [`Workspace`].
 
-use crate::dynamics::{
-    coupled, coupled_rates, coupled_rates_at, free, free_rates, free_rates_at, hanging_rates_at, hanging_rope, q4,
-    release_load, ship_kinematics_free, v3, At, CoupledState, FreeState,
-};
+use crate::dynamics::{coupled, free, release_load, FreeState};
 use crate::error::{Error, Result};
-use crate::forces::ShipKinematics;
+use crate::integrator::{holding_tension, step_coupled, step_free, step_hanging, ForceStates, Workspace};
 use crate::model::System;
 use crate::records::Recorder;
-use crate::rotations::{quat_normalize, quat_to_matrix, roll_of_quat};
-use nalgebra::SVector;
+use crate::rotations::quat_normalize;
+use crate::state::{check_capsize_angle, Mech, SimState};
+use crate::validate::validate_run;
 use rayon::prelude::*;
-
-/// Mechanical state of a phase.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Mech {
-    /// Rigid ropes: the load on the remaining rope, a constrained multibody system.
-    Coupled(CoupledState),
-    /// After the second failure (either rope model): ship and load apart.
-    Free(FreeState),
-    /// Elastic ropes: the load on the remaining rope, two free bodies and a rope force
-    /// element ([`crate::rope`]); the second failure removes the element (to `Free`, the
-    /// same state vector).
-    Hanging(FreeState),
-}
-
-impl Mech {
-    /// Whether the remaining rope still holds the load.
-    pub fn holding(&self) -> bool {
-        !matches!(self, Mech::Free(_))
-    }
-}
-
-/// A full simulation state: resumable, and the branching point of delay sweeps.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SimState {
-    pub time: f64,
-    pub mech: Mech,
-    /// Internal states of the ship's force models (e.g. radiation), `System::n_extra`.
-    pub extra: Vec<f64>,
-}
 
 #[derive(Debug, Clone, Copy)]
 pub struct RunSpec {
@@ -65,7 +34,7 @@ pub struct RunSpec {
 }
 
 pub struct RunOutput {
-    /// `n_records * record_width`, row-major (see [`record_width`]).
+    /// `n_records * record_width`, row-major (see [`crate::records::record_width`]).
     pub records: Vec<f64>,
     /// The coupled-side record at the second failure, if it happened.
     pub at_failure: Option<Vec<f64>>,
@@ -85,525 +54,6 @@ pub struct RunEnd {
     /// Stop at the first row with |roll| >= this angle [rad], in (0, pi].
     pub capsize_angle: Option<f64>,
     pub keep_on_error: bool,
-}
-
-/// The capsize rule of runs and sweeps alike: |roll| at or beyond the capsize angle.
-pub fn capsized(roll: f64, capsize_angle: f64) -> bool {
-    roll.abs() >= capsize_angle
-}
-
-/// A capsize angle must lie in (0, pi].
-pub fn check_capsize_angle(capsize_angle: f64) -> Result<()> {
-    if capsize_angle > 0.0 && capsize_angle <= std::f64::consts::PI {
-        Ok(())
-    } else {
-        Err(Error::invalid("capsize_angle", format!("must lie in (0, pi], got {capsize_angle}")))
-    }
-}
-
-/// The ship's roll [rad] in a state (DIN ISO 8855, from its quaternion).
-pub fn roll_of(mech: &Mech) -> f64 {
-    match mech {
-        Mech::Coupled(x) => roll_of_quat(&x.as_slice()[coupled::SHIP_QUAT..coupled::SHIP_QUAT + 4]),
-        Mech::Free(x) | Mech::Hanging(x) => roll_of_quat(&x.as_slice()[free::SHIP_QUAT..free::SHIP_QUAT + 4]),
-    }
-}
-
-/// Preallocated buffers for the force models' internal states and their per-step
-/// workspaces, and which step's end the workspaces' caches belong to ([`Carry`]).
-pub struct Workspace {
-    k: [Vec<f64>; 4],
-    tmp: Vec<f64>,
-    scratch: Vec<f64>,
-    /// This workspace's identity and the number of steps finished on it: the tokens it hands out.
-    id: u64,
-    finished: u64,
-    /// The token of the states its scratch was last left for, if that step finished.
-    cached: Option<(u64, u64)>,
-}
-
-impl Workspace {
-    pub fn new(sys: &System) -> Self {
-        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-        let n = sys.n_extra;
-        Workspace {
-            k: [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]],
-            tmp: vec![0.0; n],
-            scratch: vec![0.0; sys.scratch_len],
-            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
-            finished: 0,
-            cached: None,
-        }
-    }
-}
-
-/// Which step's end a set of force-model states is: the token of the step that made
-/// them, on the workspace that took it (none for states from elsewhere). A step that
-/// starts from states whose carry matches its workspace's last finished step continues
-/// it ([`crate::forces::Stage::continued`]), and the force models may use what they kept
-/// for it (the radiation's history values of its new states, summed in the same pass
-/// that advanced them). Each finished step gets a token no other step has (the
-/// workspace's identity and its count of steps), so a clone of the states (a branch)
-/// may continue on the workspace that made them and nowhere else; a carry that matches
-/// nothing only costs the recomputation.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-struct Carry(Option<(u64, u64)>);
-
-/// Force-model states (`System::n_extra` of them) together with which finished step
-/// they are ([`Carry`]): what the step functions advance. Reading them is free; writing
-/// them through [`ForceStates::values_mut`] forgets the carry, so that no step can take
-/// what the force models kept for other values.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ForceStates {
-    values: Vec<f64>,
-    carry: Carry,
-}
-
-impl ForceStates {
-    /// States from elsewhere (a start state, a user's): no step's end.
-    pub fn new(values: Vec<f64>) -> Self {
-        ForceStates { values, carry: Carry::default() }
-    }
-
-    pub fn values(&self) -> &[f64] {
-        &self.values
-    }
-
-    /// The states to write: they are then no step's end.
-    pub fn values_mut(&mut self) -> &mut [f64] {
-        self.carry = Carry::default();
-        &mut self.values
-    }
-}
-
-/// One classical RK4 step of `x' = f(t, x)` together with the extra states `e`.
-/// Returns the new state and what the first stage reported about the start state.
-/// The extra states in `sys.rk_ranges` are integrated here; the force models advance
-/// their own states themselves (`ShipForce::finish_step`) from the four stages.
-fn rk4<const N: usize, I>(
-    sys: &System,
-    f: impl Fn(f64, &SVector<f64, N>, &[f64], &mut [f64], &mut At) -> Result<(SVector<f64, N>, I)>,
-    t: f64,
-    x: &SVector<f64, N>,
-    states: &mut ForceStates,
-    h: f64,
-    ws: &mut Workspace,
-) -> Result<(SVector<f64, N>, I)> {
-    // the scratch is this step's from here on: it is left for the new states only once
-    // the step has finished (an error in a stage leaves no cache behind)
-    let continued = states.carry.0.is_some() && states.carry.0 == ws.cached;
-    ws.cached = None;
-    states.carry = Carry::default();
-    let Workspace { k, tmp, scratch, .. } = ws;
-    let [k1e, k2e, k3e, k4e] = k;
-    let e = &mut states.values;
-    let start: &[f64] = e;
-    fn stage<'a>(index: usize, h: f64, start: &'a [f64], scratch: &'a mut [f64], continued: bool) -> At<'a> {
-        At::Stage { index, h, start, scratch, continued }
-    }
-    let (k1, info) = f(t, x, start, k1e, &mut stage(0, h, start, scratch, continued))?;
-    for r in &sys.rk_ranges {
-        for i in r.clone() {
-            tmp[i] = start[i] + 0.5 * h * k1e[i];
-        }
-    }
-    let (k2, _) = f(t + 0.5 * h, &(x + k1 * (0.5 * h)), tmp, k2e, &mut stage(1, h, start, scratch, continued))?;
-    for r in &sys.rk_ranges {
-        for i in r.clone() {
-            tmp[i] = start[i] + 0.5 * h * k2e[i];
-        }
-    }
-    let (k3, _) = f(t + 0.5 * h, &(x + k2 * (0.5 * h)), tmp, k3e, &mut stage(2, h, start, scratch, continued))?;
-    for r in &sys.rk_ranges {
-        for i in r.clone() {
-            tmp[i] = start[i] + h * k3e[i];
-        }
-    }
-    let (k4, _) = f(t + h, &(x + k3 * h), tmp, k4e, &mut stage(3, h, start, scratch, continued))?;
-    for r in &sys.rk_ranges {
-        for i in r.clone() {
-            e[i] += h / 6.0 * (k1e[i] + 2.0 * k2e[i] + 2.0 * k3e[i] + k4e[i]);
-        }
-    }
-    for (f, slots) in sys.forces.iter().zip(&sys.slots).filter(|(_, s)| s.owns_states) {
-        f.finish_step(h, &mut e[slots.states.clone()], &mut scratch[slots.scratch.clone()]);
-    }
-    ws.finished += 1;
-    ws.cached = Some((ws.id, ws.finished));
-    states.carry = Carry(ws.cached);
-    Ok((x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0), info))
-}
-
-/// Checks the new state of a step: the body state and the force-model states, but not
-/// the own states of the forces whose update keeps them finite
-/// (`ShipForce::own_states_stay_finite`; the radiation state-space, nearly all states).
-fn check_finite<const N: usize>(sys: &System, x: &SVector<f64, N>, e: &[f64], t: f64) -> Result<()> {
-    // no early exits, so that the scans vectorise
-    if !x.as_slice().iter().fold(true, |ok, v| ok & v.is_finite()) {
-        return Err(Error::NonFinite { time: t, what: "body state".into() });
-    }
-    let mut finite = true;
-    for r in &sys.finite_ranges {
-        finite &= e[r.clone()].iter().fold(true, |ok, v| ok & v.is_finite());
-    }
-    if !finite {
-        return Err(Error::NonFinite { time: t, what: "force-model states".into() });
-    }
-    Ok(())
-}
-
-/// The ship's kinematics in a state of either phase.
-pub fn ship_kinematics(t: f64, mech: &Mech) -> ShipKinematics {
-    match mech {
-        Mech::Coupled(x) => ShipKinematics {
-            time: t,
-            position: v3(x, coupled::SHIP_POS),
-            rotation: quat_to_matrix(&q4(x, coupled::SHIP_QUAT)),
-            velocity: v3(x, coupled::SHIP_VEL),
-            angular_velocity: v3(x, coupled::SHIP_OMEGA),
-        },
-        Mech::Free(x) | Mech::Hanging(x) => ship_kinematics_free(t, x),
-    }
-}
-
-/// The force models' internal states at the start of a run from `mech` at `time`.
-pub fn initial_extra(sys: &System, time: f64, mech: &Mech) -> Vec<f64> {
-    let kin = ship_kinematics(time, mech);
-    let mut e = vec![0.0; sys.n_extra];
-    for (f, slots) in sys.forces.iter().zip(&sys.slots) {
-        f.init_states(&kin, &mut e[slots.states.clone()]);
-    }
-    e
-}
-
-fn after_step(sys: &System, t: f64, mech: &Mech, e: &mut [f64]) {
-    if !sys.any_after_step {
-        return;
-    }
-    let kin = ship_kinematics(t, mech);
-    for (f, slots) in sys.forces.iter().zip(&sys.slots).filter(|(f, _)| f.has_after_step()) {
-        f.after_step(&kin, &mut e[slots.states.clone()]);
-    }
-}
-
-/// One coupled RK4 step; returns the new state and the rope tension at the start.
-/// The force-model states `e` are advanced in place (in all step functions).
-pub fn step_coupled(
-    sys: &System,
-    t: f64,
-    x: &CoupledState,
-    e: &mut ForceStates,
-    h: f64,
-    ws: &mut Workspace,
-) -> Result<(CoupledState, f64)> {
-    let (mut xn, tension) = rk4(
-        sys,
-        |t, x, e, de, at| coupled_rates_at(sys, t, x, e, de, at).map(|r| (r.rates, r.tension)),
-        t,
-        x,
-        e,
-        h,
-        ws,
-    )?;
-    quat_normalize(&mut xn.as_mut_slice()[coupled::SHIP_QUAT..]);
-    quat_normalize(&mut xn.as_mut_slice()[coupled::LOAD_QUAT..]);
-    check_finite(sys, &xn, &e.values, t + h)?;
-    after_step(sys, t + h, &Mech::Coupled(xn), &mut e.values);
-    Ok((xn, tension))
-}
-
-/// One RK4 step of the elastic model with the load on the remaining rope; returns the
-/// new state and the rope tension at the start.
-pub fn step_hanging(
-    sys: &System,
-    t: f64,
-    x: &FreeState,
-    e: &mut ForceStates,
-    h: f64,
-    ws: &mut Workspace,
-) -> Result<(FreeState, f64)> {
-    let (xn, tension) = rk4(sys, |t, x, e, de, at| hanging_rates_at(sys, t, x, e, de, at), t, x, e, h, ws)?;
-    Ok((end_of_free_step(sys, t + h, xn, e, Mech::Hanging)?, tension))
-}
-
-/// The end of a step of a free state (hanging or free) at `t`: unit quaternions, the
-/// finiteness check, the force models' after-step.
-#[inline(always)]
-fn end_of_free_step(
-    sys: &System,
-    t: f64,
-    mut xn: FreeState,
-    e: &mut ForceStates,
-    phase: impl Fn(FreeState) -> Mech,
-) -> Result<FreeState> {
-    quat_normalize(&mut xn.as_mut_slice()[free::SHIP_QUAT..]);
-    quat_normalize(&mut xn.as_mut_slice()[free::LOAD_QUAT..]);
-    check_finite(sys, &xn, &e.values, t)?;
-    after_step(sys, t, &phase(xn), &mut e.values);
-    Ok(xn)
-}
-
-/// One free-phase RK4 step.
-pub fn step_free(
-    sys: &System,
-    t: f64,
-    x: &FreeState,
-    e: &mut ForceStates,
-    h: f64,
-    ws: &mut Workspace,
-) -> Result<FreeState> {
-    let (xn, ()) = rk4(sys, |t, x, e, de, at| free_rates_at(sys, t, x, e, de, at).map(|r| (r, ())), t, x, e, h, ws)?;
-    end_of_free_step(sys, t + h, xn, e, Mech::Free)
-}
-
-fn coupled_tension(sys: &System, t: f64, x: &CoupledState, e: &[f64], ws: &mut Workspace) -> Result<f64> {
-    Ok(coupled_rates(sys, t, x, e, &mut ws.k[0])?.tension)
-}
-
-/// The remaining rope's tension in a holding state (rigid: from the rates there).
-fn holding_tension(sys: &System, t: f64, mech: &Mech, e: &[f64], ws: &mut Workspace) -> Result<f64> {
-    match mech {
-        Mech::Coupled(x) => coupled_tension(sys, t, x, e, ws),
-        Mech::Hanging(x) => Ok(hanging_rope(sys, t, x)?.tension),
-        Mech::Free(_) => Ok(0.0),
-    }
-}
-
-/// How far from unit length a quaternion of a start state may be: `| |q| - 1 | <=
-/// QUATERNION_TOLERANCE`; within it the stepper normalises it, beyond it the state is refused.
-pub const QUATERNION_TOLERANCE: f64 = 1e-6;
-
-/// Checks a start state: finite, unit quaternions (within [`QUATERNION_TOLERANCE`]),
-/// force-model states of the system's length.
-pub fn validate_state(sys: &System, start: &SimState) -> Result<()> {
-    if !start.time.is_finite() {
-        return Err(Error::invalid("initial", format!("has a time that is not finite: {}", start.time)));
-    }
-    match (&start.mech, sys.elastic()) {
-        (Mech::Coupled(_), true) => {
-            return Err(Error::invalid(
-                "initial",
-                "is a coupled state of the rigid-rope model but the ropes are elastic: start from a hanging state",
-            ))
-        }
-        (Mech::Hanging(_), false) => {
-            return Err(Error::invalid(
-                "initial",
-                "is a hanging state of the elastic-rope model but the ropes are rigid: start from a coupled state",
-            ))
-        }
-        _ => {}
-    }
-    let (v, quats): (&[f64], [(usize, &str); 2]) = match &start.mech {
-        Mech::Coupled(x) => (x.as_slice(), [(coupled::SHIP_QUAT, "ship"), (coupled::LOAD_QUAT, "load")]),
-        Mech::Free(x) | Mech::Hanging(x) => (x.as_slice(), [(free::SHIP_QUAT, "ship"), (free::LOAD_QUAT, "load")]),
-    };
-    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-        return Err(Error::invalid("initial", format!("has a non-finite value {} at index {i} of its state", v[i])));
-    }
-    for (at, body) in quats {
-        let norm = v[at..at + 4].iter().map(|q| q * q).sum::<f64>().sqrt();
-        if (norm - 1.0).abs() > QUATERNION_TOLERANCE {
-            return Err(Error::invalid(
-                "initial",
-                format!(
-                    "has a {body} quaternion of length {norm:.9} (state indices {at}..{}): attitudes must be unit \
-                     quaternions to within {QUATERNION_TOLERANCE:e}; take states from a result (State.from_result) \
-                     or normalise it",
-                    at + 4
-                ),
-            ));
-        }
-    }
-    if start.extra.len() != sys.n_extra {
-        return Err(Error::invalid(
-            "initial",
-            format!("has {} force-model states but the system needs {}", start.extra.len(), sys.n_extra),
-        ));
-    }
-    if let Some(i) = start.extra.iter().position(|x| !x.is_finite()) {
-        return Err(Error::invalid("initial", format!("has a non-finite force-model state at index {i}")));
-    }
-    for (f, slots) in sys.forces.iter().zip(&sys.slots) {
-        f.check_states(&start.extra[slots.states.clone()]).map_err(|reason| {
-            Error::invalid("initial", format!("has force-model states that {} cannot take: {reason}", f.name()))
-        })?;
-    }
-    Ok(())
-}
-
-/// Checks the time of the second failure for a run from `start`: finite, >= 0, not
-/// before a coupled start, and not after a free start (whose rope has already failed).
-pub fn validate_delay(start: &SimState, d: f64, dt: f64) -> Result<()> {
-    if !d.is_finite() || d < 0.0 {
-        return Err(Error::invalid("delay", format!("must be finite and >= 0 (or None), got {d:e}")));
-    }
-    match start.mech {
-        Mech::Coupled(_) | Mech::Hanging(_) if d < start.time - 1e-9 * dt => {
-            Err(Error::invalid("delay", format!("= {d} s lies before the coupled start state at t = {} s", start.time)))
-        }
-        Mech::Free(_) if d > start.time + 1e-9 * dt => Err(Error::invalid(
-            "delay",
-            format!(
-                "= {d} s lies after the free start state at t = {} s, whose remaining rope has already failed: \
-                 pass the delay of the run it comes from, or None",
-                start.time
-            ),
-        )),
-        _ => Ok(()),
-    }
-}
-
-/// Checks a run and returns its number of steps; `check_dt` also linearises the rates
-/// at the start state for the time-step limit.
-pub fn validate_run(sys: &System, start: &SimState, spec: &RunSpec, check_dt: bool) -> Result<usize> {
-    if !spec.dt.is_finite() || spec.dt <= 0.0 {
-        return Err(Error::invalid("dt", format!("must be positive and finite, got {:e}", spec.dt)));
-    }
-    if !spec.duration.is_finite() || spec.duration < 0.0 {
-        return Err(Error::invalid("duration", format!("must be finite and >= 0, got {:e}", spec.duration)));
-    }
-    if let Some(d) = spec.delay {
-        validate_delay(start, d, spec.dt)?;
-    }
-    if spec.output_every == 0 {
-        return Err(Error::invalid("output_every", "must be >= 1"));
-    }
-    validate_state(sys, start)?;
-    if start.time.abs() * f64::EPSILON > 1e-6 * spec.dt {
-        return Err(Error::invalid(
-            "initial",
-            format!(
-                "has a time t = {:e} s at which dt = {:e} s is below the resolution of the clock (1e6 steps of \
-                 dt must exceed t's rounding): shift the time origin",
-                start.time, spec.dt
-            ),
-        ));
-    }
-    let n = (spec.duration / spec.dt).round();
-    if (n * spec.dt - spec.duration).abs() > 1e-9 * spec.duration.max(spec.dt) {
-        return Err(Error::invalid(
-            "duration",
-            format!("must be a whole number of time steps dt = {} s, got {} s", spec.dt, spec.duration),
-        ));
-    }
-    if n >= MAX_STEPS as f64 {
-        return Err(Error::invalid(
-            "duration",
-            format!(
-                "= {} s at dt = {} s is {n:.3e} steps, more than a run may take ({MAX_STEPS:.0e}): shorten the run",
-                spec.duration, spec.dt
-            ),
-        ));
-    }
-    for f in &sys.forces {
-        f.check_time_step(spec.dt)?;
-    }
-    if check_dt {
-        check_time_step(sys, start, spec.dt)?;
-    }
-    Ok(n as usize)
-}
-
-/// The most steps a run may take (about 11.6 days of simulated time at dt = 0.01 s).
-pub const MAX_STEPS: usize = 100_000_000;
-
-/// RK4 is stable for `dt |lambda| < 2.78` on the imaginary axis; we ask for 2.0
-/// (a margin for the non-linearity), checked at the start state.
-pub const MAX_DT_TIMES_RATE: f64 = 2.0;
-
-/// The bound of the Schur iteration for the eigenvalues of the time-step check.
-const SCHUR_ITERATIONS: usize = 10_000;
-
-/// Central-difference Jacobian of the rates, dense, column by column.
-fn rates_jacobian<const N: usize>(
-    x: &SVector<f64, N>,
-    f: impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>>,
-) -> Result<nalgebra::DMatrix<f64>> {
-    let mut j = nalgebra::DMatrix::zeros(N, N);
-    for c in 0..N {
-        let h = 1e-6 * x[c].abs().max(1e-3);
-        let mut xp = *x;
-        let mut xm = *x;
-        xp[c] += h;
-        xm[c] -= h;
-        let d = (f(&xp)? - f(&xm)?) / (2.0 * h);
-        j.set_column(c, &d);
-    }
-    Ok(j)
-}
-
-/// The largest |eigenvalue| [1/s] of the linearised body dynamics at `start`, or of
-/// any force model's internal dynamics.
-pub fn fastest_rate(sys: &System, start: &SimState) -> Result<f64> {
-    let mut scratch = vec![0.0; sys.n_extra];
-    let e = &start.extra;
-    let t = start.time;
-    let j = match start.mech {
-        Mech::Coupled(x) => rates_jacobian(&x, |y| {
-            let mut s = scratch.clone();
-            coupled_rates(sys, t, y, e, &mut s).map(|r| r.rates)
-        })?,
-        Mech::Free(x) => rates_jacobian(&x, |y| {
-            let mut s = scratch.clone();
-            free_rates(sys, t, y, e, &mut s)
-        })?,
-        Mech::Hanging(x) => rates_jacobian(&x, |y| {
-            let mut s = scratch.clone();
-            hanging_rates_at(sys, t, y, e, &mut s, &mut At::Instant).map(|r| r.0)
-        })?,
-    };
-    scratch.clear();
-    if j.iter().any(|v| !v.is_finite()) {
-        return Err(Error::NonFinite {
-            time: t,
-            what: "rates at the start state (linearised for the time-step check)".into(),
-        });
-    }
-    // Bounded Schur iteration: never an endless loop, whatever the matrix.
-    let schur =
-        nalgebra::linalg::Schur::try_new(j, f64::EPSILON, SCHUR_ITERATIONS).ok_or_else(|| Error::NotConverged {
-            solve: "eigenvalues of the linearised rates (time-step check)".into(),
-            iterations: SCHUR_ITERATIONS,
-            detail: "the Schur iteration did not converge".into(),
-        })?;
-    let body = schur.complex_eigenvalues().iter().map(|l| l.norm()).fold(0.0, f64::max);
-    Ok(sys.forces.iter().map(|f| f.fastest_rate()).fold(body, f64::max))
-}
-
-fn check_time_step(sys: &System, start: &SimState, dt: f64) -> Result<()> {
-    if sys.elastic() && start.mech.holding() {
-        // the rope's axial mode, also when the rope starts slack (the linearisation misses it)
-        let kin = ship_kinematics(start.time, &start.mech);
-        let (Mech::Hanging(x) | Mech::Free(x)) = start.mech else { unreachable!("elastic starts are free states") };
-        let r_el = quat_to_matrix(&q4(&x, free::LOAD_QUAT));
-        let omega = crate::rope::axial_frequency(sys, crate::model::REMAINING_ROPE, &kin.rotation, &r_el);
-        if dt * omega > MAX_DT_TIMES_RATE {
-            return Err(Error::invalid(
-                "dt",
-                format!(
-                    "= {dt} s is too large for the remaining rope's axial mode: omega = sqrt(k_eff / m_eff) = \
-                     {omega:.4} rad/s (period {:.4e} s); RK4 needs dt <= {:.4e} s (dt omega <= \
-                     {MAX_DT_TIMES_RATE}); reduce dt, or soften the rope (ea, falls) or the tip",
-                    2.0 * std::f64::consts::PI / omega,
-                    MAX_DT_TIMES_RATE / omega
-                ),
-            ));
-        }
-    }
-    let rate = fastest_rate(sys, start)?;
-    if dt * rate > MAX_DT_TIMES_RATE {
-        return Err(Error::invalid(
-            "dt",
-            format!(
-                "= {dt} s is too large: the fastest mode at the start state has |lambda| = {rate:.4} 1/s \
-             (period {:.4e} s); RK4 needs dt <= {:.4e} s",
-                2.0 * std::f64::consts::PI / rate,
-                MAX_DT_TIMES_RATE / rate
-            ),
-        ));
-    }
-    Ok(())
 }
 
 /// The time grid of a run: `t_k = t0 + k dt`, k = 0..=n_steps.
@@ -743,7 +193,7 @@ impl<'s> Stepper<'s> {
     /// exceeded its breaking load for its breaking duration (checked at grid rows only,
     /// so the failure time is known to one step).
     fn breaks(&mut self, t: f64, ws: &mut Workspace) -> Result<Option<f64>> {
-        let rope = &self.sys.ropes[crate::model::REMAINING_ROPE];
+        let rope = &self.sys.ropes()[crate::model::REMAINING_ROPE];
         let Some(limit) = rope.breaking_load else { return Ok(None) };
         if !self.run.mech.holding() {
             return Ok(None);
@@ -894,6 +344,73 @@ impl<'s> Stepper<'s> {
     }
 }
 
+/// A run stepped by its caller, `n` steps of dt at a time, kept between calls (the
+/// binding's `Simulator`): the checks of a run (start state, delay, the time step against
+/// the fastest mode) once, at construction; each [`SteppedRun::step`] takes the same
+/// steps as [`run`]. An error ends the run: later calls refuse, and its state stays the
+/// one at the start of the failing call.
+pub struct SteppedRun {
+    sys: std::sync::Arc<System>,
+    /// Where the run is; after an error, where the failing call started.
+    run: Suspended,
+    ended: bool,
+    ws: Workspace,
+    watch: Watch,
+}
+
+impl SteppedRun {
+    /// A run of `sys` from `start` at time step `dt`, the remaining rope failing at `delay`.
+    pub fn new(sys: std::sync::Arc<System>, start: &SimState, dt: f64, delay: Option<f64>) -> Result<Self> {
+        let spec = RunSpec { delay, duration: dt, dt, output_every: 1, record_states: false };
+        validate_run(&sys, start, &spec, true)?;
+        let grid = Grid { t0: start.time, dt, n_steps: crate::validate::MAX_STEPS };
+        let run = Stepper::new(&sys, start, grid, delay).suspend();
+        let ws = Workspace::new(&sys);
+        Ok(SteppedRun { sys, run, ended: false, ws, watch: Watch::default() })
+    }
+
+    /// Advances `n` steps; an error (a pose outside a table, a non-finite state, the
+    /// grid's [`crate::validate::MAX_STEPS`] taken) ends the run.
+    pub fn step(&mut self, n: usize) -> Result<()> {
+        if self.ended {
+            return Err(Error::Numerical("the simulator's run ended with an error".into()));
+        }
+        // the run stays where this call started until the call succeeds
+        let start = self.run.clone();
+        let mut st = Stepper::resume(&self.sys, std::mem::replace(&mut self.run, start));
+        let mut result = Ok(());
+        for _ in 0..n {
+            match st.step(&mut self.ws, &mut self.watch) {
+                Ok(Flow::Continue) => {}
+                Ok(Flow::Stop) => {
+                    let steps = crate::validate::MAX_STEPS as f64;
+                    result = Err(Error::Numerical(format!("the simulator ran its {steps:.0e} steps")));
+                    break;
+                }
+                Err(e) => {
+                    result = Err(e);
+                    break;
+                }
+            }
+        }
+        match result {
+            Ok(()) => self.run = st.suspend(),
+            Err(_) => self.ended = true,
+        }
+        result
+    }
+
+    /// The state now (after an error: at the start of the failing call).
+    pub fn state(&self) -> SimState {
+        Stepper::resume(&self.sys, self.run.clone()).state()
+    }
+
+    /// (time, rope tension) of the second failure, or None before it.
+    pub fn failure(&self) -> Option<(f64, f64)> {
+        self.watch.failure
+    }
+}
+
 /// Runs one simulation from `start` over `spec.duration`.
 pub fn run(sys: &System, start: &SimState, spec: &RunSpec) -> Result<RunOutput> {
     run_with(sys, start, spec, &RunEnd::default())
@@ -932,4 +449,63 @@ pub fn run_many(sys: &System, starts: &[SimState], specs: &[RunSpec]) -> Result<
         return Err(Error::invalid("run_many", format!("got {} starts for {} specs", starts.len(), specs.len())));
     }
     Ok(starts.par_iter().zip(specs.par_iter()).map(|(s, p)| run(sys, s, p)).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::statics::{static_state, Support};
+    use std::sync::Arc;
+
+    fn start(sys: &System) -> SimState {
+        let mech = Mech::Coupled(static_state(sys, Support::BothRopes).unwrap().0);
+        SimState { time: 0.0, mech, extra: crate::state::initial_extra(sys, 0.0, &mech) }
+    }
+
+    /// A run stepped in pieces (through the failure, split off the grid) ends in the bits
+    /// of one `run` of the same length; after an error it refuses to go on and keeps the
+    /// state where the failing call started.
+    #[test]
+    fn a_run_stepped_in_pieces_is_the_run_and_an_error_rolls_back_to_the_call() {
+        let sys = Arc::new(crate::test_case::dissertation_system(9.81, true));
+        let start = start(&sys);
+        let (dt, delay) = (0.01, Some(0.537));
+        let whole = run(&sys, &start, &RunSpec { delay, duration: 1.5, dt, output_every: 1, record_states: false })
+            .unwrap()
+            .final_state;
+        let mut stepped = SteppedRun::new(sys.clone(), &start, dt, delay).unwrap();
+        for n in [1, 52, 0, 97] {
+            stepped.step(n).unwrap();
+        }
+        assert_eq!(stepped.state(), whole);
+        let failure = stepped.failure().expect("the rope failed at the delay");
+        assert_eq!(failure.0, 0.537);
+        // a state that the time step cannot carry: a far too large dt is refused at once
+        assert!(matches!(SteppedRun::new(sys.clone(), &start, 5.0, delay), Err(Error::InvalidInput { .. })));
+        // non-finite force-model states halfway: the step fails, the run keeps its state
+        let mut broken = SteppedRun::new(sys.clone(), &start, dt, delay).unwrap();
+        broken.step(10).unwrap();
+        let before = broken.state();
+        let mut bad = broken.run.clone();
+        if let Mech::Coupled(x) = &mut bad.mech {
+            x[coupled::SHIP_VEL] = f64::INFINITY;
+        }
+        broken.run = bad.clone();
+        assert!(matches!(broken.step(5), Err(Error::NonFinite { .. })));
+        let expected = Stepper::resume(&sys, bad).state();
+        assert_eq!(broken.state(), expected, "the state where the failing call started");
+        assert_ne!(broken.state(), before);
+        assert!(broken.step(1).is_err(), "an ended run refuses");
+    }
+
+    /// A delay within 1e-9 dt of a grid point is that point; one at or beyond the end
+    /// does not fail within the run.
+    #[test]
+    fn the_failure_time_snaps_to_the_grid_and_ends_with_it() {
+        let g = Grid { t0: 0.5, dt: 0.01, n_steps: 100 };
+        assert_eq!(g.failure_time(Some(0.5 + 37.0 * 0.01 + 1e-12)), Some(g.time(37)));
+        assert_eq!(g.failure_time(Some(0.5123)), Some(0.5123));
+        assert_eq!(g.failure_time(Some(g.end())), None);
+        assert_eq!(g.failure_time(None), None);
+    }
 }

@@ -1,6 +1,10 @@
 //! Radiation forces on the ship (Cummins, eq. 2.76): infinite-frequency added mass and
 //! the memory force by the complex-diagonal state-space of eq. (2.85).
 //!
+//! Longer than 600 lines for a reason: the model, its step kernels in portable and in
+//! AVX2 form and their bit-for-bit tests stay side by side, since the AVX2 kernels must
+//! do the portable code's operations lane by lane.
+//!
 //! Frame (`docs/conventions.md`, "Hydrodynamic data"): the velocity input and the
 //! force output are in ship axes about the point to which the data refer, DOF order
 //! `[surge, sway, heave, roll, pitch, yaw]`; the force acts as `-mu`. For each carried
@@ -30,16 +34,11 @@
 //! per-element sums `E = Re sum w c` and `G = Re sum w c e^(z/2)` (kept per step size).
 //! The update is one pass over the states, and it sums the history values of the new
 //! states on its way: a next step of the same size that continues this one
-//! (`Stage::continued`, which the stepper's `ForceStates` vouch for) takes them from the
+//! (`Stage::continued`, which `integrator::ForceStates` vouch for) takes them from the
 //! scratch, so a step reads the states once; any other step sums them at its first
-//! stage (a pass of its own). One pass instead of two: the radiation's share of a
-//! demo-sized step 0.85-0.88x, a 60 s free run about 0.96x (free_step bench,
-//! alternating pairs; the same bits). Against the
-//! classical RK4 of the same states (four moments `Re sum w c z^m x_n` and a Horner
-//! pass, kept until this change): a 60 s demo-sized free run 0.80-0.83x
-//! (free_step bench, alternating pairs), the radiation's share of a step 0.6-0.7x. The
-//! states are the force's own (`ShipForce::n_own_states`): each step reads them once
-//! instead of forming four stage vectors and combining four rate vectors.
+//! stage (a pass of its own). The states are the force's own
+//! (`ShipForce::n_own_states`): each step reads them once instead of forming four stage
+//! vectors and combining four rate vectors, as the classical RK4 of the same states would.
 //! `tests/radiation_stepping.rs` checks one step against the exact solution of
 //! `x' = a x + v` (exact without input, Simpson's rule of the response with it) and
 //! the whole system against the generic RK4 of the same equations (both converge to
@@ -53,7 +52,8 @@
 
 use crate::error::{Error, Result};
 use crate::forces::{ShipForce, ShipKinematics, Stage, Wrench};
-use crate::rotations::skew;
+use crate::mass::transfer_to_cog;
+use crate::simd::Simd;
 use nalgebra::{Complex, Matrix6, Vector3, Vector6};
 
 /// The states of one influenced DOF (a row of the 6 x 6 elements), contiguous.
@@ -110,14 +110,6 @@ struct Storage {
     /// half the memory of the dense form.
     upper: Vec<f64>,
     epsilon: Vector6<f64>,
-}
-
-/// The rigid-body transfer of a 6x6 mass matrix given about point P to the COG G:
-/// `v_P = T v_G` with `T = [[E, -skew(r_GP)], [0, E]]`, so `A_G = T^T A_P T`.
-pub fn transfer_to_cog(a_p: &Matrix6<f64>, cog_to_reference: &Vector3<f64>) -> Matrix6<f64> {
-    let mut t = Matrix6::identity();
-    t.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-skew(cog_to_reference)));
-    t.transpose() * a_p * t
 }
 
 impl StateSpaceRadiation {
@@ -487,37 +479,10 @@ fn element_sums(rows: &[Row], input: &[u8], values: &[f64]) -> Matrix6<f64> {
 /// The `input` of an inert padding state: no radiating DOF, no input.
 const NO_INPUT: u8 = 6;
 
-/// Which instructions the step kernels use. The portable kernels are written with fused
-/// multiply-adds (`f64::mul_add`, exactly rounded everywhere) and fixed lanes; the AVX2
-/// kernels (`history_avx2`, `advance_avx2`) do the very same operations lane by lane
-/// in registers, the advance gathering each lane's input by a permutation, so both give
-/// the same numbers to the bit (a unit test and `tests/radiation_stepping.rs` check it);
-/// only the speed differs. Without hardware FMA, `mul_add` is a (slow) library call.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Simd {
-    Portable,
-    Avx2Fma,
-}
-
-impl Simd {
-    /// The widest this CPU supports.
-    pub fn detect() -> Simd {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-                return Simd::Avx2Fma;
-            }
-        }
-        Simd::Portable
-    }
-}
-
 /// Lanes of [`upper_form`]'s dot products: 16 independent sums, so that many additions
 /// are in flight (one running sum waits on each addition's latency). The compiler keeps
 /// them in eight SSE registers; built for AVX2 it makes the same code (measured), so
-/// there is one build. Against the four lanes before (two SSE sums and lane shuffles):
-/// one V of the demo's 518 coordinates 72 -> 38 us, reading the 1.07 MB upper triangle
-/// of P from L3.
+/// there is one build.
 const FORM_LANES: usize = 16;
 
 /// `sum_a xi_a (row_a . xi[a..])` over the rows of [`Storage::upper`]: each dot product
@@ -792,13 +757,6 @@ fn dot_re(a_re: &[f64], a_im: &[f64], x_re: &[f64], x_im: &[f64]) -> f64 {
         s += a_re[k] * x_re[k] - a_im[k] * x_im[k];
     }
     s
-}
-
-/// Checks a 6x6 body mass matrix and returns its inverse (Cholesky).
-pub fn invert_body_mass(m: &Matrix6<f64>) -> Result<Matrix6<f64>> {
-    nalgebra::Cholesky::new(*m)
-        .map(|c| c.inverse())
-        .ok_or_else(|| Error::invalid("ship mass with added mass", "is not positive definite"))
 }
 
 #[cfg(test)]
