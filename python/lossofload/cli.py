@@ -270,7 +270,6 @@ def _check(args: argparse.Namespace) -> int:
 def _check_report(case) -> list[str]:
     import numpy as np
 
-    from . import _core
     from .hydrostatics.table import HydrostaticTable
 
     lift = case.lift
@@ -291,7 +290,7 @@ def _check_report(case) -> list[str]:
                    f"(element {model.dofs[worst.influenced]}-{model.dofs[worst.radiating]}), worst added-mass "
                    f"error {worst_a.added_mass_error:.1%} (element "
                    f"{model.dofs[worst_a.influenced]}-{model.dofs[worst_a.radiating]})")
-    heel, trim, _ = _core.tait_bryan_angles(np.ascontiguousarray(lift.static_state().vector[None, 3:7]))[0]
+    heel, trim, _ = lift.static_state().ship_attitude()
     tensions = lift.static_rope_tensions
     out.append(f"  static start: heel {np.degrees(heel):.3f} deg, trim {np.degrees(trim):.3f} deg; rope tensions "
                f"{tensions[0] / 1e6:.4g} and {tensions[1] / 1e6:.4g} MN (load weight "

@@ -16,7 +16,7 @@ from ..errors import InputError
 from .bodies import RigidBody
 from .linear import LinearHydrostatics, free_roll_stiffness, unrestrained
 from .rope import RIGID, Rope
-from .state import Phase, SeedState, State, Support
+from .state import Phase, SeedState, State, Support, ship_attitude
 
 if TYPE_CHECKING:  # imported where used at run time (import cycles)
     from ..hydrostatics.table import HydrostaticTable
@@ -308,7 +308,7 @@ class TandemLift:
         """A static start heeled beyond MAX_STATIC_HEEL (either way), heeled away from the
         load by more than MAX_HEEL_AWAY, or trimmed beyond MAX_STATIC_TRIM is no lifting
         condition: refused with the numbers and the likely cause."""
-        roll, pitch, _ = _core.tait_bryan_angles(np.ascontiguousarray(state[None, 3:7]))[0]
+        roll, pitch, _ = ship_attitude(state)
         arm = float(np.mean(self.crane_tips[:, 1]))  # the load's side: positive heel lifts port
         away = roll * np.sign(arm)  # > 0: heeled away from the load
         if abs(roll) <= MAX_STATIC_HEEL and away <= MAX_HEEL_AWAY and abs(pitch) <= MAX_STATIC_TRIM:

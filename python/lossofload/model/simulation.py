@@ -18,7 +18,7 @@ from ..errors import InputError, SimulationError
 from ..results import describe
 from .lift import TandemLift
 from .linear import LinearHydrostatics
-from .state import COORDINATES, Phase, SeedState, State
+from .state import COORDINATES, Phase, SeedState, State, state_slice
 
 _CHANNELS = _core.channels()
 
@@ -147,8 +147,7 @@ def _start(lift: TandemLift, initial) -> State:
 #: behind the time-step check is rounding noise (it asked for dt <= 1e-12 s at 1e-6 rad
 #: from a pitch of 90 deg, 1e-14 s at 1e-8 rad), so the state is refused for what it is.
 SINGULAR_MARGIN = 1e-6
-_ROPE_ALPHA = int(np.cumsum([0] + [dict(_CHANNELS)[n] for n in _core.state_channels("coupled")])[
-    _core.state_channels("coupled").index("rope_angles")])
+_ROPE_ALPHA = state_slice(Phase.COUPLED, "rope_angles").start
 
 
 def _check_coordinates(lift: TandemLift, start: State) -> None:
@@ -159,7 +158,7 @@ def _check_coordinates(lift: TandemLift, start: State) -> None:
     longer moves it)."""
     singular = []
     if isinstance(lift.hydrostatics, LinearHydrostatics):
-        _roll, pitch, _yaw = _core.tait_bryan_angles(np.ascontiguousarray(start.vector[None, 3:7]))[0]
+        _roll, pitch, _yaw = start.ship_attitude()
         if abs(np.cos(pitch)) < SINGULAR_MARGIN:
             singular.append(f"the ship's pitch is {np.degrees(pitch):.4f} deg, where the Tait-Bryan roll and pitch "
                             "that the linear hydrostatics act on are singular (gimbal lock: roll and yaw turn about "

@@ -41,6 +41,30 @@ def _state_size(phase: str) -> int:
 
 _STATE_SIZE = {p: _state_size(p.value) for p in Phase}
 
+
+def state_slice(phase: Phase | str, channel: str) -> slice:
+    """Where the record channel ``channel`` (e.g. ``"ship_quaternion"``) lies in a state
+    vector of ``phase``: lol-core's layout (``_core.state_channels``; docs/conventions.md,
+    "State and generalized speeds")."""
+    names = _core.state_channels(Phase(phase).value)
+    if channel not in names:
+        raise InputError(f"a {Phase(phase).value} state holds no {channel!r}; it holds {', '.join(names)}")
+    widths = dict(_core.channels())
+    start = sum(widths[name] for name in names[:names.index(channel)])
+    return slice(start, start + widths[channel])
+
+
+#: The ship's unit quaternion ``q_ES`` in a state vector: the same place in every phase.
+SHIP_QUATERNION = state_slice(Phase.COUPLED, "ship_quaternion")
+
+
+def ship_attitude(vector) -> tuple[float, float, float]:
+    """The ship's Tait-Bryan roll, pitch and yaw [rad] in a state vector of any phase
+    (from its quaternion, :data:`SHIP_QUATERNION`, by lol-core's rotations)."""
+    q = np.ascontiguousarray(np.asarray(vector, dtype=float)[None, SHIP_QUATERNION])
+    roll, pitch, yaw = _core.tait_bryan_angles(q)[0]
+    return float(roll), float(pitch), float(yaw)
+
 #: The dissertation's 11 generalized coordinates of the coupled phase (eqs. 2.2-2.16).
 COORDINATES = ("x", "y", "z", "roll", "pitch", "yaw", "alpha", "beta", "gamma", "delta", "eps")
 
@@ -91,6 +115,10 @@ class State:
         extra = np.asarray(self.extra, dtype=float).ravel()
         object.__setattr__(self, "extra", finite_array("State extra", extra, extra.shape))
         object.__setattr__(self, "time", finite_scalar("State time", self.time))
+
+    def ship_attitude(self) -> tuple[float, float, float]:
+        """The ship's Tait-Bryan roll, pitch and yaw [rad] in this state (:func:`ship_attitude`)."""
+        return ship_attitude(self.vector)
 
     @classmethod
     def from_result(cls, result, time: float | None = None) -> State:

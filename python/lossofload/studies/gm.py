@@ -9,7 +9,6 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from .. import _core
 from .._validate import as_float, delay_times, finite_scalar, finite_values
 from ..model.lift import TandemLift
 from ..results import describe
@@ -18,10 +17,9 @@ from .sweep import part_results, sweep_delay
 
 def _static_loads(lift: TandemLift):
     """Crane-tip loads of the static start (hull coordinates, N down) and its heel, trim."""
-    x = lift.static_state().vector
-    roll, pitch, _ = _core.tait_bryan_angles(x[None, 3:7])[0]
+    roll, pitch, _ = lift.static_state().ship_attitude()
     loads = [(lift.ship.cog + tip, t) for tip, t in zip(lift.crane_tips, lift.static_rope_tensions)]
-    return loads, float(roll), float(pitch)
+    return loads, roll, pitch
 
 
 def _gm(lift: TandemLift) -> float:
