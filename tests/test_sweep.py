@@ -70,3 +70,19 @@ def test_sweep_refuses_bad_input():
         lol.sweep_delay(lift, [], 10.0, 0.01)
     with pytest.raises(InputError, match="dt must be positive"):
         lol.sweep_delay(lift, [1.0], 10.0, -0.01)
+
+
+def test_the_load_side_mirrors_with_the_cranes():
+    # the lift mirrored in the ship's x-z plane (cranes to starboard, the counter-ballast
+    # mirrored with them) rolls as the mirror image: roll_max, measured away from the
+    # load's side (TandemLift.load_arm), is the same on both sides
+    port = cases.dissertation_lift()
+    tips = cases.CRANE_TIPS * [1.0, -1.0, 1.0]
+    hydro = lol.LinearHydrostatics(cases.LINEAR_STIFFNESS, (cases.SHIP_MASS + cases.LOAD_MASS) * 9.81, z_ref=0.0,
+                                   **cases.counter_ballast_refs(tips, cases.LOAD_MASS * 9.81, cases.LINEAR_STIFFNESS))
+    starboard = port.replace(crane_tips=tips, hydrostatics=hydro)
+    assert port.load_arm == pytest.approx(32.92) and starboard.load_arm == pytest.approx(-32.92)
+    a, b = (lol.sweep_delay(lift, [0.0, 2.0], 8.0, 0.01) for lift in (port, starboard))
+    assert (a.attrs["roll_sign"], b.attrs["roll_sign"]) == (1.0, -1.0)
+    assert np.all(a.roll_max.values > np.radians(1.0))
+    np.testing.assert_allclose(b.roll_max.values, a.roll_max.values, rtol=1e-9)

@@ -248,6 +248,14 @@ class TandemLift:
         return bool(self._system.elastic)
 
     @property
+    def load_arm(self) -> float:
+        """The load's side: the mean y of the crane tips [m], ship axes from the ship COG
+        (positive: cranes to port, where a positive heel lifts the load;
+        docs/conventions.md, "The tandem lift"). Its sign is the side that the static
+        start's heel limits and the sweeps' ``roll_max`` measure from."""
+        return float(np.mean(self.crane_tips[:, 1]))
+
+    @property
     def hook_stiffness(self) -> np.ndarray:
         """Axial stiffness of each hook ``falls * ea / hook_length`` [N/m], ``[first,
         remaining]``; NaN for rigid ropes."""
@@ -309,7 +317,7 @@ class TandemLift:
         load by more than MAX_HEEL_AWAY, or trimmed beyond MAX_STATIC_TRIM is no lifting
         condition: refused with the numbers and the likely cause."""
         roll, pitch, _ = ship_attitude(state)
-        arm = float(np.mean(self.crane_tips[:, 1]))  # the load's side: positive heel lifts port
+        arm = self.load_arm
         away = roll * np.sign(arm)  # > 0: heeled away from the load
         if abs(roll) <= MAX_STATIC_HEEL and away <= MAX_HEEL_AWAY and abs(pitch) <= MAX_STATIC_TRIM:
             return

@@ -55,9 +55,10 @@ def outcome_variables(cols: np.ndarray, dim: str, capsize_angle: float) -> dict:
 
 
 def roll_sign(lift: TandemLift) -> float:
-    """+1 when heeling to starboard is away from the load (cranes to port, mean tip y >= 0),
-    else -1: the sign of roll that ``roll_max`` measures (docs/conventions.md)."""
-    return 1.0 if np.mean(lift.crane_tips[:, 1]) >= 0 else -1.0
+    """+1 when heeling to starboard is away from the load (cranes to port,
+    ``lift.load_arm >= 0``), else -1: the sign of roll that ``roll_max`` measures
+    (docs/conventions.md)."""
+    return 1.0 if lift.load_arm >= 0 else -1.0
 
 
 def _sweep_chunk(lift: TandemLift, start: State, delays: np.ndarray, duration: float, dt: float, side: float,
