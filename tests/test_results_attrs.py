@@ -1,7 +1,12 @@
 """CF attributes on the returned Datasets (lossofload.results): every data variable and
 coordinate of each public function's Dataset is in the one table VARIABLES, has its
-long_name, and, unless it has mixed units or is a label, a units string that pint parses."""
+long_name, and, unless it has mixed units or is a label, a units string that pint parses;
+no function writes units inline that the table contradicts."""
+import contextlib
+import importlib
 import math
+import pkgutil
+import sys
 
 import lossofload as lol
 import numpy as np
@@ -19,12 +24,41 @@ UNITLESS = {"generalized_coordinates", "generalized_coordinate_rates", "force_mo
             "potential_hermite", "added_mass", "radiation_damping", "value", "required", "margin",
             "axis", "angle", "quaternion_component", "rope_angle", "coordinate", "configuration", "criterion",
             "kind", "waters", "component", "influenced_dof", "radiating_dof", "space_coordinate", "rope"}
+#: units written inline that the table contradicts, as the datasets are made (describe replaces them)
+INLINE_DISAGREEMENTS: list[str] = []
 
 
-def _radiation_lift(cylinder):
+@contextlib.contextmanager
+def _inline_units_recorded():
+    """Every module's ``describe``, wrapped to record in INLINE_DISAGREEMENTS a ``units``
+    attribute that a function wrote and that VARIABLES contradicts (describe() would
+    replace it without a word, hiding a second home of the variable's units)."""
+    for info in pkgutil.walk_packages(lol.__path__, "lossofload."):
+        importlib.import_module(info.name)
+
+    def checked(ds):
+        for name, var in ds.variables.items():
+            entry = VARIABLES.get(str(name))
+            if entry is not None and "units" in var.attrs and var.attrs["units"] != entry.get("units"):
+                INLINE_DISAGREEMENTS.append(f"{name}: units {var.attrs['units']!r} written inline, table "
+                                            f"{entry.get('units')!r}")
+        return describe(ds)
+
+    with pytest.MonkeyPatch.context() as patch:
+        for module in list(sys.modules.values()):
+            if getattr(module, "__name__", "").startswith("lossofload") and \
+                    getattr(module, "describe", None) is describe:
+                patch.setattr(module, "describe", checked)
+        yield
+
+
+def _radiation_lift(cylinder, storage=False):
     """The floating cylinder of Section 2.5.5 as the ship, with radiation and viscous
-    damping (works and force model states in the result)."""
+    damping (works and force model states in the result; with its storage function, the
+    stored energy)."""
     model = fit_radiation(cylinder, order=6)
+    if storage:
+        model.storage_function()
     mass, g = 242.0, 9.81
     ship = lol.RigidBody(mass, np.diag([10.0, 10.0, 5.0]), cog=model.reference_point)
     load = lol.RigidBody(1e-6, 1e-6 * np.eye(3))
@@ -53,8 +87,14 @@ def _gm_make_lift():
 
 @pytest.fixture(scope="module")
 def datasets(cylinder):
+    with _inline_units_recorded():
+        return _datasets(cylinder)
+
+
+def _datasets(cylinder):
     lift = make_lift()
     rad = lol.simulate(_radiation_lift(cylinder), delay=0.0, duration=0.5, dt=0.01, save_states=True)
+    stored = lol.simulate(_radiation_lift(cylinder, storage=True), delay=0.0, duration=0.5, dt=0.01, save_states=True)
     box = Hull.box(100.0, 20.0, 10.0)
     m_load = 0.05 * 1025.0 * 100 * 20 * 4
     loads = [((50.0, 10.0, 25.0), m_load * 9.81 / 2), ((50.0, 14.0, 25.0), m_load * 9.81 / 2)]
@@ -65,6 +105,8 @@ def datasets(cylinder):
         "simulate": lol.simulate(lift, 0.2, 0.4, 0.02),
         "simulate (radiation, damping, save_states)": rad,
         "energy_split": energy_split(rad),
+        "simulate (radiation with its storage function)": stored,
+        "energy_split (stored energy)": energy_split(stored),
         "simulate_many": lol.simulate_many(lift, [0.0, 0.2], 0.4, 0.02),
         "sweep_delay": lol.sweep_delay(lift, [0.0, 0.2], 0.4, 0.02),
         "monte_carlo": lol.monte_carlo(lift, scipy.stats.uniform(0.0, 0.4), 3, 1, 0.4, 0.02),
@@ -113,10 +155,17 @@ def test_every_variable_and_coordinate_is_described(datasets):
     assert not wrong, "\n".join(wrong)
 
 
+def test_no_units_are_written_inline_that_the_table_contradicts(datasets):
+    assert datasets  # made while every describe() records
+    assert not INLINE_DISAGREEMENTS, "\n".join(INLINE_DISAGREEMENTS)
+
+
 def test_the_cases_cover_the_optional_variables(datasets):
     rad = datasets["simulate (radiation, damping, save_states)"]
     for name in ("force_model_states", "radiation_work", "viscous_work"):
         assert name in rad
+    assert "radiation_stored_energy" in datasets["simulate (radiation with its storage function)"]
+    assert "radiation_stored" in datasets["energy_split (stored energy)"]
     assert "opening_height" in datasets["righting_lever"]
     assert "potential" in datasets["HydrostaticTable.to_dataset"]
     assert "roll_max_linear" in datasets["gm_threshold"]

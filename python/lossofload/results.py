@@ -7,6 +7,10 @@ flags and probabilities included). A variable whose elements carry different uni
 (generalized coordinates, a wrench, a matrix of added masses) has no ``units`` entry:
 its ``long_name`` says which unit each element has. Label coordinates (strings) have
 none either. Conventions of signs and axes: docs/conventions.md.
+
+The table is the one home of a variable's units: the functions that make the Datasets
+write none inline (a ``description`` says what a variable means where it is made), and
+:func:`describe` gives each its ``long_name`` and ``units``.
 """
 from __future__ import annotations
 
@@ -54,6 +58,7 @@ VARIABLES: dict[str, dict[str, str]] = {
     "force_model_states": {"long_name": "internal states of the ship's force models (mixed units)"},
     "radiation_work": {"long_name": "work done on the ship by the radiation memory force", "units": "J"},
     "viscous_work": {"long_name": "work done on the ship by the viscous roll damping", "units": "J"},
+    "radiation_stored_energy": {"long_name": "energy held in the radiation states (storage function)", "units": "J"},
     "energy_budget": {"long_name": "total energy minus the work of the non-conservative ship forces",
                       "units": "J"},
     "axis": {"long_name": "Cartesian axis"},
@@ -139,6 +144,8 @@ VARIABLES: dict[str, dict[str, str]] = {
     "kinetic": {"long_name": "kinetic energy of the ship", "units": "J"},
     "radiation_dissipated": {"long_name": "energy taken out of the ship by radiation", "units": "J"},
     "viscous_dissipated": {"long_name": "energy taken out of the ship by viscous roll damping", "units": "J"},
+    "radiation_stored": {"long_name": "energy held in the radiation states, relative to the reference time",
+                         "units": "J"},
 }
 
 

@@ -379,11 +379,11 @@ def righting_lever(source, mass, cog, heel=None, *, free_trim=True, heeling_load
 
     x, gz = solve(heel)
     ds = xr.Dataset(
-        {"righting_lever": ("heel", gz, {"units": "m", "long_name": "net righting lever about the common COG"}),
-         "z": ("heel", x[:, 0], {"units": "m", "long_name": "height of the hull reference point above water"}),
-         "trim": ("heel", x[:, 2], {"units": "rad"}),
-         "z_cog": ("heel", x[:, 0] + p.weight_positions(x[:, 1], x[:, 2])[:, 0, 2], {"units": "m"})},
-        coords={"heel": ("heel", heel, {"units": "rad"})})
+        {"righting_lever": ("heel", gz, {"long_name": "net righting lever about the common COG"}),
+         "z": ("heel", x[:, 0], {"long_name": "height of the hull reference point above water"}),
+         "trim": ("heel", x[:, 2]),
+         "z_cog": ("heel", x[:, 0] + p.weight_positions(x[:, 1], x[:, 2])[:, 0, 2])},
+        coords={"heel": ("heel", heel)})
 
     # equilibrium: the - to + crossing nearest to zero heel; vanishing: + to - beyond it
     up = _crossings(heel, gz, downward=False)
@@ -408,7 +408,7 @@ def righting_lever(source, mass, cog, heel=None, *, free_trim=True, heeling_load
             return xx[:, 0][:, None] + np.einsum("nj,kj->nk", rot[:, 2, :], rel)
 
         hgt = heights(x)
-        ds["opening_height"] = (("heel", "opening"), hgt, {"units": "m", "long_name": "height of opening above water"})
+        ds["opening_height"] = (("heel", "opening"), hgt, {"long_name": "height of opening above water"})
         lowest = hgt.min(1)
         ref_phi = phi_e if np.isfinite(phi_e) else 0.0
         pos = [c for c in _crossings(heel, lowest, downward=True) if c[1] > ref_phi]  # emerging -> immersed

@@ -318,22 +318,20 @@ class HydrostaticTable:
     # ------------------------------------------------------------------ storage
     def to_dataset(self) -> xr.Dataset:
         """xarray Dataset (dims z, heel, trim, component, d_z, d_heel, d_trim)."""
-        coords = {"z": ("z", self.z, {"units": "m",
-                                      "long_name": "height of the hull reference point above calm water"}),
-                  "heel": ("heel", self.heel, {"units": "rad", "long_name": "roll angle, periodic on [-pi, pi)"}),
-                  "trim": ("trim", self.trim, {"units": "rad", "long_name": "pitch angle, positive bow down"}),
+        coords = {"z": ("z", self.z, {"long_name": "height of the hull reference point above calm water"}),
+                  "heel": ("heel", self.heel, {"long_name": "roll angle, periodic on [-pi, pi)"}),
+                  "trim": ("trim", self.trim, {"long_name": "pitch angle, positive bow down"}),
                   "component": ("component", list(COMPONENTS)),
                   "d_z": ("d_z", [0, 1]), "d_heel": ("d_heel", [0, 1]), "d_trim": ("d_trim", [0, 1])}
         ds = xr.Dataset(
             {"wrench": (("z", "heel", "trim", "component"), self.wrench,
-                        {"units": "N for fz, N m for mx, my",
-                         "description": "still-water wrench about the hull reference point, yaw-aligned frame"}),
+                        {"description": "still-water wrench about the hull reference point, yaw-aligned frame"}),
              "hermite": (("d_z", "d_heel", "d_trim", "z", "heel", "trim", "component"), self.hermite,
                          {"description": "node derivatives of the tensor-product cubic spline, SI per m and per rad"})},
             coords=coords)
         if self.potential is not None:
             ds["potential"] = (("z", "heel", "trim"), self.potential,
-                               {"units": "J", "description": "hydrostatic potential -rho g int_V z dV"})
+                               {"description": "hydrostatic potential -rho g int_V z dV"})
             ds["potential_hermite"] = (("d_z", "d_heel", "d_trim", "z", "heel", "trim"), self.potential_hermite,
                                        {"description": "node derivatives of the potential, same scheme"})
         ds.attrs.update({k: v for k, v in self.attrs.items() if isinstance(v, (str, int, float))})

@@ -23,24 +23,22 @@ from .state import COORDINATES, Phase, SeedState, State, state_slice
 _CHANNELS = _core.channels()
 
 _DIMS = {
-    "ship_position": ("axis", "m", "ship COG in E"),
-    "ship_quaternion": ("quaternion_component", "1", "unit quaternion [w, x, y, z] of R_ES"),
-    "ship_attitude": ("angle", "rad", "Tait-Bryan angles of R_ES (DIN ISO 8855)"),
-    "ship_velocity": ("axis", "m/s", "velocity of the ship COG, E axes"),
-    "ship_angular_velocity": ("axis", "rad/s", "angular velocity of the ship, ship axes (S_omega_ES)"),
-    "load_position": ("axis", "m", "load COG in E"),
-    "load_quaternion": ("quaternion_component", "1", "unit quaternion [w, x, y, z] of R_EL"),
-    "load_attitude": ("angle", "rad", "Tait-Bryan angles of R_EL (DIN ISO 8855)"),
-    "load_velocity": ("axis", "m/s", "velocity of the load COG, E axes"),
-    "load_angular_velocity": ("axis", "rad/s", "angular velocity of the load, load axes (L_omega_EL)"),
-    "rope_angles": ("rope_angle", "rad",
-                    "alpha, beta of R_SR = Ry(beta) Rx(alpha) (eq. 2.9); NaN after the second failure"),
-    "rope_angle_rates": ("rope_angle", "rad/s", "time derivatives of alpha, beta; NaN after the second failure"),
-    "generalized_coordinates": ("coordinate", "m or rad",
-                                "the dissertation's 11 coordinates (eq. 2.16); rope and relative load angles NaN "
-                                "after the second failure"),
-    "generalized_coordinate_rates": ("coordinate", "m/s or rad/s",
-                                     "their time derivatives; singular where a Tait-Bryan middle angle is +-90 deg"),
+    "ship_position": ("axis", "ship COG in E"),
+    "ship_quaternion": ("quaternion_component", "unit quaternion [w, x, y, z] of R_ES"),
+    "ship_attitude": ("angle", "Tait-Bryan angles of R_ES (DIN ISO 8855)"),
+    "ship_velocity": ("axis", "velocity of the ship COG, E axes"),
+    "ship_angular_velocity": ("axis", "angular velocity of the ship, ship axes (S_omega_ES)"),
+    "load_position": ("axis", "load COG in E"),
+    "load_quaternion": ("quaternion_component", "unit quaternion [w, x, y, z] of R_EL"),
+    "load_attitude": ("angle", "Tait-Bryan angles of R_EL (DIN ISO 8855)"),
+    "load_velocity": ("axis", "velocity of the load COG, E axes"),
+    "load_angular_velocity": ("axis", "angular velocity of the load, load axes (L_omega_EL)"),
+    "rope_angles": ("rope_angle", "alpha, beta of R_SR = Ry(beta) Rx(alpha) (eq. 2.9); NaN after the second failure"),
+    "rope_angle_rates": ("rope_angle", "time derivatives of alpha, beta; NaN after the second failure"),
+    "generalized_coordinates": ("coordinate", "the dissertation's 11 coordinates (eq. 2.16); rope and relative load "
+                                              "angles NaN after the second failure"),
+    "generalized_coordinate_rates": ("coordinate", "their time derivatives; singular where a Tait-Bryan middle angle "
+                                                   "is +-90 deg"),
 }
 _COORDS = {
     "axis": ["x", "y", "z"],
@@ -50,14 +48,14 @@ _COORDS = {
     "coordinate": list(COORDINATES),
     "rope": ["first", "remaining"],
 }
-#: per-rope channels [first, remaining]: name -> (units, description)
+#: per-rope channels [first, remaining]: name -> description (units: lossofload.results.VARIABLES)
 _PER_ROPE = {
-    "rope_tensions": ("N", "tension in each rope; the first failed at t = 0 (0); the remaining 0 after the second "
-                           "failure (rigid ropes: negative where the rod would push)"),
-    "rope_stretch": ("m", "stretch of each elastic rope, distance from the deflected tip to the eye minus the "
-                          "unstretched length (negative: slack); 0 for a rigid rod; NaN for a failed rope"),
-    "rope_slack": ("1", "1 where the rope carries nothing (elastic: slack; rigid: the rod would push), 0 where it "
-                        "pulls; NaN for a failed rope"),
+    "rope_tensions": ("tension in each rope; the first failed at t = 0 (0); the remaining 0 after the second "
+                      "failure (rigid ropes: negative where the rod would push)"),
+    "rope_stretch": ("stretch of each elastic rope, distance from the deflected tip to the eye minus the "
+                     "unstretched length (negative: slack); 0 for a rigid rod; NaN for a failed rope"),
+    "rope_slack": ("1 where the rope carries nothing (elastic: slack; rigid: the rod would push), 0 where it "
+                   "pulls; NaN for a failed rope"),
 }
 _ENERGIES = ("kinetic_energy_ship", "potential_energy_ship", "kinetic_energy_load", "potential_energy_load")
 
@@ -78,55 +76,52 @@ def _dataset(records: np.ndarray, lift: TandemLift, lead_dims: tuple[str, ...] =
     time = ch["time"][first] if lead_dims else ch["time"][:, 0]
     dims = lead_dims + ("time",)
     data = {}
-    for name, (dim, units, description) in _DIMS.items():
-        data[name] = xr.Variable(dims + (dim,), ch[name], {"units": units, "description": description})
+    for name, (dim, description) in _DIMS.items():
+        data[name] = xr.Variable(dims + (dim,), ch[name], {"description": description})
     data["rope_tension"] = xr.Variable(dims, ch["rope_tension"][..., 0], {
-        "units": "N", "description": "tension in the remaining rope (rigid: an unknown of the coupled solve, negative "
-                                     "where the rod pushes, model invalid; elastic: >= 0); 0 after the second "
-                                     "failure"})
-    for name, (units, description) in _PER_ROPE.items():
-        data[name] = xr.Variable(dims + ("rope",), ch[name], {"units": units, "description": description})
+        "description": "tension in the remaining rope (rigid: an unknown of the coupled solve, negative where the rod "
+                       "pushes, model invalid; elastic: >= 0); 0 after the second failure"})
+    for name, description in _PER_ROPE.items():
+        data[name] = xr.Variable(dims + ("rope",), ch[name], {"description": description})
     tip = ch["tip_deflection"].reshape(ch["tip_deflection"].shape[:-1] + (2, 3))
     data["tip_deflection"] = xr.Variable(dims + ("rope", "axis"), tip, {
-        "units": "m", "description": "deflection of each crane tip under its rope, ship axes (0: rigid tip or no "
-                                     "rope)"})
+        "description": "deflection of each crane tip under its rope, ship axes (0: rigid tip or no rope)"})
     data["strain_energy"] = xr.Variable(dims, ch["strain_energy"][..., 0], {
-        "units": "J", "description": "strain energy of the remaining elastic rope and its crane tip"})
+        "description": "strain energy of the remaining elastic rope and its crane tip"})
     data["phase"] = xr.Variable(dims, ch["phase"][..., 0].astype(np.int32), {
-        "units": "1", "flag_values": np.array([0, 1], dtype=np.int32),
-        "flag_meanings": "coupled free", "description": "0: load on the remaining rope (coupled with rigid ropes, "
-                                                        "hanging with elastic ones), 1: after the second failure"})
+        "flag_values": np.array([0, 1], dtype=np.int32), "flag_meanings": "coupled free",
+        "description": "0: load on the remaining rope (coupled with rigid ropes, hanging with elastic ones), 1: after "
+                       "the second failure"})
     for k, name in enumerate(_ENERGIES):
-        data[name] = xr.Variable(dims, ch["energy"][..., k], {"units": "J"})
+        data[name] = xr.Variable(dims, ch["energy"][..., k])
     data["kinetic_energy_ship"].attrs["description"] = "translational and rotational kinetic energy of the ship"
     data["potential_energy_ship"].attrs["description"] = "ship gravity (datum z = 0) plus hydrostatic potential"
     data["kinetic_energy_load"].attrs["description"] = "kinetic energy of the load"
     data["potential_energy_load"].attrs["description"] = "load gravity (datum z = 0)"
     total = ch["energy"].sum(axis=-1) + ch["strain_energy"][..., 0]
     data["total_energy"] = xr.Variable(dims, total, {
-        "units": "J", "description": "sum of the four energies and the strain energy: constant for conservative "
-                                     "applied forces and undamped ropes"})
+        "description": "sum of the four energies and the strain energy: constant for conservative applied forces and "
+                       "undamped ropes"})
     states = ch["force_model_states"]
     if states.shape[-1]:
         data["force_model_states"] = xr.Variable(dims + ("force_state",), states, {
-            "units": "mixed", "description": "internal states of the ship's force models (radiation), for resuming"})
+            "description": "internal states of the ship's force models (radiation), for resuming"})
         if getattr(lift.radiation, "storage", None) is not None:
             flat = np.ascontiguousarray(states.reshape(-1, states.shape[-1]))
             data["radiation_stored_energy"] = xr.Variable(dims, lift._system.stored_energy(flat).reshape(
-                states.shape[:-1]), {"units": "J", "description": "energy held in the radiation states (the "
-                                     "storage function of the passive model, lossofload.radiation.storage): "
-                                     "radiation work taken out of the ship and not yet radiated away"})
+                states.shape[:-1]), {"description": "energy held in the radiation states (the storage function of "
+                                                        "the passive model, lossofload.radiation.storage): radiation "
+                                                        "work taken out of the ship and not yet radiated away"})
     works = {"radiation_work": "the radiation memory force", "viscous_work": "the viscous roll damping"}
     for index, name in enumerate(lift._work_names):
         data[name] = xr.Variable(dims, ch["works"][..., index], {
-            "units": "J", "description": f"work done on the ship by {works[name]} since the start (negative: "
-                                         "energy taken out)"})
+            "description": f"work done on the ship by {works[name]} since the start (negative: energy taken out)"})
     budget = total - sum(data[n].values for n in lift._work_names)
     data["energy_budget"] = xr.Variable(dims, budget, {
-        "units": "J", "description": "total_energy minus the work of the non-conservative ship forces: constant "
-                                     "up to the integration error (the energy audit, Fig. 4.6)"})
+        "description": "total_energy minus the work of the non-conservative ship forces: constant up to the "
+                       "integration error (the energy audit, Fig. 4.6)"})
     coords: dict[str, Any] = dict(_COORDS)
-    coords["time"] = xr.Variable("time", time, {"units": "s", "description": "time since the first rope failure"})
+    coords["time"] = xr.Variable("time", time, {"description": "time since the first rope failure"})
     return xr.Dataset(data, coords=coords)
 
 
@@ -306,11 +301,11 @@ def simulate_many(lift: TandemLift, delays: Sequence[float], duration: float, dt
     outs = lift._system.run_many(start.phase.value, start.vector, start.extra, start.time, delays, duration, dt,
                                  output_every)
     ds = _dataset(np.stack([o[0] for o in outs]), lift, ("delay",))
-    ds = ds.assign_coords(delay=xr.Variable("delay", np.array(delays), {"units": "s"}))
+    ds = ds.assign_coords(delay=xr.Variable("delay", np.array(delays)))
     roll = [float(_split(o[1][None, :])["ship_attitude"][0, 0]) if o[1] is not None else np.nan for o in outs]
     ds["roll_at_delay"] = xr.Variable("delay", np.array(roll),
-                                      {"units": "rad", "description": "roll at the second failure; NaN where the "
-                                                                      "delay is after the end of the run (no failure)"})
+                                      {"description": "roll at the second failure; NaN where the "
+                                                      "delay is after the end of the run (no failure)"})
     ds.attrs.update({"dt": dt, "hook_length": lift.hook_length, "gravity": lift.gravity,
                      "ropes": "elastic" if lift.elastic else "rigid", "conventions": "docs/conventions.md"})
     return describe(ds)

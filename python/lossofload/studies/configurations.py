@@ -46,13 +46,13 @@ def compare_configurations(lift: TandemLift, hook_lengths: Sequence[float] | np.
     labels = [f"l = {h:g} m, e0 = {np.degrees(y):g} deg" for h, y in zip(hook_lengths, yaws)]
     sw = xr.concat(sweeps, dim="configuration")
     return describe(xr.Dataset(
-        {"coupled_roll": (("configuration", "time"), np.array(rolls), {"units": "rad", "description":
+        {"coupled_roll": (("configuration", "time"), np.array(rolls), {"description":
                   "roll of the coupled phase (second rope intact)"}),
          "roll_max": sw.roll_max, "roll_at_delay": sw.roll_at_delay, "capsized": sw.capsized},
         coords={"configuration": ("configuration", labels),
-                "hook_length": ("configuration", hook_lengths, {"units": "m"}),
-                "yaw": ("configuration", yaws, {"units": "rad", "description": "load yaw e0"}),
-                "time": ("time", coupled.time.values, {"units": "s"}),
+                "hook_length": ("configuration", hook_lengths),
+                "yaw": ("configuration", yaws, {"description": "load yaw e0"}),
+                "time": ("time", coupled.time.values),
                 "delay": sw.delay},
         attrs={"dt": dt, "duration": duration, "conventions": "docs/conventions.md"}))
 
@@ -100,10 +100,10 @@ def sweep_configurations(lift: TandemLift, hook_lengths: Sequence[float] | np.nd
             roll_max[i, j], worst_delay[i, j] = sw.roll_max.values[k], sw.delay.values[k]
             capsized[i, j] = bool(sw.capsized.any())
     return describe(xr.Dataset(
-        {"roll_max": (("hook_length", "yaw"), roll_max, {"units": "rad", "description":
+        {"roll_max": (("hook_length", "yaw"), roll_max, {"description":
                       "highest phi_max over the delays"}),
-         "delay_of_roll_max": (("hook_length", "yaw"), worst_delay, {"units": "s"}),
+         "delay_of_roll_max": (("hook_length", "yaw"), worst_delay),
          "capsized": (("hook_length", "yaw"), capsized, {"description": "capsized for some delay"})},
-        coords={"hook_length": ("hook_length", hook_lengths, {"units": "m"}),
-                "yaw": ("yaw", yaws, {"units": "rad", "description": "load yaw e0 (studies.load_yaw)"})},
+        coords={"hook_length": ("hook_length", hook_lengths),
+                "yaw": ("yaw", yaws, {"description": "load yaw e0 (studies.load_yaw)"})},
         attrs={"delays": delays, "dt": dt, "duration": duration}))

@@ -66,12 +66,12 @@ def gm_threshold(make_lift, kgs: Sequence[float] | np.ndarray, delays: Sequence[
     roll = np.array([r[0] for r in rows])
     capsized = np.array([r[1] for r in rows])
     gm = np.array([r[2] for r in rows])
-    data = {"roll_max": ("kg", roll, {"units": "rad", "description": "worst phi_max over the delays"}),
-            "capsized": ("kg", capsized), "gm": ("kg", gm, {"units": "m"})}
+    data = {"roll_max": ("kg", roll, {"description": "worst phi_max over the delays"}),
+            "capsized": ("kg", capsized), "gm": ("kg", gm)}
     if linear:
         lin_rows = [outcome(k, lin=True) for k in kgs]
-        data["roll_max_linear"] = ("kg", np.array([r[0] for r in lin_rows]), {
-            "units": "rad", "description": "the same with linearised hydrostatics"})
+        data["roll_max_linear"] = ("kg", np.array([r[0] for r in lin_rows]),
+                                   {"description": "the same with linearised hydrostatics"})
         data["capsized_linear"] = ("kg", np.array([r[1] for r in lin_rows]))
     attrs: dict[str, Any] = {"tolerance": tolerance, "kg_cap": np.nan, "gm_cap": np.nan, "dt": dt,
                              "duration": duration}
@@ -89,7 +89,7 @@ def gm_threshold(make_lift, kgs: Sequence[float] | np.ndarray, delays: Sequence[
         attrs.update(kg_cap=kg_cap, gm_cap=_gm(make_lift(kg_cap)), kg_bracket=np.array([lo, hi]))
     elif safe.size and bad.size:
         attrs["note"] = "capsizing is not monotonic in KG over the scan: no single threshold"
-    ds = xr.Dataset(data, coords={"kg": ("kg", kgs, {"units": "m", "description": "height of the ship COG"})},
+    ds = xr.Dataset(data, coords={"kg": ("kg", kgs, {"description": "height of the ship COG"})},
                     attrs=attrs)
     # on dimension gm (GM with the load at the tips), KG beside it
     return describe(ds.set_coords("gm").swap_dims(kg="gm"))

@@ -34,7 +34,7 @@ def _sample_configurations(lift, delays, drawn, duration, dt, *, capsize_angle: 
                                              np.ascontiguousarray(delays, dtype=float), float(duration), float(dt),
                                              side, float(capsize_angle), stop)
     return xr.Dataset(outcome_variables(outcome_columns(out), "delay", capsize_angle),
-                      coords={"delay": ("delay", np.asarray(delays, float), {"units": "s"})})
+                      coords={"delay": ("delay", np.asarray(delays, float))})
 
 
 def _sample_breaking_loads(lift, delays, loads, duration, dt, *, initial=None, capsize_angle: float = np.pi / 2,
@@ -191,18 +191,17 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
     kc = int(sw.capsized.values[~beyond].sum())
     clo, chi = _binomial_interval(np.array(kc), m, confidence)
     exceedance, capsize_probability = (k / m, kc / m) if m else (np.full(levels.shape, np.nan), np.nan)
-    extra = {name: ("sample", values, {"units": "m" if name == "hook_length" else "rad"})
-             for name, values in drawn.items()}
+    extra = {name: ("sample", values) for name, values in drawn.items()}
     if loads is not None:
-        extra["breaking_load"] = ("sample", loads, {"units": "N"})
+        extra["breaking_load"] = ("sample", loads)
     ds = xr.Dataset(
-        {"delay": ("sample", delays, {"units": "s"}), **extra,
-         "roll_max": ("sample", roll, {"units": "rad"}),
+        {"delay": ("sample", delays), **extra,
+         "roll_max": ("sample", roll),
          "capsized": ("sample", sw.capsized.values),
          "failed": ("sample", sw.failed.values),
          "roll_at_delay": ("sample", sw.roll_at_delay.values),
          "rope_tension_at_delay": ("sample", sw.rope_tension_at_delay.values),
-         "failure_time": ("sample", sw.failure_time.values, {"units": "s"}),
+         "failure_time": ("sample", sw.failure_time.values),
          "exceedance": ("roll_level", exceedance, {"description": "P(phi_max > roll_level) over the samples "
                                                                   "with an outcome (all but n_no_second_failure)"}),
          "exceedance_lower": ("roll_level", lo), "exceedance_upper": ("roll_level", hi),
@@ -211,7 +210,7 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
          "n_no_second_failure": ((), n - m, {"description": "samples whose delay is at or after the end of the run: "
                                                             "no second failure, no outcome; not in the probabilities"}),
          "capsize_probability_lower": ((), float(clo)), "capsize_probability_upper": ((), float(chi))},
-        coords={"sample": np.arange(n), "roll_level": ("roll_level", levels, {"units": "rad"})},
+        coords={"sample": np.arange(n), "roll_level": ("roll_level", levels)},
         attrs={"seed": int(seed), "n": n, "confidence": float(confidence), "distribution": repr(delay_distribution),
                "breaking_load_distribution": repr(breaking_load_distribution),
                "dt": dt, "duration": duration})

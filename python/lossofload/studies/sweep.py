@@ -34,21 +34,21 @@ def outcome_variables(cols: np.ndarray, dim: str, capsize_angle: float) -> dict:
     """The outcome columns as Dataset variables on ``dim``."""
     c = {f: cols[:, i] for i, f in enumerate(OUTCOME_FIELDS)}
     return {
-        "roll_max": (dim, c["roll_max"], {"units": "rad", "description":
+        "roll_max": (dim, c["roll_max"], {"description":
                      "largest roll away from the load side (phi_max), clipped at the capsize angle"}),
-        "time_of_roll_max": (dim, c["time_of_roll_max"], {"units": "s"}),
+        "time_of_roll_max": (dim, c["time_of_roll_max"]),
         "failed": (dim, c["failed"].astype(bool), {"description": "the remaining rope failed within the run "
                                                    "(false: the delay is at or beyond its end)"}),
-        "roll_at_delay": (dim, c["roll_at_delay"], {"units": "rad", "description":
+        "roll_at_delay": (dim, c["roll_at_delay"], {"description":
                           "roll at the second failure, phi(td); NaN where the rope did not fail"}),
-        "rope_tension_at_delay": (dim, c["tension_at_delay"], {"units": "N", "description":
+        "rope_tension_at_delay": (dim, c["tension_at_delay"], {"description":
                                   "remaining rope's tension just before the second failure; "
                                   "NaN where it did not fail"}),
         "capsized": (dim, c["capsized"].astype(bool),
                      {"description": f"|roll| reached {np.degrees(capsize_angle):g} deg"}),
-        "peak_rope_tension": (dim, c["peak_tension"], {"units": "N"}),
-        "end_time": (dim, c["end_time"], {"units": "s", "description": "end of the run (early stop or duration)"}),
-        "failure_time": (dim, c["failure_time"], {"units": "s", "description":
+        "peak_rope_tension": (dim, c["peak_tension"]),
+        "end_time": (dim, c["end_time"], {"description": "end of the run (early stop or duration)"}),
+        "failure_time": (dim, c["failure_time"], {"description":
                          "time of the second failure: the delay, or earlier where the tension exceeded the "
                          "breaking load (to one time step); NaN where the rope did not fail"}),
     }
@@ -318,7 +318,7 @@ def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: f
                                             [delay] * loads.size, float(duration), float(dt), side, capsize_angle,
                                             stop)
     ds = xr.Dataset(outcome_variables(outcome_columns(out), "breaking_load", capsize_angle),
-                    coords={"breaking_load": ("breaking_load", loads, {"units": "N"})},
+                    coords={"breaking_load": ("breaking_load", loads)},
                     attrs={"dt": float(dt), "duration": float(duration), "capsize_angle": capsize_angle,
                            "delay": np.nan if delay is None else delay, "early_stop": int(stop),
                            "roll_sign": side, "conventions": "docs/conventions.md"})
@@ -381,7 +381,7 @@ def sweep_delay(lift: TandemLift, delays: float | Sequence[float] | np.ndarray, 
         chunk = chunk_size if chunk_size is not None else max(1, min(256, delay_values.size // 16 or 1))
         cols = _run_chunks(lift, start, delay_values, duration, dt, side, capsize_angle, stop, executor=executor,
                            chunk_size=chunk, results_file=results_file, progress=progress)
-    d = xr.Variable("delay", delay_values, {"units": "s"})
+    d = xr.Variable("delay", delay_values)
     ds = xr.Dataset(
         outcome_variables(cols, "delay", capsize_angle),
         coords={"delay": d},
