@@ -451,8 +451,7 @@ class HydroData:
             b = np.concatenate([b, np.zeros((1,) + b.shape[1:])])
         dims = ("omega", "influenced_dof", "radiating_dof")
         return describe(xr.Dataset(
-            {"added_mass": (dims, a, {"units": "SI (kg, kg m, kg m^2)"}),
-             "radiation_damping": (dims, b, {"units": "SI (N s/m, N s, N m s)"})},
+            {"added_mass": (dims, a), "radiation_damping": (dims, b)},
             coords={"omega": omega, "influenced_dof": list(self.dofs), "radiating_dof": list(self.dofs),
                     "rho": self.rho, "g": self.g, "water_depth": self.water_depth,
                     "rotation_center": ("space_coordinate", self.reference_point),
