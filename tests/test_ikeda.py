@@ -191,3 +191,14 @@ def test_demo_ship_in_range():
                                    frequency=0.53, bilge_keels=bk)
         assert r.clipped == () and r.bilge_keel > r.eddy > r.friction > 0
     assert "bilge_keel" in str(r) and "d44" in str(r)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(beam="27.5"), r"^beam must be a number, got '27.5'"),
+    (dict(draught=math.nan), r"^draught must be positive and finite, got nan"),
+    (dict(kg=math.inf), r"^kg must be finite \[m\], got inf"),
+    (dict(speed=-1.0), r"^speed must be finite and >= 0 \[m/s\], got -1.0"),
+])
+def test_an_input_that_is_no_finite_number_is_named(kwargs, match):
+    with pytest.raises(InputError, match=match):
+        paper(**kwargs)

@@ -1,6 +1,7 @@
 """Input checks shared by the user-facing classes: each error names the input."""
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Iterable
 from pathlib import Path
@@ -67,6 +68,31 @@ def finite_scalar(name: str, value, *, positive: bool = False, nonnegative: bool
         raise InputError(f"{name} must be positive, got {v}")
     if nonnegative and v < 0.0:
         raise InputError(f"{name} must be >= 0, got {v}")
+    return v
+
+
+def finite_number(name: str, value, *, positive: bool = False, nonnegative: bool = False, units: str = "",
+                  alternative: str = "") -> float:
+    """``value`` as a finite float (> 0 with ``positive``, >= 0 with ``nonnegative``),
+    for the inputs of a class or formula whose error states the whole rule at once:
+    "Rope ea must be positive and finite [N] (or None), got 0.0". Unlike
+    :func:`finite_scalar`, text is refused too (``"1e8"`` is not a number). ``units``
+    are named in brackets; ``alternative`` is what else the input may be (``"None"``),
+    which the caller handles."""
+    unit = f" [{units}]" if units else ""
+    if isinstance(value, (bool, np.bool_, str, bytes)):
+        v = None
+    else:
+        try:
+            v = float(value)
+        except (TypeError, ValueError):
+            v = None
+    if v is None:
+        raise InputError(f"{name} must be a number{unit}{f' or {alternative}' if alternative else ''}, "
+                         f"got {value!r}")
+    rule = "positive and finite" if positive else "finite and >= 0" if nonnegative else "finite"
+    if not math.isfinite(v) or (positive and v <= 0.0) or (nonnegative and v < 0.0):
+        raise InputError(f"{name} must be {rule}{unit}{f' (or {alternative})' if alternative else ''}, got {v!r}")
     return v
 
 

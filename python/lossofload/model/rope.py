@@ -5,31 +5,11 @@ docs/conventions.md, "Elastic ropes and crane tips", states them.
 """
 from __future__ import annotations
 
-import math
 import numbers
 from dataclasses import dataclass
 
+from .._validate import finite_number
 from ..errors import InputError
-
-
-def _positive_or_none(name: str, value) -> float | None:
-    if value is None:
-        return None
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise InputError(f"Rope {name} must be a number [N] or None, got {type(value).__name__}")
-    v = float(value)
-    if not math.isfinite(v) or v <= 0:
-        raise InputError(f"Rope {name} must be positive and finite (or None), got {v!r}")
-    return v
-
-
-def _nonnegative(name: str, value, units: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise InputError(f"Rope {name} must be a number [{units}], got {type(value).__name__}")
-    v = float(value)
-    if not math.isfinite(v) or v < 0:
-        raise InputError(f"Rope {name} must be finite and >= 0 [{units}], got {v!r}")
-    return v
 
 
 @dataclass(frozen=True)
@@ -53,16 +33,20 @@ class Rope:
     breaking_duration: float = 0.0
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "ea", _positive_or_none("ea", self.ea))
+        object.__setattr__(self, "ea", None if self.ea is None else finite_number(
+            "Rope ea", self.ea, positive=True, units="N", alternative="None"))
         falls = self.falls
         if isinstance(falls, bool) or not isinstance(falls, numbers.Integral) or falls < 1:
             raise InputError(f"Rope falls must be a whole number >= 1 (parts of wire to the hook), got {falls!r}")
         object.__setattr__(self, "falls", int(falls))
-        object.__setattr__(self, "damping", _nonnegative("damping", self.damping, "N s/m"))
+        object.__setattr__(self, "damping", finite_number("Rope damping", self.damping, nonnegative=True,
+                                                          units="N s/m"))
         if self.ea is None and self.damping != 0.0:
             raise InputError("Rope damping needs an elastic rope: give ea [N] (a rigid rod has no stretch)")
-        object.__setattr__(self, "breaking_load", _positive_or_none("breaking_load", self.breaking_load))
-        object.__setattr__(self, "breaking_duration", _nonnegative("breaking_duration", self.breaking_duration, "s"))
+        object.__setattr__(self, "breaking_load", None if self.breaking_load is None else finite_number(
+            "Rope breaking_load", self.breaking_load, positive=True, units="N", alternative="None"))
+        object.__setattr__(self, "breaking_duration", finite_number("Rope breaking_duration", self.breaking_duration,
+                                                                    nonnegative=True, units="s"))
 
     @property
     def elastic(self) -> bool:

@@ -52,8 +52,7 @@ import math
 import warnings
 from dataclasses import dataclass, field
 
-import numpy as np
-
+from .._validate import finite_number
 from ..constants import GRAVITY
 from ..constants import RHO_SEAWATER as RHO
 from ..errors import InputError
@@ -91,9 +90,7 @@ class BilgeKeel:
 
     def __post_init__(self):
         for name in ("span", "length"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float, np.floating, np.integer)) and math.isfinite(v) and v > 0):
-                raise InputError(f"bilge keel {name} must be a positive finite length [m], got {v!r}")
+            finite_number(f"bilge keel {name}", getattr(self, name), positive=True, units="m")
 
 
 def demo_bilge_keels(length_pp: float = 149.38) -> BilgeKeel:
@@ -188,16 +185,6 @@ class IkedaDamping:
         return "\n".join(lines)
 
 
-def _positive(name, value):
-    try:
-        v = float(value)
-    except (TypeError, ValueError) as exc:
-        raise InputError(f"{name} must be a number, got {value!r}") from exc
-    if not (math.isfinite(v) and v > 0):
-        raise InputError(f"{name} must be positive and finite, got {value!r}")
-    return v
-
-
 def ikeda_roll_damping(*, length_pp: float, beam: float, draught: float, block_coefficient: float,
                        midship_coefficient: float, kg: float, roll_amplitude: float, frequency: float,
                        bilge_keels: BilgeKeel | None = None, speed: float = 0.0, rho: float = RHO,
@@ -222,25 +209,18 @@ def ikeda_roll_damping(*, length_pp: float, beam: float, draught: float, block_c
     -------
     IkedaDamping ; ``.d44`` is the equivalent linear d44 of eq. (2.115) [N m s/rad].
     """
-    L = _positive("length_pp", length_pp)
-    B = _positive("beam", beam)
-    d = _positive("draught", draught)
-    cb = _positive("block_coefficient", block_coefficient)
-    cm = _positive("midship_coefficient", midship_coefficient)
-    phi_a = _positive("roll_amplitude [rad]", roll_amplitude)
-    w = _positive("frequency [rad/s]", frequency)
-    rho = _positive("rho", rho)
-    g = _positive("g", g)
-    nu = _positive("nu", nu)
-    try:
-        kg = float(kg)
-        U = float(speed)
-    except (TypeError, ValueError) as exc:
-        raise InputError(f"kg and speed must be numbers, got kg={kg!r}, speed={speed!r}") from exc
-    if not math.isfinite(kg):
-        raise InputError(f"kg must be finite, got {kg!r}")
-    if not (math.isfinite(U) and U >= 0):
-        raise InputError(f"speed must be >= 0 and finite, got {speed!r} m/s")
+    L = finite_number("length_pp", length_pp, positive=True)
+    B = finite_number("beam", beam, positive=True)
+    d = finite_number("draught", draught, positive=True)
+    cb = finite_number("block_coefficient", block_coefficient, positive=True)
+    cm = finite_number("midship_coefficient", midship_coefficient, positive=True)
+    phi_a = finite_number("roll_amplitude [rad]", roll_amplitude, positive=True)
+    w = finite_number("frequency [rad/s]", frequency, positive=True)
+    rho = finite_number("rho", rho, positive=True)
+    g = finite_number("g", g, positive=True)
+    nu = finite_number("nu", nu, positive=True)
+    kg = finite_number("kg", kg, units="m")
+    U = finite_number("speed", speed, nonnegative=True, units="m/s")
     if bilge_keels is not None and not isinstance(bilge_keels, BilgeKeel):
         raise InputError(f"bilge_keels must be a BilgeKeel or None, got {bilge_keels!r}")
     if phi_a > math.pi / 2:
