@@ -4,35 +4,16 @@ split (Fig. 4.6). Each function returns the matplotlib Figure and, given ``path`
 saves it."""
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import xarray as xr
 
 from ..results import describe
-
-
-def _pyplot():
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg", force=False)
-        import matplotlib.pyplot as plt
-    except ImportError as exc:  # pragma: no cover - exercised without the extra
-        raise ImportError("plots need matplotlib: pip install 'lossofload[plot]'") from exc
-    return plt
-
-
-def _finish(fig, path):
-    fig.tight_layout()
-    if path is not None:
-        fig.savefig(Path(path), dpi=120)
-    return fig
+from .figures import finish, pyplot
 
 
 def plot_roll(res: xr.Dataset, path=None):
     """Roll over time with the second failure marked, and the phase diagram (Fig. 3.14)."""
-    plt = _pyplot()
+    plt = pyplot()
     roll = np.degrees(res.ship_attitude.sel(angle="roll").values)
     rate = np.degrees(res.ship_angular_velocity.sel(axis="x").values)
     t = res.time.values
@@ -47,19 +28,19 @@ def plot_roll(res: xr.Dataset, path=None):
     b.plot(roll, rate, lw=0.8)
     b.set(xlabel=r"$\varphi$ / deg", ylabel=r"$\dot\varphi$ / (deg/s)", title="phase diagram")
     b.grid(alpha=0.3)
-    return _finish(fig, path)
+    return finish(fig, path)
 
 
 def plot_rope_tension(res: xr.Dataset, path=None):
     """Rope tension over the coupled phase, in tonnes-force as in Fig. 3.13."""
-    plt = _pyplot()
+    plt = pyplot()
     coupled = res.where(res.phase == 0, drop=True)
     g = float(res.attrs.get("gravity", 9.81))
     fig, a = plt.subplots(figsize=(7, 3.5))
     a.plot(coupled.time.values, coupled.rope_tension.values / g / 1e3, lw=1.0)
     a.set(xlabel="t / s", ylabel=r"$|f_{L,c}| / g$ / t", title="rope tension")
     a.grid(alpha=0.3)
-    return _finish(fig, path)
+    return finish(fig, path)
 
 
 def energy_split(res: xr.Dataset) -> xr.Dataset:
@@ -89,7 +70,7 @@ def energy_split(res: xr.Dataset) -> xr.Dataset:
 
 def plot_energies(res: xr.Dataset, path=None):
     """Stacked energy split of the ship (Fig. 4.6), as fractions of its energy at t_d."""
-    plt = _pyplot()
+    plt = pyplot()
     split = energy_split(res)
     t = res.time.values
     keep = t >= split.attrs["reference_time"]
@@ -100,4 +81,4 @@ def plot_energies(res: xr.Dataset, path=None):
     a.set(xlabel="t / s", ylabel="energy / energy at $t_d$", title="energy of the ship")
     a.legend(loc="upper right", fontsize=8)
     a.grid(alpha=0.3)
-    return _finish(fig, path)
+    return finish(fig, path)

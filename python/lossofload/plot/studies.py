@@ -6,12 +6,12 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from .results import _finish, _pyplot
+from .figures import finish, pyplot
 
 
 def plot_delay_sweep(sweep: xr.Dataset, path=None):
     """phi_max and phi(td) over the delay (Fig. 4.1) and phi_max against phi(td) (Fig. 4.2)."""
-    plt = _pyplot()
+    plt = pyplot()
     td = sweep.delay.values
     pmax, ptd = np.degrees(sweep.roll_max.values), np.degrees(sweep.roll_at_delay.values)
     fig, (a, c) = plt.subplots(1, 2, figsize=(10, 4))
@@ -27,12 +27,12 @@ def plot_delay_sweep(sweep: xr.Dataset, path=None):
         c.set_title(f"Pearson r = {r:.2f}")
     c.set(xlabel=r"$\varphi(t_d)$ / deg", ylabel=r"$\varphi_{max}$ / deg")
     c.grid(alpha=0.3)
-    return _finish(fig, path)
+    return finish(fig, path)
 
 
 def plot_configuration_map(cmap: xr.Dataset, path=None):
     """Highest phi_max over suspended length (radius) and load yaw e0 (angle), Fig. 4.4."""
-    plt = _pyplot()
+    plt = pyplot()
     fig = plt.figure(figsize=(6, 5.5))
     a = fig.add_subplot(projection="polar")
     a.set_theta_zero_location("N")
@@ -47,12 +47,12 @@ def plot_configuration_map(cmap: xr.Dataset, path=None):
     mesh = a.pcolormesh(yaw, length, np.degrees(values), shading="gouraud", cmap="viridis")
     fig.colorbar(mesh, ax=a, label=r"$\varphi_{max}$ / deg", pad=0.1)
     a.set_title("suspended length / m over load yaw $e_0$")
-    return _finish(fig, path)
+    return finish(fig, path)
 
 
 def plot_gm_threshold(gm: xr.Dataset, path=None):
     """phi_max over GM with the capsizing threshold, beside the linear model (Fig. 4.8)."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, a = plt.subplots(figsize=(7, 4))
     a.plot(gm.gm.values, np.degrees(gm.roll_max.values), "o-", label="non-linear hydrostatics")
     if "roll_max_linear" in gm:
@@ -62,12 +62,12 @@ def plot_gm_threshold(gm: xr.Dataset, path=None):
     a.set(xlabel="GM / m", ylabel=r"$\varphi_{max}$ / deg")
     a.legend()
     a.grid(alpha=0.3)
-    return _finish(fig, path)
+    return finish(fig, path)
 
 
 def plot_exceedance(mc: xr.Dataset, path=None):
     """Monte Carlo: P(phi_max > phi) with its confidence band."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, a = plt.subplots(figsize=(7, 4))
     lv = np.degrees(mc.roll_level.values)
     a.fill_between(lv, mc.exceedance_lower.values, mc.exceedance_upper.values, alpha=0.3,
@@ -76,7 +76,7 @@ def plot_exceedance(mc: xr.Dataset, path=None):
     a.set(xlabel=r"$\varphi$ / deg", ylabel=r"P($\varphi_{max} > \varphi$)", ylim=(0, 1.02))
     a.legend()
     a.grid(alpha=0.3)
-    return _finish(fig, path)
+    return finish(fig, path)
 
 
 def plot_configurations(runs, path=None):
@@ -95,7 +95,7 @@ def plot_configurations(runs, path=None):
         curves = {k: ((res.time.values, res.ship_attitude.sel(angle="roll").values),
                       (sw.delay.values, sw.roll_max.values))
                   for k, (res, sw) in runs.items()}
-    plt = _pyplot()
+    plt = pyplot()
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
     for label, ((t, roll), (delay, roll_max)) in curves.items():
         a.plot(t, np.degrees(roll), label=label)
@@ -105,4 +105,4 @@ def plot_configurations(runs, path=None):
     for ax in (a, b):
         ax.grid(alpha=0.3)
         ax.legend()
-    return _finish(fig, path)
+    return finish(fig, path)

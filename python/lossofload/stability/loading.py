@@ -106,9 +106,7 @@ def loading_condition(table, ship_mass: float, ship_radii_of_gyration, load: Rig
             kg -= 1e-5
     kg = finite_scalar("kg", kg)
     lift, cog = condition(kg)
-    from ..studies.gm import _gm
-
-    gm = _gm(lift)
+    gm = lift.metacentric_height()
     if not gm > 0:
         raise InputError(f"at KG = {kg:.3f} m the ship is unstable upright with the load (GM = {gm:.3f} m): "
                          "no tandem lift starts from there")

@@ -22,11 +22,6 @@ def _static_loads(lift: TandemLift):
     return loads, roll, pitch
 
 
-def _gm(lift: TandemLift) -> float:
-    """GM of the lift at its static start (lol-core: TandemLift.metacentric_height)."""
-    return lift.metacentric_height()
-
-
 def _linear_twin(lift: TandemLift) -> TandemLift:
     from ..model.linear import LinearHydrostatics
 
@@ -60,7 +55,7 @@ def gm_threshold(make_lift, kgs: Sequence[float] | np.ndarray, delays: Sequence[
         if lin:
             lift = _linear_twin(lift)
         sw = sweep_delay(lift, delays, duration, dt, **part_results(sweep_kw, f"{'linear-' if lin else ''}kg{kg!r}"))
-        return float(sw.roll_max.max()), bool(sw.capsized.any()), _gm(lift), lift
+        return float(sw.roll_max.max()), bool(sw.capsized.any()), lift.metacentric_height(), lift
 
     rows = [outcome(k) for k in kgs]
     roll = np.array([r[0] for r in rows])
@@ -86,7 +81,7 @@ def gm_threshold(make_lift, kgs: Sequence[float] | np.ndarray, delays: Sequence[
             else:
                 lo = mid
         kg_cap = 0.5 * (lo + hi)
-        attrs.update(kg_cap=kg_cap, gm_cap=_gm(make_lift(kg_cap)), kg_bracket=np.array([lo, hi]))
+        attrs.update(kg_cap=kg_cap, gm_cap=make_lift(kg_cap).metacentric_height(), kg_bracket=np.array([lo, hi]))
     elif safe.size and bad.size:
         attrs["note"] = "capsizing is not monotonic in KG over the scan: no single threshold"
     ds = xr.Dataset(data, coords={"kg": ("kg", kgs, {"description": "height of the ship COG"})},

@@ -15,7 +15,7 @@ from ..errors import InputError
 from ..model.lift import TandemLift
 from ..results import describe
 from .configurations import configuration_tips
-from .sweep import _holding_start, _margin_note, _stop, outcome_columns, outcome_variables, roll_sign, sweep_delay
+from .sweep import early_stop_lift, holding_start, outcome_columns, outcome_variables, roll_sign, sweep_delay
 
 
 def _sample_configurations(lift, delays, drawn, duration, dt, *, capsize_angle: float = np.pi / 2,
@@ -27,9 +27,7 @@ def _sample_configurations(lift, delays, drawn, duration, dt, *, capsize_angle: 
     tips = np.stack([configuration_tips(lift, float(y)) for y in drawn["yaw"]]) if "yaw" in drawn \
         else np.broadcast_to(lift.crane_tips, (n, 2, 3))
     side = roll_sign(lift)
-    lift, stop = _stop(lift, early_stop)
-    if stop:
-        _margin_note(lift, side, capsize_angle, dt)
+    lift, stop = early_stop_lift(lift, early_stop, capsize_angle, dt)
     out = lift._system.sample_configurations(np.ascontiguousarray(tips, dtype=float), lengths,
                                              np.ascontiguousarray(delays, dtype=float), float(duration), float(dt),
                                              side, float(capsize_angle), stop)
@@ -42,10 +40,8 @@ def _sample_breaking_loads(lift, delays, loads, duration, dt, *, initial=None, c
     """One run per sample from the one start, the remaining rope failing by tension at
     its sampled breaking load (or at its sampled delay, if any, when that comes first):
     one lol-core call over threads, in sample order."""
-    lift, stop = _stop(lift, early_stop)
-    if stop:
-        _margin_note(lift, roll_sign(lift), capsize_angle, dt)
-    start = _holding_start(lift, initial)
+    lift, stop = early_stop_lift(lift, early_stop, capsize_angle, dt)
+    start = holding_start(lift, initial)
     n = len(loads)
     prescribed = [None] * n if delays is None else [float(d) for d in delays]
     out = lift._system.sweep_breaking_loads(start.phase.value, start.vector, start.extra, start.time,

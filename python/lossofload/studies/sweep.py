@@ -226,7 +226,13 @@ def part_results(sweep_kw: dict, part: str) -> dict:
     return dict(sweep_kw, results_file=path.with_name(f"{path.stem}.{part}{path.suffix or '.npz'}"))
 
 
-def _holding_start(lift: TandemLift, initial: State | None) -> State:
+# The two functions below are the module-internal API of lossofload.studies (the sweeps
+# here and monte_carlo.py): public names so that the studies share them, not exported.
+
+
+def holding_start(lift: TandemLift, initial: State | None) -> State:
+    """The start of a study's runs: ``initial``, or the lift's static start; a state
+    after the second failure (free) is refused."""
     start = lift.static_state() if initial is None else initial
     if not isinstance(start, State) or start.phase is Phase.FREE:
         raise InputError("initial must be a State before the second failure (coupled, or hanging with elastic "
@@ -234,12 +240,23 @@ def _holding_start(lift: TandemLift, initial: State | None) -> State:
     return start
 
 
-def _stop(lift: TandemLift, early_stop: bool) -> tuple[TandemLift, bool]:
+#: Above this margin the early stop says that it keeps one (its runs stop later).
+MARGIN_NOTE = 0.05
+
+
+def early_stop_lift(lift: TandemLift, early_stop: bool, capsize_angle: float, dt: float) -> tuple[TandemLift, bool]:
     """The lift to run and whether its runs may stop early: asked for, and the lift's
     energy can be bounded (else a warning names the force model that cannot, and the
     runs go to the end). A radiation model without its storage function gets it here
     (once per model: `RadiationModel.storage_function`), and the lift is rebuilt with it
-    (the same physics, bit for bit)."""
+    (the same physics, bit for bit).
+
+    Where the runs may stop early, a warning says when the ship's early-stop margin
+    (lol-core ``Barrier::margin``: 40 times the energy error of a probe run of the ship
+    alone, at least ``_core.STOP_MARGIN``) exceeds MARGIN_NOTE: a table whose potential
+    is interpolated apart from its wrench (a coarse grid) makes the runs stop later, or
+    not at all. The outcomes stay those of full runs. The barrier it builds is kept by
+    ``lift._system`` for the runs that follow."""
     from ..radiation.model import RadiationModel
 
     if not isinstance(early_stop, (bool, np.bool_)):
@@ -258,28 +275,16 @@ def _stop(lift: TandemLift, early_stop: bool) -> tuple[TandemLift, bool]:
     if blocker is not None:
         warnings.warn(f"early_stop: {blocker}; the runs go to the end of the duration", RuntimeWarning, stacklevel=3)
         return lift, False
+    margin, error = lift._system.early_stop_margin(roll_sign(lift), float(capsize_angle), float(dt))
+    if margin > MARGIN_NOTE:
+        what = ("no run stops early" if margin >= 1.0
+                else f"the early stop keeps a margin of {margin:.0%} below the floor")
+        why = (f"the ship's energy drifted by {error:.2%} in a probe run of the ship alone (the hydrostatic table's "
+               "potential interpolated apart from its wrench)") if np.isfinite(error) else "its probe run could not run"
+        warnings.warn(f"early_stop: {what}, as {why}; the outcomes are those of full runs, the runs only go on longer. "
+                      "A finer table (HydrostaticTable.from_hull with more heel, trim and heave nodes) tightens it",
+                      RuntimeWarning, stacklevel=3)
     return lift, True
-
-
-#: Above this margin the early stop says that it keeps one (its runs stop later).
-MARGIN_NOTE = 0.05
-
-
-def _margin_note(lift: TandemLift, side: float, capsize_angle: float, dt: float) -> None:
-    """Warns when the ship's early-stop margin (lol-core ``Barrier::margin``: 20 times
-    the energy error of a probe run of the ship alone, at least ``_core.STOP_MARGIN``) is
-    large: a table whose potential is interpolated apart from its wrench (a coarse grid)
-    makes the runs stop later, or not at all. The outcomes stay those of full runs. The
-    barrier it builds is kept by ``lift._system`` for the sweep that follows."""
-    margin, error = lift._system.early_stop_margin(float(side), float(capsize_angle), float(dt))
-    if margin <= MARGIN_NOTE:
-        return
-    what = "no run stops early" if margin >= 1.0 else f"the early stop keeps a margin of {margin:.0%} below the floor"
-    why = (f"the ship's energy drifted by {error:.2%} in a probe run of the ship alone (the hydrostatic table's "
-           "potential interpolated apart from its wrench)") if np.isfinite(error) else "its probe run could not run"
-    warnings.warn(f"early_stop: {what}, as {why}; the outcomes are those of full runs, the runs only go on longer. A "
-                  "finer table (HydrostaticTable.from_hull with more heel, trim and heave nodes) tightens it",
-                  RuntimeWarning, stacklevel=3)
 
 
 def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: float, *, delay: float | None = None,
@@ -308,11 +313,9 @@ def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: f
         delay = as_float("delay", delay)
     duration, dt = as_float("duration", duration), as_float("dt", dt)
     capsize_angle = as_float("capsize_angle", capsize_angle)
-    start = _holding_start(lift, initial)
+    start = holding_start(lift, initial)
     side = roll_sign(lift)
-    lift, stop = _stop(lift, early_stop)
-    if stop:
-        _margin_note(lift, side, capsize_angle, dt)
+    lift, stop = early_stop_lift(lift, early_stop, capsize_angle, dt)
     out = lift._system.sweep_breaking_loads(start.phase.value, start.vector, start.extra, start.time,
                                             [None if np.isnan(b) else float(b) for b in loads],
                                             [delay] * loads.size, float(duration), float(dt), side, capsize_angle,
@@ -370,11 +373,9 @@ def sweep_delay(lift: TandemLift, delays: float | Sequence[float] | np.ndarray, 
         results_file = writable_file("results_file", results_file)
     if chunk_size is not None:
         chunk_size = whole_number("chunk_size", chunk_size, minimum=1)
-    start = _holding_start(lift, initial)
+    start = holding_start(lift, initial)
     side = roll_sign(lift)
-    lift, stop = _stop(lift, early_stop)
-    if stop:
-        _margin_note(lift, side, capsize_angle, dt)
+    lift, stop = early_stop_lift(lift, early_stop, capsize_angle, dt)
     if executor is None and results_file is None and not progress and chunk_size is None:
         cols = _sweep_chunk(lift, start, delay_values, duration, dt, side, capsize_angle, stop)
     else:
