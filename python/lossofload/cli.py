@@ -115,7 +115,7 @@ def _demo_rigid_summary(args: argparse.Namespace, lc, res):
     criteria report with the simulated phi_max."""
     import numpy as np
 
-    from .plot.results import energy_split
+    from .results import energy_split
 
     roll = np.degrees(res.ship_attitude.sel(angle="roll").values)
     i = int(np.argmax(roll))

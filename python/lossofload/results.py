@@ -1,6 +1,8 @@
 """One table of CF attributes (``long_name``, ``units``) for every data variable and
 coordinate of the Datasets the package returns, and :func:`describe`, which applies it
-(after Capytaine's ``io/xarray.py`` ``VARIABLES_ATTRIBUTES``).
+(after Capytaine's ``io/xarray.py`` ``VARIABLES_ATTRIBUTES``); and what is computed
+from a result rather than by a run: the ship's energy split (:func:`energy_split`,
+drawn by ``lossofload.plot.plot_energies``).
 
 Units are UDUNITS strings that ``pint`` and ``cf_units`` both parse ("1": dimensionless,
 flags and probabilities included). A variable whose elements carry different units
@@ -14,9 +16,10 @@ write none inline (a ``description`` says what a variable means where it is made
 """
 from __future__ import annotations
 
+import numpy as np
 import xarray as xr
 
-__all__ = ["VARIABLES", "describe"]
+__all__ = ["VARIABLES", "describe", "energy_split"]
 
 _Q = "unit quaternion [w, x, y, z] of the rotation from {} axes to earth axes"
 
@@ -140,7 +143,7 @@ VARIABLES: dict[str, dict[str, str]] = {
     "water_depth": {"long_name": "water depth", "units": "m"},
     "rotation_center": {"long_name": "reference point of the rotational DOFs", "units": "m"},
     "space_coordinate": {"long_name": "Cartesian axis"},
-    # ------------------------------------------------ plot/results.py (energy_split)
+    # ------------------------------------------------ energy_split (below)
     "kinetic": {"long_name": "kinetic energy of the ship", "units": "J"},
     "radiation_dissipated": {"long_name": "energy taken out of the ship by radiation", "units": "J"},
     "viscous_dissipated": {"long_name": "energy taken out of the ship by viscous roll damping", "units": "J"},
@@ -172,3 +175,28 @@ def describe(ds: xr.Dataset) -> xr.Dataset:
         else:
             attrs.pop("units", None)
     return out
+
+
+def energy_split(res: xr.Dataset) -> xr.Dataset:
+    """The ship's energy relative to its value at the second failure (or the start):
+    kinetic, potential, and what radiation and viscous damping took out (Fig. 4.6). With
+    the stored radiation energy (``simulate(..., save_states=True)`` of a model with its
+    storage function) the radiation's part splits into what its states hold
+    (``radiation_stored``) and what has been radiated away for good."""
+    td = res.attrs.get("delay", np.nan)
+    i0 = int(np.searchsorted(res.time.values, td)) if np.isfinite(td) else 0
+    i0 = min(i0, res.sizes["time"] - 1)
+    ke = res.kinetic_energy_ship
+    pe = res.potential_energy_ship - float(res.potential_energy_ship.min())
+    out = {"kinetic": ke, "potential": pe}
+    for name in ("radiation_work", "viscous_work"):
+        if name in res:
+            out[name.replace("_work", "_dissipated")] = -(res[name] - float(res[name][i0]))
+    if "radiation_stored_energy" in res and "radiation_dissipated" in out:
+        stored = res.radiation_stored_energy - float(res.radiation_stored_energy[i0])
+        out["radiation_stored"] = stored
+        out["radiation_dissipated"] = out["radiation_dissipated"] - stored
+    ds = xr.Dataset(out)
+    total0 = float(ke[i0] + pe[i0])
+    return describe(ds.assign_attrs(reference_time=float(res.time[i0]), reference_energy=total0,
+                                    description="ship energies [J]; potential relative to its minimum over the run"))

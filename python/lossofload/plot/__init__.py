@@ -6,8 +6,9 @@ from typing import TYPE_CHECKING
 from .._lazy import attach
 
 if TYPE_CHECKING:
+    from ..results import energy_split
     from .radiation import plot_damping, plot_fit, plot_kernel
-    from .results import energy_split, plot_energies, plot_roll, plot_rope_tension
+    from .results import plot_energies, plot_roll, plot_rope_tension
     from .studies import (
         plot_configuration_map,
         plot_configurations,
@@ -18,7 +19,8 @@ if TYPE_CHECKING:
 
 __getattr__, __dir__ = attach(__name__, {
     **dict.fromkeys(["plot_damping", "plot_fit", "plot_kernel"], ".radiation"),
-    **dict.fromkeys(["energy_split", "plot_energies", "plot_roll", "plot_rope_tension"], ".results"),
+    "energy_split": "..results",  # computed there; kept here for the figures' callers
+    **dict.fromkeys(["plot_energies", "plot_roll", "plot_rope_tension"], ".results"),
     **dict.fromkeys(["plot_configuration_map", "plot_configurations", "plot_delay_sweep", "plot_exceedance",
                      "plot_gm_threshold"], ".studies"),
 })

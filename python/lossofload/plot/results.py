@@ -1,14 +1,16 @@
 """Plots of a simulation result (matplotlib, the optional ``plot`` extra): roll and
 its phase diagram (dissertation Fig. 3.14), rope tension (Fig. 3.13) and the energy
-split (Fig. 4.6). Each function returns the matplotlib Figure and, given ``path``,
-saves it."""
+split (Fig. 4.6; the split itself is :func:`lossofload.results.energy_split`). Each
+function returns the matplotlib Figure and, given ``path``, saves it."""
 from __future__ import annotations
 
 import numpy as np
 import xarray as xr
 
-from ..results import describe
+from ..results import energy_split  # re-exported: its home is lossofload.results
 from .figures import finish, pyplot
+
+__all__ = ["energy_split", "plot_energies", "plot_roll", "plot_rope_tension"]
 
 
 def plot_roll(res: xr.Dataset, path=None):
@@ -41,31 +43,6 @@ def plot_rope_tension(res: xr.Dataset, path=None):
     a.set(xlabel="t / s", ylabel=r"$|f_{L,c}| / g$ / t", title="rope tension")
     a.grid(alpha=0.3)
     return finish(fig, path)
-
-
-def energy_split(res: xr.Dataset) -> xr.Dataset:
-    """The ship's energy relative to its value at the second failure (or the start):
-    kinetic, potential, and what radiation and viscous damping took out (Fig. 4.6). With
-    the stored radiation energy (``simulate(..., save_states=True)`` of a model with its
-    storage function) the radiation's part splits into what its states hold
-    (``radiation_stored``) and what has been radiated away for good."""
-    td = res.attrs.get("delay", np.nan)
-    i0 = int(np.searchsorted(res.time.values, td)) if np.isfinite(td) else 0
-    i0 = min(i0, res.sizes["time"] - 1)
-    ke = res.kinetic_energy_ship
-    pe = res.potential_energy_ship - float(res.potential_energy_ship.min())
-    out = {"kinetic": ke, "potential": pe}
-    for name in ("radiation_work", "viscous_work"):
-        if name in res:
-            out[name.replace("_work", "_dissipated")] = -(res[name] - float(res[name][i0]))
-    if "radiation_stored_energy" in res and "radiation_dissipated" in out:
-        stored = res.radiation_stored_energy - float(res.radiation_stored_energy[i0])
-        out["radiation_stored"] = stored
-        out["radiation_dissipated"] = out["radiation_dissipated"] - stored
-    ds = xr.Dataset(out)
-    total0 = float(ke[i0] + pe[i0])
-    return describe(ds.assign_attrs(reference_time=float(res.time[i0]), reference_energy=total0,
-                                    description="ship energies [J]; potential relative to its minimum over the run"))
 
 
 def plot_energies(res: xr.Dataset, path=None):
