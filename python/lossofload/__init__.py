@@ -4,13 +4,13 @@ Ship and load form a multibody system joined by the remaining crane rope after t
 first rope fails; the second fails after a delay. lol-core (Rust) integrates the
 fully non-linear equations of motion. Conventions: docs/conventions.md.
 """
-from typing import TYPE_CHECKING
+import typing as _typing
 
+from . import _lazy
 from ._core import __version__
-from ._lazy import attach
 from .errors import InputError, LossOfLoadError, PassivityError, SimulationError, TableRangeError
 
-if TYPE_CHECKING:
+if _typing.TYPE_CHECKING:
     from . import constants, demo, waves
     from .demo import ship as demo_ship
     from .hydrostatics import (
@@ -102,7 +102,7 @@ _SOURCES = {
     **dict.fromkeys(["IrregularWave", "Jonswap", "PiersonMoskowitz", "RegularWave", "TabulatedSpectrum", "WaveWarning",
                      "wave_number"], ".waves"),
 }
-__getattr__, __dir__ = attach(__name__, _SOURCES, shadowed=("hydrostatics",))
+__getattr__, __dir__ = _lazy.attach(__name__, _SOURCES, shadowed=("hydrostatics",))
 
 __all__ = [
     "constants",

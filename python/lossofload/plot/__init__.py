@@ -1,11 +1,11 @@
 """Plots (matplotlib, optional extra ``plot``): simulation results (:mod:`.results`),
 studies (:mod:`.studies`) and radiation fits (:mod:`.radiation`). Each is imported at
 its first use (lossofload._lazy), and matplotlib only when a figure is drawn."""
-from typing import TYPE_CHECKING
+import typing as _typing
 
-from .._lazy import attach
+from .. import _lazy
 
-if TYPE_CHECKING:
+if _typing.TYPE_CHECKING:
     from ..results import energy_split
     from .radiation import plot_damping, plot_fit, plot_kernel
     from .results import plot_energies, plot_roll, plot_rope_tension
@@ -17,7 +17,7 @@ if TYPE_CHECKING:
         plot_gm_threshold,
     )
 
-__getattr__, __dir__ = attach(__name__, {
+__getattr__, __dir__ = _lazy.attach(__name__, {
     **dict.fromkeys(["plot_damping", "plot_fit", "plot_kernel"], ".radiation"),
     "energy_split": "..results",  # computed there; kept here for the figures' callers
     **dict.fromkeys(["plot_energies", "plot_roll", "plot_rope_tension"], ".results"),
