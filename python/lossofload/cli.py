@@ -155,7 +155,7 @@ def _demo_elastic(args: argparse.Namespace, rigid, elastic: list[tuple[str, Any]
 
     from . import demo
 
-    print(f"Elastic ropes (issue 12): {demo.ROPE_FALLS} falls of a 52 mm wire, EA {demo.ROPE_EA:.3g} N per part, "
+    print(f"Elastic ropes: {demo.ROPE_FALLS} falls of a 52 mm wire, EA {demo.ROPE_EA:.3g} N per part, "
           f"crane tips {demo.TIP_STIFFNESS[2]:.2g} N/m vertical, {demo.TIP_STIFFNESS[0]:.2g} N/m horizontal "
           "(lossofload.demo)")
     rows = [("rigid ropes and cranes (the dissertation)", rigid), *elastic]
