@@ -1,18 +1,25 @@
 """One table of CF attributes (``long_name``, ``units``) for every data variable and
 coordinate of the Datasets the package returns, and :func:`describe`, which applies it
-(after Capytaine's ``io/xarray.py`` ``VARIABLES_ATTRIBUTES``).
+(after Capytaine's ``io/xarray.py`` ``VARIABLES_ATTRIBUTES``); and what is computed
+from a result rather than by a run: the ship's energy split (:func:`energy_split`,
+drawn by ``lossofload.plot.plot_energies``).
 
 Units are UDUNITS strings that ``pint`` and ``cf_units`` both parse ("1": dimensionless,
 flags and probabilities included). A variable whose elements carry different units
 (generalized coordinates, a wrench, a matrix of added masses) has no ``units`` entry:
 its ``long_name`` says which unit each element has. Label coordinates (strings) have
 none either. Conventions of signs and axes: docs/conventions.md.
+
+The table is the one home of a variable's units: the functions that make the Datasets
+write none inline (a ``description`` says what a variable means where it is made), and
+:func:`describe` gives each its ``long_name`` and ``units``.
 """
 from __future__ import annotations
 
+import numpy as np
 import xarray as xr
 
-__all__ = ["VARIABLES", "describe"]
+__all__ = ["VARIABLES", "describe", "energy_split"]
 
 _Q = "unit quaternion [w, x, y, z] of the rotation from {} axes to earth axes"
 
@@ -54,6 +61,7 @@ VARIABLES: dict[str, dict[str, str]] = {
     "force_model_states": {"long_name": "internal states of the ship's force models (mixed units)"},
     "radiation_work": {"long_name": "work done on the ship by the radiation memory force", "units": "J"},
     "viscous_work": {"long_name": "work done on the ship by the viscous roll damping", "units": "J"},
+    "radiation_stored_energy": {"long_name": "energy held in the radiation states (storage function)", "units": "J"},
     "energy_budget": {"long_name": "total energy minus the work of the non-conservative ship forces",
                       "units": "J"},
     "axis": {"long_name": "Cartesian axis"},
@@ -128,6 +136,10 @@ VARIABLES: dict[str, dict[str, str]] = {
     "added_mass": {"long_name": "added mass (kg, kg m or kg m^2 by the pair of DOFs)"},
     # mixed: N s/m, N s, N m s by the pair of DOFs
     "radiation_damping": {"long_name": "radiation damping (N s/m, N s or N m s by the pair of DOFs)"},
+    # mixed: N/m for forces, N m/m for moments, per unit wave amplitude
+    "excitation_force": {"long_name": "first-order wave excitation per unit amplitude (N/m or N m/m by the DOF), "
+                                      "Capytaine's Re(F e^{-i omega t})"},
+    "wave_direction": {"long_name": "direction the waves travel to", "units": "rad"},
     "influenced_dof": {"long_name": "influenced degree of freedom"},
     "radiating_dof": {"long_name": "radiating degree of freedom"},
     "rho": {"long_name": "water density", "units": "kg/m^3"},
@@ -135,10 +147,12 @@ VARIABLES: dict[str, dict[str, str]] = {
     "water_depth": {"long_name": "water depth", "units": "m"},
     "rotation_center": {"long_name": "reference point of the rotational DOFs", "units": "m"},
     "space_coordinate": {"long_name": "Cartesian axis"},
-    # ------------------------------------------------ plot/results.py (energy_split)
+    # ------------------------------------------------ energy_split (below)
     "kinetic": {"long_name": "kinetic energy of the ship", "units": "J"},
     "radiation_dissipated": {"long_name": "energy taken out of the ship by radiation", "units": "J"},
     "viscous_dissipated": {"long_name": "energy taken out of the ship by viscous roll damping", "units": "J"},
+    "radiation_stored": {"long_name": "energy held in the radiation states, relative to the reference time",
+                         "units": "J"},
 }
 
 
@@ -165,3 +179,28 @@ def describe(ds: xr.Dataset) -> xr.Dataset:
         else:
             attrs.pop("units", None)
     return out
+
+
+def energy_split(res: xr.Dataset) -> xr.Dataset:
+    """The ship's energy relative to its value at the second failure (or the start):
+    kinetic, potential, and what radiation and viscous damping took out (Fig. 4.6). With
+    the stored radiation energy (``simulate(..., save_states=True)`` of a model with its
+    storage function) the radiation's part splits into what its states hold
+    (``radiation_stored``) and what has been radiated away for good."""
+    td = res.attrs.get("delay", np.nan)
+    i0 = int(np.searchsorted(res.time.values, td)) if np.isfinite(td) else 0
+    i0 = min(i0, res.sizes["time"] - 1)
+    ke = res.kinetic_energy_ship
+    pe = res.potential_energy_ship - float(res.potential_energy_ship.min())
+    out = {"kinetic": ke, "potential": pe}
+    for name in ("radiation_work", "viscous_work"):
+        if name in res:
+            out[name.replace("_work", "_dissipated")] = -(res[name] - float(res[name][i0]))
+    if "radiation_stored_energy" in res and "radiation_dissipated" in out:
+        stored = res.radiation_stored_energy - float(res.radiation_stored_energy[i0])
+        out["radiation_stored"] = stored
+        out["radiation_dissipated"] = out["radiation_dissipated"] - stored
+    ds = xr.Dataset(out)
+    total0 = float(ke[i0] + pe[i0])
+    return describe(ds.assign_attrs(reference_time=float(res.time[i0]), reference_energy=total0,
+                                    description="ship energies [J]; potential relative to its minimum over the run"))

@@ -16,7 +16,7 @@ from ..errors import InputError
 from .bodies import RigidBody
 from .linear import LinearHydrostatics, free_roll_stiffness, unrestrained
 from .rope import RIGID, Rope
-from .state import Phase, SeedState, State, Support
+from .state import Phase, SeedState, State, Support, ship_attitude
 
 if TYPE_CHECKING:  # imported where used at run time (import cycles)
     from ..hydrostatics.table import HydrostaticTable
@@ -28,7 +28,7 @@ if TYPE_CHECKING:  # imported where used at run time (import cycles)
 def load_cog_plan(crane_tips, eyes) -> np.ndarray:
     """Plan position (x, y) of the load COG, in the crane tips' frame, when the load hangs
     on both vertical ropes below the upright ship (lol-core's hang geometry,
-    statics::hang_load)."""
+    hang::hang_load)."""
     tips = finite_array("crane_tips", crane_tips, (2, 3))
     eye = finite_array("eyes", eyes, (2, 3))
     position, _r_el, _shares = _core.hanging_load(tips, eye, 1.0)
@@ -248,6 +248,14 @@ class TandemLift:
         return bool(self._system.elastic)
 
     @property
+    def load_arm(self) -> float:
+        """The load's side: the mean y of the crane tips [m], ship axes from the ship COG
+        (positive: cranes to port, where a positive heel lifts the load;
+        docs/conventions.md, "The tandem lift"). Its sign is the side that the static
+        start's heel limits and the sweeps' ``roll_max`` measure from."""
+        return float(np.mean(self.crane_tips[:, 1]))
+
+    @property
     def hook_stiffness(self) -> np.ndarray:
         """Axial stiffness of each hook ``falls * ea / hook_length`` [N/m], ``[first,
         remaining]``; NaN for rigid ropes."""
@@ -308,8 +316,8 @@ class TandemLift:
         """A static start heeled beyond MAX_STATIC_HEEL (either way), heeled away from the
         load by more than MAX_HEEL_AWAY, or trimmed beyond MAX_STATIC_TRIM is no lifting
         condition: refused with the numbers and the likely cause."""
-        roll, pitch, _ = _core.tait_bryan_angles(np.ascontiguousarray(state[None, 3:7]))[0]
-        arm = float(np.mean(self.crane_tips[:, 1]))  # the load's side: positive heel lifts port
+        roll, pitch, _ = ship_attitude(state)
+        arm = self.load_arm
         away = roll * np.sign(arm)  # > 0: heeled away from the load
         if abs(roll) <= MAX_STATIC_HEEL and away <= MAX_HEEL_AWAY and abs(pitch) <= MAX_STATIC_TRIM:
             return
@@ -358,7 +366,7 @@ class TandemLift:
         the roll stiffness about the ship COG with heave and pitch free, minus the
         upsetting moment of the suspended load (its weight at the crane tips), over the
         total weight; ``Support.SHIP_ALONE``: the ship without the load. lol-core
-        computes it (statics::metacentric_height)."""
+        computes it (stability::metacentric_height)."""
         try:
             support = Support(support)
         except ValueError:

@@ -1,13 +1,14 @@
 """Plots (matplotlib, optional extra ``plot``): simulation results (:mod:`.results`),
 studies (:mod:`.studies`) and radiation fits (:mod:`.radiation`). Each is imported at
 its first use (lossofload._lazy), and matplotlib only when a figure is drawn."""
-from typing import TYPE_CHECKING
+import typing as _typing
 
-from .._lazy import attach
+from .. import _lazy
 
-if TYPE_CHECKING:
+if _typing.TYPE_CHECKING:
+    from ..results import energy_split
     from .radiation import plot_damping, plot_fit, plot_kernel
-    from .results import energy_split, plot_energies, plot_roll, plot_rope_tension
+    from .results import plot_energies, plot_roll, plot_rope_tension
     from .studies import (
         plot_configuration_map,
         plot_configurations,
@@ -16,9 +17,10 @@ if TYPE_CHECKING:
         plot_gm_threshold,
     )
 
-__getattr__, __dir__ = attach(__name__, {
+__getattr__, __dir__ = _lazy.attach(__name__, {
     **dict.fromkeys(["plot_damping", "plot_fit", "plot_kernel"], ".radiation"),
-    **dict.fromkeys(["energy_split", "plot_energies", "plot_roll", "plot_rope_tension"], ".results"),
+    "energy_split": "..results",  # computed there; kept here for the figures' callers
+    **dict.fromkeys(["plot_energies", "plot_roll", "plot_rope_tension"], ".results"),
     **dict.fromkeys(["plot_configuration_map", "plot_configurations", "plot_delay_sweep", "plot_exceedance",
                      "plot_gm_threshold"], ".studies"),
 })

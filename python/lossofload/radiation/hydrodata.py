@@ -525,12 +525,10 @@ class HydroData:
             if force is not None:
                 force = np.concatenate([force, np.full((1,) + force.shape[1:], np.nan + 0j)])
         dims = ("omega", "influenced_dof", "radiating_dof")
-        variables = {"added_mass": (dims, a, {"units": "SI (kg, kg m, kg m^2)"}),
-                     "radiation_damping": (dims, b, {"units": "SI (N s/m, N s, N m s)"})}
+        variables = {"added_mass": (dims, a), "radiation_damping": (dims, b)}
         coords = {}
         if force is not None and self.headings is not None:
-            variables["excitation_force"] = (("omega", "wave_direction", "influenced_dof"), force, {
-                "units": "N/m, N m/m", "description": "per unit wave amplitude, Capytaine's Re(F e^{-i omega t})"})
+            variables["excitation_force"] = (("omega", "wave_direction", "influenced_dof"), force)
             coords["wave_direction"] = self.headings
         return describe(xr.Dataset(
             variables,

@@ -22,7 +22,7 @@ the first epsilon), is the available storage of ``H + E`` (``P >= 0``), and give
 
     dV/dt <= v . mu + sum_i eps_i v_i^2.
 
-The small extra supply is bounded in the early stop (lol-core `sweep.rs`, by Gronwall:
+The small extra supply is bounded in the early stop (lol-core `early_stop.rs`, by Gronwall:
 it grows the bound by at most ``exp(2 kappa T)``, ``kappa`` the largest ``eps_i`` over
 the ship's generalized mass). ``epsilon`` starts at 1e-8 and grows tenfold while the
 Riccati solve fails (data that are non-passive by less than that), to at most 1e-4.

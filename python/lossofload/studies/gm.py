@@ -9,7 +9,6 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from .. import _core
 from .._validate import as_float, delay_times, finite_scalar, finite_values
 from ..model.lift import TandemLift
 from ..results import describe
@@ -18,15 +17,9 @@ from .sweep import part_results, sweep_delay
 
 def _static_loads(lift: TandemLift):
     """Crane-tip loads of the static start (hull coordinates, N down) and its heel, trim."""
-    x = lift.static_state().vector
-    roll, pitch, _ = _core.tait_bryan_angles(x[None, 3:7])[0]
+    roll, pitch, _ = lift.static_state().ship_attitude()
     loads = [(lift.ship.cog + tip, t) for tip, t in zip(lift.crane_tips, lift.static_rope_tensions)]
-    return loads, float(roll), float(pitch)
-
-
-def _gm(lift: TandemLift) -> float:
-    """GM of the lift at its static start (lol-core: TandemLift.metacentric_height)."""
-    return lift.metacentric_height()
+    return loads, roll, pitch
 
 
 def _linear_twin(lift: TandemLift) -> TandemLift:
@@ -62,18 +55,18 @@ def gm_threshold(make_lift, kgs: Sequence[float] | np.ndarray, delays: Sequence[
         if lin:
             lift = _linear_twin(lift)
         sw = sweep_delay(lift, delays, duration, dt, **part_results(sweep_kw, f"{'linear-' if lin else ''}kg{kg!r}"))
-        return float(sw.roll_max.max()), bool(sw.capsized.any()), _gm(lift), lift
+        return float(sw.roll_max.max()), bool(sw.capsized.any()), lift.metacentric_height(), lift
 
     rows = [outcome(k) for k in kgs]
     roll = np.array([r[0] for r in rows])
     capsized = np.array([r[1] for r in rows])
     gm = np.array([r[2] for r in rows])
-    data = {"roll_max": ("kg", roll, {"units": "rad", "description": "worst phi_max over the delays"}),
-            "capsized": ("kg", capsized), "gm": ("kg", gm, {"units": "m"})}
+    data = {"roll_max": ("kg", roll, {"description": "worst phi_max over the delays"}),
+            "capsized": ("kg", capsized), "gm": ("kg", gm)}
     if linear:
         lin_rows = [outcome(k, lin=True) for k in kgs]
-        data["roll_max_linear"] = ("kg", np.array([r[0] for r in lin_rows]), {
-            "units": "rad", "description": "the same with linearised hydrostatics"})
+        data["roll_max_linear"] = ("kg", np.array([r[0] for r in lin_rows]),
+                                   {"description": "the same with linearised hydrostatics"})
         data["capsized_linear"] = ("kg", np.array([r[1] for r in lin_rows]))
     attrs: dict[str, Any] = {"tolerance": tolerance, "kg_cap": np.nan, "gm_cap": np.nan, "dt": dt,
                              "duration": duration}
@@ -88,10 +81,10 @@ def gm_threshold(make_lift, kgs: Sequence[float] | np.ndarray, delays: Sequence[
             else:
                 lo = mid
         kg_cap = 0.5 * (lo + hi)
-        attrs.update(kg_cap=kg_cap, gm_cap=_gm(make_lift(kg_cap)), kg_bracket=np.array([lo, hi]))
+        attrs.update(kg_cap=kg_cap, gm_cap=make_lift(kg_cap).metacentric_height(), kg_bracket=np.array([lo, hi]))
     elif safe.size and bad.size:
         attrs["note"] = "capsizing is not monotonic in KG over the scan: no single threshold"
-    ds = xr.Dataset(data, coords={"kg": ("kg", kgs, {"units": "m", "description": "height of the ship COG"})},
+    ds = xr.Dataset(data, coords={"kg": ("kg", kgs, {"description": "height of the ship COG"})},
                     attrs=attrs)
     # on dimension gm (GM with the load at the tips), KG beside it
     return describe(ds.set_coords("gm").swap_dims(kg="gm"))

@@ -34,30 +34,31 @@ def outcome_variables(cols: np.ndarray, dim: str, capsize_angle: float) -> dict:
     """The outcome columns as Dataset variables on ``dim``."""
     c = {f: cols[:, i] for i, f in enumerate(OUTCOME_FIELDS)}
     return {
-        "roll_max": (dim, c["roll_max"], {"units": "rad", "description":
+        "roll_max": (dim, c["roll_max"], {"description":
                      "largest roll away from the load side (phi_max), clipped at the capsize angle"}),
-        "time_of_roll_max": (dim, c["time_of_roll_max"], {"units": "s"}),
+        "time_of_roll_max": (dim, c["time_of_roll_max"]),
         "failed": (dim, c["failed"].astype(bool), {"description": "the remaining rope failed within the run "
                                                    "(false: the delay is at or beyond its end)"}),
-        "roll_at_delay": (dim, c["roll_at_delay"], {"units": "rad", "description":
+        "roll_at_delay": (dim, c["roll_at_delay"], {"description":
                           "roll at the second failure, phi(td); NaN where the rope did not fail"}),
-        "rope_tension_at_delay": (dim, c["tension_at_delay"], {"units": "N", "description":
+        "rope_tension_at_delay": (dim, c["tension_at_delay"], {"description":
                                   "remaining rope's tension just before the second failure; "
                                   "NaN where it did not fail"}),
         "capsized": (dim, c["capsized"].astype(bool),
                      {"description": f"|roll| reached {np.degrees(capsize_angle):g} deg"}),
-        "peak_rope_tension": (dim, c["peak_tension"], {"units": "N"}),
-        "end_time": (dim, c["end_time"], {"units": "s", "description": "end of the run (early stop or duration)"}),
-        "failure_time": (dim, c["failure_time"], {"units": "s", "description":
+        "peak_rope_tension": (dim, c["peak_tension"]),
+        "end_time": (dim, c["end_time"], {"description": "end of the run (early stop or duration)"}),
+        "failure_time": (dim, c["failure_time"], {"description":
                          "time of the second failure: the delay, or earlier where the tension exceeded the "
                          "breaking load (to one time step); NaN where the rope did not fail"}),
     }
 
 
 def roll_sign(lift: TandemLift) -> float:
-    """+1 when heeling to starboard is away from the load (cranes to port, mean tip y >= 0),
-    else -1: the sign of roll that ``roll_max`` measures (docs/conventions.md)."""
-    return 1.0 if np.mean(lift.crane_tips[:, 1]) >= 0 else -1.0
+    """+1 when heeling to starboard is away from the load (cranes to port,
+    ``lift.load_arm >= 0``), else -1: the sign of roll that ``roll_max`` measures
+    (docs/conventions.md)."""
+    return 1.0 if lift.load_arm >= 0 else -1.0
 
 
 def _sweep_chunk(lift: TandemLift, start: State, delays: np.ndarray, duration: float, dt: float, side: float,
@@ -225,7 +226,13 @@ def part_results(sweep_kw: dict, part: str) -> dict:
     return dict(sweep_kw, results_file=path.with_name(f"{path.stem}.{part}{path.suffix or '.npz'}"))
 
 
-def _holding_start(lift: TandemLift, initial: State | None) -> State:
+# The two functions below are the module-internal API of lossofload.studies (the sweeps
+# here and monte_carlo.py): public names so that the studies share them, not exported.
+
+
+def holding_start(lift: TandemLift, initial: State | None) -> State:
+    """The start of a study's runs: ``initial``, or the lift's static start; a state
+    after the second failure (free) is refused."""
     start = lift.static_state() if initial is None else initial
     if not isinstance(start, State) or start.phase is Phase.FREE:
         raise InputError("initial must be a State before the second failure (coupled, or hanging with elastic "
@@ -233,12 +240,23 @@ def _holding_start(lift: TandemLift, initial: State | None) -> State:
     return start
 
 
-def _stop(lift: TandemLift, early_stop: bool) -> tuple[TandemLift, bool]:
+#: Above this margin the early stop says that it keeps one (its runs stop later).
+MARGIN_NOTE = 0.05
+
+
+def early_stop_lift(lift: TandemLift, early_stop: bool, capsize_angle: float, dt: float) -> tuple[TandemLift, bool]:
     """The lift to run and whether its runs may stop early: asked for, and the lift's
     energy can be bounded (else a warning names the force model that cannot, and the
     runs go to the end). A radiation model without its storage function gets it here
     (once per model: `RadiationModel.storage_function`), and the lift is rebuilt with it
-    (the same physics, bit for bit)."""
+    (the same physics, bit for bit).
+
+    Where the runs may stop early, a warning says when the ship's early-stop margin
+    (lol-core ``Barrier::margin``: 40 times the energy error of a probe run of the ship
+    alone, at least ``_core.STOP_MARGIN``) exceeds MARGIN_NOTE: a table whose potential
+    is interpolated apart from its wrench (a coarse grid) makes the runs stop later, or
+    not at all. The outcomes stay those of full runs. The barrier it builds is kept by
+    ``lift._system`` for the runs that follow."""
     from ..radiation.model import RadiationModel
 
     if not isinstance(early_stop, (bool, np.bool_)):
@@ -257,28 +275,16 @@ def _stop(lift: TandemLift, early_stop: bool) -> tuple[TandemLift, bool]:
     if blocker is not None:
         warnings.warn(f"early_stop: {blocker}; the runs go to the end of the duration", RuntimeWarning, stacklevel=3)
         return lift, False
+    margin, error = lift._system.early_stop_margin(roll_sign(lift), float(capsize_angle), float(dt))
+    if margin > MARGIN_NOTE:
+        what = ("no run stops early" if margin >= 1.0
+                else f"the early stop keeps a margin of {margin:.0%} below the floor")
+        why = (f"the ship's energy drifted by {error:.2%} in a probe run of the ship alone (the hydrostatic table's "
+               "potential interpolated apart from its wrench)") if np.isfinite(error) else "its probe run could not run"
+        warnings.warn(f"early_stop: {what}, as {why}; the outcomes are those of full runs, the runs only go on longer. "
+                      "A finer table (HydrostaticTable.from_hull with more heel, trim and heave nodes) tightens it",
+                      RuntimeWarning, stacklevel=3)
     return lift, True
-
-
-#: Above this margin the early stop says that it keeps one (its runs stop later).
-MARGIN_NOTE = 0.05
-
-
-def _margin_note(lift: TandemLift, side: float, capsize_angle: float, dt: float) -> None:
-    """Warns when the ship's early-stop margin (lol-core ``Barrier::margin``: 20 times
-    the energy error of a probe run of the ship alone, at least ``_core.STOP_MARGIN``) is
-    large: a table whose potential is interpolated apart from its wrench (a coarse grid)
-    makes the runs stop later, or not at all. The outcomes stay those of full runs. The
-    barrier it builds is kept by ``lift._system`` for the sweep that follows."""
-    margin, error = lift._system.early_stop_margin(float(side), float(capsize_angle), float(dt))
-    if margin <= MARGIN_NOTE:
-        return
-    what = "no run stops early" if margin >= 1.0 else f"the early stop keeps a margin of {margin:.0%} below the floor"
-    why = (f"the ship's energy drifted by {error:.2%} in a probe run of the ship alone (the hydrostatic table's "
-           "potential interpolated apart from its wrench)") if np.isfinite(error) else "its probe run could not run"
-    warnings.warn(f"early_stop: {what}, as {why}; the outcomes are those of full runs, the runs only go on longer. A "
-                  "finer table (HydrostaticTable.from_hull with more heel, trim and heave nodes) tightens it",
-                  RuntimeWarning, stacklevel=3)
 
 
 def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: float, *, delay: float | None = None,
@@ -307,17 +313,15 @@ def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: f
         delay = as_float("delay", delay)
     duration, dt = as_float("duration", duration), as_float("dt", dt)
     capsize_angle = as_float("capsize_angle", capsize_angle)
-    start = _holding_start(lift, initial)
+    start = holding_start(lift, initial)
     side = roll_sign(lift)
-    lift, stop = _stop(lift, early_stop)
-    if stop:
-        _margin_note(lift, side, capsize_angle, dt)
+    lift, stop = early_stop_lift(lift, early_stop, capsize_angle, dt)
     out = lift._system.sweep_breaking_loads(start.phase.value, start.vector, start.extra, start.time,
                                             [None if np.isnan(b) else float(b) for b in loads],
                                             [delay] * loads.size, float(duration), float(dt), side, capsize_angle,
                                             stop)
     ds = xr.Dataset(outcome_variables(outcome_columns(out), "breaking_load", capsize_angle),
-                    coords={"breaking_load": ("breaking_load", loads, {"units": "N"})},
+                    coords={"breaking_load": ("breaking_load", loads)},
                     attrs={"dt": float(dt), "duration": float(duration), "capsize_angle": capsize_angle,
                            "delay": np.nan if delay is None else delay, "early_stop": int(stop),
                            "roll_sign": side, "conventions": "docs/conventions.md"})
@@ -343,7 +347,7 @@ def sweep_delay(lift: TandemLift, delays: float | Sequence[float] | np.ndarray, 
     (the model's storage function, `RadiationModel.storage_function`) can only
     decrease, and once it is below the least potential energy at the running maximum
     roll (heave and pitch free), less a margin, the roll stays below it (lol-core
-    ``sweep.rs``). The margin covers the table's potential being interpolated apart
+    ``early_stop.rs``). The margin covers the table's potential being interpolated apart
     from its wrench: 40 times the energy error of a probe run of the ship alone, at
     least 1.3 % (a warning says when a coarse table makes it large). So the
     outcomes are those of full runs (``end_time`` aside). A lift whose energy cannot be
@@ -369,18 +373,16 @@ def sweep_delay(lift: TandemLift, delays: float | Sequence[float] | np.ndarray, 
         results_file = writable_file("results_file", results_file)
     if chunk_size is not None:
         chunk_size = whole_number("chunk_size", chunk_size, minimum=1)
-    start = _holding_start(lift, initial)
+    start = holding_start(lift, initial)
     side = roll_sign(lift)
-    lift, stop = _stop(lift, early_stop)
-    if stop:
-        _margin_note(lift, side, capsize_angle, dt)
+    lift, stop = early_stop_lift(lift, early_stop, capsize_angle, dt)
     if executor is None and results_file is None and not progress and chunk_size is None:
         cols = _sweep_chunk(lift, start, delay_values, duration, dt, side, capsize_angle, stop)
     else:
         chunk = chunk_size if chunk_size is not None else max(1, min(256, delay_values.size // 16 or 1))
         cols = _run_chunks(lift, start, delay_values, duration, dt, side, capsize_angle, stop, executor=executor,
                            chunk_size=chunk, results_file=results_file, progress=progress)
-    d = xr.Variable("delay", delay_values, {"units": "s"})
+    d = xr.Variable("delay", delay_values)
     ds = xr.Dataset(
         outcome_variables(cols, "delay", capsize_angle),
         coords={"delay": d},
