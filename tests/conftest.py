@@ -34,6 +34,32 @@ def lift():
     return make_lift()
 
 
+@pytest.fixture(scope="session")
+def demo_lift():
+    """The demo ship's lift (lossofload.demo), without its data's known BEM and table warnings."""
+    import warnings
+
+    import lossofload
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return lossofload.demo.demo_lift()
+
+
+def each_call_refused(calls):
+    """A test over ``calls``, {test id: (call, pattern)}: each call raises InputError with a
+    message that matches the pattern. Each file of bad-input tests keeps its own table."""
+    from lossofload.errors import InputError
+
+    @pytest.mark.parametrize("name", sorted(calls))
+    def test(name):
+        call, match = calls[name]
+        with pytest.raises(InputError, match=match):
+            call()
+
+    return test
+
+
 def output_with_threads(code: str, threads: str) -> str:
     """stdout of ``python -c code`` run from the repository root with RAYON_NUM_THREADS
     set (rayon's pool is fixed once per process, so each count needs its own process)."""

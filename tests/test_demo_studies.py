@@ -1,5 +1,4 @@
 """Studies on the demo ship (issue 6), in kind with the dissertation's Chapter 4."""
-import warnings
 
 import lossofload as lol
 import numpy as np
@@ -7,11 +6,9 @@ import pytest
 from lossofload import demo
 
 
-@pytest.fixture(scope="module")
-def lift():
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return demo.demo_lift()
+@pytest.fixture
+def lift(demo_lift):
+    return demo_lift
 
 
 def test_phi_max_mirrors_phi_at_td_over_the_first_7_s(lift):

@@ -140,3 +140,9 @@ def test_negative_tension_is_reported():
     with pytest.warns(RuntimeWarning, match="slack"):
         res = lol.simulate(lift, delay=None, duration=2.0, dt=0.01, initial=lol.SeedState(y, np.zeros(11)))
     assert res.attrs["rope_slack"] == 1 and res.attrs["min_rope_tension"] < 0
+
+
+def test_delay_equal_to_duration_has_no_free_phase(demo_lift):
+    res = lol.simulate(demo_lift, 4.0, 4.0, 0.01)
+    assert float(res.time.values[-1]) == pytest.approx(4.0)
+    assert np.all(res.phase.values == 0)

@@ -21,11 +21,9 @@ REALISTIC = lol.Rope(ea=7.5e7, falls=16)
 TIP = np.diag([3e7, 3e7, 6e7])
 
 
-@pytest.fixture(scope="module")
-def demo():
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return lol.demo.demo_lift()
+@pytest.fixture
+def demo(demo_lift):
+    return demo_lift
 
 
 def _roll_deg(res):

@@ -1,6 +1,5 @@
 """lol.Simulator (issue 13, item 7): a run stepped from Python is the same run as
 simulate, bit for bit, however the steps are split into calls."""
-import warnings
 
 import lossofload as lol
 import numpy as np
@@ -8,11 +7,9 @@ import pytest
 from lossofload.errors import InputError, SimulationError
 
 
-@pytest.fixture(scope="module")
-def lift():
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return lol.demo.demo_lift()
+@pytest.fixture
+def lift(demo_lift):
+    return demo_lift
 
 
 @pytest.mark.parametrize("chunks", [[1000], [1, 7, 100, 892], [1] * 1000])

@@ -112,3 +112,31 @@ def test_monte_carlo_over_suspended_length_and_load_yaw():
     assert float(one.roll_max[0]) == float(a.roll_max[k])
     with pytest.raises(InputError, match="inputs can be"):
         lol.monte_carlo(lift, st.uniform(0, 6), n=4, seed=4, duration=5.0, dt=0.01, inputs={"gm": st.uniform()})
+
+
+def test_monte_carlo_with_delays_beyond_the_duration(demo_lift):
+    lift = demo_lift
+    duration = 5.0
+    mc = lol.monte_carlo(lift, st.expon(scale=3.0), n=20, seed=2, duration=duration, dt=0.01)
+    delays = mc.delay.values
+    assert 0 < np.sum(delays < duration) < 20  # the seed gives both kinds of sample
+    sw = lol.sweep_delay(lift, delays, duration, 0.01)
+    np.testing.assert_array_equal(mc.failed.values, sw.failed.values)
+    assert int(np.sum(mc.failed.values)) == int(np.sum(delays < duration))
+    np.testing.assert_array_equal(mc.roll_max.values, sw.roll_max.values)
+    assert np.all(np.isfinite(mc.roll_max.values))
+
+
+def test_configuration_monte_carlo_equals_per_system_sweeps(demo_lift):
+    lift = demo_lift
+    """The one-call path (System.sample_configurations, one lol-core call over threads)
+    against the per-system path (a lift per sample, its own delay sweep). Both run the
+    same core, so this checks the Python wiring (drawing order, which length goes with
+    which delay, the roll sign, the static start), not the integrator."""
+    h0 = lift.hook_length
+    mc = lol.monte_carlo(lift, st.uniform(0.0, 6.0), n=3, seed=5, duration=5.0, dt=0.01,
+                         inputs={"hook_length": st.uniform(h0 - 2.0, 4.0)})
+    assert mc.hook_length.dims == ("sample",) and len(set(mc.hook_length.values)) == 3
+    for h, d, roll in zip(mc.hook_length.values, mc.delay.values, mc.roll_max.values):
+        one = lol.sweep_delay(lift.replace(hook_length=float(h)), [float(d)], 5.0, 0.01)
+        assert abs(float(one.roll_max[0]) - float(roll)) <= 1e-12, (h, d)

@@ -70,3 +70,30 @@ def test_sweep_refuses_bad_input():
         lol.sweep_delay(lift, [], 10.0, 0.01)
     with pytest.raises(InputError, match="dt must be positive"):
         lol.sweep_delay(lift, [1.0], 10.0, -0.01)
+
+
+def load_side(lift) -> float:
+    """+1 if the cranes are on the +y side (as studies/sweep.py's ``side``), else -1."""
+    return 1.0 if np.mean(lift.crane_tips[:, 1]) >= 0 else -1.0
+
+
+def test_sweep_accepts_delays_beyond_the_duration(demo_lift):
+    lift = demo_lift
+    sw = lol.sweep_delay(lift, [2.0, 10.0], 5.0, 0.01)
+    assert sw.failed.values.tolist() == [True, False]
+    assert np.isfinite(sw.roll_at_delay.values[0]) and np.isnan(sw.roll_at_delay.values[1])
+    assert np.isnan(sw.rope_tension_at_delay.values[1])
+    # the row beyond the run is the coupled phase alone: its phi_max is that of a run
+    # in which the second rope never fails, roll taken away from the load side
+    coupled = lol.simulate(lift, None, 5.0, 0.01)
+    roll = coupled.ship_attitude.sel(angle="roll").values
+    assert np.all(coupled.phase.values == 0)
+    expected = float(np.max(load_side(lift) * roll))
+    assert abs(float(sw.roll_max.values[1]) - expected) <= 1e-12
+    assert float(sw.end_time.values[1]) == pytest.approx(5.0)
+
+
+def test_the_peak_rope_tension_includes_the_instant_of_the_failure(demo_lift):
+    sw = lol.sweep_delay(demo_lift, [0.0, 0.505], 1.0, 0.01)
+    assert np.all(sw.peak_rope_tension.values >= sw.rope_tension_at_delay.values)
+    assert sw.rope_tension_at_delay.values[0] > 1e6  # the load's weight share, not 0

@@ -164,3 +164,23 @@ def test_gm_of_a_box_barge_is_km_minus_kg_with_the_load_at_the_tips():
     assert lift.metacentric_height() == pytest.approx(gm_lift, abs=2e-5)
     # a wrong sign of the load's upsetting moment would be off by 0.4 m
     assert abs(gm_lift - (gm_alone - fraction * 20.0)) > 0.01
+
+
+def test_the_readme_own_ship_recipe_runs_with_the_defaults():
+    """The README's recipe: a table from a hull and a TandemLift, both with their default
+    gravity (lossofload.constants.GRAVITY), float and run; the ship floats at the box's
+    draught m / (rho L B), an analytic check of the level-floating start."""
+    length, beam, depth, kg = 60.0, 12.0, 8.0, 4.0
+    hull = lol.Hull.box(length, beam, depth, reference_point=(length / 2, 0.0, kg))
+    table = lol.HydrostaticTable.from_hull(hull, z=(-4.0, 2.0, 13), n_heel=36, trim=(-0.05, 0.05, 5))
+    m_ship, m_load = 2.0e6, 5.0e4
+    ship = lol.RigidBody(m_ship, m_ship * np.diag([4.0, 15.0, 15.0]) ** 2, cog=(length / 2, 0.0, kg))
+    load = lol.RigidBody(m_load, m_load * np.eye(3))
+    lift = lol.TandemLift(ship, load, crane_tips=[[3, 0, 12], [-3, 0, 12]], eyes=[[3, 0, 1], [-3, 0, 1]],
+                          hook_length=4.0, hydrostatics=table)
+    assert lift.gravity == table.g == lol.constants.GRAVITY
+    draught = (m_ship + m_load) / (lol.constants.RHO_SEAWATER * length * beam)
+    z_cog = lift.static_state().vector[2]
+    assert z_cog == pytest.approx(kg - draught, abs=1e-6)
+    res = lol.simulate(lift, delay=1.0, duration=2.0, dt=0.01)
+    assert bool(res.phase[-1] == 1)
