@@ -1,4 +1,4 @@
-"""Built-in cases: the dissertation's test case (Chapter 3; MODEL.md "Test case").
+"""Built-in cases: the dissertation's test case (Chapter 3; docs/model.md, "Test case").
 
 Until the demo ship of its own hull exists, the ship is a rigid body with the
 particulars of the test case and linear hydrostatics (GM 4.5 m). It is a stand-in:
@@ -40,7 +40,7 @@ def dissertation_lift(*, gravity: float = 9.81, hydrostatics: bool = True, uprig
 
     ``upright=True`` sets the linear hydrostatics' reference angles so that the ship
     floats upright with the load on both tips, as counter-ballast makes it do in the
-    seed; ``hydrostatics=False`` leaves the ship in free space (for tests).
+    dissertation; ``hydrostatics=False`` leaves the ship in free space (for tests).
     ``overrides`` replace any other TandemLift argument.
     """
     ship = RigidBody(mass=SHIP_MASS, inertia=SHIP_INERTIA)

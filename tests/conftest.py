@@ -1,5 +1,6 @@
-"""Shared fixtures: the dissertation's test case (Chapter 3, MODEL.md) with the
-linear hydrostatics of issue 2 as stand-in (tests/cases.py)."""
+"""Shared fixtures and helpers: the dissertation's test case (Chapter 3, docs/model.md)
+with linear hydrostatics as stand-in (tests/cases.py), the demo lift and the table-driven
+bad-input test."""
 import os
 import subprocess
 import sys

@@ -164,7 +164,7 @@ def test_tandem_phi_c_by_hand_and_sign_of_phi_x(report, reference):
     # the whole load on the outboard tip heels further to the load side (negative)
     assert r.phi_c < r.phi1 < 0
     assert r.phi_x == pytest.approx(2 * ref["phi_c"] - ref["phi1"], abs=1e-8)
-    assert r.phi_x < r.phi_c  # beyond phi_c, away from phi2: not the seed's phi1 - 2 (phi_c - phi1)
+    assert r.phi_x < r.phi_c  # beyond phi_c, away from phi2: not the dissertation's phi1 - 2 (phi_c - phi1)
     assert abs(r.phi_x - (3 * r.phi1 - 2 * r.phi_c)) > 1 * DEG
     assert r.phi_start == r.phi_x
     assert r.A1_tandem == pytest.approx(ref["A1_tandem"], rel=1e-6)

@@ -1,4 +1,4 @@
-"""The built-in demo (issue 5): the loading condition, the outcome in kind with the
+"""The built-in demo: the loading condition, the outcome in kind with the
 dissertation, the energy audit, and the command line."""
 import warnings
 

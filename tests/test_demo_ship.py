@@ -1,7 +1,7 @@
-"""The demo heavy-lift ship and its package data (issue 5, items 1 and 2).
+"""The demo heavy-lift ship and its package data: the hull, its mesh and table files.
 
-References: the particulars of the seed's test case (MODEL.md, "Test case"; Table 3.2,
-3.3 of the dissertation), the exact hydrostatics of the mesh for the table, an
+References: the particulars of the dissertation's test case (docs/model.md, "Test case";
+Tables 3.2, 3.3 of the dissertation), the exact hydrostatics of the mesh for the table, an
 independent mesh library (trimesh) for closedness and orientation, and the parametric
 generator for the committed mesh. ``pytest -s`` prints the measured numbers.
 """

@@ -1,4 +1,4 @@
-"""Issue 13, item 3: `lossofload demo` starts fast. The demo fits and searches nothing at
+"""`lossofload demo` starts fast. The demo fits and searches nothing at
 run time (the shipped condition, the cached table) and imports matplotlib only with
 --plots; the user cache holds the demo table's spline node derivatives under the SHA-256
 of their inputs. (Times are measured in benches/bench_demo.py, not here; the package's

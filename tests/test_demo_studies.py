@@ -1,4 +1,4 @@
-"""Studies on the demo ship (issue 6), in kind with the dissertation's Chapter 4."""
+"""Studies on the demo ship, in kind with the dissertation's Chapter 4."""
 
 import lossofload as lol
 import numpy as np

@@ -1,4 +1,4 @@
-"""The provable early stop of a sweep (issue 13, item 4) and the energy held in the
+"""The provable early stop of a sweep and the energy held in the
 radiation states (lossofload.radiation.storage, lol-core sweep.rs).
 
 The claims, each tested against physics rather than against our other code:

@@ -1,4 +1,4 @@
-"""Execution of studies (issue 6, item 5): a Dask LocalCluster gives the same outcomes
+"""Execution of studies: a Dask LocalCluster gives the same outcomes
 bit for bit, a worker killed mid-sweep loses no result, an interrupted sweep resumes
 from its results file."""
 import os
@@ -107,8 +107,9 @@ def test_monte_carlo_on_dask_equals_local_threads(client):
     (lambda lft: lft.replace(hook_length=lft.hook_length + 0.5), "hook_length"),
 ])
 def test_a_results_file_of_another_case_is_refused_naming_what_differs(tmp_path, change, part):
-    """Issue 14: the fingerprint ignored damping and inertias, so a file of the old case was
-    reused with its outcomes. Now every part of the lift is in it, and the error names it."""
+    """The results file's fingerprint holds every part of the lift (damping and inertias
+    too), so a file of another case is not reused with its outcomes, and the error names
+    the part that differs."""
     path = tmp_path / "sweep.npz"
     base = lift()
     lol.sweep_delay(base, DELAYS[:4], 5.0, 0.01, chunk_size=2, results_file=path)

@@ -1,4 +1,4 @@
-"""Direct assessment of required stability (issue 6, item 3): GM over KG, the
+"""Direct assessment of required stability: GM over KG, the
 capsizing threshold by bisection, the linearised model beside it."""
 import lossofload as lol
 import numpy as np

@@ -1,4 +1,4 @@
-"""Hull mesh: validation, repair, and readers (issue 3)."""
+"""Hull mesh: validation, repair, and readers."""
 import re
 import warnings
 

@@ -1,4 +1,4 @@
-"""Exact hydrostatics of a hull mesh in any pose (issue 3): references are closed forms
+"""Exact hydrostatics of a hull mesh in any pose: references are closed forms
 and an independent 2-D polygon clipping written here."""
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""Equilibrium, lever-arm curves and linearisation (issue 3): box barge against the
+"""Equilibrium, lever-arm curves and linearisation: box barge against the
 wall-sided formula and an independent 2-D polygon reference (tests/polygon_reference.py)."""
 import numpy as np
 import pytest

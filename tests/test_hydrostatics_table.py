@@ -1,9 +1,8 @@
 """HydrostaticTable: layout, C1 scheme, range errors, storage, and accuracy against the
-exact integration at random off-grid poses (issue 3).
+exact integration at random off-grid poses.
 
-The demo ship hull (issue 5) does not exist yet: the accuracy test uses a box barge,
-whose sharp bilges and deck edges make it a harder case for a smooth interpolant than
-a ship hull."""
+The accuracy test uses a box barge, whose sharp bilges and deck edges make it a harder
+case for a smooth interpolant than a ship hull."""
 import numpy as np
 import pytest
 from lossofload.errors import InputError
@@ -182,7 +181,7 @@ def test_table_against_direct_integration_and_error_falls_with_resolution(barge,
     print("\nbox barge table errors (force/displacement, roll/max righting, pitch/max):")
     print("  33 x 72 x 9   :", [f"{e:.2e}" for e in e_coarse])
     print("  65 x 144 x 17 :", [f"{e:.2e}" for e in e_fine])
-    # the issue's requirement (0.5 %) at 0.1875 m, 2.5 deg, 0.72 deg
+    # the table's required accuracy (0.5 %) at spacings of 0.1875 m, 2.5 deg, 0.72 deg
     assert max(e_fine) < 5e-3
     # halving every spacing divides the error by at least 2.5
     assert all(c / f > 2.5 for c, f in zip(e_coarse, e_fine))

@@ -49,6 +49,7 @@ def _hydro():
 
 
 CASES = {
+    # the radiation fit
     "fit order 0": (lambda: lol.fit_radiation(_hydro(), order=0), "^order must be >= 1"),
     "fit order -2": (lambda: lol.fit_radiation(_hydro(), order=-2), "^order must be >= 1"),
     "fit order 2.5": (lambda: lol.fit_radiation(_hydro(), order=2.5), "^order must be a whole number"),
@@ -56,6 +57,7 @@ CASES = {
     "fit order shape": (lambda: lol.fit_radiation(_hydro(), order=np.full((2, 2), 4)), "^order must be an int or"),
     "fit order all zero": (lambda: lol.fit_radiation(_hydro(), order=np.zeros((1, 1), int)), "^order must be >= 1"),
     "fit nonpassive": (lambda: lol.fit_radiation(_hydro(), nonpassive="ignore"), "nonpassive"),
+    # readers
     "read_capytaine missing": (lambda: lol.read_capytaine(DATA / "nope.nc"), "nope.nc"),
     "read_capytaine body": (lambda: lol.read_capytaine(DATA / "cylinder_heave.nc", body="hull"), "body"),
     "read_wamit missing": (lambda: lol.read_wamit(DATA / "nope.1", rho=1000.0, reference_point=(0, 0, 0)),
@@ -222,7 +224,8 @@ def test_a_fit_from_frequencies_that_stop_at_half_a_radian_per_second_says_so():
 
 def test_a_capytaine_rotation_centre_that_is_only_an_attribute_is_not_taken_for_the_origin():
     """The demo ship's BEM file states its rotation centre as an attribute, in Capytaine's frame
-    (hull = mesh + (0, 0, 9), its mesh_z_shift): read_capytaine used to take (0, 0, 0) then."""
+    (hull = mesh + (0, 0, 9), its mesh_z_shift): without reference_point= the reader does
+    not take (0, 0, 0) but names the point to pass."""
     import warnings
 
     from lossofload.io.netcdf3 import read_netcdf3

@@ -1,4 +1,4 @@
-"""The command line's errors (issue 14, item 3): one line on stderr naming the input and
+"""Bad input on the command line: one line on stderr naming the input and
 the way out, exit code 2 for an input that can never work and 1 for a run that could not
 go on, no traceback unless --debug; output paths checked before any computation."""
 import warnings

@@ -9,7 +9,7 @@ from cases import dissertation_lift as _lift
 from conftest import EYES, TIPS, each_call_refused, make_lift
 from lossofload.errors import InputError
 
-BUOYANCY = (2.21e7 + 1.2e6) * 9.81  # the seed's linear case: ship and load at the reference heave
+BUOYANCY = (2.21e7 + 1.2e6) * 9.81  # the linear test case: ship and load at the reference heave
 LOAD_INERTIA = 1.2e6 * np.diag([1.50, 4.05, 4.24]) ** 2
 
 
@@ -116,13 +116,15 @@ def _demo_with_load(mass):
 @pytest.mark.parametrize("mass, words", [(2.0e6, "heeled -172.8 deg"), (3.0e6, "heeled 43.2 deg away from the load"),
                                          (5.0e6, "heeled 41.1 deg away from the load")])
 def test_an_absurd_static_start_is_refused_with_the_numbers_and_the_cause(mass, words):
-    # issue 14: 2000 t on the demo condition started upside down, 3000-5000 t heeled away
+    # without the check, 2000 t on the demo condition would start upside down and
+    # 3000-5000 t heeled away from the load
     with pytest.raises(InputError, match=words) as err:
         lol.simulate(_demo_with_load(mass), delay=1.0, duration=1.0, dt=0.01)
     assert "too heavy" in str(err.value) and "counter-ballast" in str(err.value)
 
 
-def test_the_demo_condition_and_the_seeds_unballasted_linear_case_still_start():
+def test_the_demo_condition_and_the_unballasted_linear_test_case_still_start():
+    # the linear test case heels 32.9 deg towards the load: it has no counter-ballast
     from lossofload import _core
 
     def heel(lift):
@@ -157,8 +159,8 @@ def _linear_lift(stiffness, **kwargs):
                                              (np.diag([3.3e7, 0.0, 4.6e10]), "roll"),
                                              (np.diag([3.3e7, 1.03e9, 0.0]), "pitch")])
 def test_a_stiffness_that_restores_nothing_is_named_as_the_cause(stiffness, dofs):
-    # it was refused as a load too heavy or a counter-ballast wrong, or its Newton solve
-    # did not converge
+    # the stiffness is the cause named, not a load too heavy, a wrong counter-ballast or a
+    # Newton solve that did not converge
     with pytest.raises(InputError, match=rf"stiffness .* restores nothing in {dofs}: .* no static start") as err:
         _linear_lift(stiffness).static_state()
     assert "counter-ballast" not in str(err.value) and "converge" not in str(err.value)

@@ -79,7 +79,8 @@ def test_a_simulation_that_ends_before_its_delay_says_so():
                                           (6, "the rope angle alpha is 90.0000 deg, where the rope angles are "
                                               "singular")])
 def test_a_start_at_singular_coordinates_names_them(index, words):
-    # it was refused as a time step too large (dt <= 3.4e-14 s for the pitch)
+    # the coordinates are the cause named, not the time step (the time-step check alone
+    # would ask for dt <= 3.4e-14 s at 90 deg of pitch)
     import cases
 
     lift = cases.dissertation_lift()

@@ -1,4 +1,4 @@
-"""Ctrl-C (issue 14, item 2): SIGINT stops a long lol-core call (the core looks for a
+"""Ctrl-C: SIGINT stops a long lol-core call (the core looks for a
 stop request every 1024 steps of every run) and raises KeyboardInterrupt; the CLI keeps
 the completed outcomes in its results file, and the resumed sweep is bit for bit the
 uninterrupted one. The latency is measured in benches/bench_interrupt.py."""

@@ -1,4 +1,4 @@
-"""Issue 13, item 3: `import lossofload` and `lossofload --help` load neither NumPy,
+"""`import lossofload` and `lossofload --help` load neither NumPy,
 xarray, pandas, SciPy, matplotlib nor Dask: the package's names are imported at their
 first use (lossofload._lazy), and are the same objects as before."""
 import subprocess

@@ -1,4 +1,4 @@
-"""The loading-condition builder (issue 5, item 4) on a box barge: upright and level
+"""The loading-condition builder on a box barge: upright and level
 with the load on the tips, and the KG that makes A2/A1 = 1.00."""
 import lossofload as lol
 import numpy as np

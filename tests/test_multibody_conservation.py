@@ -1,4 +1,4 @@
-"""Conservation laws of the multibody core (issue 2): momentum without external
+"""Conservation laws of the multibody core: momentum without external
 forces, energy with gravity and linear hydrostatics, through both failures."""
 import lossofload as lol
 import numpy as np

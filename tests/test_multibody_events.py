@@ -1,4 +1,4 @@
-"""The second failure, the free phase, static states and resuming (issue 2)."""
+"""The second failure, the free phase, static states and resuming."""
 import lossofload as lol
 import numpy as np
 import pytest

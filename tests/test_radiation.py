@@ -142,7 +142,7 @@ def test_fit_error_falls_with_order(fits, kernel, cylinder):
                    for o, m in fits.items()}
     assert kernel_err[2] > kernel_err[4] > kernel_err[6]
     assert damping_err[2] > damping_err[4] > damping_err[6]
-    assert kernel_err[6] < 0.01  # issue 4: under 1 % of the peak at order 6
+    assert kernel_err[6] < 0.01  # under 1 % of the peak at order 6
     # order 14: Prony alone fits K to 0.04 %; the high-frequency passivity correction
     # (a pole pair near 10 rad/s) adds 0.2 % of the peak to K
     assert kernel_err[14] < 0.005
@@ -197,7 +197,7 @@ def test_heave_decay_state_space_converges_to_convolution(cylinder, kernel, fits
         _, x_ss, _ = simulate_state_space(fits[order], MASS, stiffness, [x0], t_end=t_end, dt=dt)
         diff[order] = np.max(np.abs(x_ss - x_conv)) / x0
     assert diff[2] > diff[4] > diff[6]
-    assert diff[6] < 0.005  # issue 4: under 0.5 % of the initial offset at order 6
+    assert diff[6] < 0.005  # under 0.5 % of the initial offset at order 6
     # The decay is real: damped, and no energy appears
     assert np.min(x_conv) / x0 < -0.5 and np.abs(x_conv[-200:]).max() / x0 < 0.5
 

@@ -1,4 +1,4 @@
-"""Accuracy of the order-14 radiation fit in damping and added mass (issue 11, item 6).
+"""Accuracy of the order-14 radiation fit in damping and added mass.
 
 Data: tests/data/barge_100m_6dof.nc (a 100 m x 30 m x 5 m box barge, Capytaine, lid,
 0.1-4 rad/s) about a point like a crane on the side of its deck, and the tilted

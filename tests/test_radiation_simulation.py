@@ -1,4 +1,4 @@
-"""Radiation forces in the time loop (issue 4, item 4): lol-core's complex-diagonal
+"""Radiation forces in the time loop: lol-core's complex-diagonal
 state-space update against the NumPy reference of the same model, against the
 convolution of the retardation function, and the energy budget closed by the
 radiation work. The floating cylinder of Section 2.5.5, heave decay (Fig. 2.7)."""

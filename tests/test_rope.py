@@ -1,5 +1,5 @@
-"""Elastic ropes, compliant crane tips and failure by tension through the Python API
-(issue 12). The analytic checks (spring-mass frequency, slack drop, series stiffness,
+"""Elastic ropes, compliant crane tips and failure by tension through the Python API.
+The analytic checks (spring-mass frequency, slack drop, series stiffness,
 energy and momentum, failure time) are in crates/lol-core/tests/rope.rs; here: the
 inputs, the demo (convergence to the rigid model, peak tension), and the studies."""
 import warnings

@@ -1,4 +1,4 @@
-"""lol.Simulator (issue 13, item 7): a run stepped from Python is the same run as
+"""lol.Simulator: a run stepped from Python is the same run as
 simulate, bit for bit, however the steps are split into calls."""
 
 import lossofload as lol

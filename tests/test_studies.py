@@ -1,4 +1,4 @@
-"""Configuration maps and Monte Carlo over failure timings (issue 6, items 2 and 4)."""
+"""Configuration maps and Monte Carlo over failure timings."""
 import cases
 import lossofload as lol
 import numpy as np
@@ -119,7 +119,7 @@ def test_monte_carlo_with_delays_beyond_the_duration(demo_lift):
     duration = 5.0
     mc = lol.monte_carlo(lift, st.expon(scale=3.0), n=20, seed=2, duration=duration, dt=0.01)
     delays = mc.delay.values
-    assert 0 < np.sum(delays < duration) < 20  # the seed gives both kinds of sample
+    assert 0 < np.sum(delays < duration) < 20  # seed 2 draws both kinds of sample
     sw = lol.sweep_delay(lift, delays, duration, 0.01)
     np.testing.assert_array_equal(mc.failed.values, sw.failed.values)
     assert int(np.sum(mc.failed.values)) == int(np.sum(delays < duration))

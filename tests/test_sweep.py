@@ -1,4 +1,4 @@
-"""Delay sweeps (issue 6, item 1): branching off one coupled phase gives the outcome
+"""Delay sweeps: branching off one coupled phase gives the outcome
 of independent full runs; early stopping does not change phi_max; results do not
 depend on the number of threads."""
 import cases

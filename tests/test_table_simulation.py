@@ -1,4 +1,4 @@
-"""Non-linear hydrostatics from a hull table in the time loop (issue 3, items 3-5): the
+"""Non-linear hydrostatics from a hull table in the time loop: the
 static start against the exact hull's equilibrium, GM against KB + BM - KG,
 small-amplitude roll against the analytic GM, range errors, and a capsize through the
 full circle of heel."""
@@ -75,7 +75,7 @@ def test_leaving_the_table_stops_the_run_naming_time_and_value():
     message = r"at t = \d+\.\d+ s, hydrostatic table: heave z = -5\.\d+ m of the reference point is outside the table"
     with pytest.raises(lol.SimulationError, match=message):
         lol.simulate(lift, delay=0.0, duration=60.0, dt=0.01, capsize_angle=None, keep_partial=False)
-    # by default the run ends there with what it computed, saying why (issue 14)
+    # by default the run ends there with what it computed, saying why
     with pytest.warns(RuntimeWarning, match="the run ended early at t = .* outside the table"):
         res = lol.simulate(lift, delay=0.0, duration=60.0, dt=0.01, capsize_angle=None)
     assert "outside the table range" in res.attrs["ended_early"] and res.attrs["capsized"] == 0
@@ -84,8 +84,8 @@ def test_leaving_the_table_stops_the_run_naming_time_and_value():
 
 
 def test_a_capsize_ends_the_run_there_by_default_as_in_the_sweep():
-    # issue 14: simulate rolled through 180 deg with no capsize flag; the sweep of the
-    # same run reports it, at the same time
+    # simulate flags the capsize and stops there, as the sweep of the same run does, at
+    # the same time
     lift, _, _ = barge_lift(kg=8.0, load_fraction=0.08, cog_y=-0.8, z_span=8.0)
     # the run is cut short by a default, so it is said, with the way to run on
     with pytest.warns(UserWarning, match=r"the ship capsized: \|roll\| reached 90 deg at t = \d+\.\d+ s, where the "
