@@ -1,6 +1,6 @@
 """Ikeda's simplified roll damping without the wave component (lossofload.stability.ikeda):
-the published check of IKEDA.md, the amplitude and frequency scaling each formula
-implies, the range checks and the clip, the quadratic equivalence."""
+the published example ship of Kawahara, Maekawa & Ikeda (STAB 2009), the amplitude and
+frequency scaling each formula implies, the range checks and the clip, the quadratic equivalence."""
 import math
 import warnings
 
@@ -8,7 +8,8 @@ import pytest
 from lossofload.errors import InputError
 from lossofload.stability.ikeda import VALIDITY, BilgeKeel, IkedaRangeWarning, demo_bilge_keels, ikeda_roll_damping
 
-# IKEDA.md's example ship: L/B = 6, B/d = 4, Cb = 0.65, Cm = 0.98, OG/d = -0.2, Lpp 300 m
+# the example ship of Kawahara, Maekawa & Ikeda (2009):
+# L/B = 6, B/d = 4, Cb = 0.65, Cm = 0.98, OG/d = -0.2, Lpp 300 m
 LPP, BEAM, DRAUGHT = 300.0, 50.0, 12.5
 PAPER = dict(length_pp=LPP, beam=BEAM, draught=DRAUGHT, block_coefficient=0.65, midship_coefficient=0.98,
              kg=DRAUGHT * 1.2, bilge_keels=BilgeKeel(span=0.025 * BEAM, length=0.2 * LPP))
@@ -49,7 +50,7 @@ def test_frequency_scaling_of_each_component(k):
 
 
 def _f2_exp(x6, x4=-0.2):
-    """The amplitude-dependent factors of the bilge-keel regression (IKEDA.md)."""
+    """The amplitude-dependent factors of the bilge-keel regression (Kawahara et al. 2009)."""
     return (0.00255 * x6 ** 2 + 0.122 * x6 + 0.4794) * math.exp((0.00125 * x6 ** 2 - 0.0425 * x6) * x4)
 
 
