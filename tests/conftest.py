@@ -1,6 +1,6 @@
 """Shared fixtures and helpers: the dissertation's test case (Chapter 3, docs/model.md)
-with linear hydrostatics as stand-in (tests/cases.py), the demo lift and the table-driven
-bad-input test."""
+with linear hydrostatics as stand-in (tests/cases.py), the demo lift, the table-driven
+bad-input test, and the check that a test which starts a Python process is marked so."""
 import os
 import subprocess
 import sys
@@ -81,3 +81,64 @@ def cylinder():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", HydroDataWarning)
         return read_capytaine(Path(__file__).parent / "data" / "cylinder_heave.nc")
+
+
+# ---------------------------------------------------------------- the subprocess marker is checked
+# A test that starts a Python process (a child interpreter, a Dask or multiprocessing
+# worker) must be marked ``subprocess`` (pyproject.toml registers the markers): such a
+# test costs a second or more, and the fast lane, ``-m "not slow"``, is kept fast by
+# marking them. Any other program (fc-list run by matplotlib, say) is not counted.
+_running: list = []  # the test whose setup, call or teardown runs now
+_unmarked: set[str] = set()  # tests that started a Python process without the marker
+
+
+def _runs_python(args) -> bool:
+    """Whether ``subprocess.Popen(args)`` starts a Python interpreter."""
+    first = os.fsdecode(args if isinstance(args, (str, bytes, os.PathLike)) else next(iter(args), ""))
+    program = first.split(maxsplit=1)[0] if first.strip() else ""
+    return program == sys.executable or Path(program).name.startswith("python")
+
+
+def _note_python_process() -> None:
+    if _running and _running[-1].get_closest_marker("subprocess") is None:
+        _unmarked.add(_running[-1].nodeid)
+
+
+def pytest_configure(config):
+    import multiprocessing.process
+
+    patch = pytest.MonkeyPatch()
+    config.add_cleanup(patch.undo)
+    popen_init, process_start = subprocess.Popen.__init__, multiprocessing.process.BaseProcess.start
+
+    def popen(self, args, *rest, **kwargs):
+        if _runs_python(args):
+            _note_python_process()
+        popen_init(self, args, *rest, **kwargs)
+
+    def start(self):
+        _note_python_process()
+        process_start(self)
+
+    patch.setattr(subprocess.Popen, "__init__", popen)
+    patch.setattr(multiprocessing.process.BaseProcess, "start", start)
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_protocol(item, nextitem):
+    _running.append(item)
+    try:
+        yield
+    finally:
+        _running.pop()
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    outcome = yield
+    report = outcome.get_result()
+    if item.nodeid in _unmarked and report.passed:
+        _unmarked.discard(item.nodeid)
+        report.outcome = "failed"
+        report.longrepr = (f"{item.nodeid} starts a Python process but is not marked: add "
+                           "@pytest.mark.subprocess (and @pytest.mark.slow if it takes over about 0.5 s)")

@@ -50,6 +50,7 @@ def two_dofs(coupling=0.5, a21=None, spike=None, at=15):
                  dofs=("Heave", "Pitch"), source="two-dof")
 
 
+@pytest.mark.slow
 def test_quality_reports_known_asymmetry_eigenvalues_and_spikes():
     h = two_dofs(coupling=0.5, a21=1.2, spike=0.3, at=10)
     q = h.quality()
@@ -77,6 +78,7 @@ def test_quality_reports_known_asymmetry_eigenvalues_and_spikes():
     assert not q.added_mass_spike_flag.values.any() and np.isnan(q.radiation_damping_spike.values[0]).all()
 
 
+@pytest.mark.slow
 def test_kernel_decay_against_an_analytic_kernel():
     """B = b0 w^2 exp(-(w / sigma)^2) (B(0) = 0, as the spectrum assumes) has
     K(t) / K(0) = (1 - (sigma t)^2 / 2) exp(-(sigma t)^2 / 4), |K| decreasing beyond
@@ -96,6 +98,7 @@ def test_kernel_decay_against_an_analytic_kernel():
     assert q.attrs["kernel_t_max"] == pytest.approx(kernel.time[-1])
 
 
+@pytest.mark.slow
 def test_real_data_tilted_barge_is_passive_to_bem_noise():
     """Capytaine's tilted barge: its smallest scaled damping eigenvalue is -1.3e-5 (noise):
     well inside NONPASSIVE_TOL, and the pre-check of fit_radiation passes silently."""
@@ -125,6 +128,7 @@ def test_drop_frequencies_by_value_and_mask():
         h.drop_frequencies(OMEGA > 0.25)
 
 
+@pytest.mark.slow
 def test_fit_refuses_data_made_non_passive_at_one_frequency_and_drops_it_on_request():
     """The tilted barge's heave-pitch damping with B_35 = 1.5 sqrt(B_33 B_55) at 5 rad/s (an
     irregular-frequency-like spike): indefinite there only. fit_radiation names the frequency,
@@ -148,6 +152,7 @@ def test_fit_refuses_data_made_non_passive_at_one_frequency_and_drops_it_on_requ
         fit_radiation(bad, nonpassive="drop", kernel=retardation_functions(bad, warn=False))
 
 
+@pytest.mark.slow
 def test_real_data_untilted_barge_is_not_passive_at_3_rad_s():
     """Capytaine's untilted barge (coarse mesh, about the centre of the waterplane): at
     3 rad/s B_sway,roll = 9.5 N s but B_roll,roll = 0.001 N m s and B_sway,sway = 3123 N s/m,
@@ -162,6 +167,7 @@ def test_real_data_untilted_barge_is_not_passive_at_3_rad_s():
         assert fit_radiation(h, order=14, nonpassive="drop").is_passive()
 
 
+@pytest.mark.slow
 def test_real_irregular_frequency_of_a_cylinder_without_lid():
     """Capytaine without a lid (scripts/make_cylinder_nolid_bem.py): the interior eigenvalue
     near k r = 2.405 spoils the heave damping, B33 = -0.97 N s/m at 8.25 rad/s (peak 37 N s/m),

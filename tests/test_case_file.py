@@ -49,6 +49,7 @@ def write(tmp_path, text):
     return p
 
 
+@pytest.mark.slow
 def test_case_file_runs_the_same_simulation_as_the_api(tmp_path, capsys):
     path = write(tmp_path, CASE)
     assert main(["simulate", str(path)]) == 0
@@ -98,6 +99,7 @@ STUDY = CASE.replace("duration = 10.0", "duration = 20.0") + textwrap.dedent("""
 """)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("verb", ["sweep", "map", "compare", "monte-carlo"])
 def test_study_verbs_give_the_api_results(tmp_path, verb, capsys):
     import scipy.stats
@@ -138,6 +140,7 @@ breaking_load = 1.0e7
 """
 
 
+@pytest.mark.slow
 def test_elastic_ropes_from_the_case_file_run_as_the_api(tmp_path, capsys):
     text = CASE.replace("hook_length = 14.89", "hook_length = 14.89\ntip_stiffness = [6e6, 6e6, 1.2e7]")
     text = text.replace("delay = 6.6\n", "") + ROPES
@@ -174,6 +177,7 @@ def test_tip_stiffness_without_elastic_ropes_is_refused(tmp_path):
         load_case(write(tmp_path, text))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("verb", ["sweep", "map", "compare", "monte-carlo"])
 def test_every_study_verb_keeps_and_resumes_from_its_results(tmp_path, verb, monkeypatch):
     """--results FILE: the same outcomes as without it; run again, nothing is computed
@@ -198,6 +202,7 @@ def test_every_study_verb_keeps_and_resumes_from_its_results(tmp_path, verb, mon
         np.testing.assert_array_equal(a.roll_max.values, c.roll_max.values)
 
 
+@pytest.mark.slow
 def test_breaking_load_verbs_give_the_api_results(tmp_path, capsys):
     """[study] breaking_loads (lossofload breaking-load) and breaking_load_distribution
     (lossofload monte-carlo) from a case file with elastic ropes: the API's outcomes."""

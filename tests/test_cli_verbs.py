@@ -78,6 +78,7 @@ def criteria_run(tmp_path_factory):
     return path, tmp
 
 
+@pytest.mark.slow
 def test_criteria_verb_against_the_independent_box_computation(criteria_run, capsys):
     path, tmp = criteria_run
     out_file = tmp / "report.nc"
@@ -107,6 +108,7 @@ def _a2_to(limit, ref):
     return quad(box._h2, ref["phi2"], limit, limit=200)[0]
 
 
+@pytest.mark.slow
 def test_criteria_without_openings_says_so_and_ends_at_phi_v(tmp_path, capsys):
     path = _case(tmp_path, openings=False)
     assert main(["criteria", str(path)]) == 0
@@ -117,6 +119,7 @@ def test_criteria_without_openings_says_so_and_ends_at_phi_v(tmp_path, capsys):
     assert "phi_f    n/a" in text
 
 
+@pytest.mark.slow
 def test_check_reports_the_condition_and_what_would_run(criteria_run, capsys):
     path, _ = criteria_run
     assert main(["check", str(path)]) == 0
@@ -131,6 +134,7 @@ def test_check_reports_the_condition_and_what_would_run(criteria_run, capsys):
     assert "no errors" in text
 
 
+@pytest.mark.slow
 def test_case_openings_are_read_and_checked(tmp_path):
     case = read_case(_case(tmp_path))
     np.testing.assert_array_equal(case.openings, [box.OPENING])
@@ -140,6 +144,7 @@ def test_case_openings_are_read_and_checked(tmp_path):
         read_case(tmp_path / "bad.toml")
 
 
+@pytest.mark.slow
 def test_check_exits_non_zero_on_a_bad_file(tmp_path, capsys):
     path = _case(tmp_path, openings=False, extra='[radiation]\nfile = "missing.nc"\n')
     assert main(["check", str(path)]) == 2
@@ -156,6 +161,7 @@ def test_radiation_formats_without_a_stated_density_are_refused(tmp_path, fmt, m
         read_case(path)
 
 
+@pytest.mark.slow
 def test_radiation_format_from_an_unknown_extension_is_refused(tmp_path):
     (tmp_path / "data.xyz").write_text("")
     path = _case(tmp_path, openings=False, extra='[radiation]\nfile = "data.xyz"\n')
@@ -172,6 +178,7 @@ LINEAR_WITH_BEM = (CASE.replace("{", "{{").replace("}", "}}")
                    .replace("[output]\nfile = \"out.nc\"", ""))
 
 
+@pytest.mark.slow
 def test_check_prints_the_data_quality_report_of_the_bem_file(tmp_path, capsys):
     from lossofload.demo.ship import demo_hydrodata
 
@@ -191,6 +198,7 @@ def test_check_prints_the_data_quality_report_of_the_bem_file(tmp_path, capsys):
     assert "radiation fit:" in text and "passive: True" in text
 
 
+@pytest.mark.slow
 def test_check_names_the_frequencies_where_the_data_are_not_passive(tmp_path, capsys):
     # the cylinder computed without a lid: a real irregular frequency near 8.2 rad/s
     path = tmp_path / "case.toml"

@@ -297,6 +297,7 @@ def test_bad_inputs():
         assess(None, (GRID, _poly(GRID)), phi1=0.0, phi_c=-0.6)
 
 
+@pytest.mark.slow
 def test_plot_shades_the_areas(report):
     mpl = pytest.importorskip("matplotlib")
     mpl.use("Agg")

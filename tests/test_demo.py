@@ -18,6 +18,7 @@ def condition():
         return demo.demo_condition()
 
 
+@pytest.mark.slow
 def test_the_shipped_condition_is_what_a_fresh_computation_gives(condition):
     """demo_condition() takes KG, counter-ballast, lever-arm report, GMs and Ikeda's d44
     from data/demo_condition.npz: its key must be today's (else the package computes
@@ -53,6 +54,7 @@ def test_the_shipped_condition_is_what_a_fresh_computation_gives(condition):
     assert fresh.report.ratio == pytest.approx(1.0, abs=1e-4)
 
 
+@pytest.mark.slow
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")  # the search's known stiffness asymmetry, as in the fixture
 def test_a_stale_shipped_condition_is_computed_again_and_said(monkeypatch):
     """A shipped file whose key does not match its inputs is never used: the condition is
@@ -103,6 +105,7 @@ def test_energy_audit_closes_over_the_demo_run(condition):
     assert after.radiation_work[-1] < after.radiation_work[0] and after.viscous_work[-1] < after.viscous_work[0]
 
 
+@pytest.mark.slow
 def test_lossofload_demo_writes_results_and_draws_figures_only_when_asked(tmp_path, capsys):
     assert main(["demo", "--out", str(tmp_path), "--duration", "30"]) == 0
     text = capsys.readouterr().out
@@ -144,6 +147,7 @@ def _angles(q):
     return roll, pitch, yaw
 
 
+@pytest.mark.slow
 def test_demo_openings_set_phi_f_where_the_exact_hull_immerses_them(condition):
     """phi_f of the demo's report (from the table) against the exact hull: heeled to
     phi_f, with heave and trim free (exact integration of the mesh), the ship after the

@@ -63,6 +63,7 @@ def test_main_particulars(hull):
     assert float(wl.waterplane_area) > 0
 
 
+@pytest.mark.slow
 def test_mesh_is_closed_and_outward(hull):
     # Hull checks and repairs on construction; the committed mesh needs no repair at all
     assert all(v == 0 for k, v in hull.repairs.items()), hull.repairs
@@ -83,6 +84,7 @@ def test_mesh_is_closed_and_outward(hull):
     assert np.all(n[deck, 2] > 0) and np.all(n[bottom, 2] < 0) and np.all(n[port, 1] > 0)
 
 
+@pytest.mark.slow
 def test_committed_mesh_is_the_generator_output(hull):
     """The mesh file is data, the generator is the source: they must agree."""
     made = demo_ship.make_demo_hull(demo_ship.demo_parameters())
@@ -91,6 +93,7 @@ def test_committed_mesh_is_the_generator_output(hull):
     np.testing.assert_array_equal(made.reference_point, demo_ship.REFERENCE_POINT)
 
 
+@pytest.mark.slow
 def test_fullness_is_the_root_of_the_displacement_equation():
     """The committed fullness exponent is the root that solve_fullness finds: the volume
     at design draught crosses the target between fullness -+ 1e-6 (fuller is heavier)."""
@@ -277,6 +280,7 @@ def test_package_data_are_small():
     assert total < 5e6
 
 
+@pytest.mark.slow
 def test_the_shipped_radiation_fit_is_what_a_fresh_fit_gives():
     """demo_radiation(14) loads data/demo_ship_radiation.npz instead of fitting: it must be
     the fit of the shipped BEM data by today's code (else run scripts/make_demo_radiation.py).

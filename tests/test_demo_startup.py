@@ -13,12 +13,15 @@ import pytest
 from lossofload import _cache, demo
 from lossofload.demo import ship as demo_ship
 
+pytestmark = pytest.mark.slow
+
 
 def _run(code: str, env=None) -> str:
     return subprocess.run([sys.executable, "-c", textwrap.dedent(code)], capture_output=True, text=True, check=True,
                           env=env).stdout
 
 
+@pytest.mark.subprocess
 def test_the_demo_fits_and_searches_nothing_and_plots_only_when_asked(tmp_path):
     """With the table in the cache, the demo runs with every search and fit replaced by
     an error: the KG search (loading_condition), the lever arms (righting_lever), Ikeda,
@@ -128,6 +131,7 @@ def test_the_demo_says_when_the_cache_cannot_be_written(tmp_path, monkeypatch, c
         demo._demo_condition.cache_clear()
 
 
+@pytest.mark.subprocess
 def test_the_lever_arm_figure_of_the_shipped_condition_needs_no_scipy():
     """`lossofload demo --plots` draws the lever arms of the shipped report: matplotlib,
     but not SciPy's spline (the import of scipy.interpolate took 0.3-1 s of the README's

@@ -19,6 +19,7 @@ def test_phi_max_mirrors_phi_at_td_over_the_first_7_s(lift):
     assert np.ptp(np.degrees(sw.roll_at_delay.values)) > 0.5  # the coupled roll really moves
 
 
+@pytest.mark.slow
 def test_inboard_crane_first_is_worse_than_outboard_first(lift):
     # Section 4.3: phi_max larger for e0 near 90 deg than for e0 in 180..360 deg
     yaws = np.radians([90.0, 180.0, 225.0, 270.0, 315.0])
@@ -27,6 +28,7 @@ def test_inboard_crane_first_is_worse_than_outboard_first(lift):
     assert np.all(worst[0] > worst[1:] + np.radians(2.0)), np.degrees(worst)
 
 
+@pytest.mark.slow
 @pytest.mark.filterwarnings("ignore")
 def test_capsizing_threshold_exists_and_the_linear_model_shows_no_jump():
     g = lol.gm_threshold(demo.lift_at_kg, [10.0, 11.0, 11.5, 12.0, 12.5, 13.0], [0.0, 3.0, 6.6], 60.0, 0.01,

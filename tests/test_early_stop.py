@@ -42,6 +42,7 @@ def test_a_model_that_is_not_passive_has_no_storage_function():
         storage_function(one_pole_model(-0.5, -2.0))  # Re H < 0: it gives energy to the ship
 
 
+@pytest.mark.slow
 def test_the_storage_function_satisfies_the_dissipation_inequality_for_any_input():
     # the shipped demo model: integrate x' = A x + B v for a random v(t) from rest;
     # V(T) - V(0) <= int v . mu + eps |v|^2 at every time
@@ -96,6 +97,7 @@ def demo_runs():
     return lift, {d: simulate(lift, delay=d, duration=40.0, dt=0.01, save_states=True) for d in (0.5, 6.6)}
 
 
+@pytest.mark.slow
 def test_ship_energy_plus_stored_energy_never_rises_after_the_failure(demo_runs):
     lift, runs = demo_runs
     for d, res in runs.items():
@@ -126,6 +128,7 @@ def test_the_energy_audit_splits_radiation_into_stored_and_radiated_away(demo_ru
     assert float(res.radiation_stored_energy.min()) >= 0.0
 
 
+@pytest.mark.slow
 def test_potential_never_falls_below_its_floor_at_the_present_roll(demo_runs):
     lift, runs = demo_runs
     rolls = np.radians(np.arange(-60.0, 60.01, 0.25))
@@ -138,6 +141,7 @@ def test_potential_never_falls_below_its_floor_at_the_present_roll(demo_runs):
         assert gap.min() > -1e-4 * np.max(u), (d, gap.min())
 
 
+@pytest.mark.slow
 def test_the_stop_margin_covers_20_times_the_measured_energy_errors(demo_runs):
     # what the proof does not cover, measured: (a) how much the ship's energy budget
     # (T + U minus the work of radiation and damping) grows from any time t1 on, relative
@@ -187,6 +191,7 @@ def coarse_lift():
         return demo.lift_at_kg(11.85).replace(hydrostatics=table)
 
 
+@pytest.mark.slow
 def test_a_coarse_table_gets_the_margin_its_own_energy_error_needs(coarse_lift, demo_runs):
     from lossofload import _core
 
@@ -234,6 +239,7 @@ def test_the_roll_floor_is_the_area_under_the_lever_arm_curve():
     assert np.max(np.abs(got - expected)) < 2e-4 * span, np.max(np.abs(got - expected)) / span  # 2e-5 measured
 
 
+@pytest.mark.slow
 def test_early_stop_leaves_every_outcome_of_200_random_delays_unchanged_capsizes_included():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -255,6 +261,7 @@ def test_early_stop_leaves_every_outcome_of_200_random_delays_unchanged_capsizes
     assert np.mean(ended) < 0.6 * 60.0, np.mean(ended)  # and it does stop: the saving is real
 
 
+@pytest.mark.slow
 def test_a_lift_without_an_energy_bound_runs_to_the_end_with_a_warning():
     from lossofload.radiation.convolution import ConvolutionRadiation
 

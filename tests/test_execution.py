@@ -14,6 +14,8 @@ from lossofload.errors import InputError
 
 distributed = pytest.importorskip("distributed")
 
+pytestmark = pytest.mark.subprocess
+
 DELAYS = np.arange(0.0, 12.0, 0.25)
 
 
@@ -30,6 +32,7 @@ def client():
     cluster.close()
 
 
+@pytest.mark.slow
 def test_dask_gives_the_local_outcomes_bit_for_bit(client):
     local = lol.sweep_delay(lift(), DELAYS, 30.0, 0.01)
     remote = lol.sweep_delay(lift(), DELAYS, 30.0, 0.01, executor=client, chunk_size=7)
@@ -37,6 +40,7 @@ def test_dask_gives_the_local_outcomes_bit_for_bit(client):
         np.testing.assert_array_equal(remote[name].values, local[name].values)
 
 
+@pytest.mark.slow
 def test_a_killed_worker_loses_no_result(client, tmp_path):
     local = lol.sweep_delay(lift(), DELAYS, 60.0, 0.01, early_stop=False)
     workers = list(client.scheduler_info()["workers"])
@@ -65,6 +69,7 @@ def test_a_killed_worker_loses_no_result(client, tmp_path):
     np.testing.assert_array_equal(remote.roll_max.values, local.roll_max.values)
 
 
+@pytest.mark.slow
 def test_an_interrupted_sweep_resumes_from_its_results_file(tmp_path, monkeypatch):
     path = tmp_path / "sweep.npz"
     full = lol.sweep_delay(lift(), DELAYS, 20.0, 0.01)
@@ -90,6 +95,7 @@ def test_an_interrupted_sweep_resumes_from_its_results_file(tmp_path, monkeypatc
         lol.sweep_delay(lift(), DELAYS, 25.0, 0.01, chunk_size=8, results_file=path)
 
 
+@pytest.mark.slow
 def test_monte_carlo_on_dask_equals_local_threads(client):
     import scipy.stats as st
 

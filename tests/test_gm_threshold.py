@@ -6,6 +6,8 @@ import pytest
 from lossofload.hydrostatics.hull import Hull
 from lossofload.hydrostatics.table import HydrostaticTable
 
+pytestmark = pytest.mark.slow
+
 L, B, D, T, RHO = 120.0, 20.0, 12.0, 5.0, 1025.0
 FRACTION = 0.08  # load / displacement
 

@@ -140,6 +140,7 @@ def cap_centroid_depth(r, h):
     return h * (4 * r - h) / (4 * (3 * r - h))
 
 
+@pytest.mark.slow
 def test_sphere_volume_and_buoyancy_centre_convergence():
     """Icosphere (vertices on the sphere): errors fall as the square of the edge length,
     i.e. by 4 per subdivision (second order)."""

@@ -218,6 +218,7 @@ def test_linearize_with_balanced_load_reports_the_balancing_moment():
                                atol=1e-9 * lin.buoyancy)
 
 
+@pytest.mark.slow
 def test_table_source_agrees_with_exact_hull():
     t, kg, e = 5.0, 7.0, 0.4
     hull = Hull.box(L, B, D, reference_point=(L / 2, 0, kg), divisions=2)

@@ -74,6 +74,7 @@ def test_heel_is_periodic_and_c1_across_the_seam():
     assert np.max(np.abs(tab.evaluate(z, h, t) - exact)) < 5e-3
 
 
+@pytest.mark.slow
 def test_nodes_are_reproduced_and_gradient_is_consistent(table):
     i, j, k = 7, 13, 3
     np.testing.assert_allclose(table.evaluate(table.z[i], table.heel[j], table.trim[k]),
@@ -169,6 +170,7 @@ def table_errors(hull, table, n=3000, seed=0):
     return err[0] / f0, err[1] / m_roll, err[2] / m_pitch
 
 
+@pytest.mark.slow
 def test_table_against_direct_integration_and_error_falls_with_resolution(barge, table, fine_table):
     """Measured (seed 0, 3000 poses, |z - z_eq| < 3 m, all heels, |trim| < 2.9 deg):
     33 x 72 x 9 (0.375 m, 5 deg, 1.43 deg): 1.5e-3, 5.2e-3, 6.3e-3;

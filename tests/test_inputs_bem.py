@@ -200,6 +200,7 @@ def test_a_nemoh_file_cut_inside_a_line_or_a_zone_is_refused(tmp_path):
         lol.read_nemoh(path, **NEMOH_ARGS)
 
 
+@pytest.mark.slow
 def test_a_fit_from_frequencies_that_stop_at_half_a_radian_per_second_says_so():
     """The cylinder's heave damping peaks at 2.95 rad/s: its data up to 0.5 rad/s end while
     it still rises, and the taper above makes a third of K(0). The whole range (to

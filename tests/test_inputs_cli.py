@@ -148,6 +148,7 @@ def test_the_error_helper_maps_os_errors_to_the_file():
     assert cli._error(MemoryError())[0] == 2
 
 
+@pytest.mark.slow
 def test_sweep_with_results_resumes_after_an_interruption(tmp_path, capsys, monkeypatch):
     import lossofload.studies.sweep as studies
     import numpy as np

@@ -15,7 +15,8 @@ import test_case_file
 import xarray as xr
 from lossofload.cli import main
 
-pytestmark = pytest.mark.skipif(os.name != "posix", reason="SIGINT to a child process")
+pytestmark = [pytest.mark.skipif(os.name != "posix", reason="SIGINT to a child process"), pytest.mark.slow,
+              pytest.mark.subprocess]
 
 LONG_SWEEP = textwrap.dedent("""
     import time, warnings

@@ -15,6 +15,7 @@ def _run(code: str) -> str:
                           check=True).stdout
 
 
+@pytest.mark.subprocess
 def test_importing_the_package_and_the_cli_help_load_no_heavy_library():
     out = _run(f"""
         import contextlib, io, sys

@@ -20,6 +20,7 @@ def test_stiffness_of_a_box_barge_is_the_textbook_one():
     assert lin.z_ref == pytest.approx(KG - T, abs=1e-9)
 
 
+@pytest.mark.slow
 def test_linear_and_table_models_agree_at_small_roll():
     lift, table, hull = barge_lift()
     lin = lol.LinearHydrostatics.from_hull(table, lift.ship.mass, lift.ship.cog)

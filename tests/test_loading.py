@@ -7,6 +7,8 @@ from lossofload.errors import InputError
 from lossofload.stability.loading import loading_condition
 from scipy.spatial.transform import Rotation
 
+pytestmark = pytest.mark.slow
+
 L, B, D, T = 120.0, 20.0, 12.0, 5.0
 
 

@@ -7,6 +7,8 @@ import pytest
 from conftest import make_lift
 from reference_dissertation import DissertationModel
 
+pytestmark = pytest.mark.slow
+
 
 @pytest.mark.parametrize("upright", [False, True])
 def test_coupled_motion_matches_the_dissertation_formulation(upright):

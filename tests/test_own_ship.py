@@ -23,6 +23,8 @@ from scipy.integrate import quad
 from scipy.optimize import brentq
 from test_readme import python_blocks
 
+pytestmark = pytest.mark.slow
+
 try:
     import tomllib
 except ModuleNotFoundError:  # Python 3.10

@@ -16,6 +16,7 @@ def result():
     return lol.simulate(lift, delay=6.6, duration=30.0, dt=0.01)
 
 
+@pytest.mark.slow
 def test_plots_draw_the_result(result, tmp_path):
     fig = plot_roll(result, tmp_path / "roll.png")
     line = fig.axes[0].lines[0]
@@ -37,6 +38,7 @@ def test_energy_split_closes(result):
     assert float(s.viscous_dissipated[-1]) > 0.1 * total[0]
 
 
+@pytest.mark.slow
 def test_study_plots_draw_their_data(tmp_path):
     import scipy.stats as st
     from lossofload.plot.studies import plot_configuration_map, plot_delay_sweep, plot_exceedance

@@ -76,6 +76,7 @@ def test_taper_share_of_k0_of_an_analytic_spectrum_cut_at_its_peak():
     assert whole.spectrum.taper_share()[0] < 1e-10
 
 
+@pytest.mark.slow
 def test_cylinder_kernel_decays_and_matches_ogilvie(cylinder, kernel):
     assert kernel.decayed.all()
     k = kernel.kernel[:, 0, 0]
@@ -132,6 +133,7 @@ def test_flipping_keeps_the_damping():
 
 # -- the cylinder fits (Figs. 2.5, 2.6) --------------------------------------------
 
+@pytest.mark.slow
 def test_fit_error_falls_with_order(fits, kernel, cylinder):
     t = np.linspace(0.0, 20.0, 2001)
     k_ref = kernel.at(t)[:, 0, 0]
@@ -182,6 +184,7 @@ def test_state_arrays_reproduce_the_kernel(fits):
 
 # -- heave decay (Fig. 2.7) --------------------------------------------------------
 
+@pytest.mark.slow
 def test_heave_decay_state_space_converges_to_convolution(cylinder, kernel, fits):
     from cummins_reference import simulate_convolution, simulate_state_space
 
@@ -202,6 +205,7 @@ def test_heave_decay_state_space_converges_to_convolution(cylinder, kernel, fits
     assert np.min(x_conv) / x0 < -0.5 and np.abs(x_conv[-200:]).max() / x0 < 0.5
 
 
+@pytest.mark.slow
 def test_convolution_reference_against_analytic_damper():
     """K(t) = 2 b delta(t) is not samplable; instead K = k0 exp(-t/tau): the convolution is then
     exactly one extra state, so simulate_convolution must match simulate_state_space."""
@@ -236,6 +240,7 @@ def test_enforcement_repairs_a_non_passive_fit(cylinder, kernel):
     assert change < 0.01
 
 
+@pytest.mark.slow
 def test_impossible_enforcement_raises():
     """Coupling damping three times the diagonal ones across the band: the policy can only
     pile damping onto the diagonals, far beyond the allowed change, so it must raise."""
@@ -294,6 +299,7 @@ def test_hydrodyn_ss_file(fits, tmp_path):
     assert not np.any(c_read[[0, 1, 3, 4, 5]])
 
 
+@pytest.mark.slow
 def test_dof_without_damping_gets_no_memory(cylinder):
     """Yaw of an axisymmetric body radiates nothing: its elements are not fitted, the rest is."""
     n_w = cylinder.omega.size
@@ -309,6 +315,7 @@ def test_dof_without_damping_gets_no_memory(cylinder):
     assert model.is_passive()
 
 
+@pytest.mark.slow
 def test_plots(cylinder, kernel, fits, tmp_path):
     pytest.importorskip("matplotlib")
     import matplotlib

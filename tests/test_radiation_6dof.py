@@ -19,6 +19,8 @@ from lossofload.radiation.hydrodata import HydroDataWarning
 from lossofload.radiation.passivity import PassivityError, enforce_passivity
 from lossofload.radiation.retardation import retardation_functions
 
+pytestmark = pytest.mark.slow
+
 DATA = Path(__file__).parent / "data"
 POINT = np.array([0.3, 0.1, 0.02])  # "COG" of the barge in the data's axes [m]
 

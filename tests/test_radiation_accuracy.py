@@ -28,6 +28,8 @@ from lossofload.radiation.prony import prony_step
 from lossofload.radiation.refine import ElementData, refine_element
 from lossofload.radiation.retardation import _significant, ogilvie_added_mass_inf, retardation_functions
 
+pytestmark = pytest.mark.slow
+
 DATA = Path(__file__).parent / "data"
 CRANE_SIDE = np.array([-20.0, 12.0, 8.0])  # on the full-scale barge's deck, off the centre line [m]
 TILTED_POINT = np.array([0.3, 0.1, 0.02])  # as tests/test_radiation_6dof.py

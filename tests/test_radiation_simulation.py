@@ -39,6 +39,7 @@ def decay(model, t_end, dt):
                         initial=lol.SeedState(y, np.zeros(11)))
 
 
+@pytest.mark.slow
 def test_state_space_update_equals_the_numpy_reference(model):
     t_end, dt = 20.0, 0.005
     res = decay(model, t_end, dt)
@@ -59,6 +60,7 @@ def test_state_space_update_equals_the_numpy_reference(model):
     assert np.abs(res.ship_attitude.values).max() < 1e-12
 
 
+@pytest.mark.slow
 def test_state_space_follows_the_convolution_it_replaces(cylinder, model):
     t_end, dt = round(200.0 * math.sqrt(R / G) / 0.005) * 0.005, 0.005
     res = decay(model, t_end, dt)
@@ -122,6 +124,7 @@ def test_convolution_in_the_time_loop_matches_the_state_space_of_an_exponential_
     assert 3.5 < err[0.004] / err[0.002] < 4.5, err
 
 
+@pytest.mark.slow
 def test_convolution_in_the_time_loop_follows_the_numpy_convolution(cylinder):
     from lossofload.radiation.convolution import ConvolutionRadiation
 

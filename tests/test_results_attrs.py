@@ -82,6 +82,7 @@ def datasets(cylinder):
     return out
 
 
+@pytest.mark.slow
 def test_every_variable_and_coordinate_is_described(datasets):
     try:
         import pint
@@ -123,6 +124,7 @@ def test_the_cases_cover_the_optional_variables(datasets):
     assert {"hook_length", "yaw"} <= set(datasets["monte_carlo (inputs)"].variables)
 
 
+@pytest.mark.slow
 def test_table_units_parse():
     pint = pytest.importorskip("pint")
     ureg = pint.UnitRegistry()

@@ -96,6 +96,7 @@ def test_the_elastic_static_start_has_stretched_ropes_and_deflected_tips(lift):
     assert res.attrs["ropes"] == "elastic"
 
 
+@pytest.mark.slow
 def test_the_elastic_demo_tends_to_the_rigid_one_as_ea_grows(demo):
     """phi_max and the roll history of the demo (delay 6.6 s) with elastic ropes of
     growing EA (one fall, rigid tips) against the rigid model, all at dt = 0.002 s."""

@@ -65,6 +65,7 @@ def test_clopper_pearson_interval():
     assert hi[1] == 1.0 and lo[1] == pytest.approx(0.025 ** (1 / 10), rel=1e-12)
 
 
+@pytest.mark.slow
 def test_monte_carlo_is_reproducible_and_consistent():
     lift = damped_lift()
     dist = st.uniform(0.0, 10.0)
@@ -83,6 +84,8 @@ def test_monte_carlo_is_reproducible_and_consistent():
     assert np.all(np.diff(a.exceedance.values) <= 0)  # exceedance falls with the level
 
 
+@pytest.mark.slow
+@pytest.mark.subprocess
 def test_monte_carlo_does_not_depend_on_the_thread_count():
     code = ("import numpy as np, scipy.stats as st, lossofload as lol, sys; sys.path.insert(0, 'tests');"
             "from test_studies import damped_lift;"

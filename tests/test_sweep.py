@@ -39,6 +39,7 @@ def test_branching_gives_the_outcome_of_independent_runs():
     assert np.ptp(np.degrees(sw.roll_max.values)) > 0.2
 
 
+@pytest.mark.slow
 def test_early_stopping_never_changes_phi_max_on_a_sweep_with_capsizes():
     lift, _, _ = barge_lift(kg=8.0, load_fraction=0.08, cog_y=-0.8, z_span=14.0)
     damped = lol.TandemLift(lift.ship, lift.load, lift.crane_tips, lift.eyes, lift.hook_length,
@@ -53,6 +54,8 @@ def test_early_stopping_never_changes_phi_max_on_a_sweep_with_capsizes():
     assert (fast.end_time < full.end_time).sum() >= len(delays) // 2  # and it did stop early
 
 
+@pytest.mark.slow
+@pytest.mark.subprocess
 def test_results_are_identical_with_one_and_two_threads():
     code = ("import numpy as np, lossofload as lol, sys; sys.path.insert(0, 'tests');"
             "from test_sweep import damped_lift, DELAYS;"

@@ -34,6 +34,7 @@ def barge():
     return barge_lift()
 
 
+@pytest.mark.slow
 def test_static_start_matches_the_equilibrium_of_the_exact_hull(barge):
     """lol-core's static start (table) against the free-floating equilibrium of the exact
     hull with the rope tensions as point loads at the tips: the table's interpolation
@@ -69,6 +70,7 @@ def test_small_roll_period_matches_the_analytic_metacentric_height(barge):
     assert period == pytest.approx(expected, rel=2e-3), (period, expected)
 
 
+@pytest.mark.slow
 def test_leaving_the_table_stops_the_run_naming_time_and_value():
     # A ship that capsizes on a table whose heave range ends before the capsized draught
     lift, _, _ = barge_lift(kg=8.0, load_fraction=0.08, cog_y=-0.8, z_span=8.0)
@@ -83,6 +85,7 @@ def test_leaving_the_table_stops_the_run_naming_time_and_value():
     assert np.degrees(np.abs(res.ship_attitude.sel(angle="roll")).max()) > 90.0  # it had capsized by then
 
 
+@pytest.mark.slow
 def test_a_capsize_ends_the_run_there_by_default_as_in_the_sweep():
     # simulate flags the capsize and stops there, as the sweep of the same run does, at
     # the same time
@@ -101,6 +104,7 @@ def test_a_capsize_ends_the_run_there_by_default_as_in_the_sweep():
     assert np.degrees(float(sweep.roll_max.values[0])) == pytest.approx(90.0)
 
 
+@pytest.mark.slow
 def test_a_counter_ballasted_barge_capsizes_through_the_full_circle():
     lift, _, _ = barge_lift(kg=8.0, load_fraction=0.08, cog_y=-0.8, z_span=14.0)
     res = lol.simulate(lift, delay=0.0, duration=60.0, dt=0.01, capsize_angle=None)  # run through
@@ -112,6 +116,7 @@ def test_a_counter_ballasted_barge_capsizes_through_the_full_circle():
     assert np.degrees(roll).min() > np.degrees(roll[0]) - 1.0
 
 
+@pytest.mark.slow
 def test_hull_table_needs_the_ship_cog():
     _, table, _ = barge_lift()
     ship = lol.RigidBody(1e7, 1e9 * np.eye(3))
@@ -120,6 +125,7 @@ def test_hull_table_needs_the_ship_cog():
                        [[5, 0, 1], [-5, 0, 1]], 5.0, hydrostatics=table, gravity=table.g)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("args", [{}, dict(kg=8.0, load_fraction=0.08, cog_y=-0.8, z_span=14.0)],
                          ids=["small roll", "capsize"])
 def test_energy_is_conserved_with_the_tabulated_potential(args):
@@ -147,6 +153,7 @@ def test_box_barge_from_5_deg_heel_conserves_energy_to_the_interpolation_error(b
     assert np.abs(e - e[0]).max() < 1e-4 * exchanged  # measured 1.4e-5
 
 
+@pytest.mark.slow
 def test_gm_of_a_box_barge_is_km_minus_kg_with_the_load_at_the_tips():
     """lol-core's GM (TandemLift.metacentric_height) against the box's KB + BM: the ship
     alone floats at 0.99 T; with the load hanging from the tips (20 m above the ship COG)

@@ -10,6 +10,8 @@ from pathlib import Path
 import lossofload
 import pytest
 
+pytestmark = [pytest.mark.slow, pytest.mark.subprocess]
+
 pytest.importorskip("mypy")
 
 USER_SCRIPT = """\

@@ -168,6 +168,7 @@ def test_finite_depth_dispersion():
 
 # --- irregular seas: variance, non-repetition, reproducibility --------------------------
 
+@pytest.mark.slow
 def test_irregular_sea_variance_over_three_hours_is_hs_over_4_squared():
     """The mean square of a 3-hour record (the ramp off) is within 3 % of (hs/4)^2 for
     every seed; a 3-hour record of a JONSWAP sea has a sampling scatter of about 2 % in
@@ -197,6 +198,7 @@ def test_components_carry_equal_energy_from_their_bins_on_no_uniform_grid():
     assert np.all((narrow.components()[0] >= 0.5) & (narrow.components()[0] <= 0.9))
 
 
+@pytest.mark.slow
 def test_the_record_does_not_repeat():
     """A uniform grid of spacing dw repeats after 2 pi / dw; the irregular sea's record,
     at the grid spacing of its own band and number of components, does not."""
@@ -226,6 +228,8 @@ def _record():
     return wave.elevation(np.linspace(-5.0, 600.0, 4001), x=7.0, y=-3.0)
 
 
+@pytest.mark.slow
+@pytest.mark.subprocess
 def test_same_seed_same_bits_in_other_processes_with_one_and_two_threads():
     local = _record().tobytes().hex()
     for threads in ("1", "2"):
@@ -248,6 +252,8 @@ def test_same_seed_same_bits_in_two_threads():
         np.testing.assert_array_equal(r, local)
 
 
+@pytest.mark.slow
+@pytest.mark.subprocess
 def test_same_seed_same_bits_on_a_dask_worker():
     distributed = pytest.importorskip("distributed")
     cluster = distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=True, dashboard_address=":0")
