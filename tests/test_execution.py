@@ -1,4 +1,4 @@
-"""Execution of studies (issue 6, item 5): a Dask LocalCluster gives the same outcomes
+"""Execution of studies: a Dask LocalCluster gives the same outcomes
 bit for bit, a worker killed mid-sweep loses no result, an interrupted sweep resumes
 from its results file."""
 import os
@@ -13,6 +13,8 @@ import pytest
 from lossofload.errors import InputError
 
 distributed = pytest.importorskip("distributed")
+
+pytestmark = pytest.mark.subprocess
 
 DELAYS = np.arange(0.0, 12.0, 0.25)
 
@@ -30,6 +32,7 @@ def client():
     cluster.close()
 
 
+@pytest.mark.slow
 def test_dask_gives_the_local_outcomes_bit_for_bit(client):
     local = lol.sweep_delay(lift(), DELAYS, 30.0, 0.01)
     remote = lol.sweep_delay(lift(), DELAYS, 30.0, 0.01, executor=client, chunk_size=7)
@@ -37,6 +40,7 @@ def test_dask_gives_the_local_outcomes_bit_for_bit(client):
         np.testing.assert_array_equal(remote[name].values, local[name].values)
 
 
+@pytest.mark.slow
 def test_a_killed_worker_loses_no_result(client, tmp_path):
     local = lol.sweep_delay(lift(), DELAYS, 60.0, 0.01, early_stop=False)
     workers = list(client.scheduler_info()["workers"])
@@ -65,6 +69,7 @@ def test_a_killed_worker_loses_no_result(client, tmp_path):
     np.testing.assert_array_equal(remote.roll_max.values, local.roll_max.values)
 
 
+@pytest.mark.slow
 def test_an_interrupted_sweep_resumes_from_its_results_file(tmp_path, monkeypatch):
     path = tmp_path / "sweep.npz"
     full = lol.sweep_delay(lift(), DELAYS, 20.0, 0.01)
@@ -90,6 +95,7 @@ def test_an_interrupted_sweep_resumes_from_its_results_file(tmp_path, monkeypatc
         lol.sweep_delay(lift(), DELAYS, 25.0, 0.01, chunk_size=8, results_file=path)
 
 
+@pytest.mark.slow
 def test_monte_carlo_on_dask_equals_local_threads(client):
     import scipy.stats as st
 
@@ -107,8 +113,9 @@ def test_monte_carlo_on_dask_equals_local_threads(client):
     (lambda lft: lft.replace(hook_length=lft.hook_length + 0.5), "hook_length"),
 ])
 def test_a_results_file_of_another_case_is_refused_naming_what_differs(tmp_path, change, part):
-    """Issue 14: the fingerprint ignored damping and inertias, so a file of the old case was
-    reused with its outcomes. Now every part of the lift is in it, and the error names it."""
+    """The results file's fingerprint holds every part of the lift (damping and inertias
+    too), so a file of another case is not reused with its outcomes, and the error names
+    the part that differs."""
     path = tmp_path / "sweep.npz"
     base = lift()
     lol.sweep_delay(base, DELAYS[:4], 5.0, 0.01, chunk_size=2, results_file=path)

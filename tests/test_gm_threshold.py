@@ -1,10 +1,12 @@
-"""Direct assessment of required stability (issue 6, item 3): GM over KG, the
+"""Direct assessment of required stability: GM over KG, the
 capsizing threshold by bisection, the linearised model beside it."""
 import lossofload as lol
 import numpy as np
 import pytest
 from lossofload.hydrostatics.hull import Hull
 from lossofload.hydrostatics.table import HydrostaticTable
+
+pytestmark = pytest.mark.slow
 
 L, B, D, T, RHO = 120.0, 20.0, 12.0, 5.0, 1025.0
 FRACTION = 0.08  # load / displacement

@@ -1,4 +1,4 @@
-"""Exact hydrostatics of a hull mesh in any pose (issue 3): references are closed forms
+"""Exact hydrostatics of a hull mesh in any pose: references are closed forms
 and an independent 2-D polygon clipping written here."""
 import numpy as np
 import pytest
@@ -140,6 +140,7 @@ def cap_centroid_depth(r, h):
     return h * (4 * r - h) / (4 * (3 * r - h))
 
 
+@pytest.mark.slow
 def test_sphere_volume_and_buoyancy_centre_convergence():
     """Icosphere (vertices on the sphere): errors fall as the square of the edge length,
     i.e. by 4 per subdivision (second order)."""

@@ -1,4 +1,4 @@
-"""Equilibrium, lever-arm curves and linearisation (issue 3): box barge against the
+"""Equilibrium, lever-arm curves and linearisation: box barge against the
 wall-sided formula and an independent 2-D polygon reference (tests/polygon_reference.py)."""
 import numpy as np
 import pytest
@@ -218,6 +218,7 @@ def test_linearize_with_balanced_load_reports_the_balancing_moment():
                                atol=1e-9 * lin.buoyancy)
 
 
+@pytest.mark.slow
 def test_table_source_agrees_with_exact_hull():
     t, kg, e = 5.0, 7.0, 0.4
     hull = Hull.box(L, B, D, reference_point=(L / 2, 0, kg), divisions=2)

@@ -1,9 +1,8 @@
 """HydrostaticTable: layout, C1 scheme, range errors, storage, and accuracy against the
-exact integration at random off-grid poses (issue 3).
+exact integration at random off-grid poses.
 
-The demo ship hull (issue 5) does not exist yet: the accuracy test uses a box barge,
-whose sharp bilges and deck edges make it a harder case for a smooth interpolant than
-a ship hull."""
+The accuracy test uses a box barge, whose sharp bilges and deck edges make it a harder
+case for a smooth interpolant than a ship hull."""
 import numpy as np
 import pytest
 from lossofload.errors import InputError
@@ -75,6 +74,7 @@ def test_heel_is_periodic_and_c1_across_the_seam():
     assert np.max(np.abs(tab.evaluate(z, h, t) - exact)) < 5e-3
 
 
+@pytest.mark.slow
 def test_nodes_are_reproduced_and_gradient_is_consistent(table):
     i, j, k = 7, 13, 3
     np.testing.assert_allclose(table.evaluate(table.z[i], table.heel[j], table.trim[k]),
@@ -170,6 +170,7 @@ def table_errors(hull, table, n=3000, seed=0):
     return err[0] / f0, err[1] / m_roll, err[2] / m_pitch
 
 
+@pytest.mark.slow
 def test_table_against_direct_integration_and_error_falls_with_resolution(barge, table, fine_table):
     """Measured (seed 0, 3000 poses, |z - z_eq| < 3 m, all heels, |trim| < 2.9 deg):
     33 x 72 x 9 (0.375 m, 5 deg, 1.43 deg): 1.5e-3, 5.2e-3, 6.3e-3;
@@ -182,7 +183,7 @@ def test_table_against_direct_integration_and_error_falls_with_resolution(barge,
     print("\nbox barge table errors (force/displacement, roll/max righting, pitch/max):")
     print("  33 x 72 x 9   :", [f"{e:.2e}" for e in e_coarse])
     print("  65 x 144 x 17 :", [f"{e:.2e}" for e in e_fine])
-    # the issue's requirement (0.5 %) at 0.1875 m, 2.5 deg, 0.72 deg
+    # the table's required accuracy (0.5 %) at spacings of 0.1875 m, 2.5 deg, 0.72 deg
     assert max(e_fine) < 5e-3
     # halving every spacing divides the error by at least 2.5
     assert all(c / f > 2.5 for c, f in zip(e_coarse, e_fine))

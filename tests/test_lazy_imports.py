@@ -1,4 +1,4 @@
-"""Issue 13, item 3: `import lossofload` and `lossofload --help` load neither NumPy,
+"""`import lossofload` and `lossofload --help` load neither NumPy,
 xarray, pandas, SciPy, matplotlib nor Dask: the package's names are imported at their
 first use (lossofload._lazy), and are the same objects as before."""
 import subprocess
@@ -15,6 +15,7 @@ def _run(code: str) -> str:
                           check=True).stdout
 
 
+@pytest.mark.subprocess
 def test_importing_the_package_and_the_cli_help_load_no_heavy_library():
     out = _run(f"""
         import contextlib, io, sys

@@ -1,4 +1,4 @@
-"""Accuracy of the order-14 radiation fit in damping and added mass (issue 11, item 6).
+"""Accuracy of the order-14 radiation fit in damping and added mass.
 
 Data: tests/data/barge_100m_6dof.nc (a 100 m x 30 m x 5 m box barge, Capytaine, lid,
 0.1-4 rad/s) about a point like a crane on the side of its deck, and the tilted
@@ -28,6 +28,8 @@ from lossofload.radiation.prony import prony_step
 from lossofload.radiation.refine import ElementData, refine_element
 from lossofload.radiation.retardation import _significant, ogilvie_added_mass_inf, retardation_functions
 from passivity_reference import assert_certificate_agrees
+
+pytestmark = pytest.mark.slow
 
 DATA = Path(__file__).parent / "data"
 CRANE_SIDE = np.array([-20.0, 12.0, 8.0])  # on the full-scale barge's deck, off the centre line [m]

@@ -1,5 +1,5 @@
-"""Elastic ropes, compliant crane tips and failure by tension through the Python API
-(issue 12). The analytic checks (spring-mass frequency, slack drop, series stiffness,
+"""Elastic ropes, compliant crane tips and failure by tension through the Python API.
+The analytic checks (spring-mass frequency, slack drop, series stiffness,
 energy and momentum, failure time) are in crates/lol-core/tests/rope.rs; here: the
 inputs, the demo (convergence to the rigid model, peak tension), and the studies."""
 import warnings
@@ -21,11 +21,9 @@ REALISTIC = lol.Rope(ea=7.5e7, falls=16)
 TIP = np.diag([3e7, 3e7, 6e7])
 
 
-@pytest.fixture(scope="module")
-def demo():
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return lol.demo.demo_lift()
+@pytest.fixture
+def demo(demo_lift):
+    return demo_lift
 
 
 def _roll_deg(res):
@@ -98,6 +96,7 @@ def test_the_elastic_static_start_has_stretched_ropes_and_deflected_tips(lift):
     assert res.attrs["ropes"] == "elastic"
 
 
+@pytest.mark.slow
 def test_the_elastic_demo_tends_to_the_rigid_one_as_ea_grows(demo):
     """phi_max and the roll history of the demo (delay 6.6 s) with elastic ropes of
     growing EA (one fall, rigid tips) against the rigid model, all at dt = 0.002 s."""

@@ -1,4 +1,4 @@
-"""Delay sweeps (issue 6, item 1): branching off one coupled phase gives the outcome
+"""Delay sweeps: branching off one coupled phase gives the outcome
 of independent full runs; early stopping does not change phi_max; results do not
 depend on the number of threads."""
 import cases
@@ -39,6 +39,7 @@ def test_branching_gives_the_outcome_of_independent_runs():
     assert np.ptp(np.degrees(sw.roll_max.values)) > 0.2
 
 
+@pytest.mark.slow
 def test_early_stopping_never_changes_phi_max_on_a_sweep_with_capsizes():
     lift, _, _ = barge_lift(kg=8.0, load_fraction=0.08, cog_y=-0.8, z_span=14.0)
     damped = lol.TandemLift(lift.ship, lift.load, lift.crane_tips, lift.eyes, lift.hook_length,
@@ -53,6 +54,8 @@ def test_early_stopping_never_changes_phi_max_on_a_sweep_with_capsizes():
     assert (fast.end_time < full.end_time).sum() >= len(delays) // 2  # and it did stop early
 
 
+@pytest.mark.slow
+@pytest.mark.subprocess
 def test_results_are_identical_with_one_and_two_threads():
     code = ("import numpy as np, lossofload as lol, sys; sys.path.insert(0, 'tests');"
             "from test_sweep import damped_lift, DELAYS;"
@@ -86,3 +89,30 @@ def test_the_load_side_mirrors_with_the_cranes():
     assert (a.attrs["roll_sign"], b.attrs["roll_sign"]) == (1.0, -1.0)
     assert np.all(a.roll_max.values > np.radians(1.0))
     np.testing.assert_allclose(b.roll_max.values, a.roll_max.values, rtol=1e-9)
+
+
+def load_side(lift) -> float:
+    """+1 if the load hangs on the +y side of the ship (TandemLift.load_arm), else -1."""
+    return 1.0 if lift.load_arm >= 0 else -1.0
+
+
+def test_sweep_accepts_delays_beyond_the_duration(demo_lift):
+    lift = demo_lift
+    sw = lol.sweep_delay(lift, [2.0, 10.0], 5.0, 0.01)
+    assert sw.failed.values.tolist() == [True, False]
+    assert np.isfinite(sw.roll_at_delay.values[0]) and np.isnan(sw.roll_at_delay.values[1])
+    assert np.isnan(sw.rope_tension_at_delay.values[1])
+    # the row beyond the run is the coupled phase alone: its phi_max is that of a run
+    # in which the second rope never fails, roll taken away from the load side
+    coupled = lol.simulate(lift, None, 5.0, 0.01)
+    roll = coupled.ship_attitude.sel(angle="roll").values
+    assert np.all(coupled.phase.values == 0)
+    expected = float(np.max(load_side(lift) * roll))
+    assert abs(float(sw.roll_max.values[1]) - expected) <= 1e-12
+    assert float(sw.end_time.values[1]) == pytest.approx(5.0)
+
+
+def test_the_peak_rope_tension_includes_the_instant_of_the_failure(demo_lift):
+    sw = lol.sweep_delay(demo_lift, [0.0, 0.505], 1.0, 0.01)
+    assert np.all(sw.peak_rope_tension.values >= sw.rope_tension_at_delay.values)
+    assert sw.rope_tension_at_delay.values[0] > 1e6  # the load's weight share, not 0

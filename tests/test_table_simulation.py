@@ -1,4 +1,4 @@
-"""Non-linear hydrostatics from a hull table in the time loop (issue 3, items 3-5): the
+"""Non-linear hydrostatics from a hull table in the time loop: the
 static start against the exact hull's equilibrium, GM against KB + BM - KG,
 small-amplitude roll against the analytic GM, range errors, and a capsize through the
 full circle of heel."""
@@ -34,6 +34,7 @@ def barge():
     return barge_lift()
 
 
+@pytest.mark.slow
 def test_static_start_matches_the_equilibrium_of_the_exact_hull(barge):
     """lol-core's static start (table) against the free-floating equilibrium of the exact
     hull with the rope tensions as point loads at the tips: the table's interpolation
@@ -69,13 +70,14 @@ def test_small_roll_period_matches_the_analytic_metacentric_height(barge):
     assert period == pytest.approx(expected, rel=2e-3), (period, expected)
 
 
+@pytest.mark.slow
 def test_leaving_the_table_stops_the_run_naming_time_and_value():
     # A ship that capsizes on a table whose heave range ends before the capsized draught
     lift, _, _ = barge_lift(kg=8.0, load_fraction=0.08, cog_y=-0.8, z_span=8.0)
     message = r"at t = \d+\.\d+ s, hydrostatic table: heave z = -5\.\d+ m of the reference point is outside the table"
     with pytest.raises(lol.SimulationError, match=message):
         lol.simulate(lift, delay=0.0, duration=60.0, dt=0.01, capsize_angle=None, keep_partial=False)
-    # by default the run ends there with what it computed, saying why (issue 14)
+    # by default the run ends there with what it computed, saying why
     with pytest.warns(RuntimeWarning, match="the run ended early at t = .* outside the table"):
         res = lol.simulate(lift, delay=0.0, duration=60.0, dt=0.01, capsize_angle=None)
     assert "outside the table range" in res.attrs["ended_early"] and res.attrs["capsized"] == 0
@@ -83,9 +85,10 @@ def test_leaving_the_table_stops_the_run_naming_time_and_value():
     assert np.degrees(np.abs(res.ship_attitude.sel(angle="roll")).max()) > 90.0  # it had capsized by then
 
 
+@pytest.mark.slow
 def test_a_capsize_ends_the_run_there_by_default_as_in_the_sweep():
-    # issue 14: simulate rolled through 180 deg with no capsize flag; the sweep of the
-    # same run reports it, at the same time
+    # simulate flags the capsize and stops there, as the sweep of the same run does, at
+    # the same time
     lift, _, _ = barge_lift(kg=8.0, load_fraction=0.08, cog_y=-0.8, z_span=8.0)
     # the run is cut short by a default, so it is said, with the way to run on
     with pytest.warns(UserWarning, match=r"the ship capsized: \|roll\| reached 90 deg at t = \d+\.\d+ s, where the "
@@ -101,6 +104,7 @@ def test_a_capsize_ends_the_run_there_by_default_as_in_the_sweep():
     assert np.degrees(float(sweep.roll_max.values[0])) == pytest.approx(90.0)
 
 
+@pytest.mark.slow
 def test_a_counter_ballasted_barge_capsizes_through_the_full_circle():
     lift, _, _ = barge_lift(kg=8.0, load_fraction=0.08, cog_y=-0.8, z_span=14.0)
     res = lol.simulate(lift, delay=0.0, duration=60.0, dt=0.01, capsize_angle=None)  # run through
@@ -112,6 +116,7 @@ def test_a_counter_ballasted_barge_capsizes_through_the_full_circle():
     assert np.degrees(roll).min() > np.degrees(roll[0]) - 1.0
 
 
+@pytest.mark.slow
 def test_hull_table_needs_the_ship_cog():
     _, table, _ = barge_lift()
     ship = lol.RigidBody(1e7, 1e9 * np.eye(3))
@@ -120,6 +125,7 @@ def test_hull_table_needs_the_ship_cog():
                        [[5, 0, 1], [-5, 0, 1]], 5.0, hydrostatics=table, gravity=table.g)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("args", [{}, dict(kg=8.0, load_fraction=0.08, cog_y=-0.8, z_span=14.0)],
                          ids=["small roll", "capsize"])
 def test_energy_is_conserved_with_the_tabulated_potential(args):
@@ -147,6 +153,7 @@ def test_box_barge_from_5_deg_heel_conserves_energy_to_the_interpolation_error(b
     assert np.abs(e - e[0]).max() < 1e-4 * exchanged  # measured 1.4e-5
 
 
+@pytest.mark.slow
 def test_gm_of_a_box_barge_is_km_minus_kg_with_the_load_at_the_tips():
     """lol-core's GM (TandemLift.metacentric_height) against the box's KB + BM: the ship
     alone floats at 0.99 T; with the load hanging from the tips (20 m above the ship COG)
@@ -164,3 +171,23 @@ def test_gm_of_a_box_barge_is_km_minus_kg_with_the_load_at_the_tips():
     assert lift.metacentric_height() == pytest.approx(gm_lift, abs=2e-5)
     # a wrong sign of the load's upsetting moment would be off by 0.4 m
     assert abs(gm_lift - (gm_alone - fraction * 20.0)) > 0.01
+
+
+def test_the_readme_own_ship_recipe_runs_with_the_defaults():
+    """The README's recipe: a table from a hull and a TandemLift, both with their default
+    gravity (lossofload.constants.GRAVITY), float and run; the ship floats at the box's
+    draught m / (rho L B), an analytic check of the level-floating start."""
+    length, beam, depth, kg = 60.0, 12.0, 8.0, 4.0
+    hull = lol.Hull.box(length, beam, depth, reference_point=(length / 2, 0.0, kg))
+    table = lol.HydrostaticTable.from_hull(hull, z=(-4.0, 2.0, 13), n_heel=36, trim=(-0.05, 0.05, 5))
+    m_ship, m_load = 2.0e6, 5.0e4
+    ship = lol.RigidBody(m_ship, m_ship * np.diag([4.0, 15.0, 15.0]) ** 2, cog=(length / 2, 0.0, kg))
+    load = lol.RigidBody(m_load, m_load * np.eye(3))
+    lift = lol.TandemLift(ship, load, crane_tips=[[3, 0, 12], [-3, 0, 12]], eyes=[[3, 0, 1], [-3, 0, 1]],
+                          hook_length=4.0, hydrostatics=table)
+    assert lift.gravity == table.g == lol.constants.GRAVITY
+    draught = (m_ship + m_load) / (lol.constants.RHO_SEAWATER * length * beam)
+    z_cog = lift.static_state().vector[2]
+    assert z_cog == pytest.approx(kg - draught, abs=1e-6)
+    res = lol.simulate(lift, delay=1.0, duration=2.0, dt=0.01)
+    assert bool(res.phase[-1] == 1)

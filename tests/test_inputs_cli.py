@@ -1,4 +1,4 @@
-"""The command line's errors (issue 14, item 3): one line on stderr naming the input and
+"""Bad input on the command line: one line on stderr naming the input and
 the way out, exit code 2 for an input that can never work and 1 for a run that could not
 go on, no traceback unless --debug; output paths checked before any computation."""
 import warnings
@@ -148,6 +148,7 @@ def test_the_error_helper_maps_os_errors_to_the_file():
     assert cli._error(MemoryError())[0] == 2
 
 
+@pytest.mark.slow
 def test_sweep_with_results_resumes_after_an_interruption(tmp_path, capsys, monkeypatch):
     import lossofload.studies.sweep as studies
     import numpy as np
