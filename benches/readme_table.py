@@ -64,11 +64,11 @@ def python_residual():
 
 
 def rows() -> list[tuple[str, str, str]]:
-    from _numpy_clipping import _integrate as numpy_integrate
+    from _numpy_clipping import integrate as numpy_integrate
     from bench_hydrostatics import demo_poses
     from bench_interrupt import latency
     from lossofload.demo import ship as demo_ship
-    from lossofload.hydrostatics.exact import _integrate as core_integrate
+    from lossofload.hydrostatics.exact import integrate as core_integrate
     from lossofload.radiation.convolution import ConvolutionRadiation
 
     out = []
@@ -122,8 +122,8 @@ def rows() -> list[tuple[str, str, str]]:
         out.append(("`lossofload demo`, whole process, as `pip install \".[plot]\"` installs it (the table's "
                     "splines in the user cache)", f"{t_plain:.2f} s",
                     f"{t_demo:.2f} s with the test extras installed (xarray then imports Dask and Pint), "
-                    f"{t_plots:.2f} s with `--plots`; before item 3 the demo always drew the figures and searched "
-                    "KG: 3.9 s"))
+                    f"{t_plots:.2f} s with `--plots`; when the demo always drew the figures and searched KG, "
+                    "before both became optional: 3.9 s"))
 
         delays = np.linspace(0.0, 30.0, 1000)
         t_fast = median_time(lambda: lol.sweep_delay(lift, delays, 60.0, 0.01), repeat=2)

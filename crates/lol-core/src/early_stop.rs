@@ -21,52 +21,20 @@
 //! [`CHECK_INTERVAL`] of simulated time; a model without an energy bound
 //! ([`crate::forces::EnergyRole::Unknown`]) refuses the early stop with its reason.
 //!
-//! The margin, measured (demo ship and its KG 11.85 m variant; delays 0.5, 6.6, 15 s and
-//! 1.03, 5.82, 18.90 s near capsize, 5.23, 18.21 s capsizing; dt 0.005, 0.01, 0.02, 0.05 s):
-//! - `E + V` itself never rose from one record to a later one: the dissipation hides the
-//!   errors, so they are measured apart;
-//! - the ship's energy budget (`T + U` less the work of radiation and damping, which the
-//!   run integrates) grew from any time t1 on by at most 5.05e-4 of `E + V` at t1, the
-//!   same to three digits at every dt: the table's potential interpolated apart from its
-//!   wrench, RK4's part unmeasurably below it up to dt = 0.05 s (so nothing to scale with
-//!   dt^4);
-//! - the potential fell below its floor at the present roll (the floor linear between
-//!   nodes) by at most 1.26e-4 of `E + V`, within the nodes;
-//! - the floor at the roll reached after t1 stayed below `E + V` at t1 by 1.5 % or more in
-//!   every run (the physics' own slack, not counted).
-//!
-//! [`STOP_MARGIN`] = 0.013 is 20 times their sum (6.31e-4); the test
-//! `test_the_stop_margin_covers_20_times_the_measured_energy_errors` fails if it drops
-//! below that.
-//!
-//! That error is the demo table's: a coarser table interpolates its potential further
-//! apart from its wrench. The demo hull's table at the library's default heel spacing
-//! (13 x 72 x 7 nodes: every 5 deg against the demo's 1.5 deg) gives runs whose budget
-//! grows by 1.35e-2 of `E + V`, more than `STOP_MARGIN`. So each ship measures its own:
-//! a probe run ([`probe_error`]), the ship alone released from rest on its floor, on the
-//! side away from the load, where the floor is [`PROBE_LEVEL`] of the lower barrier, for
-//! [`PROBE_DURATION`] at the sweep's dt, measures the same budget growth, and the margin
-//! is `max(STOP_MARGIN, PROBE_FACTOR * probe error)` (at most 1: no early stop). Measured
-//! (runs: delays 0.5, 1.03, 5.82, 6.6, 10, 15, 18.9 s, 40 s each, dt 0.01; probe and runs
-//! the same to three digits at dt 0.05), probe error / worst run / their ratio:
-//!
-//! | ship, table (heel x heave x trim nodes) | probe | runs | runs / probe |
-//! |---|---|---|---|
-//! | demo (240 x 25 x 11) | 3.23e-4 | 5.05e-4 | 1.56 |
-//! | KG 11.85 m | 4.35e-4 | 3.9e-4 | 0.89 |
-//! | 72 x 13 x 7, demo KG | 1.39e-2 | 1.35e-2 | 0.97 |
-//! | 72 x 13 x 7, KG 11.85 m | 1.53e-2 | 1.21e-2 | 0.79 |
-//! | 36 heel nodes | 9.6e-2 | 8.6e-2 | 0.89 |
-//! | 240 x 5 x 11 (coarse heave) | 1.33e-3 | 2.72e-3 | 2.05 |
-//! | 48 heel nodes | 3.16e-2 | 5.56e-2 | 1.76 |
-//! | 240 x 25 x 3 (coarse trim) | 4.0e-2 | 4.6e-2 | 1.15 |
-//! | 72 x 5 x 7 | 1.16e-2 | 1.45e-2 | 1.26 |
-//!
-//! The probe starts at rest, so it moves little in heave, where the load's release kicks
-//! the ship: it reads up to 2x low on a table coarse in heave. Hence [`PROBE_FACTOR`] = 40,
-//! at least 19.6 times every run's error above. The demo keeps 0.013 (40 x 3.23e-4 is
-//! 0.0129); a barrier costs 25-37 ms. A probe that ends before half its duration leaves
-//! no early stop (margin 1), and a margin of 1 clears no floor.
+//! The margin must exceed those errors on every ship, and they depend on the table: a
+//! coarse table interpolates its potential further apart from its wrench. So it is the
+//! larger of [`STOP_MARGIN`], 20 times the largest budget error of the demo's runs, and
+//! [`PROBE_FACTOR`] times the ship's own error measured by a probe run
+//! ([`probe_error`]: the ship alone released from rest on its floor, on the side away
+//! from the load, where the floor is [`PROBE_LEVEL`] of the lower barrier, for
+//! [`PROBE_DURATION`] at the sweep's dt); at most 1, which stops nothing. The probe starts
+//! at rest and moves little in heave, where the load's release kicks the ship, so it can
+//! read low on a table coarse in heave: the factor covers the largest ratio of a run's
+//! error to its probe's found on such tables. A probe that ends before half its duration
+//! leaves no early stop (margin 1). The measurements behind both constants are in
+//! `benches/early_stop_margin.md`; two tests of `tests/test_early_stop.py` guard them
+//! (the stop margin covers 20 times the demo's energy errors; a coarse table gets the
+//! margin its own energy error needs).
 //!
 //! The floor and margin ([`Barrier`]) depend only on the ship and the sweep's side,
 //! capsize angle and dt: built once per sweep and shared by its runs, by the systems of
@@ -88,14 +56,14 @@ use nalgebra::Vector3;
 pub const FLOOR_STEP: f64 = 0.25 * std::f64::consts::PI / 180.0;
 
 /// The early stop needs the energy bound below `(1 - margin)` times the floor, with the
-/// margin at least `STOP_MARGIN` (20 times the largest energy error measured on the demo,
-/// module docs) and at least [`PROBE_FACTOR`] times the error of the ship's own probe run
+/// margin at least `STOP_MARGIN` (20 times the largest energy error of the demo's runs,
+/// `benches/early_stop_margin.md`) and at least [`PROBE_FACTOR`] times the error of the ship's own probe run
 /// ([`Barrier::margin`]).
 pub const STOP_MARGIN: f64 = 0.013;
 
-/// The margin over the energy error the probe run measures: 40, since the runs of a
-/// sweep drifted by up to 2.05 times the probe's error (module docs), so that the margin
-/// holds 20 times theirs.
+/// The margin over the energy error the probe run measures: the runs of a sweep drift by
+/// up to about twice their probe's error (`benches/early_stop_margin.md`), so 40 holds 20
+/// times theirs.
 pub const PROBE_FACTOR: f64 = 40.0;
 
 /// The probe's start: its energy over the lower of the two barriers.

@@ -1,37 +1,38 @@
 """Viscous roll damping by Ikeda's simplified method, without its wave component.
 
-The formulas are those of ``design/IKEDA.md``: Kawahara, Maekawa & Ikeda (2009), "A
+The formulas are those of Kawahara, Maekawa & Ikeda (2009; "Kawahara et al." below), "A
 simple prediction formula of roll damping of conventional cargo ships on the basis of
-Ikeda's method and its limitation" (STAB 2009). The dissertation (eq. 2.114) sums the
+Ikeda's method and its limitation", 10th Int. Conf. on Stability of Ships and Ocean Vehicles
+(STAB 2009), pp. 387-398. The dissertation (eq. 2.114) sums the
 friction, eddy, lift and bilge-keel components; the wave component is left out because
 the radiation model already carries it. The result is the equivalent linear roll damping
 d44 of eq. (2.115), ``S_n_v = -[d44, 0, 0]^T S_omega_ES`` [N m s/rad], valid at the
 roll amplitude and frequency it was evaluated at.
 
-Non-dimensional damping (IKEDA.md): ``B44_hat = B44 / (rho Vol B^2) sqrt(B / (2 g))``,
+Non-dimensional damping (Kawahara et al.): ``B44_hat = B44 / (rho Vol B^2) sqrt(B / (2 g))``,
 ``w_hat = w sqrt(B / (2 g))``, with ``Vol = Lpp B d Cb``.
 
 Components
 ----------
 - friction (Kato): ``B_F = 4/(3 pi) rho S_f r_f^3 phi_a w c_f``; at forward speed U
-  multiplied by ``1 + 4.1 U / (w Lpp)`` (Ikeda, Himeno & Tanaka 1978; not in IKEDA.md,
-  which is for zero speed).
-- eddy: the regression ``C_R`` of IKEDA.md, ``B_E_hat = 4 w_hat phi_a / (3 pi Cb (B/d)^3)
+  multiplied by ``1 + 4.1 U / (w Lpp)`` (Ikeda, Himeno & Tanaka 1978; not in Kawahara
+  et al., who treat zero speed).
+- eddy: the regression ``C_R`` of Kawahara et al., ``B_E_hat = 4 w_hat phi_a / (3 pi Cb (B/d)^3)
   C_R``; at forward speed multiplied by ``K^2 / (1 + K^2)``, ``K = 0.04 w Lpp / U`` (Ikeda
-  et al. 1978; not in IKEDA.md). **Policy:** the regression gives ``C_R < 0`` for Cb above
+  et al. 1978; not in Kawahara et al.). **Policy:** the regression gives ``C_R < 0`` for Cb above
   about 0.843 even inside the validity range; a negative eddy damping is unphysical, so
   ``C_R`` is set to 0, with a warning and a note in the result.
-- bilge keel: the regression of IKEDA.md for a pair of bilge keels. It is the sum of the
+- bilge keel: the regression of Kawahara et al. for a pair of bilge keels. It is the sum of the
   bilge keels' normal force and the pressure they induce on the hull; the simplified
   method does not separate the two, so it is one component here.
 - lift: ``B_L = rho/2 Lpp d U k_N l_O l_R [1 - 1.4 OG/l_R + 0.7 OG^2 / (l_O l_R)]``, zero
   at zero speed (a heavy lift is at zero speed).
 
 Conventions: SI units; the roll amplitude in radians (the regressions take it in
-degrees internally, as IKEDA.md says); OG = d - KG, the distance from the calm water
+degrees internally, as Kawahara et al. define them); OG = d - KG, the distance from the calm water
 surface down to the roll axis (the COG), usually negative.
 
-Range of validity (IKEDA.md): Cb 0.50-0.85, B/d 2.5-4.5, Cm 0.90-0.99, OG/d -1.5..0.2,
+Range of validity (Kawahara et al.): Cb 0.50-0.85, B/d 2.5-4.5, Cm 0.90-0.99, OG/d -1.5..0.2,
 w_hat <= 1.0, bBK/B 0.01-0.06, lBK/Lpp 0.05-0.40. Outside it ``ikeda_roll_damping``
 raises ValueError naming the parameter, unless ``clip=True``: then the method is
 evaluated at the nearest point of the validity box (every out-of-range non-dimensional
@@ -60,10 +61,10 @@ from ..errors import InputError
 __all__ = ["BilgeKeel", "IkedaDamping", "IkedaRangeWarning", "VALIDITY", "demo_bilge_keels",
            "ikeda_roll_damping"]
 
-#: kinematic viscosity and gravity of the original program (IKEDA.md)
+#: kinematic viscosity of the original program (Kawahara et al.)
 NU = 1.14e-6
 
-#: validity ranges of the regressions (IKEDA.md): name -> (low, high); None = unbounded
+#: validity ranges of the regressions (Kawahara et al.): name -> (low, high); None = unbounded
 VALIDITY = {
     "block_coefficient": (0.50, 0.85),
     "beam_draught_ratio": (2.5, 4.5),
@@ -107,7 +108,7 @@ def demo_bilge_keels(length_pp: float = 149.38) -> BilgeKeel:
       run far into the fine ends, where it no longer acts at the bilge; 0.25 is the low
       end of the usual range and inside the regression's 0.05-0.40.
     - **span 0.45 m** (bBK/B = 0.0164): cargo ships of 120-180 m carry bilge keels of
-      about 0.3-0.6 m, bBK/B about 0.01-0.025 (IKEDA.md's example ship has 0.025). A keel
+      about 0.3-0.6 m, bBK/B about 0.01-0.025 (the example ship of Kawahara et al. has 0.025). A keel
       must stay inside the rectangle of the ship's side and bottom (not protrude beyond
       the beam or below the keel line, so it is not damaged alongside a quay or aground),
       which with a bilge radius R allows at most (sqrt(2) - 1) R, 1.04 m for the demo
@@ -189,7 +190,7 @@ def ikeda_roll_damping(*, length_pp: float, beam: float, draught: float, block_c
                        midship_coefficient: float, kg: float, roll_amplitude: float, frequency: float,
                        bilge_keels: BilgeKeel | None = None, speed: float = 0.0, rho: float = RHO,
                        g: float = GRAVITY, nu: float = NU, clip: bool = False) -> IkedaDamping:
-    """Roll damping by Ikeda's simplified method without the wave component (IKEDA.md).
+    """Roll damping by Ikeda's simplified method without the wave component (Kawahara et al. 2009).
 
     Parameters
     ----------
@@ -201,7 +202,7 @@ def ikeda_roll_damping(*, length_pp: float, beam: float, draught: float, block_c
     bilge_keels : a :class:`BilgeKeel` pair, or None for none (bilge-keel damping 0)
     speed : forward speed U [m/s], >= 0; 0 for a heavy lift (lift damping 0)
     rho, g, nu : water density [kg/m^3], gravity [m/s^2], kinematic viscosity [m^2/s]
-        (IKEDA.md: the original program uses g = 9.81, nu = 1.14e-6)
+        (Kawahara et al.: the original program uses g = 9.81, nu = 1.14e-6)
     clip : outside the validity range, evaluate at the nearest bound with a warning
         (recorded in ``clipped``) instead of raising ValueError
 
@@ -247,7 +248,7 @@ def ikeda_roll_damping(*, length_pp: float, beam: float, draught: float, block_c
             if not clip:
                 raise InputError(
                     f"{name} = {v:.6g} is outside the validity range of Ikeda's simplified method "
-                    f"[{'-inf' if lo is None else lo}, {'inf' if hi is None else hi}] (IKEDA.md); "
+                    f"[{'-inf' if lo is None else lo}, {'inf' if hi is None else hi}] (Kawahara et al. 2009); "
                     "pass clip=True to evaluate at the bound")
             clipped.append((name, v, c))
             warnings.warn(f"Ikeda: {name} = {v:.6g} outside [{lo}, {hi}], clipped to {c:.6g}",
