@@ -8,7 +8,9 @@ import lossofload
 import pytest
 
 
-@pytest.mark.parametrize("package", ["lossofload", "lossofload.plot"])
+@pytest.mark.parametrize("package", ["lossofload", "lossofload.plot", "lossofload.io", "lossofload.radiation",
+                                     "lossofload.waves", "lossofload.hydrostatics", "lossofload.model",
+                                     "lossofload.studies", "lossofload.stability"])
 def test_the_namespace_holds_only_the_documented_names(package):
     module = importlib.import_module(package)
     submodules = {info.name for info in pkgutil.iter_modules(module.__path__)}

@@ -25,36 +25,38 @@ This package
 5. offers the direct convolution of K(t) as a force model (`ConvolutionRadiation`,
    :mod:`.convolution`).
 """
-from typing import TYPE_CHECKING
+import typing as _typing
 
-from .._lazy import attach
+from .. import _lazy
 
-if TYPE_CHECKING:
+if _typing.TYPE_CHECKING:
     from .certificate import PassivityBand, PassivityCertificate
     from .convolution import ConvolutionRadiation
     from .fit import fit_radiation
     from .hydrodata import DOF_NAMES, SYMMETRY_RTOL, HydroData, HydroDataWarning
-    from .model import ElementFit, RadiationModel, real_state_space, write_hydrodyn_ss
+    from .model import ElementFit, RadiationModel, write_hydrodyn_ss
     from .passivity import PassivityError, enforce_passivity
     from .prony import flip_unstable, prony, prony_step
+    from .realisation import real_state_space
     from .retardation import (
-                              DampingSpectrum,
-                              OgilvieCheck,
-                              RadiationWarning,
-                              RetardationFunctions,
-                              check_ogilvie,
-                              damping_spectrum,
-                              estimate_added_mass_inf,
-                              ogilvie_added_mass_inf,
-                              retardation_functions,
+        DampingSpectrum,
+        OgilvieCheck,
+        RadiationWarning,
+        RetardationFunctions,
+        check_ogilvie,
+        damping_spectrum,
+        estimate_added_mass_inf,
+        ogilvie_added_mass_inf,
+        retardation_functions,
     )
 
 # imported at first use (lossofload._lazy): loading a shipped RadiationModel does not load the fitting code
-__getattr__, __dir__ = attach(__name__, {
+__getattr__, __dir__ = _lazy.attach(__name__, {
     "ConvolutionRadiation": ".convolution", "fit_radiation": ".fit",
     **dict.fromkeys(["PassivityBand", "PassivityCertificate"], ".certificate"),
     **dict.fromkeys(["DOF_NAMES", "SYMMETRY_RTOL", "HydroData", "HydroDataWarning"], ".hydrodata"),
-    **dict.fromkeys(["ElementFit", "RadiationModel", "real_state_space", "write_hydrodyn_ss"], ".model"),
+    **dict.fromkeys(["ElementFit", "RadiationModel", "write_hydrodyn_ss"], ".model"),
+    "real_state_space": ".realisation",
     **dict.fromkeys(["PassivityError", "enforce_passivity"], ".passivity"),
     **dict.fromkeys(["flip_unstable", "prony", "prony_step"], ".prony"),
     **dict.fromkeys(["DampingSpectrum", "OgilvieCheck", "RadiationWarning", "RetardationFunctions", "check_ogilvie",
