@@ -103,7 +103,7 @@ def _full_coefficients(corners_t: np.ndarray):
     return c0, c1, c2
 
 
-def _integrate(points: np.ndarray, faces: np.ndarray, rotation: np.ndarray,
+def integrate(points: np.ndarray, faces: np.ndarray, rotation: np.ndarray,
                translation: np.ndarray) -> np.ndarray:
     """Kernel. ``points`` (n, 3) hull vertices relative to the rotation centre,
     ``rotation`` (P, 3, 3), ``translation`` (P, 3). Returns (len(_FIELDS), P) integrals in

@@ -78,9 +78,9 @@ def demo_poses(hull, table):
 def demo_grid(repeat):
     """The demo ship's table grid: lol-core against the former NumPy kernel."""
     sys.path.insert(0, os.path.dirname(__file__))
-    from _numpy_clipping import _integrate as numpy_integrate
+    from _numpy_clipping import integrate as numpy_integrate
     from lossofload.demo import ship as demo_ship
-    from lossofload.hydrostatics.exact import _integrate as core_integrate
+    from lossofload.hydrostatics.exact import integrate as core_integrate
 
     hull, ref = demo_ship.demo_hull(), demo_ship.demo_table()
     pts, rot, trans = demo_poses(hull, ref)

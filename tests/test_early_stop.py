@@ -46,7 +46,7 @@ def test_a_model_that_is_not_passive_has_no_storage_function():
 def test_the_storage_function_satisfies_the_dissipation_inequality_for_any_input():
     # the shipped demo model: integrate x' = A x + B v for a random v(t) from rest;
     # V(T) - V(0) <= int v . mu + eps |v|^2 at every time
-    from lossofload.radiation.model import real_realisation
+    from lossofload.radiation.realisation import real_realisation
     from scipy.linalg import expm
 
     model = demo_ship.demo_radiation()

@@ -218,14 +218,14 @@ def test_righting_lever_from_the_table_follows_the_exact_curve(barge, table):
 def test_potential_is_the_potential_of_the_wrench(barge):
     """U = -rho g int_V z dV: -dU/dz = fz, -dU/dheel = cos(trim) mx, -dU/dtrim = my,
     checked by central differences of the exact integration at random poses."""
-    from lossofload.hydrostatics.exact import _raw_integrals
+    from lossofload.hydrostatics.exact import raw_integrals
 
     rho, g = 1025.0, 9.81  # the table's defaults (lossofload.constants)
     rng = np.random.default_rng(2)
     z, h, t = Z_EQ + rng.uniform(-2, 2, 6), rng.uniform(-3, 3, 6), rng.uniform(-0.08, 0.08, 6)
 
     def u(zz, hh, tt):
-        return -rho * g * _raw_integrals(barge, zz, hh, tt)[3]
+        return -rho * g * raw_integrals(barge, zz, hh, tt)[3]
 
     s = hydrostatics(barge, z, h, t, rho=rho, g=g)
     e = 1e-6

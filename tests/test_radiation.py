@@ -123,13 +123,13 @@ def test_flipping_keeps_the_damping():
     poles = rng.normal(size=6) + 1j * rng.uniform(0.5, 4, size=6)
     residues = rng.normal(size=6) + 1j * rng.normal(size=6)
     pair = np.ones(6, bool)
-    from lossofload.radiation.model import _transfer
+    from lossofload.radiation.model import element_transfer
 
     w = np.linspace(0, 10, 101)
-    before = _transfer(poles, residues, pair, w).real
+    before = element_transfer(poles, residues, pair, w).real
     p2, c2, flipped = flip_unstable(poles, residues)
     assert np.all(p2.real <= 0) and flipped.sum() == np.sum(poles.real > 0)
-    np.testing.assert_allclose(_transfer(p2, c2, pair, w).real, before, atol=1e-12)
+    np.testing.assert_allclose(element_transfer(p2, c2, pair, w).real, before, atol=1e-12)
 
 
 # -- the cylinder fits (Figs. 2.5, 2.6) --------------------------------------------
@@ -266,7 +266,7 @@ def test_impossible_enforcement_raises():
 # -- writers -----------------------------------------------------------------------
 
 def test_real_state_space_has_the_same_transfer(fits):
-    from lossofload.radiation.model import real_state_space
+    from lossofload.radiation.realisation import real_state_space
 
     model = fits[6]
     a, b, c, per_dof = real_state_space(model)
@@ -279,7 +279,8 @@ def test_real_state_space_has_the_same_transfer(fits):
 
 
 def test_hydrodyn_ss_file(fits, tmp_path):
-    from lossofload.radiation.model import real_state_space, write_hydrodyn_ss
+    from lossofload.radiation.model import write_hydrodyn_ss
+    from lossofload.radiation.realisation import real_state_space
 
     model = fits[4]
     path = tmp_path / "cylinder.ss"

@@ -26,7 +26,7 @@ from lossofload.radiation.hydrodata import HydroData, HydroDataWarning
 from lossofload.radiation.passivity import _ldp
 from lossofload.radiation.prony import prony_step
 from lossofload.radiation.refine import ElementData, refine_element
-from lossofload.radiation.retardation import _significant, ogilvie_added_mass_inf, retardation_functions
+from lossofload.radiation.retardation import ogilvie_added_mass_inf, retardation_functions, significant_elements
 from passivity_reference import assert_certificate_agrees
 
 pytestmark = pytest.mark.slow
@@ -80,7 +80,7 @@ def _check_common(hydro, kernel, model, prony):
     and the recorded errors are the model's."""
     assert assert_certificate_agrees(model).passive  # proven (is_passive), and the dense scan agrees
     peak = np.max(np.abs(kernel.kernel), axis=0)
-    np.testing.assert_array_equal(_fitted(model), _significant(np.diagonal(peak), peak, 1e-3))
+    np.testing.assert_array_equal(_fitted(model), significant_elements(np.diagonal(peak), peak, 1e-3))
     assert model.n_states <= prony.n_states + 2 * model.n_dofs
     for e in model.elements:
         assert e.order >= 14
@@ -160,11 +160,11 @@ def test_refinement_keeps_the_cylinder_kernel(cylinder):
 
 def _rational_hydro(poles, residues, a_inf=50.0):
     """Heave data of an exact rational transfer function (pairs, state layout)."""
-    from lossofload.radiation.model import _transfer
+    from lossofload.radiation.model import element_transfer
 
     omega = np.arange(1, 121) * 0.05
     pair = np.ones(len(poles), bool)
-    h = _transfer(np.asarray(poles), np.asarray(residues), pair, omega)
+    h = element_transfer(np.asarray(poles), np.asarray(residues), pair, omega)
     return HydroData(omega=omega, added_mass=(a_inf + h.imag / omega)[:, None, None],
                      radiation_damping=h.real[:, None, None], added_mass_inf=np.array([[a_inf]]),
                      dofs=("Heave",), source="rational")
@@ -183,11 +183,11 @@ def test_refinement_recovers_exact_poles():
     residues = np.array([c1, x + 1j * y])
     hydro = _rational_hydro(poles, residues)
     t = np.arange(0.0, 30.0, prony_step(hydro))
-    from lossofload.radiation.model import _impulse
+    from lossofload.radiation.model import element_impulse
 
     pair = np.ones(2, bool)
     data = ElementData(hydro.omega, hydro.radiation_damping[:, 0, 0], hydro.added_mass[:, 0, 0] - 50.0, t,
-                       _impulse(poles, residues, pair, t))
+                       element_impulse(poles, residues, pair, t))
     found, res = refine_element(data, poles * 1.2, pair, zero_slope=True, max_nfev=200)
     order = np.argsort(found.imag)
     np.testing.assert_allclose(found[order], poles, rtol=1e-6)

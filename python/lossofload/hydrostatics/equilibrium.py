@@ -23,7 +23,7 @@ import xarray as xr
 from .. import _core
 from ..errors import InputError, SimulationError
 from ..results import describe
-from .exact import GRAVITY, RHO_SEAWATER, _raw_integrals, rotation_heel_trim
+from .exact import GRAVITY, RHO_SEAWATER, raw_integrals, rotation_heel_trim
 from .hull import Hull
 from .table import HydrostaticTable
 
@@ -87,7 +87,7 @@ class _Floating:
         if self.table is not None:
             return self.table.evaluate(z, heel, trim, gradient=jacobian)
         z, heel, trim = np.broadcast_arrays(*(np.asarray(a, float) for a in (z, heel, trim)))
-        v, vx, vy, vz, a, sx, sy, ixx, iyy, ixy, _ = _raw_integrals(self.hull, z, heel, trim)
+        v, vx, vy, vz, a, sx, sy, ixx, iyy, ixy, _ = raw_integrals(self.hull, z, heel, trim)
         k = self.rho * self.g
         h = k * np.stack([v, vy, -vx], -1)
         if not jacobian:

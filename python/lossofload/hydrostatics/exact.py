@@ -55,7 +55,7 @@ def rotation_heel_trim(heel, trim):
     return r.reshape(heel.shape + (3, 3))
 
 
-def _integrate(points: np.ndarray, faces: np.ndarray, rotation: np.ndarray,
+def integrate(points: np.ndarray, faces: np.ndarray, rotation: np.ndarray,
                translation: np.ndarray) -> np.ndarray:
     """The kernel, in lol-core (``lol_core::hull::clipped_integrals``, parallel over
     rotations). ``points`` (n, 3) hull vertices relative to the rotation centre,
@@ -173,7 +173,7 @@ def _check_env(rho, g):
         raise InputError(f"gravity g must be positive, got {g!r}")
 
 
-def _raw_integrals(hull: Hull, z, heel, trim):
+def raw_integrals(hull: Hull, z, heel, trim):
     """The kernel's integrals (rows as in ``_FIELDS``) for yaw-aligned poses, shape
     (len(_FIELDS),) + broadcast shape of the pose arrays."""
     z, heel, trim = np.broadcast_arrays(*(np.asarray(a, float) for a in (z, heel, trim)))
@@ -182,7 +182,7 @@ def _raw_integrals(hull: Hull, z, heel, trim):
     rot = rotation_heel_trim(heel.reshape(-1), trim.reshape(-1))
     trans = np.zeros((rot.shape[0], 3))
     trans[:, 2] = z.reshape(-1)
-    raw = _integrate(hull.vertices - hull.reference_point, hull.faces, rot, trans)
+    raw = integrate(hull.vertices - hull.reference_point, hull.faces, rot, trans)
     return raw.reshape((len(_FIELDS),) + z.shape)
 
 
@@ -202,7 +202,7 @@ def hydrostatics(hull: Hull, z, heel=0.0, trim=0.0, *, rho: float = RHO_SEAWATER
         Water density [kg/m^3] and gravity [m/s^2].
     """
     _check_env(rho, g)
-    raw = _raw_integrals(hull, z, heel, trim)
+    raw = raw_integrals(hull, z, heel, trim)
     shape = raw.shape[1:]
     ref_pos = np.zeros((int(np.prod(shape)), 3))
     ref_pos[:, 2] = np.broadcast_to(np.asarray(z, float), shape).reshape(-1)
@@ -228,5 +228,5 @@ def hydrostatics_pose(hull: Hull, rotation, position, *, cog=None, rho: float = 
     shape = np.broadcast_shapes(rot.shape[:-2], pos.shape[:-1])
     rot = np.broadcast_to(rot, shape + (3, 3)).reshape(-1, 3, 3)
     pos = np.broadcast_to(pos, shape + (3,)).reshape(-1, 3)
-    raw = _integrate(hull.vertices - hull.reference_point, hull.faces, rot, pos)
+    raw = integrate(hull.vertices - hull.reference_point, hull.faces, rot, pos)
     return _state(raw, shape, rho, g, pos)

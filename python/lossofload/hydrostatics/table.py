@@ -73,7 +73,7 @@ import xarray as xr
 from .. import _core as _core_module
 from ..errors import InputError, TableRangeError
 from ..results import describe
-from .exact import GRAVITY, RHO_SEAWATER, _integrate, rotation_heel_trim
+from .exact import GRAVITY, RHO_SEAWATER, integrate, rotation_heel_trim
 from .hull import Hull
 
 if TYPE_CHECKING:
@@ -217,7 +217,7 @@ class HydrostaticTable:
         rot_all = np.repeat(rot, nz, axis=0)  # pose order: (rotation, z)
         trans = np.zeros((nr * nz, 3))
         trans[:, 2] = np.tile(z, nr)
-        raw = _integrate(pts, hull.faces, rot_all, trans)
+        raw = integrate(pts, hull.faces, rot_all, trans)
         vol, vx, vy, vz = raw[0], raw[1], raw[2], raw[3]
         fz = rho * g * vol
         w = np.stack([fz, rho * g * vy, -rho * g * vx], -1)  # (r_B - r_ref) x (0, 0, fz)

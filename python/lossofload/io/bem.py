@@ -36,8 +36,9 @@ import numpy as np
 
 from .._validate import finite_array, finite_scalar, text_of
 from ..constants import GRAVITY
+from ..dofs import DOF_INDEX, DOF_NAMES, dof_name
 from ..errors import InputError
-from ..radiation.hydrodata import _DOF_INDEX, DOF_NAMES, HydroData, HydroDataWarning, _dof_name
+from ..radiation.hydrodata import HydroData, HydroDataWarning
 
 # -- shared helpers of the readers -------------------------------------------------
 
@@ -242,9 +243,9 @@ def read_capytaine(data, *, body: str | None = None, reference_point: Sequence[f
         source = f"{source} [body {chosen}]"
     elif body is not None:
         raise InputError(f"{source}: body={body!r} given, but the file's DOFs {radiating} name no bodies")
-    dofs = sorted({_dof_name(d) for d in radiating}, key=lambda d: _DOF_INDEX[d.lower()])
-    rad_pos = {_dof_name(d): k for k, d in enumerate(radiating)}
-    inf_pos = {_dof_name(d): k for k, d in enumerate(influenced)}
+    dofs = sorted({dof_name(d) for d in radiating}, key=lambda d: DOF_INDEX[d.lower()])
+    rad_pos = {dof_name(d): k for k, d in enumerate(radiating)}
+    inf_pos = {dof_name(d): k for k, d in enumerate(influenced)}
     missing = [d for d in dofs if d not in inf_pos]
     if missing:
         raise InputError(f"{source}: radiating DOFs {missing} are not among the influenced DOFs {influenced}")
@@ -268,7 +269,7 @@ def read_capytaine(data, *, body: str | None = None, reference_point: Sequence[f
     # mesh's frame when the point is its rotation centre, at the mesh shift in body axes otherwise
     wave_point = np.zeros(2)
     if point is None:
-        point = _capytaine_rotation_center(ds, source, chosen, any(_DOF_INDEX[d.lower()] >= 3 for d in dofs))
+        point = _capytaine_rotation_center(ds, source, chosen, any(DOF_INDEX[d.lower()] >= 3 for d in dofs))
     else:
         wave_point = np.array([float(ds.attrs.get(f"mesh_{c}_shift", 0.0)) for c in "xy"])
     excitation, headings = _capytaine_excitation(ds, source, None if chosen is None else f"{chosen}__", dofs)
@@ -317,7 +318,7 @@ def _capytaine_excitation(ds, source: str, prefix: str | None, dofs: list[str]):
     pos = {}
     for k, n in enumerate(names):
         try:
-            pos[_dof_name(n)] = k
+            pos[dof_name(n)] = k
         except InputError:
             continue  # another body's DOF, or a generalised mode
     missing = [d for d in dofs if d not in pos]
@@ -897,7 +898,7 @@ def write_wamit(hydro: HydroData, path, *, ulen: float = 1.0, added_mass_zero=No
     if hydro.added_mass_inf is None:
         raise InputError(f"{hydro.source}: no added_mass_inf to write")
     a_zero = hydro.added_mass_zero if added_mass_zero is None else np.asarray(added_mass_zero, dtype=float)
-    idx = [_DOF_INDEX[d.lower()] for d in hydro.dofs]
+    idx = [DOF_INDEX[d.lower()] for d in hydro.dofs]
     lines = []
 
     def scale(i, j):
@@ -1075,7 +1076,7 @@ def _nemoh_excitation(path: Path, source: str, w_raw: np.ndarray, body: int, dof
             if n != n_columns or n != len(dofs):
                 raise InputError(f"{part.name}: {n} force columns, its header does not name them ('abs(F body dof)'), "
                                  f"and {source} has {n_columns} influenced DOFs per line")
-            columns = [(body, _DOF_INDEX[d.lower()]) for d in dofs]
+            columns = [(body, DOF_INDEX[d.lower()]) for d in dofs]
         if len(columns) != n:
             raise InputError(f"{part.name}: {n} force columns but {len(columns)} named in its header")
         pos = {DOF_NAMES[d]: k for k, (b, d) in enumerate(columns) if b == body and 0 <= d < 6}
@@ -1188,8 +1189,8 @@ def read_nemoh(path, *, rho: float, reference_point: Sequence[float], body: int 
             zones.append((int(match.group(1)) - 1 if match else None, []))
             zone_body.append(int(match_body.group(1)) if match_body else 1)
             zone_points.append(int(points.group(1)) if points else None)
-        elif text.strip('"').strip().lower() in _DOF_INDEX:
-            zones.append((_DOF_INDEX[text.strip('"').strip().lower()], []))
+        elif text.strip('"').strip().lower() in DOF_INDEX:
+            zones.append((DOF_INDEX[text.strip('"').strip().lower()], []))
             zone_body.append(1)
             zone_points.append(None)
         # anything else ("...", '"A 1 1" "B 1 1"') is a header line
@@ -1233,12 +1234,12 @@ def read_nemoh(path, *, rho: float, reference_point: Sequence[float], body: int 
         else:
             infl_idx = list(range(n_infl))
         dofs = [DOF_NAMES[k] for k in infl_idx]
-    dofs = [_dof_name(d) for d in dofs]
+    dofs = [dof_name(d) for d in dofs]
     if len(dofs) != n_infl:
         raise InputError(f"{source}: {n_infl} influenced DOFs per line but dofs = {dofs}")
     rad_idx = [z[0] if z[0] is not None else k for k, z in enumerate(zones)]
     rad_names = [DOF_NAMES[k] for k in rad_idx]
-    if sorted(rad_names, key=lambda d: _DOF_INDEX[d.lower()]) != dofs:
+    if sorted(rad_names, key=lambda d: DOF_INDEX[d.lower()]) != dofs:
         raise InputError(f"{source}: radiating DOFs {rad_names} and influenced DOFs {dofs} differ; "
                          "only square data are supported")
     first = np.array(zones[0][1])

@@ -12,6 +12,7 @@ import numpy as np
 from .. import _core
 from .._validate import finite_array, finite_scalar
 from ..constants import GRAVITY
+from ..dofs import DOF_INDEX
 from ..errors import InputError
 from .bodies import RigidBody
 from .linear import LinearHydrostatics, free_roll_stiffness, unrestrained
@@ -91,9 +92,6 @@ def _hydrostatics_model(hydrostatics, ship: RigidBody, gravity: float):
                      f"got {type(hydrostatics).__name__}")
 
 
-_DOF_INDEX = {"surge": 0, "sway": 1, "heave": 2, "roll": 3, "pitch": 4, "yaw": 5}
-
-
 def _radiation_model(model, ship: RigidBody):
     """The lol-core force model of a fitted :class:`~lossofload.radiation.RadiationModel`
     (A_inf joins the ship's inertia, the state-space gives the memory force) or of a
@@ -105,9 +103,9 @@ def _radiation_model(model, ship: RigidBody):
         raise InputError("radiation must be a RadiationModel (lol.fit_radiation), a ConvolutionRadiation or None, "
                          f"got {type(model).__name__}")
     try:
-        index = [_DOF_INDEX[str(d).lower()] for d in model.dofs]
+        index = [DOF_INDEX[str(d).lower()] for d in model.dofs]
     except KeyError as exc:
-        raise InputError(f"radiation model DOF {exc.args[0]!r} is not one of {list(_DOF_INDEX)}") from None
+        raise InputError(f"radiation model DOF {exc.args[0]!r} is not one of {list(DOF_INDEX)}") from None
     if ship.cog is None:
         raise InputError("ship.cog is needed with a radiation model: give the ship's COG in the coordinates "
                          "of the hydrodynamic data's reference point")

@@ -59,6 +59,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
+from .realisation import real_realisation
+
 #: Relative distance from the axis at which an eigenvalue of the pencil counts as a crossing.
 CANDIDATE_RTOL = 1e-4
 #: Points of the scan inside a band before its local minimisation.
@@ -144,7 +147,6 @@ def crossings(model, eps: float, symmetric: bool | None = None) -> np.ndarray:
     pencil of a symmetric model (``symmetric=None``: whichever applies)."""
     from scipy.linalg import eigvals
 
-    from .model import real_realisation
 
     a, b, c, _ = real_realisation(model)
     n, m = a.shape[0], model.n_dofs
@@ -200,7 +202,6 @@ def certify(model, eps: float = 1e-9, symmetric: bool | None = None) -> Passivit
     fraction of the damping scales): module docstring."""
     eps = float(eps)
     if not (eps > 0.0 and math.isfinite(eps)):
-        from ..errors import InputError
 
         raise InputError(f"eps must be a positive fraction of the damping scales (e.g. 1e-9), got {eps!r}: "
                          "the test is of H + eps I, and without eps its crossings run off to infinity")

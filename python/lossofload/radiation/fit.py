@@ -15,7 +15,7 @@ from .model import ElementFit, RadiationModel
 from .passivity import enforce_passivity
 from .prony import flip_unstable, prony, prony_step
 from .refine import ElementData, refine_fit
-from .retardation import RetardationFunctions, _significant, retardation_functions
+from .retardation import UNDAMPED_RTOL, RetardationFunctions, retardation_functions, significant_elements
 
 
 def fit_radiation(hydro: HydroData, order: int | Sequence[Sequence[int]] = 14, *,
@@ -94,7 +94,7 @@ def fit_radiation(hydro: HydroData, order: int | Sequence[Sequence[int]] = 14, *
     dt_fit = float(t_fit[1] - t_fit[0])
     k_fit = kernel.at(t_fit)
     peak = np.max(np.abs(k_fit), axis=0)
-    keep = _significant(np.diagonal(peak), peak, drop_tol)
+    keep = significant_elements(np.diagonal(peak), peak, drop_tol)
     lo, hi = check_range if check_range is not None else (1e-3, 10.0 * float(hydro.omega[-1]))
     omega_check = np.concatenate([[0.0], np.geomspace(lo, hi, n_check)])
     b_diag = np.max(np.abs(np.diagonal(hydro.radiation_damping, axis1=1, axis2=2)), axis=0)
@@ -102,7 +102,7 @@ def fit_radiation(hydro: HydroData, order: int | Sequence[Sequence[int]] = 14, *
         raise InputError(f"{hydro.source}: no radiation damping at all")
     # A DOF without radiation damping (yaw of an axisymmetric body) has no memory: none of
     # its elements is fitted, and it is left out of the scaling of the passivity check.
-    undamped = b_diag <= 1e-9 * np.max(b_diag)
+    undamped = b_diag <= UNDAMPED_RTOL * np.max(b_diag)
     keep &= ~undamped[:, None] & ~undamped[None, :]
     b_diag = np.where(undamped, 1.0, b_diag)
     elements = []

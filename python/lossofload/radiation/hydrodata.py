@@ -23,11 +23,10 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..constants import GRAVITY, RHO_SEAWATER
+from ..dofs import DOF_INDEX, DOF_NAMES, dof_name
 from ..errors import InputError, PassivityError
 from ..results import describe
-
-DOF_NAMES = ("Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw")
-_DOF_INDEX = {name.lower(): k for k, name in enumerate(DOF_NAMES)}
+from .retardation import UNDAMPED_RTOL, retardation_functions, significant_elements, tail_ratio
 
 #: A and B are symmetrised always; an asymmetry above this (relative to the geometric
 #: mean of the two diagonal scales, see `HydroData._check_symmetric`) gets a
@@ -45,23 +44,10 @@ NONPASSIVE_TOL = 1e-3
 #: `HydroData.quality` / `spikes`: a point off the line through its two neighbours by more
 #: than this fraction of the element's diagonal ranges (and 3 times its neighbours' own).
 SPIKE_RTOL = 0.02
-#: A DOF whose largest damping is below this fraction of the largest diagonal damping is
-#: undamped (yaw of an axisymmetric body): it carries only noise and is left out of the
-#: definiteness check, as `fit_radiation` leaves it unfitted.
-UNDAMPED_RTOL = 1e-9
 
 
 class HydroDataWarning(UserWarning):
     """Something about the data that a user must know, but that does not stop a fit."""
-
-
-def _dof_name(name: str) -> str:
-    try:
-        return DOF_NAMES[_DOF_INDEX[str(name).strip().lower()]]
-    except KeyError:
-        raise InputError(
-            f"unknown degree of freedom {name!r}: expected one of {', '.join(DOF_NAMES)}"
-        ) from None
 
 
 @dataclass
@@ -120,8 +106,8 @@ class HydroData:
     _asymmetry: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        self.dofs = tuple(_dof_name(d) for d in self.dofs)
-        order = [_DOF_INDEX[d.lower()] for d in self.dofs]
+        self.dofs = tuple(dof_name(d) for d in self.dofs)
+        order = [DOF_INDEX[d.lower()] for d in self.dofs]
         if len(set(order)) != len(order) or order != sorted(order):
             raise InputError(f"{self.source}: DOFs {self.dofs} must be distinct and in the order "
                              f"{', '.join(DOF_NAMES)}")
@@ -235,11 +221,11 @@ class HydroData:
         return len(self.dofs)
 
     def index(self, dof: str) -> int:
-        return self.dofs.index(_dof_name(dof))
+        return self.dofs.index(dof_name(dof))
 
     def select(self, dofs: Iterable[str]) -> HydroData:
         """The data restricted to a subset of DOFs (kept in the standard order)."""
-        wanted = sorted({_dof_name(d) for d in dofs}, key=lambda d: _DOF_INDEX[d.lower()])
+        wanted = sorted({dof_name(d) for d in dofs}, key=lambda d: DOF_INDEX[d.lower()])
         missing = [d for d in wanted if d not in self.dofs]
         if missing:
             raise InputError(f"{self.source}: DOFs {missing} are not in the data ({self.dofs})")
@@ -457,7 +443,6 @@ class HydroData:
         """
         import xarray as xr
 
-        from .retardation import _significant, _tail_ratio, retardation_functions
 
         dims2 = ("influenced_dof", "radiating_dof")
         dims3 = ("omega",) + dims2
@@ -487,11 +472,11 @@ class HydroData:
             "long_name": "radiation damping positive semi-definite (passive data)",
             "description": f"damping_min_eigenvalue >= -{nonpassive_tol:g}"})
         kernel = retardation_functions(self, decay_tol=decay_tol, warn=False)
-        data["kernel_tail"] = (dims2, _tail_ratio(kernel.kernel), {
+        data["kernel_tail"] = (dims2, tail_ratio(kernel.kernel), {
             "long_name": "tail level of the retardation function relative to its peak", "units": "1",
             "description": "max |K_ij| over the last 10 % of t in [0, t_max] / max |K_ij|"})
         peak = np.max(np.abs(kernel.kernel), axis=0)
-        data["kernel_significant"] = (dims2, _significant(np.diagonal(peak), peak, 1e-3), {
+        data["kernel_significant"] = (dims2, significant_elements(np.diagonal(peak), peak, 1e-3), {
             "long_name": "retardation function significant",
             "description": "max |K_ij| >= 1e-3 sqrt(max |K_ii| max |K_jj|) (fit_radiation's default drop_tol)"})
         data["kernel_decayed"] = (dims2, kernel.decayed, {

@@ -169,7 +169,7 @@ class _Perturbation:
     def __init__(self, fit: ElementFit, w_data: np.ndarray, omega: np.ndarray):
         from scipy.linalg import null_space
 
-        from .prony import _pack, _time_columns
+        from .prony import pack, time_columns
         from .refine import transfer_columns
 
         cols = transfer_columns(fit.poles, fit.pair, w_data)
@@ -179,11 +179,11 @@ class _Perturbation:
         w_high = np.geomspace(w_data[-1], max(float(omega[-1]), 1.001 * w_data[-1]), w_data.size)
         high = transfer_columns(fit.poles, fit.pair, w_high).real / b_peak
         t = np.linspace(0.0, math.pi / float(np.median(np.diff(w_data))) if w_data.size > 1 else 10.0, 200)
-        k_cols, slope = _time_columns(fit.poles, fit.pair, t)
+        k_cols, slope = time_columns(fit.poles, fit.pair, t)
         k_peak = max(float(np.max(np.abs(fit.impulse_response(t)))), 1e-300)
         cost = np.vstack([cols.real / b_peak, cols.imag / w_data[:, None] / a_peak, high,
                           k_cols * math.sqrt(w_data.size / t.size) / k_peak]) / math.sqrt(w_data.size)
-        self.theta0 = _pack(fit.residues, fit.pair)
+        self.theta0 = pack(fit.residues, fit.pair)
         s0 = float(slope @ self.theta0)
         # a free slope only where the one-DOF stage made it negative, bounded by half that
         self.slope_bound = 0.5 * s0 if (fit.influenced == fit.radiating and s0 < 0) else None
@@ -228,9 +228,9 @@ class _Perturbation:
 
     def apply(self, fit: ElementFit) -> ElementFit:
         """`fit` (the poles this was made for) with the residues of the current point."""
-        from .prony import _unpack
+        from .prony import unpack
 
-        residues = _unpack(self.theta0 + self.null @ self.z, fit.pair)
+        residues = unpack(self.theta0 + self.null @ self.z, fit.pair)
         return replace(fit, residues=residues)
 
 

@@ -17,7 +17,7 @@ def _classify_roots(roots: np.ndarray, rtol: float = 1e-9):
     return real, upper
 
 
-def _layout(pair: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def parameter_layout(pair: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The real residue parameters theta of a state layout: Re c and Im c per pair, c per
     real pole, in state order. Returns (state of each parameter, True where it is Im c)."""
     state = np.repeat(np.arange(pair.size), np.where(pair, 2, 1))
@@ -26,10 +26,10 @@ def _layout(pair: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return state, imag
 
 
-def _time_columns(poles: np.ndarray, pair: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """K_fit(t) and K_fit'(0) are linear in the real residue parameters theta (`_layout`):
+def time_columns(poles: np.ndarray, pair: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """K_fit(t) and K_fit'(0) are linear in the real residue parameters theta (`parameter_layout`):
     returns d K(t) / d theta, shape (n_t, n_params), and the row d K'(0) / d theta."""
-    state, imag = _layout(pair)
+    state, imag = parameter_layout(pair)
     a = poles[state]
     weight = np.where(pair[state], 2.0, 1.0) * np.where(imag, -1.0, 1.0)
     e = np.exp(np.outer(np.asarray(t, dtype=float), a))
@@ -38,7 +38,7 @@ def _time_columns(poles: np.ndarray, pair: np.ndarray, t: np.ndarray) -> tuple[n
     return cols, slope
 
 
-def _zero_slope_solve(basis: np.ndarray, rhs: np.ndarray, slope: np.ndarray | None) -> np.ndarray:
+def zero_slope_solve(basis: np.ndarray, rhs: np.ndarray, slope: np.ndarray | None) -> np.ndarray:
     """Least squares basis @ theta ~ rhs, subject to slope @ theta = 0 if `slope` is given
     (solved in the null space of that one linear constraint)."""
     if slope is not None and basis.shape[1] > 1:
@@ -51,17 +51,17 @@ def _zero_slope_solve(basis: np.ndarray, rhs: np.ndarray, slope: np.ndarray | No
     return coef
 
 
-def _unpack(coef: np.ndarray, pair: np.ndarray) -> np.ndarray:
-    """Complex residues (state layout) from the real parameters theta (`_layout`)."""
-    state, imag = _layout(pair)
+def unpack(coef: np.ndarray, pair: np.ndarray) -> np.ndarray:
+    """Complex residues (state layout) from the real parameters theta (`parameter_layout`)."""
+    state, imag = parameter_layout(pair)
     out = np.zeros(pair.size, dtype=complex)
     np.add.at(out, state, np.where(imag, 1j, 1.0) * coef)
     return out
 
 
-def _pack(residues: np.ndarray, pair: np.ndarray) -> np.ndarray:
-    """The real parameters theta of complex residues (inverse of `_unpack`)."""
-    state, imag = _layout(pair)
+def pack(residues: np.ndarray, pair: np.ndarray) -> np.ndarray:
+    """The real parameters theta of complex residues (inverse of `unpack`)."""
+    state, imag = parameter_layout(pair)
     return np.where(imag, residues[state].imag, residues[state].real)
 
 
@@ -72,8 +72,8 @@ def _residues(samples: np.ndarray, t: np.ndarray, poles: np.ndarray, pair: np.nd
     With `zero_slope`, subject to K_fit'(0) = sum Re(a_k c_k) = 0 (solved in the null
     space of that one linear constraint).
     """
-    basis, slope = _time_columns(poles, pair, t)
-    return _unpack(_zero_slope_solve(basis, samples, slope if zero_slope else None), pair)
+    basis, slope = time_columns(poles, pair, t)
+    return unpack(zero_slope_solve(basis, samples, slope if zero_slope else None), pair)
 
 
 def prony(samples: np.ndarray, dt: float, order: int, zero_slope: bool = False):

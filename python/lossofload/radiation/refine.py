@@ -30,13 +30,13 @@ import math
 
 import numpy as np
 
-from .prony import _layout, _time_columns, _unpack, _zero_slope_solve
+from .prony import parameter_layout, time_columns, unpack, zero_slope_solve
 
 
 def transfer_columns(poles: np.ndarray, pair: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """d H(w) / d theta, shape (n_omega, n_params): H is linear in the real residue
-    parameters theta (Re c, Im c per pair, c per real pole: `prony._layout`)."""
-    state, imag = _layout(pair)
+    parameters theta (Re c, Im c per pair, c per real pole: `prony.parameter_layout`)."""
+    state, imag = parameter_layout(pair)
     iw = 1j * np.asarray(omega, dtype=float)[:, None]
     g = 1.0 / (iw - poles[state])
     gc = np.where(pair[state], 1.0 / (iw - np.conj(poles[state])), 0.0)
@@ -74,10 +74,10 @@ class ElementData:
         """max |B_fit - B| / max|B|, max |A_fit - A| / max|A - A_inf| (BEM frequencies; 0
         where A = A_inf throughout) and max |K_fit - K| / max|K| (the samples): the
         errors `fit_radiation` records per element."""
-        from .model import _impulse, _transfer
+        from .model import element_impulse, element_transfer
 
-        h = _transfer(poles, residues, pair, self.omega)
-        k = _impulse(poles, residues, pair, self.t)
+        h = element_transfer(poles, residues, pair, self.omega)
+        k = element_impulse(poles, residues, pair, self.t)
         b_peak, a_peak, k_peak = self.peaks
         a_error = float(np.max(np.abs(h.imag / self.omega - self.added_mass_rel))) / a_peak if a_peak > 0 else 0.0
         return (float(np.max(np.abs(h.real - self.damping))) / b_peak, a_error,
@@ -86,7 +86,7 @@ class ElementData:
     def design(self, poles: np.ndarray, pair: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The weighted design matrix (rows as `rhs`) and the slope row K'(0) of theta."""
         h = transfer_columns(poles, pair, self.omega_b)
-        k, slope = _time_columns(poles, pair, self.t)
+        k, slope = time_columns(poles, pair, self.t)
         return self.stack(h, k), slope
 
     def stack(self, h: np.ndarray, k: np.ndarray) -> np.ndarray:
@@ -99,8 +99,8 @@ def solve_residues(data: ElementData, poles, pair, zero_slope: bool) -> tuple[np
     """Residues (complex, state layout) minimising the weighted residuals for fixed poles,
     and the residual vector."""
     rows, slope = data.design(poles, pair)
-    theta = _zero_slope_solve(rows, data.rhs, slope if zero_slope else None)
-    return _unpack(theta, pair), rows @ theta - data.rhs
+    theta = zero_slope_solve(rows, data.rhs, slope if zero_slope else None)
+    return unpack(theta, pair), rows @ theta - data.rhs
 
 
 def _to_params(poles: np.ndarray, pair: np.ndarray) -> np.ndarray:
@@ -123,7 +123,7 @@ class _Projection:
         self.data, self.pair = data, pair
         self.w_s = 1e3 / slope_scale if zero_slope else 0.0
         self.rhs = np.concatenate([data.rhs, [0.0]])  # data.kernel_weight is fixed while this lives
-        self.layout = _layout(pair)
+        self.layout = parameter_layout(pair)
         self._x: np.ndarray | None = None
 
     def _rows(self, h: np.ndarray, k: np.ndarray, s: np.ndarray) -> np.ndarray:
@@ -149,7 +149,7 @@ class _Projection:
         q, r_mat = np.linalg.qr(phi)
         theta = np.linalg.lstsq(r_mat, q.T @ self.rhs, rcond=None)[0]
         self.residual = phi @ theta - self.rhs
-        c = _unpack(theta, pair)
+        c = unpack(theta, pair)
         # d(Phi theta) / d(Re a) and d / d(Im a) per pole, then the chain rule to u, v
         g2, gc2 = g ** 2, gc ** 2
         ce = c * e * d.t[:, None]

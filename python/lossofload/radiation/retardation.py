@@ -28,12 +28,19 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
 
 from ..errors import InputError
-from .hydrodata import HydroData
+
+if TYPE_CHECKING:
+    from .hydrodata import HydroData
+
+#: A DOF whose largest damping is below this fraction of the largest diagonal damping is
+#: undamped (yaw of an axisymmetric body): it carries only noise, is left out of the
+#: definiteness check of the data and is not fitted.
+UNDAMPED_RTOL = 1e-9
 
 
 class RadiationWarning(UserWarning):
@@ -100,6 +107,9 @@ def damping_spectrum(hydro: HydroData, *, refine: int = 8, taper: float = 0.5,
     w_bem, b_bem = hydro.omega, hydro.radiation_damping
     n = hydro.n_dofs
     # Low-frequency gap: linear from 0 (the first segment); BEM range: PCHIP, refined.
+    # SciPy's interpolate is slow to import, and reading or checking BEM data needs none of it
+    from scipy.interpolate import PchipInterpolator
+
     pchip = PchipInterpolator(w_bem, b_bem, axis=0)
     fine = np.concatenate([np.linspace(w_bem[k], w_bem[k + 1], refine, endpoint=False)
                            for k in range(w_bem.size - 1)] + [w_bem[-1:]])
@@ -131,7 +141,7 @@ class RetardationFunctions:
         return self.spectrum.kernel(t)
 
 
-def _tail_ratio(kernel: np.ndarray, fraction: float = 0.1) -> np.ndarray:
+def tail_ratio(kernel: np.ndarray, fraction: float = 0.1) -> np.ndarray:
     """max |K| over the last `fraction` of the samples / max |K| overall, per element."""
     n_tail = max(2, int(math.ceil(fraction * kernel.shape[0])))
     peak = np.max(np.abs(kernel), axis=0)
@@ -139,7 +149,7 @@ def _tail_ratio(kernel: np.ndarray, fraction: float = 0.1) -> np.ndarray:
     return np.where(peak > 0, tail / np.where(peak > 0, peak, 1.0), 0.0)
 
 
-def _significant(peaks_diag: np.ndarray, peak: np.ndarray, drop_tol: float) -> np.ndarray:
+def significant_elements(peaks_diag: np.ndarray, peak: np.ndarray, drop_tol: float) -> np.ndarray:
     scale = np.sqrt(np.outer(peaks_diag, peaks_diag))
     return peak > drop_tol * np.where(scale > 0, scale, np.inf)
 
@@ -183,7 +193,7 @@ def retardation_functions(hydro: HydroData, t_max: float | None = None, dt: floa
         t_long = np.arange(0.0, resolvable + dt / 2, dt)
         k_long = spectrum.kernel(t_long)
         peak = np.max(np.abs(k_long), axis=0)
-        sig = _significant(np.diagonal(peak), peak, drop_tol)
+        sig = significant_elements(np.diagonal(peak), peak, drop_tol)
         last = 0.0
         for i, j in zip(*np.nonzero(sig)):
             above = np.nonzero(np.abs(k_long[:, i, j]) > decay_tol * peak[i, j])[0]
@@ -193,8 +203,8 @@ def retardation_functions(hydro: HydroData, t_max: float | None = None, dt: floa
     time = np.arange(n_t) * dt
     kernel = spectrum.kernel(time)
     peak = np.max(np.abs(kernel), axis=0)
-    sig = _significant(np.diagonal(peak), peak, drop_tol)
-    decayed = (_tail_ratio(kernel) <= decay_tol) | ~sig
+    sig = significant_elements(np.diagonal(peak), peak, drop_tol)
+    decayed = (tail_ratio(kernel) <= decay_tol) | ~sig
     if warn and not np.all(decayed):
         bad = [f"({hydro.dofs[i]}, {hydro.dofs[j]})" for i, j in zip(*np.nonzero(~decayed))]
         warnings.warn(f"{hydro.source}: retardation functions {', '.join(bad)} have not decayed to "
@@ -205,8 +215,6 @@ def retardation_functions(hydro: HydroData, t_max: float | None = None, dt: floa
 
 def _warn_short_range(hydro: HydroData, spectrum: DampingSpectrum) -> None:
     """The warning of `retardation_functions` on a frequency range that stops short."""
-    from .hydrodata import UNDAMPED_RTOL
-
     share = spectrum.taper_share()
     b = np.diagonal(hydro.radiation_damping, axis1=1, axis2=2)
     peak = np.max(np.abs(b), axis=0)

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from .realisation import real_realisation
 
 #: Relative feed-through tried, smallest first (times the peak diagonal damping B_ii).
 EPSILONS = (1e-8, 1e-7, 1e-6, 1e-5, 1e-4)
@@ -60,7 +61,6 @@ def storage_function(model) -> StorageFunction:
     the model is not passive even with the largest feed-through of `EPSILONS`."""
     from scipy.linalg import solve_continuous_are
 
-    from .model import real_realisation
 
     a, b, c, coords = real_realisation(model)
     n = coords.size
