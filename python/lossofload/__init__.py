@@ -75,6 +75,7 @@ if TYPE_CHECKING:
         WaveWarning,
         wave_number,
     )
+    from .waves.rao import rao
 
 # everything else is imported at its first use (lossofload._lazy): `import lossofload`
 # and `lossofload --help` do not load xarray, SciPy or the fitting code
@@ -101,6 +102,7 @@ _SOURCES = {
     "sweep_breaking_load": ".studies.sweep",
     **dict.fromkeys(["IrregularWave", "Jonswap", "PiersonMoskowitz", "RegularWave", "TabulatedSpectrum", "WaveWarning",
                      "wave_number"], ".waves"),
+    "rao": ".waves.rao",
 }
 __getattr__, __dir__ = attach(__name__, _SOURCES, shadowed=("hydrostatics",))
 
@@ -182,4 +184,5 @@ __all__ = [
     "TabulatedSpectrum",
     "WaveWarning",
     "wave_number",
+    "rao",
 ]

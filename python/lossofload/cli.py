@@ -484,6 +484,42 @@ def _study(args: argparse.Namespace) -> int:
     return 0
 
 
+def _rao(args: argparse.Namespace) -> int:
+    """lossofload rao CASE.toml: the free ship's RAOs from the case's BEM data (its
+    [radiation] file, with excitation), printed and optionally plotted."""
+    import math
+
+    from .errors import InputError
+    from .io.case import read_case
+    from .waves.rao import rao, rao_table
+
+    if args.plot:
+        import importlib.util
+
+        if importlib.util.find_spec("matplotlib") is None:
+            raise InputError("--plot needs matplotlib, which is not installed: pip install 'lossofload[plot]', or "
+                             "leave out --plot")
+    plot = _writable(args.plot) if args.plot else None
+    case = read_case(args.case)
+    if case.hydro_data is None:
+        raise InputError(f"{args.case}: no BEM data: the RAO needs the [radiation] file (with the excitation) of "
+                         "the ship")
+    ds = rao(case.lift, None, None, hydro=case.hydro_data, radiation=args.radiation)
+    print(f"{args.case}: RAOs of the free ship (the ship alone after the loss of the load) at rest, heel "
+          f"{math.degrees(ds.attrs['rest_heel']):.3f} deg, trim {math.degrees(ds.attrs['rest_trim']):.3f} deg; "
+          f"A, B from the {ds.attrs['radiation']}")
+    print("  motion Re(a RAO e^{i omega t}) for the wave a cos(omega t) at the ship COG's plan position; phase: "
+          "the lead over the wave")
+    for line in rao_table(ds):
+        print(line)
+    if plot is not None:
+        from .plot.rao import plot_rao
+
+        plot_rao(ds).savefig(plot)
+        print(f"  figure written to {plot}")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="lossofload", description="Dynamic stability of a heavy-lift ship "
                                      "during the loss of a tandem load.")
@@ -521,9 +557,16 @@ def main(argv: list[str] | None = None) -> int:
                        help=f"keep completed outcomes in FILE (.npz, every {RESULTS_CHUNK} runs; map, compare and "
                             "gm-threshold keep FILE's stem.<part>.npz per sweep); run the same command again "
                             "after an interruption to resume")
+    rao_cmd = sub.add_parser("rao", help="response amplitude operators of the free ship from the case's BEM data "
+                             "([radiation] file with excitation): a table of heave, roll and pitch, and a figure")
+    rao_cmd.add_argument("case", help="the case file")
+    rao_cmd.add_argument("--plot", default=None, metavar="FILE", help="write the figure (needs matplotlib)")
+    rao_cmd.add_argument("--radiation", choices=("data", "model"), default="data",
+                         help="A and B from the BEM data (default) or the fitted radiation model the time domain "
+                              "uses")
     parser.add_argument("--debug", action="store_true", help="show the traceback of an error")
     args = parser.parse_args(argv)
-    verbs = {"demo": _demo, "simulate": _simulate, "check": _check, "criteria": _criteria}
+    verbs = {"demo": _demo, "simulate": _simulate, "check": _check, "criteria": _criteria, "rao": _rao}
     try:
         return verbs.get(args.command, _study)(args)
     except Exception as exc:

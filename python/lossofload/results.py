@@ -135,6 +135,17 @@ VARIABLES: dict[str, dict[str, str]] = {
     "water_depth": {"long_name": "water depth", "units": "m"},
     "rotation_center": {"long_name": "reference point of the rotational DOFs", "units": "m"},
     "space_coordinate": {"long_name": "Cartesian axis"},
+    # ------------------------------------------------ waves/rao.py (rao)
+    # mixed: m/m for surge, sway, heave, rad/m for roll, pitch, yaw (dof_units)
+    "rao": {"long_name": "response amplitude operator of the ship COG, complex (m/m for translations, rad/m "
+                         "for angles)"},
+    "rao_amplitude": {"long_name": "amplitude of the response amplitude operator (m/m for translations, rad/m "
+                                   "for angles)"},
+    "rao_phase": {"long_name": "phase lead of the motion over the wave elevation at the wave frame's origin",
+                  "units": "rad"},
+    "heading": {"long_name": "wave heading, the direction the waves travel to", "units": "rad"},
+    "dof": {"long_name": "degree of freedom of the ship COG"},
+    "dof_units": {"long_name": "units of the degree of freedom's response per metre of wave amplitude"},
     # ------------------------------------------------ plot/results.py (energy_split)
     "kinetic": {"long_name": "kinetic energy of the ship", "units": "J"},
     "radiation_dissipated": {"long_name": "energy taken out of the ship by radiation", "units": "J"},

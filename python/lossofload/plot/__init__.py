@@ -1,5 +1,5 @@
 """Plots (matplotlib, optional extra ``plot``): simulation results (:mod:`.results`),
-studies (:mod:`.studies`) and radiation fits (:mod:`.radiation`). Each is imported at
+studies (:mod:`.studies`), radiation fits (:mod:`.radiation`) and RAOs (:mod:`.rao`). Each is imported at
 its first use (lossofload._lazy), and matplotlib only when a figure is drawn."""
 from typing import TYPE_CHECKING
 
@@ -7,6 +7,7 @@ from .._lazy import attach
 
 if TYPE_CHECKING:
     from .radiation import plot_damping, plot_fit, plot_kernel
+    from .rao import plot_rao
     from .results import energy_split, plot_energies, plot_roll, plot_rope_tension
     from .studies import (
         plot_configuration_map,
@@ -18,6 +19,7 @@ if TYPE_CHECKING:
 
 __getattr__, __dir__ = attach(__name__, {
     **dict.fromkeys(["plot_damping", "plot_fit", "plot_kernel"], ".radiation"),
+    "plot_rao": ".rao",
     **dict.fromkeys(["energy_split", "plot_energies", "plot_roll", "plot_rope_tension"], ".results"),
     **dict.fromkeys(["plot_configuration_map", "plot_configurations", "plot_delay_sweep", "plot_exceedance",
                      "plot_gm_threshold"], ".studies"),
@@ -25,4 +27,4 @@ __getattr__, __dir__ = attach(__name__, {
 
 __all__ = ["energy_split", "plot_energies", "plot_roll", "plot_rope_tension", "plot_configuration_map",
            "plot_configurations", "plot_delay_sweep", "plot_exceedance", "plot_gm_threshold", "plot_damping",
-           "plot_fit", "plot_kernel"]
+           "plot_fit", "plot_kernel", "plot_rao"]

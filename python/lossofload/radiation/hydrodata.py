@@ -21,6 +21,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..constants import GRAVITY, RHO_SEAWATER
 from ..errors import InputError, PassivityError
@@ -281,8 +282,7 @@ class HydroData:
         if self.dofs != DOF_NAMES:
             raise InputError(f"{self.source}: transfer to another reference point needs all six DOFs, "
                              f"the data hold {self.dofs}")
-        t = np.eye(6)
-        t[0:3, 3:6] = -_skew(r)
+        t = rigid_transfer(self.reference_point, new_point)
 
         def move(m):
             return None if m is None else t.T @ m @ t
@@ -563,6 +563,15 @@ def passive_data(hydro: HydroData, nonpassive: str = "raise", tol: float = NONPA
     warnings.warn(f"{hydro.source}: dropped omega = {listed} rad/s, where the damping data are not passive "
                   f"({report}); irregular frequencies?", HydroDataWarning, stacklevel=3)
     return hydro.drop_frequencies(bad)
+
+
+def rigid_transfer(p: ArrayLike, q: ArrayLike) -> np.ndarray:
+    """The 6x6 ``T = [[I, -[r]x], [0, I]]``, r = P - Q, that takes the velocity
+    (translation, rotation) about Q to that about P, ``u_P = T u_Q``; a wrench about P
+    moves to Q as ``f_Q = T^T f_P``, a radiation matrix as ``T^T X T``."""
+    t = np.eye(6)
+    t[0:3, 3:6] = -_skew(np.asarray(p, dtype=float).reshape(3) - np.asarray(q, dtype=float).reshape(3))
+    return t
 
 
 def _skew(r: np.ndarray) -> np.ndarray:
