@@ -1,6 +1,6 @@
 """Plots (matplotlib, optional extra ``plot``): simulation results (:mod:`.results`),
-studies (:mod:`.studies`) and radiation fits (:mod:`.radiation`). Each is imported at
-its first use (lossofload._lazy), and matplotlib only when a figure is drawn."""
+studies (:mod:`.studies`), radiation fits (:mod:`.radiation`) and RAOs (:mod:`.rao`).
+Each is imported at its first use (lossofload._lazy), and matplotlib only when a figure is drawn."""
 import typing as _typing
 
 from .. import _lazy
@@ -8,6 +8,7 @@ from .. import _lazy
 if _typing.TYPE_CHECKING:
     from ..results import energy_split
     from .radiation import plot_damping, plot_fit, plot_kernel
+    from .rao import plot_rao
     from .results import plot_energies, plot_roll, plot_rope_tension
     from .studies import (
         plot_configuration_map,
@@ -19,6 +20,7 @@ if _typing.TYPE_CHECKING:
 
 __getattr__, __dir__ = _lazy.attach(__name__, {
     **dict.fromkeys(["plot_damping", "plot_fit", "plot_kernel"], ".radiation"),
+    "plot_rao": ".rao",
     "energy_split": "..results",  # computed there; kept here for the figures' callers
     **dict.fromkeys(["plot_energies", "plot_roll", "plot_rope_tension"], ".results"),
     **dict.fromkeys(["plot_configuration_map", "plot_configurations", "plot_delay_sweep", "plot_exceedance",
@@ -27,4 +29,4 @@ __getattr__, __dir__ = _lazy.attach(__name__, {
 
 __all__ = ["energy_split", "plot_energies", "plot_roll", "plot_rope_tension", "plot_configuration_map",
            "plot_configurations", "plot_delay_sweep", "plot_exceedance", "plot_gm_threshold", "plot_damping",
-           "plot_fit", "plot_kernel"]
+           "plot_fit", "plot_kernel", "plot_rao"]

@@ -12,14 +12,7 @@ import numpy as np
 from ..radiation.hydrodata import HydroData
 from ..radiation.model import RadiationModel
 from ..radiation.retardation import RetardationFunctions
-
-
-def _pyplot():
-    try:
-        import matplotlib.pyplot as plt
-    except ImportError as exc:  # pragma: no cover - depends on the environment
-        raise ImportError("plots need matplotlib: pip install 'lossofload[plot]'") from exc
-    return plt
+from .figures import pyplot
 
 
 def _label(model: RadiationModel, i: int, j: int) -> str:
@@ -30,7 +23,7 @@ def _label(model: RadiationModel, i: int, j: int) -> str:
 def plot_kernel(kernel: RetardationFunctions, models: Sequence[RadiationModel] = (), element=(0, 0), *,
                 t_max: float | None = None, ax=None):
     """K_ij(t) from the BEM damping and from each model's impulse response."""
-    plt = _pyplot()
+    plt = pyplot()
     ax = ax or plt.subplots()[1]
     i, j = element
     t = np.linspace(0.0, t_max or kernel.time[-1], 1001)
@@ -46,7 +39,7 @@ def plot_kernel(kernel: RetardationFunctions, models: Sequence[RadiationModel] =
 def plot_damping(hydro: HydroData, models: Sequence[RadiationModel] = (), element=(0, 0), *,
                  omega_max: float | None = None, ax=None):
     """B_ij(omega) from the BEM (points) and Re H_ij of each model (lines)."""
-    plt = _pyplot()
+    plt = pyplot()
     ax = ax or plt.subplots()[1]
     i, j = element
     w = np.linspace(1e-3, omega_max or 1.2 * hydro.omega[-1], 1001)
@@ -61,7 +54,7 @@ def plot_damping(hydro: HydroData, models: Sequence[RadiationModel] = (), elemen
 
 def plot_fit(hydro: HydroData, kernel: RetardationFunctions, model: RadiationModel, elements=None):
     """One row per element (default: every fitted element with i <= j): K(t) and B(omega)."""
-    plt = _pyplot()
+    plt = pyplot()
     if elements is None:
         elements = [(e.influenced, e.radiating) for e in model.elements if e.influenced <= e.radiating]
     fig, axes = plt.subplots(len(elements), 2, figsize=(10, 2.6 * len(elements)), squeeze=False)
