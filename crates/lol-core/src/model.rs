@@ -449,6 +449,15 @@ impl System {
             .with_ropes(self.ropes)
     }
 
+    /// The same system with one more force model after the others (shared models, not
+    /// copied): a run's sea ([`crate::forces::WaveExcitation`]) on a lift's system.
+    pub fn with_force(&self, force: Arc<dyn ShipForce>) -> Result<Self> {
+        let mut forces = self.forces.clone();
+        forces.push(force);
+        System::new(self.ship, self.load, self.crane_tips, self.eyes, self.hook_length, self.gravity, forces)?
+            .with_ropes(self.ropes)
+    }
+
     /// Vector from the remaining eye (hook H) to the load COG, load axes (`L_r_HL`).
     #[inline]
     pub fn r_hook_load(&self) -> Vector3<f64> {

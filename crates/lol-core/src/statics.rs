@@ -22,7 +22,8 @@ pub enum Support {
     BothRopes,
     /// The remaining rope only, load COG plumb below its eye.
     RemainingRope,
-    /// No load: the ship alone (after the loss), for its stability; not a start state.
+    /// No load: the ship alone (after the loss), for its stability, and the start of a
+    /// free run of the ship alone ([`ship_alone_state`]).
     ShipAlone,
 }
 
@@ -269,14 +270,31 @@ pub fn start_mech(sys: &System) -> Result<crate::state::Mech> {
     Ok(static_mech(sys, Support::BothRopes, None)?.0)
 }
 
+/// The ship alone at rest in equilibrium, as a state of the free phase: the ship in its
+/// pose without the load ([`Support::ShipAlone`]), the load at rest where it would hang
+/// plumb below the remaining crane tip (upright, its eye at the hook), released there: it
+/// falls freely and never acts on the ship, so that a run from this state is the ship's
+/// own seakeeping.
+pub fn ship_alone_state(sys: &System, start: Option<Vector3<f64>>) -> Result<crate::dynamics::FreeState> {
+    let p = static_pose(sys, Support::ShipAlone, start)?;
+    let r_es = tait_bryan_matrix(p.y, p.z, 0.0);
+    let tip = Vector3::new(0.0, 0.0, p.x) + r_es * sys.crane_tips()[REMAINING_ROPE];
+    let hook = tip - Vector3::z() * sys.hook_length();
+    Ok(free_state_at_rest(&p, &(hook - sys.eyes()[REMAINING_ROPE]), &Matrix3::identity()))
+}
+
 /// The static state of the system's rope model with the load as `support` says, and the
 /// two rope tensions: coupled for rigid ropes ([`static_state_from`]), hanging for
-/// elastic ones ([`static_state_elastic`]); `start` as there.
+/// elastic ones ([`static_state_elastic`]); `start` as there. The ship alone
+/// ([`Support::ShipAlone`]): the free state of [`ship_alone_state`], both tensions 0.
 pub fn static_mech(
     sys: &System,
     support: Support,
     start: Option<Vector3<f64>>,
 ) -> Result<(crate::state::Mech, [f64; 2])> {
+    if support == Support::ShipAlone {
+        return Ok((crate::state::Mech::Free(ship_alone_state(sys, start)?), [0.0, 0.0]));
+    }
     Ok(if sys.elastic() {
         let (x, t) = static_state_elastic(sys, support, start)?;
         (crate::state::Mech::Hanging(x), t)
@@ -334,4 +352,26 @@ pub fn static_pose(sys: &System, support: Support, start: Option<Vector3<f64>>) 
         });
     }
     Ok(p)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::{free, free_rates};
+
+    /// The ship alone at rest: a free state in which the ship does not accelerate and the
+    /// load, released below the remaining tip, falls at g.
+    #[test]
+    fn the_ship_alone_is_at_rest_and_the_load_falls_free() {
+        let sys = crate::test_case::dissertation_system(9.81, true);
+        let (mech, tensions) = static_mech(&sys, Support::ShipAlone, None).unwrap();
+        let crate::state::Mech::Free(x) = mech else { panic!("not a free state") };
+        assert_eq!(tensions, [0.0, 0.0]);
+        let r = free_rates(&sys, 0.0, &x, &[], &mut []).unwrap();
+        for i in 0..3 {
+            assert!(r[free::SHIP_VEL + i].abs() < 1e-9, "ship acceleration {}", r[free::SHIP_VEL + i]);
+            assert!(r[free::SHIP_OMEGA + i].abs() < 1e-9, "ship angular acceleration {}", r[free::SHIP_OMEGA + i]);
+        }
+        assert!((r[free::LOAD_VEL + 2] + 9.81).abs() < 1e-12);
+    }
 }

@@ -1,5 +1,5 @@
 //! Applied forces on the ship: the one interface through which hydrostatics,
-//! radiation and viscous damping enter the equations of motion (eq. 2.70).
+//! radiation, viscous damping and wave excitation enter the equations of motion (eq. 2.70).
 //!
 //! Gravity on ship and load is built into the dynamics; everything else acting on the
 //! ship is a [`ShipForce`]. A force may carry internal states (radiation state-space):
@@ -194,9 +194,11 @@ pub mod damping;
 pub mod linear;
 pub mod radiation;
 pub mod table;
+pub mod waves;
 
 pub use convolution::ConvolutionRadiation;
 pub use damping::RollDamping;
 pub use linear::LinearHydrostatics;
 pub use radiation::StateSpaceRadiation;
 pub use table::HydrostaticTable;
+pub use waves::WaveExcitation;

@@ -1,0 +1,505 @@
+//! First-order wave excitation on the ship: a sum of long-crested components, each
+//! `Re(c_kj e^{i omega_k t})` per DOF j, times the wave's ramp (`docs/conventions.md`,
+//! "Waves and excitation" and "Applied forces").
+//!
+//! The coefficients `c_kj = a_k e^{i p_k} X_j(omega_k, beta_k)` (the complex excitation
+//! per unit amplitude at the ship COG, ship axes of the data, DOF order `[surge .. yaw]`)
+//! are prepared by the caller (Python's `lossofload.model.waves`): this module only sums
+//! them. The wrench is applied like the radiation's: its force part in ship axes (turned
+//! into E by `R_ES`), its moment part about the ship COG in ship axes. This is linear
+//! excitation on the mean wetted surface: it leaves out the wave-height dependence of
+//! the Froude-Krylov force (the pressure on the actual wetted surface) and all
+//! second-order forces (mean and slow drift).
+//!
+//! Two modes.
+//! - At the mean position (the default): the phase of every component is that at W's
+//!   origin, so the wrench is a function of time alone. It is evaluated on the half-step
+//!   grid `tau_m = m h / 2` (RK4's stage times `t, t + h/2, t + h` of steps on the grid
+//!   `t0 + n h` with `t0` a multiple of `h/2`) in blocks of [`BLOCK`] samples: per block
+//!   each component's phasor `e^{i omega tau}` from `sin_cos` at the block's first sample
+//!   and then by complex rotation with `e^{i omega h/2}`, the six sums over the components
+//!   in fixed lanes with fused multiply-adds. A sample's value depends only on `(h, m)`,
+//!   never on where a run or a branch started using the block, so runs, branches and
+//!   threads agree to the bit; a stage time off that grid (a step split at the second
+//!   failure, a start off the half-step grid) is summed directly at its time.
+//! - Displaced (`displaced = true`): each component's phase is taken at the ship COG's
+//!   plan position, `- k_k ((x - x_W) cos beta_k + (y - y_W) sin beta_k)`, at every stage:
+//!   a direct sum with one `sin_cos` per component and stage.
+//!
+//! One state accumulates the work the excitation does on the ship (`dW/dt = f . v + n . omega`).
+
+use crate::error::{Error, Result};
+use crate::forces::{EnergyRole, ShipForce, ShipKinematics, Stage, Wrench};
+use crate::simd::Simd;
+use nalgebra::Vector3;
+
+/// Samples of the half-step grid per block of the mean-position mode (64 steps).
+pub const BLOCK: usize = 128;
+const LANES: usize = 4;
+/// The scratch's head: the step size its block is for (0: none), the block's index, the
+/// step size of its rotations (0: none); then the rotations, the phasors, the block.
+const HEAD: usize = 3;
+
+/// The wave's ramp: 0 before `start`, `s^3 (10 - 15 s + 6 s^2)` with
+/// `s = (t - start) / duration`, 1 after `start + duration`; `duration = 0` is none.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ramp {
+    pub start: f64,
+    pub duration: f64,
+}
+
+impl Ramp {
+    #[inline]
+    pub fn factor(&self, t: f64) -> f64 {
+        if self.duration == 0.0 {
+            return 1.0;
+        }
+        let s = ((t - self.start) / self.duration).clamp(0.0, 1.0);
+        s * s * s * (10.0 + s * (-15.0 + 6.0 * s))
+    }
+}
+
+/// The excitation of one sea on one ship.
+#[derive(Debug, Clone)]
+pub struct WaveExcitation {
+    /// Per component (padded with inert ones to whole vectors of [`LANES`]).
+    omega: Vec<f64>,
+    wave_number: Vec<f64>,
+    cos_heading: Vec<f64>,
+    sin_heading: Vec<f64>,
+    /// The coefficients `c_kj`, DOF-major: `re[j * n + k]`.
+    re: Vec<f64>,
+    im: Vec<f64>,
+    /// The DOFs with a coefficient that is not zero.
+    active: Vec<usize>,
+    n_components: usize,
+    ramp: Ramp,
+    origin: [f64; 2],
+    displaced: bool,
+    simd: Simd,
+}
+
+impl WaveExcitation {
+    /// `omega` [rad/s], `wave_number` [rad/m], `heading` beta [rad] per component;
+    /// `coefficients[k][j] = (re, im)` of `a_k e^{i p_k} X_j` [N, N m] at the ship COG in
+    /// ship axes; `origin`: W's origin, the plan position (x, y) in E of the ship COG at
+    /// rest (used in the displaced mode).
+    pub fn new(
+        omega: &[f64],
+        wave_number: &[f64],
+        heading: &[f64],
+        coefficients: &[[(f64, f64); 6]],
+        ramp: Ramp,
+        origin: [f64; 2],
+        displaced: bool,
+    ) -> Result<Self> {
+        let n = omega.len();
+        let name = "wave excitation";
+        if wave_number.len() != n || heading.len() != n || coefficients.len() != n {
+            return Err(Error::invalid(
+                name,
+                format!(
+                    "needs one wave number, heading and coefficient row per component: {n} frequencies, {} wave \
+                     numbers, {} headings, {} coefficient rows",
+                    wave_number.len(),
+                    heading.len(),
+                    coefficients.len()
+                ),
+            ));
+        }
+        for (what, v) in [("frequencies", omega), ("wave numbers", wave_number)] {
+            if let Some(x) = v.iter().find(|x| !(x.is_finite() && **x > 0.0)) {
+                return Err(Error::invalid(name, format!("{what} must be positive and finite, got {x}")));
+            }
+        }
+        if heading.iter().any(|x| !x.is_finite())
+            || coefficients.iter().flatten().any(|(a, b)| !(a.is_finite() && b.is_finite()))
+        {
+            return Err(Error::invalid(name, "headings and coefficients must be finite"));
+        }
+        if !(ramp.start.is_finite() && ramp.duration.is_finite() && ramp.duration >= 0.0) {
+            return Err(Error::invalid("wave ramp", format!("needs a finite start and duration >= 0, got {ramp:?}")));
+        }
+        if !(origin[0].is_finite() && origin[1].is_finite()) {
+            return Err(Error::invalid("wave frame origin", "must be finite"));
+        }
+        let padded = n.div_ceil(LANES) * LANES;
+        let pad = |v: &[f64]| {
+            let mut out = v.to_vec();
+            out.resize(padded, 0.0);
+            out
+        };
+        let (mut re, mut im) = (vec![0.0; 6 * padded], vec![0.0; 6 * padded]);
+        for (k, row) in coefficients.iter().enumerate() {
+            for (j, &(a, b)) in row.iter().enumerate() {
+                re[j * padded + k] = a;
+                im[j * padded + k] = b;
+            }
+        }
+        let active =
+            (0..6).filter(|&j| (0..n).any(|k| re[j * padded + k] != 0.0 || im[j * padded + k] != 0.0)).collect();
+        Ok(WaveExcitation {
+            omega: pad(omega),
+            wave_number: pad(wave_number),
+            cos_heading: pad(&heading.iter().map(|b| b.cos()).collect::<Vec<_>>()),
+            sin_heading: pad(&heading.iter().map(|b| b.sin()).collect::<Vec<_>>()),
+            re,
+            im,
+            active,
+            n_components: n,
+            ramp,
+            origin,
+            displaced,
+            simd: Simd::detect(),
+        })
+    }
+
+    /// The number of components.
+    pub fn n_components(&self) -> usize {
+        self.n_components
+    }
+
+    /// Whether each component's phase follows the ship's plan position.
+    pub fn displaced(&self) -> bool {
+        self.displaced
+    }
+
+    fn padded(&self) -> usize {
+        self.omega.len()
+    }
+
+    /// The wrench `[f, n]` (ship axes, about the COG) at time `t` with the ship COG at the
+    /// plan position `(x, y)` of E (ignored at the mean position), summed directly.
+    pub fn evaluate(&self, t: f64, x: f64, y: f64) -> [f64; 6] {
+        let n = self.padded();
+        let (dx, dy) = (x - self.origin[0], y - self.origin[1]);
+        let mut acc = [[0.0; LANES]; 6];
+        for c in 0..n / LANES {
+            let mut z = [(0.0, 0.0); LANES];
+            for (l, zl) in z.iter_mut().enumerate() {
+                let k = c * LANES + l;
+                let mut phase = self.omega[k] * t;
+                if self.displaced {
+                    phase -= self.wave_number[k] * (dx * self.cos_heading[k] + dy * self.sin_heading[k]);
+                }
+                let (s, co) = phase.sin_cos();
+                *zl = (co, s);
+            }
+            for &j in &self.active {
+                for (l, &(zr, zi)) in z.iter().enumerate() {
+                    let k = j * n + c * LANES + l;
+                    acc[j][l] = self.re[k].mul_add(zr, (-self.im[k]).mul_add(zi, acc[j][l]));
+                }
+            }
+        }
+        let r = self.ramp.factor(t);
+        std::array::from_fn(|j| ((acc[j][0] + acc[j][1]) + (acc[j][2] + acc[j][3])) * r)
+    }
+
+    /// The block `b` of the half-step grid of step `h` into `values` (`BLOCK x 6`), with
+    /// `rotation` (`e^{i omega h/2}`, kept for the step size `*rotation_for`) and
+    /// `phasors` (each 2 x padded) as workspace.
+    fn fill_block(
+        &self,
+        h: f64,
+        b: i64,
+        rotation_for: &mut f64,
+        rotation: &mut [f64],
+        phasors: &mut [f64],
+        values: &mut [f64],
+    ) {
+        let n = self.padded();
+        let (z_re, z_im) = phasors.split_at_mut(n);
+        let (r_re, r_im) = rotation.split_at_mut(n);
+        let half = 0.5 * h;
+        if *rotation_for != h {
+            for k in 0..n {
+                let (s, c) = (self.omega[k] * half).sin_cos();
+                r_re[k] = c;
+                r_im[k] = s;
+            }
+            *rotation_for = h;
+        }
+        let first = b * BLOCK as i64;
+        let tau0 = first as f64 * half;
+        for k in 0..n {
+            let (s, c) = (self.omega[k] * tau0).sin_cos();
+            z_re[k] = c;
+            z_im[k] = s;
+        }
+        for i in 0..BLOCK {
+            let out: &mut [f64; 6] = (&mut values[6 * i..6 * i + 6]).try_into().unwrap();
+            *out = [0.0; 6];
+            match self.simd {
+                #[cfg(target_arch = "x86_64")]
+                // SAFETY: Simd::Avx2Fma is only detected on CPUs with AVX2 and FMA.
+                Simd::Avx2Fma => unsafe { sample_and_rotate_avx2(self, z_re, z_im, r_re, r_im, out) },
+                _ => sample_and_rotate(self, z_re, z_im, r_re, r_im, out),
+            }
+            let r = self.ramp.factor((first + i as i64) as f64 * half);
+            out.iter_mut().for_each(|v| *v *= r);
+        }
+    }
+
+    /// The wrench `[f, n]` at a stage: from the block cache when the stage time lies on
+    /// the half-step grid of its step, else summed directly.
+    fn at_stage(&self, kin: &ShipKinematics, h: f64, scratch: &mut [f64]) -> [f64; 6] {
+        let t = kin.time;
+        if self.displaced {
+            return self.evaluate(t, kin.position.x, kin.position.y);
+        }
+        let half = 0.5 * h;
+        let m = (t / half).round();
+        if !(h > 0.0 && (t - m * half).abs() <= 1e-9 * h && m.abs() < 4.5e15) {
+            return self.evaluate(t, 0.0, 0.0);
+        }
+        let m = m as i64;
+        let b = m.div_euclid(BLOCK as i64);
+        let i = m.rem_euclid(BLOCK as i64) as usize;
+        let n = self.padded();
+        let (head, rest) = scratch.split_at_mut(HEAD);
+        let (rotation, rest) = rest.split_at_mut(2 * n);
+        let (phasors, values) = rest.split_at_mut(2 * n);
+        if !(head[0] == h && head[1] == b as f64) {
+            head[0] = 0.0;
+            let [_, _, rotation_for] = head else { unreachable!() };
+            self.fill_block(h, b, rotation_for, rotation, phasors, values);
+            head[0] = h;
+            head[1] = b as f64;
+        }
+        values[6 * i..6 * i + 6].try_into().unwrap()
+    }
+
+    fn wrench_of(&self, kin: &ShipKinematics, q: &[f64; 6], rates: &mut [f64]) -> Wrench {
+        let f_s = Vector3::new(q[0], q[1], q[2]);
+        let moment = Vector3::new(q[3], q[4], q[5]);
+        let v_s = kin.rotation.transpose() * kin.velocity;
+        rates[0] = f_s.dot(&v_s) + moment.dot(&kin.angular_velocity);
+        Wrench { force: kin.rotation * f_s, moment }
+    }
+}
+
+/// The six sums `sum_k Re(c_kj z_k)` of the active DOFs into `out`, in fixed lanes.
+#[inline(always)]
+fn sums(w: &WaveExcitation, z_re: &[f64], z_im: &[f64], out: &mut [f64; 6]) {
+    let n = w.padded();
+    for &j in &w.active {
+        let (cr, ci) = (&w.re[j * n..(j + 1) * n], &w.im[j * n..(j + 1) * n]);
+        let mut acc = [0.0; LANES];
+        for c in 0..n / LANES {
+            for l in 0..LANES {
+                let k = c * LANES + l;
+                acc[l] = cr[k].mul_add(z_re[k], (-ci[k]).mul_add(z_im[k], acc[l]));
+            }
+        }
+        out[j] = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    }
+}
+
+/// [`sums`] of the phasors `z`, then `z *= r` (the next sample's phasors).
+#[inline(always)]
+fn sample_and_rotate_kernel(
+    w: &WaveExcitation,
+    z_re: &mut [f64],
+    z_im: &mut [f64],
+    r_re: &[f64],
+    r_im: &[f64],
+    out: &mut [f64; 6],
+) {
+    sums(w, z_re, z_im, out);
+    for k in 0..w.padded() {
+        let (a, b) = (z_re[k], z_im[k]);
+        z_re[k] = a.mul_add(r_re[k], -(b * r_im[k]));
+        z_im[k] = a.mul_add(r_im[k], b * r_re[k]);
+    }
+}
+
+fn sample_and_rotate(
+    w: &WaveExcitation,
+    z_re: &mut [f64],
+    z_im: &mut [f64],
+    r_re: &[f64],
+    r_im: &[f64],
+    out: &mut [f64; 6],
+) {
+    sample_and_rotate_kernel(w, z_re, z_im, r_re, r_im, out)
+}
+
+/// [`sample_and_rotate`] compiled for AVX2 with FMA: the same operations (fused
+/// multiply-adds are exactly rounded on either path), so the same bits.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn sample_and_rotate_avx2(
+    w: &WaveExcitation,
+    z_re: &mut [f64],
+    z_im: &mut [f64],
+    r_re: &[f64],
+    r_im: &[f64],
+    out: &mut [f64; 6],
+) {
+    sample_and_rotate_kernel(w, z_re, z_im, r_re, r_im, out)
+}
+
+impl ShipForce for WaveExcitation {
+    fn name(&self) -> &str {
+        "wave excitation"
+    }
+
+    fn n_states(&self) -> usize {
+        1
+    }
+
+    fn work_state(&self) -> Option<usize> {
+        Some(0)
+    }
+
+    fn energy_role(&self) -> EnergyRole {
+        EnergyRole::Unknown("waves do work the bound does not cover".into())
+    }
+
+    fn scratch_len(&self) -> usize {
+        if self.displaced {
+            0
+        } else {
+            HEAD + 4 * self.padded() + 6 * BLOCK
+        }
+    }
+
+    fn wrench(&self, kin: &ShipKinematics, _states: &[f64], rates: &mut [f64]) -> Result<Wrench> {
+        let q = self.evaluate(kin.time, kin.position.x, kin.position.y);
+        Ok(self.wrench_of(kin, &q, rates))
+    }
+
+    fn stage_wrench(&self, kin: &ShipKinematics, _states: &[f64], rates: &mut [f64], stage: Stage) -> Result<Wrench> {
+        let q = self.at_stage(kin, stage.h, stage.scratch);
+        Ok(self.wrench_of(kin, &q, rates))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix3;
+
+    fn sea(n: usize, displaced: bool) -> WaveExcitation {
+        let omega: Vec<f64> = (0..n).map(|k| 0.3 + 0.9 * k as f64 / n as f64).collect();
+        let k: Vec<f64> = omega.iter().map(|w| w * w / 9.81).collect();
+        let heading = vec![1.2; n];
+        let coef: Vec<[(f64, f64); 6]> = (0..n)
+            .map(|k| std::array::from_fn(|j| ((1.0 + j as f64) * (k as f64).cos(), (k as f64 + j as f64).sin())))
+            .collect();
+        WaveExcitation::new(&omega, &k, &heading, &coef, Ramp { start: 1.0, duration: 5.0 }, [2.0, -1.0], displaced)
+            .unwrap()
+    }
+
+    fn kin(t: f64, x: f64, y: f64) -> ShipKinematics {
+        ShipKinematics {
+            time: t,
+            position: Vector3::new(x, y, 0.0),
+            rotation: Matrix3::identity(),
+            velocity: Vector3::zeros(),
+            angular_velocity: Vector3::zeros(),
+        }
+    }
+
+    /// One component, evaluated against its closed form `ramp(t) Re(c e^{i omega t})`,
+    /// and in the displaced mode with the phase of the plan position along the heading.
+    #[test]
+    fn a_component_is_its_closed_form() {
+        let (omega, k, beta) = (0.7, 0.05, 0.4);
+        let c = (3.0e5, -2.0e5);
+        let ramp = Ramp { start: 0.0, duration: 0.0 };
+        for displaced in [false, true] {
+            let w = WaveExcitation::new(&[omega], &[k], &[beta], &[[c; 6]], ramp, [1.0, 2.0], displaced).unwrap();
+            let (t, x, y) = (12.3, 31.0, -7.0);
+            let shift = if displaced { k * ((x - 1.0) * beta.cos() + (y - 2.0) * beta.sin()) } else { 0.0 };
+            let expected = c.0 * (omega * t - shift).cos() - c.1 * (omega * t - shift).sin();
+            for v in w.evaluate(t, x, y) {
+                assert!((v - expected).abs() < 1e-9 * 3.6e5, "{v} vs {expected}");
+            }
+        }
+    }
+
+    /// The block cache gives the direct sum at every stage time of a run on the half-step
+    /// grid (to the rounding of the rotation), and the same bits whatever block a stage
+    /// first fills.
+    #[test]
+    fn the_blocks_agree_with_the_direct_sum_and_with_each_other() {
+        let w = sea(37, false);
+        let h = 0.01;
+        let mut scratch = vec![0.0; w.scratch_len()];
+        let mut other = vec![0.0; w.scratch_len()];
+        let scale = 37.0 * 6.0;
+        for m in (-300..700).step_by(7) {
+            let t = m as f64 * 0.5 * h;
+            let cached = w.at_stage(&kin(t, 0.0, 0.0), h, &mut scratch);
+            let direct = w.evaluate(t, 0.0, 0.0);
+            for j in 0..6 {
+                assert!((cached[j] - direct[j]).abs() < 1e-12 * scale, "t {t}: {} vs {}", cached[j], direct[j]);
+            }
+            // a second workspace that visits the samples in another order
+            let again = w.at_stage(&kin(t, 0.0, 0.0), h, &mut other);
+            assert_eq!(cached, again);
+        }
+        // off the grid: the direct sum
+        let t = 0.0123;
+        assert_eq!(w.at_stage(&kin(t, 0.0, 0.0), h, &mut scratch), w.evaluate(t, 0.0, 0.0));
+    }
+
+    /// The portable and the AVX2 kernel give the same bits.
+    #[test]
+    fn portable_and_avx2_agree_to_the_bit() {
+        let mut w = sea(53, false);
+        let n = w.padded();
+        let mut a = vec![0.0; 4 * n + 6 * BLOCK];
+        let mut b = a.clone();
+        let (ra, rest) = a.split_at_mut(2 * n);
+        let (pa, va) = rest.split_at_mut(2 * n);
+        w.fill_block(0.01, 3, &mut 0.0, ra, pa, va);
+        w.simd = Simd::Portable;
+        let (rb, rest) = b.split_at_mut(2 * n);
+        let (pb, vb) = rest.split_at_mut(2 * n);
+        w.fill_block(0.01, 3, &mut 0.0, rb, pb, vb);
+        assert_eq!(a, b);
+    }
+
+    /// The ramp: 0 before its start, 1 after its end, C2 at both ends, 1/2 half-way.
+    #[test]
+    fn the_ramp_is_smooth_and_reaches_one() {
+        let r = Ramp { start: 2.0, duration: 4.0 };
+        assert_eq!((r.factor(1.0), r.factor(2.0), r.factor(6.0), r.factor(9.0)), (0.0, 0.0, 1.0, 1.0));
+        assert!((r.factor(4.0) - 0.5).abs() < 1e-15);
+        let d = 1e-4;
+        for end in [2.0, 6.0] {
+            let slope = (r.factor(end + d) - r.factor(end - d)) / (2.0 * d);
+            assert!(slope.abs() < 1e-6, "slope {slope} at {end}");
+        }
+    }
+
+    /// The power of the wrench is `f . v + n . omega`, with the force turned into E.
+    #[test]
+    fn the_work_rate_is_the_power() {
+        let w = sea(5, true);
+        let mut k = kin(3.0, 1.0, 2.0);
+        let (s, c) = 0.3f64.sin_cos();
+        k.rotation = Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0);
+        k.velocity = Vector3::new(0.5, -0.2, 0.1);
+        k.angular_velocity = Vector3::new(0.01, 0.02, -0.03);
+        let mut rate = [0.0];
+        let wr = w.wrench(&k, &[0.0], &mut rate).unwrap();
+        let power = wr.force.dot(&k.velocity) + wr.moment.dot(&k.angular_velocity);
+        assert!((rate[0] - power).abs() < 1e-12 * power.abs().max(1.0));
+    }
+
+    /// Zero coefficients give a zero wrench, and bad inputs are refused.
+    #[test]
+    fn zero_amplitude_is_no_force_and_bad_inputs_are_refused() {
+        let ramp = Ramp { start: 0.0, duration: 0.0 };
+        let w = WaveExcitation::new(&[0.5], &[0.03], &[0.0], &[[(0.0, 0.0); 6]], ramp, [0.0, 0.0], false).unwrap();
+        assert!(w.evaluate(4.0, 0.0, 0.0).iter().all(|v| *v == 0.0));
+        assert!(WaveExcitation::new(&[0.5], &[0.03, 0.1], &[0.0], &[[(0.0, 0.0); 6]], ramp, [0.0; 2], false).is_err());
+        assert!(WaveExcitation::new(&[-0.5], &[0.03], &[0.0], &[[(0.0, 0.0); 6]], ramp, [0.0; 2], false).is_err());
+        let bad = Ramp { start: 0.0, duration: -1.0 };
+        assert!(WaveExcitation::new(&[0.5], &[0.03], &[0.0], &[[(0.0, 0.0); 6]], bad, [0.0; 2], false).is_err());
+    }
+}
