@@ -36,6 +36,8 @@ use nalgebra::Vector3;
 /// Samples of the half-step grid per block of the mean-position mode (64 steps).
 pub const BLOCK: usize = 128;
 const LANES: usize = 4;
+/// Coefficients per chunk of [`LANES`] components: 6 DOFs, real and imaginary parts.
+const CHUNK: usize = 12 * LANES;
 /// The scratch's head: the step size its block is for (0: none), the block's index, the
 /// step size of its rotations (0: none); then the rotations, the phasors, the block.
 const HEAD: usize = 3;
@@ -67,11 +69,9 @@ pub struct WaveExcitation {
     wave_number: Vec<f64>,
     cos_heading: Vec<f64>,
     sin_heading: Vec<f64>,
-    /// The coefficients `c_kj`, DOF-major: `re[j * n + k]`.
-    re: Vec<f64>,
-    im: Vec<f64>,
-    /// The DOFs with a coefficient that is not zero.
-    active: Vec<usize>,
+    /// The coefficients `c_kj` per chunk of [`LANES`] components: for each DOF j the
+    /// chunk's real parts, then their negated imaginary parts (48 values a chunk).
+    coef: Vec<f64>,
     n_components: usize,
     ramp: Ramp,
     origin: [f64; 2],
@@ -129,23 +129,20 @@ impl WaveExcitation {
             out.resize(padded, 0.0);
             out
         };
-        let (mut re, mut im) = (vec![0.0; 6 * padded], vec![0.0; 6 * padded]);
+        let mut coef = vec![0.0; 12 * padded];
         for (k, row) in coefficients.iter().enumerate() {
+            let (c, l) = (k / LANES, k % LANES);
             for (j, &(a, b)) in row.iter().enumerate() {
-                re[j * padded + k] = a;
-                im[j * padded + k] = b;
+                coef[CHUNK * c + 2 * LANES * j + l] = a;
+                coef[CHUNK * c + 2 * LANES * j + LANES + l] = -b;
             }
         }
-        let active =
-            (0..6).filter(|&j| (0..n).any(|k| re[j * padded + k] != 0.0 || im[j * padded + k] != 0.0)).collect();
         Ok(WaveExcitation {
             omega: pad(omega),
             wave_number: pad(wave_number),
             cos_heading: pad(&heading.iter().map(|b| b.cos()).collect::<Vec<_>>()),
             sin_heading: pad(&heading.iter().map(|b| b.sin()).collect::<Vec<_>>()),
-            re,
-            im,
-            active,
+            coef,
             n_components: n,
             ramp,
             origin,
@@ -171,29 +168,15 @@ impl WaveExcitation {
     /// The wrench `[f, n]` (ship axes, about the COG) at time `t` with the ship COG at the
     /// plan position `(x, y)` of E (ignored at the mean position), summed directly.
     pub fn evaluate(&self, t: f64, x: f64, y: f64) -> [f64; 6] {
-        let n = self.padded();
-        let (dx, dy) = (x - self.origin[0], y - self.origin[1]);
-        let mut acc = [[0.0; LANES]; 6];
-        for c in 0..n / LANES {
-            let mut z = [(0.0, 0.0); LANES];
-            for (l, zl) in z.iter_mut().enumerate() {
-                let k = c * LANES + l;
-                let mut phase = self.omega[k] * t;
-                if self.displaced {
-                    phase -= self.wave_number[k] * (dx * self.cos_heading[k] + dy * self.sin_heading[k]);
-                }
-                let (s, co) = phase.sin_cos();
-                *zl = (co, s);
-            }
-            for &j in &self.active {
-                for (l, &(zr, zi)) in z.iter().enumerate() {
-                    let k = j * n + c * LANES + l;
-                    acc[j][l] = self.re[k].mul_add(zr, (-self.im[k]).mul_add(zi, acc[j][l]));
-                }
-            }
-        }
+        let shift = if self.displaced { (x - self.origin[0], y - self.origin[1]) } else { (0.0, 0.0) };
+        let out = match self.simd {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: Simd::Avx2Fma is only detected on CPUs with AVX2 and FMA.
+            Simd::Avx2Fma => unsafe { direct_avx2(self, t, shift) },
+            _ => direct(self, t, shift),
+        };
         let r = self.ramp.factor(t);
-        std::array::from_fn(|j| ((acc[j][0] + acc[j][1]) + (acc[j][2] + acc[j][3])) * r)
+        out.map(|v| v * r)
     }
 
     /// The block `b` of the half-step grid of step `h` into `values` (`BLOCK x 6`), with
@@ -208,34 +191,33 @@ impl WaveExcitation {
         phasors: &mut [f64],
         values: &mut [f64],
     ) {
-        let n = self.padded();
-        let (z_re, z_im) = phasors.split_at_mut(n);
-        let (r_re, r_im) = rotation.split_at_mut(n);
         let half = 0.5 * h;
+        // per chunk of LANES components: the real parts, then the imaginary parts
+        let phasor = |k: usize, angle: f64, into: &mut [f64]| {
+            let (s, c) = angle.sin_cos();
+            let (chunk, l) = (k / LANES, k % LANES);
+            into[2 * LANES * chunk + l] = c;
+            into[2 * LANES * chunk + LANES + l] = s;
+        };
         if *rotation_for != h {
-            for k in 0..n {
-                let (s, c) = (self.omega[k] * half).sin_cos();
-                r_re[k] = c;
-                r_im[k] = s;
+            for k in 0..self.padded() {
+                phasor(k, self.omega[k] * half, rotation);
             }
             *rotation_for = h;
         }
         let first = b * BLOCK as i64;
         let tau0 = first as f64 * half;
-        for k in 0..n {
-            let (s, c) = (self.omega[k] * tau0).sin_cos();
-            z_re[k] = c;
-            z_im[k] = s;
+        for k in 0..self.padded() {
+            phasor(k, self.omega[k] * tau0, phasors);
         }
         for i in 0..BLOCK {
             let out: &mut [f64; 6] = (&mut values[6 * i..6 * i + 6]).try_into().unwrap();
-            *out = [0.0; 6];
-            match self.simd {
+            *out = match self.simd {
                 #[cfg(target_arch = "x86_64")]
                 // SAFETY: Simd::Avx2Fma is only detected on CPUs with AVX2 and FMA.
-                Simd::Avx2Fma => unsafe { sample_and_rotate_avx2(self, z_re, z_im, r_re, r_im, out) },
-                _ => sample_and_rotate(self, z_re, z_im, r_re, r_im, out),
-            }
+                Simd::Avx2Fma => unsafe { sample_and_rotate_avx2(&self.coef, phasors, rotation) },
+                _ => sample_and_rotate(&self.coef, phasors, rotation),
+            };
             let r = self.ramp.factor((first + i as i64) as f64 * half);
             out.iter_mut().for_each(|v| *v *= r);
         }
@@ -279,65 +261,80 @@ impl WaveExcitation {
     }
 }
 
-/// The six sums `sum_k Re(c_kj z_k)` of the active DOFs into `out`, in fixed lanes.
+/// One chunk's part of the six sums `sum_k Re(c_kj z_k)`: `coef` the chunk's 48
+/// coefficients, `z` its phasors (real, imaginary parts), `acc` the lanes of each DOF.
 #[inline(always)]
-fn sums(w: &WaveExcitation, z_re: &[f64], z_im: &[f64], out: &mut [f64; 6]) {
-    let n = w.padded();
-    for &j in &w.active {
-        let (cr, ci) = (&w.re[j * n..(j + 1) * n], &w.im[j * n..(j + 1) * n]);
-        let mut acc = [0.0; LANES];
-        for c in 0..n / LANES {
-            for l in 0..LANES {
-                let k = c * LANES + l;
-                acc[l] = cr[k].mul_add(z_re[k], (-ci[k]).mul_add(z_im[k], acc[l]));
-            }
+fn chunk_sum(coef: &[f64], zr: &[f64; LANES], zi: &[f64; LANES], acc: &mut [[f64; LANES]; 6]) {
+    for (j, a) in acc.iter_mut().enumerate() {
+        let re: &[f64; LANES] = coef[2 * LANES * j..2 * LANES * j + LANES].try_into().unwrap();
+        let nim: &[f64; LANES] = coef[2 * LANES * j + LANES..2 * LANES * (j + 1)].try_into().unwrap();
+        for l in 0..LANES {
+            a[l] = re[l].mul_add(zr[l], nim[l].mul_add(zi[l], a[l]));
         }
-        out[j] = (acc[0] + acc[1]) + (acc[2] + acc[3]);
     }
 }
 
-/// [`sums`] of the phasors `z`, then `z *= r` (the next sample's phasors).
 #[inline(always)]
-fn sample_and_rotate_kernel(
-    w: &WaveExcitation,
-    z_re: &mut [f64],
-    z_im: &mut [f64],
-    r_re: &[f64],
-    r_im: &[f64],
-    out: &mut [f64; 6],
-) {
-    sums(w, z_re, z_im, out);
-    for k in 0..w.padded() {
-        let (a, b) = (z_re[k], z_im[k]);
-        z_re[k] = a.mul_add(r_re[k], -(b * r_im[k]));
-        z_im[k] = a.mul_add(r_im[k], b * r_re[k]);
-    }
+fn lane_sums(acc: &[[f64; LANES]; 6]) -> [f64; 6] {
+    acc.map(|a| (a[0] + a[1]) + (a[2] + a[3]))
 }
 
-fn sample_and_rotate(
-    w: &WaveExcitation,
-    z_re: &mut [f64],
-    z_im: &mut [f64],
-    r_re: &[f64],
-    r_im: &[f64],
-    out: &mut [f64; 6],
-) {
-    sample_and_rotate_kernel(w, z_re, z_im, r_re, r_im, out)
+/// The six sums of the phasors `z` (per chunk: real parts, imaginary parts), then
+/// `z *= r` (the next sample's phasors).
+#[inline(always)]
+fn sample_and_rotate_kernel(coef: &[f64], z: &mut [f64], r: &[f64]) -> [f64; 6] {
+    let mut acc = [[0.0; LANES]; 6];
+    for ((c, zc), rc) in coef.chunks_exact(CHUNK).zip(z.chunks_exact_mut(2 * LANES)).zip(r.chunks_exact(2 * LANES)) {
+        let zr: [f64; LANES] = zc[..LANES].try_into().unwrap();
+        let zi: [f64; LANES] = zc[LANES..].try_into().unwrap();
+        chunk_sum(c, &zr, &zi, &mut acc);
+        for l in 0..LANES {
+            let (rr, ri) = (rc[l], rc[LANES + l]);
+            zc[l] = zr[l].mul_add(rr, -(zi[l] * ri));
+            zc[LANES + l] = zr[l].mul_add(ri, zi[l] * rr);
+        }
+    }
+    lane_sums(&acc)
+}
+
+fn sample_and_rotate(coef: &[f64], z: &mut [f64], r: &[f64]) -> [f64; 6] {
+    sample_and_rotate_kernel(coef, z, r)
 }
 
 /// [`sample_and_rotate`] compiled for AVX2 with FMA: the same operations (fused
 /// multiply-adds are exactly rounded on either path), so the same bits.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn sample_and_rotate_avx2(
-    w: &WaveExcitation,
-    z_re: &mut [f64],
-    z_im: &mut [f64],
-    r_re: &[f64],
-    r_im: &[f64],
-    out: &mut [f64; 6],
-) {
-    sample_and_rotate_kernel(w, z_re, z_im, r_re, r_im, out)
+unsafe fn sample_and_rotate_avx2(coef: &[f64], z: &mut [f64], r: &[f64]) -> [f64; 6] {
+    sample_and_rotate_kernel(coef, z, r)
+}
+
+/// The six sums at time `t` with each component's phasor from `sin_cos`, the phase
+/// shifted by `- k (dx cos beta + dy sin beta)` (zero shift: at W's origin).
+#[inline(always)]
+fn direct_kernel(w: &WaveExcitation, t: f64, (dx, dy): (f64, f64)) -> [f64; 6] {
+    let mut acc = [[0.0; LANES]; 6];
+    for (c, coef) in w.coef.chunks_exact(CHUNK).enumerate() {
+        let (mut zr, mut zi) = ([0.0; LANES], [0.0; LANES]);
+        for l in 0..LANES {
+            let k = c * LANES + l;
+            let phase = w.omega[k] * t - w.wave_number[k] * (dx * w.cos_heading[k] + dy * w.sin_heading[k]);
+            (zi[l], zr[l]) = phase.sin_cos();
+        }
+        chunk_sum(coef, &zr, &zi, &mut acc);
+    }
+    lane_sums(&acc)
+}
+
+fn direct(w: &WaveExcitation, t: f64, shift: (f64, f64)) -> [f64; 6] {
+    direct_kernel(w, t, shift)
+}
+
+/// [`direct`] compiled for AVX2 with FMA (the same bits).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn direct_avx2(w: &WaveExcitation, t: f64, shift: (f64, f64)) -> [f64; 6] {
+    direct_kernel(w, t, shift)
 }
 
 impl ShipForce for WaveExcitation {
@@ -461,6 +458,9 @@ mod tests {
         let (pb, vb) = rest.split_at_mut(2 * n);
         w.fill_block(0.01, 3, &mut 0.0, rb, pb, vb);
         assert_eq!(a, b);
+        let portable = w.evaluate(7.3, 1.0, 2.0);
+        w.simd = Simd::detect();
+        assert_eq!(portable, w.evaluate(7.3, 1.0, 2.0));
     }
 
     /// The ramp: 0 before its start, 1 after its end, C2 at both ends, 1/2 half-way.
