@@ -70,11 +70,23 @@ class ConvolutionRadiation:
 class RollDamping:
     def __new__(cls, linear: float, quadratic: float) -> Self: ...
 
+@final
+class WaveExcitation:
+    def __new__(cls, omega: npt.ArrayLike, wave_number: npt.ArrayLike, heading: npt.ArrayLike,
+                coefficients_re: npt.ArrayLike, coefficients_im: npt.ArrayLike, ramp_start: float, ramp: float,
+                origin: tuple[float, float], displaced: bool) -> Self: ...
+    def evaluate(self, t: npt.ArrayLike, x: npt.ArrayLike, y: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
+    @property
+    def n_components(self) -> int: ...
+    @property
+    def displaced(self) -> bool: ...
+
 _State = tuple[str, npt.NDArray[np.float64], npt.NDArray[np.float64], float]
 _Run = tuple[npt.NDArray[np.float64], npt.NDArray[np.float64] | None, _State]
 #: outcomes by name (lol_core::sweep::Outcome): "delay", "failed", "roll_max", ... (bool flags, float values)
 _Outcomes = dict[str, npt.NDArray[np.float64] | npt.NDArray[np.bool_]]
-_ForceModel = LinearHydrostatics | HydrostaticTable | StateSpaceRadiation | ConvolutionRadiation | RollDamping
+_ForceModel = (LinearHydrostatics | HydrostaticTable | StateSpaceRadiation | ConvolutionRadiation | RollDamping
+               | WaveExcitation)
 # (ea or None, falls, damping, breaking_load or None, breaking_duration)
 _Rope = tuple[float | None, int, float, float | None, float]
 
@@ -87,6 +99,7 @@ class System:
                  tip_stiffness: list[npt.NDArray[np.float64] | None] | None = None) -> Self: ...
     @property
     def n_extra(self) -> int: ...
+    def with_force(self, force: _ForceModel) -> System: ...
     @property
     def elastic(self) -> bool: ...
     @property

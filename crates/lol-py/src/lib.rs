@@ -5,6 +5,7 @@ use lol_core::dynamics::{CoupledState, N_COUPLED, N_FREE};
 use lol_core::early_stop::{self, BarrierCache};
 use lol_core::forces::damping::RollDamping as CoreRollDamping;
 use lol_core::forces::table::HydrostaticTable as CoreTable;
+use lol_core::forces::waves::{Ramp, WaveExcitation as CoreWaveExcitation};
 use lol_core::forces::{ConvolutionRadiation as CoreConvolution, StateSpaceRadiation as CoreRadiation};
 use lol_core::forces::{LinearHydrostatics as CoreLinear, ShipForce};
 use lol_core::model::{RigidBody, Rope, System as CoreSystem};
@@ -424,9 +425,92 @@ impl RollDamping {
     }
 }
 
+/// Wave excitation of one sea on one ship (lol_core::forces::waves).
+#[pyclass(frozen, module = "lossofload._core")]
+struct WaveExcitation {
+    inner: Arc<CoreWaveExcitation>,
+}
+
+#[pymethods]
+impl WaveExcitation {
+    /// `omega`, `wave_number`, `heading` (n,); `coefficients_re`, `coefficients_im` (n, 6):
+    /// `a e^{ip} X` at the ship COG in ship axes; the ramp (start, duration); `origin`:
+    /// W's origin (x, y) in E; `displaced`: each component's phase at the ship's plan position.
+    #[new]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        omega: PyReadonlyArray1<f64>,
+        wave_number: PyReadonlyArray1<f64>,
+        heading: PyReadonlyArray1<f64>,
+        coefficients_re: PyReadonlyArray2<f64>,
+        coefficients_im: PyReadonlyArray2<f64>,
+        ramp_start: f64,
+        ramp: f64,
+        origin: (f64, f64),
+        displaced: bool,
+    ) -> PyResult<Self> {
+        guard(|| {
+            let (re, im) = (coefficients_re.as_array(), coefficients_im.as_array());
+            let n = omega.len()?;
+            if re.shape() != [n, 6] || im.shape() != [n, 6] {
+                return Err(input_error(format!(
+                    "wave excitation coefficients must have shape ({n}, 6), got {:?} and {:?}",
+                    re.shape(),
+                    im.shape()
+                )));
+            }
+            let coefficients: Vec<[(f64, f64); 6]> =
+                (0..n).map(|k| std::array::from_fn(|j| (re[[k, j]], im[[k, j]]))).collect();
+            let inner = CoreWaveExcitation::new(
+                omega.as_slice()?,
+                wave_number.as_slice()?,
+                heading.as_slice()?,
+                &coefficients,
+                Ramp { start: ramp_start, duration: ramp },
+                [origin.0, origin.1],
+                displaced,
+            )
+            .map_err(CoreError)?;
+            Ok(WaveExcitation { inner: Arc::new(inner) })
+        })
+    }
+
+    /// The wrench `[f, n]` (ship axes, about the COG) at times `t` (m,), with the ship COG
+    /// at plan positions `x`, `y` (m,) of E (used in the displaced mode): (m, 6).
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        t: PyReadonlyArray1<f64>,
+        x: PyReadonlyArray1<f64>,
+        y: PyReadonlyArray1<f64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        guard(|| {
+            let (t, x, y) = (t.as_slice()?, x.as_slice()?, y.as_slice()?);
+            if x.len() != t.len() || y.len() != t.len() {
+                return Err(input_error("t, x and y must have the same length".into()));
+            }
+            let out = Array2::from_shape_fn((t.len(), 6), |(i, j)| self.inner.evaluate(t[i], x[i], y[i])[j]);
+            Ok(out.into_pyarray(py))
+        })
+    }
+
+    #[getter]
+    fn n_components(&self) -> PyResult<usize> {
+        guard(|| Ok(self.inner.n_components()))
+    }
+
+    #[getter]
+    fn displaced(&self) -> PyResult<bool> {
+        guard(|| Ok(self.inner.displaced()))
+    }
+}
+
 /// The shared core model of a binding force object (an Arc clone, no copy).
 fn force_model(obj: &Bound<'_, PyAny>) -> PyResult<Arc<dyn ShipForce>> {
     if let Ok(h) = obj.cast::<RollDamping>() {
+        return Ok(h.get().inner.clone());
+    }
+    if let Ok(h) = obj.cast::<WaveExcitation>() {
         return Ok(h.get().inner.clone());
     }
     if let Ok(h) = obj.cast::<ConvolutionRadiation>() {
@@ -566,6 +650,14 @@ impl System {
         guard(|| Ok(self.inner.n_extra()))
     }
 
+    /// The same system with one more force model after the others (a run's sea).
+    fn with_force(&self, force: Bound<'_, PyAny>) -> PyResult<Self> {
+        guard(|| {
+            let sys = self.inner.with_force(force_model(&force)?).map_err(CoreError)?;
+            Ok(System { inner: Arc::new(sys), barriers: BarrierCache::default() })
+        })
+    }
+
     /// The force models' internal states for a run that starts from this state.
     fn initial_extra<'py>(
         &self,
@@ -614,7 +706,8 @@ impl System {
     }
 
     /// Static equilibrium, `support` = "both" or "remaining": (state, tensions); a
-    /// coupled state for rigid ropes, a hanging one for elastic ropes.
+    /// coupled state for rigid ropes, a hanging one for elastic ropes; "none" (or
+    /// "ship_alone"): the ship alone at rest, a free state (statics::ship_alone_state).
     /// `start`: Newton's start (heave of the ship COG, roll, pitch); None: from the
     /// level floating heave.
     #[pyo3(signature = (support, start=None))]
@@ -941,8 +1034,8 @@ fn support_from(support: &str) -> PyResult<Support> {
     match support {
         "both" => Ok(Support::BothRopes),
         "remaining" => Ok(Support::RemainingRope),
-        "ship_alone" => Ok(Support::ShipAlone),
-        _ => Err(input_error(format!("support must be 'both', 'remaining' or 'ship_alone', got {support:?}"))),
+        "ship_alone" | "none" => Ok(Support::ShipAlone),
+        _ => Err(input_error(format!("support must be 'both', 'remaining' or 'none', got {support:?}"))),
     }
 }
 
@@ -1322,6 +1415,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<StateSpaceRadiation>()?;
     m.add_class::<ConvolutionRadiation>()?;
     m.add_class::<RollDamping>()?;
+    m.add_class::<WaveExcitation>()?;
     m.add_class::<System>()?;
     m.add_function(wrap_pyfunction!(channels, m)?)?;
     m.add_function(wrap_pyfunction!(tait_bryan_angles, m)?)?;
