@@ -128,3 +128,57 @@ def test_a_free_start_refuses_a_later_failure_and_a_start_time_below_the_clocks_
 def test_a_quaternion_too_small_to_normalise_gives_zero_angles_not_nan():
     q = np.array([[1e-160, 0.0, 0.0, 0.0]])  # its squared norm underflows to 0
     np.testing.assert_array_equal(lol._core.tait_bryan_angles(q), np.zeros((1, 3)))
+
+
+def _cylinder_data():
+    import warnings
+
+    from lossofload.io.bem import read_capytaine
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return read_capytaine("tests/data/cylinder_excitation.nc")
+
+
+def _lift_with_excitation():
+    from dataclasses import replace
+
+    lift = lol.demo.demo_lift()
+    return lift.replace(excitation=replace(_cylinder_data(), reference_point=np.asarray(lift.ship.cog, float)))
+
+
+def test_waves_without_excitation_data_are_refused():
+    from lossofload.waves import RegularWave
+
+    with pytest.raises(InputError, match="excitation=hydro"):
+        lol.simulate(lol.demo.demo_lift(), None, 1.0, 0.01, waves=RegularWave(1.0, 1.0))
+
+
+def test_a_heading_not_in_the_data_is_refused():
+    from lossofload.waves import RegularWave
+
+    with pytest.raises(InputError, match=r"none of the excitation data's headings \[0.0, 45.0, 90.0\]"):
+        lol.simulate(_lift_with_excitation(), None, 1.0, 0.01, waves=RegularWave(1.0, 1.0, heading=0.3))
+
+
+def test_components_outside_the_data_are_refused():
+    from lossofload.waves import IrregularWave, Jonswap, RegularWave
+
+    lift = _lift_with_excitation()
+    with pytest.raises(InputError, match=r"outside the excitation data's frequencies \[0.1, 3\]"):
+        lol.simulate(lift, None, 1.0, 0.01, waves=RegularWave(1.0, 3.5))
+    with pytest.raises(InputError, match="omega_range"):
+        lol.sweep_delay(lift, [1.0], 1.0, 0.01, waves=IrregularWave(Jonswap(2.0, 4.0), n_components=20))
+
+
+def test_bad_wave_phase_and_data_without_excitation_are_refused():
+    from lossofload.waves import RegularWave
+
+    lift = _lift_with_excitation()
+    with pytest.raises(InputError, match="wave_phase must be 'mean'"):
+        lol.simulate(lift, None, 1.0, 0.01, waves=RegularWave(1.0, 1.0), wave_phase="ship")
+    data = _cylinder_data()
+    from dataclasses import replace
+
+    with pytest.raises(InputError, match="excitation must be HydroData that hold the wave excitation"):
+        lift.replace(excitation=replace(data, excitation=None, headings=None))

@@ -61,6 +61,8 @@ VARIABLES: dict[str, dict[str, str]] = {
     "force_model_states": {"long_name": "internal states of the ship's force models (mixed units)"},
     "radiation_work": {"long_name": "work done on the ship by the radiation memory force", "units": "J"},
     "viscous_work": {"long_name": "work done on the ship by the viscous roll damping", "units": "J"},
+    "wave_work": {"long_name": "work done on the ship by the wave excitation", "units": "J"},
+    "wave_elevation": {"long_name": "incident wave elevation at the wave frame's origin", "units": "m"},
     "radiation_stored_energy": {"long_name": "energy held in the radiation states (storage function)", "units": "J"},
     "energy_budget": {"long_name": "total energy minus the work of the non-conservative ship forces",
                       "units": "J"},

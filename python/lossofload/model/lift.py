@@ -21,6 +21,7 @@ from .state import Phase, SeedState, State, Support, ship_attitude
 if TYPE_CHECKING:  # imported where used at run time (import cycles)
     from ..hydrostatics.table import HydrostaticTable
     from ..radiation.convolution import ConvolutionRadiation
+    from ..radiation.hydrodata import HydroData
     from ..radiation.model import RadiationModel
     from .damping import RollDamping
 
@@ -133,6 +134,22 @@ def _radiation_model(model, ship: RigidBody):
                                      [float(w) for w in arrays["weight"]], a6, arm, storage)
 
 
+def _excitation_at_cog(data, ship: RigidBody):
+    """The excitation data moved to the ship COG (``HydroData.transferred``), or None."""
+    from ..radiation.hydrodata import HydroData
+
+    if data is None:
+        return None
+    if not isinstance(data, HydroData) or data.excitation is None:
+        raise InputError("excitation must be HydroData that hold the wave excitation (read by read_capytaine, "
+                         f"read_wamit, read_nemoh or read_hams from a run with diffraction) or None, got "
+                         f"{type(data).__name__}{'' if not isinstance(data, HydroData) else ' without excitation'}")
+    if ship.cog is None:
+        raise InputError("ship.cog is needed with excitation data: give the ship's COG in the coordinates of the "
+                         "hydrodynamic data's reference point")
+    return data.transferred([float(v) for v in ship.cog])
+
+
 #: The largest heel and trim [rad] of a static start (both ropes) that a lift may have,
 #: and how far it may heel away from the load's side (counter-ballast overdone): beyond
 #: them the condition is no lifting condition (a load too heavy, counter-ballast missing
@@ -169,6 +186,11 @@ class TandemLift:
         Needs ``ship.cog`` in the coordinates of the data's reference point.
     damping : RollDamping or None
         Viscous roll damping (eq. 2.115).
+    excitation : HydroData or None
+        The ship's first-order wave excitation (``HydroData`` with ``excitation``, e.g.
+        the radiation's BEM data): the force of the waves a run is given
+        (``simulate(..., waves=)``), moved to the ship COG like the radiation
+        (``excitation_at_cog``). Needs ``ship.cog`` in the data's coordinates.
     ropes : [Rope, Rope] or None
         The ropes ``[first to fail, remaining]`` (:class:`~lossofload.Rope`); ``None``:
         two rigid ropes, the dissertation's constrained model. Elastic ropes (``ea``
@@ -185,7 +207,8 @@ class TandemLift:
     def __init__(self, ship: RigidBody, load: RigidBody, crane_tips, eyes, hook_length: float,
                  hydrostatics: LinearHydrostatics | HydrostaticTable | None = None, gravity: float = GRAVITY,
                  radiation: RadiationModel | ConvolutionRadiation | None = None,
-                 damping: RollDamping | None = None, ropes=None, tip_stiffness=None) -> None:
+                 damping: RollDamping | None = None, ropes=None, tip_stiffness=None,
+                 excitation: HydroData | None = None) -> None:
         if not isinstance(ship, RigidBody):
             raise InputError(f"ship must be a RigidBody, got {type(ship).__name__}")
         if not isinstance(load, RigidBody):
@@ -212,6 +235,8 @@ class TandemLift:
         if damping is not None:
             working.append((len(forces), "viscous_work"))
             forces.append(damping._core)
+        self.excitation = excitation
+        self.excitation_at_cog = _excitation_at_cog(excitation, ship)
         self.ropes = _ropes(ropes)
         self.tip_stiffness = _tip_stiffness(tip_stiffness, self.ropes)
         self._system = _core.System(ship.mass, ship.inertia, load.mass, load.inertia, self.crane_tips,
@@ -225,7 +250,7 @@ class TandemLift:
         return dict(ship=self.ship, load=self.load, crane_tips=self.crane_tips, eyes=self.eyes,
                     hook_length=self.hook_length, hydrostatics=self.hydrostatics, gravity=self.gravity,
                     radiation=self.radiation, damping=self.damping, ropes=self.ropes,
-                    tip_stiffness=self.tip_stiffness)
+                    tip_stiffness=self.tip_stiffness, excitation=self.excitation)
 
     def __reduce__(self):
         # rebuilt from its arguments: the lol-core system is made again (pickling for Dask)
@@ -347,17 +372,24 @@ class TandemLift:
         vertical): the start of every simulation without ``initial``.
         ``support="remaining"``: the load hanging plumb below the remaining eye, with
         the ship in equilibrium under it: a state of rest of the coupled phase.
+        ``support="none"`` (or ``"ship_alone"``): the ship floating at rest without the
+        load, a state of the free phase (the ship's own seakeeping: a run from it has no
+        rope and no second failure). The load is released at rest below the remaining
+        crane tip: it falls freely and never acts on the ship.
         """
         try:
             support = Support(support)
         except ValueError:
-            raise InputError(f"support must be Support.BOTH or Support.REMAINING, got {support!r}") from None
+            raise InputError(f"support must be 'both', 'remaining' or 'none' (a Support), got {support!r}") from None
         if support is Support.BOTH:
             x, _ = self._static
         else:
             if self.hydrostatics is None:
                 raise InputError("hydrostatics is None: there is no static state without water")
-            x, _ = self._system.static_state(support.value)
+            alone = support in (Support.NONE, Support.SHIP_ALONE)
+            x, _ = self._system.static_state("ship_alone" if alone else support.value)
+            if alone:
+                return State(Phase.FREE, x, 0.0, self._system.initial_extra(Phase.FREE.value, x, 0.0))
         phase = self._holding_phase
         return State(phase, x, 0.0, self._system.initial_extra(phase.value, x, 0.0))
 

@@ -18,6 +18,7 @@ from ..errors import InputError, SimulationError
 from ..results import describe
 from .lift import TandemLift
 from .linear import LinearHydrostatics
+from .sea import RunSystem, run_system
 from .state import COORDINATES, Phase, SeedState, State, state_slice
 
 _CHANNELS = _core.channels()
@@ -70,8 +71,8 @@ def _split(records: np.ndarray, n_works: int = 0) -> dict[str, np.ndarray]:
     return out
 
 
-def _dataset(records: np.ndarray, lift: TandemLift, lead_dims: tuple[str, ...] = ()) -> xr.Dataset:
-    ch = _split(records, len(lift._work_names))
+def _dataset(records: np.ndarray, lift: TandemLift, run: RunSystem, lead_dims: tuple[str, ...] = ()) -> xr.Dataset:
+    ch = _split(records, len(run.work_names))
     first: tuple[int | slice, ...] = (0,) * len(lead_dims) + (slice(None), 0)
     time = ch["time"][first] if lead_dims else ch["time"][:, 0]
     dims = lead_dims + ("time",)
@@ -108,18 +109,22 @@ def _dataset(records: np.ndarray, lift: TandemLift, lead_dims: tuple[str, ...] =
             "description": "internal states of the ship's force models (radiation), for resuming"})
         if getattr(lift.radiation, "storage", None) is not None:
             flat = np.ascontiguousarray(states.reshape(-1, states.shape[-1]))
-            data["radiation_stored_energy"] = xr.Variable(dims, lift._system.stored_energy(flat).reshape(
+            data["radiation_stored_energy"] = xr.Variable(dims, run.system.stored_energy(flat).reshape(
                 states.shape[:-1]), {"description": "energy held in the radiation states (the storage function of "
                                                         "the passive model, lossofload.radiation.storage): radiation "
                                                         "work taken out of the ship and not yet radiated away"})
-    works = {"radiation_work": "the radiation memory force", "viscous_work": "the viscous roll damping"}
-    for index, name in enumerate(lift._work_names):
+    works = {"radiation_work": "the radiation memory force", "viscous_work": "the viscous roll damping",
+             "wave_work": "the wave excitation"}
+    for index, name in enumerate(run.work_names):
         data[name] = xr.Variable(dims, ch["works"][..., index], {
             "description": f"work done on the ship by {works[name]} since the start (negative: energy taken out)"})
-    budget = total - sum(data[n].values for n in lift._work_names)
+    budget = total - sum(data[n].values for n in run.work_names)
     data["energy_budget"] = xr.Variable(dims, budget, {
         "description": "total_energy minus the work of the non-conservative ship forces: constant up to the "
                        "integration error (the energy audit, Fig. 4.6)"})
+    data["wave_elevation"] = xr.Variable(dims, run.elevation(ch["time"][..., 0]), {
+        "description": "incident wave elevation at the wave frame's origin (the ship COG's plan position at rest), "
+                       "ramp included; 0 in calm water"})
     coords: dict[str, Any] = dict(_COORDS)
     coords["time"] = xr.Variable("time", time, {"description": "time since the first rope failure"})
     return xr.Dataset(data, coords=coords)
@@ -238,7 +243,7 @@ def _finish(ds: xr.Dataset, lift, delay, dt, at_failure, first_tension: float) -
 
 def simulate(lift: TandemLift, delay: float | None, duration: float, dt: float, initial=None,
              output_every: int = 1, save_states: bool = False, *, capsize_angle: float | None = np.pi / 2,
-             keep_partial: bool = True) -> xr.Dataset:
+             keep_partial: bool = True, waves=None, wave_phase: str = "mean") -> xr.Dataset:
     """Simulate the loss of the tandem load.
 
     The first rope fails at t = 0; the second at ``delay`` [s] (``0``: both at once,
@@ -260,15 +265,27 @@ def simulate(lift: TandemLift, delay: float | None, duration: float, dt: float, 
     the run with what was computed, attribute ``ended_early`` (the reason) and a
     RuntimeWarning, unless ``keep_partial=False`` (then SimulationError). ``end_time``:
     where the run ended.
+
+    ``waves``: the run's sea (:class:`lossofload.waves.RegularWave` or
+    :class:`~lossofload.waves.IrregularWave`; None: calm water), acting on the ship
+    through the lift's ``excitation`` (docs/conventions.md, "Waves and excitation"):
+    linear excitation on the mean wetted surface beside the still-water hydrostatics.
+    ``wave_phase``: ``"mean"`` (default) takes each component's phase at the ship's mean
+    position (W's origin), ``"displaced"`` at the ship COG's current plan position (for a
+    ship that drifts sideways; about 5x the step's cost with 200 components). Results carry
+    ``wave_elevation`` (0 in calm water) and, with waves, ``wave_work``.
     """
     delay, duration, dt, output_every = _check_run(lift, delay, duration, dt, output_every)
     start = _start(lift, initial)
     _delay_within("delay", delay, start, duration)
     angle = None if capsize_angle is None else as_float("capsize_angle", capsize_angle)
-    (records, at_failure, _final), capsize_time, ended = lift._system.run(
-        start.phase.value, start.vector, start.extra, start.time, delay, duration, dt, output_every,
+    run = run_system(lift, waves, wave_phase)
+    (records, at_failure, _final), capsize_time, ended = run.system.run(
+        start.phase.value, start.vector, run.extra(start), start.time, delay, duration, dt, output_every,
         bool(save_states), angle, bool(keep_partial))
-    ds = _finish(_dataset(records, lift), lift, delay, dt, at_failure, _static_tension(lift, initial, start))
+    ds = _finish(_dataset(records, lift, run), lift, delay, dt, at_failure, _static_tension(lift, initial, start))
+    ds.attrs["waves"] = repr(waves) if waves is not None else ""
+    ds.attrs["wave_phase"] = wave_phase if waves is not None else ""
     ds.attrs.update(capsized=int(capsize_time is not None),
                     capsize_time=np.nan if capsize_time is None else float(capsize_time),
                     capsize_angle=np.nan if angle is None else angle, ended_early=ended or "",
@@ -289,18 +306,19 @@ def simulate(lift: TandemLift, delay: float | None, duration: float, dt: float, 
 
 
 def simulate_many(lift: TandemLift, delays: Sequence[float], duration: float, dt: float, initial=None,
-                  output_every: int = 1) -> xr.Dataset:
+                  output_every: int = 1, *, waves=None, wave_phase: str = "mean") -> xr.Dataset:
     """Many runs that differ in the delay, in one call: lol-core runs them in parallel
     threads without Python in the loop. Returns a Dataset on ``(delay, time)``; each
-    run is the same as ``simulate`` with that delay."""
+    run is the same as ``simulate`` with that delay (and the same ``waves``)."""
     delays = delay_times(delays).tolist()
     _, duration, dt, output_every = _check_run(lift, None, duration, dt, output_every)
     start = _start(lift, initial)
     for i, d in enumerate(delays):
         _delay_within(f"delays[{i}]", d, start, duration)
-    outs = lift._system.run_many(start.phase.value, start.vector, start.extra, start.time, delays, duration, dt,
-                                 output_every)
-    ds = _dataset(np.stack([o[0] for o in outs]), lift, ("delay",))
+    run = run_system(lift, waves, wave_phase)
+    outs = run.system.run_many(start.phase.value, start.vector, run.extra(start), start.time, delays, duration, dt,
+                               output_every)
+    ds = _dataset(np.stack([o[0] for o in outs]), lift, run, ("delay",))
     ds = ds.assign_coords(delay=xr.Variable("delay", np.array(delays)))
     roll = [float(_split(o[1][None, :])["ship_attitude"][0, 0]) if o[1] is not None else np.nan for o in outs]
     ds["roll_at_delay"] = xr.Variable("delay", np.array(roll),
@@ -321,13 +339,17 @@ class Simulator:
     breaking load). ``state`` is the :class:`State` now, ``time`` its time, ``failure``
     ``(time, tension)`` of the second failure or None. After an error (the ship leaves its
     table) the run has ended: ``step`` refuses, ``state`` is where the failing call began.
+    ``waves``, ``wave_phase``: the run's sea, as in :func:`simulate` (the state's
+    force-model states then end with the wave work).
     """
 
-    def __init__(self, lift: TandemLift, dt: float, *, delay: float | None = None, initial=None) -> None:
+    def __init__(self, lift: TandemLift, dt: float, *, delay: float | None = None, initial=None, waves=None,
+                 wave_phase: str = "mean") -> None:
         delay, _, dt, _ = _check_run(lift, delay, 0.0, dt, 1)
         start = _start(lift, initial)
         self.lift, self.dt = lift, dt
-        self._core = _core.Simulator(lift._system, start.phase.value, start.vector, start.extra, start.time, dt,
+        run = run_system(lift, waves, wave_phase)
+        self._core = _core.Simulator(run.system, start.phase.value, start.vector, run.extra(start), start.time, dt,
                                      delay)
 
     def step(self, n: int = 1) -> None:

@@ -26,12 +26,14 @@ class Phase(str, Enum):
 
 class Support(str, Enum):
     """How the load hangs in a static state: on both ropes (the tandem lift before the
-    first failure) or on the remaining rope alone."""
+    first failure), on the remaining rope alone, or not at all (the ship alone)."""
 
     BOTH = "both"
     REMAINING = "remaining"
-    #: the ship without the load (after the loss): for its GM, not a start state
+    #: the ship without the load (after the loss): for its GM
     SHIP_ALONE = "ship_alone"
+    #: no load on the ship: the ship alone at rest, a free state (``static_state``)
+    NONE = "none"
 
 
 def _state_size(phase: str) -> int:

@@ -16,6 +16,7 @@ import xarray as xr
 from .._validate import as_float, delay_times, whole_number, writable_file
 from ..errors import InputError
 from ..model.lift import TandemLift
+from ..model.sea import run_system
 from ..model.state import Phase, State
 from ..results import describe
 
@@ -62,11 +63,13 @@ def roll_sign(lift: TandemLift) -> float:
 
 
 def _sweep_chunk(lift: TandemLift, start: State, delays: np.ndarray, duration: float, dt: float, side: float,
-                 capsize_angle: float, stop) -> np.ndarray:
-    """Outcome columns of one chunk of delays: one branched lol-core sweep. A top-level
-    function so that it pickles for Dask workers."""
-    out = lift._system.sweep_delays(start.vector, start.extra, start.time, [float(d) for d in delays],
-                                    float(duration), float(dt), side, capsize_angle, stop, start.phase.value)
+                 capsize_angle: float, stop, sea: tuple = (None, "mean")) -> np.ndarray:
+    """Outcome columns of one chunk of delays: one branched lol-core sweep (its branches
+    in the trunk's sea, ``sea`` = (waves, wave_phase)). A top-level function so that it
+    pickles for Dask workers."""
+    run = run_system(lift, *sea)
+    out = run.system.sweep_delays(start.vector, run.extra(start), start.time, [float(d) for d in delays],
+                                  float(duration), float(dt), side, capsize_angle, stop, start.phase.value)
     return outcome_columns(out)
 
 
@@ -109,10 +112,11 @@ def _digest(obj, h, seen: set | None = None) -> None:
             _digest(list(obj.__reduce_ex__(4)[1:3]), h, seen)
 
 
-def _fingerprint(lift, start, duration, dt, side, capsize_angle, stop) -> dict[str, str]:
+def _fingerprint(lift, start, duration, dt, side, capsize_angle, stop, sea=(None, "mean")) -> dict[str, str]:
     """SHA-256 of everything that determines a sweep's outcomes, part by part (so that a
     mismatch can say what differs): every argument of the lift with all its force models,
-    the start state, the run and sweep settings, the package version."""
+    the start state, the run and sweep settings, the sea (waves and wave_phase), the
+    package version."""
     import hashlib
 
     from .. import __version__
@@ -120,7 +124,7 @@ def _fingerprint(lift, start, duration, dt, side, capsize_angle, stop) -> dict[s
     parts = dict(lift._arguments())
     parts.update(start=(start.vector, start.extra, start.time),
                  settings=dict(duration=duration, dt=dt, side=side, capsize_angle=capsize_angle, stop=stop),
-                 version=__version__)
+                 waves=dict(waves=sea[0], wave_phase=sea[1]), version=__version__)
     out = {}
     for name, value in parts.items():
         h = hashlib.sha256()
@@ -161,7 +165,7 @@ def _load_results(results_file, key: dict[str, str], delays: np.ndarray, chunk_s
 
 
 def _run_chunks(lift, start, delays, duration, dt, side, capsize_angle, stop, *, executor, chunk_size,
-                results_file, progress) -> np.ndarray:
+                results_file, progress, sea=(None, "mean")) -> np.ndarray:
     """Chunks of delays, locally or on a Dask client; completed chunks are kept in
     ``results_file`` (an .npz) so that an interrupted sweep resumes where it stopped."""
     n = delays.size
@@ -169,7 +173,7 @@ def _run_chunks(lift, start, delays, duration, dt, side, capsize_angle, stop, *,
     bounds = [(i, min(i + chunk_size, n)) for i in range(0, n, chunk_size)]
     cols = np.full((n, len(OUTCOME_FIELDS)), np.nan)
     done = np.zeros(len(bounds), bool)
-    key = _fingerprint(lift, start, duration, dt, side, capsize_angle, stop)
+    key = _fingerprint(lift, start, duration, dt, side, capsize_angle, stop, sea)
     if results_file is not None and Path(results_file).exists():
         cols, done = _load_results(results_file, key, delays, chunk_size)
 
@@ -202,12 +206,12 @@ def _run_chunks(lift, start, delays, duration, dt, side, capsize_angle, stop, *,
         if executor is None:
             for k in todo:
                 i, j = bounds[k]
-                finish(k, _sweep_chunk(lift, start, delays[i:j], duration, dt, side, capsize_angle, stop))
+                finish(k, _sweep_chunk(lift, start, delays[i:j], duration, dt, side, capsize_angle, stop, sea))
         else:
             from distributed import as_completed
 
             futures = {executor.submit(_sweep_chunk, lift, start, delays[bounds[k][0]:bounds[k][1]], duration, dt,
-                                       side, capsize_angle, stop, pure=False, retries=3): k for k in todo}
+                                       side, capsize_angle, stop, sea, pure=False, retries=3): k for k in todo}
             for future in as_completed(futures):
                 finish(futures[future], future.result())
     finally:
@@ -239,6 +243,9 @@ def holding_start(lift: TandemLift, initial: State | None) -> State:
                          "ropes), or None for the static start")
     return start
 
+
+#: The early stop's attribute of a sweep in waves: off, and why.
+WAVES_STOP_OFF = "off: waves do work the bound does not cover"
 
 #: Above this margin the early stop says that it keeps one (its runs stop later).
 MARGIN_NOTE = 0.05
@@ -331,7 +338,7 @@ def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: f
 def sweep_delay(lift: TandemLift, delays: float | Sequence[float] | np.ndarray, duration: float, dt: float, *,
                 initial: State | None = None, capsize_angle: float = np.pi / 2, early_stop: bool = True,
                 executor=None, chunk_size: int | None = None,
-                results_file=None, progress: bool = False) -> xr.Dataset:
+                results_file=None, progress: bool = False, waves=None, wave_phase: str = "mean") -> xr.Dataset:
     """Outcome of the loss of load for each delay time [s].
 
     ``delays``: a sequence of delays, or one number (one delay: the Dataset is then on a
@@ -363,6 +370,11 @@ def sweep_delay(lift: TandemLift, delays: float | Sequence[float] | np.ndarray, 
     sweep called again with the same file resumes. Its folder must exist and be writable
     (checked before any run). ``progress`` shows a tqdm bar.
     Outcomes are the same, bit for bit, whatever the executor, chunking or threads.
+
+    ``waves``, ``wave_phase``: the runs' sea, as in ``simulate`` (every branch in the
+    trunk's sea: one clock, the first failure at t = 0). The waves do work on the ship
+    that the early stop's energy bound does not cover, so with waves the runs go to the
+    end (attribute ``early_stop``: "off: waves do work the bound does not cover").
     """
     if not isinstance(lift, TandemLift):
         raise InputError(f"lift must be a TandemLift, got {type(lift).__name__}")
@@ -375,18 +387,27 @@ def sweep_delay(lift: TandemLift, delays: float | Sequence[float] | np.ndarray, 
         chunk_size = whole_number("chunk_size", chunk_size, minimum=1)
     start = holding_start(lift, initial)
     side = roll_sign(lift)
-    lift, stop = early_stop_lift(lift, early_stop, capsize_angle, dt)
+    sea = (waves, wave_phase)
+    run_system(lift, *sea)  # its inputs checked before any run
+    if waves is None:
+        lift, stop = early_stop_lift(lift, early_stop, capsize_angle, dt)
+    else:
+        if not isinstance(early_stop, (bool, np.bool_)):
+            raise InputError(f"early_stop must be True or False, got {early_stop!r}")
+        stop = False
     if executor is None and results_file is None and not progress and chunk_size is None:
-        cols = _sweep_chunk(lift, start, delay_values, duration, dt, side, capsize_angle, stop)
+        cols = _sweep_chunk(lift, start, delay_values, duration, dt, side, capsize_angle, stop, sea)
     else:
         chunk = chunk_size if chunk_size is not None else max(1, min(256, delay_values.size // 16 or 1))
         cols = _run_chunks(lift, start, delay_values, duration, dt, side, capsize_angle, stop, executor=executor,
-                           chunk_size=chunk, results_file=results_file, progress=progress)
+                           chunk_size=chunk, results_file=results_file, progress=progress, sea=sea)
     d = xr.Variable("delay", delay_values)
     ds = xr.Dataset(
         outcome_variables(cols, "delay", capsize_angle),
         coords={"delay": d},
         attrs={"dt": dt, "duration": duration, "capsize_angle": capsize_angle,
-               "early_stop": int(stop), "roll_sign": side, "conventions": "docs/conventions.md"},
+               "early_stop": int(stop) if waves is None else WAVES_STOP_OFF, "roll_sign": side,
+               "waves": "" if waves is None else repr(waves), "wave_phase": "" if waves is None else wave_phase,
+               "conventions": "docs/conventions.md"},
     )
     return describe(ds)
