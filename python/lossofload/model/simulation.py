@@ -272,7 +272,7 @@ def simulate(lift: TandemLift, delay: float | None, duration: float, dt: float, 
     linear excitation on the mean wetted surface beside the still-water hydrostatics.
     ``wave_phase``: ``"mean"`` (default) takes each component's phase at the ship's mean
     position (W's origin), ``"displaced"`` at the ship COG's current plan position (for a
-    ship that drifts sideways; about 5x the step's cost with 200 components). Results carry
+    ship that drifts sideways; a direct sum at every stage, about 13x the calm step with 200 components). Results carry
     ``wave_elevation`` (0 in calm water) and, with waves, ``wave_work``.
     """
     delay, duration, dt, output_every = _check_run(lift, delay, duration, dt, output_every)
