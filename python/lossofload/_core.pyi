@@ -9,7 +9,7 @@ from typing_extensions import Self, final
 
 __all__ = ["ConvolutionRadiation", "FloatingTable", "HydrostaticTable", "INTERRUPTIBLE_STEPS", "LinearHydrostatics",
            "PROBE_FACTOR",
-           "RollDamping", "STOP_MARGIN", "Simulator", "StateSpaceRadiation", "System", "__version__", "channels",
+           "RollDamping", "STOP_MARGIN", "Simulator", "StateSpaceRadiation", "System", "WaveExcitation", "__version__", "channels",
            "check_rigid_body", "clipped_integrals", "hanging_load", "level_search", "newton", "point_load_net",
            "rotation_heel_trim", "state_channels", "tait_bryan_angles"]
 
