@@ -272,8 +272,8 @@ def test_package_data_are_small():
     total = 0
     from lossofload.demo.condition_file import CONDITION_FILE
 
-    for name in (demo_ship.MESH_FILE, demo_ship.TABLE_FILE, demo_ship.BEM_FILE, demo_ship.RADIATION_FILE,
-                 CONDITION_FILE):
+    for name in (demo_ship.MESH_FILE, demo_ship.TABLE_FILE, demo_ship.BEM_FILE, demo_ship.EXCITATION_FILE,
+                 demo_ship.RADIATION_FILE, CONDITION_FILE):
         path = demo_ship.data_path(name)
         with resources.as_file(path) as p:
             total += p.stat().st_size

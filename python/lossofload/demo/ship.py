@@ -11,6 +11,7 @@ described in its README):
   (:class:`~lossofload.hydrostatics.HydrostaticTable`), full circle of heel;
 * ``demo_hydrodata()``: Capytaine radiation data, 6 DOF, deep water, with A_inf
   (:class:`~lossofload.radiation.HydroData`);
+* ``demo_excitation()``: the same with the first-order wave excitation at eight headings;
 * ``demo_radiation(order=14)``: the passive state-space radiation model
   (:func:`~lossofload.radiation.fit_radiation`), shipped for order 14 (other orders are
   fitted at the first call, a few seconds).
@@ -81,7 +82,7 @@ from ..hydrostatics.hull import Hull, MeshRepairWarning
 
 __all__ = ["DemoShipParameters", "LPP", "BEAM", "DEPTH", "DRAUGHT", "DISPLACEMENT", "RHO",
            "REFERENCE_POINT", "Resolution", "make_demo_hull", "solve_fullness", "demo_hull",
-           "demo_parameters", "demo_table", "demo_hydrodata", "demo_radiation", "data_path"]
+           "demo_parameters", "demo_table", "demo_hydrodata", "demo_excitation", "demo_radiation", "data_path"]
 
 LPP = 149.38  # m, length between perpendiculars
 BEAM = 27.50  # m
@@ -94,6 +95,7 @@ REFERENCE_POINT = (LPP / 2, 0.0, DRAUGHT)  # midship, centre line, design waterl
 MESH_FILE = "demo_ship_hull.npz"
 TABLE_FILE = "demo_ship_hydrostatics.nc"
 BEM_FILE = "demo_ship_bem.nc"
+EXCITATION_FILE = "demo_ship_excitation.nc"
 # the order-14 fit of BEM_FILE, shipped so that nothing is fitted at run time
 # (scripts/make_demo_radiation.py; used when its data key matches, see demo_radiation)
 RADIATION_FILE = "demo_ship_radiation.npz"
@@ -461,25 +463,47 @@ def demo_table():
     return _table()
 
 
-@functools.cache
-def _hydrodata():
+def _read_bem(name: str, source: str):
+    """A Capytaine file of the package data, about the reference point in hull coordinates."""
     from ..io.bem import read_capytaine
     from ..io.netcdf3 import read_netcdf3
 
-    with resources.as_file(data_path(BEM_FILE)) as path:
+    with resources.as_file(data_path(name)) as path:
         ds = read_netcdf3(path)
     # Capytaine's frame has z = 0 on the design waterline: the reference point (the
     # rotation centre) is given in hull coordinates (z from BL) like every other point of
-    # the demo ship
+    # the demo ship; x and y are the hull's, so the excitation's phase, that of the wave at
+    # (0, 0) of the mesh, is moved from the AP to the reference point
     centre = np.asarray(ds.attrs["rotation_center"], float) + np.array([0.0, 0.0, float(ds.attrs["mesh_z_shift"])])
-    ds.attrs["source"] = "demo ship (Capytaine)"
+    ds.attrs["source"] = source
     return read_capytaine(ds, reference_point=centre)
+
+
+@functools.cache
+def _hydrodata():
+    return _read_bem(BEM_FILE, "demo ship (Capytaine)")
 
 
 def demo_hydrodata():
     """Capytaine radiation data of the demo ship at its design draught: 6 DOF, deep water,
     sea water, about ``REFERENCE_POINT`` (in hull coordinates), with A_inf."""
     return _hydrodata()
+
+
+@functools.cache
+def _excitation():
+    return _read_bem(EXCITATION_FILE, "demo ship excitation (Capytaine)")
+
+
+def demo_excitation():
+    """Capytaine radiation and first-order wave excitation of the demo ship at its design
+    draught (``data/demo_ship_excitation.nc``): 6 DOF, deep water, sea water, about
+    ``REFERENCE_POINT`` (in hull coordinates), with A_inf; the excitation (``excitation``,
+    package convention: the phase that of the wave at the reference point's plan position)
+    at the headings 0, 45, .., 315 deg (``headings`` [rad], the direction the waves travel
+    to: 0 forward, waves from astern; pi/2 towards port, waves from starboard) and the
+    frequencies of `demo_hydrodata`, whose radiation the same solve repeats. Cached."""
+    return _excitation()
 
 
 def radiation_data_key(order: int) -> str:
