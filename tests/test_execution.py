@@ -139,3 +139,20 @@ def test_a_foreign_npz_is_refused(tmp_path):
     np.savez(path, something=np.arange(3))
     with pytest.raises(InputError, match="not a lossofload sweep results file"):
         lol.sweep_delay(lift(), DELAYS[:4], 5.0, 0.01, chunk_size=2, results_file=path)
+
+
+def test_a_results_file_with_other_outcome_columns_is_refused(tmp_path):
+    """A results file keeps the names of its outcome columns (lol-core's order): one whose
+    columns are named or ordered otherwise is not read as this version's, and one without
+    names (an older file, in this order) resumes."""
+    path = tmp_path / "sweep.npz"
+    first = lol.sweep_delay(lift(), DELAYS[:4], 5.0, 0.01, chunk_size=2, results_file=path)
+    with np.load(path) as f:
+        saved = dict(f)
+    assert tuple(saved["columns"]) == studies.OUTCOME_FIELDS
+    np.savez(path, **{**saved, "columns": saved["columns"][::-1]})
+    with pytest.raises(InputError, match="belongs to another sweep: the outcome columns differ"):
+        lol.sweep_delay(lift(), DELAYS[:4], 5.0, 0.01, chunk_size=2, results_file=path)
+    np.savez(path, **{k: v for k, v in saved.items() if k != "columns"})
+    again = lol.sweep_delay(lift(), DELAYS[:4], 5.0, 0.01, chunk_size=2, results_file=path)
+    np.testing.assert_array_equal(again.roll_max.values, first.roll_max.values)

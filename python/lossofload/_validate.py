@@ -71,25 +71,33 @@ def finite_scalar(name: str, value, *, positive: bool = False, nonnegative: bool
     return v
 
 
-def finite_number(name: str, value, *, positive: bool = False, nonnegative: bool = False, units: str = "",
-                  alternative: str = "") -> float:
-    """``value`` as a finite float (> 0 with ``positive``, >= 0 with ``nonnegative``),
-    for the inputs of a class or formula whose error states the whole rule at once:
-    "Rope ea must be positive and finite [N] (or None), got 0.0". Unlike
-    :func:`finite_scalar`, text is refused too (``"1e8"`` is not a number). ``units``
-    are named in brackets; ``alternative`` is what else the input may be (``"None"``),
-    which the caller handles."""
-    unit = f" [{units}]" if units else ""
-    if isinstance(value, (bool, np.bool_, str, bytes)):
-        v = None
-    else:
+def number(name: str, value, *, units: str = "", alternative: str = "") -> float:
+    """``value`` as a float, or an InputError naming it; text and bools are refused
+    (``"1e8"`` is not a number). No rule beyond that: for inputs whose rule is lol-core's.
+    ``units`` and ``alternative`` as in :func:`finite_number`."""
+    v = None
+    if not isinstance(value, (bool, np.bool_, str, bytes)):
         try:
             v = float(value)
         except (TypeError, ValueError):
             v = None
     if v is None:
+        unit = f" [{units}]" if units else ""
         raise InputError(f"{name} must be a number{unit}{f' or {alternative}' if alternative else ''}, "
                          f"got {value!r}")
+    return v
+
+
+def finite_number(name: str, value, *, positive: bool = False, nonnegative: bool = False, units: str = "",
+                  alternative: str = "") -> float:
+    """``value`` as a finite float (> 0 with ``positive``, >= 0 with ``nonnegative``),
+    for the inputs of a class or formula whose error states the whole rule at once:
+    "Rope breaking_duration must be finite and >= 0 [s], got -1.0". Unlike
+    :func:`finite_scalar`, text is refused too (``"1e8"`` is not a number). ``units``
+    are named in brackets; ``alternative`` is what else the input may be (``"None"``),
+    which the caller handles."""
+    unit = f" [{units}]" if units else ""
+    v = number(name, value, units=units, alternative=alternative)
     rule = "positive and finite" if positive else "finite and >= 0" if nonnegative else "finite"
     if not math.isfinite(v) or (positive and v <= 0.0) or (nonnegative and v < 0.0):
         raise InputError(f"{name} must be {rule}{unit}{f' (or {alternative})' if alternative else ''}, got {v!r}")

@@ -527,6 +527,15 @@ pub fn ship_potential(sys: &System, ship: &ShipKinematics) -> (f64, bool) {
     (pe, whole)
 }
 
+/// The energy budget `E - W`: an energy `E` less the work `W` the non-conservative
+/// forces did on it (`works`, the force models' work accumulators,
+/// [`System::work_indices`]); constant but for the integration error (the energy audit,
+/// Fig. 4.6: [`crate::records::energy_totals`]; the early stop's probe,
+/// [`crate::early_stop::probe_error`]).
+pub fn energy_budget(energy: f64, works: impl IntoIterator<Item = f64>) -> f64 {
+    energy - works.into_iter().sum::<f64>()
+}
+
 /// Energies `[ship kinetic, ship potential, load kinetic, load potential]`. The ship's
 /// kinetic energy includes its added mass.
 /// Ship potential: gravity plus the potentials of its conservative forces.

@@ -370,8 +370,7 @@ pub fn probe_error(sys: &System, pose: &Vector3<f64>, u_min: f64, dt: f64) -> f6
     let mut ws = Workspace::new(sys);
     let energy = |t: f64, x: &crate::dynamics::FreeState, e: &[f64]| -> Option<(f64, f64)> {
         let mechanical = mechanical_energy(sys, t, x, u_min)?;
-        let work: f64 = sys.work_indices().iter().map(|&i| e[i]).sum();
-        Some((mechanical - work, mechanical))
+        Some((crate::dynamics::energy_budget(mechanical, sys.work_indices().iter().map(|&i| e[i])), mechanical))
     };
     let Some(first) = energy(0.0, &x, e.values()) else { return f64::NAN };
     let mut rows = vec![first];

@@ -19,9 +19,7 @@ impl RigidBody {
     /// (`""`: "mass", "inertia").
     pub fn new(name: &str, mass: f64, inertia: Matrix3<f64>) -> Result<Self> {
         let label = |what: &str| if name.is_empty() { what.to_string() } else { format!("{name} {what}") };
-        if !mass.is_finite() || mass <= 0.0 {
-            return Err(Error::invalid(&label("mass"), format!("must be positive and finite, got {mass}")));
-        }
+        check_mass(&label("mass"), mass)?;
         let iname = label("inertia");
         let eig = symmetric_positive_definite(&iname, &inertia, "")?;
         // A physical inertia tensor obeys the triangle inequality of its principal moments.
@@ -56,6 +54,15 @@ impl RigidBody {
     pub fn inertia_inv(&self) -> &Matrix3<f64> {
         &self.inertia_inv
     }
+}
+
+/// Checks a body's mass [kg]: positive and finite (`name` names it in the error): the
+/// rule of [`RigidBody::new`] and of Python's floating bodies.
+pub fn check_mass(name: &str, mass: f64) -> Result<()> {
+    if !mass.is_finite() || mass <= 0.0 {
+        return Err(Error::invalid(name, format!("must be positive and finite, got {mass}")));
+    }
+    Ok(())
 }
 
 /// Checks a 3x3 tensor: finite, symmetric (to 1e-9 of its largest entry), positive
@@ -181,34 +188,49 @@ impl Rope {
         self.ea.map(|ea| self.falls as f64 * ea / hook_length)
     }
 
-    fn validate(&self, i: usize) -> Result<Self> {
-        let name = |what: &str| format!("ropes[{i}].{what}");
+    /// The rope checked: EA positive (or none), at least one fall, damping `>= 0` and
+    /// only on an elastic rope, the breaking load positive (or none), the breaking
+    /// duration `>= 0`, a tip stiffness only on an elastic rope and symmetric positive
+    /// definite; with the tip's compliance set. `prefix` starts each input's name in
+    /// an error (`"ropes[1]."` gives `ropes[1].ea`; the tip stiffness is named
+    /// `tip_stiffness[i]` after the rope's index `i`).
+    pub fn checked(&self, prefix: &str, i: usize) -> Result<Self> {
+        let name = |what: &str| format!("{prefix}{what}");
         if let Some(ea) = self.ea {
             if !ea.is_finite() || ea <= 0.0 {
-                return Err(Error::invalid(&name("ea"), format!("must be positive and finite (or None), got {ea:e}")));
+                return Err(Error::invalid(
+                    &name("ea"),
+                    format!("must be positive and finite [N] (or None), got {ea:e}"),
+                ));
             }
         }
         if self.falls == 0 {
-            return Err(Error::invalid(&name("falls"), "must be a whole number >= 1"));
+            return Err(Error::invalid(&name("falls"), "must be a whole number >= 1 (parts of wire to the hook)"));
         }
         if !self.damping.is_finite() || self.damping < 0.0 {
-            return Err(Error::invalid(&name("damping"), format!("must be finite and >= 0, got {:e}", self.damping)));
+            return Err(Error::invalid(
+                &name("damping"),
+                format!("must be finite and >= 0 [N s/m], got {:e}", self.damping),
+            ));
         }
         if self.ea.is_none() && self.damping != 0.0 {
-            return Err(Error::invalid(&name("damping"), "needs an elastic rope (ea): a rigid rod has no stretch"));
+            return Err(Error::invalid(
+                &name("damping"),
+                "needs an elastic rope: give ea [N] (a rigid rod has no stretch)",
+            ));
         }
         if let Some(b) = self.breaking_load {
             if !b.is_finite() || b <= 0.0 {
                 return Err(Error::invalid(
                     &name("breaking_load"),
-                    format!("must be positive and finite (or None), got {b:e}"),
+                    format!("must be positive and finite [N] (or None), got {b:e}"),
                 ));
             }
         }
         if !self.breaking_duration.is_finite() || self.breaking_duration < 0.0 {
             return Err(Error::invalid(
                 &name("breaking_duration"),
-                format!("must be finite and >= 0, got {:e}", self.breaking_duration),
+                format!("must be finite and >= 0 [s], got {:e}", self.breaking_duration),
             ));
         }
         let mut out = *self;
@@ -321,7 +343,7 @@ impl System {
 
     /// The same system with these ropes (checked): both rigid, or both elastic.
     pub fn with_ropes(mut self, ropes: [Rope; 2]) -> Result<Self> {
-        let checked = [ropes[0].validate(0)?, ropes[1].validate(1)?];
+        let checked = [ropes[0].checked("ropes[0].", 0)?, ropes[1].checked("ropes[1].", 1)?];
         if checked[0].ea.is_some() != checked[1].ea.is_some() {
             return Err(Error::invalid(
                 "ropes",

@@ -131,6 +131,20 @@ const TENSION_AT: usize = channel_offset("rope_tension");
 const TENSIONS_AT: usize = channel_offset("rope_tensions");
 const SLACK_AT: usize = channel_offset("rope_slack");
 
+const ENERGY_AT: usize = channel_offset("energy");
+const STRAIN_AT: usize = channel_offset("strain_energy");
+
+/// The total energy of a record row of `sys` (the four of `energy` and the strain
+/// energy: constant for conservative applied forces and undamped ropes) and its energy
+/// budget (less the work of the non-conservative ship forces recorded after the
+/// channels, [`crate::dynamics::energy_budget`]).
+pub fn energy_totals(sys: &System, row: &[f64]) -> (f64, f64) {
+    let e = &row[ENERGY_AT..ENERGY_AT + 4];
+    let total = e[0] + e[1] + e[2] + e[3] + row[STRAIN_AT];
+    let works = &row[RECORD_WIDTH..RECORD_WIDTH + sys.work_indices().len()];
+    (total, crate::dynamics::energy_budget(total, works.iter().copied()))
+}
+
 fn push(rec: &mut Vec<f64>, v: &[f64]) {
     rec.extend_from_slice(v);
 }

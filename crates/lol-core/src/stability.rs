@@ -41,16 +41,13 @@ pub fn metacentric_height(sys: &System, support: Support) -> Result<Stability> {
         Ok(Vector3::new(w.force.z, cp * m.x - sp * m.z, m.y))
     };
     let reach = sys.crane_tips().iter().map(|t| t.norm()).fold(1.0, f64::max);
-    let steps = [1e-4 * reach, 1e-5, 1e-5];
-    let mut k = Matrix3::zeros();
-    for (c, &h) in steps.iter().enumerate() {
-        let mut dp = Vector3::zeros();
-        dp[c] = h;
-        let col = -(q(&(p + dp))? - q(&(p - dp))?) / (2.0 * h);
-        k.set_column(c, &col);
+    let steps = difference_steps(reach);
+    let poses = difference_poses(&p, &steps);
+    let mut values = [Vector3::zeros(); 6];
+    for (v, x) in values.iter_mut().zip(&poses) {
+        *v = q(x)?;
     }
-    let asymmetry = (k - k.transpose()).abs().max() / k.abs().max().max(f64::MIN_POSITIVE);
-    let k = 0.5 * (k + k.transpose());
+    let (k, asymmetry) = stiffness_from_differences(&values, &steps);
     let free = nalgebra::Matrix2::new(k[(0, 0)], k[(0, 2)], k[(2, 0)], k[(2, 2)]);
     let coupling = nalgebra::Vector2::new(k[(0, 1)], k[(2, 1)]);
     let solved = free.lu().solve(&coupling).ok_or_else(|| {
@@ -64,4 +61,49 @@ pub fn metacentric_height(sys: &System, support: Support) -> Result<Stability> {
         return Err(Error::invalid("gravity", "must be positive for a GM"));
     }
     Ok(Stability { gm: (k44 - upsetting) / weight, stiffness: k, asymmetry, pose: p })
+}
+
+/// The steps of the central differences of a hydrostatic stiffness in (heave, roll,
+/// pitch): `1e-4 length` [m] (`length` the size of the problem: the crane's reach, a
+/// hull's extent) and `1e-5` rad. The one scheme of [`metacentric_height`] and of
+/// Python's `linearize` ([`difference_poses`], [`stiffness_from_differences`]).
+pub fn difference_steps(length: f64) -> Vector3<f64> {
+    Vector3::new(1e-4 * length, 1e-5, 1e-5)
+}
+
+/// The six poses of the central differences about `x`: `x + h_c e_c`, then
+/// `x - h_c e_c`, for c = heave, roll, pitch.
+pub fn difference_poses(x: &Vector3<f64>, steps: &Vector3<f64>) -> [Vector3<f64>; 6] {
+    let mut out = [*x; 6];
+    for c in 0..3 {
+        let mut dx = Vector3::zeros();
+        dx[c] = steps[c];
+        out[2 * c] = x + dx;
+        out[2 * c + 1] = x - dx;
+    }
+    out
+}
+
+/// The stiffness `K = -dQ/dx` by central differences from the generalized forces `q`
+/// at the [`difference_poses`] with `steps`, symmetrised, and its asymmetry before
+/// symmetrising, `max |K - K^T| / max |K|` (large where the hydrostatics are not smooth).
+///
+/// ```
+/// use lol_core::stability::{difference_poses, difference_steps, stiffness_from_differences};
+/// use nalgebra::{Matrix3, Vector3};
+/// let k = Matrix3::new(2.0, 0.0, 0.5, 0.0, 3.0, 0.0, 0.5, 0.0, 4.0);
+/// let x = Vector3::new(1.0, 0.1, 0.0);
+/// let steps = difference_steps(10.0);
+/// let q = difference_poses(&x, &steps).map(|p| -(k * p));
+/// let (got, asymmetry) = stiffness_from_differences(&q, &steps);
+/// assert!((got - k).abs().max() < 1e-9 && asymmetry < 1e-9);
+/// ```
+pub fn stiffness_from_differences(q: &[Vector3<f64>; 6], steps: &Vector3<f64>) -> (Matrix3<f64>, f64) {
+    let mut k = Matrix3::zeros();
+    for (c, &h) in steps.iter().enumerate() {
+        let col = -(q[2 * c] - q[2 * c + 1]) / (2.0 * h);
+        k.set_column(c, &col);
+    }
+    let asymmetry = (k - k.transpose()).abs().max() / k.abs().max().max(f64::MIN_POSITIVE);
+    (0.5 * (k + k.transpose()), asymmetry)
 }

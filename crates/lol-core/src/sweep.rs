@@ -75,24 +75,39 @@ pub enum Column {
 }
 
 impl Outcome {
-    /// The outcomes of runs as named columns, one a field, in this order: `delay`,
-    /// `failed`, `roll_max`, `time_of_roll_max`, `roll_at_delay`, `tension_at_delay`,
-    /// `failure_time`, `capsized`, `peak_tension`, `end_time` (the binding's named arrays).
+    /// The names of [`Outcome::columns`], in their order: the one list of the outcome's
+    /// fields (the binding gives it to Python, whose results files keep this order).
+    pub const COLUMNS: [&'static str; 10] = [
+        "delay",
+        "failed",
+        "roll_max",
+        "time_of_roll_max",
+        "roll_at_delay",
+        "tension_at_delay",
+        "capsized",
+        "peak_tension",
+        "end_time",
+        "failure_time",
+    ];
+
+    /// The outcomes of runs as named columns, one a field, named and ordered as
+    /// [`Outcome::COLUMNS`] (the binding's named arrays).
     pub fn columns(outcomes: &[Outcome]) -> Vec<(&'static str, Column)> {
         let number = |f: fn(&Outcome) -> f64| Column::Number(outcomes.iter().map(f).collect());
         let flag = |f: fn(&Outcome) -> bool| Column::Flag(outcomes.iter().map(f).collect());
-        vec![
-            ("delay", number(|o| o.delay)),
-            ("failed", flag(|o| o.failed)),
-            ("roll_max", number(|o| o.roll_max)),
-            ("time_of_roll_max", number(|o| o.time_of_roll_max)),
-            ("roll_at_delay", number(|o| o.roll_at_delay)),
-            ("tension_at_delay", number(|o| o.tension_at_delay)),
-            ("failure_time", number(|o| o.failure_time)),
-            ("capsized", flag(|o| o.capsized)),
-            ("peak_tension", number(|o| o.peak_tension)),
-            ("end_time", number(|o| o.end_time)),
-        ]
+        let values = [
+            number(|o| o.delay),
+            flag(|o| o.failed),
+            number(|o| o.roll_max),
+            number(|o| o.time_of_roll_max),
+            number(|o| o.roll_at_delay),
+            number(|o| o.tension_at_delay),
+            flag(|o| o.capsized),
+            number(|o| o.peak_tension),
+            number(|o| o.end_time),
+            number(|o| o.failure_time),
+        ];
+        Self::COLUMNS.into_iter().zip(values).collect()
     }
 }
 
@@ -505,7 +520,7 @@ mod tests {
         assert!(kept.get(&SweepSpec { dt: 0.01, ..spec }).is_none());
     }
 
-    /// The named columns hold every field of every outcome, in the documented order.
+    /// The named columns hold every field of every outcome, named and ordered as `COLUMNS`.
     #[test]
     fn the_outcome_columns_are_the_fields_in_order() {
         let sys = damped();
@@ -514,21 +529,7 @@ mod tests {
         let out = sweep_delays(&sys, &s, &[1.0, 5.0], &spec).unwrap();
         let cols = Outcome::columns(&out);
         let names: Vec<&str> = cols.iter().map(|c| c.0).collect();
-        assert_eq!(
-            names,
-            [
-                "delay",
-                "failed",
-                "roll_max",
-                "time_of_roll_max",
-                "roll_at_delay",
-                "tension_at_delay",
-                "failure_time",
-                "capsized",
-                "peak_tension",
-                "end_time"
-            ]
-        );
+        assert_eq!(names, Outcome::COLUMNS);
         let number = |name: &str| match &cols.iter().find(|c| c.0 == name).unwrap().1 {
             Column::Number(v) => v.clone(),
             Column::Flag(_) => panic!("{name} is a flag"),
@@ -537,5 +538,7 @@ mod tests {
         assert_eq!(number("roll_max"), out.iter().map(|o| o.roll_max).collect::<Vec<_>>());
         assert_eq!(cols[1].1, Column::Flag(vec![true, false]), "the second delay lies beyond the run");
         assert_eq!(number("end_time"), [3.0, 3.0]);
+        assert_eq!(number("failure_time")[0], out[0].failure_time);
+        assert!(number("failure_time")[1].is_nan(), "the second delay's rope did not fail");
     }
 }

@@ -684,6 +684,25 @@ impl System {
         })
     }
 
+    /// The total energy and the energy budget of each record row (records (n_rows,
+    /// width) of this system, lol_core::records::energy_totals): (total (n,), budget (n,)).
+    fn energy_totals<'py>(&self, py: Python<'py>, records: PyReadonlyArray2<f64>) -> PyResult<PyPair<'py>> {
+        guard(|| {
+            let r = records.as_array();
+            let sys = &self.inner;
+            let least = records::record_width(sys, false);
+            if r.ncols() < least {
+                return Err(input_error(format!("records need at least {least} columns, got {}", r.ncols())));
+            }
+            let (total, budget): (Vec<f64>, Vec<f64>) = r
+                .rows()
+                .into_iter()
+                .map(|row| records::energy_totals(sys, &row.iter().copied().collect::<Vec<f64>>()))
+                .unzip();
+            Ok((total.into_pyarray(py), budget.into_pyarray(py)))
+        })
+    }
+
     /// GM at the static state (lol_core::stability::metacentric_height): returns
     /// (gm [m], stiffness (3, 3) about the ship COG, asymmetry before symmetrising,
     /// pose (heave, roll, pitch)).
@@ -1305,6 +1324,85 @@ fn state_channels(phase: &str) -> PyResult<Vec<&'static str>> {
     })
 }
 
+/// Two arrays of one length.
+type PyPair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
+/// The names of a sweep's outcome columns, in order (lol_core::sweep::Outcome::COLUMNS).
+#[pyfunction]
+fn outcome_columns() -> PyResult<Vec<&'static str>> {
+    guard(|| Ok(Outcome::COLUMNS.to_vec()))
+}
+
+/// Checks one rope by lol-core's rule (lol_core::model::Rope::checked), its inputs
+/// named "Rope ea", "Rope falls", ...
+#[pyfunction]
+#[pyo3(signature = (ea, falls, damping, breaking_load, breaking_duration))]
+fn check_rope(
+    ea: Option<f64>,
+    falls: i64,
+    damping: f64,
+    breaking_load: Option<f64>,
+    breaking_duration: f64,
+) -> PyResult<()> {
+    guard(|| {
+        // a negative count is no count: lol-core refuses it as fewer than one fall
+        let falls = u32::try_from(falls.max(0))
+            .map_err(|_| input_error(format!("Rope falls must be a whole number of parts of wire, got {falls}")))?;
+        let rope = Rope { ea, falls, damping, breaking_load, breaking_duration, ..Rope::RIGID };
+        rope.checked("Rope ", 0).map_err(CoreError)?;
+        Ok(())
+    })
+}
+
+/// Checks a hydrostatic table's node counts (lol_core::forces::table::check_node_counts).
+#[pyfunction]
+fn check_table_grid(nz: usize, nheel: usize, ntrim: usize) -> PyResult<()> {
+    fenced(|| Ok(lol_core::forces::table::check_node_counts(nz, nheel, ntrim)?))
+}
+
+/// Checks a body's mass (lol_core::model::check_mass), named `name` in the error.
+#[pyfunction]
+fn check_mass(name: &str, mass: f64) -> PyResult<()> {
+    fenced(|| Ok(lol_core::model::check_mass(name, mass)?))
+}
+
+/// The steps of the central differences of a hydrostatic stiffness for a problem of
+/// size `length` [m] (lol_core::stability::difference_steps): (heave, roll, pitch).
+#[pyfunction]
+fn difference_steps(length: f64) -> PyResult<[f64; 3]> {
+    guard(|| Ok(stability::difference_steps(length).into()))
+}
+
+/// The six poses (6, 3) of the central differences about `pose` with `steps`
+/// (lol_core::stability::difference_poses).
+#[pyfunction]
+fn difference_poses<'py>(py: Python<'py>, pose: Vec<f64>, steps: Vec<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    guard(|| {
+        let (x, h) = (svec::<3>("pose", &pose)?, svec::<3>("steps", &steps)?);
+        let poses = stability::difference_poses(&x, &h);
+        Ok(Array2::from_shape_fn((6, 3), |(i, j)| poses[i][j]).into_pyarray(py))
+    })
+}
+
+/// The stiffness (3, 3), symmetrised, and its asymmetry from the generalized forces `q`
+/// (6, 3) at the difference poses with `steps` (lol_core::stability::stiffness_from_differences).
+#[pyfunction]
+fn stiffness_from_differences<'py>(
+    py: Python<'py>,
+    q: PyReadonlyArray2<f64>,
+    steps: Vec<f64>,
+) -> PyResult<(Bound<'py, PyArray2<f64>>, f64)> {
+    guard(|| {
+        let q = q.as_array();
+        if q.shape() != [6, 3] {
+            return Err(input_error(format!("q must have shape (6, 3), got {:?}", q.shape())));
+        }
+        let values: [Vector3<f64>; 6] = std::array::from_fn(|i| Vector3::new(q[[i, 0]], q[[i, 1]], q[[i, 2]]));
+        let (k, asymmetry) = stability::stiffness_from_differences(&values, &svec::<3>("steps", &steps)?);
+        Ok((Array2::from_shape_fn((3, 3), |(i, j)| k[(i, j)]).into_pyarray(py), asymmetry))
+    })
+}
+
 /// The output channels of a record: [(name, width)], in record order.
 #[pyfunction]
 fn channels() -> PyResult<Vec<(&'static str, usize)>> {
@@ -1335,5 +1433,12 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(point_load_net, m)?)?;
     m.add_class::<FloatingTable>()?;
     m.add_function(wrap_pyfunction!(level_search, m)?)?;
+    m.add_function(wrap_pyfunction!(outcome_columns, m)?)?;
+    m.add_function(wrap_pyfunction!(check_rope, m)?)?;
+    m.add_function(wrap_pyfunction!(check_table_grid, m)?)?;
+    m.add_function(wrap_pyfunction!(check_mass, m)?)?;
+    m.add_function(wrap_pyfunction!(difference_steps, m)?)?;
+    m.add_function(wrap_pyfunction!(difference_poses, m)?)?;
+    m.add_function(wrap_pyfunction!(stiffness_from_differences, m)?)?;
     Ok(())
 }

@@ -21,7 +21,9 @@ import numpy as np
 import xarray as xr
 
 from .. import _core
+from .._validate import as_float, finite_array
 from ..errors import InputError, SimulationError
+from ..model.linear import warn_if_asymmetric
 from ..results import describe
 from .exact import GRAVITY, RHO_SEAWATER, _raw_integrals, rotation_heel_trim
 from .hull import Hull
@@ -55,9 +57,8 @@ class _Floating:
             self.buoyancy_max = self.rho * self.g * source.volume
         else:
             raise TypeError(f"expected a Hull or a HydrostaticTable, got {type(source).__name__}")
-        mass = float(mass)
-        if not (np.isfinite(mass) and mass > 0):
-            raise InputError(f"ship mass must be positive, got {mass!r} kg")
+        mass = as_float("ship mass", mass)
+        _core.check_mass("ship mass", mass)  # lol-core's rule of a body's mass
         cog = np.asarray(cog, float).reshape(-1)
         if cog.shape != (3,) or not np.all(np.isfinite(cog)):
             raise InputError(f"cog must be 3 finite hull coordinates, got {cog!r}")
@@ -504,21 +505,13 @@ def linearize(source, mass, cog, loads=None, *, rho=None, g=None, heel=0.0, trim
         return np.stack([fz, np.cos(pitch) * mx, my], -1)
 
     x0 = np.array([eq.z_cog, eq.heel, eq.trim])
-    hs = np.array([1e-4 * p.size, 1e-5, 1e-5]) if step is None else np.asarray(step, float)
-    pert = np.repeat(x0[None, :], 6, 0)
-    for c in range(3):
-        pert[2 * c, c] += hs[c]
-        pert[2 * c + 1, c] -= hs[c]
+    # lol-core's difference scheme, the one of its GM (stability::difference_steps,
+    # difference_poses, stiffness_from_differences); q evaluated here on the hull or table
+    hs = _core.difference_steps(p.size) if step is None else list(finite_array("step", step, (3,)))
+    pert = _core.difference_poses(x0.tolist(), list(hs))
     qp = q(pert[:, 0], pert[:, 1], pert[:, 2])
-    k = -np.stack([(qp[2 * c] - qp[2 * c + 1]) / (2 * hs[c]) for c in range(3)], -1)
-    asym = float(np.abs(k - k.T).max() / max(np.abs(k).max(), np.finfo(float).tiny))
-    if asym > 1e-6:
-        import warnings
-
-        warnings.warn(f"hydrostatic stiffness is asymmetric by {asym:.2g} (relative) before "
-                      "symmetrising: the hydrostatics are not smooth at this equilibrium", RuntimeWarning,
-                      stacklevel=2)
-    k = 0.5 * (k + k.T)
+    k, asym = _core.stiffness_from_differences(np.ascontiguousarray(qp, dtype=float), list(hs))
+    warn_if_asymmetric(asym)
     q0 = q(*x0)
     shift = np.linalg.solve(k, np.array([0.0, q0[1], q0[2]]))
     ref = x0 + shift

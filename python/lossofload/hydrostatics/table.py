@@ -90,10 +90,16 @@ TABLE_VARIABLES = {"z": ("z",), "heel": ("heel",), "trim": ("trim",),
 TABLE_ATTRIBUTES = ("reference_point", "rho", "g")
 
 
-def _uniform(name, values, minimum):
+def _grid(name, values):
     a = np.asarray(values, float)
-    if a.ndim != 1 or len(a) < minimum:
-        raise InputError(f"{name} grid needs at least {minimum} points, got {a.shape}")
+    if a.ndim != 1:
+        raise InputError(f"{name} grid must be a 1-D array of nodes, got shape {a.shape}")
+    return a
+
+
+def _uniform(name, a):
+    """``a`` (with as many nodes as lol-core's rule asks, checked before) if its nodes
+    are uniform and increasing."""
     d = np.diff(a)
     if not np.all(d > 0) or not np.allclose(d, d[0], rtol=1e-9, atol=0):
         raise InputError(f"{name} grid must be uniform and increasing")
@@ -149,12 +155,14 @@ class HydrostaticTable:
     def __init__(self, z, heel, trim, wrench, *, reference_point=(0.0, 0.0, 0.0),
                  rho=RHO_SEAWATER, g=GRAVITY, hermite=None, potential=None,
                  potential_hermite=None, attrs=None):
-        self.z = _uniform("z", z, 2)
-        self.heel = np.asarray(heel, float)
+        z, heel, trim = _grid("z", z), _grid("heel", heel), _grid("trim", trim)
+        _core_module.check_table_grid(len(z), len(heel), len(trim))  # lol-core's node counts
+        self.z = _uniform("z", z)
+        self.heel = heel
         n = len(self.heel)
-        if n < 4 or not np.allclose(self.heel, -np.pi + 2 * np.pi * np.arange(n) / n, rtol=0, atol=1e-12):
-            raise InputError("heel grid must be -pi + 2 pi j / n, j = 0..n-1, n >= 4")
-        self.trim = _uniform("trim", trim, 2)
+        if not np.allclose(self.heel, -np.pi + 2 * np.pi * np.arange(n) / n, rtol=0, atol=1e-12):
+            raise InputError("heel grid must be -pi + 2 pi j / n, j = 0..n-1")
+        self.trim = _uniform("trim", trim)
         w = np.asarray(wrench, float)
         if w.shape != (len(self.z), n, len(self.trim), 3):
             raise InputError(f"wrench must have shape (nz, nheel, ntrim, 3), got {w.shape}")

@@ -14,7 +14,7 @@ from .._validate import finite_array, finite_scalar
 from ..constants import GRAVITY
 from ..errors import InputError
 from .bodies import RigidBody
-from .linear import LinearHydrostatics, free_roll_stiffness, unrestrained
+from .linear import LinearHydrostatics, free_roll_stiffness, unrestrained, warn_if_asymmetric
 from .rope import RIGID, Rope
 from .state import Phase, SeedState, State, Support, ship_attitude
 
@@ -48,13 +48,10 @@ def _ropes(ropes) -> tuple[Rope, Rope]:
     for i, r in enumerate(ropes):
         if not isinstance(r, Rope):
             raise InputError(f"ropes[{i}] must be a lol.Rope, got {type(r).__name__}")
-    if ropes[0].elastic != ropes[1].elastic:
-        raise InputError("ropes must be both rigid (ea=None) or both elastic (ea given): the rigid model is a "
-                         "constrained multibody system, the elastic one two free bodies joined by rope forces")
-    return (ropes[0], ropes[1])
+    return (ropes[0], ropes[1])  # both rigid or both elastic: lol-core's rule (System::with_ropes)
 
 
-def _tip_stiffness(tip_stiffness, ropes: tuple[Rope, Rope]) -> tuple[np.ndarray | None, np.ndarray | None]:
+def _tip_stiffness(tip_stiffness) -> tuple[np.ndarray | None, np.ndarray | None]:
     if tip_stiffness is None:
         return (None, None)
     if not hasattr(tip_stiffness, "__len__") or len(tip_stiffness) != 2:
@@ -65,12 +62,9 @@ def _tip_stiffness(tip_stiffness, ropes: tuple[Rope, Rope]) -> tuple[np.ndarray 
         if k is None:
             out.append(None)
             continue
-        if not ropes[i].elastic:
-            raise InputError(f"tip_stiffness[{i}] needs an elastic rope: give ropes=[lol.Rope(ea=...), ...] (a "
-                             "compliant tip in series with a rigid rod is not modelled)")
         k = finite_array(f"tip_stiffness[{i}]", k, (3, 3))
         k.setflags(write=False)
-        out.append(k)  # lol-core checks symmetry and positive definiteness
+        out.append(k)  # lol-core checks it on an elastic rope, symmetric positive definite
     return (out[0], out[1])
 
 
@@ -213,7 +207,7 @@ class TandemLift:
             working.append((len(forces), "viscous_work"))
             forces.append(damping._core)
         self.ropes = _ropes(ropes)
-        self.tip_stiffness = _tip_stiffness(tip_stiffness, self.ropes)
+        self.tip_stiffness = _tip_stiffness(tip_stiffness)
         self._system = _core.System(ship.mass, ship.inertia, load.mass, load.inertia, self.crane_tips,
                                     self.eyes, self.hook_length, self.gravity, forces,
                                     [r._core_tuple() for r in self.ropes], list(self.tip_stiffness))
@@ -374,11 +368,7 @@ class TandemLift:
         if self.hydrostatics is None:
             raise InputError("hydrostatics is None: there is no GM without water")
         gm, _k, asymmetry, _pose = self._system.metacentric_height(support.value)
-        if asymmetry > 1e-6:
-            import warnings
-
-            warnings.warn(f"hydrostatic stiffness is asymmetric by {asymmetry:.2g} (relative) before symmetrising: "
-                          "the hydrostatics are not smooth at this equilibrium", RuntimeWarning, stacklevel=2)
+        warn_if_asymmetric(asymmetry)
         return float(gm)
 
     @property

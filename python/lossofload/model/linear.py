@@ -13,6 +13,16 @@ from .._validate import finite_array, finite_scalar
 _DOFS = ("heave", "roll", "pitch")
 
 
+def warn_if_asymmetric(asymmetry: float) -> None:
+    """Warns (RuntimeWarning, at the caller's caller) when a differenced hydrostatic
+    stiffness was asymmetric by more than 1e-6 (relative, lol-core's measure,
+    stability::stiffness_from_differences) before symmetrising: the hydrostatics are
+    not smooth there (a table too coarse). For GM and ``linearize`` alike."""
+    if asymmetry > 1e-6:
+        warnings.warn(f"hydrostatic stiffness is asymmetric by {asymmetry:.2g} (relative) before symmetrising: "
+                      "the hydrostatics are not smooth at this equilibrium", RuntimeWarning, stacklevel=3)
+
+
 def free_roll_stiffness(stiffness: np.ndarray) -> float:
     """Roll stiffness [N m/rad] with heave and pitch free (as the GM of
     docs/conventions.md): ``k_rr - k_ro k_oo^-1 k_or`` over the other two, ``k_rr``

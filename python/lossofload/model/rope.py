@@ -8,7 +8,8 @@ from __future__ import annotations
 import numbers
 from dataclasses import dataclass
 
-from .._validate import finite_number
+from .. import _core
+from .._validate import number
 from ..errors import InputError
 
 
@@ -33,20 +34,19 @@ class Rope:
     breaking_duration: float = 0.0
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "ea", None if self.ea is None else finite_number(
-            "Rope ea", self.ea, positive=True, units="N", alternative="None"))
+        ea = None if self.ea is None else number("Rope ea", self.ea, units="N", alternative="None")
         falls = self.falls
-        if isinstance(falls, bool) or not isinstance(falls, numbers.Integral) or falls < 1:
+        if isinstance(falls, bool) or not isinstance(falls, numbers.Integral):
             raise InputError(f"Rope falls must be a whole number >= 1 (parts of wire to the hook), got {falls!r}")
-        object.__setattr__(self, "falls", int(falls))
-        object.__setattr__(self, "damping", finite_number("Rope damping", self.damping, nonnegative=True,
-                                                          units="N s/m"))
-        if self.ea is None and self.damping != 0.0:
-            raise InputError("Rope damping needs an elastic rope: give ea [N] (a rigid rod has no stretch)")
-        object.__setattr__(self, "breaking_load", None if self.breaking_load is None else finite_number(
-            "Rope breaking_load", self.breaking_load, positive=True, units="N", alternative="None"))
-        object.__setattr__(self, "breaking_duration", finite_number("Rope breaking_duration", self.breaking_duration,
-                                                                    nonnegative=True, units="s"))
+        damping = number("Rope damping", self.damping, units="N s/m")
+        breaking_load = None if self.breaking_load is None else number(
+            "Rope breaking_load", self.breaking_load, units="N", alternative="None")
+        breaking_duration = number("Rope breaking_duration", self.breaking_duration, units="s")
+        # lol-core's one rule for a rope (lol_core::model::Rope::checked)
+        _core.check_rope(ea, int(falls), damping, breaking_load, breaking_duration)
+        for name, value in (("ea", ea), ("falls", int(falls)), ("damping", damping),
+                            ("breaking_load", breaking_load), ("breaking_duration", breaking_duration)):
+            object.__setattr__(self, name, value)
 
     @property
     def elastic(self) -> bool:

@@ -98,7 +98,9 @@ def _dataset(records: np.ndarray, lift: TandemLift, lead_dims: tuple[str, ...] =
     data["potential_energy_ship"].attrs["description"] = "ship gravity (datum z = 0) plus hydrostatic potential"
     data["kinetic_energy_load"].attrs["description"] = "kinetic energy of the load"
     data["potential_energy_load"].attrs["description"] = "load gravity (datum z = 0)"
-    total = ch["energy"].sum(axis=-1) + ch["strain_energy"][..., 0]
+    # lol-core's total energy and energy budget of each record row (records::energy_totals)
+    rows = np.ascontiguousarray(records.reshape(-1, records.shape[-1]), dtype=float)
+    total, budget = (a.reshape(records.shape[:-1]) for a in lift._system.energy_totals(rows))
     data["total_energy"] = xr.Variable(dims, total, {
         "description": "sum of the four energies and the strain energy: constant for conservative applied forces and "
                        "undamped ropes"})
@@ -116,7 +118,6 @@ def _dataset(records: np.ndarray, lift: TandemLift, lead_dims: tuple[str, ...] =
     for index, name in enumerate(lift._work_names):
         data[name] = xr.Variable(dims, ch["works"][..., index], {
             "description": f"work done on the ship by {works[name]} since the start (negative: energy taken out)"})
-    budget = total - sum(data[n].values for n in lift._work_names)
     data["energy_budget"] = xr.Variable(dims, budget, {
         "description": "total_energy minus the work of the non-conservative ship forces: constant up to the "
                        "integration error (the energy audit, Fig. 4.6)"})

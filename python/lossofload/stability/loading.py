@@ -11,7 +11,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .._validate import finite_array, finite_scalar
+from .. import _core
+from .._validate import as_float, finite_array, finite_scalar
 from ..errors import InputError
 from ..model.bodies import RigidBody
 from ..model.lift import TandemLift, load_cog_plan
@@ -68,7 +69,8 @@ def loading_condition(table, ship_mass: float, ship_radii_of_gyration, load: Rig
     ``kg`` if given, else the KG at which A2/A1 = ``target_ratio`` (brentq in
     ``kg_bracket``). The ship's inertia comes from ``ship_radii_of_gyration`` (3).
     """
-    ms = finite_scalar("ship_mass", ship_mass, positive=True)
+    ms = as_float("ship_mass", ship_mass)
+    _core.check_mass("ship_mass", ms)  # lol-core's rule of a body's mass
     radii = finite_array("ship_radii_of_gyration", ship_radii_of_gyration, (3,))
     tips = finite_array("crane_tips_hull", crane_tips_hull, (2, 3))
     eyes = finite_array("eyes", eyes, (2, 3))

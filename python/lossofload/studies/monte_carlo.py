@@ -17,6 +17,10 @@ from ..results import describe
 from .configurations import configuration_tips
 from .sweep import early_stop_lift, holding_start, outcome_columns, outcome_variables, roll_sign, sweep_delay
 
+#: The outcomes of the runs that a Monte Carlo does not report per sample (every other
+#: outcome variable is, by its name in the sweep).
+_RUN_ONLY = ("time_of_roll_max", "peak_rope_tension", "end_time")
+
 
 def _sample_configurations(lift, delays, drawn, duration, dt, *, capsize_angle: float = np.pi / 2,
                            early_stop: bool = True) -> xr.Dataset:
@@ -192,12 +196,7 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
         extra["breaking_load"] = ("sample", loads)
     ds = xr.Dataset(
         {"delay": ("sample", delays), **extra,
-         "roll_max": ("sample", roll),
-         "capsized": ("sample", sw.capsized.values),
-         "failed": ("sample", sw.failed.values),
-         "roll_at_delay": ("sample", sw.roll_at_delay.values),
-         "rope_tension_at_delay": ("sample", sw.rope_tension_at_delay.values),
-         "failure_time": ("sample", sw.failure_time.values),
+         **{name: ("sample", sw[name].values) for name in sw.data_vars if name not in _RUN_ONLY},
          "exceedance": ("roll_level", exceedance, {"description": "P(phi_max > roll_level) over the samples "
                                                                   "with an outcome (all but n_no_second_failure)"}),
          "exceedance_lower": ("roll_level", lo), "exceedance_upper": ("roll_level", hi),

@@ -13,16 +13,19 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from .. import _core
 from .._validate import as_float, delay_times, whole_number, writable_file
 from ..errors import InputError
 from ..model.lift import TandemLift
 from ..model.state import Phase, State
 from ..results import describe
 
-#: The outcome of a run, as lol-core names it (lol_core::sweep::Outcome), in column order.
-OUTCOME_FIELDS = ("failed", "roll_max", "time_of_roll_max", "roll_at_delay", "tension_at_delay", "capsized",
-                  "peak_tension", "end_time", "failure_time")
+#: The outcome of a run, as lol-core names and orders it (lol_core::sweep::Outcome::COLUMNS),
+#: without the delay: the columns of the outcome arrays and of a sweep's results file.
+OUTCOME_FIELDS = tuple(name for name in _core.outcome_columns() if name != "delay")
 _FLAGS = ("failed", "capsized")
+#: The public names of the outcomes lol-core names otherwise (core name: Dataset variable).
+_PUBLIC_NAMES = {"tension_at_delay": "rope_tension_at_delay", "peak_tension": "peak_rope_tension"}
 
 
 def outcome_columns(named: dict) -> np.ndarray:
@@ -30,28 +33,29 @@ def outcome_columns(named: dict) -> np.ndarray:
     return np.column_stack([np.asarray(named[f], dtype=float) for f in OUTCOME_FIELDS])
 
 
-def outcome_variables(cols: np.ndarray, dim: str, capsize_angle: float) -> dict:
-    """The outcome columns as Dataset variables on ``dim``."""
-    c = {f: cols[:, i] for i, f in enumerate(OUTCOME_FIELDS)}
+def _descriptions(capsize_angle: float) -> dict[str, str]:
     return {
-        "roll_max": (dim, c["roll_max"], {"description":
-                     "largest roll away from the load side (phi_max), clipped at the capsize angle"}),
-        "time_of_roll_max": (dim, c["time_of_roll_max"]),
-        "failed": (dim, c["failed"].astype(bool), {"description": "the remaining rope failed within the run "
-                                                   "(false: the delay is at or beyond its end)"}),
-        "roll_at_delay": (dim, c["roll_at_delay"], {"description":
-                          "roll at the second failure, phi(td); NaN where the rope did not fail"}),
-        "rope_tension_at_delay": (dim, c["tension_at_delay"], {"description":
-                                  "remaining rope's tension just before the second failure; "
-                                  "NaN where it did not fail"}),
-        "capsized": (dim, c["capsized"].astype(bool),
-                     {"description": f"|roll| reached {np.degrees(capsize_angle):g} deg"}),
-        "peak_rope_tension": (dim, c["peak_tension"]),
-        "end_time": (dim, c["end_time"], {"description": "end of the run (early stop or duration)"}),
-        "failure_time": (dim, c["failure_time"], {"description":
-                         "time of the second failure: the delay, or earlier where the tension exceeded the "
-                         "breaking load (to one time step); NaN where the rope did not fail"}),
+        "roll_max": "largest roll away from the load side (phi_max), clipped at the capsize angle",
+        "failed": "the remaining rope failed within the run (false: the delay is at or beyond its end)",
+        "roll_at_delay": "roll at the second failure, phi(td); NaN where the rope did not fail",
+        "rope_tension_at_delay": "remaining rope's tension just before the second failure; NaN where it did not fail",
+        "capsized": f"|roll| reached {np.degrees(capsize_angle):g} deg",
+        "end_time": "end of the run (early stop or duration)",
+        "failure_time": "time of the second failure: the delay, or earlier where the tension exceeded the breaking "
+                        "load (to one time step); NaN where the rope did not fail",
     }
+
+
+def outcome_variables(cols: np.ndarray, dim: str, capsize_angle: float) -> dict:
+    """The outcome columns as Dataset variables on ``dim``, in lol-core's order, by their
+    public names (``_PUBLIC_NAMES``); flags as booleans."""
+    described = _descriptions(capsize_angle)
+    out = {}
+    for i, field in enumerate(OUTCOME_FIELDS):
+        name = _PUBLIC_NAMES.get(field, field)
+        values = cols[:, i].astype(bool) if field in _FLAGS else cols[:, i]
+        out[name] = (dim, values, {"description": described[name]}) if name in described else (dim, values)
+    return out
 
 
 def roll_sign(lift: TandemLift) -> float:
@@ -140,6 +144,8 @@ def _load_results(results_file, key: dict[str, str], delays: np.ndarray, chunk_s
             stored = json.loads(str(saved["fingerprint"]))
             file_delays, file_chunk = saved["delays"], int(saved["chunk_size"])
             cols, done = saved["outcomes"].copy(), saved["done"].copy()
+            # the outcome columns' names (a file without them has this order)
+            columns = tuple(str(c) for c in saved["columns"]) if "columns" in saved.files else OUTCOME_FIELDS
     except (OSError, ValueError, KeyError, zipfile.BadZipFile, json.JSONDecodeError, TypeError) as exc:
         raise InputError(f"results file {results_file} is not a lossofload sweep results file or is corrupt "
                          f"({type(exc).__name__}: {exc}): remove it or choose another file") from None
@@ -151,6 +157,8 @@ def _load_results(results_file, key: dict[str, str], delays: np.ndarray, chunk_s
         differ.append("delays")
     if file_chunk != chunk_size:
         differ.append(f"chunk_size ({file_chunk} in the file)")
+    if columns != OUTCOME_FIELDS:
+        differ.append("the outcome columns")
     if differ:
         raise InputError(f"results file {results_file} belongs to another sweep: {', '.join(differ)} differ; "
                          "remove it or choose another file")
@@ -179,7 +187,7 @@ def _run_chunks(lift, start, delays, duration, dt, side, capsize_angle, stop, *,
 
             tmp = Path(str(results_file) + ".tmp.npz")
             np.savez(tmp, fingerprint=json.dumps(key, sort_keys=True), delays=delays, chunk_size=chunk_size,
-                     outcomes=cols, done=done)
+                     outcomes=cols, columns=np.array(OUTCOME_FIELDS), done=done)
             tmp.replace(results_file)
 
     todo = [k for k in range(len(bounds)) if not done[k]]

@@ -68,6 +68,19 @@ fn hermite_basis(t: f64, h: f64) -> [[f64; 2]; 2] {
     [[2.0 * t3 - 3.0 * t2 + 1.0, h * (t3 - 2.0 * t2 + t)], [-2.0 * t3 + 3.0 * t2, h * (t3 - t2)]]
 }
 
+/// Checks a table grid's node counts: at least 2 heave, 4 heel and 2 trim nodes (the
+/// fewest a table takes; the rule of [`HydrostaticTable::new`]
+/// and of Python's `HydrostaticTable`).
+pub fn check_node_counts(nz: usize, nheel: usize, ntrim: usize) -> Result<()> {
+    if nz < 2 || ntrim < 2 || nheel < 4 {
+        return Err(Error::invalid(
+            "hydrostatic table",
+            format!("needs at least 2 heave, 4 heel and 2 trim nodes, got {nz}, {nheel}, {ntrim}"),
+        ));
+    }
+    Ok(())
+}
+
 impl HydrostaticTable {
     /// `hermite` in C order with shape `(2, 2, 2, nz, nheel, ntrim, 3)`; heel nodes are
     /// `-pi + j 2 pi / nheel`. `cog_to_reference`: reference point minus ship COG.
@@ -85,12 +98,7 @@ impl HydrostaticTable {
         potential_hermite: Option<&[f64]>,
         cog_to_reference: Vector3<f64>,
     ) -> Result<Self> {
-        if nz < 2 || ntrim < 2 || nheel < 4 {
-            return Err(Error::invalid(
-                "hydrostatic table",
-                format!("needs at least 2 heave, 4 heel and 2 trim nodes, got {nz}, {nheel}, {ntrim}"),
-            ));
-        }
+        check_node_counts(nz, nheel, ntrim)?;
         for (name, v) in [("heave step", dz), ("trim step", dtrim)] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(Error::invalid("hydrostatic table", format!("{name} must be positive, got {v}")));
