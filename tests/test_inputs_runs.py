@@ -182,3 +182,10 @@ def test_bad_wave_phase_and_data_without_excitation_are_refused():
 
     with pytest.raises(InputError, match="excitation must be HydroData that hold the wave excitation"):
         lift.replace(excitation=replace(data, excitation=None, headings=None))
+
+
+def test_the_attitude_of_a_quaternion_with_a_nan_is_refused_not_nan():
+    from lossofload import _core
+
+    with pytest.raises(InputError, match=r"quaternion 1 has a component NaN"):
+        _core.tait_bryan_angles(np.array([[1.0, 0.0, 0.0, 0.0], [1.0, np.nan, 0.0, 0.0]]))

@@ -75,17 +75,25 @@ pub fn hull_attitude(heel: f64, trim: f64) -> Matrix3<f64> {
 /// let angles = tait_bryan_angles_of_quats(&[q, q.map(|c| 1e-200 * c)]).unwrap();
 /// assert!((angles[0].x - 0.5).abs() < 1e-15 && angles[1] == angles[0]);
 /// assert!(tait_bryan_angles_of_quats(&[[0.0; 4]]).is_err());
+/// assert!(tait_bryan_angles_of_quats(&[[1.0, f64::NAN, 0.0, 0.0]]).is_err());
 /// ```
 pub fn tait_bryan_angles_of_quats(quats: &[Quat]) -> Result<Vec<Vector3<f64>>> {
     quats
         .iter()
         .enumerate()
         .map(|(i, q)| {
-            let big = q.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-            if !(big.is_finite() && big > 0.0) {
+            // f64::max passes over a NaN, so finiteness is checked on every component
+            if let Some(bad) = q.iter().find(|v| !v.is_finite()) {
                 return Err(Error::invalid(
                     &format!("quaternion {i}"),
-                    format!("has largest component {big}: it is no attitude"),
+                    format!("has a component {bad}: it is no attitude"),
+                ));
+            }
+            let big = q.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            if big == 0.0 {
+                return Err(Error::invalid(
+                    &format!("quaternion {i}"),
+                    "is zero: it is no attitude",
                 ));
             }
             Ok(tait_bryan_angles(&quat_to_matrix(&q.map(|c| c / big))))
