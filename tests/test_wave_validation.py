@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from lossofload.io.bem import read_capytaine
 from lossofload.radiation import fit_radiation
-from lossofload.waves import RegularWave
+from lossofload.waves import IrregularWave, Jonswap, RegularWave
 
 DATA = Path(__file__).parent / "data"
 #: the box barge of the data: 60 m x 20 m x 4 m draught (tests/data/README.md)
@@ -139,3 +139,42 @@ def test_regular_waves_give_the_rao(ship, heading, request):
             assert abs(abs(first / last) - 1) < 0.01 and abs(math.degrees(np.angle(first / last))) < 1.0
             assert abs(ratio - 1) < 0.02, (ship, omega, dof, ratio)
             assert abs(phase) < 3.0, (ship, omega, dof, phase)
+
+
+#: the irregular sea on the barge: beam seas, peak period away from roll (0.82 rad/s) and
+#: heave (0.92 rad/s) resonance, the band cut to the data's frequencies
+def _sea(seed, lift):
+    return IrregularWave(Jonswap(1.5, 11.0), heading=math.pi / 2, seed=seed, n_components=200,
+                         omega_range=(0.3, 2.0), gravity=lift.excitation.g)
+
+
+IRREGULAR_DURATION, IRREGULAR_DT, IRREGULAR_SKIP = 40000.0, 0.1, 100.0
+
+
+@pytest.mark.slow
+def test_irregular_seas_have_the_spectrum_s_variances(barge):
+    """Over 39900 s (after a 100 s start: the ramp of 3 Tp and the transient's decay) of
+    four seeds (a record long enough to resolve the components' frequencies: adjacent
+    components near the peak lie closer than 2 pi / 1400 s, and a 1400 s record's
+    elevation variance scatters by 20 % from seed to seed): the elevation's variance
+    within 3 % of (Hs/4)^2 (the band 0.3-2 rad/s holds all but 0.6 % of the spectrum's m0), and the
+    standard deviations of heave and
+    roll within 8 % of sqrt(sum |RAO(omega_k)|^2 a_k^2 / 2) over the components (the RAO
+    with the fitted radiation)."""
+    for seed in range(4):
+        sea = _sea(seed, barge)
+        res = lol.simulate(barge, None, IRREGULAR_DURATION, IRREGULAR_DT, initial=barge.static_state(support="none"),
+                           waves=sea)
+        keep = res.time.values >= IRREGULAR_SKIP
+        omega, amplitude, _, _ = sea.components()
+        r = _quiet(lol.rao, barge, omega, math.pi / 2, radiation="model").rao_amplitude.isel(heading=0)
+        eta = res["wave_elevation"].values[keep]
+        ratio = {"elevation": float(np.var(eta) / (sea.spectrum.hs / 4) ** 2)}
+        for dof, y in (("heave", res["ship_position"].sel(axis="z").values),
+                       ("roll", res["ship_attitude"].sel(angle="roll").values)):
+            expected = math.sqrt(float(np.sum(r.sel(dof=dof).values ** 2 * amplitude ** 2 / 2)))
+            ratio[dof] = float(np.std(y[keep]) / expected)
+        print(f"\nseed {seed}: elevation variance / (Hs/4)^2 = {ratio['elevation']:.4f}, std heave / RAO's = "
+              f"{ratio['heave']:.4f}, std roll / RAO's = {ratio['roll']:.4f}")
+        assert abs(ratio["elevation"] - 1) < 0.03
+        assert abs(ratio["heave"] - 1) < 0.08 and abs(ratio["roll"] - 1) < 0.08
