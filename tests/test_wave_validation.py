@@ -157,10 +157,10 @@ def test_irregular_seas_have_the_spectrum_s_variances(barge):
     four seeds (a record long enough to resolve the components' frequencies: adjacent
     components near the peak lie closer than 2 pi / 1400 s, and a 1400 s record's
     elevation variance scatters by 20 % from seed to seed): the elevation's variance
-    within 3 % of (Hs/4)^2 (the band 0.3-2 rad/s holds all but 0.6 % of the spectrum's m0), and the
-    standard deviations of heave and
-    roll within 8 % of sqrt(sum |RAO(omega_k)|^2 a_k^2 / 2) over the components (the RAO
-    with the fitted radiation)."""
+    within 3 % of (Hs/4)^2 (the band 0.3-2 rad/s holds all but 0.6 % of the spectrum's
+    m0), and the standard deviations of heave and roll within 8 % of
+    sqrt(sum |RAO(omega_k)|^2 a_k^2 / 2) over the components (the RAO with the fitted
+    radiation)."""
     for seed in range(4):
         sea = _sea(seed, barge)
         res = lol.simulate(barge, None, IRREGULAR_DURATION, IRREGULAR_DT, initial=barge.static_state(support="none"),
