@@ -156,3 +156,22 @@ def test_a_results_file_with_other_outcome_columns_is_refused(tmp_path):
     np.savez(path, **{k: v for k, v in saved.items() if k != "columns"})
     again = lol.sweep_delay(lift(), DELAYS[:4], 5.0, 0.01, chunk_size=2, results_file=path)
     np.testing.assert_array_equal(again.roll_max.values, first.roll_max.values)
+
+
+@pytest.mark.slow
+def test_dask_gives_a_sweep_in_waves_the_local_bits(client):
+    from dataclasses import replace
+
+    from lossofload.waves import IrregularWave, Jonswap
+
+    with pytest.warns(UserWarning):
+        hydro = lol.read_capytaine("tests/data/cylinder_excitation.nc")
+    # the demo lift with the cylinder's excitation standing in for the ship's: the plumbing is tested
+    demo = lol.demo.demo_lift()
+    wavy = demo.replace(excitation=replace(hydro, reference_point=np.asarray(demo.ship.cog, float)))
+    sea = IrregularWave(Jonswap(1.0, 8.0), heading=np.pi / 2, seed=11, n_components=40, omega_range=(0.3, 4.0))
+    local = lol.sweep_delay(wavy, DELAYS[:12], 6.0, 0.01, waves=sea)
+    remote = lol.sweep_delay(wavy, DELAYS[:12], 6.0, 0.01, waves=sea, executor=client, chunk_size=5)
+    for name in local.data_vars:
+        np.testing.assert_array_equal(remote[name].values, local[name].values)
+    assert local.attrs["early_stop"].startswith("off")

@@ -214,3 +214,58 @@ def test_the_ship_alone_floats_at_rest_in_the_free_phase():
     for name in ("ship_position", "ship_attitude"):
         v = res[name].values
         assert np.max(np.abs(v - v[0])) < 1e-6, name
+
+
+def _sea(seed=3):
+    return IrregularWave(Jonswap(1.5, 9.0), heading=np.pi / 2, seed=seed, n_components=60, omega_range=(0.3, 4.0),
+                         ramp=10.0)
+
+
+def _differing(a, b, names=None):
+    names = [n for n in (names or a.data_vars) if n in b.data_vars]
+    return [n for n in names if not np.array_equal(a[n].values, b[n].values, equal_nan=True)]
+
+
+@pytest.mark.slow
+def test_many_runs_and_a_stepped_run_in_waves_are_the_runs_of_simulate(demo_in_waves):
+    lift, sea = demo_in_waves, _sea()
+    delays = [1.0, 2.5]
+    many = lol.simulate_many(lift, delays, 4.0, 0.01, waves=sea)
+    for d in delays:
+        one = lol.simulate(lift, d, 4.0, 0.01, waves=sea, capsize_angle=None)
+        assert _differing(many.sel(delay=d), one, ["ship_position", "ship_attitude", "wave_work",
+                                                   "wave_elevation", "rope_tension"]) == []
+    sim = lol.Simulator(lift, 0.01, delay=2.5, waves=sea)
+    sim.step(400)
+    end = lol.State.from_result(lol.simulate(lift, 2.5, 4.0, 0.01, waves=sea, capsize_angle=None))
+    assert sim.state.time == end.time and np.array_equal(sim.state.vector, end.vector)
+
+
+@pytest.mark.slow
+def test_a_wave_run_resumed_from_its_state_goes_on_as_the_whole_run(demo_in_waves):
+    lift, sea = demo_in_waves, _sea()
+    whole = lol.simulate(lift, 2.0, 4.0, 0.01, waves=sea, capsize_angle=None)
+    first = lol.simulate(lift, 2.0, 3.0, 0.01, waves=sea, capsize_angle=None, save_states=True)
+    with pytest.raises(lol.InputError, match=r"initial has no force-model states.*save_states=True"):
+        lol.simulate(lift, 2.0, 1.0, 0.01, initial=lol.State.from_result(first.drop_vars("force_model_states")),
+                     waves=sea)
+    rest = lol.simulate(lift, 2.0, 1.0, 0.01, initial=lol.State.from_result(first), waves=sea, capsize_angle=None)
+    tail = whole.sel(time=rest.time.values, method="nearest")
+    np.testing.assert_allclose(rest.time.values, tail.time.values, rtol=0, atol=1e-12)
+    # the resumed clock is 3 + k dt where the whole run's is k dt: rounding apart, the same run
+    np.testing.assert_allclose(rest.ship_position.values, tail.ship_position.values, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(rest.ship_attitude.values, tail.ship_attitude.values, rtol=0, atol=1e-11)
+    np.testing.assert_allclose(rest.wave_elevation.values, tail.wave_elevation.values, rtol=0, atol=1e-12)
+
+
+@pytest.mark.slow
+def test_two_seeds_give_two_seas_and_a_results_file_keeps_its_sea(demo_in_waves, tmp_path):
+    lift = demo_in_waves
+    a = lol.simulate(lift, 1.0, 2.0, 0.01, waves=_sea(3), capsize_angle=None)
+    b = lol.simulate(lift, 1.0, 2.0, 0.01, waves=_sea(4), capsize_angle=None)
+    assert not np.array_equal(a.wave_elevation.values, b.wave_elevation.values)
+    assert not np.array_equal(a.ship_position.values, b.ship_position.values)
+    path = tmp_path / "sweep.npz"
+    lol.sweep_delay(lift, [0.5, 1.0], 2.0, 0.01, waves=_sea(3), results_file=path, chunk_size=1)
+    with pytest.raises(lol.InputError, match="waves"):
+        lol.sweep_delay(lift, [0.5, 1.0], 2.0, 0.01, waves=_sea(4), results_file=path, chunk_size=1)

@@ -115,6 +115,10 @@ class RunSystem:
         """The start's force-model states for this system: a state of the lift alone gets
         the wave work 0 appended; one of a run with waves is taken as it is."""
         e = np.asarray(start.extra, float)
+        if e.size == 0 and self.lift_extra > 0:
+            raise InputError(f"initial has no force-model states, but this lift's force models have {self.lift_extra} "
+                             "(the radiation's memory among them): a result keeps them with simulate(..., "
+                             "save_states=True), and State.from_result takes them from it")
         if self.waves is None or e.size == self.system.n_extra:
             return e
         if e.size != self.lift_extra:
