@@ -45,6 +45,22 @@ linear hydrostatics)::
     # nonpassive = "raise"             # | "drop": frequencies where the data's B is not positive semi-definite
     #                                    (irregular frequencies) stop the fit, or are dropped with a warning
 
+    # [waves]                          # optional: the run's sea (lossofload simulate and sweep)
+    # type = "jonswap"                 # | "pierson-moskowitz" (hs, tp) | "regular" (amplitude [m]; period [s]
+    #                                    or omega [rad/s], exactly one; phase_deg)
+    # hs = 2.0; tp = 8.0; gamma = 3.3  # m, s; gamma jonswap only (default 3.3)
+    # heading_deg = 90.0               # required: the direction the waves travel to (0 towards +x of E),
+    #                                    one of the excitation data's headings
+    # seed = 0; n_components = 200     # spectra: the components' phases and frequencies (IrregularWave)
+    # omega_range = [0.2, 2.0]         # spectra: the band of the components [rad/s] (default: all but 1e-4
+    #                                    of m0); it must lie within the excitation data's frequencies
+    # ramp = 24.0                      # s of smooth start from t = 0 (default three (peak) periods; 0: none)
+    # wave_phase = "mean"              # | "displaced" (the phase at the ship COG's current plan position)
+    # excitation = "exc.nc"            # the BEM file with the excitation (read as [radiation] file, with the
+    #                                    [waves] keys format, body, reference_point, rho); default the
+    #                                    [radiation] file, which must then hold it. Needs [ship] cog. The
+    #                                    waves' depth and gravity are the excitation data's
+
     # [damping]                        # optional viscous roll damping (eq. 2.115)
     # linear = 1e8; quadratic = 0.0
 
@@ -94,6 +110,7 @@ if TYPE_CHECKING:  # imported where used at run time
     from ..model.damping import RollDamping
     from ..radiation.convolution import ConvolutionRadiation
     from ..radiation.model import RadiationModel
+    from ..waves.wave import IrregularWave, RegularWave
 
 _SCHEMA: dict[str, dict[str, str]] = {
     "ship": {"mass": "number", "inertia": "vector3|matrix3", "radii_of_gyration": "vector3", "cog": "vector3",
@@ -108,6 +125,11 @@ _SCHEMA: dict[str, dict[str, str]] = {
     "radiation": {"file": "string", "order": "integer", "kind": "string", "memory": "number",
                   "body": "string|integer", "reference_point": "vector3", "format": "string", "rho": "number",
                   "nonpassive": "string"},
+    "waves": {"type": "string", "amplitude": "number", "period": "number", "omega": "number", "phase_deg": "number",
+              "hs": "number", "tp": "number", "gamma": "number", "seed": "integer", "n_components": "integer",
+              "omega_range": "pair", "heading_deg": "number", "ramp": "number", "wave_phase": "string",
+              "excitation": "string", "format": "string", "body": "string|integer", "reference_point": "vector3",
+              "rho": "number"},
     "damping": {"linear": "number", "quadratic": "number"},
     "run": {"delay": "number", "duration": "number", "dt": "number", "gravity": "number"},
     "output": {"file": "string", "plot": "string"},
@@ -174,12 +196,13 @@ def _get(section: dict, name: str, key: str, kind: str, default=None, required=F
             return a
         a = np.array(v, dtype=float)
         ok = {"vector3": a.shape == (3,), "matrix2x3": a.shape == (2, 3), "range": a.shape == (3,),
-              "vector3|matrix3": a.shape in ((3,), (3, 3))}[kind]
+              "pair": a.shape == (2,), "vector3|matrix3": a.shape in ((3,), (3, 3))}[kind]
         if not ok:
             raise TypeError
         return np.diag(a) if kind == "vector3|matrix3" and a.shape == (3,) else a
     except (TypeError, ValueError):
-        what = {"points": "a list of [x, y, z] points"}.get(kind, kind.replace("|", " or "))
+        what = {"points": "a list of [x, y, z] points", "pair": "two numbers [lo, hi]"}.get(
+            kind, kind.replace("|", " or "))
         raise CaseError(f"[{name}] {key} must be {what}, got {v!r}") from None
 
 
@@ -201,11 +224,14 @@ def _body(section: dict, name: str) -> RigidBody:
 class Case:
     """A case file, read and checked: the lift and everything the verbs need.
 
-    ``run``: the keyword arguments of ``simulate`` (delay, duration, dt); ``outputs``:
+    ``run``: the keyword arguments of ``simulate`` (delay, duration, dt, and with [waves]
+    waves and wave_phase); ``outputs``:
     the [output] paths ("file", "plot"); ``study``: the [study] options
     (`study_options`); ``openings``: (k, 3) downflooding points in hull coordinates
     or None; ``hydro_data``: the BEM data the radiation model was made from (None
-    without [radiation]); ``files``: every file the case read, in order."""
+    without [radiation]); ``files``: every file the case read, in order; ``waves``:
+    the [waves] sea (a RegularWave or IrregularWave, None: calm water) and
+    ``excitation`` the BEM data of its excitation (the lift's; None without [waves])."""
 
     path: Path
     lift: TandemLift
@@ -215,6 +241,8 @@ class Case:
     openings: np.ndarray | None = None
     hydro_data: HydroData | None = None
     files: list[Path] = field(default_factory=list)
+    waves: RegularWave | IrregularWave | None = None
+    excitation: HydroData | None = None
 
 
 def load_case(path: str | Path) -> tuple[TandemLift, dict[str, Any], Path | None]:
@@ -344,21 +372,116 @@ def read_case(path: str | Path) -> Case:
         d = case["damping"]
         damping = RollDamping(_get(d, "damping", "linear", "number", 0.0),
                               _get(d, "damping", "quadratic", "number", 0.0))
+    excitation = _excitation(case, base, files, hydro_data)
+    if excitation is not None and ship.cog is None:
+        raise CaseError("[ship] cog is needed with [waves]: the ship's COG in the coordinates of the excitation "
+                        "data's reference point")
     cranes = case["cranes"]
     ropes, tip_stiffness = _ropes(case.get("ropes"), cranes)
     try:
         lift = TandemLift(ship, load, _get(cranes, "cranes", "tips", "matrix2x3"),
                           _get(case["load"], "load", "eyes", "matrix2x3"),
                           _get(cranes, "cranes", "hook_length", "number"), hydrostatics=hydro, gravity=gravity,
-                          radiation=radiation, damping=damping, ropes=ropes, tip_stiffness=tip_stiffness)
+                          radiation=radiation, damping=damping, ropes=ropes, tip_stiffness=tip_stiffness,
+                          excitation=excitation)
     except ValueError as exc:
         raise CaseError(f"{path}: {exc}") from None
     kwargs = {"delay": _get(run, "run", "delay", "number"), "duration": _get(run, "run", "duration", "number"),
               "dt": _get(run, "run", "dt", "number")}
+    waves = None
+    if excitation is not None:
+        waves, wave_phase = _waves(case["waves"], lift)
+        kwargs.update(waves=waves, wave_phase=wave_phase)
     out = case.get("output", {})
     outputs = {k: base / _get(out, "output", k, "string") for k in ("file", "plot") if k in out}
     return Case(path=path, lift=lift, run=kwargs, outputs=outputs, study=study_options(case),
-                openings=_get(case["ship"], "ship", "openings", "points"), hydro_data=hydro_data, files=files)
+                openings=_get(case["ship"], "ship", "openings", "points"), hydro_data=hydro_data, files=files,
+                waves=waves, excitation=excitation)
+
+
+#: The [waves] keys of each type, beside the common ones (_WAVE_COMMON).
+_WAVE_KEYS = {"regular": ("amplitude", "period", "omega", "phase_deg"),
+              "jonswap": ("hs", "tp", "gamma", "seed", "n_components", "omega_range"),
+              "pierson-moskowitz": ("hs", "tp", "seed", "n_components", "omega_range")}
+_WAVE_COMMON = ("type", "heading_deg", "ramp", "wave_phase", "excitation", "format", "body", "reference_point", "rho")
+
+
+def _excitation(case: dict, base: Path, files: list[Path], hydro_data: HydroData | None) -> HydroData | None:
+    """The excitation data of [waves]: its excitation file, or else the [radiation]
+    file's data, which must hold one; None without [waves] (the run is in calm water,
+    whatever the data hold)."""
+    w = case.get("waves")
+    if w is None:
+        return None
+    if "excitation" in w:
+        data = _read_bem(w, base, files, "waves", "excitation")
+        where = f"[waves] excitation {data.source}"
+    else:
+        for key in ("format", "body", "reference_point", "rho"):
+            if key in w:
+                raise CaseError(f"[waves] {key} is a key of the excitation file: give [waves] excitation = \"file\" "
+                                f"too, or leave {key} out (the [radiation] file is read by [radiation]'s keys)")
+        if hydro_data is None:
+            raise CaseError("[waves] needs the ship's wave excitation: give [waves] excitation = \"file\" (BEM data "
+                            "of a run with diffraction), or a [radiation] file that holds the excitation")
+        data, where = hydro_data, f"[radiation] file {hydro_data.source}"
+    if data.excitation is None:
+        raise CaseError(f"[waves] needs the ship's wave excitation, and {where} holds none (BEM data without "
+                        "diffraction): give [waves] excitation = \"file\" with it")
+    return data
+
+
+def _waves(w: dict, lift: TandemLift) -> tuple[RegularWave | IrregularWave, str]:
+    """The [waves] sea and its wave_phase, checked against the lift's excitation data
+    (heading, frequencies; WaveWarning where a spectrum's energy lies outside them). The
+    waves' depth and gravity are the data's, in whose water the excitation was computed."""
+    import math
+
+    from ..model.sea import WAVE_PHASES, coefficients
+    from ..waves import Jonswap, PiersonMoskowitz
+    from ..waves.wave import IrregularWave, RegularWave
+
+    kind = _get(w, "waves", "type", "string", required=True)
+    if kind not in _WAVE_KEYS:
+        raise CaseError(f"[waves] type must be one of {', '.join(map(repr, _WAVE_KEYS))}, got {kind!r}")
+    for key in w:
+        if key not in _WAVE_COMMON and key not in _WAVE_KEYS[kind]:
+            raise CaseError(f"[waves] {key} is not a key of type = {kind!r}; its keys: "
+                            f"{', '.join(sorted(_WAVE_COMMON + _WAVE_KEYS[kind]))}")
+    phase = _get(w, "waves", "wave_phase", "string", "mean")
+    if phase not in WAVE_PHASES:
+        raise CaseError(f"[waves] wave_phase must be one of {', '.join(map(repr, WAVE_PHASES))}, got {phase!r}")
+    def given(key: str, kind: str) -> dict[str, Any]:
+        """{key: value} where [waves] gives the key, else {} (the class's default)."""
+        return {key: _get(w, "waves", key, kind)} if key in w else {}
+
+    data = lift.excitation_at_cog
+    common = dict(heading=math.radians(_get(w, "waves", "heading_deg", "number", required=True)),
+                  **given("ramp", "number"), gravity=data.g,
+                  depth=None if math.isinf(data.water_depth) else data.water_depth)
+    waves: RegularWave | IrregularWave
+    try:
+        if kind == "regular":
+            if ("period" in w) == ("omega" in w):
+                raise CaseError("[waves] give exactly one of period [s] and omega [rad/s] for type = 'regular'")
+            period = _get(w, "waves", "period", "number")
+            omega = 2.0 * math.pi / period if period is not None else _get(w, "waves", "omega", "number")
+            phase_kw = {"phase": math.radians(_get(w, "waves", "phase_deg", "number"))} if "phase_deg" in w else {}
+            waves = RegularWave(_get(w, "waves", "amplitude", "number", required=True), omega, **phase_kw, **common)
+        else:
+            hs, tp = (_get(w, "waves", key, "number", required=True) for key in ("hs", "tp"))
+            spectrum = (Jonswap(hs, tp, **given("gamma", "number")) if kind == "jonswap"
+                        else PiersonMoskowitz(hs, tp))
+            band = _get(w, "waves", "omega_range", "pair")
+            waves = IrregularWave(spectrum, **given("seed", "integer"), **given("n_components", "integer"),
+                                  omega_range=None if band is None else (float(band[0]), float(band[1])), **common)
+        coefficients(lift, waves)
+    except CaseError:
+        raise
+    except InputError as exc:
+        raise CaseError(f"[waves] {exc} (in the case file: [waves] heading_deg, omega_range = [lo, hi] "
+                        "rad/s)") from None
+    return waves, phase
 
 
 def _ropes(section: dict | None, cranes: dict):
@@ -388,41 +511,44 @@ def _ropes(section: dict | None, cranes: dict):
 _BEM_FORMATS = {".nc": "capytaine", ".1": "wamit", ".tec": "nemoh"}
 
 
-def _read_bem(r: dict, base: Path, files: list[Path]) -> HydroData:
-    """The [radiation] section's BEM data, by the reader of its format; rho and the
-    reference point are never guessed (required where the format does not state them)."""
+def _read_bem(r: dict, base: Path, files: list[Path], name: str = "radiation", key: str = "file") -> HydroData:
+    """The BEM data of section ``name``'s ``key`` (the [radiation] file, the [waves]
+    excitation), by the reader of its format and the section's keys format, body,
+    reference_point and rho; rho and the reference point are never guessed (required
+    where the format does not state them)."""
     from . import bem
 
-    file = base / _get(r, "radiation", "file", "string", required=True)
-    fmt = _get(r, "radiation", "format", "string")
+    where = f"[{name}] {key}"
+    file = base / _get(r, name, key, "string", required=True)
+    fmt = _get(r, name, "format", "string")
     if fmt is None:
         fmt = "nemoh" if file.is_dir() else _BEM_FORMATS.get(file.suffix.lower())
         if fmt is None:
-            raise CaseError(f"[radiation] file {file.name}: cannot tell the format from the extension "
+            raise CaseError(f"{where} {file.name}: cannot tell the format from the extension "
                             f"{file.suffix!r}; give format = one of {', '.join(sorted(set(_BEM_FORMATS.values())))}")
     if not file.exists():
-        raise CaseError(f"[radiation] file {file} not found (paths are relative to the case file)")
+        raise CaseError(f"{where} {file} not found (paths are relative to the case file)")
     if file.is_dir() and fmt not in ("nemoh", "hams"):
-        raise CaseError(f"[radiation] file {file} is a folder: a {fmt} file is needed (format = 'nemoh' or "
+        raise CaseError(f"{where} {file} is a folder: a {fmt} file is needed (format = 'nemoh' or "
                         "'hams' read a case folder)")
     files.append(file)
-    body = _get(r, "radiation", "body", "string|integer")
-    reference_point = _get(r, "radiation", "reference_point", "vector3")
-    rho = _get(r, "radiation", "rho", "number")
+    body = _get(r, name, "body", "string|integer")
+    reference_point = _get(r, name, "reference_point", "vector3")
+    rho = _get(r, name, "rho", "number")
     if fmt == "capytaine":
         if body is not None and not isinstance(body, str):
-            raise CaseError(f"[radiation] body of a Capytaine file is the body's name (before __), got {body!r}")
+            raise CaseError(f"[{name}] body of a Capytaine file is the body's name (before __), got {body!r}")
         return bem.read_capytaine(file, body=body, reference_point=reference_point, rho=rho)
     if fmt in ("wamit", "nemoh", "hams"):
-        for key, value in (("rho", rho), ("reference_point", reference_point)):
+        for k, value in (("rho", rho), ("reference_point", reference_point)):
             if value is None:
-                raise CaseError(f"[radiation] {key} is required with format = {fmt!r}: its files do not state it")
+                raise CaseError(f"[{name}] {k} is required with format = {fmt!r}: its files do not state it")
         if body is not None and (isinstance(body, str) or body < 1):
-            raise CaseError(f"[radiation] body of a {fmt} file is its number (1, 2, ..), got {body!r}")
+            raise CaseError(f"[{name}] body of a {fmt} file is its number (1, 2, ..), got {body!r}")
         number = 1 if body is None else int(body)
         if fmt == "wamit":
             return bem.read_wamit(file, rho=rho, reference_point=reference_point, body=number)
         if fmt == "nemoh":
             return bem.read_nemoh(file, rho=rho, reference_point=reference_point, body=number)
         return bem.read_hams(file, rho=rho, reference_point=reference_point, body=number)
-    raise CaseError(f"[radiation] format must be 'capytaine', 'wamit', 'nemoh' or 'hams', got {fmt!r}")
+    raise CaseError(f"[{name}] format must be 'capytaine', 'wamit', 'nemoh' or 'hams', got {fmt!r}")
