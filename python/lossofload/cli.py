@@ -191,6 +191,8 @@ def _simulate(args: argparse.Namespace) -> int:
     i = int(np.argmax(np.abs(roll)))
     print(f"{args.case}: simulated {kwargs['duration']:g} s at dt = {kwargs['dt']:g} s in "
           f"{(time.perf_counter() - t0) * 1e3:.1f} ms")
+    if "waves" in kwargs:
+        print(f"  in waves: {kwargs['waves']!r} (wave_phase {kwargs['wave_phase']!r})")
     if "roll_at_delay" in res.attrs:
         print(f"  roll at the second failure phi(td): {np.degrees(res.attrs['roll_at_delay']):8.2f} deg")
     print(f"  peak roll phi_max:                  {roll[i]:8.2f} deg at t = {float(res.time[i]):.2f} s")
@@ -280,7 +282,11 @@ def _check_report(case) -> list[str]:
         out.append(f"  BEM data {h.source}: {h.n_dofs} DOFs ({', '.join(h.dofs)}), {h.omega.size} frequencies "
                    f"{h.omega[0]:.3g} .. {h.omega[-1]:.3g} rad/s, rho {h.rho:g} kg/m^3, reference point "
                    f"({', '.join(f'{v:g}' for v in h.reference_point)}) m")
-        out.extend(_quality_lines(h))
+        quality = h.quality()
+        out.extend(_quality_lines(h, quality))
+    else:
+        quality = None
+    out.extend(_excitation_lines(case, quality))
     model = lift.radiation
     if model is not None and hasattr(model, "elements"):
         worst = max(model.elements, key=lambda e: e.damping_error)
@@ -330,11 +336,10 @@ def _check_report(case) -> list[str]:
     return out
 
 
-def _quality_lines(hydro) -> list[str]:
-    """The data-quality summary of BEM data (HydroData.quality())."""
+def _quality_lines(hydro, q) -> list[str]:
+    """The data-quality summary of BEM data (``q``: its HydroData.quality())."""
     import numpy as np
 
-    q = hydro.quality()
     dofs = list(hydro.dofs)
     out = []
     for name, label in (("added_mass", "A"), ("radiation_damping", "B")):
@@ -364,6 +369,45 @@ def _quality_lines(hydro) -> list[str]:
     return out
 
 
+def _excitation_lines(case, radiation_quality) -> list[str]:
+    """The wave excitation of a case: whether its data hold one, its headings and
+    frequencies, its largest values (HydroData.quality(); ``radiation_quality``: the
+    [radiation] data's, None without them), whether [waves] uses it, and the fraction of
+    a [waves] spectrum's energy outside its frequencies."""
+    import numpy as np
+
+    from .waves import ENERGY_OUTSIDE_THRESHOLD, IrregularWave
+
+    data, q = case.hydro_data, radiation_quality
+    if case.excitation is not None and case.excitation is not data:
+        data, q = case.excitation, case.excitation.quality()
+    if data is None or data.excitation is None:
+        return ["  wave excitation: none in the data; the run is in calm water ([waves] needs BEM data with the "
+                "excitation)"]
+    heads = ", ".join(f"{np.degrees(b):g}" for b in data.headings)
+    out = [f"  wave excitation {data.source}: headings {heads} deg (the direction the waves travel to), "
+           f"{data.omega.size} frequencies {data.omega[0]:.3g} .. {data.omega[-1]:.3g} rad/s"]
+    rotations = {"roll", "pitch", "yaw"}
+    largest = ", ".join(f"{d} {v:.3g} {'N m/m' if str(d).lower() in rotations else 'N/m'}"
+                        for d, v in zip(data.dofs, q["excitation_max"].values))
+    out.append(f"  data quality: largest excitation per metre of wave amplitude over frequency and heading: {largest}")
+    waves = case.waves
+    if waves is None:
+        out.append("  no [waves]: the run is in calm water (the excitation data are not used)")
+        return out
+    omega = waves.components()[0]
+    out.append(f"  waves: {waves!r}, wave_phase {case.run['wave_phase']!r}; {omega.size} components "
+               f"{omega.min():.3g} .. {omega.max():.3g} rad/s")
+    if isinstance(waves, IrregularWave):
+        lo, hi = float(data.omega[0]), float(data.omega[-1])
+        fraction = waves.energy_outside(lo, hi)
+        above = (f": above {ENERGY_OUTSIDE_THRESHOLD:.0%}, the excitation of that energy is missing (see the warning)"
+                 if fraction > ENERGY_OUTSIDE_THRESHOLD else "")
+        out.append(f"  waves: {fraction:.2%} of the spectrum's energy (m0) lies outside the excitation data's "
+                   f"frequencies [{lo:.3g}, {hi:.3g}] rad/s{above}")
+    return out
+
+
 def _study(args: argparse.Namespace) -> int:
     """lossofload sweep | map | compare | gm-threshold | monte-carlo CASE.toml"""
     import numpy as np
@@ -384,6 +428,9 @@ def _study(args: argparse.Namespace) -> int:
     missing = [k for k in need if k not in opt]
     if missing:
         raise CaseError(f"[study] needs {', '.join(missing)} for lossofload {args.command}")
+    if case.waves is not None and args.command != "sweep":
+        raise CaseError(f"lossofload {args.command} runs in calm water only ([waves] is read by simulate and "
+                        "sweep): leave out [waves]")
     sweep_kw: dict[str, Any] = {k: opt[k] for k in ("early_stop", "capsize_angle") if k in opt}
     if getattr(args, "results", None):
         # completed chunks go to the file as they finish; the same command resumes from it
@@ -392,7 +439,8 @@ def _study(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     plot = None
     if args.command == "sweep":
-        res = studies.sweep_delay(lift, opt["delays"], duration, dt, **sweep_kw)
+        sea = {k: run[k] for k in ("waves", "wave_phase") if k in run}
+        res = studies.sweep_delay(lift, opt["delays"], duration, dt, **sweep_kw, **sea)
         k = int(np.argmax(res.roll_max.values))
         print(f"{res.sizes['delay']} delays: worst phi_max {np.degrees(res.roll_max[k]):.2f} deg at "
               f"td = {float(res.delay[k]):g} s; capsized in {int(res.capsized.sum())}")

@@ -479,8 +479,8 @@ def _waves(w: dict, lift: TandemLift) -> tuple[RegularWave | IrregularWave, str]
     except CaseError:
         raise
     except InputError as exc:
-        raise CaseError(f"[waves] {exc} (in the case file: [waves] heading_deg, omega_range = [lo, hi] "
-                        "rad/s)") from None
+        raise CaseError(f"[waves] {exc} (the case file's keys for these: [waves] heading_deg [deg], omega_range = "
+                        "[lo, hi] [rad/s])") from None
     return waves, phase
 
 
