@@ -1,6 +1,11 @@
 """Case files (`lossofload simulate CASE.toml`): the same run as the API, every key
 checked, unknown keys refused with the known ones."""
+import math
+import re
+import shutil
 import textwrap
+import warnings
+from pathlib import Path
 
 import cases
 import lossofload as lol
@@ -8,7 +13,8 @@ import numpy as np
 import pytest
 import xarray as xr
 from lossofload.cli import main
-from lossofload.io.case import CaseError, load_case
+from lossofload.io.bem import read_capytaine
+from lossofload.io.case import CaseError, load_case, read_case
 
 CASE = textwrap.dedent("""
     [ship]
@@ -276,3 +282,131 @@ def test_a_hull_case_says_where_the_free_surface_is_in_the_mesh(tmp_path):
     with pytest.warns(MeshWarning, match=r"lid.gdf: its top is one flat plane, z = 2 m"):
         lift, _, _ = load_case(write(tmp_path, hull_case))
     assert isinstance(lift.hydrostatics, lol.HydrostaticTable)
+
+
+BARGE_EXCITATION = Path(__file__).parent / "data" / "box_barge_excitation.nc"
+# the test case with a COG (the excitation data's coordinates) and the box barge's excitation
+WAVE_CASE = CASE.replace("inertia = [3.4e9, 3.3e10, 3.3e10]", "inertia = [3.4e9, 3.3e10, 3.3e10]\ncog = [0, 0, 5]")
+
+
+def waves_case(tmp_path, waves: str, base: str = WAVE_CASE) -> Path:
+    """The case with a [waves] section (the box barge's excitation file, copied beside it)."""
+    shutil.copy(BARGE_EXCITATION, tmp_path / "exc.nc")
+    return write(tmp_path, base + "\n[waves]\n" + textwrap.dedent(waves))
+
+
+def barge_excitation():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", lol.radiation.HydroDataWarning)
+        return read_capytaine(BARGE_EXCITATION)
+
+
+@pytest.mark.parametrize("waves, expected", [
+    ('type = "regular"\namplitude = 0.5\nperiod = 8.0\nheading_deg = 90\nphase_deg = 30\nramp = 12.0',
+     lambda: lol.waves.RegularWave(0.5, 2 * math.pi / 8.0, math.pi / 2, math.radians(30.0), ramp=12.0)),
+    ('type = "regular"\namplitude = 1.0\nomega = 0.7\nheading_deg = 180',
+     lambda: lol.waves.RegularWave(1.0, 0.7, math.pi)),
+    ('type = "jonswap"\nhs = 2.5\ntp = 9.0\ngamma = 2.0\nheading_deg = 45\nseed = 7\nn_components = 50\n'
+     'omega_range = [0.3, 1.9]\nramp = 0',
+     lambda: lol.waves.IrregularWave(lol.waves.Jonswap(2.5, 9.0, 2.0), math.radians(45.0), 7, 50, (0.3, 1.9),
+                                     ramp=0.0)),
+    ('type = "pierson-moskowitz"\nhs = 1.5\ntp = 7.0\nheading_deg = 0\nomega_range = [0.2, 2.0]',
+     lambda: lol.waves.IrregularWave(lol.waves.PiersonMoskowitz(1.5, 7.0), 0.0, omega_range=(0.2, 2.0))),
+])
+def test_each_wave_type_reads_to_the_wave_built_in_python(tmp_path, waves, expected):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", lol.radiation.HydroDataWarning)
+        warnings.simplefilter("ignore", lol.waves.WaveWarning)  # the spectra's tails beyond the data
+        case = read_case(waves_case(tmp_path, waves + '\nexcitation = "exc.nc"\n'))
+    wave = expected()
+    assert case.waves == wave and type(case.waves) is type(wave)
+    # the same components, so the same sea (equality compares the inputs only)
+    for got, want in zip(case.waves.components(), wave.components()):
+        np.testing.assert_array_equal(got, want)
+    assert case.run["waves"] == wave and case.run["wave_phase"] == "mean"
+    assert case.excitation is not None and case.lift.excitation is case.excitation
+    assert case.files[-1] == tmp_path / "exc.nc"
+
+
+@pytest.mark.slow
+def test_a_bem_file_with_excitation_and_no_waves_runs_calm(tmp_path):
+    # the [radiation] file holds an excitation; without [waves] the lift has none and
+    # simulate gets no waves (the same run as before [waves] existed)
+    shutil.copy(BARGE_EXCITATION, tmp_path / "exc.nc")
+    text = WAVE_CASE.replace("[run]", '[radiation]\nfile = "exc.nc"\nnonpassive = "drop"\norder = 4\n\n[run]')
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        case = read_case(write(tmp_path, text))
+    assert case.hydro_data.excitation is not None
+    assert case.waves is None and case.excitation is None and case.lift.excitation is None
+    assert set(case.run) == {"delay", "duration", "dt"}
+
+
+@pytest.mark.slow
+def test_simulate_with_waves_gives_the_bits_of_the_api_call(tmp_path, capsys):
+    path = waves_case(tmp_path, 'type = "jonswap"\nhs = 2.0\ntp = 8.0\nheading_deg = 90\nseed = 3\n'
+                                'omega_range = [0.2, 2.0]\nwave_phase = "displaced"\nexcitation = "exc.nc"\n')
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert main(["simulate", str(path)]) == 0
+        lift = lol.TandemLift(lol.RigidBody(2.21e7, np.diag([3.4e9, 3.3e10, 3.3e10]), cog=[0.0, 0.0, 5.0]),
+                              lol.RigidBody(1.2e6, 1.2e6 * np.diag(cases.LOAD_RADII_OF_GYRATION) ** 2),
+                              cases.CRANE_TIPS, cases.EYES, cases.HOOK_LENGTH,
+                              hydrostatics=lol.LinearHydrostatics(cases.LINEAR_STIFFNESS, 2.286e8),
+                              damping=lol.RollDamping(2e8), excitation=barge_excitation())
+        wave = lol.waves.IrregularWave(lol.waves.Jonswap(2.0, 8.0), math.pi / 2, seed=3, omega_range=(0.2, 2.0))
+        ref = lol.simulate(lift, delay=6.6, duration=10.0, dt=0.01, waves=wave, wave_phase="displaced")
+        calm = lol.simulate(lift, delay=6.6, duration=10.0, dt=0.01)
+    assert "in waves: IrregularWave(spectrum=Jonswap(hs=2.0, tp=8.0" in capsys.readouterr().out
+    with xr.open_dataset(tmp_path / "out.nc") as saved:
+        np.testing.assert_array_equal(saved.ship_attitude.values, ref.ship_attitude.values)
+        np.testing.assert_array_equal(saved.wave_elevation.values, ref.wave_elevation.values)
+        assert saved.attrs["waves"] == repr(wave) and saved.attrs["wave_phase"] == "displaced"
+    # the sea acts: a 2 m beam sea moves the roll by more than a rounding
+    assert np.max(np.abs(ref.ship_attitude.values - calm.ship_attitude.values)) > 1e-4
+
+
+@pytest.mark.slow
+def test_sweep_passes_the_waves(tmp_path, capsys):
+    text = WAVE_CASE + "\n[study]\ndelays = [2.0, 6.6]\n"
+    path = waves_case(tmp_path, 'type = "regular"\namplitude = 1.0\nperiod = 9.0\nheading_deg = 90\n'
+                                'excitation = "exc.nc"\n', base=text)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert main(["sweep", str(path), "--out", str(tmp_path / "sweep.nc")]) == 0
+        case = read_case(path)
+        ref = lol.sweep_delay(case.lift, [2.0, 6.6], 10.0, 0.01, waves=lol.waves.RegularWave(1.0, 2 * math.pi / 9.0,
+                                                                                             math.pi / 2))
+    with xr.open_dataset(tmp_path / "sweep.nc") as saved:
+        np.testing.assert_array_equal(saved.roll_max.values, ref.roll_max.values)
+        assert "RegularWave(amplitude=1.0" in saved.attrs["waves"]
+
+
+def test_check_reports_the_excitation_and_the_energy_outside(tmp_path, capsys):
+    # Pierson-Moskowitz hs 2 m, tp 8 s on the barge's data (0.2 .. 2.0 rad/s): its m0
+    # below omega is hs^2/16 exp(-5/4 (wp/omega)^4), so the fraction outside the data is
+    # 1 - exp(-5/4 (wp/2)^4) + exp(-5/4 (wp/0.2)^4) = 2.93 %, above the 1 % of the warning
+    path = waves_case(tmp_path, 'type = "pierson-moskowitz"\nhs = 2.0\ntp = 8.0\nheading_deg = 90\n'
+                                'omega_range = [0.2, 2.0]\nexcitation = "exc.nc"\n')
+    assert main(["check", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "wave excitation exc.nc: headings 0, 45, 90, 135, 180 deg" in out and "25 frequencies 0.2 .. 2 rad/s" in out
+    assert "largest excitation per metre of wave amplitude over frequency and heading: Surge " in out
+    wp = 2 * math.pi / 8.0
+    expected = 1 - math.exp(-1.25 * (wp / 2.0) ** 4) + math.exp(-1.25 * (wp / 0.2) ** 4)
+    found = re.search(r"waves: ([0-9.]+)% of the spectrum's energy \(m0\) lies outside the excitation data's "
+                      r"frequencies \[0.2, 2\] rad/s: above 1%", out)
+    assert found is not None, out
+    assert abs(float(found.group(1)) / 100 - expected) <= 5e-5  # printed to 0.01 %
+    assert "warning: WaveWarning: 2.93% of the wave spectrum's energy (m0) lies outside" in out
+
+
+@pytest.mark.slow
+def test_check_notes_excitation_data_without_waves(tmp_path, capsys):
+    shutil.copy(BARGE_EXCITATION, tmp_path / "exc.nc")
+    text = WAVE_CASE.replace("[run]", '[radiation]\nfile = "exc.nc"\nnonpassive = "drop"\norder = 4\n\n[run]')
+    assert main(["check", str(write(tmp_path, text))]) == 0
+    out = capsys.readouterr().out
+    assert "wave excitation exc.nc: headings" in out and "no [waves]: the run is in calm water" in out
+    assert main(["check", str(write(tmp_path, CASE))]) == 0
+    assert "wave excitation: none in the data; the run is in calm water" in capsys.readouterr().out
