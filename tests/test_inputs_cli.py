@@ -1,7 +1,10 @@
 """Bad input on the command line: one line on stderr naming the input and
 the way out, exit code 2 for an input that can never work and 1 for a run that could not
 go on, no traceback unless --debug; output paths checked before any computation."""
+import re
+import shutil
 import warnings
+from pathlib import Path
 
 import pytest
 import test_case_file
@@ -222,3 +225,64 @@ def test_a_capsize_is_said_once_in_the_summary(tmp_path, capsys):
     said = [str(w.message) for w in caught]
     assert code == 0 and "CAPSIZED: |roll| reached 90 deg at t = " in out
     assert any("statically unstable upright" in m for m in said) and not any("capsized" in m for m in said), said
+
+
+JONSWAP = 'type = "jonswap"\nhs = 2.0\ntp = 8.0\nheading_deg = 90\nomega_range = [0.2, 2.0]\nexcitation = "exc.nc"\n'
+REGULAR = 'type = "regular"\namplitude = 1.0\nperiod = 9.0\nheading_deg = 90\nexcitation = "exc.nc"\n'
+
+
+@pytest.mark.parametrize("waves, base, key", [
+    (JONSWAP + "height = 3.0\n", None, r"\[waves\]: unknown key 'height'; known keys: .*hs"),
+    (JONSWAP + "amplitude = 1.0\n", None, r"\[waves\] amplitude is not a key of type = 'jonswap'"),
+    (REGULAR + "gamma = 3.3\n", None, r"\[waves\] gamma is not a key of type = 'regular'"),
+    (REGULAR.replace("type = \"regular\"", "type = \"swell\""), None, r"\[waves\] type must be one of 'regular'"),
+    (REGULAR.replace("type = \"regular\"\n", ""), None, r"\[waves\] type is required"),
+    (REGULAR + "omega = 0.7\n", None, r"\[waves\] give exactly one of period \[s\] and omega"),
+    (REGULAR.replace("period = 9.0\n", ""), None, r"\[waves\] give exactly one of period \[s\] and omega"),
+    (REGULAR.replace("amplitude = 1.0\n", ""), None, r"\[waves\] amplitude is required"),
+    (REGULAR.replace("amplitude = 1.0", "amplitude = \"big\""), None, r"\[waves\] amplitude must be number"),
+    (REGULAR.replace("amplitude = 1.0", "amplitude = -1.0"), None, r"\[waves\] RegularWave amplitude .*>= 0"),
+    (REGULAR.replace("heading_deg = 90\n", ""), None, r"\[waves\] heading_deg is required"),
+    (REGULAR.replace("heading_deg = 90", "heading_deg = 30"), None,
+     r"\[waves\] the wave heading 30 deg is none of the excitation data's headings .*heading_deg"),
+    (JONSWAP.replace("hs = 2.0\n", ""), None, r"\[waves\] hs is required"),
+    (JONSWAP.replace("omega_range = [0.2, 2.0]", "omega_range = [0.2]"), None,
+     r"\[waves\] omega_range must be two numbers \[lo, hi\]"),
+    (JONSWAP.replace("omega_range = [0.2, 2.0]\n", ""), None,
+     r"\[waves\] .*lie outside the excitation data's frequencies \[0.2, 2\] rad/s.*omega_range = \[lo, hi\]"),
+    (JONSWAP + "seed = -1\n", None, r"\[waves\] IrregularWave seed"),
+    (JONSWAP + 'wave_phase = "moving"\n', None, r"\[waves\] wave_phase must be one of 'mean', 'displaced'"),
+    (JONSWAP.replace('excitation = "exc.nc"', 'excitation = "none.nc"'), None,
+     r"\[waves\] excitation .*none.nc not found"),
+    (JONSWAP.replace('excitation = "exc.nc"', 'excitation = "exc.nc"\nformat = "wamit"'), None,
+     r"\[waves\] rho is required with format = 'wamit'"),
+    # where the excitation is to come from: never guessed
+    (JONSWAP.replace('excitation = "exc.nc"\n', ""), None,
+     r"\[waves\] needs the ship's wave excitation: give \[waves\] excitation = \"file\""),
+    (JONSWAP.replace('excitation = "exc.nc"\n', 'rho = 1025.0\n'), None,
+     r"\[waves\] rho is a key of the excitation file: give \[waves\] excitation"),
+    (JONSWAP.replace('excitation = "exc.nc"\n', ""), '[radiation]\nfile = "heave.nc"\n',
+     r"\[waves\] needs the ship's wave excitation, and \[radiation\] file heave.nc holds none .*excitation = "),
+    (JONSWAP, "no cog", r"\[ship\] cog is needed with \[waves\]"),
+])
+def test_bad_waves_keys_are_one_line_naming_the_key(tmp_path, capsys, waves, base, key):
+    shutil.copy(test_case_file.BARGE_EXCITATION, tmp_path / "exc.nc")
+    shutil.copy(Path(test_case_file.__file__).parent / "data" / "cylinder_heave.nc", tmp_path / "heave.nc")
+    text = CASE if base == "no cog" else test_case_file.WAVE_CASE
+    if base not in (None, "no cog"):
+        text = text.replace("[run]", f"{base}\n[run]")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        code, err, _ = run(capsys, "simulate", str(write(tmp_path, text + "\n[waves]\n" + waves)))
+    assert code == 2
+    assert re.search(key, one_line(err)), err
+
+
+def test_study_verbs_without_waves_refuse_them(tmp_path, capsys):
+    shutil.copy(test_case_file.BARGE_EXCITATION, tmp_path / "exc.nc")
+    text = test_case_file.WAVE_CASE + "\n[study]\ndelays = [1.0]\nhook_lengths = [10.0]\nyaws_deg = [90.0]\n"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        code, err, _ = run(capsys, "map", str(write(tmp_path, text + "\n[waves]\n" + JONSWAP)))
+    assert code == 2
+    assert "lossofload map runs in calm water only ([waves] is read by simulate and sweep)" in one_line(err)
