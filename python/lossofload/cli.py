@@ -532,8 +532,9 @@ def _study(args: argparse.Namespace) -> int:
 
 
 def _rao(args: argparse.Namespace) -> int:
-    """lossofload rao CASE.toml: the free ship's RAOs from the case's BEM data (its
-    [radiation] file, with excitation), printed and optionally plotted."""
+    """lossofload rao CASE.toml: the free ship's RAOs from the case's BEM data (the
+    excitation of [waves], else its [radiation] file with excitation), printed and
+    optionally plotted."""
     import math
 
     from .errors import InputError
@@ -548,10 +549,12 @@ def _rao(args: argparse.Namespace) -> int:
                              "leave out --plot")
     plot = _writable(args.plot) if args.plot else None
     case = read_case(args.case)
-    if case.hydro_data is None:
+    # the excitation of [waves] where the case gives one (its own file or the [radiation] one)
+    hydro = case.excitation if case.excitation is not None else case.hydro_data
+    if hydro is None:
         raise InputError(f"{args.case}: no BEM data: the RAO needs the [radiation] file (with the excitation) of "
-                         "the ship")
-    ds = rao(case.lift, None, None, hydro=case.hydro_data, radiation=args.radiation)
+                         "the ship, or [waves] excitation = \"file\"")
+    ds = rao(case.lift, None, None, hydro=hydro, radiation=args.radiation)
     print(f"{args.case}: RAOs of the free ship (the ship alone after the loss of the load) at rest, heel "
           f"{math.degrees(ds.attrs['rest_heel']):.3f} deg, trim {math.degrees(ds.attrs['rest_trim']):.3f} deg; "
           f"A, B from the {ds.attrs['radiation']}")
