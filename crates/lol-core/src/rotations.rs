@@ -91,10 +91,7 @@ pub fn tait_bryan_angles_of_quats(quats: &[Quat]) -> Result<Vec<Vector3<f64>>> {
             }
             let big = q.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
             if big == 0.0 {
-                return Err(Error::invalid(
-                    &format!("quaternion {i}"),
-                    "is zero: it is no attitude",
-                ));
+                return Err(Error::invalid(&format!("quaternion {i}"), "is zero: it is no attitude"));
             }
             Ok(tait_bryan_angles(&quat_to_matrix(&q.map(|c| c / big))))
         })
