@@ -20,9 +20,19 @@
 //! padding is waste, not floor). The counts are in [`Flops`]; the peak is measured in
 //! the same run by 8 independent chains of 4-lane FMAs (`peak_flops_per_ns`), so the
 //! floor follows the clock of the shared machine.
+//!
+//! Then the same step in waves, side by side with the calm step in one run (the three
+//! alternating, the best of each): with the wave excitation of [`WAVE_COMPONENTS`]
+//! components at the mean position (the block-cached sum) and in the displaced mode
+//! (a direct sum at every stage), each as a ratio to the calm step.
+//!
+//!     cargo bench -p lol-core --bench free_step -- steps calm|waves|displaced
+//!
+//! times only that one step, once (for profilers: callgrind, perf).
 use lol_core::dynamics::FreeState;
 use lol_core::forces::radiation::StateSpaceRadiation;
 use lol_core::forces::table::HydrostaticTable;
+use lol_core::forces::waves::{Ramp, WaveExcitation, BLOCK};
 use lol_core::forces::{RollDamping, ShipForce, ShipKinematics, Stage};
 use lol_core::integrator::{step_free, ForceStates, Workspace};
 use lol_core::model::System;
@@ -82,6 +92,16 @@ impl Flops {
     /// normalisation (24), the kinematics after the step (40).
     const REST: usize = 4 * 317 + 370 + 24 + 40;
 
+    /// The wave excitation at the mean position, per component and sample of the
+    /// half-step grid (two new samples a step): the six sums `Re(c_kj z_k)` (6 x 2 fused
+    /// multiply-adds: 24), the rotation `z_k *= e^{i omega_k h/2}` (6); the block's
+    /// `sin_cos` per component (not counted) is shared by [`BLOCK`] samples.
+    const WAVES_PER_COMPONENT_SAMPLE: usize = 24 + 6;
+
+    fn waves(n: usize) -> usize {
+        2 * Self::WAVES_PER_COMPONENT_SAMPLE * n
+    }
+
     fn radiation(n: usize) -> usize {
         Self::RADIATION_PER_STATE * n + Self::RADIATION_FIXED
     }
@@ -117,6 +137,26 @@ fn peak_flops_per_ns() -> f64 {
         best = best.min(t0.elapsed().as_secs_f64());
     }
     (n * 8 * 4 * 2) as f64 / (best * 1e9)
+}
+
+/// The components of the bench's sea (an irregular sea's default count).
+const WAVE_COMPONENTS: usize = 200;
+
+/// A beam sea of [`WAVE_COMPONENTS`] components over 0.3 to 2 rad/s (deep water) with
+/// every DOF excited and a ramp over the first 27 s (the cost does not depend on the
+/// values).
+fn wave_excitation(displaced: bool) -> WaveExcitation {
+    let n = WAVE_COMPONENTS;
+    let omega: Vec<f64> = (0..n).map(|k| 0.3 + 1.7 * (k as f64 + 0.5) / n as f64).collect();
+    let k: Vec<f64> = omega.iter().map(|w| w * w / 9.81).collect();
+    let heading = vec![std::f64::consts::FRAC_PI_2; n];
+    let coef: Vec<[(f64, f64); 6]> = (0..n)
+        .map(|k| {
+            std::array::from_fn(|j| (1e5 * (1.0 + j as f64) * (k as f64).cos(), 1e5 * (k as f64 + j as f64).sin()))
+        })
+        .collect();
+    let ramp = Ramp { start: 0.0, duration: 27.0 };
+    WaveExcitation::new(&omega, &k, &heading, &coef, ramp, [0.0, 0.0], displaced).expect("a valid sea")
 }
 
 fn best_of<F: FnMut() -> f64>(rounds: usize, mut f: F) -> f64 {
@@ -207,6 +247,19 @@ fn main() {
     let forces: Vec<Arc<dyn ShipForce>> =
         vec![Arc::new(table.clone()), Arc::new(rad.clone()), Arc::new(damping.clone())];
     let sys = dissertation_system_with(9.81, false, forces);
+    let in_waves = |displaced: bool| sys.with_force(Arc::new(wave_excitation(displaced))).expect("a valid system");
+    let (mean, displaced) = (in_waves(false), in_waves(true));
+    if let Some(mode) = args.get(1) {
+        let which = match mode.as_str() {
+            "calm" => &sys,
+            "waves" => &mean,
+            "displaced" => &displaced,
+            other => panic!("the mode is calm, waves or displaced, got {other}"),
+        };
+        let (ns, check) = time_steps(which, n);
+        println!("{mode}: {ns:.1} ns a free step ({n} steps) [check: roll rate {check:.15e}]");
+        return;
+    }
     let peak = peak_flops_per_ns();
     let bare = dissertation_system_with(9.81, false, vec![]);
     let glue = best_of(5, || time_steps(&bare, n).0);
@@ -254,5 +307,33 @@ fn main() {
         "{:>34}: {:8.3} ms for 6000 such steps [check: roll rate {check:.15e}]",
         "a 60 s run at dt 0.01 s",
         step * 6000.0 * 1e-6
+    );
+    // calm and waves side by side: alternating rounds, the best of each
+    let cases = [("calm", &sys), ("waves, mean position", &mean), ("waves, displaced", &displaced)];
+    let mut best = [f64::INFINITY; 3];
+    let mut checks = [0.0; 3];
+    for _ in 0..7 {
+        for (i, (_, s)) in cases.iter().enumerate() {
+            let (ns, c) = time_steps(s, n);
+            best[i] = best[i].min(ns);
+            checks[i] = c;
+        }
+    }
+    println!("free step in waves ({WAVE_COMPONENTS} components, {BLOCK}-sample blocks), best of 7 alternating rounds:");
+    for (i, (name, _)) in cases.iter().enumerate() {
+        println!(
+            "{name:>34}: {:8.1} ns, {:5.2}x calm [check: roll rate {:.15e}]",
+            best[i],
+            best[i] / best[0],
+            checks[i]
+        );
+    }
+    let wave_flops = Flops::waves(WAVE_COMPONENTS);
+    println!(
+        "{:>34}: {:8.1} ns a step, {wave_flops:6} flops, floor {:7.1} ns, {:5.1}x the floor",
+        "  the mean-position excitation",
+        best[1] - best[0],
+        wave_flops as f64 / peak,
+        (best[1] - best[0]) * peak / wave_flops as f64
     );
 }

@@ -210,14 +210,14 @@ impl WaveExcitation {
         for k in 0..self.padded() {
             phasor(k, self.omega[k] * tau0, phasors);
         }
-        for i in 0..BLOCK {
-            let out: &mut [f64; 6] = (&mut values[6 * i..6 * i + 6]).try_into().unwrap();
-            *out = match self.simd {
-                #[cfg(target_arch = "x86_64")]
-                // SAFETY: Simd::Avx2Fma is only detected on CPUs with AVX2 and FMA.
-                Simd::Avx2Fma => unsafe { sample_and_rotate_avx2(&self.coef, phasors, rotation) },
-                _ => sample_and_rotate(&self.coef, phasors, rotation),
-            };
+        let values = &mut values[..6 * BLOCK];
+        match self.simd {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: Simd::Avx2Fma is only detected on CPUs with AVX2 and FMA.
+            Simd::Avx2Fma => unsafe { samples_avx2(&self.coef, phasors, rotation, values) },
+            _ => samples(&self.coef, phasors, rotation, values),
+        }
+        for (i, out) in values.chunks_exact_mut(6).enumerate() {
             let r = self.ramp.factor((first + i as i64) as f64 * half);
             out.iter_mut().for_each(|v| *v *= r);
         }
@@ -297,16 +297,47 @@ fn sample_and_rotate_kernel(coef: &[f64], z: &mut [f64], r: &[f64]) -> [f64; 6] 
     lane_sums(&acc)
 }
 
-fn sample_and_rotate(coef: &[f64], z: &mut [f64], r: &[f64]) -> [f64; 6] {
-    sample_and_rotate_kernel(coef, z, r)
+/// The samples `values` (6 a sample) from the phasors `z`, rotating them by `r` after
+/// each ([`sample_and_rotate_kernel`] per sample).
+fn samples(coef: &[f64], z: &mut [f64], r: &[f64], values: &mut [f64]) {
+    for out in values.chunks_exact_mut(6) {
+        out.copy_from_slice(&sample_and_rotate_kernel(coef, z, r));
+    }
 }
 
-/// [`sample_and_rotate`] compiled for AVX2 with FMA: the same operations (fused
-/// multiply-adds are exactly rounded on either path), so the same bits.
+/// [`samples`] in AVX2 intrinsics with FMA: the very operations of
+/// [`sample_and_rotate_kernel`] lane by lane (`fmsub(a, b, c)` is `mul_add(a, b, -c)`,
+/// exactly rounded either way), so the same bits, with each chunk's six DOF sums in
+/// registers (the auto-vectorised kernel spills them and shuffles the coefficients).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn sample_and_rotate_avx2(coef: &[f64], z: &mut [f64], r: &[f64]) -> [f64; 6] {
-    sample_and_rotate_kernel(coef, z, r)
+unsafe fn samples_avx2(coef: &[f64], z: &mut [f64], r: &[f64], values: &mut [f64]) {
+    use std::arch::x86_64::*;
+    let chunks = z.len() / (2 * LANES);
+    assert!(coef.len() == CHUNK * chunks && r.len() == z.len() && z.len() == 2 * LANES * chunks);
+    let (cp, zp, rp) = (coef.as_ptr(), z.as_mut_ptr(), r.as_ptr());
+    for out in values.chunks_exact_mut(6) {
+        let mut acc = [_mm256_setzero_pd(); 6];
+        for c in 0..chunks {
+            // SAFETY (all pointer reads and writes): c < chunks, and the assert above
+            // bounds coef, z and r by the chunks
+            let (cc, zc, rc) = (cp.add(CHUNK * c), zp.add(2 * LANES * c), rp.add(2 * LANES * c));
+            let (zr, zi) = (_mm256_loadu_pd(zc), _mm256_loadu_pd(zc.add(LANES)));
+            for (j, s) in acc.iter_mut().enumerate() {
+                let (re, nim) =
+                    (_mm256_loadu_pd(cc.add(2 * LANES * j)), _mm256_loadu_pd(cc.add(2 * LANES * j + LANES)));
+                *s = _mm256_fmadd_pd(re, zr, _mm256_fmadd_pd(nim, zi, *s));
+            }
+            let (rr, ri) = (_mm256_loadu_pd(rc), _mm256_loadu_pd(rc.add(LANES)));
+            _mm256_storeu_pd(zc, _mm256_fmsub_pd(zr, rr, _mm256_mul_pd(zi, ri)));
+            _mm256_storeu_pd(zc.add(LANES), _mm256_fmadd_pd(zr, ri, _mm256_mul_pd(zi, rr)));
+        }
+        for (o, a) in out.iter_mut().zip(&acc) {
+            let mut l = [0.0; LANES];
+            _mm256_storeu_pd(l.as_mut_ptr(), *a);
+            *o = (l[0] + l[1]) + (l[2] + l[3]);
+        }
+    }
 }
 
 /// The six sums at time `t` with each component's phasor from `sin_cos`, the phase
