@@ -176,6 +176,22 @@ def test_the_core_force_is_the_sum_of_the_components_with_the_ramp():
     assert np.max(np.abs(got - expected)) < 1e-10 * scale
 
 
+
+def test_the_ramp_of_the_elevation_is_the_bits_of_the_force_s():
+    """The waves module's ramp is lol-core's: the core's ramped wrench is its unramped
+    wrench times ``ramp_factor`` to the bit, through the ramp and past its ends."""
+    lift = _cylinder_lift(None, _hydro())
+    sea = IrregularWave(Jonswap(1.0, 8.0), heading=np.pi / 4, n_components=20, omega_range=(0.5, 2.0), ramp=13.0,
+                        ramp_start=-2.0)
+    c = coefficients(lift, sea)
+    ramped = _core.WaveExcitation(**c, displaced=False)
+    unramped = _core.WaveExcitation(**(c | {"ramp": 0.0}), displaced=False)
+    t = np.linspace(-5.0, 15.0, 403)
+    zero = np.zeros_like(t)
+    np.testing.assert_array_equal(ramped.evaluate(t, zero, zero),
+                                  unramped.evaluate(t, zero, zero) * sea.ramp_factor(t)[:, None])
+
+
 _THREADS = """
 import sys, warnings
 from dataclasses import replace

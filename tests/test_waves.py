@@ -307,6 +307,12 @@ def test_the_ramp_is_a_smooth_start():
     mid = t0 + d / 2
     assert (f(mid + 1e-4) - f(mid - 1e-4)) / 2e-4 == pytest.approx(15 / (8 * d), rel=1e-6)
     np.testing.assert_array_equal(ramp_factor(s, 0.0, t0), 1.0)  # ramp 0: none
+    # the quintic as written, in correctly rounded arithmetic: the same bits, in any shape
+    q = np.clip((s - t0) / d, 0.0, 1.0)
+    np.testing.assert_array_equal(f(s), q * q * q * (10.0 + q * (-15.0 + 6.0 * q)))
+    grid = s[:1000].reshape(20, 50)
+    np.testing.assert_array_equal(f(grid), f(grid.ravel()).reshape(20, 50))
+    assert f(np.float64(t0 + d / 2)).shape == ()
 
 
 def test_the_ramp_is_part_of_the_wave():

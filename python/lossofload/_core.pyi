@@ -13,7 +13,7 @@ __all__ = ["ConvolutionRadiation", "FloatingTable", "HydrostaticTable", "INTERRU
            "channels",
            "check_mass", "check_rigid_body", "check_rope", "check_table_grid", "clipped_integrals",
            "difference_poses", "difference_steps", "hanging_load", "level_search", "newton", "outcome_columns",
-           "point_load_net", "rotation_heel_trim", "state_channels", "stiffness_from_differences",
+           "point_load_net", "ramp_factor", "rotation_heel_trim", "state_channels", "stiffness_from_differences",
            "tait_bryan_angles"]
 
 __version__: str
@@ -142,6 +142,7 @@ class System:
                  record_states: bool = False) -> list[_Run]: ...
 
 def channels() -> list[tuple[str, int]]: ...
+def ramp_factor(t: npt.NDArray[np.float64], duration: float, start: float) -> npt.NDArray[np.float64]: ...
 def check_rigid_body(name: str, mass: float, inertia: npt.NDArray[np.float64]) -> None: ...
 def hanging_load(crane_tips: npt.NDArray[np.float64], eyes: npt.NDArray[np.float64], hook_length: float
                  ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...

@@ -505,6 +505,20 @@ impl WaveExcitation {
     }
 }
 
+/// The wave's ramp (lol_core::forces::waves::Ramp::factor) at times `t` (m,).
+#[pyfunction]
+fn ramp_factor<'py>(
+    py: Python<'py>,
+    t: PyReadonlyArray1<f64>,
+    duration: f64,
+    start: f64,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    guard(|| {
+        let ramp = Ramp { start, duration };
+        Ok(t.as_array().iter().map(|&t| ramp.factor(t)).collect::<Vec<_>>().into_pyarray(py))
+    })
+}
+
 /// The shared core model of a binding force object (an Arc clone, no copy).
 fn force_model(obj: &Bound<'_, PyAny>) -> PyResult<Arc<dyn ShipForce>> {
     if let Ok(h) = obj.cast::<RollDamping>() {
@@ -1516,6 +1530,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<WaveExcitation>()?;
     m.add_class::<System>()?;
     m.add_function(wrap_pyfunction!(channels, m)?)?;
+    m.add_function(wrap_pyfunction!(ramp_factor, m)?)?;
     m.add_function(wrap_pyfunction!(tait_bryan_angles, m)?)?;
     m.add_function(wrap_pyfunction!(check_rigid_body, m)?)?;
     m.add_function(wrap_pyfunction!(hanging_load, m)?)?;

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
+from .. import _core
 from .._validate import finite_scalar, float_array, whole_number
 from ..constants import GRAVITY
 from ..errors import InputError
@@ -43,12 +44,10 @@ def ramp_factor(t, duration: float, start: float = 0.0) -> np.ndarray:
     """The ramp at times ``t`` [s]: 0 until ``start``, then ``s^3 (10 - 15 s + 6 s^2)``
     with ``s = (t - start) / duration``, 1 from ``start + duration`` on. The quintic's
     first and second derivatives vanish at both ends (C2), so the force it multiplies
-    stays as smooth as RK4 needs. ``duration = 0``: no ramp, 1 at every time."""
+    stays as smooth as RK4 needs. ``duration = 0``: no ramp, 1 at every time. Evaluated
+    by lol-core, whose wave force it multiplies (the same bits)."""
     t = np.asarray(t, dtype=float)
-    if duration == 0.0:
-        return np.ones(t.shape)
-    s = np.clip((t - start) / duration, 0.0, 1.0)
-    return s * s * s * (10.0 + s * (-15.0 + 6.0 * s))
+    return _core.ramp_factor(t.ravel(), float(duration), float(start)).reshape(t.shape)
 
 
 def uniform_doubles(seed: int, stream: int, n: int) -> np.ndarray:
