@@ -92,10 +92,11 @@ impl Flops {
     /// normalisation (24), the kinematics after the step (40).
     const REST: usize = 4 * 317 + 370 + 24 + 40;
 
-    /// The wave excitation at the mean position, per component and sample of the
-    /// half-step grid (two new samples a step): the six sums `Re(c_kj z_k)` (6 x 2 fused
-    /// multiply-adds: 24), the rotation `z_k *= e^{i omega_k h/2}` (6); the block's
-    /// `sin_cos` per component (not counted) is shared by [`BLOCK`] samples.
+    /// The wave excitation at the mean position summed at every sample of the half-step
+    /// grid (two new samples a step), per component and sample: the six sums
+    /// `Re(c_kj z_k)` (6 x 2 fused multiply-adds: 24), the rotation
+    /// `z_k *= e^{i omega_k h/2}` (6). The floor of that direct sum, not of the block's
+    /// Chebyshev interpolation (which sums at a few nodes a block only).
     const WAVES_PER_COMPONENT_SAMPLE: usize = 24 + 6;
 
     fn waves(n: usize) -> usize {
@@ -331,7 +332,7 @@ fn main() {
     let wave_flops = Flops::waves(WAVE_COMPONENTS);
     println!(
         "{:>34}: {:8.1} ns a step, {wave_flops:6} flops, floor {:7.1} ns, {:5.1}x the floor",
-        "  the mean-position excitation",
+        "  mean waves (direct sum floor)",
         best[1] - best[0],
         wave_flops as f64 / peak,
         (best[1] - best[0]) * peak / wave_flops as f64

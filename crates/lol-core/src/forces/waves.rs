@@ -15,12 +15,19 @@
 //! - At the mean position (the default): the phase of every component is that at W's
 //!   origin, so the wrench is a function of time alone. It is evaluated on the half-step
 //!   grid `tau_m = m h / 2` (RK4's stage times `t, t + h/2, t + h` of steps on the grid
-//!   `t0 + n h` with `t0` a multiple of `h/2`) in blocks of [`BLOCK`] samples: per block
-//!   each component's phasor `e^{i omega tau}` from `sin_cos` at the block's first sample
-//!   and then by complex rotation with `e^{i omega h/2}`, the six sums over the components
-//!   in fixed lanes with fused multiply-adds. A sample's value depends only on `(h, m)`,
-//!   never on where a run or a branch started using the block, so runs, branches and
-//!   threads agree to the bit; a stage time off that grid (a step split at the second
+//!   `t0 + n h` with `t0` a multiple of `h/2`) in blocks of [`BLOCK`] samples. Over a
+//!   block the wrench is a smooth function of time (it turns by at most
+//!   `omega_max (BLOCK - 1) h / 4` either side of the block's middle), so it is summed
+//!   at the block's Chebyshev nodes only, as few as keep the interpolant within 1e-17
+//!   of each component's size (22 for 0.01 s steps up to 2 rad/s, against 512 samples),
+//!   and interpolated to the samples (Lagrange, barycentric weights; the nodes, the
+//!   phasors' ratios between them and the weights kept while `h` stays). At a node each
+//!   component's phasor comes from `sin_cos` at the first node, then by complex
+//!   rotation; the six sums over the components in fixed lanes with fused
+//!   multiply-adds. When a block turns too far for [`MAX_NODES`] nodes, every sample
+//!   is summed, the phasors rotated by `e^{i omega h/2}`. A sample's value depends
+//!   only on `(h, m)`, never on where a run or a branch started using the block, so runs,
+//!   branches and threads agree to the bit; a stage time off that grid (a step split at the second
 //!   failure, a start off the half-step grid) is summed directly at its time.
 //! - Displaced (`displaced = true`): each component's phase is taken at the ship COG's
 //!   plan position, `- k_k ((x - x_W) cos beta_k + (y - y_W) sin beta_k)`, at every stage:
@@ -34,13 +41,16 @@ use crate::simd::Simd;
 use nalgebra::Vector3;
 
 /// Samples of the half-step grid per block of the mean-position mode (64 steps).
-pub const BLOCK: usize = 128;
+pub const BLOCK: usize = 512;
 const LANES: usize = 4;
 /// Coefficients per chunk of [`LANES`] components: 6 DOFs, real and imaginary parts.
 const CHUNK: usize = 12 * LANES;
+/// Chebyshev nodes a block may take at most (more: every sample is summed).
+const MAX_NODES: usize = 32;
 /// The scratch's head: the step size its block is for (0: none), the block's index, the
-/// step size of its rotations (0: none); then the rotations, the phasors, the block.
-const HEAD: usize = 3;
+/// step size of its plan (0: none), the plan's number of nodes; then the plan, the
+/// phasors, the node sums, the block.
+const HEAD: usize = 4;
 
 /// The wave's ramp: 0 before `start`, `s^3 (10 - 15 s + 6 s^2)` with
 /// `s = (t - start) / duration`, 1 after `start + duration`; `duration = 0` is none.
@@ -179,43 +189,75 @@ impl WaveExcitation {
         out.map(|v| v * r)
     }
 
-    /// The block `b` of the half-step grid of step `h` into `values` (`BLOCK x 6`), with
-    /// `rotation` (`e^{i omega h/2}`, kept for the step size `*rotation_for`) and
-    /// `phasors` (each 2 x padded) as workspace.
+    /// The block plan of step `h` into `plan` ([`Plan::len`] of this sea): the nodes'
+    /// count and the ratios of their phasors, and the interpolation from them to the samples.
+    fn make_plan(&self, h: f64, plan: &mut [f64]) -> usize {
+        let half = 0.5 * h;
+        let span = (BLOCK - 1) as f64 * half;
+        let omega_max = self.omega.iter().fold(0.0f64, |a, &w| a.max(w));
+        let nodes = chebyshev_nodes(0.5 * omega_max * span);
+        let n = self.padded();
+        let (ratios, lagrange) = plan.split_at_mut((MAX_NODES - 1) * 2 * n);
+        // the nodes' offsets from the block's first sample (increasing), or the samples
+        let offset = |q: usize| match nodes {
+            Some(count) => 0.5 * span * (1.0 - (std::f64::consts::PI * (2 * q + 1) as f64 / (2 * count) as f64).cos()),
+            None => q as f64 * half,
+        };
+        let count = nodes.unwrap_or(2);
+        for q in 0..count - 1 {
+            let step = offset(q + 1) - offset(q);
+            for k in 0..n {
+                set_phasor(&mut ratios[2 * n * q..2 * n * (q + 1)], k, self.omega[k] * step);
+            }
+        }
+        if let Some(count) = nodes {
+            lagrange_rows(count, &mut lagrange[..BLOCK * count]);
+        }
+        nodes.unwrap_or(0)
+    }
+
+    /// The block `b` of the half-step grid of step `h` into `values` (`BLOCK x 6`) by the
+    /// plan `(nodes, plan)` of `nodes` nodes (0: every sample by rotation), with
+    /// `phasors` (2 x padded) and `sums` (`6 MAX_NODES`) as workspace.
     fn fill_block(
         &self,
         h: f64,
         b: i64,
-        rotation_for: &mut f64,
-        rotation: &mut [f64],
+        (nodes, plan): (usize, &[f64]),
         phasors: &mut [f64],
+        sums: &mut [f64],
         values: &mut [f64],
     ) {
         let half = 0.5 * h;
-        // per chunk of LANES components: the real parts, then the imaginary parts
-        let phasor = |k: usize, angle: f64, into: &mut [f64]| {
-            let (s, c) = angle.sin_cos();
-            let (chunk, l) = (k / LANES, k % LANES);
-            into[2 * LANES * chunk + l] = c;
-            into[2 * LANES * chunk + LANES + l] = s;
-        };
-        if *rotation_for != h {
-            for k in 0..self.padded() {
-                phasor(k, self.omega[k] * half, rotation);
-            }
-            *rotation_for = h;
-        }
+        let n = self.padded();
+        let (ratios, lagrange) = plan.split_at((MAX_NODES - 1) * 2 * n);
         let first = b * BLOCK as i64;
         let tau0 = first as f64 * half;
-        for k in 0..self.padded() {
-            phasor(k, self.omega[k] * tau0, phasors);
+        let span = (BLOCK - 1) as f64 * half;
+        let start = if nodes > 0 {
+            tau0 + 0.5 * span * (1.0 - (std::f64::consts::PI / (2 * nodes) as f64).cos())
+        } else {
+            tau0
+        };
+        for k in 0..n {
+            set_phasor(phasors, k, self.omega[k] * start);
         }
         let values = &mut values[..6 * BLOCK];
-        match self.simd {
+        let run = |z: &mut [f64], r: &[f64], out: &mut [f64]| match self.simd {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: Simd::Avx2Fma is only detected on CPUs with AVX2 and FMA.
-            Simd::Avx2Fma => unsafe { samples_avx2(&self.coef, phasors, rotation, values) },
-            _ => samples(&self.coef, phasors, rotation, values),
+            Simd::Avx2Fma => unsafe { samples_avx2(&self.coef, z, r, out) },
+            _ => samples(&self.coef, z, r, out),
+        };
+        if nodes == 0 {
+            run(phasors, &ratios[..2 * n], values);
+        } else {
+            for q in 0..nodes {
+                // the last node's rotation is not used: rotate by any ratio
+                let r = &ratios[2 * n * q.min(nodes - 2)..2 * n * (q.min(nodes - 2) + 1)];
+                run(phasors, r, &mut sums[6 * q..6 * q + 6]);
+            }
+            interpolate(&lagrange[..BLOCK * nodes], &sums[..6 * nodes], values);
         }
         for (i, out) in values.chunks_exact_mut(6).enumerate() {
             let r = self.ramp.factor((first + i as i64) as f64 * half);
@@ -240,12 +282,16 @@ impl WaveExcitation {
         let i = m.rem_euclid(BLOCK as i64) as usize;
         let n = self.padded();
         let (head, rest) = scratch.split_at_mut(HEAD);
-        let (rotation, rest) = rest.split_at_mut(2 * n);
-        let (phasors, values) = rest.split_at_mut(2 * n);
+        let (plan, rest) = rest.split_at_mut(plan_len(n));
+        let (phasors, rest) = rest.split_at_mut(2 * n);
+        let (sums, values) = rest.split_at_mut(6 * MAX_NODES);
         if !(head[0] == h && head[1] == b as f64) {
             head[0] = 0.0;
-            let [_, _, rotation_for] = head else { unreachable!() };
-            self.fill_block(h, b, rotation_for, rotation, phasors, values);
+            if head[2] != h {
+                head[3] = self.make_plan(h, plan) as f64;
+                head[2] = h;
+            }
+            self.fill_block(h, b, (head[3] as usize, plan), phasors, sums, values);
             head[0] = h;
             head[1] = b as f64;
         }
@@ -258,6 +304,77 @@ impl WaveExcitation {
         let v_s = kin.rotation.transpose() * kin.velocity;
         rates[0] = f_s.dot(&v_s) + moment.dot(&kin.angular_velocity);
         Wrench { force: kin.rotation * f_s, moment }
+    }
+}
+
+/// Writes `e^{i angle}` as component `k`'s phasor of `into` (per chunk of [`LANES`]
+/// components: the real parts, then the imaginary parts).
+fn set_phasor(into: &mut [f64], k: usize, angle: f64) {
+    let (s, c) = angle.sin_cos();
+    let (chunk, l) = (k / LANES, k % LANES);
+    into[2 * LANES * chunk + l] = c;
+    into[2 * LANES * chunk + LANES + l] = s;
+}
+
+/// The scratch a block plan takes for `n` (padded) components.
+fn plan_len(n: usize) -> usize {
+    (MAX_NODES - 1) * 2 * n + BLOCK * MAX_NODES
+}
+
+/// The number of Chebyshev nodes (first kind) over a block whose phasors `e^{i omega tau}`
+/// turn by at most `rho` either side of the block's middle, such that the interpolant's
+/// error is below `1e-17` of each component's size: the Chebyshev coefficients of
+/// `e^{i rho x}` are `2 i^q J_q(rho)`, `|J_q(rho)| <= (rho/2)^q / q!`, and the error of the
+/// interpolant at `N` nodes is at most twice the sum of the coefficients from `N` on.
+/// None: more than [`MAX_NODES`] would be needed (every sample is then summed).
+fn chebyshev_nodes(rho: f64) -> Option<usize> {
+    let mut term = 1.0; // (rho/2)^q / q!
+    for q in 1..=MAX_NODES {
+        term *= 0.5 * rho / q as f64;
+        let ratio = 0.5 * rho / (q + 1) as f64;
+        if q >= 2 && ratio < 0.5 && 4.0 * term / (1.0 - ratio) <= 1e-17 {
+            return Some(q);
+        }
+    }
+    None
+}
+
+/// The rows `L[i][q]` (`BLOCK x nodes`) that take the values at the `nodes` Chebyshev
+/// nodes (increasing) to the block's samples: Lagrange's basis in barycentric form.
+fn lagrange_rows(nodes: usize, rows: &mut [f64]) {
+    use std::f64::consts::PI;
+    let angle = |q: usize| PI * (2 * (nodes - 1 - q) + 1) as f64 / (2 * nodes) as f64;
+    let x: Vec<f64> = (0..nodes).map(|q| angle(q).cos()).collect();
+    let w: Vec<f64> =
+        (0..nodes).map(|q| if (nodes - 1 - q).is_multiple_of(2) { 1.0 } else { -1.0 } * angle(q).sin()).collect();
+    for (i, row) in rows.chunks_exact_mut(nodes).enumerate() {
+        let xi = 2.0 * i as f64 / (BLOCK - 1) as f64 - 1.0;
+        if let Some(q) = x.iter().position(|&xq| xq == xi) {
+            row.fill(0.0);
+            row[q] = 1.0;
+            continue;
+        }
+        let mut total = 0.0;
+        for q in 0..nodes {
+            row[q] = w[q] / (xi - x[q]);
+            total += row[q];
+        }
+        row.iter_mut().for_each(|v| *v /= total);
+    }
+}
+
+/// `values[i] = sum_q L[i][q] sums[q]` (6 a row), in plain arithmetic (one code for
+/// every CPU: the same bits).
+fn interpolate(rows: &[f64], sums: &[f64], values: &mut [f64]) {
+    let nodes = sums.len() / 6;
+    for (row, out) in rows.chunks_exact(nodes).zip(values.chunks_exact_mut(6)) {
+        let mut acc = [0.0; 6];
+        for (l, s) in row.iter().zip(sums.chunks_exact(6)) {
+            for j in 0..6 {
+                acc[j] += l * s[j];
+            }
+        }
+        out.copy_from_slice(&acc);
     }
 }
 
@@ -389,7 +506,7 @@ impl ShipForce for WaveExcitation {
         if self.displaced {
             0
         } else {
-            HEAD + 4 * self.padded() + 6 * BLOCK
+            HEAD + plan_len(self.padded()) + 2 * self.padded() + 6 * MAX_NODES + 6 * BLOCK
         }
     }
 
@@ -454,41 +571,43 @@ mod tests {
     #[test]
     fn the_blocks_agree_with_the_direct_sum_and_with_each_other() {
         let w = sea(37, false);
-        let h = 0.01;
-        let mut scratch = vec![0.0; w.scratch_len()];
-        let mut other = vec![0.0; w.scratch_len()];
         let scale = 37.0 * 6.0;
-        for m in (-300..700).step_by(7) {
-            let t = m as f64 * 0.5 * h;
-            let cached = w.at_stage(&kin(t, 0.0, 0.0), h, &mut scratch);
-            let direct = w.evaluate(t, 0.0, 0.0);
-            for j in 0..6 {
-                assert!((cached[j] - direct[j]).abs() < 1e-12 * scale, "t {t}: {} vs {}", cached[j], direct[j]);
+        // 0.01: the Chebyshev nodes; 0.2: every sample (a block turns too far)
+        for h in [0.01, 0.2] {
+            let mut scratch = vec![0.0; w.scratch_len()];
+            let mut other = vec![0.0; w.scratch_len()];
+            let mut worst = 0.0f64;
+            for m in (-1300..2700).step_by(7) {
+                let t = m as f64 * 0.5 * h;
+                let cached = w.at_stage(&kin(t, 0.0, 0.0), h, &mut scratch);
+                let direct = w.evaluate(t, 0.0, 0.0);
+                for j in 0..6 {
+                    worst = worst.max((cached[j] - direct[j]).abs() / scale);
+                }
+                // a second workspace that visits the samples in another order
+                let again = w.at_stage(&kin(t, 0.0, 0.0), h, &mut other);
+                assert_eq!(cached, again);
             }
-            // a second workspace that visits the samples in another order
-            let again = w.at_stage(&kin(t, 0.0, 0.0), h, &mut other);
-            assert_eq!(cached, again);
+            assert!(worst < 1e-12, "h {h}: {worst:e}");
+            // off the grid: the direct sum
+            let t = 0.0123;
+            assert_eq!(w.at_stage(&kin(t, 0.0, 0.0), h, &mut scratch), w.evaluate(t, 0.0, 0.0));
         }
-        // off the grid: the direct sum
-        let t = 0.0123;
-        assert_eq!(w.at_stage(&kin(t, 0.0, 0.0), h, &mut scratch), w.evaluate(t, 0.0, 0.0));
     }
 
     /// The portable and the AVX2 kernel give the same bits.
     #[test]
     fn portable_and_avx2_agree_to_the_bit() {
         let mut w = sea(53, false);
-        let n = w.padded();
-        let mut a = vec![0.0; 4 * n + 6 * BLOCK];
-        let mut b = a.clone();
-        let (ra, rest) = a.split_at_mut(2 * n);
-        let (pa, va) = rest.split_at_mut(2 * n);
-        w.fill_block(0.01, 3, &mut 0.0, ra, pa, va);
-        w.simd = Simd::Portable;
-        let (rb, rest) = b.split_at_mut(2 * n);
-        let (pb, vb) = rest.split_at_mut(2 * n);
-        w.fill_block(0.01, 3, &mut 0.0, rb, pb, vb);
-        assert_eq!(a, b);
+        for h in [0.01, 0.2] {
+            let mut a = vec![0.0; w.scratch_len()];
+            let mut b = a.clone();
+            w.simd = Simd::detect();
+            let x = w.at_stage(&kin(7.0 * h, 0.0, 0.0), h, &mut a);
+            w.simd = Simd::Portable;
+            assert_eq!(x, w.at_stage(&kin(7.0 * h, 0.0, 0.0), h, &mut b));
+            assert_eq!(a, b);
+        }
         let portable = w.evaluate(7.3, 1.0, 2.0);
         w.simd = Simd::detect();
         assert_eq!(portable, w.evaluate(7.3, 1.0, 2.0));
