@@ -3,6 +3,7 @@ the way out, exit code 2 for an input that can never work and 1 for a run that c
 go on, no traceback unless --debug; output paths checked before any computation."""
 import re
 import shutil
+import sys
 import warnings
 from pathlib import Path
 
@@ -286,3 +287,21 @@ def test_study_verbs_without_waves_refuse_them(tmp_path, capsys):
         code, err, _ = run(capsys, "map", str(write(tmp_path, text + "\n[waves]\n" + JONSWAP)))
     assert code == 2
     assert "lossofload map runs in calm water only ([waves] is read by simulate and sweep)" in one_line(err)
+
+
+def test_a_warning_is_one_line_on_stderr_and_the_library_keeps_its_format(monkeypatch, capsys):
+    def warn_and_stop(args):
+        warnings.warn("the data say\n  something", UserWarning, stacklevel=1)
+        return 0
+
+    monkeypatch.setattr(cli, "_check", warn_and_stop)
+    before = warnings.formatwarning
+    with warnings.catch_warnings():
+        warnings.simplefilter("always")
+        # Python's default showwarning, writing to the stderr that capsys captures
+        warnings.showwarning = lambda m, c, f, n, file=None, line=None: sys.stderr.write(
+            warnings.formatwarning(m, c, f, n, line))
+        assert main(["check", "case.toml"]) == 0
+    err = capsys.readouterr().err
+    assert err == "lossofload: warning (UserWarning): the data say something\n"
+    assert warnings.formatwarning is before

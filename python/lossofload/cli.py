@@ -617,6 +617,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--debug", action="store_true", help="show the traceback of an error")
     args = parser.parse_args(argv)
     verbs = {"demo": _demo, "simulate": _simulate, "check": _check, "criteria": _criteria, "rao": _rao}
+    import warnings
+
+    # a warning is one line on stderr, like an error, not Python's file and line (--debug keeps them)
+    formatwarning = warnings.formatwarning
+    if not args.debug:
+        warnings.formatwarning = _warning_line
     try:
         return verbs.get(args.command, _study)(args)
     except Exception as exc:
@@ -630,6 +636,14 @@ def main(argv: list[str] | None = None) -> int:
         resume = f"; the completed outcomes are in {results}: run the same command to resume" if results else ""
         print(f"lossofload: interrupted{resume}", file=sys.stderr)
         return 130
+    finally:
+        warnings.formatwarning = formatwarning
+
+
+def _warning_line(message, category, filename, lineno, line=None) -> str:
+    """A warning as the command prints it: one line with its kind."""
+    text = " ".join(str(message).split())
+    return f"lossofload: warning ({category.__name__}): {text}\n"
 
 
 def _error(exc: Exception) -> tuple[int, str]:
