@@ -6,7 +6,8 @@
 //! docstring is the specification): `hermite[p, q, r, i, j, k, c]` holds
 //! `d^(p+q+r) W_c / (dz^p dheel^q dtrim^r)` at node (i, j, k) for c in (fz, mx, my),
 //! about the reference point in the yaw-aligned frame; attitude `Ry(trim) Rx(heel)`.
-//! Yaw and horizontal position only rotate and move the wrench (MODEL.md).
+//! Yaw and horizontal position only rotate and move the wrench (docs/model.md, "Still-water
+//! hydrostatics").
 //! Out-of-range heave or trim stops the run with an error naming time and value.
 
 use crate::error::{Error, Result};
