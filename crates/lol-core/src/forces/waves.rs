@@ -4,7 +4,7 @@
 //!
 //! The coefficients `c_kj = a_k e^{i p_k} X_j(omega_k, beta_k)` (the complex excitation
 //! per unit amplitude at the ship COG, ship axes of the data, DOF order `[surge .. yaw]`)
-//! are prepared by the caller (Python's `lossofload.model.waves`): this module only sums
+//! are prepared by the caller (Python's `lossofload.model.sea`): this module only sums
 //! them. The wrench is applied like the radiation's: its force part in ship axes (turned
 //! into E by `R_ES`), its moment part about the ship COG in ship axes. This is linear
 //! excitation on the mean wetted surface: it leaves out the wave-height dependence of
@@ -34,6 +34,10 @@
 //!   a direct sum with one `sin_cos` per component and stage.
 //!
 //! One state accumulates the work the excitation does on the ship (`dW/dt = f . v + n . omega`).
+//!
+//! Longer than 600 lines for the reason `radiation.rs` is: the force, its block kernels
+//! in portable and in AVX2 form and their bit-for-bit tests stay side by side, since the
+//! AVX2 kernels must do the portable code's operations lane by lane.
 
 use crate::error::{Error, Result};
 use crate::forces::{EnergyRole, ShipForce, ShipKinematics, Stage, Wrench};
