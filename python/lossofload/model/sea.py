@@ -27,8 +27,6 @@ from .state import State
 if TYPE_CHECKING:
     from ..waves.wave import IrregularWave, RegularWave
 
-#: Heading tolerance [rad] for a wave heading to be one of the data's.
-HEADING_TOLERANCE = 1e-9
 #: The two ways a component's phase is taken: at W's origin, or at the ship COG's plan position.
 WAVE_PHASES = ("mean", "displaced")
 
@@ -77,22 +75,16 @@ def coefficients(lift, waves) -> dict:
                          f"rad/s; {fraction:.2%} of the waves' energy lies outside): give "
                          f"IrregularWave(..., omega_range=({lo:g}, {hi:g})) or data over a wider band")
     waves.warn_outside(lo, hi, source=f"the excitation data {data.source}")
-    relative = np.angle(np.exp(1j * heading))  # the data's heading, in (-pi, pi]
-    data_headings = np.angle(np.exp(1j * np.asarray(data.headings)))
-    gap = np.abs(np.angle(np.exp(1j * (relative[:, None] - data_headings[None, :]))))
-    column = np.argmin(gap, axis=1)
-    if np.any(gap[np.arange(gap.shape[0]), column] > HEADING_TOLERANCE):
+    # long-crested: one heading for every component
+    column = data.heading_index(float(heading[0]))
+    if column is None:
         raise InputError(f"the wave heading {np.degrees(float(heading[0])):g} deg is none of the excitation data's "
                          "headings "
                          f"{np.round(np.degrees(data.headings), 6).tolist()} deg: give one of those (no "
                          "interpolation between headings), or data at this heading")
     index = [DOF_INDEX[str(d).lower()] for d in data.dofs]
     x = np.zeros((omega.size, 6), complex)
-    for c in np.unique(column):
-        rows = column == c
-        for i, j in enumerate(index):
-            x[rows, j] = (np.interp(omega[rows], data.omega, data.excitation[:, c, i].real)
-                          + 1j * np.interp(omega[rows], data.omega, data.excitation[:, c, i].imag))
+    x[:, index] = data.excitation_at(omega, column)
     c = (amplitude * np.exp(1j * phase))[:, None] * x
     return dict(omega=np.asarray(omega, float), wave_number=np.asarray(waves.wave_numbers(), float),
                 heading=np.asarray(heading, float), coefficients_re=np.ascontiguousarray(c.real),
@@ -142,4 +134,4 @@ def run_system(lift, waves=None, wave_phase: str = "mean") -> RunSystem:
     return RunSystem(lift._system.with_force(force), names + ("wave_work",), waves, lift._system.n_extra)
 
 
-__all__ = ["RunSystem", "run_system", "coefficients", "WAVE_FRAME_ORIGIN", "WAVE_PHASES", "HEADING_TOLERANCE"]
+__all__ = ["RunSystem", "run_system", "coefficients", "WAVE_FRAME_ORIGIN", "WAVE_PHASES"]

@@ -45,6 +45,8 @@ NONPASSIVE_TOL = 1e-3
 #: `HydroData.quality` / `spikes`: a point off the line through its two neighbours by more
 #: than this fraction of the element's diagonal ranges (and 3 times its neighbours' own).
 SPIKE_RTOL = 0.02
+#: A wave heading is one of the data's headings when within this [rad] (modulo 2 pi).
+HEADING_TOLERANCE = 1e-9
 
 
 class HydroDataWarning(UserWarning):
@@ -283,6 +285,28 @@ class HydroData:
                        added_mass_inf=move(self.added_mass_inf),
                        added_mass_zero=move(self.added_mass_zero),
                        hydrostatic_stiffness=None, excitation=excitation)
+
+    def heading_index(self, heading: float) -> int | None:
+        """The index of the data's heading that ``heading`` [rad] is (within
+        `HEADING_TOLERANCE`, modulo 2 pi), or None: excitation is never interpolated
+        between headings. Needs the excitation's headings."""
+        assert self.headings is not None
+        gap = np.abs(np.angle(np.exp(1j * (float(heading) - np.asarray(self.headings, float)))))
+        if not np.all(np.isfinite(gap)):
+            return None
+        k = int(np.argmin(gap))
+        return k if gap[k] <= HEADING_TOLERANCE else None
+
+    def excitation_at(self, omega, heading: int) -> np.ndarray:
+        """The excitation (n, n_dofs) at frequencies ``omega`` inside the data's range, at
+        the data's heading number ``heading``: linear in omega between the data's
+        frequencies, real and imaginary parts apart (the one interpolation of X that the
+        time domain and the RAO share)."""
+        assert self.excitation is not None
+        w = np.asarray(omega, float)
+        x = self.excitation[:, heading, :]
+        return np.stack([np.interp(w, self.omega, x[:, i].real) + 1j * np.interp(w, self.omega, x[:, i].imag)
+                         for i in range(x.shape[1])], axis=-1)
 
     def excitation_phase_shift(self, shift: Sequence[float]) -> np.ndarray:
         """The factor ``exp(i k (dx cos beta + dy sin beta))``, shape (n_omega, n_headings, 1),

@@ -29,8 +29,6 @@ if TYPE_CHECKING:
 RAO_DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 #: Units of the RAO per DOF (per metre of wave amplitude).
 RAO_UNITS = ("m/m", "m/m", "m/m", "rad/m", "rad/m", "rad/m")
-#: A heading given to `rao` is one of the data's if it is within this of it [rad].
-HEADING_TOL = 1e-9
 #: A frequency this far (relative) outside the data's range counts as its end point.
 OMEGA_RTOL = 1e-9
 RADIATION_SOURCES = ("data", "model")
@@ -55,7 +53,7 @@ def rao(lift: TandemLift, omega=None, heading=0.0, *, hydro: HydroData | None = 
         default the data's frequencies.
     heading : float, array or None
         Wave headings [rad] (the direction the waves travel to, docs/conventions.md), each
-        one of the data's headings (within 1e-9 rad, modulo 2 pi): no interpolation between
+        one of the data's headings (`HydroData.heading_index`): no interpolation between
         headings. ``None``: all of them.
     hydro : HydroData, optional
         The hydrodynamic data with excitation; default ``lift.excitation``. Reference point in
@@ -134,7 +132,8 @@ def rao(lift: TandemLift, omega=None, heading=0.0, *, hydro: HydroData | None = 
     dof = [RAO_DOFS.index(d.lower()) for d in data.dofs]
 
     x = np.zeros((w.size, b_index.size, 6), dtype=complex)
-    x[:, :, dof] = _interpolate(data.omega, data.excitation[:, b_index, :], w)
+    for col, k in enumerate(b_index):
+        x[:, col, dof] = data.excitation_at(w, int(k))
     a = np.zeros((w.size, 6, 6))
     b = np.zeros((w.size, 6, 6))
     if radiation == "data":
@@ -205,9 +204,8 @@ def _headings(hydro: HydroData, heading) -> np.ndarray:
     wanted = np.atleast_1d(np.asarray(heading, dtype=float)).ravel()
     index = []
     for beta in wanted:
-        gap = np.abs((hydro.headings - beta + math.pi) % (2 * math.pi) - math.pi)
-        k = int(np.argmin(gap)) if np.all(np.isfinite(gap)) else -1
-        if k < 0 or not gap[k] <= HEADING_TOL:
+        k = hydro.heading_index(beta)
+        if k is None:
             have = ", ".join(f"{v:.6g} rad ({math.degrees(v):.4g} deg)" for v in hydro.headings)
             raise InputError(f"heading {beta!r} rad is not one of the hydrodynamic data's headings ({have}; "
                              f"{hydro.source}): the RAO does not interpolate between headings; give one of them")
