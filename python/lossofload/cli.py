@@ -570,6 +570,35 @@ def _rao(args: argparse.Namespace) -> int:
     return 0
 
 
+def _fleet(args: argparse.Namespace) -> int:
+    """lossofload fleet FLEET.toml: every member through the whole chain, the table, figures."""
+    from .fleet.fleet_file import read_fleet
+    from .fleet.study import fleet_table, run_fleet
+    from .io.netcdf import to_netcdf
+
+    if args.plots:
+        _plots_available()
+    members, settings, run = read_fleet(args.fleet)
+    out = _writable(args.out) if args.out else None
+    store = Path(args.store) if args.store else run["store"]
+    print(f"fleet {args.fleet}: {len(members)} ships; store {store if store is not None else '(none)'}")
+    t0 = time.perf_counter()
+    ds = run_fleet(members, settings, store=store, executor=run["executor"], progress=True)
+    for line in fleet_table(ds):
+        print(line)
+    print(f"  {time.perf_counter() - t0:.1f} s")
+    if out is not None:
+        to_netcdf(ds, out)
+        print(f"  written to {out}")
+    if args.plots:
+        from .plot.fleet import plot_fleet
+
+        figure = (out.with_suffix(".png") if out is not None else Path(args.fleet).with_suffix(".png"))
+        plot_fleet(ds, figure)
+        print(f"  figure written to {figure}")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="lossofload", description="Dynamic stability of a heavy-lift ship "
                                      "during the loss of a tandem load.")
@@ -614,9 +643,18 @@ def main(argv: list[str] | None = None) -> int:
     rao_cmd.add_argument("--radiation", choices=("data", "model"), default="data",
                          help="A and B from the BEM data (default) or the fitted radiation model the time domain "
                               "uses")
+    fleet = sub.add_parser("fleet", help="a family of ships, each from its hull to its worst-case loss of load "
+                           "(docs/fleet.md): the table of phi_max, the allowed roll and the lever-arm roll")
+    fleet.add_argument("fleet", help="the fleet file (TOML: [settings] and [[member]] tables)")
+    fleet.add_argument("--out", default=None, help="write the fleet's Dataset as NetCDF")
+    fleet.add_argument("--store", default=None, metavar="DIR", help="keep each finished ship in DIR (overrides "
+                       "[settings] store); a ship found there is not run again")
+    fleet.add_argument("--plots", action="store_true", help="also draw phi_max against the allowed roll and the "
+                       "lever-arm roll (needs matplotlib; beside --out, else beside the fleet file)")
     parser.add_argument("--debug", action="store_true", help="show the traceback of an error")
     args = parser.parse_args(argv)
-    verbs = {"demo": _demo, "simulate": _simulate, "check": _check, "criteria": _criteria, "rao": _rao}
+    verbs = {"demo": _demo, "simulate": _simulate, "check": _check, "criteria": _criteria, "rao": _rao,
+             "fleet": _fleet}
     import warnings
 
     # a warning is one line on stderr, like an error, not Python's file and line (--debug keeps them)
@@ -634,6 +672,8 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         results = getattr(args, "results", None)
         resume = f"; the completed outcomes are in {results}: run the same command to resume" if results else ""
+        if args.command == "fleet":
+            resume = "; the finished ships are in the store: run the same command to go on"
         print(f"lossofload: interrupted{resume}", file=sys.stderr)
         return 130
     finally:

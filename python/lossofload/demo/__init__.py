@@ -37,7 +37,6 @@ import numpy as np
 
 from ..model.bodies import RigidBody
 from ..model.damping import RollDamping
-from ..model.state import Support
 from .condition_file import DemoDataWarning as DemoDataWarning
 
 LOAD_MASS = 1.2e6  # kg
@@ -142,38 +141,19 @@ def _demo_condition(order: int, damping: bool, search_kg: bool):
 def _ikeda(lc, table, radiation, ship_mass: float):
     """Ikeda's damping of the demo ship at the natural roll frequency of the ship after
     the loss, 15 deg amplitude."""
-    from ..stability.ikeda import demo_bilge_keels, ikeda_roll_damping
+    from ..stability.ikeda import demo_bilge_keels
+    from ..stability.loading import condition_ikeda
     from . import ship as demo_ship
 
-    lpp = demo_ship.LPP
-    weight = ship_mass * table.g
-    draught, volume = _draught_and_volume(table, ship_mass)
-    gm = lc.lift.metacentric_height(Support.SHIP_ALONE)
-    i44 = ship_mass * ROLL_RADIUS**2 + _roll_added_mass(radiation)
-    frequency = math.sqrt(weight * gm / i44)
     p = demo_ship.demo_parameters()
-    cb = volume / (lpp * p.beam * draught)
-    cm = 1.0 - (4.0 - math.pi) * p.bilge_radius**2 / (4.0 * p.beam / 2 * draught)
-    return ikeda_roll_damping(length_pp=lpp, beam=p.beam, draught=draught, block_coefficient=cb,
-                              midship_coefficient=cm, kg=float(lc.cog[2]), roll_amplitude=DAMPING_AMPLITUDE,
-                              frequency=frequency, bilge_keels=demo_bilge_keels(lpp), clip=True)
+    return condition_ikeda(lc, table, radiation, ship_mass, length_pp=demo_ship.LPP, beam=p.beam,
+                           bilge_radius=p.bilge_radius, roll_radius=ROLL_RADIUS, roll_amplitude=DAMPING_AMPLITUDE,
+                           bilge_keels=demo_bilge_keels(demo_ship.LPP))
 
 
 def demo_lift(order: int = 14):
     """The demo's TandemLift."""
     return demo_condition(order).lift
-
-
-def _draught_and_volume(table, mass: float) -> tuple[float, float]:
-    z = table.level_heave(mass * table.g)
-    ref_height = float(table.reference_point[2])  # reference point height above the base line
-    return ref_height - z, mass / table.rho
-
-
-def _roll_added_mass(radiation) -> float:
-    dofs = [str(d).lower() for d in radiation.dofs]
-    i = dofs.index("roll")
-    return float(radiation.added_mass_inf[i, i])
 
 
 def demo_elastic_lift(breaking_load: float | None = None, order: int = 14):

@@ -82,7 +82,7 @@ import xarray as xr
 from ..errors import InputError
 from ..results import describe
 
-__all__ = ["Criterion", "CriterionResult", "CriteriaReport", "TABLE_1_1", "assess", "loss_of_load",
+__all__ = ["Criterion", "CriterionResult", "CriteriaReport", "TABLE_1_1", "assess", "lever_arm_roll", "loss_of_load",
            "tandem_phi_x"]
 
 _DEG = math.pi / 180.0
@@ -355,6 +355,34 @@ class CriteriaReport:
             out.append(f"  {r.name:<{w}}{c.limit_text():<{wl}}{val}{mar}  {verdict}")
         out.extend(f"  note: {n}" for n in self.notes)
         return "\n".join(out)
+
+
+def lever_arm_roll(report: CriteriaReport, tandem: bool = False) -> float:
+    """The largest roll after the loss by the lever-arm curve alone [rad, signed]: the
+    ship at rest at phi1 (``tandem``: at ``phi_start``, the worst start of the tandem
+    swing) released onto h2 rolls, with the quasi-static lever and nothing dissipated,
+    until the area it gained, A1, is given back beyond phi2: the first angle beyond phi2
+    where ``int_start^phi h2 dphi = 0``. That energy balance is what the area-ratio
+    criterion rests on; with A2/A1 = 1 the angle is phi_limit. NaN where h2's area
+    beyond phi2 up to phi_v (or the curve's end) is smaller than A1: by the lever arms
+    the ship capsizes."""
+    if report.h2 is None:
+        raise InputError("lever_arm_roll needs the report's h2 curve (a report of loss_of_load or assess with "
+                         "the righting_lever Dataset)")
+    start = report.phi_start if tandem else report.phi1
+    if not (math.isfinite(start) and math.isfinite(report.phi2)):
+        return math.nan
+    c2 = _Curve(report.h2, "h2")
+    s = 1.0 if report.phi2 > start else -1.0
+    end = report.phi_v if math.isfinite(report.phi_v) else (c2.hi if s > 0 else c2.lo)
+    a1 = -c2.integral(start, report.phi2)
+    if a1 <= 0:
+        return float(report.phi2)
+    if c2.integral(report.phi2, end) < a1:
+        return math.nan
+    from scipy.optimize import brentq
+
+    return float(brentq(lambda phi: c2.integral(report.phi2, phi) - a1, report.phi2, end, xtol=1e-10))
 
 
 # ----------------------------------------------------------------------- curve work

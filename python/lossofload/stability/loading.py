@@ -6,6 +6,7 @@ value (1.00 for sheltered waters), the way the dissertation chose its test condi
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -163,3 +164,54 @@ def lift_criteria(lift: TandemLift, *, openings=None, phi_max: float | None = No
     hook = [(tip, float(t)) for tip, t in zip(tips, lift.static_rope_tensions)]
     return loss_of_load(lift.hydrostatics, lift.ship.mass, cog, hook, remaining_tip=tips[1], openings=openings,
                         phi_max=phi_max, heel=heel)
+
+
+# ---------------------------------------------------------------- roll period and Ikeda
+# What the demo and lossofload.fleet share: one home for the roll inertia, the natural
+# roll frequency and Ikeda's damping of a loading condition.
+
+
+def draught_and_volume(table, mass: float) -> tuple[float, float]:
+    """Draught [m] (of the table's reference point height above the base line) and
+    displaced volume [m^3] of ``mass`` [kg] floating level on ``table``."""
+    z = table.level_heave(mass * table.g)
+    ref_height = float(table.reference_point[2])  # reference point height above the base line
+    return ref_height - z, mass / table.rho
+
+
+def roll_added_mass(radiation) -> float:
+    """A44 at infinite frequency [kg m^2] of a radiation model (about its reference point)."""
+    dofs = [str(d).lower() for d in radiation.dofs]
+    i = dofs.index("roll")
+    return float(radiation.added_mass_inf[i, i])
+
+
+def natural_roll_frequency(condition: LoadingCondition, radiation, ship_mass: float, roll_radius: float) -> float:
+    """The ship's natural roll frequency after the loss [rad/s]:
+    ``sqrt(m g GM / (m k^2 + A44_inf))`` with GM of the ship alone (heave and trim free,
+    ``Support.SHIP_ALONE``), ``m`` the ship's mass, ``k`` its roll radius of gyration and
+    A44_inf that of the radiation model (0 without one)."""
+    from ..model.state import Support
+
+    gm = condition.lift.metacentric_height(Support.SHIP_ALONE)
+    added = 0.0 if radiation is None else roll_added_mass(radiation)
+    i44 = ship_mass * roll_radius**2 + added
+    return math.sqrt(ship_mass * condition.lift.gravity * gm / i44)
+
+
+def condition_ikeda(condition: LoadingCondition, table, radiation, ship_mass: float, *, length_pp: float,
+                    beam: float, bilge_radius: float, roll_radius: float, roll_amplitude: float, bilge_keels):
+    """Ikeda's roll damping (``stability.ikeda``, clipped to its validity range with a
+    warning) of the ship of ``condition`` after the loss, at its natural roll frequency
+    (:func:`natural_roll_frequency`) and ``roll_amplitude`` [rad]: draught and Cb from the
+    table at the ship's mass, Cm of a rectangular midship section with bilge radius
+    ``bilge_radius``, KG from the condition."""
+    from .ikeda import ikeda_roll_damping
+
+    draught, volume = draught_and_volume(table, ship_mass)
+    frequency = natural_roll_frequency(condition, radiation, ship_mass, roll_radius)
+    cb = volume / (length_pp * beam * draught)
+    cm = 1.0 - (4.0 - math.pi) * bilge_radius**2 / (4.0 * beam / 2 * draught)
+    return ikeda_roll_damping(length_pp=length_pp, beam=beam, draught=draught, block_coefficient=cb,
+                              midship_coefficient=cm, kg=float(condition.cog[2]), roll_amplitude=roll_amplitude,
+                              frequency=frequency, bilge_keels=bilge_keels, clip=True)
