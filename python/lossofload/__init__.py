@@ -11,7 +11,7 @@ from ._core import __version__
 from .errors import InputError, LossOfLoadError, PassivityError, SimulationError, TableRangeError
 
 if _typing.TYPE_CHECKING:
-    from . import constants, demo, waves
+    from . import bem, constants, demo, hulls, waves
     from .demo import ship as demo_ship
     from .hydrostatics import (
         Equilibrium,
@@ -77,6 +77,9 @@ if _typing.TYPE_CHECKING:
     )
     from .waves.rao import rao
 
+# the BEM solves (Capytaine, an optional extra) and the parametric hulls: imported at their first use
+_SOURCES_BEM = {"bem": "module:.bem", "hulls": "module:.hulls"}
+
 # everything else is imported at its first use (lossofload._lazy): `import lossofload`
 # and `lossofload --help` do not load xarray, SciPy or the fitting code
 _SOURCES = {
@@ -103,6 +106,7 @@ _SOURCES = {
     **dict.fromkeys(["IrregularWave", "Jonswap", "PiersonMoskowitz", "RegularWave", "TabulatedSpectrum", "WaveWarning",
                      "wave_number"], ".waves"),
     "rao": ".waves.rao",
+    **_SOURCES_BEM,
 }
 __getattr__, __dir__ = _lazy.attach(__name__, _SOURCES, shadowed=("hydrostatics",))
 
@@ -185,4 +189,7 @@ __all__ = [
     "WaveWarning",
     "wave_number",
     "rao",
+    # the BEM solves and the parametric hulls
+    "bem",
+    "hulls",
 ]

@@ -82,3 +82,10 @@ def store(name: str, key: str, arrays: dict[str, np.ndarray]) -> Path | None:
                       "each run (set LOSSOFLOAD_CACHE_DIR to a writable folder)", CacheWarning, stacklevel=2)
         return None
     return path
+
+
+# -- entries kept as a file of their own format (the BEM results of lossofload.bem, NetCDF)
+def file_path(name: str, key: str, suffix: str) -> Path:
+    """Where entry ``name`` for ``key`` is kept as a file ending in ``suffix`` (its writer
+    writes it atomically, like `store`)."""
+    return cache_dir() / f"{name}-{key}{suffix}"

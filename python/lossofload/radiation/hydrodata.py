@@ -87,6 +87,9 @@ class HydroData:
         +x, pi/2 towards +y of the data's axes); distinct; given with `excitation` only.
     source : str
         Where the data came from (file name), quoted in error messages.
+    attrs : dict
+        What the producer of the data states about them (lossofload.bem.capytaine: the
+        mesh, the settings, the mesh-convergence change); kept by copies, not compared.
     """
 
     omega: np.ndarray
@@ -104,6 +107,7 @@ class HydroData:
     excitation: np.ndarray | None = None
     headings: np.ndarray | None = None
     symmetry_rtol: float | None = field(default=None, repr=False, compare=False)
+    attrs: dict = field(default_factory=dict, compare=False)
     # relative asymmetry |X_ij - X_ji| / sqrt(s_i s_j) per frequency of the matrices as given,
     # before symmetrisation (see _check_symmetric), for `quality`
     _asymmetry: dict = field(default_factory=dict, init=False, repr=False, compare=False)
