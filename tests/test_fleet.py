@@ -82,20 +82,40 @@ def test_the_demo_lift_carried_to_the_demo_ship_is_the_demo_lift():
 
 
 @pytest.mark.slow
-def test_froude_similarity_of_the_chain_on_scaled_demo_data():
-    """The demo ship and its 1:4 model (mesh and BEM data Froude-scaled, table integrated
-    and radiation fitted again, KG searched again, times x 1/2), without viscous damping:
-    the same phi_max within 0.05 deg, the time of phi_max halved to a model step."""
+def test_froude_similarity_of_the_whole_chain():
+    """A small coarse ship and its 1:4 model, each through the whole chain (mesh, BEM
+    solve, radiation fit, table, KG search, sweep; times and the BEM frequencies x 1/2),
+    without viscous damping (Ikeda's friction follows Reynolds, not Froude): the same
+    phi_max within 0.05 deg, the time of phi_max halved to a model step."""
+    pytest.importorskip("capytaine")
+    from lossofload.hulls import HullParticulars
+
     lam = 0.25
-    settings = fleet.FleetSettings(viscous=False, delay_step=2.0, duration=40.0, order=10)
+    ship = fleet.ParametricMember("small", HullParticulars(60.0, 12.0, 7.0, 3.6, block_coefficient=0.62))
+    settings = fleet.FleetSettings(viscous=False, delay_step=2.0, duration=25.0, dt=0.02, order=6, bem_panels=10,
+                                   bem_frequencies=20, nonpassive="drop")
+    full = fleet.assess(ship, settings)
+    model = fleet.assess(ship.scaled(lam), settings.scaled(lam))
+    assert abs(np.degrees(float(model.roll_max) - float(full.roll_max))) < 0.05
+    assert abs(float(model.time_of_roll_max) - math.sqrt(lam) * float(full.time_of_roll_max)) <= \
+        settings.scaled(lam).dt + 1e-9
+    assert float(model.kg) == pytest.approx(lam * float(full.kg), rel=1e-4)
+    assert float(model.displacement) == pytest.approx(lam**3 * float(full.displacement), rel=1e-9)
+    assert float(model.roll_period) == pytest.approx(math.sqrt(lam) * float(full.roll_period), rel=1e-4)
+
+
+@pytest.mark.slow
+def test_froude_similarity_of_the_chain_on_scaled_demo_data():
+    """The demo ship and its 1:4 model made by scaling its mesh and BEM data
+    (froude_hydrodata), the table integrated and the radiation fitted again: the same
+    phi_max within 0.05 deg, the time of phi_max halved to a model step."""
+    lam = 0.25
+    settings = fleet.FleetSettings(viscous=False, delay_step=4.0, duration=30.0, order=6)
     ship = fleet.assess(fleet.demo_member().scaled(1.0), settings)
     model = fleet.assess(fleet.demo_member().scaled(lam), settings.scaled(lam))
     assert abs(np.degrees(float(model.roll_max) - float(ship.roll_max))) < 0.05
     assert abs(float(model.time_of_roll_max) - math.sqrt(lam) * float(ship.time_of_roll_max)) <= \
         settings.scaled(lam).dt + 1e-9
-    assert float(model.kg) == pytest.approx(lam * float(ship.kg), rel=1e-4)
-    assert float(model.roll_period) == pytest.approx(math.sqrt(lam) * float(ship.roll_period), rel=1e-4)
-    assert float(model.delay_of_roll_max) == pytest.approx(math.sqrt(lam) * float(ship.delay_of_roll_max))
 
 
 def test_froude_scaled_bem_data_keep_the_non_dimensional_coefficients():

@@ -39,6 +39,9 @@ def test_lazy_names_are_the_same_objects_as_their_modules():
 
     assert lol.sweep_delay is sweep_delay and lol.hydrostatics is hydrostatics  # the function, not the subpackage
     assert lol.radiation.prony is prony
+    from lossofload.fleet.study import run_fleet
+
+    assert lol.fleet.run_fleet is run_fleet
     assert set(lol.__all__) <= set(dir(lol))
     with pytest.raises(AttributeError, match="no attribute 'not_a_name'"):
         lol.not_a_name  # noqa: B018

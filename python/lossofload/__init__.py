@@ -77,8 +77,14 @@ if _typing.TYPE_CHECKING:
     )
     from .waves.rao import rao
 
+if _typing.TYPE_CHECKING:  # the fleet study (docs/fleet.md)
+    from . import fleet
+
 # the BEM solves (Capytaine, an optional extra) and the parametric hulls: imported at their first use
 _SOURCES_BEM = {"bem": "module:.bem", "hulls": "module:.hulls"}
+
+# the fleet study (docs/fleet.md): imported at its first use
+_SOURCES_FLEET = {"fleet": "module:.fleet"}
 
 # everything else is imported at its first use (lossofload._lazy): `import lossofload`
 # and `lossofload --help` do not load xarray, SciPy or the fitting code
@@ -107,6 +113,7 @@ _SOURCES = {
                      "wave_number"], ".waves"),
     "rao": ".waves.rao",
     **_SOURCES_BEM,
+    **_SOURCES_FLEET,
 }
 __getattr__, __dir__ = _lazy.attach(__name__, _SOURCES, shadowed=("hydrostatics",))
 
@@ -192,4 +199,6 @@ __all__ = [
     # the BEM solves and the parametric hulls
     "bem",
     "hulls",
+    # the fleet study
+    "fleet",
 ]

@@ -38,10 +38,16 @@ class FleetSettings:
     [s]; each run ``duration`` [s] at step ``dt`` [s], early stop as in ``sweep_delay``;
     ``capsize_angle`` [rad]. ``viscous``: Ikeda's roll damping (a case member: its
     ``[damping]``); False for none (Froude similarity: Ikeda's friction follows
-    Reynolds). ``order``: the radiation fit's order. Table: ``n_heel``, ``n_z``, ``trim``
-    of ``HydrostaticTable.from_hull``. BEM (parametric members): ``bem_resolution`` of the
-    mesh (the hull particulars' resolution), ``bem_options`` further keywords of
-    ``lossofload.bem.capytaine`` (frequencies, n_jobs, ...)."""
+    Reynolds). ``order``: the radiation fit's order; ``nonpassive``: what the fit does
+    with BEM frequencies whose damping is not passive (``fit_radiation``: "raise", or
+    "drop" them with a warning, e.g. the highest frequencies of a coarse mesh). Table: ``n_heel``, ``n_z``, ``trim``
+    of ``HydrostaticTable.from_hull``. BEM (parametric members): ``bem_panels`` panels
+    along Lpp (the panel size Lpp / bem_panels, the same mesh at every Froude scale;
+    None: ``lossofload.bem.capytaine``'s default, Lpp / 33.2), ``bem_frequencies`` that many
+    frequencies evenly over the range of capytaine's default grid (Froude-scaled like it;
+    None: that grid, 60 frequencies), ``bem_options`` further
+    keywords of ``capytaine`` (``frequencies``, ``n_threads``, ...; radiation only unless
+    ``headings`` are given)."""
 
     kg: float | None = None
     target_ratio: float = 1.0
@@ -52,10 +58,12 @@ class FleetSettings:
     early_stop: bool = True
     viscous: bool = True
     order: int = 14
+    nonpassive: str = "raise"
     n_heel: int = 72
     n_z: int = 41
     trim: tuple = (-0.2, 0.2, 21)
-    bem_resolution: Any = None
+    bem_panels: float | None = None
+    bem_frequencies: int | None = None
     bem_options: tuple = ()
 
     def __post_init__(self):
@@ -70,9 +78,24 @@ class FleetSettings:
             if not isinstance(getattr(self, name), (bool, np.bool_)):
                 raise InputError(f"settings {name} must be true or false, got {getattr(self, name)!r}")
         set_(self, "order", whole_number("settings order", self.order, minimum=2))
+        if self.nonpassive not in ("raise", "drop"):
+            raise InputError(f"settings nonpassive must be 'raise' or 'drop', got {self.nonpassive!r}")
         set_(self, "n_heel", whole_number("settings n_heel", self.n_heel, minimum=8))
         set_(self, "n_z", whole_number("settings n_z", self.n_z, minimum=4))
-        set_(self, "bem_options", tuple(sorted(dict(self.bem_options).items())))
+        if self.bem_frequencies is not None:
+            set_(self, "bem_frequencies", whole_number("settings bem_frequencies", self.bem_frequencies, minimum=8))
+        if self.bem_panels is not None:
+            set_(self, "bem_panels", finite_number("settings bem_panels", self.bem_panels, positive=True))
+        try:
+            options = dict(self.bem_options)
+        except (TypeError, ValueError):
+            raise InputError(f"settings bem_options must be keywords of lossofload.bem.capytaine, got "
+                             f"{self.bem_options!r}") from None
+        bad = sorted(set(options) & {"hull", "panel_size", "rho", "g", "waterline", "cache", "frequencies"})
+        if bad:
+            raise InputError(f"settings bem_options: {', '.join(bad)} are set by the fleet (bem_panels for the panel "
+                             "size, bem_frequencies for the frequencies; rho, g and the waterline are the ship's)")
+        set_(self, "bem_options", tuple(sorted(options.items())))
 
     def scaled(self, lam: float) -> FleetSettings:
         """These settings at Froude scale ``lam``: times x sqrt(lam), a stated KG x lam."""
@@ -105,14 +128,18 @@ def prepare(member, settings: FleetSettings) -> Prepared:
         case = read_case(member.path)
         return Prepared(case.lift.hydrostatics, case.hydro_data, 0.0, case=case)  # its BEM data are given
     if isinstance(member, ParametricMember):
-        from .. import bem
+        from ..bem import capytaine, default_frequencies
         from ..hydrostatics.table import HydrostaticTable
 
         p = member.hull_particulars
-        resolution = member.resolution if member.resolution is not None else settings.bem_resolution
-        t_bem = time.perf_counter()
-        hydro = bem.capytaine(p, resolution=resolution, **dict(settings.bem_options))
-        bem_time = time.perf_counter() - t_bem
+        options = {"headings": (), **dict(settings.bem_options)}
+        if settings.bem_frequencies is not None:
+            grid = default_frequencies(p.lpp)
+            options["frequencies"] = np.linspace(grid[0], grid[-1], settings.bem_frequencies)
+        panel = None if settings.bem_panels is None else p.lpp / settings.bem_panels
+        t0 = time.perf_counter()
+        hydro = capytaine(p, panel_size=panel, **options)
+        bem_time = time.perf_counter() - t0  # a few ms where capytaine's own cache had it
         table = HydrostaticTable.from_hull(p.hull(), n_heel=settings.n_heel, trim=settings.trim, n_z=settings.n_z,
                                            rho=hydro.rho, g=hydro.g)
         return Prepared(table, hydro, bem_time)
@@ -145,13 +172,13 @@ def _condition(member, prepared: Prepared, settings: FleetSettings):
     if isinstance(member, CaseMember):
         return _case_condition(member, prepared, settings)
     radiation = member.radiation if isinstance(member, DataMember) and member.radiation is not None else \
-        fit_radiation(prepared.hydrodata, order=settings.order)
+        fit_radiation(prepared.hydrodata, order=settings.order, nonpassive=settings.nonpassive)
     if isinstance(member, DataMember):
         spec, particulars = member.lift, member.particulars
         displacement = _displaced_mass(member.hull, particulars.draught, table.rho)
     else:
         particulars = member.particulars
-        displacement = member.displacement(table)
+        displacement = _displaced_mass(member.hull_particulars.hull(), particulars.draught, table.rho)
         spec = member.the_lift(displacement)
     ship_mass = displacement - spec.load_mass
     if not ship_mass > 0:

@@ -9,6 +9,9 @@ the members.
     target_ratio = 1.0
     viscous = true          # Ikeda's damping (a case member: its [damping])
     order = 14              # radiation fit
+    nonpassive = "raise"    # or "drop": BEM frequencies with non-passive damping (coarse meshes)
+    bem_panels = 20         # panels along Lpp of parametric members (absent: capytaine's Lpp / 33.2)
+    bem_frequencies = 30    # over capytaine's default range, Froude-scaled (absent: its 60)
     heel_nodes = 72         # the table's grid (HydrostaticTable.from_hull)
     z_nodes = 41
     trim = [-0.2, 0.2, 21]  # rad
@@ -20,7 +23,7 @@ the members.
     name = "demo"
     demo = true
 
-    [[member]]              # a parametric ship: the keys of lossofload.bem.HullParticulars
+    [[member]]              # a parametric ship: the keys of lossofload.hulls.HullParticulars
     name = "wide"
     lpp = 150.0
     ...
@@ -49,7 +52,8 @@ __all__ = ["read_fleet"]
 
 _SETTINGS = {"delay_step": "delay_step", "duration": "duration", "dt": "dt", "kg": "kg",
              "target_ratio": "target_ratio", "viscous": "viscous", "order": "order", "heel_nodes": "n_heel",
-             "z_nodes": "n_z", "trim": "trim", "early_stop": "early_stop", "capsize_angle_deg": "capsize_angle"}
+             "z_nodes": "n_z", "trim": "trim", "early_stop": "early_stop", "capsize_angle_deg": "capsize_angle",
+             "nonpassive": "nonpassive", "bem_panels": "bem_panels", "bem_frequencies": "bem_frequencies"}
 _RUN = ("store", "executor", "bem")
 
 
@@ -84,9 +88,6 @@ def read_fleet(path) -> tuple[list, FleetSettings, dict[str, Any]]:
     bem = st.get("bem", {})
     if not isinstance(bem, dict):
         raise CaseError("[settings] bem must be a table ([settings.bem]) of lossofload.bem.capytaine's keywords")
-    bem = dict(bem)
-    if "resolution" in bem:
-        kw["bem_resolution"] = bem.pop("resolution")
     kw["bem_options"] = tuple(sorted(bem.items()))
     try:
         settings = FleetSettings(**kw)
@@ -149,26 +150,26 @@ def _member(entry: dict, i: int, base: Path):
         except ValueError as exc:
             raise CaseError(f"{where}: {exc}") from None
     else:
-        member = ParametricMember(name, _particulars(where, e))
+        member = ParametricMember(name, _particulars(where, {"name": name, **e}))
     if scale is not None:
         member = member.scaled(_number(f"{where} scale", scale), name=name)
     return member
 
 
 def _particulars(where: str, e: dict):
-    """lossofload.bem.HullParticulars of a member's keys (and its [member.pontoon])."""
-    from .. import bem
+    """lossofload.hulls.HullParticulars of a member's keys (and its [member.pontoon])."""
+    from .. import hulls
 
     kw = dict(e)
     pontoon = kw.pop("pontoon", None)
     try:
         if isinstance(pontoon, dict):
-            kw["pontoon"] = bem.Pontoon(**pontoon)
+            kw["pontoon"] = hulls.Pontoon(**pontoon)
         elif pontoon not in (None, False):
             raise CaseError(f"{where}: pontoon must be a table ([member.pontoon]) or false, got {pontoon!r}")
-        return bem.HullParticulars(**kw)
+        return hulls.HullParticulars(**kw)
     except TypeError as exc:
-        raise CaseError(f"{where}: {exc}; the keys are those of lossofload.bem.HullParticulars (docs/bem.md)") \
+        raise CaseError(f"{where}: {exc}; the keys are those of lossofload.hulls.HullParticulars (docs/bem.md)") \
             from None
     except ValueError as exc:
         raise CaseError(f"{where}: {exc}") from None

@@ -11,13 +11,13 @@ carries (docs/fleet.md).
 * :class:`CaseMember`: a user's ship from a case file (docs/own_ship.md): its mesh, BEM
   file, ship, load, cranes, openings and damping as the case file gives them.
 * :class:`ParametricMember`: a ship given by its hull particulars
-  (``lossofload.bem.HullParticulars``): the mesh, the BEM solve (``lossofload.bem.capytaine``)
+  (``lossofload.hulls.HullParticulars``): the mesh, the BEM solve (``lossofload.bem.capytaine``)
   and, by default, the lift (``Lift.like_demo``) come from them.
 
 ``member.scaled(lam)`` is the member at Froude scale ``lam`` (model / ship): lengths x lam,
 masses x lam^3, inertias x lam^5, times x sqrt(lam), frequencies / sqrt(lam); a
-parametric member's hull and BEM are made again at that scale, a data member's mesh and
-BEM data are scaled (:func:`froude_hydrodata`).
+parametric member's mesh is scaled and its BEM solved again at that scale, a data
+member's mesh and BEM data are scaled (:func:`froude_hydrodata`).
 """
 from __future__ import annotations
 
@@ -296,51 +296,54 @@ def demo_member(name: str = "demo") -> DataMember:
 
 @dataclass(frozen=True)
 class ParametricMember:
-    """A fleet member given by its hull particulars (``lossofload.bem.HullParticulars``):
-    the hull mesh (``particulars.hull(resolution)``), the BEM data
-    (``lossofload.bem.capytaine``, cached on disk by it) and, unless ``lift`` is given,
-    the lift (``Lift.like_demo``) all come from them. ``resolution``: the BEM mesh's
-    resolution (None: the study's ``bem_resolution``)."""
+    """A fleet member given by its hull particulars (:class:`lossofload.hulls.HullParticulars`):
+    the hull mesh (``hull()``, the hydrostatic resolution: the table), the BEM data
+    (``lossofload.bem.capytaine`` on ``bem_hull``, cached on disk by it) and, unless
+    ``lift`` is given, the lift (``Lift.like_demo`` of its Lpp, beam, depth and
+    displacement at the draught) all come from them."""
 
     name: str
     hull_particulars: Any
     lift: Lift | None = None
-    resolution: Any = None
-    lam: float = 1.0
+
+    def __post_init__(self):
+        from ..hulls.parametric import HullParticulars
+
+        if not isinstance(self.hull_particulars, HullParticulars):
+            raise InputError(f"fleet member {self.name!r}: hull_particulars must be a "
+                             f"lossofload.hulls.HullParticulars, got {type(self.hull_particulars).__name__}")
+        if self.lift is not None and not isinstance(self.lift, Lift):
+            raise InputError(f"fleet member {self.name!r}: lift must be a lossofload.fleet.Lift or None")
 
     @property
     def particulars(self) -> Particulars:
         p = self.hull_particulars
-        pontoon = getattr(p, "pontoon", None)
-        return Particulars(p.lpp, p.beam, p.depth, p.draught, p.bilge_radius,
-                           pontoon="" if pontoon is None else "yes")
-
-    def displacement(self, table) -> float:
-        """The ship with its load [kg]: what the hull displaces level at its draught."""
-        from ..hydrostatics.exact import hydrostatics
-
-        p = self.hull_particulars
-        hull = p.hull(self.resolution) if self.resolution is not None else p.hull()
-        z = p.draught - hull.reference_point[2]
-        return float(hydrostatics(hull, -z).volume) * table.rho
+        pt = p.pontoon
+        label = "" if pt is None else f"{pt.width:g} m x {pt.x_fore - pt.x_aft:g} m"
+        return Particulars(p.lpp, p.beam, p.depth, p.draught, p.shape().bilge_radius, pontoon=label)
 
     def the_lift(self, displacement: float) -> Lift:
+        """The given lift, or the demo's carried over (``Lift.like_demo``)."""
         if self.lift is not None:
             return self.lift
         p = self.hull_particulars
         return Lift.like_demo(p.lpp, p.beam, p.depth, displacement)
 
     def scaled(self, lam: float, name: str | None = None) -> ParametricMember:
-        """This member at Froude scale ``lam``: its particulars scaled (the mesh and BEM
-        made again at that scale), a given lift scaled."""
+        """This member at Froude scale ``lam``: its particulars scaled (``HullParticulars.scaled``:
+        the meshes are this one's times ``lam``, the BEM solved again at that scale), a given
+        lift scaled."""
         lam = finite_number("lam", lam, positive=True)
         return replace(self, name=name or f"{self.name} 1:{1 / lam:g}",
                        hull_particulars=self.hull_particulars.scaled(lam),
-                       lift=None if self.lift is None else self.lift.scaled(lam), lam=self.lam * lam)
+                       lift=None if self.lift is None else self.lift.scaled(lam))
 
     def fingerprint(self) -> dict:
-        return {"hull_particulars": self.hull_particulars, "lift": self.lift, "resolution": self.resolution,
-                "lam": self.lam}
+        """The hull mesh (at the hydrostatic resolution), its particulars and the lift."""
+        p = self.hull_particulars
+        h = p.hull()
+        return {"hull_particulars": repr(p), "mesh": (np.asarray(h.vertices), np.asarray(h.faces)),
+                "lift": self.lift}
 
 
 @dataclass(frozen=True)
