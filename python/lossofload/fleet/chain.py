@@ -40,8 +40,15 @@ class FleetSettings:
     ``[damping]``); False for none (Froude similarity: Ikeda's friction follows
     Reynolds). ``order``: the radiation fit's order; ``nonpassive``: what the fit does
     with BEM frequencies whose damping is not passive (``fit_radiation``: "raise", or
-    "drop" them with a warning, e.g. the highest frequencies of a coarse mesh). Table: ``n_heel``, ``n_z``, ``trim``
-    of ``HydrostaticTable.from_hull``. BEM (parametric members): ``bem_panels`` panels
+    "drop" them with a warning, e.g. the highest frequencies of a coarse mesh).
+
+    Table (``HydrostaticTable.from_hull``): ``n_heel`` heel nodes on the circle, ``n_z``
+    heave nodes of the reference point over ``z_range`` times the depth (the same grid at
+    every scale), ``trim`` (min, max [rad], nodes); the defaults are the demo table's grid
+    (1.5 deg of heel, 11 trim nodes over +-4 deg; heave -5 .. +6 m on the demo), fine
+    enough for the early stop's energy bound.
+
+    BEM (parametric members): ``bem_panels`` panels
     along Lpp (the panel size Lpp / bem_panels, the same mesh at every Froude scale;
     None: ``lossofload.bem.capytaine``'s default, Lpp / 33.2), ``bem_frequencies`` that many
     frequencies evenly over the range of capytaine's default grid (Froude-scaled like it;
@@ -59,9 +66,10 @@ class FleetSettings:
     viscous: bool = True
     order: int = 14
     nonpassive: str = "raise"
-    n_heel: int = 72
-    n_z: int = 41
-    trim: tuple = (-0.2, 0.2, 21)
+    n_heel: int = 240
+    n_z: int = 31
+    z_range: tuple = (-0.3, 0.36)
+    trim: tuple = (-0.07, 0.07, 11)
     bem_panels: float | None = None
     bem_frequencies: int | None = None
     bem_options: tuple = ()
@@ -82,6 +90,10 @@ class FleetSettings:
             raise InputError(f"settings nonpassive must be 'raise' or 'drop', got {self.nonpassive!r}")
         set_(self, "n_heel", whole_number("settings n_heel", self.n_heel, minimum=8))
         set_(self, "n_z", whole_number("settings n_z", self.n_z, minimum=4))
+        lo, hi = (finite_number("settings z_range (fractions of the depth)", v) for v in self.z_range)
+        if not lo < 0 < hi:
+            raise InputError(f"settings z_range must be (low < 0, high > 0) fractions of the depth, got {self.z_range}")
+        set_(self, "z_range", (lo, hi))
         if self.bem_frequencies is not None:
             set_(self, "bem_frequencies", whole_number("settings bem_frequencies", self.bem_frequencies, minimum=8))
         if self.bem_panels is not None:
@@ -129,22 +141,43 @@ def prepare(member, settings: FleetSettings) -> Prepared:
         return Prepared(case.lift.hydrostatics, case.hydro_data, 0.0, case=case)  # its BEM data are given
     if isinstance(member, ParametricMember):
         from ..bem import capytaine, default_frequencies
-        from ..hydrostatics.table import HydrostaticTable
 
         p = member.hull_particulars
         options = {"headings": (), **dict(settings.bem_options)}
-        if settings.bem_frequencies is not None:
-            grid = default_frequencies(p.lpp)
-            options["frequencies"] = np.linspace(grid[0], grid[-1], settings.bem_frequencies)
+        grid = default_frequencies(p.lpp)
+        options["frequencies"] = grid if settings.bem_frequencies is None else \
+            np.linspace(grid[0], grid[-1], settings.bem_frequencies)
         panel = None if settings.bem_panels is None else p.lpp / settings.bem_panels
         t0 = time.perf_counter()
-        hydro = capytaine(p, panel_size=panel, **options)
+        hydro = capytaine(_bem_mesh(p, panel), waterline=p.draught, **options)
         bem_time = time.perf_counter() - t0  # a few ms where capytaine's own cache had it
-        table = HydrostaticTable.from_hull(p.hull(), n_heel=settings.n_heel, trim=settings.trim, n_z=settings.n_z,
-                                           rho=hydro.rho, g=hydro.g)
+        table = table_of(p.hull(), p.depth, settings, hydro.rho, hydro.g)
         return Prepared(table, hydro, bem_time)
     raise InputError(f"a fleet member must be a DataMember, CaseMember or ParametricMember, got "
                      f"{type(member).__name__}")
+
+
+def _bem_mesh(particulars, panel_size):
+    """The particulars' BEM mesh with the vertices that lie on the design waterline to
+    round-off (within 1e-9 Lpp; the generator leaves some 1e-10 m off it) put on it:
+    Capytaine's clipping at the waterline refuses a vertex a hair above or below it."""
+    from ..hydrostatics.hull import Hull
+
+    mesh = particulars.bem_hull(panel_size)
+    v = np.array(mesh.vertices, float)
+    near = np.abs(v[:, 2] - particulars.draught) <= 1e-9 * particulars.lpp
+    v[near, 2] = particulars.draught
+    return Hull(v, mesh.faces, mesh.reference_point, name=mesh.name)
+
+
+def table_of(hull, depth: float, settings: FleetSettings, rho: float, g: float):
+    """The hydrostatic table of ``hull`` on the settings' grid (its heave range in
+    fractions of ``depth``)."""
+    from ..hydrostatics.table import HydrostaticTable
+
+    lo, hi = settings.z_range
+    return HydrostaticTable.from_hull(hull, z=(lo * depth, hi * depth, settings.n_z), n_heel=settings.n_heel,
+                                      trim=settings.trim, rho=rho, g=g)
 
 
 def roll_period(condition, radiation, ship_mass: float, roll_radius: float) -> float:

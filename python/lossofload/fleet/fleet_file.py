@@ -12,9 +12,10 @@ the members.
     nonpassive = "raise"    # or "drop": BEM frequencies with non-passive damping (coarse meshes)
     bem_panels = 20         # panels along Lpp of parametric members (absent: capytaine's Lpp / 33.2)
     bem_frequencies = 30    # over capytaine's default range, Froude-scaled (absent: its 60)
-    heel_nodes = 72         # the table's grid (HydrostaticTable.from_hull)
-    z_nodes = 41
-    trim = [-0.2, 0.2, 21]  # rad
+    heel_nodes = 240        # the table's grid (HydrostaticTable.from_hull)
+    z_nodes = 31
+    z_range = [-0.3, 0.36]  # heave of the reference point / depth
+    trim = [-0.07, 0.07, 11]  # rad
     store = "fleet-store"   # folder of the finished ships, relative to this file
     executor = "threads"    # or "serial"
     [settings.bem]          # keywords of lossofload.bem.capytaine (parametric members)
@@ -52,7 +53,8 @@ __all__ = ["read_fleet"]
 
 _SETTINGS = {"delay_step": "delay_step", "duration": "duration", "dt": "dt", "kg": "kg",
              "target_ratio": "target_ratio", "viscous": "viscous", "order": "order", "heel_nodes": "n_heel",
-             "z_nodes": "n_z", "trim": "trim", "early_stop": "early_stop", "capsize_angle_deg": "capsize_angle",
+             "z_nodes": "n_z", "z_range": "z_range", "trim": "trim", "early_stop": "early_stop",
+             "capsize_angle_deg": "capsize_angle",
              "nonpassive": "nonpassive", "bem_panels": "bem_panels", "bem_frequencies": "bem_frequencies"}
 _RUN = ("store", "executor", "bem")
 
@@ -80,6 +82,11 @@ def read_fleet(path) -> tuple[list, FleetSettings, dict[str, Any]]:
     kw = {_SETTINGS[k]: v for k, v in st.items() if k in _SETTINGS}
     if "capsize_angle" in kw:
         kw["capsize_angle"] = math.radians(_number("[settings] capsize_angle_deg", kw["capsize_angle"]))
+    if "z_range" in kw:
+        zr = kw["z_range"]
+        if not (isinstance(zr, list) and len(zr) == 2):
+            raise CaseError(f"[settings] z_range must be [low, high] (fractions of the depth), got {zr!r}")
+        kw["z_range"] = tuple(zr)
     if "trim" in kw:
         t = kw["trim"]
         if not (isinstance(t, list) and len(t) == 3):

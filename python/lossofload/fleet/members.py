@@ -268,11 +268,10 @@ class DataMember:
 
     def hydro(self, settings):
         """(table, BEM data, BEM seconds): the BEM data are given, so 0 s."""
-        from ..hydrostatics.table import HydrostaticTable
+        from .chain import table_of
 
-        table = self.table if self.table is not None else HydrostaticTable.from_hull(
-            self.hull, n_heel=settings.n_heel, trim=settings.trim, n_z=settings.n_z, rho=self.hydrodata.rho,
-            g=self.hydrodata.g)
+        table = self.table if self.table is not None else table_of(self.hull, self.particulars.depth, settings,
+                                                                   self.hydrodata.rho, self.hydrodata.g)
         return table, self.hydrodata, 0.0
 
 
