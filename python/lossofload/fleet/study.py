@@ -83,22 +83,24 @@ def _submit(executor, fn, *args):
     return executor.submit(fn, *args)
 
 
-def _completed(executor, futures):
+def _first_done(executor, futures) -> list:
+    """The futures of ``futures`` that are done, waiting for the first."""
     if type(executor).__module__.startswith("distributed"):
-        from distributed import as_completed
+        from distributed import wait as dask_wait
 
-        return as_completed(list(futures))
+        return list(dask_wait(list(futures), return_when="FIRST_COMPLETED").done)
     from concurrent.futures import FIRST_COMPLETED, wait
 
-    pending = set(futures)
+    return list(wait(list(futures), return_when=FIRST_COMPLETED).done)
 
-    def gen():
-        while pending:
-            done, _ = wait(list(pending), return_when=FIRST_COMPLETED)
-            for f in done:
-                pending.discard(f)
-                yield f
-    return gen()
+
+def _in_flight(executor, todo: int) -> int:
+    """How many tasks to keep submitted: a Dask cluster takes them all; a local pool as
+    many as it has workers, so that a ship's sweep goes out as soon as its BEM is done,
+    beside the next ship's BEM, not after every other BEM."""
+    if type(executor).__module__.startswith("distributed"):
+        return 2 * todo
+    return max(1, int(getattr(executor, "_max_workers", 2)))
 
 
 def run_fleet(members: Sequence, settings: FleetSettings | None = None, *, store=None, executor=None,
@@ -162,15 +164,19 @@ def run_fleet(members: Sequence, settings: FleetSettings | None = None, *, store
             for m in todo:
                 finish(m, _evaluate_task(m, _prepare_task(m, settings), settings))
         elif todo:
-            stage = {_submit(executor, _prepare_task, m, settings): ("prepare", m) for m in todo}
-            pending = dict(stage)
-            while pending:
-                future = next(iter(_completed(executor, pending)))
-                kind, m = pending.pop(future)
-                if kind == "prepare":
-                    pending[_submit(executor, _evaluate_task, m, future.result(), settings)] = ("evaluate", m)
-                else:
-                    finish(m, future.result())
+            waiting = list(todo)
+            limit = _in_flight(executor, len(todo))
+            pending: dict = {}
+            while waiting or pending:
+                while waiting and len(pending) < limit:
+                    m = waiting.pop(0)
+                    pending[_submit(executor, _prepare_task, m, settings)] = ("prepare", m)
+                for future in _first_done(executor, pending):
+                    kind, m = pending.pop(future)
+                    if kind == "prepare":
+                        pending[_submit(executor, _evaluate_task, m, future.result(), settings)] = ("evaluate", m)
+                    else:
+                        finish(m, future.result())
     except KeyboardInterrupt:
         if own is not None:
             own.shutdown(wait=False, cancel_futures=True)
