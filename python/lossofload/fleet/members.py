@@ -318,7 +318,7 @@ class ParametricMember:
     def particulars(self) -> Particulars:
         p = self.hull_particulars
         pt = p.pontoon
-        label = "" if pt is None else f"{pt.width:g} m x {pt.x_fore - pt.x_aft:g} m"
+        label = "" if pt is None else f"{pt.width:.3g}x{pt.x_fore - pt.x_aft:.3g} m"
         return Particulars(p.lpp, p.beam, p.depth, p.draught, p.shape().bilge_radius, pontoon=label)
 
     def the_lift(self, displacement: float) -> Lift:

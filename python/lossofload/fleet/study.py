@@ -208,7 +208,7 @@ def _reporter(progress, total: int):
 
 def fleet_table(ds: xr.Dataset) -> list[str]:
     """The fleet as the command prints it: one line per ship (angles in degrees)."""
-    cols = (("Lpp", "lpp", 7, 1), ("B", "beam", 6, 2), ("Cb", "block_coefficient", 5, 3), ("pontoon", "pontoon", 9, 0),
+    cols = (("Lpp", "lpp", 7, 1), ("B", "beam", 6, 2), ("Cb", "block_coefficient", 5, 3), ("pontoon", "pontoon", 12, 0),
             ("KG", "kg", 6, 2), ("GM", "gm", 5, 2), ("A2/A1", "area_ratio", 6, 3), ("phi_x", "phi_x", 6, 2),
             ("lever", "roll_lever_arm", 6, 2), ("phi_max", "roll_max", 7, 2), ("allowed", "roll_allowed", 7, 2),
             ("t_d", "delay_of_roll_max", 5, 1), ("kin", "energy_kinetic", 5, 2), ("pot", "energy_potential", 5, 2),

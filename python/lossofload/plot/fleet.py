@@ -34,5 +34,5 @@ def plot_fleet(fleet: xr.Dataset, path=None):
         a.set(xlabel=label, ylabel=r"$\varphi_{max}$ / deg")
         a.grid(alpha=0.3)
     axes[0].set_title("simulated worst case against the allowed angle")
-    axes[1].set_title("simulated worst case against the area ratio's energy balance")
+    axes[1].set_title("simulated worst case against the lever-arm curve")
     return finish(fig, path)
