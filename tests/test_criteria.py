@@ -344,3 +344,23 @@ def test_box_opening_under_water_at_phi2():
     assert r.phi1 < r.phi_f < r.phi2
     assert r.phi_f == pytest.approx(ref, abs=2e-3)  # linear between 1 deg grid angles
     assert r.A2 == 0.0 and not r.result("DNV GL", "area_ratio", "sheltered").passed
+
+
+def test_the_lever_arm_roll_is_the_energy_balance_of_h2():
+    """lever_arm_roll: on h2 = phi - phi2 the ship released at rest at 0 swings to
+    2 phi2 (the area gained returned, (phi - phi2)^2 / 2 = phi2^2 / 2); on
+    h2 = (phi - 0.2)(0.5 - phi) the area to phi_v (0.3^3 / 6) is less than A1 (0.0087 m
+    rad): by the lever arms the ship capsizes, NaN."""
+    import xarray as xr
+    from lossofload.stability.criteria import lever_arm_roll
+
+    heel = np.linspace(-1.0, 2.0, 601)
+
+    def curve(lever):
+        return xr.Dataset({"righting_lever": ("heel", lever)}, coords={"heel": heel})
+
+    linear = assess(None, curve(heel - 0.2), phi1=0.0)
+    assert lever_arm_roll(linear) == pytest.approx(0.4, abs=1e-9)
+    capsizing = assess(None, curve((heel - 0.2) * (0.5 - heel)), phi1=0.0)
+    assert capsizing.A1 == pytest.approx(0.006 + 0.008 / 3, rel=1e-6)
+    assert np.isnan(lever_arm_roll(capsizing))
