@@ -185,3 +185,31 @@ def test_the_fleet_command_prints_the_table_and_draws_the_figure(tmp_path, capsy
         assert ds.roll_max.attrs["units"] == "rad" and ds.sizes["ship"] == 1
     assert main(["fleet", str(tmp_path / "fleet.toml")]) == 0
     assert "from the store" in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_a_case_file_is_a_member(tmp_path):
+    """The crane barge of docs/own_ship.md as a member, its KG kept: the condition, the
+    criteria and the damping are the case file's; its energy at phi_max adds up; a copy of
+    the case with another [damping] has another key."""
+    from pathlib import Path
+
+    from lossofload.io.case import read_case
+    from lossofload.stability.loading import lift_criteria
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "crane_barge" / "case.toml"
+    member = fleet.CaseMember("barge", path, keep_kg=True)
+    ds = fleet.assess(member, fleet.FleetSettings(delay_step=2.0, duration=40.0))
+    case = read_case(path)
+    assert float(ds.kg) == pytest.approx(8.0, abs=1e-12)
+    assert float(ds.area_ratio) == pytest.approx(lift_criteria(case.lift, openings=case.openings).ratio, rel=1e-12)
+    assert float(ds.roll_damping) == 2.5e8
+    total = sum(float(ds[k]) for k in ("energy_kinetic", "energy_potential", "energy_radiation_dissipated",
+                                       "energy_viscous_dissipated"))
+    assert total == pytest.approx(1.0, abs=0.02)
+    for f in path.parent.iterdir():
+        (tmp_path / f.name).write_bytes(f.read_bytes())
+    (tmp_path / "case.toml").write_text(path.read_text().replace("linear = 2.5e8", "linear = 2.6e8"))
+    settings = fleet.FleetSettings()
+    assert fleet.ship_key(fleet.CaseMember("barge", tmp_path / "case.toml", keep_kg=True), settings) != \
+        fleet.ship_key(member, settings)

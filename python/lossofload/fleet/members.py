@@ -275,9 +275,10 @@ class DataMember:
         return table, self.hydrodata, 0.0
 
 
-def _radiation_fingerprint(model) -> tuple:
-    return tuple(np.asarray(getattr(model, k)) for k in ("poles", "residues", "added_mass_inf")
-                 if hasattr(model, k))
+def _radiation_fingerprint(model) -> dict:
+    """A radiation model's fitted elements (poles and residues), A_inf and reference point."""
+    return {"dofs": model.dofs, "elements": model.elements, "added_mass_inf": np.asarray(model.added_mass_inf),
+            "reference_point": np.asarray(model.reference_point)}
 
 
 def demo_member(name: str = "demo") -> DataMember:
@@ -370,12 +371,26 @@ class CaseMember:
             object.__setattr__(self, "kg_bracket", (lo, hi))
 
     def fingerprint(self) -> dict:
-        """The bytes of the case file and of every file it names (read by ``read_case``)."""
-        from ..io.case import read_case
+        """The bytes of the case file and of the data files it names ([hydrostatics] and
+        [radiation] file, [waves] excitation; a folder by its files), without reading the
+        case (which fits its radiation)."""
+        import tomllib
 
-        case = read_case(self.path)
-        return {"files": [(str(f.name), f.read_bytes() if f.is_file() else repr(sorted(p.name for p in f.iterdir())))
-                          for f in [self.path, *case.files]], "keep_kg": self.keep_kg, "kg_bracket": self.kg_bracket}
+        from .._validate import text_of
+
+        try:
+            doc = tomllib.loads(text_of(self.path, "case file"))
+        except tomllib.TOMLDecodeError as exc:
+            raise InputError(f"fleet member {self.name!r}: {self.path}: not valid TOML: {exc}") from None
+        named = [doc.get(section, {}).get(key) for section, key in
+                 (("hydrostatics", "file"), ("radiation", "file"), ("waves", "excitation"))]
+        parts: list = [("case", self.path.read_bytes())]
+        for name in (n for n in named if isinstance(n, str)):
+            f = self.path.parent / name
+            files = sorted(f.rglob("*")) if f.is_dir() else [f]
+            parts += [(str(g.relative_to(self.path.parent)), g.read_bytes() if g.is_file() else b"")
+                      for g in files if g.is_file() or not g.exists()]
+        return {"files": parts, "keep_kg": self.keep_kg, "kg_bracket": self.kg_bracket}
 
     def scaled(self, lam: float, name: str | None = None):
         raise InputError(f"fleet member {self.name!r} is a case file: scale its mesh and BEM file, or give the ship "
