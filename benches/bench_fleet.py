@@ -66,13 +66,14 @@ def main() -> None:
                                  progress=True)
         wall = time.perf_counter() - t0
     load = os.getloadavg()
-    bem, sweep = float(ds.bem_time.sum()), float(ds.sweep_time.sum())
-    print(f"wall {wall:.1f} s ({wall / 60:.2f} min); BEM solves {bem:.1f} s summed over the ships "
-          f"({bem / wall:.0%} of the wall time); sweeps {sweep:.1f} s summed; load after "
+    bem, sweep, rest = (float(ds[v].sum()) for v in ("bem_time", "sweep_time", "evaluate_time"))
+    print(f"wall {wall:.1f} s ({wall / 60:.2f} min); summed over the ships: BEM {bem:.1f} s, the rest of the chain "
+          f"{rest:.1f} s (of it the sweeps {sweep:.1f} s): the BEM's share {bem / (bem + rest):.0%}; load after "
           f"{load[0]:.2f} {load[1]:.2f} {load[2]:.2f}")
     for name in ds.ship.values:
         s = ds.sel(ship=name)
-        print(f"  {str(name):<12} BEM {float(s.bem_time):6.1f} s  sweep {float(s.sweep_time):6.1f} s  "
+        print(f"  {str(name):<12} BEM {float(s.bem_time):6.1f} s  rest {float(s.evaluate_time):6.1f} s  "
+              f"sweep {float(s.sweep_time):6.1f} s  "
               f"phi_max {np.degrees(float(s.roll_max)):6.2f} deg  allowed {np.degrees(float(s.roll_allowed)):6.2f}")
 
 

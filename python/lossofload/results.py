@@ -203,6 +203,8 @@ VARIABLES: dict[str, dict[str, str]] = {
                             "units": "1"},
     "bem_time": {"long_name": "wall time of the ship's BEM solve (0: data given or cached)", "units": "s"},
     "sweep_time": {"long_name": "wall time of the ship's delay sweep", "units": "s"},
+    "evaluate_time": {"long_name": "wall time of the ship's chain after the BEM (fit, condition, Ikeda, sweep, "
+                                   "energy run)", "units": "s"},
     "n_delays": {"long_name": "number of delays of the sweep", "units": "1"},
     "from_store": {"long_name": "the ship's result was read from the fleet store", "units": "1"},
     # ------------------------------------------------ energy_split (below)

@@ -298,6 +298,7 @@ def evaluate(member, prepared: Prepared, settings: FleetSettings, *, progress: b
     from ..stability.criteria import lever_arm_roll
     from ..studies.sweep import sweep_delay
 
+    t_start = time.perf_counter()
     lc, radiation, roll_radius, particulars, d44, ship_mass = _condition(member, prepared, settings)
     lift = lc.lift
     period = roll_period(lc, radiation, ship_mass, roll_radius)
@@ -334,6 +335,7 @@ def evaluate(member, prepared: Prepared, settings: FleetSettings, *, progress: b
         "roll_damping": d44, **energies, "passed_area_ratio": bool(imo.passed),
         "passed_dynamic_roll": bool(dnv.passed), "capsized": bool(sweep.capsized.values[worst]),
         "bem_time": prepared.bem_time, "sweep_time": sweep_time, "n_delays": delays.size,
+        "evaluate_time": time.perf_counter() - t_start,
     }
     ds = xr.Dataset({k: ((), v) for k, v in values.items()})
     ds.attrs.update(member=member.name, delay_step=settings.delay_step, dt=settings.dt, duration=settings.duration,
