@@ -213,3 +213,18 @@ def test_a_case_file_is_a_member(tmp_path):
     settings = fleet.FleetSettings()
     assert fleet.ship_key(fleet.CaseMember("barge", tmp_path / "case.toml", keep_kg=True), settings) != \
         fleet.ship_key(member, settings)
+
+
+@pytest.mark.slow
+def test_a_dask_client_gives_the_serial_fleet():
+    """Each ship's BEM and sweep as tasks on a Dask client (in-process workers): the same
+    outcomes, bit for bit, as the ships one after the other."""
+    distributed = pytest.importorskip("distributed")
+    base = fleet.demo_member("a")
+    other = dataclasses.replace(base, name="b", lift=dataclasses.replace(base.lift, hook_length=12.0))
+    settings = fleet.FleetSettings(delay_step=3.0, duration=40.0)
+    with distributed.Client(processes=False, n_workers=1, threads_per_worker=2, dashboard_address=None) as client:
+        on_dask = fleet.run_fleet([base, other], settings, executor=client)
+    serial = fleet.run_fleet([base, other], settings)
+    np.testing.assert_array_equal(on_dask.roll_max.values, serial.roll_max.values)
+    np.testing.assert_array_equal(on_dask.kg.values, serial.kg.values)
