@@ -64,7 +64,7 @@ if _typing.TYPE_CHECKING:
     from .stability import criteria, ikeda, loading
     from .stability.ikeda import BilgeKeel, demo_bilge_keels, ikeda_roll_damping
     from .studies import compare_configurations, gm_threshold, load_yaw, sweep_configurations, sweep_delay
-    from .studies.monte_carlo import monte_carlo
+    from .studies.monte_carlo import exceedance, monte_carlo, monte_carlo_sample
     from .studies.sweep import sweep_breaking_load
     from .waves import (
         IrregularWave,
@@ -103,6 +103,8 @@ _SOURCES = {
     **dict.fromkeys(["IrregularWave", "Jonswap", "PiersonMoskowitz", "RegularWave", "TabulatedSpectrum", "WaveWarning",
                      "wave_number"], ".waves"),
     "rao": ".waves.rao",
+    # the Monte Carlo's exceedance and the rerun of one of its samples
+    **dict.fromkeys(["exceedance", "monte_carlo_sample"], ".studies"),
 }
 __getattr__, __dir__ = _lazy.attach(__name__, _SOURCES, shadowed=("hydrostatics",))
 
@@ -185,4 +187,6 @@ __all__ = [
     "WaveWarning",
     "wave_number",
     "rao",
+    "exceedance",
+    "monte_carlo_sample",
 ]

@@ -137,6 +137,10 @@ class System:
     def sample_configurations(self, crane_tips: npt.NDArray[np.float64], hook_lengths: npt.NDArray[np.float64],
                               delays: npt.NDArray[np.float64], duration: float, dt: float, side: float,
                               capsize_angle: float, early_stop: bool = False) -> _Outcomes: ...
+    def sample_forces(self, forces: Sequence[_ForceModel], state: npt.NDArray[np.float64],
+                      extra: npt.NDArray[np.float64], time: float, delays: Sequence[float], duration: float,
+                      dt: float, side: float, capsize_angle: float, early_stop: bool = False,
+                      kind: str = "coupled") -> _Outcomes: ...
     def run_many(self, kind: str, state: npt.NDArray[np.float64], extra: npt.NDArray[np.float64], time: float,
                  delays: Sequence[float | None], duration: float, dt: float, output_every: int = 1,
                  record_states: bool = False) -> list[_Run]: ...

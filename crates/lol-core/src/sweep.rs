@@ -481,6 +481,47 @@ pub fn sweep_breaking_loads(
         .collect()
 }
 
+// ---------------------------------------------------------------- samples, each with a force of its own
+
+/// Outcomes of one run per sample, sample `i` on `base` with `forces[i]` after its
+/// other force models (e.g. the sample's own sea, a `WaveExcitation`) and failing at
+/// `delays[i]`, all from `start` (a state of `base` with the extra force's states
+/// appended), in parallel. Each equals [`sweep_delays`] of `base.with_force(forces[i])`
+/// with its one delay, bit for bit, whatever the threads. The early stop is each run's
+/// own certificate (none where a force's energy cannot be bounded).
+pub fn sample_forces(
+    base: &System,
+    forces: &[std::sync::Arc<dyn crate::forces::ShipForce>],
+    start: &SimState,
+    delays: &[f64],
+    spec: &SweepSpec,
+) -> Result<Vec<Outcome>> {
+    if delays.len() != forces.len() {
+        return Err(Error::invalid(
+            "delays",
+            format!("has {} values for {} forces: give one a sample", delays.len(), forces.len()),
+        ));
+    }
+    forces
+        .par_iter()
+        .zip(delays.par_iter())
+        .enumerate()
+        .map(|(i, (force, &delay))| {
+            let named = |e: Error| match e {
+                Error::InvalidInput { name, reason } => {
+                    Error::InvalidInput { name: format!("sample {i}: {name}"), reason }
+                }
+                other => other,
+            };
+            let sys = base.with_force(force.clone()).map_err(named)?;
+            let mut out = sweep_delays(&sys, start, &[delay], spec).map_err(named)?;
+            out.pop().ok_or_else(|| Error::Numerical("internal: no outcome".into()))
+        })
+        .collect::<Vec<Result<Outcome>>>()
+        .into_iter()
+        .collect() // the first failing sample by index, whatever the threads
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -540,5 +581,24 @@ mod tests {
         assert_eq!(number("end_time"), [3.0, 3.0]);
         assert_eq!(number("failure_time")[0], out[0].failure_time);
         assert!(number("failure_time")[1].is_nan(), "the second delay's rope did not fail");
+    }
+
+    /// Each sample with its own force is the sweep of the lift with that force, bit for bit.
+    #[test]
+    fn samples_with_their_own_forces_are_the_sweeps_of_their_systems() {
+        let sys = damped();
+        let forces: Vec<Arc<dyn ShipForce>> =
+            [1e8, 4e8].iter().map(|&d| Arc::new(RollDamping::new(d, 0.0).unwrap()) as Arc<dyn ShipForce>).collect();
+        // the start holds the extra force's states too (the same for both dampings)
+        let s = start(&sys.with_force(forces[0].clone()).unwrap());
+        let spec = SweepSpec { duration: 4.0, dt: 0.02, side: -1.0, capsize_angle: 1.5, early_stop: false };
+        let delays = [1.5, 1.5];
+        let out = sample_forces(&sys, &forces, &s, &delays, &spec).unwrap();
+        for (i, f) in forces.iter().enumerate() {
+            let own = sys.with_force(f.clone()).unwrap();
+            assert_eq!(out[i], sweep_delays(&own, &s, &[delays[i]], &spec).unwrap()[0]);
+        }
+        assert_ne!(out[0], out[1], "the two dampings give two outcomes");
+        assert!(sample_forces(&sys, &forces, &s, &delays[..1], &spec).is_err());
     }
 }

@@ -979,6 +979,38 @@ impl System {
         })
     }
 
+    /// One run per sample, sample i with `forces[i]` after this system's force models
+    /// (its own sea) and failing at `delays[i]`, all from one start state (with the extra
+    /// force's states appended), in parallel over threads (GIL released). Outcomes as in
+    /// `sweep_delays`.
+    #[pyo3(signature = (forces, state, extra, time, delays, duration, dt, side, capsize_angle, early_stop=false, kind="coupled"))]
+    #[allow(clippy::too_many_arguments)]
+    fn sample_forces<'py>(
+        &self,
+        py: Python<'py>,
+        forces: Vec<Bound<'py, PyAny>>,
+        state: PyReadonlyArray1<f64>,
+        extra: PyReadonlyArray1<f64>,
+        time: f64,
+        delays: Vec<f64>,
+        duration: f64,
+        dt: f64,
+        side: f64,
+        capsize_angle: f64,
+        early_stop: bool,
+        kind: &str,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        guard(|| {
+            let forces = forces.iter().map(force_model).collect::<PyResult<Vec<_>>>()?;
+            let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
+            let spec = sweep_spec(duration, dt, side, capsize_angle, early_stop);
+            let sys = self.inner.clone();
+            let out =
+                interruptible(py, || fenced(|| Ok(sweep::sample_forces(&sys, &forces, &start, &delays, &spec)?)))?;
+            outcomes_to(py, &out)
+        })
+    }
+
     /// Many runs from one start state, one per delay, in parallel (GIL released).
     #[pyo3(signature = (kind, state, extra, time, delays, duration, dt, output_every=1, record_states=false))]
     #[allow(clippy::too_many_arguments)]

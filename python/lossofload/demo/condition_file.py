@@ -95,7 +95,8 @@ def load(path, key: str) -> dict | None:
     r = meta["report"]
     results = tuple(CriterionResult(TABLE_1_1[i], value, required, margin, passed, tandem, detail)
                     for i, value, required, margin, passed, tandem, detail in r["results"])
-    report = CriteriaReport(**{k: float(r[k]) for k in _REPORT_SCALARS}, results=results,
+    scalars: dict[str, Any] = {k: float(r[k]) for k in _REPORT_SCALARS}
+    report = CriteriaReport(**scalars, results=results,
                             h1=_unpack_curve(r["h1"], "h1", arrays), h2=_unpack_curve(r["h2"], "h2", arrays),
                             notes=tuple(r["notes"]))
     ik = meta["ikeda"]

@@ -130,8 +130,14 @@ def run_system(lift, waves=None, wave_phase: str = "mean") -> RunSystem:
     names = tuple(lift._work_names)
     if waves is None:
         return RunSystem(lift._system, names, None, lift._system.n_extra)
-    force = _core.WaveExcitation(**coefficients(lift, waves), displaced=phase == "displaced")
-    return RunSystem(lift._system.with_force(force), names + ("wave_work",), waves, lift._system.n_extra)
+    return RunSystem(lift._system.with_force(wave_force(lift, waves, phase)), names + ("wave_work",), waves,
+                     lift._system.n_extra)
 
 
-__all__ = ["RunSystem", "run_system", "coefficients", "WAVE_FRAME_ORIGIN", "WAVE_PHASES"]
+def wave_force(lift, waves, wave_phase: str = "mean") -> _core.WaveExcitation:
+    """lol-core's wave force of ``waves`` on ``lift`` (a run's sea; the force a Monte
+    Carlo sample adds to the lift's system)."""
+    return _core.WaveExcitation(**coefficients(lift, waves), displaced=_checked_phase(wave_phase) == "displaced")
+
+
+__all__ = ["RunSystem", "run_system", "wave_force", "coefficients", "WAVE_FRAME_ORIGIN", "WAVE_PHASES"]

@@ -83,7 +83,7 @@ from ..errors import InputError
 from ..results import describe
 
 __all__ = ["Criterion", "CriterionResult", "CriteriaReport", "TABLE_1_1", "assess", "loss_of_load",
-           "tandem_phi_x"]
+           "tandem_phi_x", "DirectAssessment", "DYNAMIC_ROLL_CRITERION"]
 
 _DEG = math.pi / 180.0
 #: pass when margin >= -_TOL (absorbs round-off at a limit met exactly)
@@ -179,6 +179,58 @@ def _table_1_1():
 #: the limits of Table 1.1 of the dissertation (see the module docstring)
 TABLE_1_1: tuple[Criterion, ...] = _table_1_1()
 
+#: the dynamic-roll row of a simulation with linear hydrodynamics (this package's):
+#: phi_max <= min(phi_f - 3 deg, phi_v - 7 deg), the limit of the direct assessment
+DYNAMIC_ROLL_CRITERION: Criterion = next(c for c in TABLE_1_1 if c.kind == "dynamic_roll" and c.allowed
+                                         and c.institution == "DNV GL (linear hydrodynamics)")
+
+
+def _dynamic_roll_limit(c: Criterion, phi_f: float, phi_v: float) -> float:
+    """The dynamic-roll limit of criterion ``c`` [rad, from upright]: the least of
+    |phi_f| - flooding margin and |phi_v| - vanishing margin of those known (NaN if
+    neither is)."""
+    terms = []
+    if c.flooding_margin is not None and math.isfinite(phi_f):
+        terms.append(abs(phi_f) - c.flooding_margin)
+    if c.vanishing_margin is not None and math.isfinite(phi_v):
+        terms.append(abs(phi_v) - c.vanishing_margin)
+    return min(terms) if terms else math.nan
+
+
+@dataclass(frozen=True)
+class DirectAssessment:
+    """The direct assessment of a loss of load in exposed waters, where Table 1.1 allows
+    no dynamic-roll criterion: the probability that phi_max exceeds the dynamic-roll
+    limit ``limit`` [rad] (:data:`DYNAMIC_ROLL_CRITERION`) in the stated sea state
+    ``sea``, from a Monte Carlo over the delay (``distribution``) and the sea's
+    realisations: ``probability`` with its Clopper-Pearson ``confidence`` bounds
+    (``lower``, ``upper``), ``exceedances`` of ``n`` samples with an outcome
+    (``n_no_second_failure`` left out). Made by
+    :meth:`lossofload.studies.monte_carlo.Exceedance.report` or
+    ``lift_criteria(lift, ..., monte_carlo=outcomes)``."""
+
+    limit: float
+    probability: float
+    lower: float
+    upper: float
+    confidence: float
+    n: int
+    exceedances: int
+    n_no_second_failure: int = 0
+    sea: str = ""
+    distribution: str = ""
+
+    def __str__(self) -> str:
+        out = ["Direct assessment (exposed waters: the dynamic-roll criterion of Table 1.1 is not allowed there)",
+               f"  sea state: {self.sea or 'calm water'}",
+               f"  delay of the second failure: {self.distribution}" if self.distribution else "",
+               f"  P(phi_max > {self.limit / _DEG:.2f} deg = {DYNAMIC_ROLL_CRITERION.limit_text().split('<= ')[1]}) "
+               f"= {self.probability:.4f}, {self.confidence:.0%} interval [{self.lower:.4f}, {self.upper:.4f}] "
+               f"(Clopper-Pearson): {self.exceedances} of {self.n} samples"]
+        if self.n_no_second_failure:
+            out.append(f"  {self.n_no_second_failure} samples left out: their delay is at or after the end of the run")
+        return "\n".join(line for line in out if line)
+
 
 @dataclass(frozen=True)
 class CriterionResult:
@@ -233,6 +285,26 @@ class CriteriaReport:
     h1: xr.Dataset | None = None
     h2: xr.Dataset | None = None
     notes: tuple = field(default=())
+    direct: DirectAssessment | None = None
+
+    @property
+    def dynamic_roll_limit(self) -> float:
+        """The dynamic-roll limit [rad, from upright] of :data:`DYNAMIC_ROLL_CRITERION`,
+        min(|phi_f| - 3 deg, |phi_v| - 7 deg) (NaN if neither angle is known)."""
+        return _dynamic_roll_limit(DYNAMIC_ROLL_CRITERION, self.phi_f, self.phi_v)
+
+    def with_direct_assessment(self, outcomes) -> CriteriaReport:
+        """This report with the direct assessment of a :func:`lossofload.monte_carlo`
+        of its lift (``outcomes``): the probability of exceeding this report's
+        dynamic-roll limit in the outcomes' sea state (:class:`DirectAssessment`)."""
+        from ..studies.monte_carlo import exceedance
+
+        limit = self.dynamic_roll_limit
+        if not math.isfinite(limit):
+            raise InputError("the direct assessment needs the dynamic-roll limit: neither phi_f nor phi_v is known "
+                             "(give the openings, or a heel range that reaches phi_v)")
+        ex = exceedance(outcomes, level=limit)
+        return replace(self, direct=replace(ex, dynamic_roll_limit=limit).report())
 
     @property
     def ratio(self) -> float:
@@ -280,6 +352,9 @@ class CriteriaReport:
         for k in ("A1", "A2", "A1_tandem", "ratio", "ratio_tandem"):
             ds.attrs[k] = float(getattr(self, k))
         ds.attrs["notes"] = "; ".join(self.notes)
+        if self.direct is not None:
+            for k in ("limit", "probability", "lower", "upper", "confidence", "n", "exceedances", "sea"):
+                ds.attrs[f"direct_{k}"] = getattr(self.direct, k)
         ds.attrs["conventions"] = "docs/conventions.md; positive heel lifts port; angles rad, areas m rad"
         return describe(ds)
 
@@ -354,6 +429,8 @@ class CriteriaReport:
                 mar = f"{'':>10}"
             out.append(f"  {r.name:<{w}}{c.limit_text():<{wl}}{val}{mar}  {verdict}")
         out.extend(f"  note: {n}" for n in self.notes)
+        if self.direct is not None:
+            out.extend("  " + line for line in str(self.direct).splitlines())
         return "\n".join(out)
 
 
@@ -582,15 +659,10 @@ def _dynamic_roll_verdict(c, phi_f: float, phi_v: float, phi_max: float) -> Crit
     """The verdict on a dynamic-roll criterion ``c`` (allowed) for the simulated phi_max."""
     if not math.isfinite(phi_max):
         return CriterionResult(c, math.nan, math.nan, math.nan, None, detail="not evaluated (no phi_max)")
-    terms = []
-    if c.flooding_margin is not None and math.isfinite(phi_f):
-        terms.append(abs(phi_f) - c.flooding_margin)
-    if c.vanishing_margin is not None and math.isfinite(phi_v):
-        terms.append(abs(phi_v) - c.vanishing_margin)
-    if not terms:
+    req = _dynamic_roll_limit(c, phi_f, phi_v)
+    if not math.isfinite(req):
         return CriterionResult(c, abs(phi_max), math.nan, math.nan, None,
                                detail="not evaluated (neither phi_f nor phi_v known)")
-    req = min(terms)
     v = abs(phi_max)  # from upright, whichever side (the conservative reading)
     return _verdict(c, v, req, req - v)
 

@@ -141,13 +141,17 @@ def _points(name: str, value) -> np.ndarray:
     return finite_array(name, a, a.shape)
 
 
-def lift_criteria(lift: TandemLift, *, openings=None, phi_max: float | None = None, heel=None) -> CriteriaReport:
+def lift_criteria(lift: TandemLift, *, openings=None, phi_max: float | None = None, heel=None,
+                  monte_carlo=None) -> CriteriaReport:
     """The loss-of-load criteria report (Table 1.1, with the tandem adjustment) of a
     lift's loading condition, without a simulation: the ship (mass, COG) on the lift's
     hull table, the load as vertical point loads at the crane tips with the static
     rope tensions, the remaining tip for phi_c. ``openings`` (k, 3): downflooding
     points in hull coordinates (phi_f); ``phi_max``, ``heel``: as in
-    :func:`lossofload.stability.criteria.loss_of_load`."""
+    :func:`lossofload.stability.criteria.loss_of_load`. ``monte_carlo``: the outcomes of
+    a :func:`lossofload.monte_carlo` of this lift (in the exposed waters' sea state):
+    the report then holds the direct assessment (``report.direct``), the probability of
+    exceeding its dynamic-roll limit."""
     from ..hydrostatics.table import HydrostaticTable
     from .criteria import loss_of_load
 
@@ -161,5 +165,6 @@ def lift_criteria(lift: TandemLift, *, openings=None, phi_max: float | None = No
     cog = np.asarray(lift.ship.cog, float)
     tips = cog + np.asarray(lift.crane_tips, float)
     hook = [(tip, float(t)) for tip, t in zip(tips, lift.static_rope_tensions)]
-    return loss_of_load(lift.hydrostatics, lift.ship.mass, cog, hook, remaining_tip=tips[1], openings=openings,
-                        phi_max=phi_max, heel=heel)
+    report = loss_of_load(lift.hydrostatics, lift.ship.mass, cog, hook, remaining_tip=tips[1], openings=openings,
+                          phi_max=phi_max, heel=heel)
+    return report if monte_carlo is None else report.with_direct_assessment(monte_carlo)

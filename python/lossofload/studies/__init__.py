@@ -8,8 +8,9 @@ in parallel threads. Each outcome equals that of a full ``simulate`` with that d
 """
 from .configurations import compare_configurations, configuration_tips, load_yaw, sweep_configurations
 from .gm import gm_threshold
-from .monte_carlo import monte_carlo
+from .monte_carlo import Exceedance, exceedance, monte_carlo, monte_carlo_sample
 from .sweep import sweep_delay
 
 __all__ = ["sweep_delay", "compare_configurations", "configuration_tips", "load_yaw", "sweep_configurations",
-           "monte_carlo", "gm_threshold"]
+           "monte_carlo", "gm_threshold",
+           "exceedance", "Exceedance", "monte_carlo_sample"]

@@ -4,8 +4,10 @@ Clopper-Pearson intervals of the exceedance and capsize probabilities.
 """
 from __future__ import annotations
 
+import math
 import warnings
 from collections.abc import Mapping
+from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
@@ -15,7 +17,16 @@ from ..errors import InputError
 from ..model.lift import TandemLift
 from ..results import describe
 from .configurations import configuration_tips
-from .sweep import early_stop_lift, holding_start, outcome_columns, outcome_variables, roll_sign, sweep_delay
+from .sweep import (
+    OUTCOME_FIELDS,
+    WAVES_STOP_OFF,
+    early_stop_lift,
+    holding_start,
+    outcome_columns,
+    outcome_variables,
+    roll_sign,
+    sweep_delay,
+)
 
 #: The outcomes of the runs that a Monte Carlo does not report per sample (every other
 #: outcome variable is, by its name in the sweep).
@@ -54,6 +65,146 @@ def _sample_breaking_loads(lift, delays, loads, duration, dt, *, initial=None, c
     return xr.Dataset(outcome_variables(outcome_columns(out), "delay", capsize_angle))
 
 
+#: Samples per lol-core call of a Monte Carlo in waves (each chunk's wave forces are
+#: built in Python while lol-core runs the chunk before).
+SEA_CHUNK = 32
+
+
+def _checked_sea(lift, waves, wave_phase: str, inputs: dict, breaking_load_distribution):
+    """The sea of a Monte Carlo: an IrregularWave (each sample its own realisation) whose
+    band lies within the lift's excitation data; not with configurations nor breaking
+    loads. Returns the sea with the study's first check done (the heading, the data)."""
+    from ..waves.wave import IrregularWave, RegularWave
+
+    if isinstance(waves, RegularWave):
+        raise InputError("monte_carlo waves must be a lol.IrregularWave: each sample draws its own seed and so its "
+                         "own realisation of the sea; a RegularWave has no randomness but its phase (sweep its "
+                         "phase yourself with sweep_delay(..., waves=RegularWave(..., phase=p)))")
+    if not isinstance(waves, IrregularWave):
+        raise InputError(f"monte_carlo waves must be a lol.IrregularWave (a sea state), got {type(waves).__name__}")
+    if inputs or breaking_load_distribution is not None:
+        raise InputError("monte_carlo with waves= samples the delay and the sea: leave out inputs= and "
+                         "breaking_load_distribution=")
+    data = lift.excitation_at_cog
+    if data is not None:
+        lo, hi = waves.frequency_band
+        if lo < float(data.omega[0]) or hi > float(data.omega[-1]):
+            raise InputError(f"the sea's band [{lo:g}, {hi:g}] rad/s reaches beyond the excitation data's "
+                             f"frequencies [{float(data.omega[0]):g}, {float(data.omega[-1]):g}] rad/s, so some "
+                             f"samples' components would lie outside: give IrregularWave(..., omega_range="
+                             f"({float(data.omega[0]):g}, {float(data.omega[-1]):g})) or data over a wider band")
+    return waves
+
+
+def _wave_seeds(rng: np.random.Generator, n: int) -> np.ndarray:
+    """One sea seed per sample: the 53 high bits of the next ``n`` raw outputs of the
+    study's PCG64 (fixed by NumPy's stability policy, unlike the Generator's methods),
+    drawn after every other input so that a calm study keeps its draws."""
+    bits = np.asarray(rng.bit_generator.random_raw(n), dtype=np.uint64)
+    return (bits >> np.uint64(11)).astype(np.int64)
+
+
+def _sea_forces(lift, waves, wave_phase: str, seeds) -> list:
+    """lol-core's wave force of each seed's realisation of ``waves`` on ``lift``."""
+    from ..model.sea import wave_force
+
+    return [wave_force(lift, waves.with_seed(int(s)), wave_phase) for s in seeds]
+
+
+def _sea_chunk(lift, start, extra, waves, wave_phase, seeds, delays, duration, dt, side, capsize_angle,
+               forces=None) -> np.ndarray:
+    """Outcome columns of one chunk of samples, each in its own sea (``forces``: their wave
+    forces, built here when None): one lol-core call over threads. A top-level function
+    so that it pickles for Dask workers."""
+    forces = _sea_forces(lift, waves, wave_phase, seeds) if forces is None else forces
+    out = lift._system.sample_forces(forces, start.vector, extra, start.time, [float(d) for d in delays],
+                                     float(duration), float(dt), side, float(capsize_angle), False, start.phase.value)
+    return outcome_columns(out)
+
+
+def _sample_seas(lift, delays, waves, seeds, duration, dt, *, wave_phase: str = "mean", initial=None,
+                 capsize_angle: float = np.pi / 2, early_stop: bool = True, executor=None,
+                 chunk_size: int | None = None, progress: bool = False) -> xr.Dataset:
+    """One run per sample, each with its delay in its own realisation of the sea (the
+    seed ``seeds[i]``), from the one start: chunks of ``chunk_size`` samples, each one
+    lol-core call over threads; locally the next chunk's wave forces are built while
+    lol-core runs the one before; or on a Dask ``executor``. In sample order, the same
+    bits whatever the chunks, threads or executor."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from ..model.sea import run_system
+
+    if not isinstance(early_stop, (bool, np.bool_)):
+        raise InputError(f"early_stop must be True or False, got {early_stop!r}")
+    capsize_angle = as_float("capsize_angle", capsize_angle)
+    chunk = SEA_CHUNK if chunk_size is None else whole_number("chunk_size", chunk_size, minimum=1)
+    start = holding_start(lift, initial)
+    side = roll_sign(lift)
+    extra = run_system(lift, waves.with_seed(int(seeds[0])), wave_phase).extra(start)  # the inputs checked first
+    n = len(delays)
+    bounds = [(i, min(i + chunk, n)) for i in range(0, n, chunk)]
+    cols = np.full((n, len(OUTCOME_FIELDS)), np.nan)
+    args = (duration, dt, side, capsize_angle)
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=n, unit="run", desc="monte carlo in waves")
+    try:
+        if executor is None:
+            # lol-core runs in this thread (Ctrl-C reaches it) with the GIL released, while
+            # a second thread builds the next chunk's wave forces
+            with ThreadPoolExecutor(1) as builder:
+                build = builder.submit(_sea_forces, lift, waves, wave_phase, seeds[:bounds[0][1]])
+                for k, (i, j) in enumerate(bounds):
+                    forces = build.result()
+                    if k + 1 < len(bounds):
+                        a, b = bounds[k + 1]
+                        build = builder.submit(_sea_forces, lift, waves, wave_phase, seeds[a:b])
+                    cols[i:j] = _sea_chunk(lift, start, extra, waves, wave_phase, seeds[i:j], delays[i:j], *args,
+                                           forces=forces)
+                    if bar is not None:
+                        bar.update(j - i)
+        else:
+            from distributed import as_completed
+
+            futures = {executor.submit(_sea_chunk, lift, start, extra, waves, wave_phase, seeds[i:j], delays[i:j],
+                                       *args, pure=False, retries=3): (i, j) for i, j in bounds}
+            for future in as_completed(futures):
+                i, j = futures[future]
+                cols[i:j] = future.result()
+                if bar is not None:
+                    bar.update(j - i)
+    finally:
+        if bar is not None:
+            bar.close()
+    return xr.Dataset(outcome_variables(cols, "delay", capsize_angle))
+
+
+def _sea_attrs(waves, wave_phase: str) -> dict:
+    """What a Monte Carlo in waves states of its sea (attributes): the sea state in words,
+    its spectrum, Hs, Tp, heading, components, and the sea's repr with the seed that
+    each sample replaces by its own (``wave_seed``) shown as 0."""
+    spectrum = waves.spectrum
+    return {"sea": _sea_text(waves), "waves": repr(waves.with_seed(0)), "wave_phase": wave_phase,
+            "sea_spectrum": type(spectrum).__name__, "sea_hs": float(spectrum.hs), "sea_tp": float(spectrum.tp),
+            "sea_heading": float(waves.heading), "sea_components": int(waves.n_components)}
+
+
+def _sea_text(waves) -> str:
+    """The sea state in words: spectrum, Hs, Tp, heading, components, band."""
+    spectrum = waves.spectrum
+    name = {"Jonswap": "JONSWAP", "PiersonMoskowitz": "Pierson-Moskowitz"}.get(type(spectrum).__name__,
+                                                                                type(spectrum).__name__)
+    gamma = f", gamma {spectrum.gamma:g}" if hasattr(spectrum, "gamma") else ""
+    heading = math.degrees(waves.heading)
+    towards = {0: "forward", 90: "port", 180: "aft", 270: "starboard"}.get(round(heading) % 360)
+    lo, hi = waves.frequency_band
+    return (f"long-crested {name} Hs {spectrum.hs:g} m, Tp {spectrum.tp:g} s{gamma}, travelling to {heading:g} deg"
+            + (f" (towards {towards})" if towards and abs(heading - round(heading)) < 1e-9 else "")
+            + f", {waves.n_components} components in [{lo:.3g}, {hi:.3g}] rad/s, a realisation per sample")
+
+
 def _draw(name: str, distribution, n: int, rng: np.random.Generator) -> np.ndarray:
     """``n`` samples of ``distribution`` (the input ``name``), drawn from ``rng``; an
     InputError says what a distribution must be when it is not one."""
@@ -83,7 +234,8 @@ def _binomial_interval(k: np.ndarray, n: int, confidence: float) -> tuple[np.nda
 
 def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duration: float, dt: float, *,
                 roll_levels=None, confidence: float = 0.95, inputs: dict | None = None,
-                breaking_load_distribution=None, **sweep_kw) -> xr.Dataset:
+                breaking_load_distribution=None, waves=None, wave_phase: str = "mean", criteria=None,
+                **sweep_kw) -> xr.Dataset:
     """Monte Carlo over the timing of the second failure (and other inputs).
 
     A distribution here is a frozen scipy.stats distribution of one variable (e.g.
@@ -118,6 +270,23 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
     ``delay_distribution`` may then be ``None`` (the tension alone decides). The
     failure time is an outcome (``failure_time`` on ``sample``); not combined with
     ``inputs``.
+
+    ``waves``: the sea state, a :class:`lossofload.IrregularWave`; each sample draws its
+    own seed (``wave_seed`` on ``sample``: the 53 high bits of the study's raw random
+    stream, drawn after the delays, so a calm study keeps its draws) and runs in its own
+    realisation, ``waves.with_seed(wave_seed)`` (the given wave's own seed is not used),
+    with the first failure at t = 0 and ``wave_phase`` as in ``simulate``. A RegularWave
+    is refused (it has no randomness but its phase). Not combined with ``inputs`` nor
+    ``breaking_load_distribution``. The runs go to the end (the waves do work the early
+    stop's bound does not cover); ``executor`` (Dask) and ``chunk_size`` (default
+    ``SEA_CHUNK``) as in :func:`sweep_delay`, the same outcomes whatever they are.
+    :func:`monte_carlo_sample` reruns one sample.
+
+    ``criteria``: the lift's :class:`CriteriaReport` (e.g. ``lift_criteria(lift,
+    openings=...)``), whose dynamic-roll limit min(phi_f - 3 deg, phi_v - 7 deg) (the
+    Table 1.1 row for linear hydrodynamics) is kept in the attributes (``phi_f``,
+    ``phi_v``, ``dynamic_roll_limit`` [rad]): :func:`exceedance` takes it as its default
+    level.
     """
     n = whole_number("n", n, minimum=1)
     if seed is None:
@@ -141,6 +310,12 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
     unknown = set(inputs) - {"hook_length", "yaw"}
     if unknown:
         raise InputError(f"inputs can be 'hook_length' and 'yaw', got {sorted(unknown)}")
+    if waves is not None and sweep_kw.get("results_file") is not None:
+        raise InputError("monte_carlo with waves= keeps no results file (a chunk of samples in waves takes seconds, "
+                         "not a resumable sweep's hours): leave out results_file")
+    if waves is not None:
+        waves = _checked_sea(lift, waves, wave_phase, inputs, breaking_load_distribution)
+    limit = _criteria_limit(criteria)
     rng = np.random.default_rng(seed)
     delays = np.full(n, np.nan) if delay_distribution is None else _draw("delay_distribution", delay_distribution,
                                                                           n, rng)
@@ -166,6 +341,10 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
                              f"{', '.join(execution)} apply to the delay-only Monte Carlo; leave them out")
         sw = _sample_breaking_loads(lift, None if delay_distribution is None else delays, loads, duration, dt,
                                     **sweep_kw)
+    elif waves is not None:
+        wave_seeds = _wave_seeds(rng, n)
+        sw = _sample_seas(lift, delays, waves, wave_seeds, duration, dt, wave_phase=wave_phase,
+                          **{k: v for k, v in sweep_kw.items() if k != "results_file"})
     elif drawn:
         execution = sorted(set(sweep_kw) & {"executor", "chunk_size", "results_file", "progress", "initial"})
         if execution:
@@ -176,8 +355,7 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
     else:
         sw = sweep_delay(lift, delays, duration, dt, **sweep_kw)
     roll = sw.roll_max.values
-    # no outcome: the run ended before the sample's delay (nothing failed, nothing capsized)
-    beyond = ~sw.failed.values & ~sw.capsized.values & np.isfinite(delays)
+    beyond = _without_outcome(sw.failed.values, sw.capsized.values, delays)
     m = n - int(beyond.sum())
     if m < n:
         end = float(np.max(sw.end_time.values[beyond]))
@@ -191,9 +369,14 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
     kc = int(sw.capsized.values[~beyond].sum())
     clo, chi = _binomial_interval(np.array(kc), m, confidence)
     exceedance, capsize_probability = (k / m, kc / m) if m else (np.full(levels.shape, np.nan), np.nan)
-    extra = {name: ("sample", values) for name, values in drawn.items()}
+    extra: dict[str, tuple] = {name: ("sample", values) for name, values in drawn.items()}
     if loads is not None:
         extra["breaking_load"] = ("sample", loads)
+    sea_attrs = {}
+    if waves is not None:
+        extra["wave_seed"] = ("sample", wave_seeds, {"description": "the seed of the sample's sea: "
+                                                                      "waves.with_seed(wave_seed)"})
+        sea_attrs = dict(_sea_attrs(waves, wave_phase), early_stop=WAVES_STOP_OFF)
     ds = xr.Dataset(
         {"delay": ("sample", delays), **extra,
          **{name: ("sample", sw[name].values) for name in sw.data_vars if name not in _RUN_ONLY},
@@ -208,5 +391,154 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
         coords={"sample": np.arange(n), "roll_level": ("roll_level", levels)},
         attrs={"seed": int(seed), "n": n, "confidence": float(confidence), "distribution": repr(delay_distribution),
                "breaking_load_distribution": repr(breaking_load_distribution),
-               "dt": dt, "duration": duration})
+               "dt": dt, "duration": duration,
+               "capsize_angle": float(sweep_kw.get("capsize_angle", np.pi / 2)), **sea_attrs, **limit})
     return describe(ds)
+
+
+def _without_outcome(failed, capsized, delays) -> np.ndarray:
+    """The samples without an outcome: the run ended before the sample's delay (nothing
+    failed, nothing capsized)."""
+    return ~np.asarray(failed, bool) & ~np.asarray(capsized, bool) & np.isfinite(np.asarray(delays, float))
+
+
+def _criteria_limit(criteria) -> dict:
+    """The attributes a Monte Carlo keeps of the lift's criteria report: phi_f, phi_v
+    and the dynamic-roll limit [rad] (NaN without a report)."""
+    from ..stability.criteria import CriteriaReport
+
+    if criteria is None:
+        return {"phi_f": math.nan, "phi_v": math.nan, "dynamic_roll_limit": math.nan}
+    if not isinstance(criteria, CriteriaReport):
+        raise InputError(f"criteria must be a CriteriaReport (lol.lift_criteria(lift, openings=...)), got "
+                         f"{type(criteria).__name__}")
+    return {"phi_f": float(criteria.phi_f), "phi_v": float(criteria.phi_v),
+            "dynamic_roll_limit": float(criteria.dynamic_roll_limit)}
+
+
+@dataclass(frozen=True)
+class Exceedance:
+    """P(phi_max > level) of a Monte Carlo's samples at each ``level`` [rad], with its
+    Clopper-Pearson ``confidence`` interval (``lower``, ``upper``), the number of
+    ``exceedances`` and of samples with an outcome ``n`` (``n_no_second_failure`` left
+    out); ``dynamic_roll_limit`` [rad] (NaN if unknown), ``sea`` (the sea state in words,
+    "" in calm water) and ``distribution`` (of the delay) from the outcomes."""
+
+    level: np.ndarray
+    probability: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    exceedances: np.ndarray
+    n: int
+    n_no_second_failure: int
+    confidence: float
+    dynamic_roll_limit: float
+    sea: str
+    distribution: str
+
+    def __str__(self) -> str:
+        what = f"in {self.sea}" if self.sea else "in calm water"
+        out = [f"P(phi_max > level) over {self.n} samples {what} ({self.confidence:.0%} Clopper-Pearson interval)",
+               f"  {'level [deg]':>12}{'P':>10}{'lower':>10}{'upper':>10}{'k':>8}{'n':>8}"]
+        for lv, p, lo, hi, k in zip(np.atleast_1d(self.level), np.atleast_1d(self.probability),
+                                    np.atleast_1d(self.lower), np.atleast_1d(self.upper),
+                                    np.atleast_1d(self.exceedances)):
+            mark = "  dynamic-roll limit" if lv == self.dynamic_roll_limit else ""
+            out.append(f"  {math.degrees(lv):12.2f}{p:10.4f}{lo:10.4f}{hi:10.4f}{int(k):8d}{self.n:8d}{mark}")
+        if self.n_no_second_failure:
+            out.append(f"  {self.n_no_second_failure} samples left out: their delay is at or after the end of the run")
+        return "\n".join(out)
+
+    def report(self):
+        """The direct assessment (:class:`lossofload.stability.criteria.DirectAssessment`):
+        the probability of exceeding the dynamic-roll limit in the stated sea state,
+        with its bounds and the number of samples. Needs the limit among the levels."""
+        from ..stability.criteria import DirectAssessment
+
+        levels = np.atleast_1d(self.level)
+        at = np.flatnonzero(levels == self.dynamic_roll_limit)
+        if not math.isfinite(self.dynamic_roll_limit) or at.size == 0:
+            raise InputError("the direct assessment is the exceedance of the dynamic-roll limit: compute "
+                             "exceedance(outcomes) with its default level (the outcomes' dynamic_roll_limit, from "
+                             "monte_carlo(..., criteria=lift_criteria(lift, openings=...)))")
+        i = int(at[0])
+        return DirectAssessment(limit=float(levels[i]), probability=float(np.atleast_1d(self.probability)[i]),
+                                lower=float(np.atleast_1d(self.lower)[i]), upper=float(np.atleast_1d(self.upper)[i]),
+                                confidence=self.confidence, n=self.n,
+                                exceedances=int(np.atleast_1d(self.exceedances)[i]),
+                                n_no_second_failure=self.n_no_second_failure, sea=self.sea,
+                                distribution=self.distribution)
+
+
+def exceedance(outcomes: xr.Dataset, level=None, confidence: float = 0.95) -> Exceedance:
+    """P(phi_max > level) over a :func:`monte_carlo`'s samples with an outcome, with
+    its Clopper-Pearson (exact) ``confidence`` interval, the number of samples and of
+    exceedances. ``level`` [rad]: one level or a sequence, each finite and >= 0;
+    default the outcomes' dynamic-roll limit min(phi_f - 3 deg, phi_v - 7 deg) (kept by
+    ``monte_carlo(..., criteria=)``). Samples whose delay is at or after the end of the
+    run have no outcome and are left out (``n_no_second_failure``), as in ``monte_carlo``.
+    ``.report()`` is the criteria's direct assessment at the limit."""
+    if not isinstance(outcomes, xr.Dataset) or not {"roll_max", "failed", "capsized", "delay"} <= set(outcomes):
+        raise InputError("outcomes must be the Dataset of lol.monte_carlo (with roll_max, failed, capsized and delay "
+                         f"on sample), got {type(outcomes).__name__}")
+    confidence = finite_scalar("confidence", confidence)
+    if not 0.0 < confidence < 1.0:
+        raise InputError(f"confidence must lie strictly between 0 and 1 (e.g. 0.95), got {confidence}")
+    limit = float(outcomes.attrs.get("dynamic_roll_limit", math.nan))
+    if level is None:
+        if not math.isfinite(limit):
+            raise InputError("these outcomes hold no dynamic-roll limit: give level= [rad], or run "
+                             "monte_carlo(..., criteria=lol.lift_criteria(lift, openings=...))")
+        levels = np.array(limit)
+    else:
+        levels = finite_values("level", level, nonnegative=True)
+        levels = levels.reshape(()) if np.ndim(level) == 0 else levels
+    beyond = _without_outcome(outcomes.failed.values, outcomes.capsized.values, outcomes.delay.values)
+    roll = outcomes.roll_max.values[~beyond]
+    m = int(roll.size)
+    k = (roll[None, :] > np.atleast_1d(levels)[:, None]).sum(axis=1).reshape(levels.shape)
+    lo, hi = _binomial_interval(k, m, confidence)
+    p = k / m if m else np.full(levels.shape, np.nan)
+    return Exceedance(level=levels, probability=p, lower=lo, upper=hi, exceedances=k, n=m,
+                      n_no_second_failure=int(beyond.sum()), confidence=float(confidence), dynamic_roll_limit=limit,
+                      sea=str(outcomes.attrs.get("sea", "")), distribution=str(outcomes.attrs.get("distribution", "")))
+
+
+def monte_carlo_sample(lift: TandemLift, outcomes: xr.Dataset, i: int, *, waves=None, initial=None) -> xr.Dataset:
+    """Sample ``i`` of a :func:`monte_carlo` of ``lift`` rerun alone: the ``simulate``
+    result of its delay (and configuration), in its own sea when the study was in waves
+    (``waves``: the study's sea state, checked against the outcomes; the sample's sea is
+    ``waves.with_seed(outcomes.wave_seed[i])``), with the study's duration, dt, capsize
+    angle, wave phase and ``initial``. Its largest roll away from the load is the
+    sample's ``roll_max``, bit for bit. A sample of breaking loads is not rerun here:
+    ``simulate(lift.replace(ropes=...), ...)`` with its ``breaking_load``."""
+    from ..model.simulation import simulate
+    from .configurations import configuration_tips
+
+    if not isinstance(outcomes, xr.Dataset) or "delay" not in outcomes or "seed" not in outcomes.attrs:
+        raise InputError(f"outcomes must be the Dataset of lol.monte_carlo, got {type(outcomes).__name__}")
+    n = outcomes.sizes["sample"]
+    i = whole_number("i", i, minimum=0)
+    if i >= n:
+        raise InputError(f"i must be a sample of the outcomes, 0 to {n - 1}, got {i}")
+    if "breaking_load" in outcomes:
+        raise InputError("monte_carlo_sample reruns delay, configuration and sea samples; a breaking-load sample is "
+                         "simulate(lift.replace(ropes=...), delay, ...) with its breaking_load")
+    sea = None
+    if "wave_seed" in outcomes:
+        from ..waves.wave import IrregularWave
+
+        if not isinstance(waves, IrregularWave) or repr(waves.with_seed(0)) != outcomes.attrs["waves"]:
+            raise InputError(f"these outcomes are of a Monte Carlo in waves: give waves= its sea state, "
+                             f"{outcomes.attrs['waves']} (any seed), got {waves!r}")
+        sea = waves.with_seed(int(outcomes.wave_seed.values[i]))
+    elif waves is not None:
+        raise InputError("these outcomes are of a Monte Carlo in calm water: leave out waves=")
+    if "hook_length" in outcomes or "yaw" in outcomes:
+        length = float(outcomes.hook_length.values[i]) if "hook_length" in outcomes else lift.hook_length
+        tips = configuration_tips(lift, float(outcomes.yaw.values[i])) if "yaw" in outcomes else lift.crane_tips
+        lift = lift.replace(hook_length=length, crane_tips=tips)
+    kw = {} if sea is None else {"waves": sea, "wave_phase": outcomes.attrs["wave_phase"]}
+    return simulate(lift, float(outcomes.delay.values[i]), float(outcomes.attrs["duration"]),
+                    float(outcomes.attrs["dt"]), initial=initial,
+                    capsize_angle=float(outcomes.attrs.get("capsize_angle", np.pi / 2)), **kw)

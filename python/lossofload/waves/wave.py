@@ -17,7 +17,7 @@ amplitude, multiplied by the same ramp.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
@@ -270,6 +270,12 @@ class IrregularWave(_Wave):
         omega, amplitude = self._frequencies()
         self._settle("IrregularWave", omega, amplitude,
                      2.0 * math.pi * uniform_doubles(self.seed, _PHASE_STREAM, self.n_components))
+
+    def with_seed(self, seed: int) -> IrregularWave:
+        """This sea with another ``seed``: the same spectrum, heading, number of
+        components, band, ramp, depth and gravity; another realisation (its phases and
+        frequencies from ``seed`` alone), the same as the constructor with that seed."""
+        return replace(self, seed=seed)
 
     @property
     def frequency_band(self) -> tuple[float, float]:
