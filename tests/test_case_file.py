@@ -382,6 +382,34 @@ def test_sweep_passes_the_waves(tmp_path, capsys):
         assert "RegularWave(amplitude=1.0" in saved.attrs["waves"]
 
 
+@pytest.mark.slow
+def test_monte_carlo_samples_the_sea_of_the_waves_and_prints_the_exceedance(tmp_path, capsys):
+    import scipy.stats
+
+    text = WAVE_CASE.replace('file = "out.nc"', 'file = "out.nc"\nplot = "mc.png"') + textwrap.dedent("""
+        [study]
+        distribution = "uniform"
+        distribution_args = [0.0, 6.0]
+        n = 6
+        seed = 3
+    """)
+    path = waves_case(tmp_path, 'type = "jonswap"\nhs = 2.0\ntp = 8.0\nheading_deg = 90\nn_components = 40\n'
+                                'omega_range = [0.2, 2.0]\nexcitation = "exc.nc"\n', base=text)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert main(["monte-carlo", str(path)]) == 0
+        case = read_case(path)
+        ref = lol.monte_carlo(case.lift, scipy.stats.uniform(0.0, 6.0), 6, 3, 10.0, 0.01, waves=case.waves)
+    out = capsys.readouterr().out
+    assert "P(phi_max > level) over 6 samples in long-crested JONSWAP Hs 2 m, Tp 8 s" in out
+    assert "level [deg]         P     lower     upper       k       n" in out
+    assert "no dynamic-roll limit: the criteria need the lever-arm curves of a hull" in out
+    assert (tmp_path / "mc.png").stat().st_size > 10_000
+    with xr.open_dataset(tmp_path / "out.nc") as saved:
+        np.testing.assert_array_equal(saved.roll_max.values, ref.roll_max.values)
+        np.testing.assert_array_equal(saved.wave_seed.values, ref.wave_seed.values)
+
+
 def test_check_reports_the_excitation_and_the_energy_outside(tmp_path, capsys):
     # Pierson-Moskowitz hs 2 m, tp 8 s on the barge's data (0.2 .. 2.0 rad/s): its m0
     # below omega is hs^2/16 exp(-5/4 (wp/omega)^4), so the fraction outside the data is

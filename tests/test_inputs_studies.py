@@ -231,3 +231,75 @@ def test_configuration_monte_carlo_refuses_sweep_execution_options_by_name():
     with pytest.raises(lol.InputError, match="progress"):
         lol.monte_carlo(lift, st.uniform(0, 5), n=2, seed=1, duration=2.0, dt=0.01,
                         inputs={"hook_length": st.uniform(14, 1)}, progress=True)
+
+
+# ---------------------------------------------------------------- Monte Carlo in waves, exceedance, reruns
+
+
+def _wavy_lift():
+    import warnings
+
+    import lossofload.demo.ship
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        lift = lol.demo.demo_lift()
+        return lift.replace(excitation=lol.demo.ship.demo_excitation())
+
+
+def _beam_sea(**kw):
+    return lol.IrregularWave(lol.Jonswap(1.5, 8.0), heading=-np.pi / 2, n_components=20, gravity=9.80665, **kw)
+
+
+def _sea_mc(lift=None, **kw):
+    return lol.monte_carlo(lift or _wavy_lift(), st.uniform(0, 1), n=2, seed=1, duration=1.0, dt=0.01, **kw)
+
+
+def _made_up(**attrs):
+    import xarray as xr
+
+    return xr.Dataset({"roll_max": ("sample", [0.1, 0.2]), "failed": ("sample", [True, True]),
+                       "capsized": ("sample", [False, False]), "delay": ("sample", [1.0, 1.0])},
+                      attrs={"dynamic_roll_limit": 0.15, **attrs})
+
+
+SEA_CASES = {
+    "a regular wave": (lambda: _sea_mc(_lift(), waves=lol.RegularWave(1.0, 0.6)),
+                       r"^monte_carlo waves must be a lol.IrregularWave: .* a RegularWave has no randomness but its "
+                       r"phase"),
+    "not a wave": (lambda: _sea_mc(_lift(), waves="jonswap"), r"^monte_carlo waves must be a lol.IrregularWave"),
+    "waves and configurations": (lambda: _sea_mc(_lift(), waves=_beam_sea(), inputs={"yaw": st.uniform(3, 0.1)}),
+                                 r"leave out inputs= and breaking_load_distribution="),
+    "waves and a results file": (lambda: _sea_mc(_lift(), waves=_beam_sea(), results_file="mc.npz"),
+                                 r"keeps no results file .* leave out results_file"),
+    "criteria not a report": (lambda: _sea_mc(_lift(), criteria={"phi_f": 0.5}),
+                              r"^criteria must be a CriteriaReport"),
+    "exceedance of a level below 0": (lambda: lol.exceedance(_made_up(), level=-0.1), r"^level"),
+    "exceedance at confidence 1": (lambda: lol.exceedance(_made_up(), confidence=1.0),
+                                   r"^confidence must lie strictly between 0 and 1"),
+    "rerun of a sample past the end": (lambda: lol.monte_carlo_sample(_lift(), _made_up(seed=1, duration=1.0,
+                                                                                          dt=0.01), 2),
+                                       r"^i must be a sample of the outcomes, 0 to 1, got 2"),
+    "rerun of what is no Monte Carlo": (lambda: lol.monte_carlo_sample(_lift(), _made_up(), 0),
+                                        r"^outcomes must be the Dataset of lol.monte_carlo"),
+    "rerun in calm water with waves": (lambda: lol.monte_carlo_sample(_lift(), _made_up(seed=1), 0,
+                                                                      waves=_beam_sea()),
+                                       r"of a Monte Carlo in calm water: leave out waves="),
+}
+test_bad_monte_carlo_in_waves_input_is_refused = each_call_refused(SEA_CASES)
+
+
+@pytest.mark.slow
+def test_a_sea_beyond_the_data_is_refused_and_a_sample_is_rerun_only_in_its_study_s_sea():
+    lift = _wavy_lift()
+    sea = _beam_sea(omega_range=(0.3, 3.0))
+    with pytest.raises(InputError, match=r"the sea's band \[.*\] rad/s reaches beyond the excitation data's "
+                                         r"frequencies \[0.05, 3\] rad/s, .* omega_range=\(0.05, 3\)"):
+        _sea_mc(lift, waves=_beam_sea())
+    mc = _sea_mc(lift, waves=sea)
+    with pytest.raises(InputError, match=r"of a Monte Carlo in waves: give waves= its sea state, IrregularWave\("):
+        lol.monte_carlo_sample(lift, mc, 0)
+    other = lol.IrregularWave(lol.Jonswap(2.5, 8.0), heading=-np.pi / 2, n_components=20, gravity=9.80665,
+                              omega_range=(0.3, 3.0))
+    with pytest.raises(InputError, match="give waves= its sea state"):
+        lol.monte_carlo_sample(lift, mc, 0, waves=other)

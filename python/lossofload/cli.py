@@ -17,6 +17,8 @@ DEMO_FIGURES = ("roll.png", "rope_tension.png", "energies.png", "lever_arms.png"
 
 
 def _demo(args: argparse.Namespace) -> int:
+    if args.sea:
+        return _demo_sea(args)
     import numpy as np
 
     from . import demo, simulate
@@ -96,6 +98,67 @@ def _demo(args: argparse.Namespace) -> int:
     if not args.plots:
         print(f"  the figures ({', '.join(DEMO_FIGURES)}): lossofload demo --plots (needs matplotlib: "
               "pip install 'lossofload[plot]')")
+    return 0
+
+
+#: ``lossofload demo --sea``: the sea state (beam seas, travelling to starboard), the
+#: number of samples, the study's seed and the delay's distribution (uniform over 0-10 s).
+DEMO_SEA = {"hs": 1.5, "tp": 8.0, "heading_deg": -90.0, "n": 1000, "seed": 1, "delay_range": (0.0, 10.0)}
+#: The figure ``lossofload demo --sea --plots`` writes beside demo_sea.nc.
+DEMO_SEA_FIGURE = "exceedance.png"
+
+
+def _demo_sea(args: argparse.Namespace) -> int:
+    """The demo lift in a stated sea state: a Monte Carlo over the delay and the sea's
+    realisations, the probability of exceeding the dynamic-roll limit with its bounds."""
+    import math
+    import warnings
+
+    import scipy.stats
+
+    from . import demo
+    from .demo.ship import demo_excitation
+    from .io.netcdf import to_netcdf
+    from .studies.monte_carlo import exceedance, monte_carlo
+    from .waves import IrregularWave, Jonswap
+
+    out = _writable(Path(args.out) / "demo_sea.nc").parent  # checked before any computation
+    if args.plots:
+        _plots_available()
+    t_start = time.perf_counter()
+    with warnings.catch_warnings():
+        # the demo data's known warnings: lossofload/demo/data/README.md
+        warnings.simplefilter("ignore")
+        lc = demo.demo_condition()
+        data = demo_excitation()
+    lift = lc.lift.replace(excitation=data)
+    band = (float(data.omega[0]), float(data.omega[-1]))
+    sea = IrregularWave(Jonswap(DEMO_SEA["hs"], DEMO_SEA["tp"]), heading=math.radians(DEMO_SEA["heading_deg"]),
+                        omega_range=band, gravity=data.g)
+    lo, width = DEMO_SEA["delay_range"][0], DEMO_SEA["delay_range"][1] - DEMO_SEA["delay_range"][0]
+    n, seed = DEMO_SEA["n"], DEMO_SEA["seed"]
+    print("lossofload demo --sea: the demo ship's tandem lift (lossofload demo) in exposed waters, where Table 1.1")
+    print("allows no dynamic-roll criterion: the probability that the loss of load rolls the ship past the limit.")
+    print(f"  sea: {sea.spectrum!r}, beam seas travelling to starboard (heading {DEMO_SEA['heading_deg']:g} deg), "
+          f"{sea.n_components} components within the excitation data's {band[0]:g}-{band[1]:g} rad/s "
+          f"({sea.energy_outside(*band):.2%} of the spectrum's energy outside); the first rope fails at t = 0")
+    print(f"  {n} samples (seed {seed}): the delay of the second failure uniform over {lo:g}-{lo + width:g} s, "
+          f"each sample its own realisation of the sea; {args.duration:g} s at dt = {args.dt:g} s each")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # the early stop is off in waves (said in the result)
+        res = monte_carlo(lift, scipy.stats.uniform(lo, width), n, seed, args.duration, args.dt, waves=sea,
+                          criteria=lc.report)
+    print(exceedance(res).report())
+    print(f"  phi_max over the samples: median {math.degrees(float(res.roll_max.median())):.2f} deg, largest "
+          f"{math.degrees(float(res.roll_max.max())):.2f} deg; capsized in {int(res.capsized.sum())}")
+    to_netcdf(res, out / "demo_sea.nc")
+    written = ["demo_sea.nc"]
+    if args.plots:
+        from .plot.studies import plot_exceedance
+
+        plot_exceedance(res, out / DEMO_SEA_FIGURE)
+        written.append(DEMO_SEA_FIGURE)
+    print(f"[{time.perf_counter() - t_start:6.1f} s] written to {out}/: {', '.join(written)}")
     return 0
 
 
@@ -428,9 +491,9 @@ def _study(args: argparse.Namespace) -> int:
     missing = [k for k in need if k not in opt]
     if missing:
         raise CaseError(f"[study] needs {', '.join(missing)} for lossofload {args.command}")
-    if case.waves is not None and args.command != "sweep":
-        raise CaseError(f"lossofload {args.command} runs in calm water only ([waves] is read by simulate and "
-                        "sweep): leave out [waves]")
+    if case.waves is not None and args.command not in ("sweep", "monte-carlo"):
+        raise CaseError(f"lossofload {args.command} runs in calm water only ([waves] is read by simulate, sweep "
+                        "and monte-carlo): leave out [waves]")
     sweep_kw: dict[str, Any] = {k: opt[k] for k in ("early_stop", "capsize_angle") if k in opt}
     if getattr(args, "results", None):
         # completed chunks go to the file as they finish; the same command resumes from it
@@ -510,12 +573,15 @@ def _study(args: argparse.Namespace) -> int:
         if dist is None and breaking is None:
             raise CaseError("[study] needs distribution (of the delay) or breaking_load_distribution for "
                             "lossofload monte-carlo")
+        sea = {k: run[k] for k in ("waves", "wave_phase") if k in run and case.waves is not None}
         res = studies.monte_carlo(lift, dist, n=opt["n"], seed=opt["seed"], duration=duration, dt=dt,
-                                  breaking_load_distribution=breaking, **sweep_kw)
+                                  breaking_load_distribution=breaking, criteria=_case_criteria(case), **sweep_kw,
+                                  **sea)
         left_out = int(res.n_no_second_failure)
         print(f"{opt['n']} samples: P(capsize) = {float(res.capsize_probability):.4f} "
               f"[{float(res.capsize_probability_lower):.4f}, {float(res.capsize_probability_upper):.4f}]"
               + (f" over the {opt['n'] - left_out} whose delay is within the run" if left_out else ""))
+        _print_exceedance(res)
         plot = "plot_exceedance"
     print(f"  in {time.perf_counter() - t0:.2f} s")
     if out is not None:
@@ -529,6 +595,43 @@ def _study(args: argparse.Namespace) -> int:
     elif "plot" in outputs:
         print(f"  no plot for lossofload {args.command} ([output] plot ignored)")
     return 0
+
+
+#: The levels [deg] of the exceedance table that ``lossofload monte-carlo`` prints (and
+#: the dynamic-roll limit, where the case gives it).
+EXCEEDANCE_LEVELS_DEG = tuple(range(5, 91, 5))
+
+
+def _case_criteria(case):
+    """The criteria report of a case's loading condition for the Monte Carlo's
+    dynamic-roll limit (None, said, where the lift has no hull table or no COG)."""
+    from .errors import InputError
+    from .stability.loading import lift_criteria
+
+    try:
+        return lift_criteria(case.lift, openings=case.openings)
+    except InputError as exc:
+        print(f"  no dynamic-roll limit: {exc}")
+        return None
+
+
+def _print_exceedance(res) -> None:
+    """The exceedance table of a Monte Carlo (levels, P, bounds, k, n) and, with the
+    dynamic-roll limit, the direct assessment."""
+    import math
+
+    import numpy as np
+
+    from .studies.monte_carlo import exceedance
+
+    limit = float(res.attrs.get("dynamic_roll_limit", math.nan))
+    levels = np.radians(EXCEEDANCE_LEVELS_DEG)
+    if math.isfinite(limit):
+        levels = np.sort(np.append(levels, limit))
+    ex = exceedance(res, level=levels, confidence=float(res.attrs["confidence"]))
+    print(ex)
+    if math.isfinite(limit):
+        print(ex.report())
 
 
 def _rao(args: argparse.Namespace) -> int:
@@ -582,6 +685,9 @@ def main(argv: list[str] | None = None) -> int:
     demo.add_argument("--delay", type=float, default=6.6, help="delay of the second failure [s] (default 6.6)")
     demo.add_argument("--duration", type=float, default=60.0, help="simulated time [s] (default 60)")
     demo.add_argument("--dt", type=float, default=0.01, help="time step [s] (default 0.01)")
+    demo.add_argument("--sea", action="store_true", help=f"the lift in a stated sea state (beam JONSWAP Hs "
+                      f"{DEMO_SEA['hs']:g} m, Tp {DEMO_SEA['tp']:g} s): a {DEMO_SEA['n']}-sample Monte Carlo over "
+                      "the delay and the sea, the probability of exceeding the dynamic-roll limit")
     chk = sub.add_parser("check", help="read and check a case file and every file it names: data quality, the "
                          "loading condition, what would run (exit 0 only if nothing failed)")
     chk.add_argument("case", help="the case file")

@@ -66,13 +66,25 @@ def plot_gm_threshold(gm: xr.Dataset, path=None):
 
 
 def plot_exceedance(mc: xr.Dataset, path=None):
-    """Monte Carlo: P(phi_max > phi) with its confidence band."""
+    """Monte Carlo: P(phi_max > phi) with its confidence band; the dynamic-roll limit
+    marked where the study kept it (``monte_carlo(..., criteria=)``), the sea state in
+    the title of a study in waves."""
+    import math
+
     plt = pyplot()
     fig, a = plt.subplots(figsize=(7, 4))
     lv = np.degrees(mc.roll_level.values)
     a.fill_between(lv, mc.exceedance_lower.values, mc.exceedance_upper.values, alpha=0.3,
                    label=f"{mc.attrs['confidence']:.0%} interval")
     a.step(lv, mc.exceedance.values, where="post", label=f"n = {mc.attrs['n']}")
+    limit = float(mc.attrs.get("dynamic_roll_limit", math.nan))
+    if math.isfinite(limit):
+        a.axvline(math.degrees(limit), color="tab:red", ls="--",
+                  label=f"dynamic-roll limit {math.degrees(limit):.1f} deg")
+    if mc.attrs.get("sea"):
+        import textwrap
+
+        a.set_title(textwrap.fill(str(mc.attrs["sea"]), 100), fontsize=8)
     a.set(xlabel=r"$\varphi$ / deg", ylabel=r"P($\varphi_{max} > \varphi$)", ylim=(0, 1.02))
     a.legend()
     a.grid(alpha=0.3)

@@ -205,6 +205,16 @@ def _sea_text(waves) -> str:
             + f", {waves.n_components} components in [{lo:.3g}, {hi:.3g}] rad/s, a realisation per sample")
 
 
+def _distribution_text(distribution) -> str:
+    """A distribution as the outcomes name it: a frozen scipy.stats distribution by its
+    name and arguments (``scipy.stats.uniform(0.0, 10.0)``), anything else by its repr."""
+    dist = getattr(distribution, "dist", None)
+    if getattr(dist, "name", None) is None or not hasattr(distribution, "args"):
+        return repr(distribution)
+    args = [repr(a) for a in distribution.args] + [f"{k}={v!r}" for k, v in getattr(distribution, "kwds", {}).items()]
+    return f"scipy.stats.{dist.name}({', '.join(args)})"
+
+
 def _draw(name: str, distribution, n: int, rng: np.random.Generator) -> np.ndarray:
     """``n`` samples of ``distribution`` (the input ``name``), drawn from ``rng``; an
     InputError says what a distribution must be when it is not one."""
@@ -389,8 +399,9 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
                                                             "no second failure, no outcome; not in the probabilities"}),
          "capsize_probability_lower": ((), float(clo)), "capsize_probability_upper": ((), float(chi))},
         coords={"sample": np.arange(n), "roll_level": ("roll_level", levels)},
-        attrs={"seed": int(seed), "n": n, "confidence": float(confidence), "distribution": repr(delay_distribution),
-               "breaking_load_distribution": repr(breaking_load_distribution),
+        attrs={"seed": int(seed), "n": n, "confidence": float(confidence),
+               "distribution": _distribution_text(delay_distribution),
+               "breaking_load_distribution": _distribution_text(breaking_load_distribution),
                "dt": dt, "duration": duration,
                "capsize_angle": float(sweep_kw.get("capsize_angle", np.pi / 2)), **sea_attrs, **limit})
     return describe(ds)
