@@ -286,7 +286,8 @@ def test_study_verbs_without_waves_refuse_them(tmp_path, capsys):
         warnings.simplefilter("ignore")
         code, err, _ = run(capsys, "map", str(write(tmp_path, text + "\n[waves]\n" + JONSWAP)))
     assert code == 2
-    assert "lossofload map runs in calm water only ([waves] is read by simulate, sweep and monte-carlo)" in one_line(err)
+    assert ("lossofload map runs in calm water only ([waves] is read by simulate, sweep and monte-carlo)"
+            in one_line(err))
 
 
 def test_a_warning_is_one_line_on_stderr_and_the_library_keeps_its_format(monkeypatch, capsys):

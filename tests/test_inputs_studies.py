@@ -239,7 +239,6 @@ def test_configuration_monte_carlo_refuses_sweep_execution_options_by_name():
 def _wavy_lift():
     import warnings
 
-    import lossofload.demo.ship
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

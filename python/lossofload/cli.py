@@ -103,7 +103,8 @@ def _demo(args: argparse.Namespace) -> int:
 
 #: ``lossofload demo --sea``: the sea state (beam seas, travelling to starboard), the
 #: number of samples, the study's seed and the delay's distribution (uniform over 0-10 s).
-DEMO_SEA = {"hs": 1.5, "tp": 8.0, "heading_deg": -90.0, "n": 1000, "seed": 1, "delay_range": (0.0, 10.0)}
+DEMO_SEA_HS, DEMO_SEA_TP, DEMO_SEA_HEADING_DEG = 1.5, 8.0, -90.0
+DEMO_SEA_SAMPLES, DEMO_SEA_SEED, DEMO_SEA_DELAYS = 1000, 1, (0.0, 10.0)
 #: The figure ``lossofload demo --sea --plots`` writes beside demo_sea.nc.
 DEMO_SEA_FIGURE = "exceedance.png"
 
@@ -133,13 +134,13 @@ def _demo_sea(args: argparse.Namespace) -> int:
         data = demo_excitation()
     lift = lc.lift.replace(excitation=data)
     band = (float(data.omega[0]), float(data.omega[-1]))
-    sea = IrregularWave(Jonswap(DEMO_SEA["hs"], DEMO_SEA["tp"]), heading=math.radians(DEMO_SEA["heading_deg"]),
+    sea = IrregularWave(Jonswap(DEMO_SEA_HS, DEMO_SEA_TP), heading=math.radians(DEMO_SEA_HEADING_DEG),
                         omega_range=band, gravity=data.g)
-    lo, width = DEMO_SEA["delay_range"][0], DEMO_SEA["delay_range"][1] - DEMO_SEA["delay_range"][0]
-    n, seed = DEMO_SEA["n"], DEMO_SEA["seed"]
+    lo, width = DEMO_SEA_DELAYS[0], DEMO_SEA_DELAYS[1] - DEMO_SEA_DELAYS[0]
+    n, seed = DEMO_SEA_SAMPLES, DEMO_SEA_SEED
     print("lossofload demo --sea: the demo ship's tandem lift (lossofload demo) in exposed waters, where Table 1.1")
     print("allows no dynamic-roll criterion: the probability that the loss of load rolls the ship past the limit.")
-    print(f"  sea: {sea.spectrum!r}, beam seas travelling to starboard (heading {DEMO_SEA['heading_deg']:g} deg), "
+    print(f"  sea: {sea.spectrum!r}, beam seas travelling to starboard (heading {DEMO_SEA_HEADING_DEG:g} deg), "
           f"{sea.n_components} components within the excitation data's {band[0]:g}-{band[1]:g} rad/s "
           f"({sea.energy_outside(*band):.2%} of the spectrum's energy outside); the first rope fails at t = 0")
     print(f"  {n} samples (seed {seed}): the delay of the second failure uniform over {lo:g}-{lo + width:g} s, "
@@ -686,7 +687,7 @@ def main(argv: list[str] | None = None) -> int:
     demo.add_argument("--duration", type=float, default=60.0, help="simulated time [s] (default 60)")
     demo.add_argument("--dt", type=float, default=0.01, help="time step [s] (default 0.01)")
     demo.add_argument("--sea", action="store_true", help=f"the lift in a stated sea state (beam JONSWAP Hs "
-                      f"{DEMO_SEA['hs']:g} m, Tp {DEMO_SEA['tp']:g} s): a {DEMO_SEA['n']}-sample Monte Carlo over "
+                      f"{DEMO_SEA_HS:g} m, Tp {DEMO_SEA_TP:g} s): a {DEMO_SEA_SAMPLES}-sample Monte Carlo over "
                       "the delay and the sea, the probability of exceeding the dynamic-roll limit")
     chk = sub.add_parser("check", help="read and check a case file and every file it names: data quality, the "
                          "loading condition, what would run (exit 0 only if nothing failed)")

@@ -208,11 +208,11 @@ def _sea_text(waves) -> str:
 def _distribution_text(distribution) -> str:
     """A distribution as the outcomes name it: a frozen scipy.stats distribution by its
     name and arguments (``scipy.stats.uniform(0.0, 10.0)``), anything else by its repr."""
-    dist = getattr(distribution, "dist", None)
-    if getattr(dist, "name", None) is None or not hasattr(distribution, "args"):
+    name = getattr(getattr(distribution, "dist", None), "name", None)
+    if name is None or not hasattr(distribution, "args"):
         return repr(distribution)
     args = [repr(a) for a in distribution.args] + [f"{k}={v!r}" for k, v in getattr(distribution, "kwds", {}).items()]
-    return f"scipy.stats.{dist.name}({', '.join(args)})"
+    return f"scipy.stats.{name}({', '.join(args)})"
 
 
 def _draw(name: str, distribution, n: int, rng: np.random.Generator) -> np.ndarray:
