@@ -207,3 +207,29 @@ def test_demo_elastic_hoist_softens_the_snap_and_breaks_by_tension_in_it():
     assert breaking.attrs["rope_tension_at_delay"] >= demo.ROPE_BREAKING_LOAD
     before = breaking.rope_tensions.sel(rope="remaining").where(breaking.time < t_f - 1e-9, drop=True)
     assert float(before.max()) < demo.ROPE_BREAKING_LOAD  # the first step end above it is the failure
+
+
+@pytest.mark.slow
+@pytest.mark.subprocess
+def test_lossofload_demo_sea_prints_the_direct_assessment_of_its_monte_carlo(tmp_path):
+    import math
+    import subprocess
+    import sys
+
+    import xarray as xr
+
+    done = subprocess.run([sys.executable, "-m", "lossofload.cli", "demo", "--sea", "--plots", "--out", str(tmp_path)],
+                          capture_output=True, text=True, check=True)
+    out = done.stdout
+    assert "beam seas travelling to starboard" in out and "Jonswap(hs=1.5, tp=8.0, gamma=3.3)" in out
+    assert "1000 samples (seed 1): the delay of the second failure uniform over 0-10 s" in out
+    with xr.open_dataset(tmp_path / "demo_sea.nc") as saved:
+        ex = lol.exceedance(saved.load())
+    limit = lol.demo.demo_condition().report.dynamic_roll_limit
+    assert ex.dynamic_roll_limit == limit and ex.n == 1000
+    assert (f"P(phi_max > {math.degrees(limit):.2f} deg = min(phi_f - 3, phi_v - 7) deg) = "
+            f"{float(ex.probability):.4f}, 95% interval [{float(ex.lower):.4f}, {float(ex.upper):.4f}] "
+            "(Clopper-Pearson): "
+            f"{int(ex.exceedances)} of 1000 samples") in out
+    assert "scipy.stats.uniform(0.0, 10.0)" in out
+    assert (tmp_path / "exceedance.png").stat().st_size > 10_000

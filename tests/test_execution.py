@@ -175,3 +175,23 @@ def test_dask_gives_a_sweep_in_waves_the_local_bits(client):
     for name in local.data_vars:
         np.testing.assert_array_equal(remote[name].values, local[name].values)
     assert local.attrs["early_stop"].startswith("off")
+
+
+@pytest.mark.slow
+def test_dask_gives_a_monte_carlo_in_waves_the_local_bits(client):
+    import scipy.stats as st
+    from lossofload.waves import IrregularWave, Jonswap
+
+    with pytest.warns(UserWarning):
+        hydro = lol.read_capytaine("tests/data/cylinder_excitation.nc")
+    # the demo lift with the cylinder's excitation standing in for the ship's: the plumbing is tested
+    demo = lol.demo.demo_lift()
+    from dataclasses import replace
+
+    wavy = demo.replace(excitation=replace(hydro, reference_point=np.asarray(demo.ship.cog, float)))
+    sea = IrregularWave(Jonswap(1.0, 8.0), heading=np.pi / 2, n_components=40, omega_range=(0.3, 3.0))
+    local = lol.monte_carlo(wavy, st.uniform(0, 4), 9, 3, 6.0, 0.01, waves=sea)
+    remote = lol.monte_carlo(wavy, st.uniform(0, 4), 9, 3, 6.0, 0.01, waves=sea, executor=client, chunk_size=2)
+    for name in local.data_vars:
+        np.testing.assert_array_equal(remote[name].values, local[name].values)
+    assert len(set(local.wave_seed.values.tolist())) == 9
