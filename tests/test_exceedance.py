@@ -92,3 +92,8 @@ def test_the_direct_assessment_states_the_sea_the_probability_its_bounds_and_the
     assert with_direct.to_dataset().attrs["direct_probability"] == 20 / 41
     with pytest.raises(InputError, match="default level"):
         lol.exceedance(outcomes, level=0.1).report()
+    # the criteria of the lift itself, with the Monte Carlo: the same assessment at its own limit
+    lc = lol.demo.demo_condition()
+    own = lol.loading.lift_criteria(lc.lift, openings=lc.openings, monte_carlo=outcomes)
+    assert own.direct is not None and own.direct.limit == own.dynamic_roll_limit
+    assert own.direct.exceedances == int(np.sum(roll > own.dynamic_roll_limit))
