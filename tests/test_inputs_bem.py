@@ -286,3 +286,52 @@ def test_enforcement_needs_a_whole_number_of_rounds():
 
     with pytest.raises(InputError, match="max_rounds must be >= 0, got -1"):
         enforce_passivity(demo_radiation(14), max_rounds=-1)
+
+
+# -- lossofload.bem.capytaine: every input is checked before Capytaine is imported or run
+def _box(**kw):
+    return lol.Hull.box(10.0, 6.0, 6.0, reference_point=(5.0, 0.0, 3.0), **kw)
+
+
+def _solve(hull=None, **kw):
+    from lossofload import bem
+
+    kw.setdefault("waterline", 3.0)
+    return bem.capytaine(_box() if hull is None else hull, **kw)
+
+
+CAPYTAINE = {
+    "hull type": (lambda: _solve(hull="box.stl"), "hull must be a lossofload Hull or HullParticulars, got str"),
+    "no waterline": (lambda: _solve(waterline=None), r"box: give waterline= \(z of the still waterline"),
+    "waterline text": (lambda: _solve(waterline="3"), r"^waterline must be a number \[m\]"),
+    "waterline above the hull": (lambda: _solve(waterline=7.0), "the hull does not cross its waterline z = 7.0 m"),
+    "panel size of a Hull": (lambda: _solve(panel_size=1.0), "panel_size is for a parametric hull"),
+    "convergence True of a Hull": (lambda: _solve(convergence=True), "for a Hull pass convergence= a coarser Hull"),
+    "convergence text": (lambda: _solve(convergence="yes"), "convergence must be False or a coarser Hull"),
+    "frequencies one": (lambda: _solve(frequencies=[1.0]), "frequencies must be at least two finite, positive"),
+    "frequencies decreasing": (lambda: _solve(frequencies=[1.0, 0.5]), "strictly increasing"),
+    "frequencies negative": (lambda: _solve(frequencies=[-1.0, 0.5]), "positive"),
+    "frequencies text": (lambda: _solve(frequencies="fast"), r"frequencies must be numbers \[rad/s\]"),
+    "headings repeated": (lambda: _solve(headings=[0.0, 0.0]), r"headings must be finite and distinct \[rad\]"),
+    "rho": (lambda: _solve(rho=-1025.0), r"^rho must be positive and finite \[kg/m\^3\]"),
+    "g": (lambda: _solve(g="9.81"), r"^g must be a number \[m/s\^2\]"),
+    "water depth": (lambda: _solve(water_depth=-10.0), r"^water_depth must be positive and finite \[m\] \(or inf\)"),
+    "reference point": (lambda: _solve(reference_point=(0.0, 0.0)), r"reference_point must be a finite point"),
+    "lid": (lambda: _solve(lid="yes"), "lid must be True or False"),
+    "n_jobs": (lambda: _solve(n_jobs=0), "n_jobs must be >= 1"),
+    "n_threads": (lambda: _solve(n_threads=1.5), "n_threads must be a whole number"),
+    "gm without radius": (lambda: _solve(gm=1.0), "give gm= and roll_radius= together"),
+    "gm negative": (lambda: _solve(gm=-1.0, roll_radius=3.0), r"^gm must be positive and finite \[m\]"),
+}
+
+test_every_bad_capytaine_argument_names_itself = each_call_refused(CAPYTAINE)
+
+
+def test_without_capytaine_the_message_names_the_extra(monkeypatch):
+    import sys
+
+    from lossofload import bem
+
+    monkeypatch.setitem(sys.modules, "capytaine", None)  # import capytaine raises ImportError
+    with pytest.raises(ImportError, match=r'needs Capytaine: pip install "lossofload\[bem\]"'):
+        bem.capytaine(_box(), waterline=3.0, frequencies=[0.5, 1.0, 1.5, 2.0, 2.5])

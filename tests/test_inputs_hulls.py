@@ -90,3 +90,54 @@ def test_a_netcdf_file_that_is_no_table_says_what_it_lacks(tmp_path):
         lol.HydrostaticTable.from_dataset(ds.drop_vars("hermite"))
     with pytest.raises(InputError, match=r"variable 'wrench' over \('z', 'heel', 'trim', 'part'\), not"):
         lol.HydrostaticTable.from_dataset(ds.rename_dims({"component": "part"}))
+
+
+# -- parametric hulls from main particulars (lossofload.hulls.parametric)
+def _particulars(**change):
+    from lossofload.hulls.parametric import HullParticulars, Pontoon
+
+    args = dict(lpp=120.0, beam=24.0, depth=12.0, draught=6.5, block_coefficient=0.7,
+                pontoon=Pontoon(42.0, 60.0, 8.0, 3.0))
+    args.update(change)
+    return HullParticulars(**args)
+
+
+def _pontoon(*args):
+    from lossofload.hulls.parametric import Pontoon
+
+    return _particulars(pontoon=Pontoon(*args))
+
+
+PARTICULARS = {
+    "lpp negative": (lambda: _particulars(lpp=-1.0), r"^lpp must be positive and finite \[m\], got -1.0"),
+    "beam text": (lambda: _particulars(beam="24"), r"^beam must be a number \[m\], got '24'"),
+    "depth nan": (lambda: _particulars(depth=float("nan")), r"^depth must be positive and finite"),
+    "draught over depth": (lambda: _particulars(draught=12.0), r"draught 12.0 m must be less than the depth 12.0 m"),
+    "no Cb nor fullness": (lambda: _particulars(block_coefficient=None), "give exactly one of block_coefficient="),
+    "Cb and fullness": (lambda: _particulars(fullness=2.0), "give exactly one of block_coefficient="),
+    "Cb above 1": (lambda: _particulars(block_coefficient=1.2), "block_coefficient must be below 1"),
+    "fullness out of range": (lambda: _particulars(block_coefficient=None, fullness=20.0),
+                              r"fullness must lie in 0.8 .. 8.0"),
+    "bilge over half beam": (lambda: _particulars(bilge_radius=13.0), "bilge_radius 13.0 m must be less than half"),
+    "bilge over draught": (lambda: _particulars(bilge_radius=7.0), "bilge_radius 7.0 m must be less than half"),
+    "pontoon outside midbody": (lambda: _pontoon(30.0, 60.0, 8.0, 3.0), r"the pontoon \(x = 30.0 .. 60.0 m\) must "
+                                                                        r"lie in the parallel midbody"),
+    "pontoon below the bilge": (lambda: _pontoon(42.0, 60.0, 8.0, 1.0), "the pontoon's z_bottom 1.0 m"),
+    "pontoon width": (lambda: _pontoon(42.0, 60.0, -8.0, 3.0), r"^pontoon width must be positive"),
+    "midbody reversed": (lambda: _particulars(midbody=(60.0, 40.0), pontoon=None), r"midbody \(60.0, 40.0\) must"),
+    "midbody aft of the run": (lambda: _particulars(midbody=(20.0, 70.0), pontoon=None),
+                               "aft of where the bottom starts to rise"),
+    "no transom": (lambda: _particulars(depth=7.0), "leaves no transom"),
+    "scale": (lambda: _particulars().scaled(0.0), r"^lam must be positive"),
+    "panel size": (lambda: _particulars().bem_resolution(-2.0), r"^panel_size must be positive"),
+}
+
+test_every_bad_particular_names_itself = each_call_refused(PARTICULARS)
+
+
+@pytest.mark.slow
+def test_a_block_coefficient_the_generator_cannot_make_names_the_range():
+    """The range is the volumes of the two ends of the fullness range: two hull meshes."""
+    with pytest.raises(InputError, match=r"block_coefficient 0.95 is outside what the hull generator makes for these "
+                                         r"particulars \(0\.\d+ \.\. 0\.\d+, pontoon included\)"):
+        _particulars(block_coefficient=0.95).shape()

@@ -49,6 +49,8 @@ CACHE_NAME = "bem-capytaine"
 #: Capytaine's rule for the panels (its own check): the largest panel's radius at most a
 #: wavelength over this
 PANELS_PER_WAVELENGTH = 8.0
+#: vertices this close to the waterline, relative to the mesh's size, are put on it
+WATERLINE_SNAP = 1e-9
 
 
 class BEMWarning(UserWarning):
@@ -188,7 +190,6 @@ def capytaine(hull: Hull | HullParticulars, *, waterline: float | None = None, f
         read by `read_capytaine`; ``attrs``: the mesh's panels, the settings, Capytaine's
         version, the solve's seconds, the cache file and, with ``convergence``, the change.
     """
-    cpt = _import_capytaine()
     if isinstance(hull, HullParticulars):
         if waterline is None:
             waterline = hull.draught
@@ -240,6 +241,7 @@ def capytaine(hull: Hull | HullParticulars, *, waterline: float | None = None, f
     settings = {"waterline": z_wl, "rho": rho, "g": g, "water_depth": depth, "lid": lid,
                 "reference_point": point.tolist(), "omega": omega.tolist(), "headings": beta.tolist()}
     _check_natural_frequencies(mesh, z_wl, omega, g, gm, roll_radius)
+    cpt = _import_capytaine()  # after the inputs' checks: a bad input is refused without it
     hydro = _solved(cpt, mesh, settings, n_jobs=n_jobs, n_threads=n_threads, cache=cache,
                     check_panels=user_mesh)
     if coarse is not None:
@@ -278,9 +280,24 @@ def _body(cpt, mesh: Hull, settings: dict[str, Any]):
     x and y the hull's), clipped at the waterline, with its lid; the rotation centre the
     reference point."""
     shift = np.array([0.0, 0.0, settings["waterline"]])
-    whole = cpt.Mesh(vertices=mesh.vertices - shift, faces=np.asarray(mesh.faces), name=mesh.name)
+    vertices = mesh.vertices - shift
+    # vertices within rounding of the waterline are put on it: Capytaine's clipping refuses
+    # an edge whose intersection it computes a hair outside the edge
+    size = float(np.ptp(vertices, axis=0).max())
+    vertices[np.abs(vertices[:, 2]) <= WATERLINE_SNAP * size, 2] = 0.0
+    whole = cpt.Mesh(vertices=vertices, faces=np.asarray(mesh.faces), name=mesh.name)
     immersed = whole.immersed_part()
-    lid = immersed.generate_lid(z=0.0) if settings["lid"] else None
+    lid = None
+    if settings["lid"]:
+        # Capytaine's lid panels are the hull panels' mean radius; a lid of panels wider
+        # than an eighth of the waterplane keeps none inside it, so they are capped there
+        breadth = float(np.ptp(immersed.vertices[:, 1])) if immersed.nb_faces else 0.0
+        radius = min(float(np.mean(immersed.faces_radiuses)), breadth / 8) if immersed.nb_faces else None
+        lid = immersed.generate_lid(z=0.0, faces_max_radius=radius)
+        if lid.nb_faces == 0:
+            raise InputError(f"{mesh.name}: no lid could be made on its waterplane (Capytaine's generate_lid "
+                             "found none of its panels inside the waterline): refine the mesh, or pass lid=False "
+                             "and mind the irregular frequencies")
     centre = tuple(float(c) for c in np.asarray(settings["reference_point"]) - shift)
     body = cpt.FloatingBody(mesh=immersed, lid_mesh=lid, dofs=cpt.rigid_body_dofs(rotation_center=centre),
                             center_of_mass=centre, name=mesh.name)
