@@ -1,17 +1,14 @@
 """Shared by the excitation scripts: radiation and diffraction of one body in one pass of
-Capytaine, and the error of the heading quadrature that the Haskind relation needs.
-
-Capytaine factorises the BEM matrix once per frequency (its default LU decomposition, cached)
-and solves every problem of that frequency with it, so the diffraction problems at several
-headings add little to the radiation problems' cost."""
+Capytaine (lossofload.bem.capytaine_dataset), and the error of the heading quadrature that
+the Haskind relation needs."""
 from __future__ import annotations
 
 import argparse
 import json
-import time
 from pathlib import Path
 
 import numpy as np
+from lossofload.bem import capytaine_dataset
 
 #: the headings whose trapezoidal rule over the circle the tests use, 45 deg apart
 CIRCLE_8 = np.radians(np.arange(0.0, 360.0, 45.0))
@@ -20,22 +17,10 @@ CIRCLE_8 = np.radians(np.arange(0.0, 360.0, 45.0))
 def solve(body, omega, headings, *, rho: float, g: float, with_inf: bool = True, method: str = "indirect"):
     """Radiation of every DOF of ``body`` at ``omega`` (and at omega = inf if ``with_inf``)
     and diffraction at ``omega`` x ``headings`` [rad], deep water, by Capytaine's ``method``
-    (``indirect``, its default: source distribution; ``direct``: Green's identity for the
-    potential): Capytaine's dataset (the excitation NaN at omega = inf) and the seconds it
-    took."""
-    import capytaine as cpt
-
-    omega = np.asarray(omega, float)
-    rad_omega = np.concatenate([omega, [np.inf]]) if with_inf else omega
-    problems = [cpt.RadiationProblem(body=body, omega=float(w), radiating_dof=dof, water_depth=np.inf, rho=rho, g=g)
-                for w in rad_omega for dof in body.dofs]
-    problems += [cpt.DiffractionProblem(body=body, omega=float(w), wave_direction=float(b), water_depth=np.inf,
-                                        rho=rho, g=g) for w in omega for b in headings]
-    t0 = time.perf_counter()
-    # sorted: the problems of one frequency follow each other and share the factorised matrix
-    results = cpt.BEMSolver().solve_all(sorted(problems), method=method, progress_bar=False)
-    seconds = time.perf_counter() - t0
-    return cpt.assemble_dataset(results), seconds
+    (lossofload.bem.capytaine_dataset): Capytaine's dataset (the excitation NaN at
+    omega = inf) and the seconds it took."""
+    ds = capytaine_dataset(body, omega, headings, rho=rho, g=g, with_inf=with_inf, method=method)
+    return ds, ds.attrs["solve_seconds"]
 
 
 def parse_args(doc: str, out: str) -> tuple[Path, bool]:

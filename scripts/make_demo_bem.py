@@ -12,6 +12,10 @@ AP, y to port); the mesh is the hull translated by -9.00 m in z (attribute
 on the centre line at the waterline: (74.69, 0, 0) here, (74.69, 0, 9.00) in hull
 coordinates. lossofload.demo.ship.demo_hydrodata() returns it in hull coordinates.
 
+The package's lossofload.bem.capytaine does the same solve (its default for
+HullParticulars.demo() at g = 9.80665 is this mesh and these settings; tests/test_bem_capytaine.py
+checks that it reproduces the shipped files); this script keeps the shipped file's layout.
+
 Mesh: the same parametric generator as the hydrostatic mesh at a coarser resolution
 (stations every 4.5 m in the midbody, 3 m at the ends), the whole closed hull with the
 pontoon, clipped at the waterline by Capytaine, plus a lid on the waterplane (inside
@@ -30,13 +34,14 @@ from __future__ import annotations
 
 import argparse
 import json
-import time
 from pathlib import Path
 
 import numpy as np
-import xarray as xr
 from _bem_netcdf import write_netcdf3
+from lossofload.bem import capytaine_body, capytaine_dataset, mesh_change
 from lossofload.demo import ship as demo_ship
+from lossofload.hydrostatics.hull import Hull
+from lossofload.io.bem import read_capytaine
 
 RHO, G = demo_ship.RHO, 9.80665
 OMEGA = np.round(np.arange(1, 61) * 0.05, 10)  # 0.05 .. 3.00 rad/s
@@ -49,34 +54,27 @@ MESHES = {
 
 
 def make_body(level: str):
-    import capytaine as cpt
-
+    """The demo hull at ``level``'s resolution as Capytaine's body (lossofload.bem.capytaine_body:
+    clipped at the design waterline, with its lid, about the reference point)."""
     params = demo_ship.demo_parameters()
     hull = demo_ship.make_demo_hull(params, MESHES[level])
-    vertices = np.array(hull.vertices) - np.array([0.0, 0.0, params.draught])
-    mesh = cpt.Mesh(vertices=vertices, faces=np.array(hull.faces), name=f"demo_ship_{level}")
-    immersed = mesh.immersed_part()
-    lid = immersed.generate_lid(z=0.0)
+    body, immersed, lid = capytaine_body(Hull(hull.vertices, hull.faces, hull.reference_point,
+                                              name=f"demo_ship_{level}"), params.draught)
     centre = tuple(float(c) for c in hull.reference_point - np.array([0.0, 0.0, params.draught]))
-    body = cpt.FloatingBody(mesh=immersed, lid_mesh=lid, dofs=cpt.rigid_body_dofs(rotation_center=centre),
-                            center_of_mass=centre, name=f"demo_ship_{level}")
     return body, immersed.nb_faces, lid.nb_faces, centre
 
 
 def solve(level: str):
-    import capytaine as cpt
-
     body, n_hull, n_lid, centre = make_body(level)
-    test_matrix = xr.Dataset(coords={
-        "omega": np.concatenate([OMEGA, [np.inf]]),
-        "radiating_dof": list(body.dofs),
-        "water_depth": [np.inf], "rho": [RHO], "g": [G],
-    })
-    t0 = time.perf_counter()
-    ds = cpt.BEMSolver().fill_dataset(test_matrix, body, progress_bar=False)
-    dt = time.perf_counter() - t0
+    ds = capytaine_dataset(body, OMEGA, (), rho=RHO, g=G)
+    dt = ds.attrs["solve_seconds"]
     print(f"{level}: {n_hull} hull + {n_lid} lid panels, solved in {dt:.0f} s", flush=True)
     return ds, n_hull, n_lid, dt, centre
+
+
+def read(ds, centre):
+    """The dataset as lossofload reads it, about the reference point in hull coordinates."""
+    return read_capytaine(ds, reference_point=np.asarray(centre) + np.array([0.0, 0.0, demo_ship.DRAUGHT]))
 
 
 def main() -> None:
@@ -94,18 +92,13 @@ def main() -> None:
     attrs = {"mesh_hull_panels": n_hull, "mesh_lid_panels": n_lid, "solve_seconds": round(dt, 1)}
     if args.coarse:
         dc, nc_hull, nc_lid, dtc, _ = solve("coarse")
-        a, b = ds["added_mass"], ds["radiation_damping"]
-        ac, bc = dc["added_mass"], dc["radiation_damping"]
-        finite = np.isfinite(ds["omega"].values)
+        # lossofload.bem.mesh_change: per element over its scale's maximum over frequency;
+        # stored here for the diagonal, per DOF
+        full = mesh_change(read(ds, centre), read(dc, centre))
         change = {}
-        for dof in ds["radiating_dof"].values:
-            sel = dict(radiating_dof=dof, influenced_dof=dof)
-            af, bf = a.sel(sel).values[finite], b.sel(sel).values[finite]
-            ca = float(np.max(np.abs(ac.sel(sel).values[finite] - af)) / np.max(np.abs(af)))
-            cb = float(np.max(np.abs(bc.sel(sel).values[finite] - bf)) / np.max(np.abs(bf)))
-            ci = float(abs(ac.sel(sel).values[~finite][0] - a.sel(sel).values[~finite][0])
-                       / abs(a.sel(sel).values[~finite][0]))
-            change[str(dof)] = {"A": round(ca, 4), "B": round(cb, 4), "A_inf": round(ci, 4)}
+        for k, dof in enumerate(full["dofs"]):
+            ca, cb, ci = full["A"][k][k], full["B"][k][k], full["A_inf"][k][k]
+            change[dof] = {"A": round(ca, 4), "B": round(cb, 4), "A_inf": round(ci, 4)}
             print(f"coarse vs fine, {dof}: max |dA| / max A {ca:.3f}, max |dB| / max B {cb:.3f}, "
                   f"A_inf {ci:.3f}")
         attrs.update({"coarse_mesh_hull_panels": nc_hull, "coarse_mesh_lid_panels": nc_lid,

@@ -316,6 +316,7 @@ CAPYTAINE = {
     "rho": (lambda: _solve(rho=-1025.0), r"^rho must be positive and finite \[kg/m\^3\]"),
     "g": (lambda: _solve(g="9.81"), r"^g must be a number \[m/s\^2\]"),
     "water depth": (lambda: _solve(water_depth=-10.0), r"^water_depth must be positive and finite \[m\] \(or inf\)"),
+    "water depth above the keel": (lambda: _solve(water_depth=2.0), "water_depth 2.0 m is not below the hull's keel"),
     "reference point": (lambda: _solve(reference_point=(0.0, 0.0)), r"reference_point must be a finite point"),
     "lid": (lambda: _solve(lid="yes"), "lid must be True or False"),
     "n_jobs": (lambda: _solve(n_jobs=0), "n_jobs must be >= 1"),

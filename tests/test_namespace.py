@@ -10,7 +10,8 @@ import pytest
 
 @pytest.mark.parametrize("package", ["lossofload", "lossofload.plot", "lossofload.io", "lossofload.radiation",
                                      "lossofload.waves", "lossofload.hydrostatics", "lossofload.model",
-                                     "lossofload.studies", "lossofload.stability"])
+                                     "lossofload.studies", "lossofload.stability",
+                                     "lossofload.bem", "lossofload.hulls"])
 def test_the_namespace_holds_only_the_documented_names(package):
     module = importlib.import_module(package)
     submodules = {info.name for info in pkgutil.iter_modules(module.__path__)}

@@ -6,7 +6,7 @@ import typing as _typing
 from .. import _lazy
 
 if _typing.TYPE_CHECKING:
-    from .solver import BEMWarning, capytaine, default_frequencies
+    from .solver import BEMWarning, capytaine, capytaine_body, capytaine_dataset, default_frequencies, mesh_change
 
-__all__ = ["capytaine", "default_frequencies", "BEMWarning"]
+__all__ = ["capytaine", "capytaine_body", "capytaine_dataset", "mesh_change", "default_frequencies", "BEMWarning"]
 __getattr__, __dir__ = _lazy.attach(__name__, dict.fromkeys(__all__, ".solver"))

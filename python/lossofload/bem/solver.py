@@ -33,8 +33,8 @@ from ..hulls.parametric import HullParticulars
 from ..hydrostatics.hull import Hull
 from ..radiation.hydrodata import HydroData
 
-__all__ = ["capytaine", "default_frequencies", "BEMWarning", "DEFAULT_HEADINGS", "DEMO_OMEGA", "DEMO_LENGTH",
-           "COARSENING"]
+__all__ = ["capytaine", "capytaine_body", "capytaine_dataset", "mesh_change", "default_frequencies", "BEMWarning",
+           "DEFAULT_HEADINGS", "DEMO_OMEGA", "DEMO_LENGTH", "COARSENING"]
 
 #: the demo ship's frequencies [rad/s], 0.05 .. 3.00 step 0.05, for its Lpp of 149.38 m
 DEMO_OMEGA = np.round(np.arange(1, 61) * 0.05, 10)
@@ -230,6 +230,9 @@ def capytaine(hull: Hull | HullParticulars, *, waterline: float | None = None, f
     g = finite_number("g", g, positive=True, units="m/s^2")
     depth = math.inf if water_depth == math.inf else finite_number("water_depth", water_depth, positive=True,
                                                                   units="m", alternative="inf")
+    if math.isfinite(depth) and depth <= z_wl - float(mesh.vertices[:, 2].min()):
+        raise InputError(f"water_depth {depth} m is not below the hull's keel ({z_wl - mesh.vertices[:, 2].min():.4g} "
+                         "m below the waterline): give the depth of the sea bed, or inf for deep water")
     omega = _frequencies(frequencies, length)
     beta = _headings(headings)
     point = mesh.reference_point if reference_point is None else _point("reference_point", reference_point)
@@ -247,7 +250,7 @@ def capytaine(hull: Hull | HullParticulars, *, waterline: float | None = None, f
     if coarse is not None:
         rough = _solved(cpt, coarse, {**settings, "headings": []}, n_jobs=n_jobs, n_threads=n_threads, cache=cache,
                         check_panels=False)
-        hydro.attrs["convergence"] = _change(hydro, rough)
+        hydro.attrs["convergence"] = mesh_change(hydro, rough)
     return hydro
 
 
@@ -275,33 +278,43 @@ def _check_natural_frequencies(mesh: Hull, z_wl: float, omega: np.ndarray, g: fl
                           "widen frequencies=", BEMWarning, stacklevel=3)
 
 
-def _body(cpt, mesh: Hull, settings: dict[str, Any]):
-    """Capytaine's floating body: the hull in Capytaine's frame (z = 0 on the waterline,
-    x and y the hull's), clipped at the waterline, with its lid; the rotation centre the
-    reference point."""
-    shift = np.array([0.0, 0.0, settings["waterline"]])
-    vertices = mesh.vertices - shift
+def capytaine_body(hull: Hull, waterline: float, *, reference_point: Sequence[float] | None = None,
+                   lid: bool = True):
+    """Capytaine's floating body of ``hull`` (hull coordinates) floating upright at
+    ``waterline``: the mesh in Capytaine's frame (z = 0 on the waterline, x and y the
+    hull's), clipped there, with a lid on the waterplane (``generate_lid`` at z = 0); the
+    six rigid-body DOFs about ``reference_point`` (default the hull's), which is also
+    the centre of mass. Returns (body, immersed mesh, lid mesh or None)."""
+    cpt = _import_capytaine()
+    shift = np.array([0.0, 0.0, float(waterline)])
+    vertices = hull.vertices - shift
     # vertices within rounding of the waterline are put on it: Capytaine's clipping refuses
     # an edge whose intersection it computes a hair outside the edge
     size = float(np.ptp(vertices, axis=0).max())
     vertices[np.abs(vertices[:, 2]) <= WATERLINE_SNAP * size, 2] = 0.0
-    whole = cpt.Mesh(vertices=vertices, faces=np.asarray(mesh.faces), name=mesh.name)
+    whole = cpt.Mesh(vertices=vertices, faces=np.asarray(hull.faces), name=hull.name)
     immersed = whole.immersed_part()
-    lid = None
-    if settings["lid"]:
+    lid_mesh = None
+    if lid:
         # Capytaine's lid panels are the hull panels' mean radius; a lid of panels wider
         # than an eighth of the waterplane keeps none inside it, so they are capped there
         breadth = float(np.ptp(immersed.vertices[:, 1])) if immersed.nb_faces else 0.0
         radius = min(float(np.mean(immersed.faces_radiuses)), breadth / 8) if immersed.nb_faces else None
-        lid = immersed.generate_lid(z=0.0, faces_max_radius=radius)
-        if lid.nb_faces == 0:
-            raise InputError(f"{mesh.name}: no lid could be made on its waterplane (Capytaine's generate_lid "
+        lid_mesh = immersed.generate_lid(z=0.0, faces_max_radius=radius)
+        if lid_mesh.nb_faces == 0:
+            raise InputError(f"{hull.name}: no lid could be made on its waterplane (Capytaine's generate_lid "
                              "found none of its panels inside the waterline): refine the mesh, or pass lid=False "
                              "and mind the irregular frequencies")
-    centre = tuple(float(c) for c in np.asarray(settings["reference_point"]) - shift)
-    body = cpt.FloatingBody(mesh=immersed, lid_mesh=lid, dofs=cpt.rigid_body_dofs(rotation_center=centre),
-                            center_of_mass=centre, name=mesh.name)
-    return body, immersed, lid
+    point = hull.reference_point if reference_point is None else np.asarray(reference_point, dtype=float)
+    centre = tuple(float(c) for c in point - shift)
+    body = cpt.FloatingBody(mesh=immersed, lid_mesh=lid_mesh, dofs=cpt.rigid_body_dofs(rotation_center=centre),
+                            center_of_mass=centre, name=hull.name)
+    return body, immersed, lid_mesh
+
+
+def _body(mesh: Hull, settings: dict[str, Any]):
+    return capytaine_body(mesh, settings["waterline"], reference_point=settings["reference_point"],
+                          lid=settings["lid"])
 
 
 def _cache_key(cpt, mesh: Hull, settings: dict[str, Any]) -> str:
@@ -321,7 +334,7 @@ def _solved(cpt, mesh: Hull, settings: dict[str, Any], *, n_jobs: int, n_threads
     omega = np.asarray(settings["omega"])
     hit = cache and path.is_file()
     if check_panels or not hit:
-        body, immersed, lid = _body(cpt, mesh, settings)
+        body, immersed, lid = _body(mesh, settings)
     if check_panels:
         _check_panels(body, omega, settings["g"], settings["water_depth"])
     if hit:
@@ -361,20 +374,31 @@ def _check_panels(body, omega: np.ndarray, g: float, depth: float) -> None:
 
 
 def _solve(cpt, body, settings: dict[str, Any], *, n_jobs: int, n_threads: int | None):
-    """Capytaine's dataset of the radiation (every DOF, at every frequency and at infinite
-    frequency in deep water) and the diffraction (every frequency and heading)."""
-    omega = np.asarray(settings["omega"])
-    depth = settings["water_depth"]
-    kw = {"water_depth": depth, "rho": settings["rho"], "g": settings["g"]}
-    rad_omega = np.append(omega, np.inf) if math.isinf(depth) else omega
+    return capytaine_dataset(body, settings["omega"], settings["headings"], rho=settings["rho"], g=settings["g"],
+                             water_depth=settings["water_depth"], n_jobs=n_jobs, n_threads=n_threads)
+
+
+def capytaine_dataset(body, omega, headings, *, rho: float, g: float, water_depth: float = math.inf,
+                      with_inf: bool = True, method: str = "indirect", n_jobs: int = 1, n_threads: int | None = None):
+    """Capytaine's dataset (``assemble_dataset``) of ``body``: the radiation of every DOF
+    at ``omega`` and, with ``with_inf``, at omega = inf, and the diffraction
+    at ``omega`` x ``headings`` [rad], by Capytaine's ``method`` (``indirect``, its
+    default: source distribution; ``direct``: Green's identity for the potential);
+    ``attrs["solve_seconds"]``. Capytaine factorises the BEM matrix once per frequency
+    (LU, cached) and solves every problem of that frequency with it, so the diffraction
+    at several headings adds little to the radiation's cost."""
+    cpt = _import_capytaine()
+    omega = np.asarray(omega, dtype=float)
+    kw = {"water_depth": water_depth, "rho": rho, "g": g}
+    rad_omega = np.append(omega, np.inf) if with_inf else omega
     problems = [cpt.RadiationProblem(body=body, omega=float(w), radiating_dof=dof, **kw)
                 for w in rad_omega for dof in body.dofs]
     problems += [cpt.DiffractionProblem(body=body, omega=float(w), wave_direction=float(b), **kw)
-                 for w in omega for b in settings["headings"]]
+                 for w in omega for b in headings]
     t0 = time.perf_counter()
     try:
         # sorted: the problems of one frequency follow each other and share the factorised matrix
-        results = cpt.BEMSolver().solve_all(sorted(problems), n_jobs=n_jobs, n_threads=n_threads,
+        results = cpt.BEMSolver().solve_all(sorted(problems), method=method, n_jobs=n_jobs, n_threads=n_threads,
                                             progress_bar=False, _check_wavelength=False)
     except ImportError as exc:
         raise InputError(f"Capytaine's n_jobs={n_jobs}, n_threads={n_threads} need a package that is missing "
@@ -440,7 +464,7 @@ def _read(ds, settings: dict[str, Any], path: Path | None) -> HydroData:
     return hydro
 
 
-def _change(fine: HydroData, coarse: HydroData) -> dict[str, Any]:
+def mesh_change(fine: HydroData, coarse: HydroData) -> dict[str, Any]:
     """The change of A, B and A_inf from the fine mesh to the coarse one: per element
     ``max_w |X_c - X_f| / sqrt(max_w |X_ii| max_w |X_jj|)`` of the fine mesh's diagonal
     (the element's own maximum on the diagonal), and ``|A_inf,c - A_inf,f|`` over
