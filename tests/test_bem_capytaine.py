@@ -156,11 +156,12 @@ def test_a_second_call_is_read_from_the_cache_and_a_changed_setting_is_not(monke
 @pytest.mark.slow
 def test_a_port_starboard_symmetric_hull_has_no_symmetric_antisymmetric_coupling():
     """A parametric hull without a pontoon is port-starboard symmetric: surge, heave and
-    pitch do not couple with sway, roll and yaw (below 1 % of the elements' scale, the
-    triangulation being not quite mirror-symmetric), while surge-pitch and sway-roll do
-    (0.84 and 0.69 here); A is symmetric to 2 % before symmetrisation. The coarser mesh's
-    change is reported in attrs."""
-    p = HullParticulars(100.0, 20.0, 10.0, 5.0, block_coefficient=0.7)
+    pitch do not couple with sway, roll and yaw (0.009 of the elements' scale measured,
+    the triangulation being not quite mirror-symmetric; 2 % allowed, which a reference
+    point 1 m off the centre line exceeds: 0.35 in heave-roll), while surge-pitch and
+    sway-roll do (0.89 and 0.56 here); A is symmetric to 2 % before symmetrisation. The
+    coarser mesh's change is reported in attrs."""
+    p = HullParticulars(100.0, 20.0, 10.0, 5.0, fullness=2.0)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", HydroDataWarning)
         hydro = bem.capytaine(p, panel_size=8.0, frequencies=[0.6, 1.1, 1.6], headings=(), convergence=True)
@@ -169,7 +170,8 @@ def test_a_port_starboard_symmetric_hull_has_no_symmetric_antisymmetric_coupling
     rel = np.max(np.abs(a), axis=0) / np.sqrt(np.outer(scale, scale))
     symmetric, antisymmetric = [0, 2, 4], [1, 3, 5]
     print(f"\nlargest symmetric-antisymmetric coupling {rel[np.ix_(symmetric, antisymmetric)].max():.4f}")
-    assert rel[np.ix_(symmetric, antisymmetric)].max() < 0.01
+    assert rel[np.ix_(symmetric, antisymmetric)].max() < 0.02
+    print(f"surge-pitch {rel[0, 4]:.2f}, sway-roll {rel[1, 3]:.2f}")
     assert rel[0, 4] > 0.5 and rel[1, 3] > 0.5
     assert float(hydro.quality()["added_mass_asymmetry"].max()) < 0.02
     change = hydro.attrs["convergence"]
@@ -237,3 +239,38 @@ def test_the_package_reproduces_the_shipped_demo_data_at_the_scripts_settings():
     np.testing.assert_allclose(got.added_mass_inf, shipped.added_mass_inf, rtol=0, atol=1e-6 * scale)
     x_scale = np.max(np.abs(shipped.excitation), axis=(0, 1))
     np.testing.assert_allclose(np.abs(got.excitation - shipped.excitation[pick]) / x_scale, 0.0, atol=1e-6)
+
+
+@pytest.mark.slow
+def test_a_froude_scaled_ship_has_froude_scaled_data():
+    """A ship ``lam`` = 2.5 times as large (its mesh exactly the original's times lam) at
+    the frequencies over sqrt(lam): A scales as lam^(3 + r), B as lam^(2.5 + r), A_inf as
+    A, r the number of rotational indices, the excitation as lam^(2 + r). Capytaine is
+    dimensionally consistent and its Green function tabulated in k R and k z, so the data
+    agree to rounding (1e-15 measured; 1e-9 allowed); the default frequencies of the
+    larger ship are the smaller one's over sqrt(lam)."""
+    from lossofload.hulls.parametric import Pontoon
+
+    lam = 2.5
+    ship = HullParticulars(60.0, 12.0, 6.0, 3.0, fullness=2.0, pontoon=Pontoon(21.0, 30.0, 4.0, 1.5))
+    omega = np.array([0.7, 1.2])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", HydroDataWarning)
+        warnings.simplefilter("ignore", bem.BEMWarning)
+        small = bem.capytaine(ship, panel_size=8.0, frequencies=omega, headings=[0.0, np.pi / 2])
+        large = bem.capytaine(ship.scaled(lam), panel_size=8.0 * lam, frequencies=omega / math.sqrt(lam),
+                              headings=[0.0, np.pi / 2])
+    rotational = np.array([0, 0, 0, 1, 1, 1])
+    power = 3 + rotational[:, None] + rotational[None, :]
+    for name, extra in (("added_mass", 0.0), ("radiation_damping", -0.5)):
+        ref = getattr(small, name)
+        scale = np.max(np.abs(np.diagonal(ref, axis1=1, axis2=2)), axis=0)
+        error = np.abs(getattr(large, name) / lam ** (power + extra) - ref) / np.sqrt(np.outer(scale, scale))
+        assert error.max() < 1e-9, name
+    scale = np.abs(np.diagonal(small.added_mass_inf))
+    error = np.abs(large.added_mass_inf / lam ** power - small.added_mass_inf) / np.sqrt(np.outer(scale, scale))
+    assert error.max() < 1e-9
+    x_scale = np.max(np.abs(small.excitation), axis=(0, 1))
+    assert np.max(np.abs(large.excitation / lam ** (2 + rotational) - small.excitation) / x_scale) < 1e-9
+    np.testing.assert_allclose(bem.default_frequencies(150.0 * lam), bem.default_frequencies(150.0) / math.sqrt(lam),
+                               rtol=1e-14)

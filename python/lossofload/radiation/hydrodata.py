@@ -144,6 +144,7 @@ class HydroData:
                 if value.shape != (n, n):
                     raise InputError(f"{self.source}: {name} has shape {value.shape}, expected {(n, n)}")
                 setattr(self, name, value)
+        self.attrs = dict(self.attrs)  # a copy's attrs are its own
         self._check_excitation()
         self._check_finite()
         self._check_symmetric()
