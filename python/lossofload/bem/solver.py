@@ -180,8 +180,8 @@ def capytaine(hull: Hull | HullParticulars, *, waterline: float | None = None, f
         A fleet of ships run as parallel tasks wants ``n_jobs=1, n_threads=1``.
     cache : bool
         Keep the result in the user's cache (lossofload._cache), keyed by the SHA-256 of
-        the mesh arrays, every setting and Capytaine's version, and return it from there
-        when asked again. False: solve, and keep nothing.
+        the mesh arrays, every setting, Capytaine's version and this module's code, and
+        return it from there when asked again. False: solve, and keep nothing.
 
     Returns
     -------
