@@ -70,9 +70,24 @@ def _import_capytaine():
     try:
         import capytaine as cpt
     except ImportError as exc:
-        raise ImportError('lossofload.bem.capytaine needs Capytaine: pip install "lossofload[bem]" '
-                          f"({type(exc).__name__}: {exc})") from exc
+        raise ImportError(_MISSING + f" ({type(exc).__name__}: {exc})") from exc
     return cpt
+
+
+_MISSING = 'lossofload.bem.capytaine needs Capytaine: pip install "lossofload[bem]"'
+
+
+def _capytaine_version() -> str:
+    """The installed Capytaine's version, from its metadata (a cache hit imports nothing)."""
+    import importlib.metadata
+    import importlib.util
+
+    if importlib.util.find_spec("capytaine") is None:
+        raise ImportError(_MISSING)
+    try:
+        return importlib.metadata.version("capytaine")
+    except importlib.metadata.PackageNotFoundError:  # importable without metadata: ask the module
+        return str(_import_capytaine().__version__)
 
 
 def _waterline_length(vertices: np.ndarray, faces: np.ndarray, z: float) -> float:
@@ -244,11 +259,11 @@ def capytaine(hull: Hull | HullParticulars, *, waterline: float | None = None, f
     settings = {"waterline": z_wl, "rho": rho, "g": g, "water_depth": depth, "lid": lid,
                 "reference_point": point.tolist(), "omega": omega.tolist(), "headings": beta.tolist()}
     _check_natural_frequencies(mesh, z_wl, omega, g, gm, roll_radius)
-    cpt = _import_capytaine()  # after the inputs' checks: a bad input is refused without it
-    hydro = _solved(cpt, mesh, settings, n_jobs=n_jobs, n_threads=n_threads, cache=cache,
+    version = _capytaine_version()  # after the inputs' checks: a bad input is refused without Capytaine
+    hydro = _solved(version, mesh, settings, n_jobs=n_jobs, n_threads=n_threads, cache=cache,
                     check_panels=user_mesh)
     if coarse is not None:
-        rough = _solved(cpt, coarse, {**settings, "headings": []}, n_jobs=n_jobs, n_threads=n_threads, cache=cache,
+        rough = _solved(version, coarse, {**settings, "headings": []}, n_jobs=n_jobs, n_threads=n_threads, cache=cache,
                         check_panels=False)
         hydro.attrs["convergence"] = mesh_change(hydro, rough)
     return hydro
@@ -317,19 +332,19 @@ def _body(mesh: Hull, settings: dict[str, Any]):
                           lid=settings["lid"])
 
 
-def _cache_key(cpt, mesh: Hull, settings: dict[str, Any]) -> str:
+def _cache_key(version: str, mesh: Hull, settings: dict[str, Any]) -> str:
     return _cache.key_of(np.ascontiguousarray(mesh.vertices, dtype="<f8").tobytes(),
                          np.ascontiguousarray(mesh.faces, dtype="<i8").tobytes(),
-                         json.dumps(settings, sort_keys=True), f"capytaine {cpt.__version__}",
+                         json.dumps(settings, sort_keys=True), f"capytaine {version}",
                          Path(__file__).read_bytes())
 
 
-def _solved(cpt, mesh: Hull, settings: dict[str, Any], *, n_jobs: int, n_threads: int | None, cache: bool,
+def _solved(version: str, mesh: Hull, settings: dict[str, Any], *, n_jobs: int, n_threads: int | None, cache: bool,
             check_panels: bool) -> HydroData:
     """The data of ``mesh`` at ``settings``, from the cache or solved and written there."""
     from ..io.netcdf import open_netcdf
 
-    key = _cache_key(cpt, mesh, settings)
+    key = _cache_key(version, mesh, settings)
     path = _cache.file_path(CACHE_NAME, key, ".nc")
     omega = np.asarray(settings["omega"])
     hit = cache and path.is_file()
@@ -343,7 +358,7 @@ def _solved(cpt, mesh: Hull, settings: dict[str, Any], *, n_jobs: int, n_threads
         except (OSError, InputError, ValueError) as exc:  # a damaged entry: solved again and replaced
             warnings.warn(f"cache entry {path} could not be read ({exc}): solved again", _cache.CacheWarning,
                           stacklevel=3)
-    ds = _solve(cpt, body, settings, n_jobs=n_jobs, n_threads=n_threads)
+    ds = _solve(body, settings, n_jobs=n_jobs, n_threads=n_threads)
     ds.attrs.update({"mesh_hull_panels": int(immersed.nb_faces),
                      "mesh_lid_panels": 0 if lid is None else int(lid.nb_faces),
                      "mesh_name": mesh.name, "settings": json.dumps(settings), "cache_key": key})
@@ -373,7 +388,7 @@ def _check_panels(body, omega: np.ndarray, g: float, depth: float) -> None:
                       "lower the frequencies", BEMWarning, stacklevel=4)
 
 
-def _solve(cpt, body, settings: dict[str, Any], *, n_jobs: int, n_threads: int | None):
+def _solve(body, settings: dict[str, Any], *, n_jobs: int, n_threads: int | None):
     return capytaine_dataset(body, settings["omega"], settings["headings"], rho=settings["rho"], g=settings["g"],
                              water_depth=settings["water_depth"], n_jobs=n_jobs, n_threads=n_threads)
 
