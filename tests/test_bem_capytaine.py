@@ -205,6 +205,7 @@ def test_the_lid_removes_the_irregular_frequency_of_a_box():
     assert np.nanmax(spikes[True]) < 0.02
 
 
+@pytest.mark.slow
 @pytest.mark.subprocess
 def test_importing_lossofload_bem_does_not_import_capytaine():
     import subprocess
