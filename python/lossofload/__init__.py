@@ -11,7 +11,8 @@ from ._core import __version__
 from .errors import InputError, LossOfLoadError, PassivityError, SimulationError, TableRangeError
 
 if _typing.TYPE_CHECKING:
-    from . import constants, demo, waves
+    # wind and the hull's lateral resistance
+    from . import constants, demo, waves, wind
     from .demo import ship as demo_ship
     from .hydrostatics import (
         Equilibrium,
@@ -43,6 +44,7 @@ if _typing.TYPE_CHECKING:
         simulate,
         simulate_many,
     )
+    from .model.drag import CrossFlowDrag
     from .model.rope import Rope
     from .radiation import (
         DOF_NAMES,
@@ -76,6 +78,7 @@ if _typing.TYPE_CHECKING:
         wave_number,
     )
     from .waves.rao import rao
+    from .wind import Wind
 
 # everything else is imported at its first use (lossofload._lazy): `import lossofload`
 # and `lossofload --help` do not load xarray, SciPy or the fitting code
@@ -103,6 +106,8 @@ _SOURCES = {
     **dict.fromkeys(["IrregularWave", "Jonswap", "PiersonMoskowitz", "RegularWave", "TabulatedSpectrum", "WaveWarning",
                      "wave_number"], ".waves"),
     "rao": ".waves.rao",
+    # wind and the hull's lateral resistance
+    "wind": "module:.wind", "Wind": ".wind", "CrossFlowDrag": ".model.drag",
 }
 __getattr__, __dir__ = _lazy.attach(__name__, _SOURCES, shadowed=("hydrostatics",))
 
@@ -185,4 +190,8 @@ __all__ = [
     "WaveWarning",
     "wave_number",
     "rao",
+    # wind and the hull's lateral resistance
+    "wind",
+    "Wind",
+    "CrossFlowDrag",
 ]

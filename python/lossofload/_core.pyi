@@ -14,7 +14,9 @@ __all__ = ["ConvolutionRadiation", "FloatingTable", "HydrostaticTable", "INTERRU
            "check_mass", "check_rigid_body", "check_rope", "check_table_grid", "clipped_integrals",
            "difference_poses", "difference_steps", "hanging_load", "level_search", "newton", "outcome_columns",
            "point_load_net", "ramp_factor", "rotation_heel_trim", "state_channels", "stiffness_from_differences",
-           "tait_bryan_angles"]
+           "tait_bryan_angles",
+           # wind and the hull's lateral resistance
+           "Wind", "CrossFlowDrag"]
 
 __version__: str
 #: The early stop's least margin (lol_core::sweep::STOP_MARGIN): the energy bound must
@@ -84,12 +86,23 @@ class WaveExcitation:
     @property
     def displaced(self) -> bool: ...
 
+@final
+class Wind:
+    def __new__(cls, mean_speed: float, direction: float, area: float, coefficient: float, rho_air: float,
+                centre: npt.NDArray[np.float64], gust: npt.NDArray[np.float64], gust_dt: float) -> Self: ...
+    def speed(self, t: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
+
+@final
+class CrossFlowDrag:
+    def __new__(cls, rho: float, coefficient: float, draught: float, length: float, strips: int,
+                centre: npt.NDArray[np.float64]) -> Self: ...
+
 _State = tuple[str, npt.NDArray[np.float64], npt.NDArray[np.float64], float]
 _Run = tuple[npt.NDArray[np.float64], npt.NDArray[np.float64] | None, _State]
 #: outcomes by name (lol_core::sweep::Outcome): "delay", "failed", "roll_max", ... (bool flags, float values)
 _Outcomes = dict[str, npt.NDArray[np.float64] | npt.NDArray[np.bool_]]
 _ForceModel = (LinearHydrostatics | HydrostaticTable | StateSpaceRadiation | ConvolutionRadiation | RollDamping
-               | WaveExcitation)
+               | WaveExcitation | Wind | CrossFlowDrag)
 # (ea or None, falls, damping, breaking_load or None, breaking_duration)
 _Rope = tuple[float | None, int, float, float | None, float]
 

@@ -11,4 +11,7 @@ GRAVITY = 9.81
 #: Density of sea water [kg/m^3].
 RHO_SEAWATER = 1025.0
 
-__all__ = ["GRAVITY", "RHO_SEAWATER"]
+#: Density of air [kg/m^3] (the ISO standard atmosphere at sea level, 15 deg C), for the wind force.
+RHO_AIR = 1.225
+
+__all__ = ["GRAVITY", "RHO_SEAWATER", "RHO_AIR"]

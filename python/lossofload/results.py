@@ -62,6 +62,8 @@ VARIABLES: dict[str, dict[str, str]] = {
     "radiation_work": {"long_name": "work done on the ship by the radiation memory force", "units": "J"},
     "viscous_work": {"long_name": "work done on the ship by the viscous roll damping", "units": "J"},
     "wave_work": {"long_name": "work done on the ship by the wave excitation", "units": "J"},
+    "drag_work": {"long_name": "work done on the ship by the hull's cross-flow drag", "units": "J"},
+    "wind_work": {"long_name": "work done on the ship by the wind", "units": "J"},
     "wave_elevation": {"long_name": "incident wave elevation at the wave frame's origin", "units": "m"},
     "radiation_stored_energy": {"long_name": "energy held in the radiation states (storage function)", "units": "J"},
     "energy_budget": {"long_name": "total energy minus the work of the non-conservative ship forces",

@@ -7,6 +7,7 @@ use lol_core::forces::damping::RollDamping as CoreRollDamping;
 use lol_core::forces::table::HydrostaticTable as CoreTable;
 use lol_core::forces::waves::{Ramp, WaveExcitation as CoreWaveExcitation};
 use lol_core::forces::{ConvolutionRadiation as CoreConvolution, StateSpaceRadiation as CoreRadiation};
+use lol_core::forces::{CrossFlowDrag as CoreDrag, Wind as CoreWind};
 use lol_core::forces::{LinearHydrostatics as CoreLinear, ShipForce};
 use lol_core::model::{RigidBody, Rope, System as CoreSystem};
 use lol_core::records::{self, CHANNELS};
@@ -505,6 +506,77 @@ impl WaveExcitation {
     }
 }
 
+/// Wind on the ship's windage (lol_core::forces::wind).
+#[pyclass(frozen, module = "lossofload._core")]
+struct Wind {
+    inner: Arc<CoreWind>,
+}
+
+#[pymethods]
+impl Wind {
+    /// `mean_speed` at the centre's height, `direction` (rad, blowing to), `area`,
+    /// `coefficient`, `rho_air`; `centre` (3,) ship axes from the ship COG; `gust` (n,)
+    /// samples at the spacing `gust_dt`, periodic (empty: steady).
+    #[new]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        mean_speed: f64,
+        direction: f64,
+        area: f64,
+        coefficient: f64,
+        rho_air: f64,
+        centre: PyReadonlyArray1<f64>,
+        gust: PyReadonlyArray1<f64>,
+        gust_dt: f64,
+    ) -> PyResult<Self> {
+        guard(|| {
+            let c = vec3(centre.as_slice()?, "wind centre")?;
+            let inner =
+                CoreWind::new(mean_speed, direction, area, coefficient, rho_air, c, gust.as_slice()?.to_vec(), gust_dt)
+                    .map_err(CoreError)?;
+            Ok(Wind { inner: Arc::new(inner) })
+        })
+    }
+
+    /// The wind speed at the centre's height, mean plus gust, at times `t` (m,).
+    fn speed<'py>(&self, py: Python<'py>, t: PyReadonlyArray1<f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        guard(|| Ok(t.as_slice()?.iter().map(|&t| self.inner.speed(t)).collect::<Vec<_>>().into_pyarray(py)))
+    }
+}
+
+/// Cross-flow drag of the underwater hull (lol_core::forces::drag).
+#[pyclass(frozen, module = "lossofload._core")]
+struct CrossFlowDrag {
+    inner: Arc<CoreDrag>,
+}
+
+#[pymethods]
+impl CrossFlowDrag {
+    /// `rho`, `coefficient`, `draught`, `length`, `strips`; `centre` (3,) ship axes from the ship COG.
+    #[new]
+    fn new(
+        rho: f64,
+        coefficient: f64,
+        draught: f64,
+        length: f64,
+        strips: usize,
+        centre: PyReadonlyArray1<f64>,
+    ) -> PyResult<Self> {
+        guard(|| {
+            let c = vec3(centre.as_slice()?, "drag centre")?;
+            let inner = CoreDrag::new(rho, coefficient, draught, length, strips, c).map_err(CoreError)?;
+            Ok(CrossFlowDrag { inner: Arc::new(inner) })
+        })
+    }
+}
+
+fn vec3(v: &[f64], name: &str) -> PyResult<Vector3<f64>> {
+    if v.len() != 3 {
+        return Err(input_error(format!("{name} must have 3 values, got {}", v.len())));
+    }
+    Ok(Vector3::new(v[0], v[1], v[2]))
+}
+
 /// The wave's ramp (lol_core::forces::waves::Ramp::factor) at times `t` (m,).
 #[pyfunction]
 fn ramp_factor<'py>(
@@ -525,6 +597,12 @@ fn force_model(obj: &Bound<'_, PyAny>) -> PyResult<Arc<dyn ShipForce>> {
         return Ok(h.get().inner.clone());
     }
     if let Ok(h) = obj.cast::<WaveExcitation>() {
+        return Ok(h.get().inner.clone());
+    }
+    if let Ok(h) = obj.cast::<Wind>() {
+        return Ok(h.get().inner.clone());
+    }
+    if let Ok(h) = obj.cast::<CrossFlowDrag>() {
         return Ok(h.get().inner.clone());
     }
     if let Ok(h) = obj.cast::<ConvolutionRadiation>() {
@@ -1528,6 +1606,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<ConvolutionRadiation>()?;
     m.add_class::<RollDamping>()?;
     m.add_class::<WaveExcitation>()?;
+    m.add_class::<Wind>()?;
+    m.add_class::<CrossFlowDrag>()?;
     m.add_class::<System>()?;
     m.add_function(wrap_pyfunction!(channels, m)?)?;
     m.add_function(wrap_pyfunction!(ramp_factor, m)?)?;

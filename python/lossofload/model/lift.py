@@ -25,6 +25,7 @@ if TYPE_CHECKING:  # imported where used at run time (import cycles)
     from ..radiation.hydrodata import HydroData
     from ..radiation.model import RadiationModel
     from .damping import RollDamping
+    from .drag import CrossFlowDrag
 
 
 def load_cog_plan(crane_tips, eyes) -> np.ndarray:
@@ -190,6 +191,9 @@ class TandemLift:
     tip_stiffness : [(3, 3), (3, 3)] or None
         Stiffness of each crane tip in ship axes [N/m] (boom and luffing system), in
         series with its elastic rope; ``None`` (either or both): a rigid tip.
+    drag : CrossFlowDrag or None
+        The hull's quadratic cross-flow drag in sway and yaw (its lateral resistance,
+        which a wind needs: ``simulate(..., wind=)``); results then carry ``drag_work``.
 
     The static start (both ropes vertical, at rest, ship in equilibrium) is derived
     from these inputs; the ropes must be able to hang vertically, i.e. the crane tips
@@ -200,7 +204,7 @@ class TandemLift:
                  hydrostatics: LinearHydrostatics | HydrostaticTable | None = None, gravity: float = GRAVITY,
                  radiation: RadiationModel | ConvolutionRadiation | None = None,
                  damping: RollDamping | None = None, ropes=None, tip_stiffness=None,
-                 excitation: HydroData | None = None) -> None:
+                 excitation: HydroData | None = None, drag: CrossFlowDrag | None = None) -> None:
         if not isinstance(ship, RigidBody):
             raise InputError(f"ship must be a RigidBody, got {type(ship).__name__}")
         if not isinstance(load, RigidBody):
@@ -227,6 +231,14 @@ class TandemLift:
         if damping is not None:
             working.append((len(forces), "viscous_work"))
             forces.append(damping._core)
+        from .drag import CrossFlowDrag
+
+        if drag is not None and not isinstance(drag, CrossFlowDrag):
+            raise InputError(f"drag must be a CrossFlowDrag or None, got {type(drag).__name__}")
+        self.drag = drag
+        if drag is not None:
+            working.append((len(forces), "drag_work"))
+            forces.append(drag.force_model(ship, load.mass, hydrostatics, self.gravity))
         self.excitation = excitation
         self.excitation_at_cog = _excitation_at_cog(excitation, ship)
         self.ropes = _ropes(ropes)
@@ -242,7 +254,7 @@ class TandemLift:
         return dict(ship=self.ship, load=self.load, crane_tips=self.crane_tips, eyes=self.eyes,
                     hook_length=self.hook_length, hydrostatics=self.hydrostatics, gravity=self.gravity,
                     radiation=self.radiation, damping=self.damping, ropes=self.ropes,
-                    tip_stiffness=self.tip_stiffness, excitation=self.excitation)
+                    tip_stiffness=self.tip_stiffness, excitation=self.excitation, drag=self.drag)
 
     def __reduce__(self):
         # rebuilt from its arguments: the lol-core system is made again (pickling for Dask)

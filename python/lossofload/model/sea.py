@@ -26,6 +26,7 @@ from .state import State
 
 if TYPE_CHECKING:
     from ..waves.wave import IrregularWave, RegularWave
+    from ..wind import Wind
 
 #: The two ways a component's phase is taken: at W's origin, or at the ship COG's plan position.
 WAVE_PHASES = ("mean", "displaced")
@@ -95,28 +96,30 @@ def coefficients(lift, waves) -> dict:
 @dataclass(frozen=True)
 class RunSystem:
     """What a run needs of its lift and its sea: the lol-core system (the lift's, or the
-    lift's with the wave force after its other forces), the names of its work
-    accumulators, and the waves (None: calm water)."""
+    lift's with the wave force and then the wind force after its other forces), the
+    names of its work accumulators, the waves (None: calm water) and the wind (None:
+    none)."""
 
     system: _core.System
     work_names: tuple[str, ...]
     waves: RegularWave | IrregularWave | None = None
     lift_extra: int = 0
+    wind: Wind | None = None
 
     def extra(self, start: State) -> np.ndarray:
         """The start's force-model states for this system: a state of the lift alone gets
-        the wave work 0 appended; one of a run with waves is taken as it is."""
+        the wave and wind work 0 appended; one of a run with them is taken as it is."""
         e = np.asarray(start.extra, float)
         if e.size == 0 and self.lift_extra > 0:
             raise InputError(f"initial has no force-model states, but this lift's force models have {self.lift_extra} "
                              "(the radiation's memory among them): a result keeps them with simulate(..., "
                              "save_states=True), and State.from_result takes them from it")
-        if self.waves is None or e.size == self.system.n_extra:
+        if e.size == self.system.n_extra:
             return e
         if e.size != self.lift_extra:
             raise InputError(f"the start state has {e.size} force-model states; this lift has {self.lift_extra} "
-                             f"(with waves {self.system.n_extra})")
-        return np.append(e, 0.0)
+                             f"(with its waves and wind {self.system.n_extra})")
+        return np.append(e, np.zeros(self.system.n_extra - self.lift_extra))
 
     def elevation(self, t) -> np.ndarray:
         """The incident elevation at W's origin [m] at times ``t`` (0 in calm water)."""
@@ -124,14 +127,23 @@ class RunSystem:
         return np.zeros(t.shape) if self.waves is None else self.waves.elevation(t)
 
 
-def run_system(lift, waves=None, wave_phase: str = "mean") -> RunSystem:
-    """The :class:`RunSystem` of a run of ``lift`` in ``waves`` (None: calm water)."""
+def run_system(lift, waves=None, wave_phase: str = "mean", wind=None) -> RunSystem:
+    """The :class:`RunSystem` of a run of ``lift`` in ``waves`` (None: calm water) and
+    ``wind`` (a :class:`lossofload.Wind`; None: none)."""
+    from ..wind import Wind
+
     phase = _checked_phase(wave_phase)
+    if wind is not None and not isinstance(wind, Wind):
+        raise InputError(f"wind must be a lol.Wind or None, got {type(wind).__name__}")
     names = tuple(lift._work_names)
-    if waves is None:
-        return RunSystem(lift._system, names, None, lift._system.n_extra)
-    force = _core.WaveExcitation(**coefficients(lift, waves), displaced=phase == "displaced")
-    return RunSystem(lift._system.with_force(force), names + ("wave_work",), waves, lift._system.n_extra)
+    system = lift._system
+    if waves is not None:
+        system = system.with_force(_core.WaveExcitation(**coefficients(lift, waves), displaced=phase == "displaced"))
+        names += ("wave_work",)
+    if wind is not None:
+        system = system.with_force(wind.force_model(lift))
+        names += ("wind_work",)
+    return RunSystem(system, names, waves, lift._system.n_extra, wind)
 
 
 __all__ = ["RunSystem", "run_system", "coefficients", "WAVE_FRAME_ORIGIN", "WAVE_PHASES"]

@@ -116,7 +116,7 @@ def _dataset(records: np.ndarray, lift: TandemLift, run: RunSystem, lead_dims: t
                                                         "the passive model, lossofload.radiation.storage): radiation "
                                                         "work taken out of the ship and not yet radiated away"})
     works = {"radiation_work": "the radiation memory force", "viscous_work": "the viscous roll damping",
-             "wave_work": "the wave excitation"}
+             "wave_work": "the wave excitation", "drag_work": "the hull's cross-flow drag", "wind_work": "the wind"}
     for index, name in enumerate(run.work_names):
         data[name] = xr.Variable(dims, ch["works"][..., index], {
             "description": f"work done on the ship by {works[name]} since the start (negative: energy taken out)"})
@@ -244,7 +244,7 @@ def _finish(ds: xr.Dataset, lift, delay, dt, at_failure, first_tension: float) -
 
 def simulate(lift: TandemLift, delay: float | None, duration: float, dt: float, initial=None,
              output_every: int = 1, save_states: bool = False, *, capsize_angle: float | None = np.pi / 2,
-             keep_partial: bool = True, waves=None, wave_phase: str = "mean") -> xr.Dataset:
+             keep_partial: bool = True, waves=None, wave_phase: str = "mean", wind=None) -> xr.Dataset:
     """Simulate the loss of the tandem load.
 
     The first rope fails at t = 0; the second at ``delay`` [s] (``0``: both at once,
@@ -275,18 +275,24 @@ def simulate(lift: TandemLift, delay: float | None, duration: float, dt: float, 
     position (W's origin), ``"displaced"`` at the ship COG's current plan position (for a
     ship that drifts sideways; a direct sum at every stage, about 13x the calm step with 200 components). Results carry
     ``wave_elevation`` (0 in calm water) and, with waves, ``wave_work``.
+
+    ``wind``: the run's wind (:class:`lossofload.Wind`; None: none), a force on the ship
+    after the waves' (docs/conventions.md, "Wind and cross-flow drag"); results then
+    carry ``wind_work``. A steady wind needs the hull's lateral resistance
+    (``TandemLift(..., drag=CrossFlowDrag(...))``), or it drives the ship sideways for ever.
     """
     delay, duration, dt, output_every = _check_run(lift, delay, duration, dt, output_every)
     start = _start(lift, initial)
     _delay_within("delay", delay, start, duration)
     angle = None if capsize_angle is None else as_float("capsize_angle", capsize_angle)
-    run = run_system(lift, waves, wave_phase)
+    run = run_system(lift, waves, wave_phase, wind)
     (records, at_failure, _final), capsize_time, ended = run.system.run(
         start.phase.value, start.vector, run.extra(start), start.time, delay, duration, dt, output_every,
         bool(save_states), angle, bool(keep_partial))
     ds = _finish(_dataset(records, lift, run), lift, delay, dt, at_failure, _static_tension(lift, initial, start))
     ds.attrs["waves"] = repr(waves) if waves is not None else ""
     ds.attrs["wave_phase"] = wave_phase if waves is not None else ""
+    ds.attrs["wind"] = repr(wind) if wind is not None else ""
     ds.attrs.update(capsized=int(capsize_time is not None),
                     capsize_time=np.nan if capsize_time is None else float(capsize_time),
                     capsize_angle=np.nan if angle is None else angle, ended_early=ended or "",
@@ -307,16 +313,16 @@ def simulate(lift: TandemLift, delay: float | None, duration: float, dt: float, 
 
 
 def simulate_many(lift: TandemLift, delays: Sequence[float], duration: float, dt: float, initial=None,
-                  output_every: int = 1, *, waves=None, wave_phase: str = "mean") -> xr.Dataset:
+                  output_every: int = 1, *, waves=None, wave_phase: str = "mean", wind=None) -> xr.Dataset:
     """Many runs that differ in the delay, in one call: lol-core runs them in parallel
     threads without Python in the loop. Returns a Dataset on ``(delay, time)``; each
-    run is the same as ``simulate`` with that delay (and the same ``waves``)."""
+    run is the same as ``simulate`` with that delay (and the same ``waves`` and ``wind``)."""
     delays = delay_times(delays).tolist()
     _, duration, dt, output_every = _check_run(lift, None, duration, dt, output_every)
     start = _start(lift, initial)
     for i, d in enumerate(delays):
         _delay_within(f"delays[{i}]", d, start, duration)
-    run = run_system(lift, waves, wave_phase)
+    run = run_system(lift, waves, wave_phase, wind)
     outs = run.system.run_many(start.phase.value, start.vector, run.extra(start), start.time, delays, duration, dt,
                                output_every)
     ds = _dataset(np.stack([o[0] for o in outs]), lift, run, ("delay",))
@@ -340,16 +346,16 @@ class Simulator:
     breaking load). ``state`` is the :class:`State` now, ``time`` its time, ``failure``
     ``(time, tension)`` of the second failure or None. After an error (the ship leaves its
     table) the run has ended: ``step`` refuses, ``state`` is where the failing call began.
-    ``waves``, ``wave_phase``: the run's sea, as in :func:`simulate` (the state's
-    force-model states then end with the wave work).
+    ``waves``, ``wave_phase``, ``wind``: the run's sea and wind, as in :func:`simulate`
+    (the state's force-model states then end with the wave work, then the wind work).
     """
 
     def __init__(self, lift: TandemLift, dt: float, *, delay: float | None = None, initial=None, waves=None,
-                 wave_phase: str = "mean") -> None:
+                 wave_phase: str = "mean", wind=None) -> None:
         delay, _, dt, _ = _check_run(lift, delay, 0.0, dt, 1)
         start = _start(lift, initial)
         self.lift, self.dt = lift, dt
-        run = run_system(lift, waves, wave_phase)
+        run = run_system(lift, waves, wave_phase, wind)
         self._core = _core.Simulator(run.system, start.phase.value, start.vector, run.extra(start), start.time, dt,
                                      delay)
 

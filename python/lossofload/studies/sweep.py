@@ -69,7 +69,7 @@ def roll_sign(lift: TandemLift) -> float:
 def _sweep_chunk(lift: TandemLift, start: State, delays: np.ndarray, duration: float, dt: float, side: float,
                  capsize_angle: float, stop, sea: tuple = (None, "mean")) -> np.ndarray:
     """Outcome columns of one chunk of delays: one branched lol-core sweep (its branches
-    in the trunk's sea, ``sea`` = (waves, wave_phase)). A top-level function so that it
+    in the trunk's sea, ``sea`` = (waves, wave_phase[, wind])). A top-level function so that it
     pickles for Dask workers."""
     run = run_system(lift, *sea)
     out = run.system.sweep_delays(start.vector, run.extra(start), start.time, [float(d) for d in delays],
@@ -128,7 +128,8 @@ def _fingerprint(lift, start, duration, dt, side, capsize_angle, stop, sea=(None
     parts = dict(lift._arguments())
     parts.update(start=(start.vector, start.extra, start.time),
                  settings=dict(duration=duration, dt=dt, side=side, capsize_angle=capsize_angle, stop=stop),
-                 waves=dict(waves=sea[0], wave_phase=sea[1]), version=__version__)
+                 waves=dict(waves=sea[0], wave_phase=sea[1]), version=__version__,
+                 **({"wind": sea[2]} if len(sea) > 2 and sea[2] is not None else {}))
     out = {}
     for name, value in parts.items():
         h = hashlib.sha256()
@@ -254,6 +255,8 @@ def holding_start(lift: TandemLift, initial: State | None) -> State:
 
 #: The early stop's attribute of a sweep in waves: off, and why.
 WAVES_STOP_OFF = "off: waves do work the bound does not cover"
+#: The early stop's attribute of a sweep in wind: off, and why.
+WIND_STOP_OFF = "off: wind does work the bound does not cover"
 
 #: Above this margin the early stop says that it keeps one (its runs stop later).
 MARGIN_NOTE = 0.05
@@ -304,7 +307,7 @@ def early_stop_lift(lift: TandemLift, early_stop: bool, capsize_angle: float, dt
 
 def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: float, *, delay: float | None = None,
                         initial: State | None = None, capsize_angle: float = np.pi / 2,
-                        early_stop: bool = True) -> xr.Dataset:
+                        early_stop: bool = True, wind=None) -> xr.Dataset:
     """Outcome of the loss of load for each breaking load [N] of the remaining rope.
 
     Each run fails where the remaining rope's tension first exceeds its breaking load
@@ -313,7 +316,9 @@ def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: f
     load ``None`` (or NaN) never breaks it; one number is one run. The failure time is an outcome
     (``failure_time``), with ``roll_max`` and the rest as in :func:`sweep_delay`. Runs
     are independent, in parallel threads, each the same, bit for bit, as ``simulate``
-    of ``lift.replace(ropes=...)`` with that breaking load.
+    of ``lift.replace(ropes=...)`` with that breaking load. ``wind``: the runs' wind, as
+    in ``simulate``; the early stop is then off (attribute ``early_stop``: "off: wind
+    does work the bound does not cover").
     """
     if not isinstance(lift, TandemLift):
         raise InputError(f"lift must be a TandemLift, got {type(lift).__name__}")
@@ -330,23 +335,33 @@ def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: f
     capsize_angle = as_float("capsize_angle", capsize_angle)
     start = holding_start(lift, initial)
     side = roll_sign(lift)
-    lift, stop = early_stop_lift(lift, early_stop, capsize_angle, dt)
-    out = lift._system.sweep_breaking_loads(start.phase.value, start.vector, start.extra, start.time,
+    run = run_system(lift, wind=wind)  # its inputs checked before any run
+    if wind is None:
+        lift, stop = early_stop_lift(lift, early_stop, capsize_angle, dt)
+        run = run_system(lift)
+    else:
+        if not isinstance(early_stop, (bool, np.bool_)):
+            raise InputError(f"early_stop must be True or False, got {early_stop!r}")
+        stop = False
+    out = run.system.sweep_breaking_loads(start.phase.value, start.vector, run.extra(start), start.time,
                                             [None if np.isnan(b) else float(b) for b in loads],
                                             [delay] * loads.size, float(duration), float(dt), side, capsize_angle,
                                             stop)
     ds = xr.Dataset(outcome_variables(outcome_columns(out), "breaking_load", capsize_angle),
                     coords={"breaking_load": ("breaking_load", loads)},
                     attrs={"dt": float(dt), "duration": float(duration), "capsize_angle": capsize_angle,
-                           "delay": np.nan if delay is None else delay, "early_stop": int(stop),
-                           "roll_sign": side, "conventions": "docs/conventions.md"})
+                           "delay": np.nan if delay is None else delay,
+                           "early_stop": int(stop) if wind is None else WIND_STOP_OFF,
+                           "roll_sign": side, "wind": "" if wind is None else repr(wind),
+                           "conventions": "docs/conventions.md"})
     return describe(ds)
 
 
 def sweep_delay(lift: TandemLift, delays: float | Sequence[float] | np.ndarray, duration: float, dt: float, *,
                 initial: State | None = None, capsize_angle: float = np.pi / 2, early_stop: bool = True,
                 executor=None, chunk_size: int | None = None,
-                results_file=None, progress: bool = False, waves=None, wave_phase: str = "mean") -> xr.Dataset:
+                results_file=None, progress: bool = False, waves=None, wave_phase: str = "mean",
+                wind=None) -> xr.Dataset:
     """Outcome of the loss of load for each delay time [s].
 
     ``delays``: a sequence of delays, or one number (one delay: the Dataset is then on a
@@ -383,6 +398,9 @@ def sweep_delay(lift: TandemLift, delays: float | Sequence[float] | np.ndarray, 
     trunk's sea: one clock, the first failure at t = 0). The waves do work on the ship
     that the early stop's energy bound does not cover, so with waves the runs go to the
     end (attribute ``early_stop``: "off: waves do work the bound does not cover").
+    ``wind``: the runs' wind (:class:`lossofload.Wind`), as in ``simulate``; it does work
+    the bound does not cover either (``early_stop``: "off: wind does work the bound does
+    not cover").
     """
     if not isinstance(lift, TandemLift):
         raise InputError(f"lift must be a TandemLift, got {type(lift).__name__}")
@@ -395,9 +413,9 @@ def sweep_delay(lift: TandemLift, delays: float | Sequence[float] | np.ndarray, 
         chunk_size = whole_number("chunk_size", chunk_size, minimum=1)
     start = holding_start(lift, initial)
     side = roll_sign(lift)
-    sea = (waves, wave_phase)
+    sea = (waves, wave_phase) if wind is None else (waves, wave_phase, wind)
     run_system(lift, *sea)  # its inputs checked before any run
-    if waves is None:
+    if waves is None and wind is None:
         lift, stop = early_stop_lift(lift, early_stop, capsize_angle, dt)
     else:
         if not isinstance(early_stop, (bool, np.bool_)):
@@ -414,8 +432,10 @@ def sweep_delay(lift: TandemLift, delays: float | Sequence[float] | np.ndarray, 
         outcome_variables(cols, "delay", capsize_angle),
         coords={"delay": d},
         attrs={"dt": dt, "duration": duration, "capsize_angle": capsize_angle,
-               "early_stop": int(stop) if waves is None else WAVES_STOP_OFF, "roll_sign": side,
+               "early_stop": int(stop) if waves is None and wind is None else (
+                   WAVES_STOP_OFF if waves is not None else WIND_STOP_OFF), "roll_sign": side,
                "waves": "" if waves is None else repr(waves), "wave_phase": "" if waves is None else wave_phase,
+               "wind": "" if wind is None else repr(wind),
                "conventions": "docs/conventions.md"},
     )
     return describe(ds)

@@ -191,14 +191,18 @@ pub trait ShipForce: Send + Sync {
 
 pub mod convolution;
 pub mod damping;
+pub mod drag;
 pub mod linear;
 pub mod radiation;
 pub mod table;
 pub mod waves;
+pub mod wind;
 
 pub use convolution::ConvolutionRadiation;
 pub use damping::RollDamping;
+pub use drag::CrossFlowDrag;
 pub use linear::LinearHydrostatics;
 pub use radiation::StateSpaceRadiation;
 pub use table::HydrostaticTable;
 pub use waves::WaveExcitation;
+pub use wind::Wind;
