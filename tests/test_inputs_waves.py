@@ -78,3 +78,33 @@ WAVE_CASES = {
 
 
 test_every_bad_wave_argument_names_itself = each_call_refused(WAVE_CASES)
+
+
+# wind and the hull's cross-flow drag (lossofload.wind, lossofload.model.drag)
+def _demo():
+    return lol.demo.demo_lift()
+
+
+WIND_CASES = {
+    "Wind speed -1": (lambda: lol.Wind(-1.0, 0.0, 100.0), r"Wind speed must be >= 0"),
+    "Wind direction nan": (lambda: lol.Wind(10.0, math.nan, 100.0), r"Wind direction must be finite"),
+    "Wind area text": (lambda: lol.Wind(10.0, 0.0, "big"), r"Wind area must be a number"),
+    "Wind centre 2 values": (lambda: lol.Wind(10.0, 0.0, 100.0, (1.0, 2.0)), r"Wind centre"),
+    "Wind gust unknown": (lambda: lol.Wind(10.0, 0.0, 100.0, gust="kaimal"), r"gust must be None .* 'npd' or 'api'"),
+    "Wind gust without seed": (lambda: lol.Wind(10.0, 0.0, 100.0, gust="npd"), r"needs a seed"),
+    "Wind seed without gust": (lambda: lol.Wind(10.0, 0.0, 100.0, seed=3), r"seed is given without a gust"),
+    "Wind seed negative": (lambda: lol.Wind(10.0, 0.0, 100.0, gust="api", seed=-1), r"Wind seed must be >= 0"),
+    "Wind profile unknown": (lambda: lol.Wind(10.0, 0.0, 100.0, profile="log"), r"profile must be 'npd'"),
+    "Wind centre under water": (lambda: lol.simulate(_demo(), None, 1.0, 0.01,
+                                                     wind=lol.Wind(10.0, 0.0, 100.0, (70.0, 0.0, 2.0))),
+                                r"height above the sea must be > 0 m.*the Wind centre"),
+    "wind not a Wind": (lambda: lol.simulate(_demo(), None, 1.0, 0.01, wind=12.0), r"wind must be a lol.Wind"),
+    "CrossFlowDrag coefficient -1": (lambda: lol.CrossFlowDrag(-1.0, length=100.0),
+                                     r"CrossFlowDrag coefficient must be >= 0"),
+    "CrossFlowDrag length 0": (lambda: lol.CrossFlowDrag(1.0, length=0.0), r"CrossFlowDrag length must be positive"),
+    "CrossFlowDrag strips 0": (lambda: lol.CrossFlowDrag(1.0, length=100.0, strips=0),
+                               r"CrossFlowDrag strips must be >= 1"),
+    "drag not a CrossFlowDrag": (lambda: _demo().replace(drag="quadratic"), r"drag must be a CrossFlowDrag"),
+}
+
+test_every_bad_wind_argument_names_itself = each_call_refused(WIND_CASES)
