@@ -410,3 +410,43 @@ def test_check_notes_excitation_data_without_waves(tmp_path, capsys):
     assert "wave excitation exc.nc: headings" in out and "no [waves]: the run is in calm water" in out
     assert main(["check", str(write(tmp_path, CASE))]) == 0
     assert "wave excitation: none in the data; the run is in calm water" in capsys.readouterr().out
+
+
+# [wind] and [drag]: the case's wind and the hull's lateral resistance
+WIND_CASE = CASE.replace("inertia = [3.4e9, 3.3e10, 3.3e10]",
+                         "inertia = [3.4e9, 3.3e10, 3.3e10]\ncog = [70.0, 0.0, 11.0]") + """
+[wind]
+speed = 20.0
+direction_deg = -90.0
+area = 3000.0
+centre = [70.0, 0.0, 25.0]
+gust = "npd"
+seed = 4
+
+[drag]
+coefficient = 1.0
+length = 140.0
+draught = 9.0
+"""
+
+
+@pytest.mark.slow
+def test_wind_and_drag_sections_run_the_apis_simulation_and_check_reports_them(tmp_path, capsys):
+    """[wind] and [drag] give the Wind and CrossFlowDrag of the API, bit for bit; check
+    reports the wind's height and mean speed and the drag's draught."""
+    path = write(tmp_path, WIND_CASE)
+    assert main(["simulate", str(path)]) == 0
+    ship = lol.RigidBody(2.21e7, np.diag([3.4e9, 3.3e10, 3.3e10]), cog=(70.0, 0.0, 11.0))
+    lift = lol.TandemLift(ship, lol.RigidBody(1.2e6, 1.2e6 * np.diag(cases.LOAD_RADII_OF_GYRATION) ** 2),
+                          cases.CRANE_TIPS, cases.EYES, cases.HOOK_LENGTH,
+                          hydrostatics=lol.LinearHydrostatics(cases.LINEAR_STIFFNESS, 2.286e8),
+                          damping=lol.RollDamping(2e8), drag=lol.CrossFlowDrag(1.0, length=140.0, draught=9.0))
+    wind = lol.Wind(20.0, np.radians(-90.0), 3000.0, (70.0, 0.0, 25.0), gust="npd", seed=4)
+    ref = lol.simulate(lift, delay=6.6, duration=10.0, dt=0.01, wind=wind)
+    with xr.open_dataset(tmp_path / "out.nc") as saved:
+        np.testing.assert_array_equal(saved.ship_attitude.values, ref.ship_attitude.values)
+        assert float(np.abs(saved.wind_work).max()) > 0.0
+    capsys.readouterr()
+    assert main(["check", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "wind: Wind(speed=20.0" in out and "cross-flow drag: C_D 1, length 140 m, draught 9 m" in out

@@ -287,6 +287,7 @@ def _check_report(case) -> list[str]:
     else:
         quality = None
     out.extend(_excitation_lines(case, quality))
+    out.extend(_wind_lines(case))
     model = lift.radiation
     if model is not None and hasattr(model, "elements"):
         worst = max(model.elements, key=lambda e: e.damping_error)
@@ -369,6 +370,27 @@ def _quality_lines(hydro, q) -> list[str]:
     return out
 
 
+def _wind_lines(case) -> list[str]:
+    """The [wind] (its mean speed at the windage centre's height) and the [drag] (its
+    draught and centre) that the runs use."""
+    from .wind import mean_speed
+
+    lift, out = case.lift, []
+    if case.wind is not None:
+        w = case.wind
+        z = w.height(lift)
+        out.append(f"  wind: {w!r}; the centre {z:.3g} m above the water, mean speed there "
+                   f"{float(mean_speed(w.speed, z, w.profile)):.3g} m/s")
+    if lift.drag is not None:
+        draught, centre = lift.drag.resolved(lift.ship, lift.load.mass, lift.hydrostatics, lift.gravity)
+        out.append(f"  cross-flow drag: C_D {lift.drag.coefficient:g}, length {lift.drag.length:g} m, draught "
+                   f"{draught:.3g} m, centre ({', '.join(f'{v:.3g}' for v in centre)}) hull coordinates, "
+                   f"{lift.drag.strips} strips")
+    elif case.wind is not None:
+        out.append("  no [drag]: nothing resists the wind's sway (a steady wind drives the ship sideways for ever)")
+    return out
+
+
 def _excitation_lines(case, radiation_quality) -> list[str]:
     """The wave excitation of a case: whether its data hold one, its headings and
     frequencies, its largest values (HydroData.quality(); ``radiation_quality``: the
@@ -431,6 +453,9 @@ def _study(args: argparse.Namespace) -> int:
     if case.waves is not None and args.command != "sweep":
         raise CaseError(f"lossofload {args.command} runs in calm water only ([waves] is read by simulate and "
                         "sweep): leave out [waves]")
+    if case.wind is not None and args.command != "sweep":
+        raise CaseError(f"lossofload {args.command} runs without wind ([wind] is read by simulate and sweep): "
+                        "leave out [wind]")
     sweep_kw: dict[str, Any] = {k: opt[k] for k in ("early_stop", "capsize_angle") if k in opt}
     if getattr(args, "results", None):
         # completed chunks go to the file as they finish; the same command resumes from it
@@ -439,7 +464,7 @@ def _study(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     plot = None
     if args.command == "sweep":
-        sea = {k: run[k] for k in ("waves", "wave_phase") if k in run}
+        sea = {k: run[k] for k in ("waves", "wave_phase", "wind") if k in run}
         res = studies.sweep_delay(lift, opt["delays"], duration, dt, **sweep_kw, **sea)
         k = int(np.argmax(res.roll_max.values))
         print(f"{res.sizes['delay']} delays: worst phi_max {np.degrees(res.roll_max[k]):.2f} deg at "

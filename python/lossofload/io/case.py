@@ -61,6 +61,21 @@ linear hydrostatics)::
     #                                    [radiation] file, which must then hold it. Needs [ship] cog. The
     #                                    waves' depth and gravity are the excitation data's
 
+    # [wind]                           # optional: the run's wind (lossofload simulate and sweep; needs [ship] cog)
+    # speed = 20.0                     # required: 1-hour mean at 10 m [m/s]
+    # direction_deg = -90.0            # required: where the wind blows to (the waves' heading convention)
+    # area = 3000.0                    # required: projected lateral windage area upright [m^2]
+    # centre = [70.0, 0.0, 25.0]       # required: the area's centre, hull coordinates [m]
+    # coefficient = 1.0                # drag (shape) coefficient (default 1.0)
+    # gust = "npd"; seed = 0           # | "api"; no gust: a steady wind (a seed needs a gust)
+    # profile = "npd"                  # | "power" with profile_exponent = 0.125
+
+    # [drag]                           # optional: the hull's cross-flow drag in sway and yaw (CrossFlowDrag)
+    # coefficient = 1.0; length = 140.0  # required: C_D and the lateral plane's length [m]
+    # draught = 9.0                    # default from a table's level floating (base line at hull z = 0)
+    # centre = [70.0, 0.0, 4.5]        # default (cog x, 0, draught / 2), hull coordinates
+    # strips = 20; rho = 1025.0
+
     # [damping]                        # optional viscous roll damping (eq. 2.115)
     # linear = 1e8; quadratic = 0.0
 
@@ -86,6 +101,7 @@ linear hydrostatics)::
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -131,6 +147,12 @@ _SCHEMA: dict[str, dict[str, str]] = {
               "excitation": "string", "format": "string", "body": "string|integer", "reference_point": "vector3",
               "rho": "number"},
     "damping": {"linear": "number", "quadratic": "number"},
+    # wind and the hull's lateral resistance
+    "wind": {"speed": "number", "direction_deg": "number", "area": "number", "centre": "vector3",
+             "coefficient": "number", "gust": "string", "seed": "integer", "profile": "string",
+             "profile_exponent": "number"},
+    "drag": {"coefficient": "number", "length": "number", "draught": "number", "centre": "vector3",
+             "strips": "integer", "rho": "number"},
     "run": {"delay": "number", "duration": "number", "dt": "number", "gravity": "number"},
     "output": {"file": "string", "plot": "string"},
     "study": {"delays": "list", "delay_range": "range", "hook_lengths": "list", "yaws_deg": "list",
@@ -243,6 +265,7 @@ class Case:
     files: list[Path] = field(default_factory=list)
     waves: RegularWave | IrregularWave | None = None
     excitation: HydroData | None = None
+    wind: Any = None
 
 
 def load_case(path: str | Path) -> tuple[TandemLift, dict[str, Any], Path | None]:
@@ -383,7 +406,7 @@ def read_case(path: str | Path) -> Case:
                           _get(case["load"], "load", "eyes", "matrix2x3"),
                           _get(cranes, "cranes", "hook_length", "number"), hydrostatics=hydro, gravity=gravity,
                           radiation=radiation, damping=damping, ropes=ropes, tip_stiffness=tip_stiffness,
-                          excitation=excitation)
+                          excitation=excitation, drag=_drag(case.get("drag")))
     except ValueError as exc:
         raise CaseError(f"{path}: {exc}") from None
     kwargs = {"delay": _get(run, "run", "delay", "number"), "duration": _get(run, "run", "duration", "number"),
@@ -392,11 +415,57 @@ def read_case(path: str | Path) -> Case:
     if excitation is not None:
         waves, wave_phase = _waves(case["waves"], lift)
         kwargs.update(waves=waves, wave_phase=wave_phase)
+    wind = _wind(case.get("wind"), lift)
+    if wind is not None:
+        kwargs.update(wind=wind)
     out = case.get("output", {})
     outputs = {k: base / _get(out, "output", k, "string") for k in ("file", "plot") if k in out}
     return Case(path=path, lift=lift, run=kwargs, outputs=outputs, study=study_options(case),
                 openings=_get(case["ship"], "ship", "openings", "points"), hydro_data=hydro_data, files=files,
-                waves=waves, excitation=excitation)
+                waves=waves, excitation=excitation, wind=wind)
+
+
+def _drag(d: dict | None):
+    """The [drag] section's CrossFlowDrag (None without it)."""
+    if d is None:
+        return None
+    from ..model.drag import DEFAULT_STRIPS, CrossFlowDrag
+
+    try:
+        return CrossFlowDrag(_get(d, "drag", "coefficient", "number", required=True),
+                             _get(d, "drag", "centre", "vector3"), length=_get(d, "drag", "length", "number",
+                                                                              required=True),
+                             draught=_get(d, "drag", "draught", "number"),
+                             strips=_get(d, "drag", "strips", "integer", DEFAULT_STRIPS),
+                             **({"rho": _get(d, "drag", "rho", "number")} if "rho" in d else {}))
+    except InputError as exc:
+        raise CaseError(f"[drag] {exc}") from None
+
+
+def _wind(w: dict | None, lift: TandemLift):
+    """The [wind] section's Wind (None without it), checked on the lift (its centre above
+    the water): direction_deg [deg] is where the wind blows to; profile "npd" (default)
+    or "power" with profile_exponent."""
+    if w is None:
+        return None
+    from ..wind import Wind
+
+    profile: str | float = _get(w, "wind", "profile", "string", "npd")
+    if profile == "power":
+        profile = _get(w, "wind", "profile_exponent", "number", required=True)
+    elif "profile_exponent" in w:
+        raise CaseError("[wind] profile_exponent needs profile = \"power\"")
+    try:
+        wind = Wind(_get(w, "wind", "speed", "number", required=True),
+                    math.radians(_get(w, "wind", "direction_deg", "number", required=True)),
+                    _get(w, "wind", "area", "number", required=True),
+                    _get(w, "wind", "centre", "vector3", required=True),
+                    coefficient=_get(w, "wind", "coefficient", "number", 1.0), gust=_get(w, "wind", "gust", "string"),
+                    seed=_get(w, "wind", "seed", "integer"), profile=profile)
+        wind.force_model(lift)
+    except InputError as exc:
+        raise CaseError(f"[wind] {exc}") from None
+    return wind
 
 
 #: The [waves] keys of each type, beside the common ones (_WAVE_COMMON).
