@@ -26,6 +26,10 @@
 //! components at the mean position (the block-cached sum) and in the displaced mode
 //! (a direct sum at every stage), each as a ratio to the calm step.
 //!
+//! Then the calm step beside the same step with the hull's cross-flow drag (20 strips),
+//! a steady wind, a gusty wind (an hour of gust samples at 1/16 s, interpolated) and the
+//! drag with the gusty wind (alternating rounds, the best of each).
+//!
 //!     cargo bench -p lol-core --bench free_step -- steps calm|waves|displaced
 //!
 //! times only that one step, once (for profilers: callgrind, perf).
@@ -33,7 +37,7 @@ use lol_core::dynamics::FreeState;
 use lol_core::forces::radiation::StateSpaceRadiation;
 use lol_core::forces::table::HydrostaticTable;
 use lol_core::forces::waves::{Ramp, WaveExcitation, BLOCK};
-use lol_core::forces::{RollDamping, ShipForce, ShipKinematics, Stage};
+use lol_core::forces::{CrossFlowDrag, RollDamping, ShipForce, ShipKinematics, Stage, Wind};
 use lol_core::integrator::{step_free, ForceStates, Workspace};
 use lol_core::model::System;
 use lol_core::state::{initial_extra, Mech};
@@ -337,4 +341,50 @@ fn main() {
         wave_flops as f64 / peak,
         (best[1] - best[0]) * peak / wave_flops as f64
     );
+    // calm, drag and wind side by side: alternating rounds, the best of each
+    let centre = Vector3::new(0.0, 0.0, 14.0);
+    let steady = Wind::new(20.0, -std::f64::consts::FRAC_PI_2, 5000.0, 1.0, 1.225, centre, vec![], 0.0).unwrap();
+    let samples: Vec<f64> = (0..57_600).map(|k| 2.0 * (k as f64 * 0.013).sin() + (k as f64 * 0.41).cos()).collect();
+    let gusty = Wind::new(20.0, -std::f64::consts::FRAC_PI_2, 5000.0, 1.0, 1.225, centre, samples, 0.0625).unwrap();
+    let drag = CrossFlowDrag::new(1025.0, 1.0, 9.0, 149.0, 20, Vector3::new(0.0, 0.0, -7.0)).unwrap();
+    // each force alone: ns a wrench (four a step), over times that step through the gust
+    let per_call = |f: &dyn ShipForce| {
+        best_of(5, || {
+            let mut k = kinematics();
+            let mut rate = [0.0];
+            let t0 = std::time::Instant::now();
+            for i in 0..n {
+                k.time = i as f64 * 0.005;
+                black_box(f.wrench(black_box(&k), &[], &mut rate).unwrap());
+            }
+            t0.elapsed().as_secs_f64() / n as f64 * 1e9
+        })
+    };
+    println!(
+        "one wrench: drag {:.1} ns, steady wind {:.1} ns, gusty wind {:.1} ns (four a step)",
+        per_call(&drag),
+        per_call(&steady),
+        per_call(&gusty)
+    );
+    let with = |f: Arc<dyn ShipForce>| sys.with_force(f).expect("a valid system");
+    let with_drag = with(Arc::new(drag.clone()));
+    let (with_steady, with_gusty) = (with(Arc::new(steady.clone())), with(Arc::new(gusty.clone())));
+    let with_both = with_drag.with_force(Arc::new(gusty)).expect("a valid system");
+    let cases = [
+        ("calm", &sys),
+        ("drag", &with_drag),
+        ("steady wind", &with_steady),
+        ("gusty wind", &with_gusty),
+        ("drag and gusty wind", &with_both),
+    ];
+    let mut best = [f64::INFINITY; 5];
+    for _ in 0..7 {
+        for (i, (_, s)) in cases.iter().enumerate() {
+            best[i] = best[i].min(time_steps(s, n).0);
+        }
+    }
+    println!("free step with drag and wind, best of 7 alternating rounds:");
+    for (i, (name, _)) in cases.iter().enumerate() {
+        println!("{name:>34}: {:8.1} ns, {:+7.1} ns, {:5.3}x calm", best[i], best[i] - best[0], best[i] / best[0]);
+    }
 }

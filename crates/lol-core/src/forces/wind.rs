@@ -36,7 +36,8 @@ pub struct Wind {
     half_rho_ca: f64,
     centre: Vector3<f64>,
     gust: Vec<f64>,
-    gust_dt: f64,
+    /// `1 / gust_dt` [1/s] (0 for a steady wind).
+    gust_rate: f64,
 }
 
 impl Wind {
@@ -80,8 +81,8 @@ impl Wind {
             direction: [direction.cos(), direction.sin()],
             half_rho_ca: 0.5 * rho_air * coefficient * area,
             centre,
+            gust_rate: if gust.is_empty() { 0.0 } else { 1.0 / gust_dt },
             gust,
-            gust_dt,
         })
     }
 
@@ -96,14 +97,20 @@ impl Wind {
         if n == 0 {
             return 0.0;
         }
-        let s = t / self.gust_dt;
+        let s = t * self.gust_rate;
         let floor = s.floor();
         let x = s - floor;
         let i = (floor as i64).rem_euclid(n as i64) as usize;
-        let at = |k: usize| self.gust[(i + n + k - 1) % n];
+        // the samples at i - 1 .. i + 2, periodic (one division above, none here)
+        let [a, b, c, d] = if i >= 1 && i + 2 < n {
+            [self.gust[i - 1], self.gust[i], self.gust[i + 1], self.gust[i + 2]]
+        } else {
+            let at = |k: usize| self.gust[(i + n + k - 1) % n];
+            [at(0), at(1), at(2), at(3)]
+        };
         // the cubic through the samples at -1, 0, 1, 2 (x in [0, 1))
         let (xm, x1, x2) = (x + 1.0, x - 1.0, x - 2.0);
-        -x * x1 * x2 / 6.0 * at(0) + xm * x1 * x2 / 2.0 * at(1) - xm * x * x2 / 2.0 * at(2) + xm * x * x1 / 6.0 * at(3)
+        -x * x1 * x2 / 6.0 * a + xm * x1 * x2 / 2.0 * b - xm * x * x2 / 2.0 * c + xm * x * x1 / 6.0 * d
     }
 }
 
