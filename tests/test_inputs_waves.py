@@ -85,16 +85,17 @@ def _demo():
     return lol.demo.demo_lift()
 
 
+C = (70.0, 0.0, 25.0)  # a windage centre, hull coordinates
 WIND_CASES = {
-    "Wind speed -1": (lambda: lol.Wind(-1.0, 0.0, 100.0), r"Wind speed must be >= 0"),
-    "Wind direction nan": (lambda: lol.Wind(10.0, math.nan, 100.0), r"Wind direction must be finite"),
-    "Wind area text": (lambda: lol.Wind(10.0, 0.0, "big"), r"Wind area must be a number"),
+    "Wind speed -1": (lambda: lol.Wind(-1.0, 0.0, 100.0, C), r"Wind speed must be >= 0"),
+    "Wind direction nan": (lambda: lol.Wind(10.0, math.nan, 100.0, C), r"Wind direction must be finite"),
+    "Wind area text": (lambda: lol.Wind(10.0, 0.0, "big", C), r"Wind area must be a number"),
     "Wind centre 2 values": (lambda: lol.Wind(10.0, 0.0, 100.0, (1.0, 2.0)), r"Wind centre"),
-    "Wind gust unknown": (lambda: lol.Wind(10.0, 0.0, 100.0, gust="kaimal"), r"gust must be None .* 'npd' or 'api'"),
-    "Wind gust without seed": (lambda: lol.Wind(10.0, 0.0, 100.0, gust="npd"), r"needs a seed"),
-    "Wind seed without gust": (lambda: lol.Wind(10.0, 0.0, 100.0, seed=3), r"seed is given without a gust"),
-    "Wind seed negative": (lambda: lol.Wind(10.0, 0.0, 100.0, gust="api", seed=-1), r"Wind seed must be >= 0"),
-    "Wind profile unknown": (lambda: lol.Wind(10.0, 0.0, 100.0, profile="log"), r"profile must be 'npd'"),
+    "Wind gust unknown": (lambda: lol.Wind(10.0, 0.0, 100.0, C, gust="kaimal"), r"gust must be None .* 'npd' or 'api'"),
+    "Wind gust without seed": (lambda: lol.Wind(10.0, 0.0, 100.0, C, gust="npd"), r"needs a seed"),
+    "Wind seed without gust": (lambda: lol.Wind(10.0, 0.0, 100.0, C, seed=3), r"seed is given without a gust"),
+    "Wind seed negative": (lambda: lol.Wind(10.0, 0.0, 100.0, C, gust="api", seed=-1), r"Wind seed must be >= 0"),
+    "Wind profile unknown": (lambda: lol.Wind(10.0, 0.0, 100.0, C, profile="log"), r"profile must be 'npd'"),
     "Wind centre under water": (lambda: lol.simulate(_demo(), None, 1.0, 0.01,
                                                      wind=lol.Wind(10.0, 0.0, 100.0, (70.0, 0.0, 2.0))),
                                 r"height above the sea must be > 0 m.*the Wind centre"),

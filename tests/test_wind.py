@@ -135,3 +135,36 @@ def test_a_seed_gives_its_gust_and_another_seed_another(demo_lift):
     a, b, c = speed(7), speed(7), speed(8)
     assert np.array_equal(a, b)
     assert np.std(a - c) > 0.5 * np.std(a - a.mean())
+
+
+@pytest.fixture(scope="module")
+def gusty(demo_lift):
+    cog = demo_lift.ship.cog
+    lift = demo_lift.replace(drag=lol.CrossFlowDrag(CD, length=demo_ship.LPP))
+    return lift, lol.Wind(30.0, -np.pi / 2, AREA, (cog[0], 0.0, HEIGHT_HULL), gust="api", seed=3)
+
+
+@pytest.mark.slow
+def test_many_runs_a_stepped_run_and_sweeps_in_wind_are_the_runs_of_simulate(gusty):
+    """simulate_many, the Simulator and sweep_breaking_load give simulate's run in the
+    same wind; a sweep in wind runs to the end (its early stop off, and why), and the wind
+    changes the outcome."""
+    lift, wind = gusty
+    delays = [1.0, 2.5]
+    many = lol.simulate_many(lift, delays, 4.0, 0.01, wind=wind)
+    for d in delays:
+        one = lol.simulate(lift, d, 4.0, 0.01, wind=wind, capsize_angle=None)
+        for name in ("ship_position", "ship_attitude", "wind_work", "drag_work", "rope_tension"):
+            assert np.array_equal(many[name].sel(delay=d).values, one[name].values), name
+    sim = lol.Simulator(lift, 0.01, delay=2.5, wind=wind)
+    sim.step(400)
+    end = lol.State.from_result(lol.simulate(lift, 2.5, 4.0, 0.01, wind=wind, capsize_angle=None))
+    assert sim.state.time == end.time and np.array_equal(sim.state.vector, end.vector)
+    swept = lol.sweep_delay(lift, delays, 4.0, 0.01, wind=wind)
+    calm = lol.sweep_delay(lift, delays, 4.0, 0.01)
+    assert swept.attrs["early_stop"] == "off: wind does work the bound does not cover"
+    assert swept.attrs["wind"] == repr(wind)
+    assert np.all(np.abs(swept.roll_max.values - calm.roll_max.values) > 1e-4)
+    broken = lol.sweep_breaking_load(lift, [None], 4.0, 0.01, delay=2.5, wind=wind)
+    assert broken.attrs["early_stop"] == swept.attrs["early_stop"]
+    assert broken.roll_max.values[0] == swept.roll_max.sel(delay=2.5).values

@@ -20,7 +20,7 @@ The mean profile: ``"npd"`` (ISO 19901-1, DNV-RP-C205): ``U(z) = U0 (1 + C ln(z/
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -133,7 +133,7 @@ class Wind:
     speed: float
     direction: float
     area: float
-    centre: tuple = field(default=(0.0, 0.0, 0.0))
+    centre: tuple
     coefficient: float = 1.0
     gust: str | None = None
     seed: int | None = None
