@@ -82,7 +82,12 @@ test_every_bad_wave_argument_names_itself = each_call_refused(WAVE_CASES)
 
 # wind and the hull's cross-flow drag (lossofload.wind, lossofload.model.drag)
 def _demo():
-    return lol.demo.demo_lift()
+    """The dissertation's lift with the ship's COG 11 m above its hull origin (the
+    waterline of its linear hydrostatics at the COG's static height 0)."""
+    import cases
+
+    return cases.dissertation_lift().replace(ship=lol.RigidBody(cases.SHIP_MASS, cases.SHIP_INERTIA,
+                                                                cog=(70.0, 0.0, 11.0)))
 
 
 C = (70.0, 0.0, 25.0)  # a windage centre, hull coordinates
@@ -97,7 +102,7 @@ WIND_CASES = {
     "Wind seed negative": (lambda: lol.Wind(10.0, 0.0, 100.0, C, gust="api", seed=-1), r"Wind seed must be >= 0"),
     "Wind profile unknown": (lambda: lol.Wind(10.0, 0.0, 100.0, C, profile="log"), r"profile must be 'npd'"),
     "Wind centre under water": (lambda: lol.simulate(_demo(), None, 1.0, 0.01,
-                                                     wind=lol.Wind(10.0, 0.0, 100.0, (70.0, 0.0, 2.0))),
+                                                     wind=lol.Wind(10.0, 0.0, 100.0, (70.0, 0.0, 9.0))),
                                 r"height above the sea must be > 0 m.*the Wind centre"),
     "wind not a Wind": (lambda: lol.simulate(_demo(), None, 1.0, 0.01, wind=12.0), r"wind must be a lol.Wind"),
     "CrossFlowDrag coefficient -1": (lambda: lol.CrossFlowDrag(-1.0, length=100.0),
@@ -106,6 +111,8 @@ WIND_CASES = {
     "CrossFlowDrag strips 0": (lambda: lol.CrossFlowDrag(1.0, length=100.0, strips=0),
                                r"CrossFlowDrag strips must be >= 1"),
     "drag not a CrossFlowDrag": (lambda: _demo().replace(drag="quadratic"), r"drag must be a CrossFlowDrag"),
+    "CrossFlowDrag without draught": (lambda: _demo().replace(drag=lol.CrossFlowDrag(1.0, length=100.0)),
+                                      r"CrossFlowDrag needs draught= with hydrostatics other than a HydrostaticTable"),
 }
 
 test_every_bad_wind_argument_names_itself = each_call_refused(WIND_CASES)

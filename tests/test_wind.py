@@ -8,10 +8,11 @@ import math
 import lossofload as lol
 import numpy as np
 import pytest
+from lossofload import _core
 from lossofload.constants import RHO_AIR, RHO_SEAWATER
 from lossofload.demo import ship as demo_ship
 from lossofload.hydrostatics import righting_lever
-from lossofload.wind import GUST_PERIOD, api_spectrum, mean_speed, npd_spectrum
+from lossofload.wind import GUST_PERIOD, api_spectrum, gust_series, mean_speed, npd_spectrum
 from scipy.optimize import brentq
 from scipy.signal import welch
 
@@ -124,17 +125,18 @@ def test_gust_spectrum_and_mean_match_their_formulas(demo_lift, gust):
         assert abs(ratio - 1.0) < 0.05, (gust, lo, hi, ratio)
 
 
-def test_a_seed_gives_its_gust_and_another_seed_another(demo_lift):
-    """The same seed gives the same bits; another seed another series."""
-    cog = demo_lift.ship.cog
+def test_a_seed_gives_its_gust_and_another_seed_another():
+    """The same seed gives the same bits of the series and of lol-core's evaluation of it;
+    another seed another series (the phases are the seed's)."""
     t = np.linspace(0.0, 600.0, 2401)
 
     def speed(seed):
-        return lol.Wind(15.0, 0.0, 100.0, (cog[0], 0.0, 30.0), gust="npd", seed=seed).force_model(demo_lift).speed(t)
+        samples, dt = gust_series("npd", 15.0, 30.0, seed)
+        return samples, _core.Wind(15.0, 0.0, 100.0, 1.0, RHO_AIR, np.zeros(3), samples, dt).speed(t)
 
-    a, b, c = speed(7), speed(7), speed(8)
-    assert np.array_equal(a, b)
-    assert np.std(a - c) > 0.5 * np.std(a - a.mean())
+    (a, ua), (b, ub), (_, uc) = speed(7), speed(7), speed(8)
+    assert np.array_equal(a, b) and np.array_equal(ua, ub)
+    assert np.std(ua - uc) > 0.5 * np.std(ua)
 
 
 @pytest.fixture(scope="module")
