@@ -25,7 +25,7 @@ CD = 1.0
 def drifting(demo_lift):
     """The demo ship alone (after both failures) with cross-flow drag and its roll damping
     under the steady beam wind, run long enough to settle. Without its radiation model:
-    the order-14 fit has a static gain (a steady sway force of about 4 % of the drag at
+    the order-14 fit has a static gain (a steady sway force of about 9 % of the drag at
     this drift, and a yaw moment that turns the ship at 0.02 deg/s) where the potential
     flow's damping vanishes at zero frequency."""
     cog = demo_lift.ship.cog
