@@ -11,7 +11,7 @@ from ._core import __version__
 from .errors import InputError, LossOfLoadError, PassivityError, SimulationError, TableRangeError
 
 if _typing.TYPE_CHECKING:
-    from . import bem, constants, demo, hulls, waves
+    from . import bem, constants, demo, hulls, waves, wind
     from .demo import ship as demo_ship
     from .hydrostatics import (
         Equilibrium,
@@ -43,6 +43,7 @@ if _typing.TYPE_CHECKING:
         simulate,
         simulate_many,
     )
+    from .model.drag import CrossFlowDrag
     from .model.rope import Rope
     from .radiation import (
         DOF_NAMES,
@@ -76,6 +77,7 @@ if _typing.TYPE_CHECKING:
         wave_number,
     )
     from .waves.rao import rao
+    from .wind import Wind
 
 # the BEM solves (Capytaine, an optional extra) and the parametric hulls: imported at their first use
 _SOURCES_BEM = {"bem": "module:.bem", "hulls": "module:.hulls"}
@@ -109,6 +111,8 @@ _SOURCES = {
     **_SOURCES_BEM,
     # the Monte Carlo's exceedance and the rerun of one of its samples
     **dict.fromkeys(["exceedance", "monte_carlo_sample"], ".studies"),
+    # wind and the hull's lateral resistance
+    "wind": "module:.wind", "Wind": ".wind", "CrossFlowDrag": ".model.drag",
 }
 __getattr__, __dir__ = _lazy.attach(__name__, _SOURCES, shadowed=("hydrostatics",))
 
@@ -196,4 +200,8 @@ __all__ = [
     "hulls",
     "exceedance",
     "monte_carlo_sample",
+    # wind and the hull's lateral resistance
+    "wind",
+    "Wind",
+    "CrossFlowDrag",
 ]
