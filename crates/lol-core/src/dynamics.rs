@@ -352,7 +352,7 @@ pub fn ship_accelerations(
 }
 
 /// The part of [`ship_accelerations`] linear in an applied wrench (no velocity terms).
-fn ship_accelerations_linear(sys: &System, r_es: &Matrix3<f64>, w: &Wrench) -> (Vector3<f64>, Vector3<f64>) {
+pub(crate) fn ship_accelerations_linear(sys: &System, r_es: &Matrix3<f64>, w: &Wrench) -> (Vector3<f64>, Vector3<f64>) {
     let f_b = r_es.transpose() * w.force;
     let ub = sys.ship_mass_body_inv() * nalgebra::Vector6::new(f_b.x, f_b.y, f_b.z, w.moment.x, w.moment.y, w.moment.z);
     (r_es * Vector3::new(ub[0], ub[1], ub[2]), Vector3::new(ub[3], ub[4], ub[5]))

@@ -189,7 +189,7 @@ impl Barrier {
     /// error naming the force model without an energy bound.
     pub fn new(sys: &System, side: f64, capsize_angle: f64, dt: f64) -> Result<Self> {
         use crate::forces::EnergyRole;
-        SweepSpec { duration: 0.0, dt, side, capsize_angle, early_stop: true }.validate()?;
+        SweepSpec { first_failure: None, duration: 0.0, dt, side, capsize_angle, early_stop: true }.validate()?;
         if !(dt.is_finite() && dt > 0.0) {
             return Err(Error::invalid("dt", format!("must be positive and finite, got {dt}")));
         }

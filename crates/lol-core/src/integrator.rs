@@ -225,6 +225,25 @@ fn end_of_free_step(
     Ok(xn)
 }
 
+/// One RK4 step of the two-rope phase ([`crate::tandem`]); returns the new state and the
+/// two rope tensions `[first, remaining]` at the start. With rigid ropes the load's pose
+/// and velocity are then projected onto both constraints ([`crate::tandem::project`]).
+pub fn step_tandem(
+    sys: &System,
+    t: f64,
+    x: &FreeState,
+    e: &mut ForceStates,
+    h: f64,
+    ws: &mut Workspace,
+) -> Result<(FreeState, [f64; 2])> {
+    let (mut xn, tensions) =
+        rk4(sys, |t, x, e, de, at| crate::tandem::tandem_rates_at(sys, t, x, e, de, at), t, x, e, h, ws)?;
+    if !sys.elastic() && xn.iter().all(|v| v.is_finite()) {
+        crate::tandem::project(sys, &mut xn);
+    }
+    Ok((end_of_free_step(sys, t + h, xn, e, Mech::Tandem)?, tensions))
+}
+
 /// One free-phase RK4 step.
 pub fn step_free(
     sys: &System,
@@ -242,11 +261,17 @@ fn coupled_tension(sys: &System, t: f64, x: &CoupledState, e: &[f64], ws: &mut W
     Ok(coupled_rates(sys, t, x, e, &mut ws.k[0])?.tension)
 }
 
+/// Both tensions `[first, remaining]` in a two-rope state (rigid: from the rates there).
+pub(crate) fn tandem_tensions(sys: &System, t: f64, x: &FreeState, e: &[f64], ws: &mut Workspace) -> Result<[f64; 2]> {
+    crate::tandem::tandem_tensions(sys, t, x, e, &mut ws.k[0])
+}
+
 /// The remaining rope's tension in a holding state (rigid: from the rates there).
 pub(crate) fn holding_tension(sys: &System, t: f64, mech: &Mech, e: &[f64], ws: &mut Workspace) -> Result<f64> {
     match mech {
         Mech::Coupled(x) => coupled_tension(sys, t, x, e, ws),
         Mech::Hanging(x) => Ok(hanging_rope(sys, t, x)?.tension),
+        Mech::Tandem(x) => Ok(crate::tandem::tandem_tensions(sys, t, x, e, &mut ws.k[0])?[1]),
         Mech::Free(_) => Ok(0.0),
     }
 }

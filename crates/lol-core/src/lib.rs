@@ -45,13 +45,13 @@
 //! // at rest on both ropes; the first rope fails at t = 0, the second at the delay
 //! let mech = start_mech(&sys)?;
 //! let start = SimState { time: 0.0, mech, extra: initial_extra(&sys, 0.0, &mech) };
-//! let spec = RunSpec { delay: Some(2.5), duration: 10.0, dt: 0.01, output_every: 10, record_states: false };
+//! let spec = RunSpec { first_failure: None, delay: Some(2.5), duration: 10.0, dt: 0.01, output_every: 10, record_states: false };
 //! let out = run(&sys, &start, &spec)?;
 //! assert_eq!(out.final_state.time, 10.0);
 //! assert!(out.at_failure.is_some() && !out.final_state.mech.holding());
 //!
 //! // a delay sweep: the coupled phase once, one branch a delay
-//! let sweep = SweepSpec { duration: 10.0, dt: 0.01, side: 1.0, capsize_angle: 1.5, early_stop: false };
+//! let sweep = SweepSpec { first_failure: None, duration: 10.0, dt: 0.01, side: 1.0, capsize_angle: 1.5, early_stop: false };
 //! let outcomes = sweep_delays(&sys, &start, &[1.0, 2.5, 4.0], &sweep)?;
 //! assert!(outcomes.iter().all(|o| o.failed && o.roll_max.is_finite()));
 //! # Ok::<(), lol_core::Error>(())
@@ -83,6 +83,7 @@ pub mod state;
 pub mod statics;
 pub mod stepper;
 pub mod sweep;
+pub mod tandem;
 pub mod validate;
 
 pub use error::{Error, Result};

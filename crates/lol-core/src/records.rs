@@ -208,7 +208,7 @@ pub fn record_coupled(
 /// The output record of a free state. Rope quantities do not exist: NaN, and the
 /// tension is zero.
 pub fn record_free(sys: &System, t: f64, x: &FreeState, e: &[f64], states: bool, out: &mut Vec<f64>) {
-    record_bodies(sys, t, x, e, states, None, out)
+    record_bodies(sys, t, x, e, states, &[None, None], out)
 }
 
 /// The output record of a hanging state (elastic ropes, load on the remaining rope):
@@ -217,7 +217,48 @@ pub fn record_free(sys: &System, t: f64, x: &FreeState, e: &[f64], states: bool,
 /// the rope's direction; their rates and the relative load angles NaN).
 pub fn record_hanging(sys: &System, t: f64, x: &FreeState, e: &[f64], states: bool, out: &mut Vec<f64>) -> Result<()> {
     let rope = hanging_rope(sys, t, x)?;
-    record_bodies(sys, t, x, e, states, Some(&rope), out);
+    record_bodies(sys, t, x, e, states, &[None, Some(rope)], out);
+    Ok(())
+}
+
+/// The phase flag of a two-rope row (`phase` channel: 0 on the remaining rope, 1 free).
+pub const TANDEM_PHASE: f64 = 2.0;
+
+/// The output record of a two-rope state ([`crate::tandem`]): the free-body record with
+/// both ropes (`rope_tensions`, `rope_stretch`, `rope_slack`, `tip_deflection` of each;
+/// `rope_tension`, `rope_angles` of the remaining one; `strain_energy` of both). Elastic
+/// ropes from their elements; rigid ones with `tensions` (from the rates there; NaN when
+/// not known yet, [`Recorder`] fills them in), no stretch, slack where the rod would push.
+pub fn record_tandem(
+    sys: &System,
+    t: f64,
+    x: &FreeState,
+    e: &[f64],
+    states: bool,
+    tensions: [f64; 2],
+    out: &mut Vec<f64>,
+) -> Result<()> {
+    let ropes = if sys.elastic() {
+        let kin = ship_kinematics_free(t, x);
+        let (ship, load) = crate::dynamics::body_motions(&kin, x);
+        crate::tandem::elastic_ropes(sys, &ship, &load)?
+    } else {
+        let kin = ship_kinematics_free(t, x);
+        let (ship, load) = crate::dynamics::body_motions(&kin, x);
+        [0, 1].map(|i| {
+            let tip = sys.crane_tips()[i];
+            let d = (load.position + load.rotation * sys.eyes()[i]) - (ship.position + kin.rotation * tip);
+            crate::rope::RopeForce {
+                tension: tensions[i],
+                stretch: 0.0,
+                direction: d / d.norm(),
+                tip_deflection: nalgebra::Vector3::zeros(),
+                ship_point: tip,
+                strain_energy: 0.0,
+            }
+        })
+    };
+    record_bodies(sys, t, x, e, states, &[Some(ropes[0]), Some(ropes[1])], out);
     Ok(())
 }
 
@@ -227,7 +268,7 @@ fn record_bodies(
     x: &FreeState,
     e: &[f64],
     states: bool,
-    rope: Option<&crate::rope::RopeForce>,
+    ropes: &[Option<crate::rope::RopeForce>; 2],
     out: &mut Vec<f64>,
 ) {
     use free::*;
@@ -236,7 +277,13 @@ fn record_bodies(
     let a_s = tait_bryan_angles(&ship.rotation);
     let (lp, lv, lw) = (v3(x, LOAD_POS), v3(x, LOAD_VEL), v3(x, LOAD_OMEGA));
     let start = out.len();
-    push(out, &[t, if rope.is_some() { 0.0 } else { 1.0 }]);
+    let rope = ropes[1].as_ref();
+    let phase = match (&ropes[0], rope) {
+        (Some(_), _) => TANDEM_PHASE,
+        (None, Some(_)) => 0.0,
+        (None, None) => 1.0,
+    };
+    push(out, &[t, phase]);
     push(out, ship.position.as_slice());
     push(out, &x.as_slice()[SHIP_QUAT..SHIP_QUAT + 4]);
     push(out, a_s.as_slice());
@@ -270,8 +317,18 @@ fn record_bodies(
     push(out, p.as_slice());
     push(out, &[f64::NAN; 5]);
     push(out, &energies(sys, &ship, &lp, &lv, &lw));
-    match rope {
-        Some(r) => {
+    // a rigid rod is slack where it would push
+    let slack = |r: &crate::rope::RopeForce| if r.slack() || r.tension < 0.0 { 1.0 } else { 0.0 };
+    match (&ropes[0], rope) {
+        (Some(f), Some(r)) => {
+            push(out, &[f.tension, r.tension]);
+            push(out, &[f.stretch, r.stretch]);
+            push(out, &[slack(f), slack(r)]);
+            push(out, f.tip_deflection.as_slice());
+            push(out, r.tip_deflection.as_slice());
+            push(out, &[f.strain_energy + r.strain_energy]);
+        }
+        (_, Some(r)) => {
             push(out, &[0.0, r.tension]);
             push(out, &[f64::NAN, r.stretch]);
             push(out, &[f64::NAN, if r.slack() { 1.0 } else { 0.0 }]);
@@ -279,7 +336,7 @@ fn record_bodies(
             push(out, r.tip_deflection.as_slice());
             push(out, &[r.strain_energy]);
         }
-        None => {
+        (_, None) => {
             push(out, &[0.0, 0.0]);
             push(out, &[f64::NAN; 4]);
             push(out, &[0.0; 7]);
@@ -295,6 +352,7 @@ pub fn record(sys: &System, t: f64, mech: &Mech, e: &[f64], states: bool, out: &
         Mech::Coupled(x) => record_coupled(sys, t, x, e, states, f64::NAN, out),
         Mech::Free(x) => record_free(sys, t, x, e, states, out),
         Mech::Hanging(x) => record_hanging(sys, t, x, e, states, out)?,
+        Mech::Tandem(x) => record_tandem(sys, t, x, e, states, [f64::NAN; 2], out)?,
     }
     Ok(())
 }
@@ -314,6 +372,8 @@ pub struct Recorder<'s> {
     pub at_failure: Option<Vec<f64>>,
     /// Where the tension of the last written coupled row goes.
     pending_tension: Option<usize>,
+    /// (time, the first rope's tension just before) of the first failure, if the run had it.
+    pub first_failure: Option<(f64, f64)>,
     /// Stop the run at the first row with |roll| at or beyond this angle [rad] (capsize).
     pub capsize_angle: Option<f64>,
     /// The time of that row, if the run stopped there.
@@ -365,6 +425,7 @@ impl<'s> Recorder<'s> {
             record_states,
             records,
             at_failure: None,
+            first_failure: None,
             pending_tension: None,
             capsize_angle: None,
             capsize_time: None,
@@ -385,6 +446,12 @@ impl Observer for Recorder<'_> {
                 }
                 Mech::Free(x) => record_free(self.sys, t, x, extra, self.record_states, &mut self.records),
                 Mech::Hanging(x) => record_hanging(self.sys, t, x, extra, self.record_states, &mut self.records)?,
+                Mech::Tandem(x) => {
+                    if !self.sys.elastic() {
+                        self.pending_tension = Some(self.records.len() + TENSION_AT);
+                    }
+                    record_tandem(self.sys, t, x, extra, self.record_states, [f64::NAN; 2], &mut self.records)?
+                }
             }
         }
         if capsized {
@@ -403,12 +470,25 @@ impl Observer for Recorder<'_> {
         }
     }
 
+    fn tensions(&mut self, tensions: [f64; 2]) {
+        if let Some(i) = self.pending_tension {
+            let row = i - TENSION_AT;
+            self.records[row + TENSIONS_AT] = tensions[0];
+            self.records[row + SLACK_AT] = if tensions[0] < 0.0 { 1.0 } else { 0.0 };
+        }
+        self.tension(tensions[1]);
+    }
+
+    fn first_failure(&mut self, t: f64, tension: f64) {
+        self.first_failure = Some((t, tension));
+    }
+
     fn failure(&mut self, t: f64, mech: &Mech, extra: &[f64], tension: f64) {
         let mut r = Vec::with_capacity(record_width(self.sys, self.record_states));
         match mech {
             Mech::Coupled(x) => record_coupled(self.sys, t, x, extra, self.record_states, tension, &mut r),
             // the rope force of a state that has just been stepped to: it evaluated there
-            Mech::Hanging(x) | Mech::Free(x) => {
+            Mech::Hanging(x) | Mech::Free(x) | Mech::Tandem(x) => {
                 if record_hanging(self.sys, t, x, extra, self.record_states, &mut r).is_err() {
                     r.clear();
                     record_free(self.sys, t, x, extra, self.record_states, &mut r);

@@ -19,12 +19,21 @@ pub enum Mech {
     /// element ([`crate::rope`]); the second failure removes the element (to `Free`, the
     /// same state vector).
     Hanging(FreeState),
+    /// Before the first failure (a run with `first_failure > 0`, either rope model): the
+    /// load on both ropes, two free bodies held by both ropes ([`crate::tandem`]); the
+    /// first failure leads to `Coupled` (rigid) or `Hanging` (elastic).
+    Tandem(FreeState),
 }
 
 impl Mech {
     /// Whether the remaining rope still holds the load.
     pub fn holding(&self) -> bool {
         !matches!(self, Mech::Free(_))
+    }
+
+    /// Whether the first rope still holds the load too (the two-rope phase).
+    pub fn on_both(&self) -> bool {
+        matches!(self, Mech::Tandem(_))
     }
 }
 
@@ -55,7 +64,9 @@ pub fn check_capsize_angle(capsize_angle: f64) -> Result<()> {
 pub fn roll_of(mech: &Mech) -> f64 {
     match mech {
         Mech::Coupled(x) => roll_of_quat(&x.as_slice()[coupled::SHIP_QUAT..coupled::SHIP_QUAT + 4]),
-        Mech::Free(x) | Mech::Hanging(x) => roll_of_quat(&x.as_slice()[free::SHIP_QUAT..free::SHIP_QUAT + 4]),
+        Mech::Free(x) | Mech::Hanging(x) | Mech::Tandem(x) => {
+            roll_of_quat(&x.as_slice()[free::SHIP_QUAT..free::SHIP_QUAT + 4])
+        }
     }
 }
 
@@ -69,7 +80,7 @@ pub fn ship_kinematics(t: f64, mech: &Mech) -> ShipKinematics {
             velocity: v3(x, coupled::SHIP_VEL),
             angular_velocity: v3(x, coupled::SHIP_OMEGA),
         },
-        Mech::Free(x) | Mech::Hanging(x) => ship_kinematics_free(t, x),
+        Mech::Free(x) | Mech::Hanging(x) | Mech::Tandem(x) => ship_kinematics_free(t, x),
     }
 }
 

@@ -1,5 +1,6 @@
-//! The one time loop: fixed-step RK4 through the coupled phase, the second failure
-//! at the delay time, and the free phase. [`run`], [`run_many`] and the delay sweep
+//! The one time loop: fixed-step RK4 through the two-rope phase (when the run starts
+//! on both ropes), the first failure at `first_failure`, the coupled (or hanging) phase,
+//! the second failure at the delay time, and the free phase. [`run`], [`run_many`] and the delay sweep
 //! ([`crate::sweep`]) all drive a [`Stepper`]; what they keep of a run is an
 //! [`Observer`] (records, or a running outcome).
 //!
@@ -7,11 +8,14 @@
 //! splits that one step at the delay, so the failure happens exactly at `t_d` and the
 //! grid is kept; a delay within 1e-9 dt of a grid point is that grid point. A delay at
 //! or beyond the end of the run means the second rope does not fail within it. The
+//! first failure follows the same rules ([`Grid::failure_time`]). The
 //! hot loop allocates nothing: the extra-state buffers live in a [`Workspace`].
 
 use crate::dynamics::{coupled, free, release_load, FreeState};
 use crate::error::{Error, Result};
-use crate::integrator::{holding_tension, step_coupled, step_free, step_hanging, ForceStates, Workspace};
+use crate::integrator::{
+    holding_tension, step_coupled, step_free, step_hanging, step_tandem, tandem_tensions, ForceStates, Workspace,
+};
 use crate::model::System;
 use crate::records::Recorder;
 use crate::rotations::quat_normalize;
@@ -21,6 +25,10 @@ use rayon::prelude::*;
 
 #[derive(Debug, Clone, Copy)]
 pub struct RunSpec {
+    /// Time of the first failure, measured like `time`, for a start on both ropes
+    /// (`Mech::Tandem`; `None` there: the first rope does not fail); a start on the
+    /// remaining rope (or free) has had it, at or before its time (`None`: before).
+    pub first_failure: Option<f64>,
     /// Time of the second failure, measured like `time` (first failure at t = 0);
     /// `None`: the remaining rope never fails.
     pub delay: Option<f64>,
@@ -38,6 +46,9 @@ pub struct RunOutput {
     pub records: Vec<f64>,
     /// The coupled-side record at the second failure, if it happened.
     pub at_failure: Option<Vec<f64>>,
+    /// (time, the first rope's tension just before) of the first failure, if it happened
+    /// within the run (a start on both ropes).
+    pub first_failure: Option<(f64, f64)>,
     pub final_state: SimState,
     /// Where the run stopped at the capsize angle ([`RunEnd::capsize_angle`]), if it did.
     pub capsize_time: Option<f64>,
@@ -103,6 +114,12 @@ pub trait Observer {
     fn row(&mut self, k: usize, t: f64, mech: &Mech, extra: &[f64]) -> Result<Flow>;
     /// The remaining rope's tension at the coupled row just reported (from the rates there).
     fn tension(&mut self, tension: f64);
+    /// Both tensions `[first, remaining]` at the two-rope row just reported.
+    fn tensions(&mut self, tensions: [f64; 2]) {
+        self.tension(tensions[1]);
+    }
+    /// The first failure at `t`, the first rope's tension just before it.
+    fn first_failure(&mut self, _t: f64, _tension: f64) {}
     /// The second failure at `t`: the holding state just before it (coupled or
     /// hanging), and its rope tension.
     fn failure(&mut self, t: f64, mech: &Mech, extra: &[f64], tension: f64);
@@ -122,6 +139,8 @@ pub struct Stepper<'s> {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Watch {
     pub failure: Option<(f64, f64)>,
+    /// (time, the first rope's tension) of the first failure.
+    pub first: Option<(f64, f64)>,
     pub tension: Option<f64>,
 }
 
@@ -135,6 +154,9 @@ impl Observer for Watch {
     fn failure(&mut self, t: f64, _mech: &Mech, _extra: &[f64], tension: f64) {
         self.failure = Some((t, tension));
     }
+    fn first_failure(&mut self, t: f64, tension: f64) {
+        self.first = Some((t, tension));
+    }
 }
 
 /// A [`Stepper`] set aside between calls ([`Stepper::suspend`], [`Stepper::resume`]):
@@ -145,6 +167,8 @@ pub struct Suspended {
     k: usize,
     mech: Mech,
     extra: ForceStates,
+    /// When the first rope fails (a run on both ropes; `None` once it has).
+    first: Option<f64>,
     failure: Option<f64>,
     /// Where the run ended: the end of the grid, or the row an observer stopped at.
     end: Option<f64>,
@@ -156,18 +180,31 @@ impl<'s> Stepper<'s> {
     /// A run from `start` (validated by [`validate_run`]) on `grid`; the remaining rope
     /// fails at `delay` (see [`Grid::failure_time`]). Quaternions are normalised.
     pub fn new(sys: &'s System, start: &SimState, grid: Grid, delay: Option<f64>) -> Self {
+        Self::with_failures(sys, start, grid, None, delay)
+    }
+
+    /// [`Stepper::new`] with the first rope failing at `first` too (a start on both
+    /// ropes; see [`Grid::failure_time`]).
+    pub fn with_failures(
+        sys: &'s System,
+        start: &SimState,
+        grid: Grid,
+        first: Option<f64>,
+        delay: Option<f64>,
+    ) -> Self {
         let mut mech = start.mech;
         match &mut mech {
             Mech::Coupled(x) => {
                 quat_normalize(&mut x.as_mut_slice()[coupled::SHIP_QUAT..coupled::SHIP_QUAT + 4]);
                 quat_normalize(&mut x.as_mut_slice()[coupled::LOAD_QUAT..coupled::LOAD_QUAT + 4]);
             }
-            Mech::Free(x) | Mech::Hanging(x) => {
+            Mech::Free(x) | Mech::Hanging(x) | Mech::Tandem(x) => {
                 quat_normalize(&mut x.as_mut_slice()[free::SHIP_QUAT..free::SHIP_QUAT + 4]);
                 quat_normalize(&mut x.as_mut_slice()[free::LOAD_QUAT..free::LOAD_QUAT + 4]);
             }
         }
         let failure = if mech.holding() { grid.failure_time(delay) } else { None };
+        let first = if mech.on_both() { grid.failure_time(first) } else { None };
         Stepper {
             sys,
             run: Suspended {
@@ -175,6 +212,7 @@ impl<'s> Stepper<'s> {
                 k: 0,
                 mech,
                 extra: ForceStates::new(start.extra.clone()),
+                first,
                 failure,
                 end: None,
                 above_since: None,
@@ -195,7 +233,8 @@ impl<'s> Stepper<'s> {
     fn breaks(&mut self, t: f64, ws: &mut Workspace) -> Result<Option<f64>> {
         let rope = &self.sys.ropes()[crate::model::REMAINING_ROPE];
         let Some(limit) = rope.breaking_load else { return Ok(None) };
-        if !self.run.mech.holding() {
+        // the breaking load applies from the first failure on
+        if !self.run.mech.holding() || self.run.mech.on_both() {
             return Ok(None);
         }
         let tension = holding_tension(self.sys, t, &self.run.mech, self.run.extra.values(), ws)?;
@@ -261,40 +300,54 @@ impl<'s> Stepper<'s> {
         self.run.above_since = None;
         Ok(match mech {
             Mech::Coupled(x) => release_load(self.sys, x),
-            Mech::Hanging(x) | Mech::Free(x) => *x,
+            Mech::Hanging(x) | Mech::Free(x) | Mech::Tandem(x) => *x,
         })
     }
 
-    /// Reports the row at `t_k` and steps to `t_{k+1}` (split at the failure if it
-    /// falls inside). At the last row it only reports; then the run has ended.
-    pub fn step(&mut self, ws: &mut Workspace, obs: &mut impl Observer) -> Result<Flow> {
-        if self.run.end.is_some() {
-            return Ok(Flow::Stop);
+    /// The first failure at `t` of the two-rope state `x`: the first rope's force (rigid:
+    /// its constraint) is removed, to the hanging state (elastic) or the coupled state on
+    /// the remaining rope (rigid, [`crate::tandem::hold_on_remaining`]); where the second
+    /// failure is due too (a delay of 0), it follows at once.
+    fn fail_first(&mut self, t: f64, x: &FreeState, ws: &mut Workspace, obs: &mut impl Observer) -> Result<Mech> {
+        let tensions = tandem_tensions(self.sys, t, x, self.run.extra.values(), ws)?;
+        obs.first_failure(t, tensions[0]);
+        self.run.first = None;
+        let mech = if self.sys.elastic() {
+            Mech::Hanging(*x)
+        } else {
+            Mech::Coupled(crate::tandem::hold_on_remaining(self.sys, x))
+        };
+        match self.run.failure {
+            Some(td) if td <= t => Ok(Mech::Free(self.release(t, &mech, None, ws, obs)?)),
+            _ => Ok(mech),
         }
+    }
+
+    /// Steps `mech` from `t` to `t_next` (a step `h`), split at a failure inside.
+    fn advance(
+        &mut self,
+        t: f64,
+        t_next: f64,
+        h: f64,
+        mech: Mech,
+        ws: &mut Workspace,
+        obs: &mut impl Observer,
+    ) -> Result<Mech> {
         let sys = self.sys;
-        let k = self.run.k;
-        let t = self.run.grid.time(k);
-        let mech = self.run.mech;
-        if let (true, Some(td)) = (mech.holding(), self.run.failure) {
-            if td <= t {
-                self.run.mech = Mech::Free(self.release(t, &mech, None, ws, obs)?);
-            }
-        }
-        if let Some(tension) = self.breaks(t, ws)? {
-            let mech = self.run.mech;
-            self.run.mech = Mech::Free(self.release(t, &mech, Some(tension), ws, obs)?);
-        }
-        let flow = obs.row(k, t, &self.run.mech, self.run.extra.values())?;
-        let last = k == self.run.grid.n_steps;
-        if last && self.run.mech.holding() {
-            obs.tension(holding_tension(sys, t, &self.run.mech, self.run.extra.values(), ws)?);
-        }
-        if flow == Flow::Stop || last {
-            self.run.end = Some(t);
-            return Ok(Flow::Stop);
-        }
-        let t_next = self.run.grid.time(k + 1);
-        self.run.mech = match self.run.mech {
+        Ok(match mech {
+            Mech::Tandem(x) => match self.run.first {
+                Some(t1) if t1 < t_next => {
+                    let (xa, tensions) = step_tandem(sys, t, &x, &mut self.run.extra, t1 - t, ws)?;
+                    obs.tensions(tensions);
+                    let m = self.fail_first(t1, &xa, ws, obs)?;
+                    return self.advance(t1, t_next, t_next - t1, m, ws, obs);
+                }
+                _ => {
+                    let (xn, tensions) = step_tandem(sys, t, &x, &mut self.run.extra, h, ws)?;
+                    obs.tensions(tensions);
+                    Mech::Tandem(xn)
+                }
+            },
             Mech::Coupled(x) => match self.run.failure {
                 Some(td) if td < t_next => {
                     let (xa, tension) = step_coupled(sys, t, &x, &mut self.run.extra, td - t, ws)?;
@@ -303,7 +356,7 @@ impl<'s> Stepper<'s> {
                     Mech::Free(step_free(sys, td, &xf, &mut self.run.extra, t_next - td, ws)?)
                 }
                 _ => {
-                    let (xn, tension) = step_coupled(sys, t, &x, &mut self.run.extra, self.run.grid.dt, ws)?;
+                    let (xn, tension) = step_coupled(sys, t, &x, &mut self.run.extra, h, ws)?;
                     obs.tension(tension);
                     Mech::Coupled(xn)
                 }
@@ -316,13 +369,53 @@ impl<'s> Stepper<'s> {
                     Mech::Free(step_free(sys, td, &xf, &mut self.run.extra, t_next - td, ws)?)
                 }
                 _ => {
-                    let (xn, tension) = step_hanging(sys, t, &x, &mut self.run.extra, self.run.grid.dt, ws)?;
+                    let (xn, tension) = step_hanging(sys, t, &x, &mut self.run.extra, h, ws)?;
                     obs.tension(tension);
                     Mech::Hanging(xn)
                 }
             },
-            Mech::Free(x) => Mech::Free(step_free(sys, t, &x, &mut self.run.extra, self.run.grid.dt, ws)?),
-        };
+            Mech::Free(x) => Mech::Free(step_free(sys, t, &x, &mut self.run.extra, h, ws)?),
+        })
+    }
+
+    /// Reports the row at `t_k` and steps to `t_{k+1}` (split at a failure if it
+    /// falls inside). At the last row it only reports; then the run has ended.
+    pub fn step(&mut self, ws: &mut Workspace, obs: &mut impl Observer) -> Result<Flow> {
+        if self.run.end.is_some() {
+            return Ok(Flow::Stop);
+        }
+        let sys = self.sys;
+        let k = self.run.k;
+        let t = self.run.grid.time(k);
+        if let (Mech::Tandem(x), Some(t1)) = (self.run.mech, self.run.first) {
+            if t1 <= t {
+                self.run.mech = self.fail_first(t, &x, ws, obs)?;
+            }
+        }
+        let mech = self.run.mech;
+        if let (true, Some(td)) = (mech.holding() && !mech.on_both(), self.run.failure) {
+            if td <= t {
+                self.run.mech = Mech::Free(self.release(t, &mech, None, ws, obs)?);
+            }
+        }
+        if let Some(tension) = self.breaks(t, ws)? {
+            let mech = self.run.mech;
+            self.run.mech = Mech::Free(self.release(t, &mech, Some(tension), ws, obs)?);
+        }
+        let flow = obs.row(k, t, &self.run.mech, self.run.extra.values())?;
+        let last = k == self.run.grid.n_steps;
+        if last && self.run.mech.holding() {
+            match self.run.mech {
+                Mech::Tandem(x) => obs.tensions(tandem_tensions(sys, t, &x, self.run.extra.values(), ws)?),
+                m => obs.tension(holding_tension(sys, t, &m, self.run.extra.values(), ws)?),
+            }
+        }
+        if flow == Flow::Stop || last {
+            self.run.end = Some(t);
+            return Ok(Flow::Stop);
+        }
+        let t_next = self.run.grid.time(k + 1);
+        self.run.mech = self.advance(t, t_next, self.run.grid.dt, self.run.mech, ws, obs)?;
         self.run.k += 1;
         Ok(Flow::Continue)
     }
@@ -359,12 +452,19 @@ pub struct SteppedRun {
 }
 
 impl SteppedRun {
-    /// A run of `sys` from `start` at time step `dt`, the remaining rope failing at `delay`.
-    pub fn new(sys: std::sync::Arc<System>, start: &SimState, dt: f64, delay: Option<f64>) -> Result<Self> {
-        let spec = RunSpec { delay, duration: dt, dt, output_every: 1, record_states: false };
+    /// A run of `sys` from `start` at time step `dt`, the first rope failing at `first`
+    /// (a start on both ropes, [`RunSpec::first_failure`]), the remaining one at `delay`.
+    pub fn new(
+        sys: std::sync::Arc<System>,
+        start: &SimState,
+        dt: f64,
+        first: Option<f64>,
+        delay: Option<f64>,
+    ) -> Result<Self> {
+        let spec = RunSpec { first_failure: first, delay, duration: dt, dt, output_every: 1, record_states: false };
         validate_run(&sys, start, &spec, true)?;
         let grid = Grid { t0: start.time, dt, n_steps: crate::validate::MAX_STEPS };
-        let run = Stepper::new(&sys, start, grid, delay).suspend();
+        let run = Stepper::with_failures(&sys, start, grid, first, delay).suspend();
         let ws = Workspace::new(&sys);
         Ok(SteppedRun { sys, run, ended: false, ws, watch: Watch::default() })
     }
@@ -409,6 +509,12 @@ impl SteppedRun {
     pub fn failure(&self) -> Option<(f64, f64)> {
         self.watch.failure
     }
+
+    /// (time, the first rope's tension) of the first failure, or None before it (or
+    /// for a start on the remaining rope).
+    pub fn first_failure(&self) -> Option<(f64, f64)> {
+        self.watch.first
+    }
 }
 
 /// Runs one simulation from `start` over `spec.duration`.
@@ -426,7 +532,7 @@ pub fn run_with(sys: &System, start: &SimState, spec: &RunSpec, end: &RunEnd) ->
     let grid = Grid { t0: start.time, dt: spec.dt, n_steps };
     let mut recorder = Recorder::new(sys, grid, spec.output_every, spec.record_states)?;
     recorder.capsize_angle = end.capsize_angle;
-    let mut stepper = Stepper::new(sys, start, grid, spec.delay);
+    let mut stepper = Stepper::with_failures(sys, start, grid, spec.first_failure, spec.delay);
     let ended_early = match stepper.finish(&mut Workspace::new(sys), &mut recorder) {
         Ok(()) => None,
         Err(e @ (Error::Interrupted { .. } | Error::InvalidInput { .. })) => return Err(e),
@@ -436,6 +542,7 @@ pub fn run_with(sys: &System, start: &SimState, spec: &RunSpec, end: &RunEnd) ->
     Ok(RunOutput {
         records: recorder.records,
         at_failure: recorder.at_failure,
+        first_failure: recorder.first_failure,
         final_state: stepper.state(),
         capsize_time: recorder.capsize_time,
         ended_early,
@@ -470,10 +577,14 @@ mod tests {
         let sys = Arc::new(crate::test_case::dissertation_system(9.81, true));
         let start = start(&sys);
         let (dt, delay) = (0.01, Some(0.537));
-        let whole = run(&sys, &start, &RunSpec { delay, duration: 1.5, dt, output_every: 1, record_states: false })
-            .unwrap()
-            .final_state;
-        let mut stepped = SteppedRun::new(sys.clone(), &start, dt, delay).unwrap();
+        let whole = run(
+            &sys,
+            &start,
+            &RunSpec { first_failure: None, delay, duration: 1.5, dt, output_every: 1, record_states: false },
+        )
+        .unwrap()
+        .final_state;
+        let mut stepped = SteppedRun::new(sys.clone(), &start, dt, None, delay).unwrap();
         for n in [1, 52, 0, 97] {
             stepped.step(n).unwrap();
         }
@@ -481,9 +592,9 @@ mod tests {
         let failure = stepped.failure().expect("the rope failed at the delay");
         assert_eq!(failure.0, 0.537);
         // a state that the time step cannot carry: a far too large dt is refused at once
-        assert!(matches!(SteppedRun::new(sys.clone(), &start, 5.0, delay), Err(Error::InvalidInput { .. })));
+        assert!(matches!(SteppedRun::new(sys.clone(), &start, 5.0, None, delay), Err(Error::InvalidInput { .. })));
         // non-finite force-model states halfway: the step fails, the run keeps its state
-        let mut broken = SteppedRun::new(sys.clone(), &start, dt, delay).unwrap();
+        let mut broken = SteppedRun::new(sys.clone(), &start, dt, None, delay).unwrap();
         broken.step(10).unwrap();
         let before = broken.state();
         let mut bad = broken.run.clone();

@@ -21,12 +21,14 @@ use crate::model::System;
 use crate::state::{initial_extra, roll_of, Mech, SimState};
 use crate::statics::start_mech;
 use crate::stepper::{Flow, Grid, Observer, RunSpec, Stepper};
-use crate::validate::{validate_delay, validate_run};
+use crate::validate::{validate_delay, validate_delay_after_first, validate_run};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
 #[derive(Debug, Clone, Copy)]
 pub struct SweepSpec {
+    /// Time of the first failure for a start on both ropes ([`RunSpec::first_failure`]).
+    pub first_failure: Option<f64>,
     pub duration: f64,
     pub dt: f64,
     /// +1 or -1: the roll direction away from the load.
@@ -192,7 +194,7 @@ impl<'c> Tracker<'c> {
 impl Observer for Tracker<'_> {
     fn row(&mut self, _k: usize, t: f64, mech: &Mech, extra: &[f64]) -> Result<Flow> {
         Ok(match mech {
-            Mech::Coupled(_) | Mech::Hanging(_) => {
+            Mech::Coupled(_) | Mech::Hanging(_) | Mech::Tandem(_) => {
                 self.any_row(t, roll_of(mech));
                 Flow::Continue
             }
@@ -284,11 +286,18 @@ fn sweep_delays_with<'s>(
         return Ok(Vec::new());
     }
     // The run is checked once (with the first delay); every delay by the same rule.
-    let run =
-        RunSpec { delay: Some(delays[0]), duration: spec.duration, dt: spec.dt, output_every: 1, record_states: false };
+    let run = RunSpec {
+        first_failure: spec.first_failure,
+        delay: Some(delays[0]),
+        duration: spec.duration,
+        dt: spec.dt,
+        output_every: 1,
+        record_states: false,
+    };
     let n_steps = validate_run(sys, start, &run, true).map_err(|e| name_delay(e, 0))?;
     for (i, &d) in delays.iter().enumerate() {
         validate_delay(start, d, spec.dt).map_err(|e| name_delay(e, i))?;
+        validate_delay_after_first(start, spec.first_failure, d, spec.dt).map_err(|e| name_delay(e, i))?;
     }
     let grid = Grid { t0: start.time, dt: spec.dt, n_steps };
     // In time order of their failures; delays beyond the run last.
@@ -296,7 +305,9 @@ fn sweep_delays_with<'s>(
     let mut order: Vec<usize> = (0..delays.len()).collect();
     order.sort_by(|&a, &b| failure(a).unwrap_or(f64::INFINITY).total_cmp(&failure(b).unwrap_or(f64::INFINITY)));
     let n_within = order.iter().take_while(|&&i| failure(i).is_some()).count();
-    let mut trunk = Stepper::new(sys, start, grid, None);
+    // the trunk: the two-rope phase to the first failure (if the start is on both ropes),
+    // then the coupled phase; every branch fails the remaining rope off it
+    let mut trunk = Stepper::with_failures(sys, start, grid, spec.first_failure, None);
     let mut tracker = Tracker::new(*spec, cert.map(|c| (c, grid.end())));
     let mut ws = Workspace::new(sys);
     let mut out = vec![None; delays.len()];
@@ -380,11 +391,17 @@ fn finish_branches(
 }
 
 /// One sampled lifting configuration: crane tips in ship axes from the ship COG
-/// ([first to fail, remaining]), suspended length, and the delay of the second failure.
+/// ([first to fail, remaining]), suspended length, the time of the first failure and
+/// the delay of the second after it.
 #[derive(Debug, Clone, Copy)]
 pub struct Configuration {
     pub crane_tips: [Vector3<f64>; 2],
     pub hook_length: f64,
+    /// When the first rope fails [s]: 0 at the start (the start on the remaining rope,
+    /// as in every run without a two-rope phase); later, the load rides on both ropes
+    /// until then (the two-rope phase, [`crate::tandem`]).
+    pub first_failure: f64,
+    /// Time from the first failure to the second [s].
     pub delay: f64,
 }
 
@@ -421,10 +438,16 @@ pub fn sample_configurations(
                 }
             };
             let sys = base.with_geometry(c.crane_tips, c.hook_length).map_err(with_sample)?;
-            let mech = start_mech(&sys).map_err(with_sample)?;
+            let mut mech = start_mech(&sys).map_err(with_sample)?;
+            let (mut spec, mut delay) = (*spec, c.delay);
+            if c.first_failure != 0.0 {
+                mech = Mech::Tandem(crate::tandem::tandem_of(&sys, &mech).map_err(with_sample)?);
+                spec.first_failure = Some(c.first_failure);
+                delay += c.first_failure;
+            }
             let start = SimState { time: 0.0, mech, extra: initial_extra(&sys, 0.0, &mech) };
             let cert = cert.as_ref().map(|c| c.on(&sys));
-            let out = sweep_delays_with(&sys, &start, &[c.delay], spec, cert.as_ref()).map_err(with_sample)?;
+            let out = sweep_delays_with(&sys, &start, &[delay], &spec, cert.as_ref()).map_err(with_sample)?;
             Ok(out[0])
         })
         .collect::<Vec<Result<Outcome>>>()
@@ -504,7 +527,14 @@ mod tests {
     fn a_kept_barrier_gives_the_same_outcomes_and_is_kept_for_its_spec_only() {
         let sys = damped();
         let s = start(&sys);
-        let spec = SweepSpec { duration: 12.0, dt: 0.02, side: 1.0, capsize_angle: 1.5, early_stop: true };
+        let spec = SweepSpec {
+            first_failure: None,
+            duration: 12.0,
+            dt: 0.02,
+            side: 1.0,
+            capsize_angle: 1.5,
+            early_stop: true,
+        };
         let kept = BarrierCache::default();
         let delays = [0.4, 2.0];
         let fresh = sweep_delays(&sys, &s, &delays, &spec).unwrap();
@@ -525,7 +555,14 @@ mod tests {
     fn the_outcome_columns_are_the_fields_in_order() {
         let sys = damped();
         let s = start(&sys);
-        let spec = SweepSpec { duration: 3.0, dt: 0.02, side: -1.0, capsize_angle: 1.5, early_stop: false };
+        let spec = SweepSpec {
+            first_failure: None,
+            duration: 3.0,
+            dt: 0.02,
+            side: -1.0,
+            capsize_angle: 1.5,
+            early_stop: false,
+        };
         let out = sweep_delays(&sys, &s, &[1.0, 5.0], &spec).unwrap();
         let cols = Outcome::columns(&out);
         let names: Vec<&str> = cols.iter().map(|c| c.0).collect();

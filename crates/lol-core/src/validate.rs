@@ -39,7 +39,9 @@ pub fn validate_state(sys: &System, start: &SimState) -> Result<()> {
     }
     let (v, quats): (&[f64], [(usize, &str); 2]) = match &start.mech {
         Mech::Coupled(x) => (x.as_slice(), [(coupled::SHIP_QUAT, "ship"), (coupled::LOAD_QUAT, "load")]),
-        Mech::Free(x) | Mech::Hanging(x) => (x.as_slice(), [(free::SHIP_QUAT, "ship"), (free::LOAD_QUAT, "load")]),
+        Mech::Free(x) | Mech::Hanging(x) | Mech::Tandem(x) => {
+            (x.as_slice(), [(free::SHIP_QUAT, "ship"), (free::LOAD_QUAT, "load")])
+        }
     };
     if let Some(i) = v.iter().position(|x| !x.is_finite()) {
         return Err(Error::invalid("initial", format!("has a non-finite value {} at index {i} of its state", v[i])));
@@ -75,6 +77,40 @@ pub fn validate_state(sys: &System, start: &SimState) -> Result<()> {
     Ok(())
 }
 
+/// Checks the time of the first failure for a run from `start`: finite, >= 0, given for
+/// a start on both ropes and not before it, and not after a start on the remaining rope
+/// (or free), whose first rope has already failed.
+pub fn validate_first_failure(start: &SimState, first: Option<f64>, dt: f64) -> Result<()> {
+    let Some(t1) = first else {
+        if start.mech.on_both() {
+            return Err(Error::invalid(
+                "first_failure",
+                "is needed for a start on both ropes (a tandem state): give the time the first rope fails",
+            ));
+        }
+        return Ok(());
+    };
+    if !t1.is_finite() || t1 < 0.0 {
+        return Err(Error::invalid("first_failure", format!("must be finite and >= 0 [s], got {t1:e}")));
+    }
+    if start.mech.on_both() && t1 < start.time - 1e-9 * dt {
+        return Err(Error::invalid(
+            "first_failure",
+            format!("= {t1} s lies before the start on both ropes at t = {} s: give a time at or after it", start.time),
+        ));
+    }
+    if !start.mech.on_both() && t1 > start.time + 1e-9 * dt {
+        return Err(Error::invalid(
+            "first_failure",
+            format!(
+                "= {t1} s lies after the start state at t = {} s, whose first rope has already failed: start from                  a state on both ropes (the static start, or a result's state before its first failure), or give                  first_failure at or before the start",
+                start.time
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Checks the time of the second failure for a run from `start`: finite, >= 0, not
 /// before a coupled start, and not after a free start (whose rope has already failed).
 pub fn validate_delay(start: &SimState, d: f64, dt: f64) -> Result<()> {
@@ -82,7 +118,7 @@ pub fn validate_delay(start: &SimState, d: f64, dt: f64) -> Result<()> {
         return Err(Error::invalid("delay", format!("must be finite and >= 0 (or None), got {d:e}")));
     }
     match start.mech {
-        Mech::Coupled(_) | Mech::Hanging(_) if d < start.time - 1e-9 * dt => {
+        Mech::Coupled(_) | Mech::Hanging(_) | Mech::Tandem(_) if d < start.time - 1e-9 * dt => {
             Err(Error::invalid("delay", format!("= {d} s lies before the coupled start state at t = {} s", start.time)))
         }
         Mech::Free(_) if d > start.time + 1e-9 * dt => Err(Error::invalid(
@@ -97,6 +133,17 @@ pub fn validate_delay(start: &SimState, d: f64, dt: f64) -> Result<()> {
     }
 }
 
+/// A start on both ropes: the second failure (at `d`) not before the first.
+pub fn validate_delay_after_first(start: &SimState, first: Option<f64>, d: f64, dt: f64) -> Result<()> {
+    match first {
+        Some(t1) if start.mech.on_both() && d < t1 - 1e-9 * dt => Err(Error::invalid(
+            "delay",
+            format!("puts the second failure at t = {d} s, before the first at first_failure = {t1} s: delay >= 0"),
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// Checks a run and returns its number of steps; `check_dt` also linearises the rates
 /// at the start state for the time-step limit.
 pub fn validate_run(sys: &System, start: &SimState, spec: &RunSpec, check_dt: bool) -> Result<usize> {
@@ -106,8 +153,10 @@ pub fn validate_run(sys: &System, start: &SimState, spec: &RunSpec, check_dt: bo
     if !spec.duration.is_finite() || spec.duration < 0.0 {
         return Err(Error::invalid("duration", format!("must be finite and >= 0, got {:e}", spec.duration)));
     }
+    validate_first_failure(start, spec.first_failure, spec.dt)?;
     if let Some(d) = spec.delay {
         validate_delay(start, d, spec.dt)?;
+        validate_delay_after_first(start, spec.first_failure, d, spec.dt)?;
     }
     if spec.output_every == 0 {
         return Err(Error::invalid("output_every", "must be >= 1"));
@@ -195,6 +244,10 @@ pub fn fastest_rate(sys: &System, start: &SimState) -> Result<f64> {
             let mut s = scratch.clone();
             hanging_rates_at(sys, t, y, e, &mut s, &mut At::Instant).map(|r| r.0)
         })?,
+        Mech::Tandem(x) => rates_jacobian(&x, |y| {
+            let mut s = scratch.clone();
+            crate::tandem::tandem_rates_at(sys, t, y, e, &mut s, &mut At::Instant).map(|r| r.0)
+        })?,
     };
     scratch.clear();
     if j.iter().any(|v| !v.is_finite()) {
@@ -219,10 +272,15 @@ pub fn fastest_rate(sys: &System, start: &SimState) -> Result<f64> {
 /// ([`crate::rope::axial_frequency`]) and RK4's step limit from it,
 /// `MAX_DT_TIMES_RATE / omega` [s]; `(0, inf)` for rigid ropes and coupled states.
 pub fn axial_mode(sys: &System, mech: &Mech) -> (f64, f64) {
-    let (Mech::Hanging(x) | Mech::Free(x)) = mech else { return (0.0, f64::INFINITY) };
+    let (Mech::Hanging(x) | Mech::Free(x) | Mech::Tandem(x)) = mech else { return (0.0, f64::INFINITY) };
     let r_es = quat_to_matrix(&q4(x, free::SHIP_QUAT));
     let r_el = quat_to_matrix(&q4(x, free::LOAD_QUAT));
-    let omega = crate::rope::axial_frequency(sys, crate::model::REMAINING_ROPE, &r_es, &r_el);
+    let mut omega = crate::rope::axial_frequency(sys, crate::model::REMAINING_ROPE, &r_es, &r_el);
+    if mech.on_both() {
+        // both ropes in parallel: their stiffnesses add against (about) the same masses
+        let first = crate::rope::axial_frequency(sys, crate::model::FIRST_ROPE, &r_es, &r_el);
+        omega = (omega * omega + first * first).sqrt();
+    }
     (omega, if omega > 0.0 { MAX_DT_TIMES_RATE / omega } else { f64::INFINITY })
 }
 

@@ -70,7 +70,7 @@ fn outputs(sys: &System, delay: f64, dt: f64, duration: f64) -> (Vec<f64>, SimSt
     let (x, _) = static_state(sys, Support::BothRopes).unwrap();
     let mech = Mech::Coupled(x);
     let start = SimState { time: 0.0, mech, extra: initial_extra(sys, 0.0, &mech) };
-    let spec = RunSpec { delay: Some(delay), duration, dt, output_every: 1, record_states: true };
+    let spec = RunSpec { first_failure: None, delay: Some(delay), duration, dt, output_every: 1, record_states: true };
     let out = run(sys, &start, &spec).unwrap();
     (out.records, out.final_state)
 }
@@ -217,7 +217,14 @@ fn the_instruction_set_does_not_change_a_bit() {
         let (x, _) = static_state(sys, Support::BothRopes).unwrap();
         let mech = Mech::Coupled(x);
         let start = SimState { time: 0.0, mech, extra: initial_extra(sys, 0.0, &mech) };
-        let spec = RunSpec { delay: Some(0.733), duration: 2.0, dt: 0.01, output_every: 1, record_states: true };
+        let spec = RunSpec {
+            first_failure: None,
+            delay: Some(0.733),
+            duration: 2.0,
+            dt: 0.01,
+            output_every: 1,
+            record_states: true,
+        };
         run(sys, &start, &spec).unwrap().records
     };
     let (a, b) = (run_of(&fast), run_of(&portable));

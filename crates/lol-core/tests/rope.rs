@@ -79,7 +79,7 @@ fn column(records: &[f64], sys: &System, name: &str, k: usize) -> Vec<f64> {
 }
 
 fn spec(duration: f64, dt: f64) -> RunSpec {
-    RunSpec { delay: None, duration, dt, output_every: 1, record_states: false }
+    RunSpec { first_failure: None, delay: None, duration, dt, output_every: 1, record_states: false }
 }
 
 /// Times where `y` crosses zero upwards, by linear interpolation.
@@ -306,7 +306,7 @@ fn the_elastic_static_start_balances_both_bodies_and_tends_to_the_rigid_one() {
 
 /// Roll history of a run.
 fn roll(sys: &System, start: &SimState, delay: Option<f64>, duration: f64, dt: f64) -> Vec<f64> {
-    let out = run(sys, start, &RunSpec { delay, ..spec(duration, dt) }).unwrap();
+    let out = run(sys, start, &RunSpec { first_failure: None, delay, ..spec(duration, dt) }).unwrap();
     column(&out.records, sys, "ship_attitude", 0)
 }
 
@@ -395,7 +395,8 @@ fn a_breaking_load_sweep_equals_separate_runs_bit_for_bit() {
     let tip = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, 1.0)) * 2e9;
     let sys = test_case_elastic(2.5e9, Some(tip), 1e6);
     let start = elastic_start(&sys);
-    let spec = SweepSpec { duration: 10.0, dt: 0.01, side: -1.0, capsize_angle: 1.5, early_stop: false };
+    let spec =
+        SweepSpec { first_failure: None, duration: 10.0, dt: 0.01, side: -1.0, capsize_angle: 1.5, early_stop: false };
     let w = M_LOAD * G;
     let loads = [None, Some(1.2 * w), Some(1.5 * w), Some(2.0 * w), Some(50.0 * w)];
     let swept = sweep_breaking_loads(&sys, &start, &loads, &[Some(8.0); 5], &spec, None).unwrap();
@@ -411,7 +412,8 @@ fn a_breaking_load_sweep_equals_separate_runs_bit_for_bit() {
         };
         assert_eq!(bits(o), bits(&single), "breaking load {b:?}");
         // and the run's records say the same
-        let out = run(&alone, &start, &RunSpec { delay: Some(8.0), ..self::spec(10.0, 0.01) }).unwrap();
+        let out =
+            run(&alone, &start, &RunSpec { first_failure: None, delay: Some(8.0), ..self::spec(10.0, 0.01) }).unwrap();
         let t_fail = out.at_failure.as_ref().map(|r| r[0]).unwrap();
         assert_eq!(t_fail.to_bits(), o.failure_time.to_bits());
         let roll = column(&out.records, &alone, "ship_attitude", 0);

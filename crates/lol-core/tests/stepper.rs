@@ -35,7 +35,14 @@ fn from_records(
     delay: f64,
     side: f64,
 ) -> (f64, f64, f64, bool, f64, bool) {
-    let spec = RunSpec { delay: Some(delay), duration: DURATION, dt: DT, output_every: 1, record_states: false };
+    let spec = RunSpec {
+        first_failure: None,
+        delay: Some(delay),
+        duration: DURATION,
+        dt: DT,
+        output_every: 1,
+        record_states: false,
+    };
     let out = run(sys, s, &spec).expect("run");
     let w = record_width(sys, false);
     let (roll_at, tension_at, phase_at) =
@@ -69,8 +76,14 @@ fn sweep_equals_run_for_random_delays_on_and_off_the_grid_and_beyond_the_run() {
     // exactly on a step, at t = 0, at the end, beyond it, and within rounding of a step
     delays.extend([0.0, 37.0 * DT, DURATION, DURATION + 3.7, 1.5 + 1e-12, 2.0 * DURATION]);
     let side = 1.0;
-    let spec =
-        SweepSpec { duration: DURATION, dt: DT, side, capsize_angle: std::f64::consts::FRAC_PI_2, early_stop: false };
+    let spec = SweepSpec {
+        first_failure: None,
+        duration: DURATION,
+        dt: DT,
+        side,
+        capsize_angle: std::f64::consts::FRAC_PI_2,
+        early_stop: false,
+    };
     let outcomes = sweep_delays(&sys, &s, &delays, &spec).expect("sweep");
     assert_eq!(outcomes.len(), delays.len());
     for (o, &d) in outcomes.iter().zip(&delays) {
@@ -105,7 +118,7 @@ fn early_stop_by_energy_ends_damped_runs_with_every_outcome_unchanged() {
     let s = start(&sys);
     let duration = 40.0;
     let delays = [0.3, 1.0, 2.5, 4.1, duration + 1.0];
-    let base = SweepSpec { duration, dt: DT, side: 1.0, capsize_angle: 1.5, early_stop: false };
+    let base = SweepSpec { first_failure: None, duration, dt: DT, side: 1.0, capsize_angle: 1.5, early_stop: false };
     let stop = SweepSpec { early_stop: true, ..base };
     let a = sweep_delays(&sys, &s, &delays, &base).unwrap();
     let b = sweep_delays(&sys, &s, &delays, &stop).unwrap();
@@ -126,7 +139,8 @@ fn early_stop_by_energy_ends_damped_runs_with_every_outcome_unchanged() {
     // without damping the energy never falls: no run stops before the end
     let undamped = dissertation_system(9.81, true);
     let s = start(&undamped);
-    let c = sweep_delays(&undamped, &s, &delays[..2], &SweepSpec { duration: 20.0, ..stop }).unwrap();
+    let c =
+        sweep_delays(&undamped, &s, &delays[..2], &SweepSpec { first_failure: None, duration: 20.0, ..stop }).unwrap();
     assert!(c.iter().all(|o| o.end_time == 20.0), "{:?}", c.iter().map(|o| o.end_time).collect::<Vec<_>>());
 }
 
@@ -181,7 +195,8 @@ fn early_stop_refuses_a_model_without_an_energy_bound() {
     }
     let sys = dissertation_system_with(9.81, true, vec![Arc::new(Pushy)]);
     let s = start(&sys);
-    let spec = SweepSpec { duration: 2.0, dt: DT, side: 1.0, capsize_angle: 1.5, early_stop: true };
+    let spec =
+        SweepSpec { first_failure: None, duration: 2.0, dt: DT, side: 1.0, capsize_angle: 1.5, early_stop: true };
     match sweep_delays(&sys, &s, &[0.5], &spec) {
         Err(Error::InvalidInput { name, reason }) => {
             assert_eq!(name, "early_stop");
@@ -199,7 +214,8 @@ fn a_huge_duration_is_an_input_error_naming_duration() {
     let sys = dissertation_system(9.81, true);
     let s = start(&sys);
     for duration in [1e9, 5e5] {
-        let spec = RunSpec { delay: None, duration, dt: 0.01, output_every: 1, record_states: false };
+        let spec =
+            RunSpec { first_failure: None, delay: None, duration, dt: 0.01, output_every: 1, record_states: false };
         match run(&sys, &s, &spec) {
             Err(Error::InvalidInput { name, reason }) => {
                 assert_eq!(name, "duration");
@@ -209,7 +225,8 @@ fn a_huge_duration_is_an_input_error_naming_duration() {
             Ok(_) => panic!("duration {duration}: accepted"),
         }
     }
-    let spec = RunSpec { delay: None, duration: 5e5, dt: 0.01, output_every: 1, record_states: false };
+    let spec =
+        RunSpec { first_failure: None, delay: None, duration: 5e5, dt: 0.01, output_every: 1, record_states: false };
     let Err(Error::InvalidInput { reason, .. }) = run(&sys, &s, &spec) else { panic!() };
     assert!(reason.contains("output_every"), "the way out is named: {reason}");
 }
@@ -217,7 +234,8 @@ fn a_huge_duration_is_an_input_error_naming_duration() {
 #[test]
 fn a_state_without_unit_quaternions_is_refused_at_once() {
     let sys = dissertation_system(9.81, true);
-    let spec = RunSpec { delay: Some(1.0), duration: 2.0, dt: DT, output_every: 1, record_states: false };
+    let spec =
+        RunSpec { first_failure: None, delay: Some(1.0), duration: 2.0, dt: DT, output_every: 1, record_states: false };
     let good = start(&sys);
     let Mech::Coupled(x0) = good.mech else { unreachable!() };
     let mut zero = CoupledState::zeros();
@@ -254,23 +272,26 @@ fn many_delays_in_batches_with_duplicates_from_a_resumed_start_equal_run() {
     let sys = dissertation_system(9.81, true);
     // resume: the coupled state 0.37 s after the static start
     let s0 = start(&sys);
-    let resumed =
-        run(&sys, &s0, &RunSpec { delay: None, duration: 0.37, dt: 0.01, output_every: 1, record_states: true })
-            .expect("run")
-            .final_state;
+    let resumed = run(
+        &sys,
+        &s0,
+        &RunSpec { first_failure: None, delay: None, duration: 0.37, dt: 0.01, output_every: 1, record_states: true },
+    )
+    .expect("run")
+    .final_state;
     assert!((resumed.time - 0.37).abs() < 1e-12);
     let (dt, duration) = (0.02, 1.0);
     let mut rng = rand::rngs::StdRng::seed_from_u64(11);
     // more delays than a batch, many the same (they share a branch)
     let mut delays: Vec<f64> = (0..700).map(|_| 0.37 + rng.random_range(0.0..1.2)).collect();
     delays.extend([0.5, 0.5, 0.5, 0.37, 0.37 + 1e-12]);
-    let spec = SweepSpec { duration, dt, side: 1.0, capsize_angle: 1.5, early_stop: false };
+    let spec = SweepSpec { first_failure: None, duration, dt, side: 1.0, capsize_angle: 1.5, early_stop: false };
     let outcomes = sweep_delays(&sys, &resumed, &delays, &spec).expect("sweep");
     for (k, (o, &d)) in outcomes.iter().zip(&delays).enumerate() {
         if k % 37 != 0 && k < 700 {
             continue;
         }
-        let spec = RunSpec { delay: Some(d), duration, dt, output_every: 1, record_states: false };
+        let spec = RunSpec { first_failure: None, delay: Some(d), duration, dt, output_every: 1, record_states: false };
         let out = run(&sys, &resumed, &spec).expect("run");
         let w = record_width(&sys, false);
         let roll = channel_offset("ship_attitude");

@@ -547,7 +547,12 @@ fn state_from(kind: &str, state: &[f64], extra: Vec<f64>, time: f64) -> PyResult
         "coupled" => Mech::Coupled(svec::<N_COUPLED>("coupled state", state)?),
         "free" => Mech::Free(svec::<N_FREE>("free state", state)?),
         "hanging" => Mech::Hanging(svec::<N_FREE>("hanging state", state)?),
-        _ => return Err(input_error(format!("state kind must be 'coupled', 'free' or 'hanging', got {kind:?}"))),
+        "tandem" => Mech::Tandem(svec::<N_FREE>("tandem state", state)?),
+        _ => {
+            return Err(input_error(format!(
+                "state kind must be 'coupled', 'free', 'hanging' or 'tandem', got {kind:?}"
+            )))
+        }
     };
     Ok(SimState { time, mech, extra })
 }
@@ -559,6 +564,7 @@ fn state_to<'py>(py: Python<'py>, s: SimState) -> PyState<'py> {
         Mech::Coupled(_) => "coupled",
         Mech::Free(_) => "free",
         Mech::Hanging(_) => "hanging",
+        Mech::Tandem(_) => "tandem",
     };
     (kind, mech_vector(&s.mech).into_pyarray(py), s.extra.into_pyarray(py), s.time)
 }
@@ -566,7 +572,7 @@ fn state_to<'py>(py: Python<'py>, s: SimState) -> PyState<'py> {
 fn mech_vector(mech: &Mech) -> Vec<f64> {
     match mech {
         Mech::Coupled(x) => x.as_slice().to_vec(),
-        Mech::Free(x) | Mech::Hanging(x) => x.as_slice().to_vec(),
+        Mech::Free(x) | Mech::Hanging(x) | Mech::Tandem(x) => x.as_slice().to_vec(),
     }
 }
 
@@ -719,6 +725,22 @@ impl System {
         })
     }
 
+    /// The two-rope ("tandem") state vector of a state on both ropes (the static start
+    /// "both": a coupled state for rigid ropes, a hanging one for elastic ropes;
+    /// lol_core::tandem::tandem_of), for a run whose first failure comes later.
+    fn tandem_state<'py>(
+        &self,
+        py: Python<'py>,
+        kind: &str,
+        state: PyReadonlyArray1<f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        guard(|| {
+            let s = state_from(kind, state.as_slice()?, vec![], 0.0)?;
+            let x = lol_core::tandem::tandem_of(&self.inner, &s.mech).map_err(CoreError)?;
+            Ok(x.as_slice().to_vec().into_pyarray(py))
+        })
+    }
+
     /// Static equilibrium, `support` = "both" or "remaining": (state, tensions); a
     /// coupled state for rigid ropes, a hanging one for elastic ropes; "none" (or
     /// "ship_alone"): the ship alone at rest, a free state (statics::ship_alone_state).
@@ -842,7 +864,7 @@ impl System {
     /// it stopped at `capsize_angle` or None, why it ended early or None). With
     /// `keep_on_error` a step that cannot be taken ends the run, keeping what was computed.
     #[pyo3(signature = (kind, state, extra, time, delay, duration, dt, output_every=1, record_states=false,
-                        capsize_angle=None, keep_on_error=false))]
+                        capsize_angle=None, keep_on_error=false, first_failure=None))]
     #[allow(clippy::too_many_arguments)]
     fn run<'py>(
         &self,
@@ -858,23 +880,25 @@ impl System {
         record_states: bool,
         capsize_angle: Option<f64>,
         keep_on_error: bool,
-    ) -> PyResult<(PyRun<'py>, Option<f64>, Option<String>)> {
+        first_failure: Option<f64>,
+    ) -> PyResult<(PyRun<'py>, Option<f64>, Option<String>, Option<(f64, f64)>)> {
         guard(|| {
             let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
-            let spec = RunSpec { delay, duration, dt, output_every, record_states };
+            let spec = RunSpec { first_failure, delay, duration, dt, output_every, record_states };
             let end = stepper::RunEnd { capsize_angle, keep_on_error };
             let sys = self.inner.clone();
             let run = || fenced(|| Ok(stepper::run_with(&sys, &start, &spec, &end)?));
             // a long run is interruptible (Ctrl-C); a short one is not worth the thread
             let mut out = if duration / dt >= INTERRUPTIBLE_STEPS { interruptible(py, run)? } else { py.detach(run)? };
-            let (capsize, ended) = (out.capsize_time, out.ended_early.take());
-            Ok((output_to(py, &sys, record_states, out)?, capsize, ended))
+            let (capsize, ended, first) = (out.capsize_time, out.ended_early.take(), out.first_failure);
+            Ok((output_to(py, &sys, record_states, out)?, capsize, ended, first))
         })
     }
 
     /// Delay sweep: the coupled phase once, a branch per delay in parallel (GIL
     /// released). Returns the outcomes as named arrays (a dict of numpy arrays).
-    #[pyo3(signature = (state, extra, time, delays, duration, dt, side, capsize_angle, early_stop=false, kind="coupled"))]
+    #[pyo3(signature = (state, extra, time, delays, duration, dt, side, capsize_angle, early_stop=false, kind="coupled",
+                        first_failure=None))]
     #[allow(clippy::too_many_arguments)]
     fn sweep_delays<'py>(
         &self,
@@ -889,10 +913,11 @@ impl System {
         capsize_angle: f64,
         early_stop: bool,
         kind: &str,
+        first_failure: Option<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
             let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
-            let spec = sweep_spec(duration, dt, side, capsize_angle, early_stop);
+            let spec = SweepSpec { first_failure, ..sweep_spec(duration, dt, side, capsize_angle, early_stop) };
             let (sys, kept) = (self.inner.clone(), &self.barriers);
             let out =
                 interruptible(py, || fenced(|| Ok(sweep::sweep_delays_kept(&sys, &start, &delays, &spec, kept)?)))?;
@@ -903,7 +928,8 @@ impl System {
     /// One run per breaking load of the remaining rope (None: never by tension), run i
     /// failing at `delays[i]` if not before (None: no prescribed failure), in parallel
     /// (GIL released). Outcomes as in `sweep_delays`, with the failure time.
-    #[pyo3(signature = (kind, state, extra, time, breaking_loads, delays, duration, dt, side, capsize_angle, early_stop=false))]
+    #[pyo3(signature = (kind, state, extra, time, breaking_loads, delays, duration, dt, side, capsize_angle, early_stop=false,
+                        first_failure=None))]
     #[allow(clippy::too_many_arguments)]
     fn sweep_breaking_loads<'py>(
         &self,
@@ -919,10 +945,11 @@ impl System {
         side: f64,
         capsize_angle: f64,
         early_stop: bool,
+        first_failure: Option<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
             let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
-            let spec = sweep_spec(duration, dt, side, capsize_angle, early_stop);
+            let spec = SweepSpec { first_failure, ..sweep_spec(duration, dt, side, capsize_angle, early_stop) };
             let sys = self.inner.clone();
             let kept = self.barriers.get(&spec);
             let out = interruptible(py, || {
@@ -935,9 +962,12 @@ impl System {
     }
 
     /// One run per sampled configuration (crane tips (n, 2, 3), suspended lengths (n,),
-    /// delays (n,)), each from its own static start, in parallel over threads (GIL
-    /// released); the force models are shared. Outcomes as in `sweep_delays`.
-    #[pyo3(signature = (crane_tips, hook_lengths, delays, duration, dt, side, capsize_angle, early_stop=false))]
+    /// delays (n,), the time from the first failure to the second), each from its own
+    /// static start, in parallel over threads (GIL released); the force models are
+    /// shared. `first_failures` (n,): each sample's first failure (None: all at t = 0).
+    /// Outcomes as in `sweep_delays`.
+    #[pyo3(signature = (crane_tips, hook_lengths, delays, duration, dt, side, capsize_angle, early_stop=false,
+                        first_failures=None))]
     #[allow(clippy::too_many_arguments)]
     fn sample_configurations<'py>(
         &self,
@@ -950,22 +980,30 @@ impl System {
         side: f64,
         capsize_angle: f64,
         early_stop: bool,
+        first_failures: Option<PyReadonlyArray1<f64>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
             let tips = crane_tips.as_array();
+            let firsts = match &first_failures {
+                Some(a) => a.as_slice()?.to_vec(),
+                None => vec![0.0; hook_lengths.as_slice()?.len()],
+            };
             let (lengths, delays) = (hook_lengths.as_slice()?, delays.as_slice()?);
             let n = lengths.len();
-            if tips.shape() != [n, 2, 3] || delays.len() != n {
+            if tips.shape() != [n, 2, 3] || delays.len() != n || firsts.len() != n {
                 return Err(input_error(format!(
-                    "crane_tips must have shape (n, 2, 3) and hook_lengths, delays n values; got {:?}, {n}, {}",
+                    "crane_tips must have shape (n, 2, 3) and hook_lengths, delays, first_failures n values; got \
+                     {:?}, {n}, {}, {}",
                     tips.shape(),
-                    delays.len()
+                    delays.len(),
+                    firsts.len()
                 )));
             }
             let samples: Vec<Configuration> = (0..n)
                 .map(|i| Configuration {
                     crane_tips: [0, 1].map(|r| Vector3::new(tips[[i, r, 0]], tips[[i, r, 1]], tips[[i, r, 2]])),
                     hook_length: lengths[i],
+                    first_failure: firsts[i],
                     delay: delays[i],
                 })
                 .collect();
@@ -980,7 +1018,8 @@ impl System {
     }
 
     /// Many runs from one start state, one per delay, in parallel (GIL released).
-    #[pyo3(signature = (kind, state, extra, time, delays, duration, dt, output_every=1, record_states=false))]
+    #[pyo3(signature = (kind, state, extra, time, delays, duration, dt, output_every=1, record_states=false,
+                        first_failure=None))]
     #[allow(clippy::too_many_arguments)]
     fn run_many<'py>(
         &self,
@@ -994,12 +1033,15 @@ impl System {
         dt: f64,
         output_every: usize,
         record_states: bool,
+        first_failure: Option<f64>,
     ) -> PyResult<Vec<PyRun<'py>>> {
         guard(|| {
             let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
             let starts = vec![start; delays.len()];
-            let specs: Vec<RunSpec> =
-                delays.iter().map(|&delay| RunSpec { delay, duration, dt, output_every, record_states }).collect();
+            let specs: Vec<RunSpec> = delays
+                .iter()
+                .map(|&delay| RunSpec { first_failure, delay, duration, dt, output_every, record_states })
+                .collect();
             let sys = self.inner.clone();
             let outs = interruptible(py, || {
                 fenced(|| {
@@ -1025,7 +1067,7 @@ struct Simulator {
 #[pymethods]
 impl Simulator {
     #[new]
-    #[pyo3(signature = (system, kind, state, extra, time, dt, delay=None))]
+    #[pyo3(signature = (system, kind, state, extra, time, dt, delay=None, first_failure=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         system: &System,
@@ -1035,10 +1077,12 @@ impl Simulator {
         time: f64,
         dt: f64,
         delay: Option<f64>,
+        first_failure: Option<f64>,
     ) -> PyResult<Self> {
         guard(|| {
             let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
-            let inner = stepper::SteppedRun::new(system.inner.clone(), &start, dt, delay).map_err(CoreError)?;
+            let inner =
+                stepper::SteppedRun::new(system.inner.clone(), &start, dt, first_failure, delay).map_err(CoreError)?;
             Ok(Simulator { inner })
         })
     }
@@ -1061,6 +1105,12 @@ impl Simulator {
     fn failure(&self) -> PyResult<Option<(f64, f64)>> {
         guard(|| Ok(self.inner.failure()))
     }
+
+    /// (time, the first rope's tension) of the first failure, or None before it.
+    #[getter]
+    fn first_failure(&self) -> PyResult<Option<(f64, f64)>> {
+        guard(|| Ok(self.inner.first_failure()))
+    }
 }
 
 fn support_from(support: &str) -> PyResult<Support> {
@@ -1073,7 +1123,7 @@ fn support_from(support: &str) -> PyResult<Support> {
 }
 
 fn sweep_spec(duration: f64, dt: f64, side: f64, capsize_angle: f64, early_stop: bool) -> SweepSpec {
-    SweepSpec { duration, dt, side, capsize_angle, early_stop }
+    SweepSpec { first_failure: None, duration, dt, side, capsize_angle, early_stop }
 }
 
 /// Sweep outcomes as named arrays (lol_core::sweep::Outcome::columns).
@@ -1426,8 +1476,8 @@ type PyNewton<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Boun
 fn state_channels(phase: &str) -> PyResult<Vec<&'static str>> {
     guard(|| match phase {
         "coupled" => Ok(records::COUPLED_STATE_CHANNELS.to_vec()),
-        "free" | "hanging" => Ok(records::FREE_STATE_CHANNELS.to_vec()),
-        _ => Err(input_error(format!("phase must be 'coupled', 'free' or 'hanging', got {phase:?}"))),
+        "free" | "hanging" | "tandem" => Ok(records::FREE_STATE_CHANNELS.to_vec()),
+        _ => Err(input_error(format!("phase must be 'coupled', 'free', 'hanging' or 'tandem', got {phase:?}"))),
     })
 }
 

@@ -1,4 +1,5 @@
-"""Run the loss of load: the first rope fails at t = 0, the second at t = delay.
+"""Run the loss of load: the first rope fails at t = first_failure (default 0), the
+second ``delay`` later.
 
 Python prepares the start state and hands it to lol-core, which runs the whole time
 loop (RK4, both phases) without Python; results come back as ``xarray.Dataset``.
@@ -19,7 +20,7 @@ from ..results import describe
 from .lift import TandemLift
 from .linear import LinearHydrostatics
 from .sea import RunSystem, run_system
-from .state import COORDINATES, Phase, SeedState, State, state_slice
+from .state import COORDINATES, TANDEM_FLAG, Phase, SeedState, State, state_slice
 
 _CHANNELS = _core.channels()
 
@@ -51,8 +52,8 @@ _COORDS = {
 }
 #: per-rope channels [first, remaining]: name -> description (units: lossofload.results.VARIABLES)
 _PER_ROPE = {
-    "rope_tensions": ("tension in each rope; the first failed at t = 0 (0); the remaining 0 after the second "
-                      "failure (rigid ropes: negative where the rod would push)"),
+    "rope_tensions": ("tension in each rope; the first 0 from its failure (at first_failure) on; the remaining 0 "
+                      "after the second failure (rigid ropes: negative where the rod would push)"),
     "rope_stretch": ("stretch of each elastic rope, distance from the deflected tip to the eye minus the "
                      "unstretched length (negative: slack); 0 for a rigid rod; NaN for a failed rope"),
     "rope_slack": ("1 where the rope carries nothing (elastic: slack; rigid: the rod would push), 0 where it "
@@ -88,11 +89,12 @@ def _dataset(records: np.ndarray, lift: TandemLift, run: RunSystem, lead_dims: t
     data["tip_deflection"] = xr.Variable(dims + ("rope", "axis"), tip, {
         "description": "deflection of each crane tip under its rope, ship axes (0: rigid tip or no rope)"})
     data["strain_energy"] = xr.Variable(dims, ch["strain_energy"][..., 0], {
-        "description": "strain energy of the remaining elastic rope and its crane tip"})
+        "description": "strain energy of the remaining elastic rope and its crane tip (before the first failure: of "
+                       "both ropes and tips)"})
     data["phase"] = xr.Variable(dims, ch["phase"][..., 0].astype(np.int32), {
-        "flag_values": np.array([0, 1], dtype=np.int32), "flag_meanings": "coupled free",
+        "flag_values": np.array([0, 1, TANDEM_FLAG], dtype=np.int32), "flag_meanings": "coupled free tandem",
         "description": "0: load on the remaining rope (coupled with rigid ropes, hanging with elastic ones), 1: after "
-                       "the second failure"})
+                       f"the second failure, {TANDEM_FLAG}: on both ropes, before the first failure"})
     for k, name in enumerate(_ENERGIES):
         data[name] = xr.Variable(dims, ch["energy"][..., k])
     data["kinetic_energy_ship"].attrs["description"] = "translational and rotational kinetic energy of the ship"
@@ -127,13 +129,36 @@ def _dataset(records: np.ndarray, lift: TandemLift, run: RunSystem, lead_dims: t
         "description": "incident wave elevation at the wave frame's origin (the ship COG's plan position at rest), "
                        "ramp included; 0 in calm water"})
     coords: dict[str, Any] = dict(_COORDS)
-    coords["time"] = xr.Variable("time", time, {"description": "time since the first rope failure"})
+    coords["time"] = xr.Variable("time", time, {"description": "time since the start (the first rope fails at "
+                                                               "first_failure, 0 by default)"})
     return xr.Dataset(data, coords=coords)
 
 
-def _start(lift: TandemLift, initial) -> State:
+def first_failure_time(first_failure) -> float:
+    """``first_failure`` [s] checked: a finite number >= 0."""
+    t1 = as_float("first_failure", first_failure)
+    if not np.isfinite(t1) or t1 < 0.0:
+        raise InputError(f"first_failure must be a finite time >= 0 [s] (when the first rope fails; 0: at the start), "
+                         f"got {first_failure!r}")
+    return t1
+
+
+def tandem_start(lift: TandemLift) -> State:
+    """The static start as a state of the two-rope phase (``Phase.TANDEM``): the load at
+    rest on both ropes, for a run whose first rope fails later (``first_failure > 0``)."""
+    both = lift.static_state("both")
+    x = lift._system.tandem_state(both.phase.value, both.vector)
+    return State(Phase.TANDEM, x, 0.0, lift._system.initial_extra(Phase.TANDEM.value, x, 0.0))
+
+
+def second_failure(delay, first_failure: float):
+    """The time of the second failure: ``first_failure + delay`` (None: never)."""
+    return None if delay is None else first_failure + delay
+
+
+def _start(lift: TandemLift, initial, first_failure: float = 0.0) -> State:
     if initial is None:
-        return lift.static_state("both")
+        return tandem_start(lift) if first_failure > 0 else lift.static_state("both")
     if isinstance(initial, SeedState):
         start = lift.seed(initial)
     elif isinstance(initial, State):
@@ -217,7 +242,8 @@ def _static_tension(lift: TandemLift, initial, start: State) -> float:
     return float(lift.static_rope_tensions[0])
 
 
-def _finish(ds: xr.Dataset, lift, delay, dt, at_failure, first_tension: float) -> xr.Dataset:
+def _finish(ds: xr.Dataset, lift, delay, dt, at_failure, first_tension: float,
+            first_failure: float = 0.0) -> xr.Dataset:
     ds.attrs.update({
         "delay": np.nan if delay is None else delay,
         "dt": dt,
@@ -227,7 +253,7 @@ def _finish(ds: xr.Dataset, lift, delay, dt, at_failure, first_tension: float) -
         "ropes": "elastic" if lift.elastic else "rigid",
         "conventions": "docs/conventions.md",
     })
-    ds.attrs["first_failure_time"] = 0.0
+    ds.attrs["first_failure_time"] = first_failure
     ds.attrs["first_failure_tension"] = first_tension
     ds.attrs["failure_time"] = np.nan
     if at_failure is not None:
@@ -235,8 +261,11 @@ def _finish(ds: xr.Dataset, lift, delay, dt, at_failure, first_tension: float) -
         ds.attrs["roll_at_delay"] = float(ch["ship_attitude"][0, 0])
         ds.attrs["rope_tension_at_delay"] = float(ch["rope_tension"][0, 0])
         ds.attrs["failure_time"] = float(ch["time"][0, 0])
-    tension = ds["rope_tension"].where(ds["phase"] == 0)
-    min_tension = float(tension.min()) if bool((ds["phase"] == 0).any()) else np.nan
+    # the remaining rope's tension while it holds alone; before the first failure the lesser of both
+    holding = ds["phase"] != 1
+    both = ds["rope_tensions"].min("rope").where(ds["phase"] == TANDEM_FLAG)
+    tension = ds["rope_tension"].where(ds["phase"] == 0).fillna(both)
+    min_tension = float(tension.min()) if bool(holding.any()) else np.nan
     ds.attrs["min_rope_tension"] = min_tension
     ds.attrs["rope_slack"] = int(min_tension < 0)
     return ds
@@ -244,13 +273,23 @@ def _finish(ds: xr.Dataset, lift, delay, dt, at_failure, first_tension: float) -
 
 def simulate(lift: TandemLift, delay: float | None, duration: float, dt: float, initial=None,
              output_every: int = 1, save_states: bool = False, *, capsize_angle: float | None = np.pi / 2,
-             keep_partial: bool = True, waves=None, wave_phase: str = "mean") -> xr.Dataset:
+             keep_partial: bool = True, waves=None, wave_phase: str = "mean",
+             first_failure: float = 0.0) -> xr.Dataset:
     """Simulate the loss of the tandem load.
 
-    The first rope fails at t = 0; the second at ``delay`` [s] (``0``: both at once,
-    ``None``: never), or earlier where its tension exceeds its ``breaking_load`` (for
-    its ``breaking_duration``; checked at the end of each step, so the failure time is
-    known to one step, attribute ``failure_time``). With elastic ropes
+    The first rope fails at ``first_failure`` [s] (default 0: at the start); the second
+    ``delay`` [s] later (``0``: both at once, ``None``: never), or earlier where its
+    tension exceeds its ``breaking_load`` (for its ``breaking_duration``, from the first
+    failure on; checked at the end of each step, so the failure time is known to one
+    step, attribute ``failure_time``). Before ``first_failure`` the load rides on both
+    ropes (the two-rope phase, ``phase`` 2; docs/model.md): in waves the ship moves with
+    the load on both ropes. Both failure times are snapped to the time grid within 1e-9 dt
+    of a grid point, else the step is split there; a first failure at or after the end of
+    the run does not happen within it. Times (``time``, ``failure_time``) are measured from
+    the start; attribute ``first_failure_time``, and ``first_failure_tension`` the first
+    rope's tension just before it fails. A given ``initial`` state before the first
+    failure must be a ``Phase.TANDEM`` state (from a result's row before it); a state on
+    the remaining rope must not lie before ``first_failure``. With elastic ropes
     (``lift.ropes``) a slack rope is part of the model (``rope_slack``).
     The start is the static tandem lift unless ``initial`` is a
     :class:`SeedState` or a :class:`State` (e.g. from :meth:`State.from_result`).
@@ -277,14 +316,19 @@ def simulate(lift: TandemLift, delay: float | None, duration: float, dt: float, 
     ``wave_elevation`` (0 in calm water) and, with waves, ``wave_work``.
     """
     delay, duration, dt, output_every = _check_run(lift, delay, duration, dt, output_every)
-    start = _start(lift, initial)
-    _delay_within("delay", delay, start, duration)
+    t1 = first_failure_time(first_failure)
+    start = _start(lift, initial, t1)
+    td = second_failure(delay, t1)
+    _delay_within("delay", td, start, duration)
     angle = None if capsize_angle is None else as_float("capsize_angle", capsize_angle)
     run = run_system(lift, waves, wave_phase)
-    (records, at_failure, _final), capsize_time, ended = run.system.run(
-        start.phase.value, start.vector, run.extra(start), start.time, delay, duration, dt, output_every,
-        bool(save_states), angle, bool(keep_partial))
-    ds = _finish(_dataset(records, lift, run), lift, delay, dt, at_failure, _static_tension(lift, initial, start))
+    (records, at_failure, _final), capsize_time, ended, first = run.system.run(
+        start.phase.value, start.vector, run.extra(start), start.time, td, duration, dt, output_every,
+        bool(save_states), angle, bool(keep_partial), first_failure=t1)
+    first_tension = _static_tension(lift, initial, start) if t1 == 0 else np.nan
+    if first is not None:
+        first_tension = first[1]
+    ds = _finish(_dataset(records, lift, run), lift, delay, dt, at_failure, first_tension, t1)
     ds.attrs["waves"] = repr(waves) if waves is not None else ""
     ds.attrs["wave_phase"] = wave_phase if waves is not None else ""
     ds.attrs.update(capsized=int(capsize_time is not None),
@@ -307,25 +351,30 @@ def simulate(lift: TandemLift, delay: float | None, duration: float, dt: float, 
 
 
 def simulate_many(lift: TandemLift, delays: Sequence[float], duration: float, dt: float, initial=None,
-                  output_every: int = 1, *, waves=None, wave_phase: str = "mean") -> xr.Dataset:
+                  output_every: int = 1, *, waves=None, wave_phase: str = "mean",
+                  first_failure: float = 0.0) -> xr.Dataset:
     """Many runs that differ in the delay, in one call: lol-core runs them in parallel
     threads without Python in the loop. Returns a Dataset on ``(delay, time)``; each
-    run is the same as ``simulate`` with that delay (and the same ``waves``)."""
+    run is the same as ``simulate`` with that delay (and the same ``waves`` and
+    ``first_failure``, the first failure of every run; each second failure ``delay``
+    after it)."""
     delays = delay_times(delays).tolist()
     _, duration, dt, output_every = _check_run(lift, None, duration, dt, output_every)
-    start = _start(lift, initial)
-    for i, d in enumerate(delays):
+    t1 = first_failure_time(first_failure)
+    start = _start(lift, initial, t1)
+    times = [second_failure(d, t1) for d in delays]
+    for i, d in enumerate(times):
         _delay_within(f"delays[{i}]", d, start, duration)
     run = run_system(lift, waves, wave_phase)
-    outs = run.system.run_many(start.phase.value, start.vector, run.extra(start), start.time, delays, duration, dt,
-                               output_every)
+    outs = run.system.run_many(start.phase.value, start.vector, run.extra(start), start.time, times, duration, dt,
+                               output_every, first_failure=t1)
     ds = _dataset(np.stack([o[0] for o in outs]), lift, run, ("delay",))
     ds = ds.assign_coords(delay=xr.Variable("delay", np.array(delays)))
     roll = [float(_split(o[1][None, :])["ship_attitude"][0, 0]) if o[1] is not None else np.nan for o in outs]
     ds["roll_at_delay"] = xr.Variable("delay", np.array(roll),
                                       {"description": "roll at the second failure; NaN where the "
                                                       "delay is after the end of the run (no failure)"})
-    ds.attrs.update({"dt": dt, "hook_length": lift.hook_length, "gravity": lift.gravity,
+    ds.attrs.update({"dt": dt, "hook_length": lift.hook_length, "gravity": lift.gravity, "first_failure_time": t1,
                      "ropes": "elastic" if lift.elastic else "rigid", "conventions": "docs/conventions.md"})
     return describe(ds)
 
@@ -333,25 +382,29 @@ def simulate_many(lift: TandemLift, delays: Sequence[float], duration: float, dt
 class Simulator:
     """A run stepped from Python, for coupling lossofload to other code step by step.
 
-    ``Simulator(lift, dt, delay=None, initial=None)`` starts where :func:`simulate` starts
-    (the static start unless ``initial``) and checks the time step once; ``step(n)``
-    advances n steps of ``dt`` on lol-core's stepper, the same steps as ``simulate``
-    (the second failure at ``delay``, or by tension where the remaining rope has a
-    breaking load). ``state`` is the :class:`State` now, ``time`` its time, ``failure``
-    ``(time, tension)`` of the second failure or None. After an error (the ship leaves its
+    ``Simulator(lift, dt, delay=None, initial=None, first_failure=0.0)`` starts where
+    :func:`simulate` starts (the static start unless ``initial``; on both ropes until
+    ``first_failure``) and checks the time step once; ``step(n)`` advances n steps of
+    ``dt`` on lol-core's stepper, the same steps as ``simulate`` (the first failure at
+    ``first_failure``, the second ``delay`` after it, or by tension where the remaining
+    rope has a breaking load). ``state`` is the :class:`State` now, ``time`` its time,
+    ``failure`` ``(time, tension)`` of the second failure or None, ``first_failure``
+    ``(time, first rope's tension)`` of the first failure once it has happened (None for
+    a run that starts after it). After an error (the ship leaves its
     table) the run has ended: ``step`` refuses, ``state`` is where the failing call began.
     ``waves``, ``wave_phase``: the run's sea, as in :func:`simulate` (the state's
     force-model states then end with the wave work).
     """
 
     def __init__(self, lift: TandemLift, dt: float, *, delay: float | None = None, initial=None, waves=None,
-                 wave_phase: str = "mean") -> None:
+                 wave_phase: str = "mean", first_failure: float = 0.0) -> None:
         delay, _, dt, _ = _check_run(lift, delay, 0.0, dt, 1)
-        start = _start(lift, initial)
+        t1 = first_failure_time(first_failure)
+        start = _start(lift, initial, t1)
         self.lift, self.dt = lift, dt
         run = run_system(lift, waves, wave_phase)
         self._core = _core.Simulator(run.system, start.phase.value, start.vector, run.extra(start), start.time, dt,
-                                     delay)
+                                     second_failure(delay, t1), t1)
 
     def step(self, n: int = 1) -> None:
         """Advance ``n`` steps of ``dt``."""
@@ -371,3 +424,7 @@ class Simulator:
     @property
     def failure(self) -> tuple[float, float] | None:
         return self._core.failure
+
+    @property
+    def first_failure(self) -> tuple[float, float] | None:
+        return self._core.first_failure

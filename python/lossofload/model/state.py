@@ -22,6 +22,9 @@ class Phase(str, Enum):
     FREE = "free"
     #: elastic ropes: ship and load two free bodies joined by the remaining rope
     HANGING = "hanging"
+    #: before the first failure (``first_failure > 0``): ship and load two free bodies
+    #: held by both ropes (either rope model; docs/model.md, "The two-rope phase")
+    TANDEM = "tandem"
 
 
 class Support(str, Enum):
@@ -67,6 +70,9 @@ def ship_attitude(vector) -> tuple[float, float, float]:
     roll, pitch, yaw = _core.tait_bryan_angles(q)[0]
     return float(roll), float(pitch), float(yaw)
 
+#: The ``phase`` flag of a result's rows in the two-rope phase (0: on the remaining rope, 1: free).
+TANDEM_FLAG = 2
+
 #: The dissertation's 11 generalized coordinates of the coupled phase (eqs. 2.2-2.16).
 COORDINATES = ("x", "y", "z", "roll", "pitch", "yaw", "alpha", "beta", "gamma", "delta", "eps")
 
@@ -110,8 +116,8 @@ class State:
         try:
             object.__setattr__(self, "phase", Phase(self.phase))
         except ValueError:
-            raise InputError(f"State phase must be Phase.COUPLED, Phase.FREE or Phase.HANGING ('coupled', 'free' "
-                             f"or 'hanging'), got {self.phase!r}") from None
+            raise InputError(f"State phase must be Phase.COUPLED, Phase.FREE, Phase.HANGING or Phase.TANDEM "
+                             f"('coupled', 'free', 'hanging' or 'tandem'), got {self.phase!r}") from None
         # the shape is lol-core's (it checks the state again, with the quaternions' norm)
         object.__setattr__(self, "vector", finite_array("State vector", self.vector, (_STATE_SIZE[self.phase],)))
         extra = np.asarray(self.extra, dtype=float).ravel()
@@ -145,7 +151,7 @@ class State:
             if abs(float(row.time) - time) > 1e-9 * max(1.0, abs(time)):
                 raise InputError(f"time {time} s is not an output time of this result")
         holding = Phase.HANGING if result.attrs.get("ropes") == "elastic" else Phase.COUPLED
-        phase = holding if int(row.phase) == 0 else Phase.FREE
+        phase = {0: holding, 1: Phase.FREE, TANDEM_FLAG: Phase.TANDEM}[int(row.phase)]
         names = _core.state_channels(phase.value)
         vector = np.concatenate([np.atleast_1d(row[n].values) for n in names])
         extra = row["force_model_states"].values if "force_model_states" in row else np.zeros(0)

@@ -1,0 +1,317 @@
+//! The two-rope phase: the load on both ropes before the first failure (a run with
+//! `first_failure > 0`), in the free-body state layout (`dynamics::free`, 26 states).
+//! Equations: `docs/model.md` ("The two-rope phase").
+//!
+//! - Elastic ropes: ship and load two free bodies with both rope force elements
+//!   ([`crate::rope`]); at the first failure the first element is removed (to
+//!   `Mech::Hanging`, the same state vector).
+//! - Rigid ropes: ship and load two free bodies held by two distance constraints
+//!   `|eye_i - tip_i| = L`, the tensions their Lagrange multipliers: the bodies'
+//!   accelerations are affine in the two tensions, and the constraints' second
+//!   derivatives close a 2 x 2 linear system in them ([`rigid_rates`]). After each step
+//!   the load's pose and velocity are projected back onto both constraints in its mass
+//!   metric ([`project`]). At the first failure the state maps to `Mech::Coupled` on the
+//!   remaining rope, velocity for velocity ([`hold_on_remaining`]).
+
+use crate::dynamics::{
+    body_motions, coupled, free, q4, ship_accelerations, ship_accelerations_linear, ship_kinematics_free,
+    ship_wrench_at, v3, At, CoupledState, FreeState,
+};
+use crate::error::{Error, Result};
+use crate::forces::Wrench;
+use crate::model::{System, FIRST_ROPE, REMAINING_ROPE};
+use crate::rope::{rope_force, BodyMotion, RopeForce};
+use crate::rotations::quat_rate;
+use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
+
+#[inline]
+fn put3(x: &mut FreeState, i: usize, v: &Vector3<f64>) {
+    x[i] = v.x;
+    x[i + 1] = v.y;
+    x[i + 2] = v.z;
+}
+
+#[inline]
+fn put4(x: &mut FreeState, i: usize, q: &[f64; 4]) {
+    x.as_mut_slice()[i..i + 4].copy_from_slice(q);
+}
+
+/// Rates of the two-rope phase and the two rope tensions `[first, remaining]`.
+pub fn tandem_rates_at(
+    sys: &System,
+    t: f64,
+    x: &FreeState,
+    extra: &[f64],
+    extra_rates: &mut [f64],
+    at: &mut At,
+) -> Result<(FreeState, [f64; 2])> {
+    use free::*;
+    let kin = ship_kinematics_free(t, x);
+    let mut w = ship_wrench_at(sys, &kin, extra, extra_rates, at)?;
+    let wl = v3(x, LOAD_OMEGA);
+    let mut r = FreeState::zeros();
+    put3(&mut r, SHIP_POS, &kin.velocity);
+    put4(&mut r, SHIP_QUAT, &quat_rate(&q4(x, SHIP_QUAT), &kin.angular_velocity));
+    put3(&mut r, LOAD_POS, &v3(x, LOAD_VEL));
+    put4(&mut r, LOAD_QUAT, &quat_rate(&q4(x, LOAD_QUAT), &wl));
+    let (ship, load) = body_motions(&kin, x);
+    let load_body = sys.load();
+    let gyro = -wl.cross(&(load_body.inertia() * wl));
+    let (a_ship, wd_ship, a_load, wd_load, tensions) = if sys.elastic() {
+        let f = elastic_ropes(sys, &ship, &load)?;
+        let mut force_load = Vector3::new(0.0, 0.0, -sys.gravity());
+        let mut moment_load = gyro;
+        for (i, fi) in f.iter().enumerate() {
+            let pull = fi.direction * fi.tension; // on the ship at the tip; its opposite on the load at the eye
+            w.force += pull;
+            w.moment += fi.ship_point.cross(&(kin.rotation.transpose() * pull));
+            force_load -= pull / load_body.mass();
+            moment_load += sys.eyes()[i].cross(&(load.rotation.transpose() * (-pull)));
+        }
+        let (a, wd) = ship_accelerations(sys, &kin.rotation, &kin.velocity, &kin.angular_velocity, &w);
+        (a, wd, force_load, load_body.inertia_inv() * moment_load, [f[0].tension, f[1].tension])
+    } else {
+        let s = rigid_rates(sys, &ship, &load, &w, t)?;
+        (s.ship_acc, s.ship_ang_acc, s.load_acc, s.load_ang_acc, s.tensions)
+    };
+    put3(&mut r, SHIP_VEL, &a_ship);
+    put3(&mut r, SHIP_OMEGA, &wd_ship);
+    put3(&mut r, LOAD_VEL, &a_load);
+    put3(&mut r, LOAD_OMEGA, &wd_load);
+    Ok((r, tensions))
+}
+
+/// Both elastic rope elements `[first, remaining]` in these motions.
+pub fn elastic_ropes(sys: &System, ship: &BodyMotion, load: &BodyMotion) -> Result<[RopeForce; 2]> {
+    Ok([rope_force(sys, FIRST_ROPE, ship, load)?, rope_force(sys, REMAINING_ROPE, ship, load)?])
+}
+
+/// The body accelerations of the rigid two-rope phase and the two tensions.
+#[derive(Debug, Clone, Copy)]
+pub struct RigidSolve {
+    /// Ship COG acceleration (E) and angular acceleration (ship axes).
+    pub ship_acc: Vector3<f64>,
+    pub ship_ang_acc: Vector3<f64>,
+    /// Load COG acceleration (E) and angular acceleration (load axes).
+    pub load_acc: Vector3<f64>,
+    pub load_ang_acc: Vector3<f64>,
+    /// `[first, remaining]` [N], the Lagrange multipliers (negative: the rod would push).
+    pub tensions: [f64; 2],
+}
+
+/// The geometry of rope `i` between the two bodies: the vector from tip to eye `d`
+/// (E), its rate, and the eye's offset in E from the load COG.
+struct RopeLine {
+    d: Vector3<f64>,
+    d_rate: Vector3<f64>,
+    eye: Vector3<f64>,
+}
+
+fn rope_line(sys: &System, i: usize, ship: &BodyMotion, load: &BodyMotion) -> RopeLine {
+    let tip = ship.rotation * sys.crane_tips()[i];
+    let eye = load.rotation * sys.eyes()[i];
+    let d = (load.position + eye) - (ship.position + tip);
+    let d_rate = (load.velocity + load.rotation * load.omega.cross(&sys.eyes()[i]))
+        - (ship.velocity + ship.rotation * ship.omega.cross(&sys.crane_tips()[i]));
+    RopeLine { d, d_rate, eye }
+}
+
+/// The rigid two-rope phase: with the rope directions `n_i` (tip to eye, E) the rope
+/// pulls the ship at tip i by `T_i n_i` and the load at eye i by `-T_i n_i`, so every
+/// body acceleration is its free value (gravity, the ship's applied wrench `w` with its
+/// added mass, the gyroscopic terms) plus `T_1` and `T_2` times its value for a unit
+/// pull. The constraints `C_i = (d_i . d_i - L^2) / 2 = 0` (`d_i` from tip to eye) held
+/// to second order, `d_i . d_i'' + d_i' . d_i' = 0`, are then the linear system
+/// `A T = b` with `A_ij = d_i . d_i''[unit T_j]`, `b_i = -(d_i' . d_i' + d_i . d_i''[T = 0])`.
+pub fn rigid_rates(sys: &System, ship: &BodyMotion, load: &BodyMotion, w: &Wrench, t: f64) -> Result<RigidSolve> {
+    let lb = sys.load();
+    let (ws, wl) = (ship.omega, load.omega);
+    let (as0, wsd0) = ship_accelerations(sys, &ship.rotation, &ship.velocity, &ws, w);
+    let al0 = Vector3::new(0.0, 0.0, -sys.gravity());
+    let wld0 = lb.inertia_inv() * (-wl.cross(&(lb.inertia() * wl)));
+    let lines = [rope_line(sys, 0, ship, load), rope_line(sys, 1, ship, load)];
+    // accelerations per unit tension of rope j: (ship acc, ship ang acc, load acc, load ang acc)
+    let unit = |j: usize| {
+        let n = lines[j].d / lines[j].d.norm();
+        let on_ship = Wrench { force: n, moment: sys.crane_tips()[j].cross(&(ship.rotation.transpose() * n)) };
+        let (a_s, wd_s) = ship_accelerations_linear(sys, &ship.rotation, &on_ship);
+        let wd_l = lb.inertia_inv() * sys.eyes()[j].cross(&(load.rotation.transpose() * (-n)));
+        (a_s, wd_s, -n / lb.mass(), wd_l)
+    };
+    let units = [unit(0), unit(1)];
+    // the relative acceleration of eye i and tip i for body accelerations (a_s, wd_s, a_l, wd_l)
+    let rel = |i: usize, a_s: &Vector3<f64>, wd_s: &Vector3<f64>, a_l: &Vector3<f64>, wd_l: &Vector3<f64>| {
+        let (c, r) = (sys.crane_tips()[i], sys.eyes()[i]);
+        (a_l + load.rotation * wd_l.cross(&r)) - (a_s + ship.rotation * wd_s.cross(&c))
+    };
+    let mut a = Matrix2::zeros();
+    let mut b = Vector2::zeros();
+    for i in 0..2 {
+        let l = &lines[i];
+        let centripetal = load.rotation * wl.cross(&wl.cross(&sys.eyes()[i]))
+            - ship.rotation * ws.cross(&ws.cross(&sys.crane_tips()[i]));
+        b[i] = -(l.d_rate.dot(&l.d_rate) + l.d.dot(&(rel(i, &as0, &wsd0, &al0, &wld0) + centripetal)));
+        for j in 0..2 {
+            let (a_s, wd_s, a_l, wd_l) = &units[j];
+            a[(i, j)] = l.d.dot(&rel(i, a_s, wd_s, a_l, wd_l));
+        }
+    }
+    let tensions = a.lu().solve(&b).ok_or_else(|| {
+        Error::Numerical(format!(
+            "at t = {t:.6} s the two rope constraints are dependent (the ropes and the eye line are aligned)"
+        ))
+    })?;
+    let (t1, t2) = (tensions.x, tensions.y);
+    let (u1, u2) = (&units[0], &units[1]);
+    Ok(RigidSolve {
+        ship_acc: as0 + u1.0 * t1 + u2.0 * t2,
+        ship_ang_acc: wsd0 + u1.1 * t1 + u2.1 * t2,
+        load_acc: al0 + u1.2 * t1 + u2.2 * t2,
+        load_ang_acc: wld0 + u1.3 * t1 + u2.3 * t2,
+        tensions: [t1, t2],
+    })
+}
+
+/// The rigid constraints in a free state: `|d_i| - L` [m] and their rates
+/// `n_i . d_i'` [m/s], `[first, remaining]`.
+pub fn constraint_errors(sys: &System, x: &FreeState) -> ([f64; 2], [f64; 2]) {
+    let kin = ship_kinematics_free(0.0, x);
+    let (ship, load) = body_motions(&kin, x);
+    let mut pos = [0.0; 2];
+    let mut vel = [0.0; 2];
+    for i in 0..2 {
+        let l = rope_line(sys, i, &ship, &load);
+        let len = l.d.norm();
+        pos[i] = len - sys.hook_length();
+        vel[i] = l.d.dot(&l.d_rate) / len;
+    }
+    (pos, vel)
+}
+
+/// The bound of the position projection's Newton iterations (one is enough for the
+/// drift of a step; the second confirms it).
+const PROJECTION_ITERATIONS: usize = 4;
+
+/// The constraint gradients `J_i = [n_i, e_i x n_i]` (load translation, rotation in E;
+/// `e_i` the eye from the load COG, E), the errors `|d_i| - L` (or with `velocity` the
+/// rates `n_i . d_i'`), the load's `J M^-1 J^T`, `R_EL` and the inverse inertia in E.
+#[allow(clippy::type_complexity)]
+fn constraint_rows(
+    sys: &System,
+    x: &FreeState,
+    velocity: bool,
+) -> ([(Vector3<f64>, Vector3<f64>); 2], Vector2<f64>, Matrix2<f64>, Matrix3<f64>, Matrix3<f64>) {
+    let kin = ship_kinematics_free(0.0, x);
+    let (ship, load) = body_motions(&kin, x);
+    let lb = sys.load();
+    let inv_i = load.rotation * lb.inertia_inv() * load.rotation.transpose();
+    let mut rows = [(Vector3::zeros(), Vector3::zeros()); 2];
+    let mut g = Vector2::zeros();
+    for i in 0..2 {
+        let l = rope_line(sys, i, &ship, &load);
+        let len = l.d.norm();
+        let n = l.d / len;
+        rows[i] = (n, l.eye.cross(&n));
+        g[i] = if velocity { n.dot(&l.d_rate) } else { len - sys.hook_length() };
+    }
+    let k = Matrix2::from_fn(|i, j| rows[i].0.dot(&rows[j].0) / lb.mass() + rows[i].1.dot(&(inv_i * rows[j].1)));
+    (rows, g, k, load.rotation, inv_i)
+}
+
+/// Projects the load's pose, then its velocity, onto both rigid constraints, in the
+/// load's mass metric `M = diag(m I, I_E)` (the ship is not moved): the correction
+/// `delta = M^-1 J^T lambda` with `J M^-1 J^T lambda = -g` ([`constraint_rows`]), by
+/// Newton on the pose (to 1e-14 L) and in one solve for the velocity (linear in it).
+pub fn project(sys: &System, x: &mut FreeState) {
+    use free::*;
+    let m = sys.load().mass();
+    let correction = |rows: &[(Vector3<f64>, Vector3<f64>); 2], lambda: &Vector2<f64>, inv_i: &Matrix3<f64>| {
+        let dx: Vector3<f64> = (rows[0].0 * lambda.x + rows[1].0 * lambda.y) / m;
+        let dtheta: Vector3<f64> = inv_i * (rows[0].1 * lambda.x + rows[1].1 * lambda.y);
+        (dx, dtheta)
+    };
+    for _ in 0..PROJECTION_ITERATIONS {
+        let (rows, g, k, _, inv_i) = constraint_rows(sys, x, false);
+        if g.amax() <= 1e-14 * sys.hook_length() {
+            break;
+        }
+        let Some(lambda) = k.lu().solve(&(-g)) else { return };
+        let (dx, dtheta) = correction(&rows, &lambda, &inv_i);
+        put3(x, LOAD_POS, &(v3(x, LOAD_POS) + dx));
+        let q = q4(x, LOAD_QUAT);
+        // the small rotation dtheta (E axes) before R_EL: [1, dtheta / 2] (x) q
+        let h = dtheta * 0.5;
+        let mut qn = [
+            q[0] - h.x * q[1] - h.y * q[2] - h.z * q[3],
+            q[1] + h.x * q[0] + h.y * q[3] - h.z * q[2],
+            q[2] - h.x * q[3] + h.y * q[0] + h.z * q[1],
+            q[3] + h.x * q[2] - h.y * q[1] + h.z * q[0],
+        ];
+        crate::rotations::quat_normalize(&mut qn);
+        put4(x, LOAD_QUAT, &qn);
+    }
+    let (rows, g, k, r_el, inv_i) = constraint_rows(sys, x, true);
+    let Some(lambda) = k.lu().solve(&(-g)) else { return };
+    let (dv, dw) = correction(&rows, &lambda, &inv_i);
+    put3(x, LOAD_VEL, &(v3(x, LOAD_VEL) + dv));
+    put3(x, LOAD_OMEGA, &(v3(x, LOAD_OMEGA) + r_el.transpose() * dw));
+}
+
+/// The rigid two-rope state at the first failure as a coupled state on the remaining
+/// rope: the ship and the load's attitude and rates kept, the rope angles alpha, beta
+/// (eq. 2.9) from the direction of the remaining rope in ship axes and their rates from
+/// the eye's velocity relative to the tip. Velocity-continuous: the coupled state's load
+/// velocity is the free state's (to the constraint's rounding).
+pub fn hold_on_remaining(sys: &System, x: &FreeState) -> CoupledState {
+    let kin = ship_kinematics_free(0.0, x);
+    let (ship, load) = body_motions(&kin, x);
+    let line = rope_line(sys, REMAINING_ROPE, &ship, &load);
+    let r_se = ship.rotation.transpose();
+    // hook (the eye) from the tip in ship axes, and its rate relative to the ship
+    let h = r_se * line.d;
+    let h_rate = r_se * line.d_rate - ship.omega.cross(&h);
+    // R_SR e_z = (cos a sin b, -sin a, cos a cos b) points from the hook up to the tip
+    let len = h.norm();
+    let up = -h / len;
+    let up_rate = -h_rate / sys.hook_length();
+    let alpha = (-up.y).clamp(-1.0, 1.0).asin();
+    let beta = up.x.atan2(up.z);
+    let (sa, ca) = alpha.sin_cos();
+    let (sb, cb) = beta.sin_cos();
+    let d_alpha = Vector3::new(-sa * sb, -ca, -sa * cb);
+    let d_beta = Vector3::new(ca * cb, 0.0, -ca * sb);
+    let mut c = CoupledState::zeros();
+    c.fixed_rows_mut::<7>(coupled::SHIP_POS).copy_from(&x.fixed_rows::<7>(free::SHIP_POS));
+    c[coupled::ROPE] = alpha;
+    c[coupled::ROPE + 1] = beta;
+    c.fixed_rows_mut::<4>(coupled::LOAD_QUAT).copy_from(&x.fixed_rows::<4>(free::LOAD_QUAT));
+    c.fixed_rows_mut::<6>(coupled::SHIP_VEL).copy_from(&x.fixed_rows::<6>(free::SHIP_VEL));
+    c[coupled::ROPE_RATES] = d_alpha.dot(&up_rate);
+    c[coupled::ROPE_RATES + 1] = d_beta.dot(&up_rate) / (ca * ca);
+    c.fixed_rows_mut::<3>(coupled::LOAD_OMEGA).copy_from(&x.fixed_rows::<3>(free::LOAD_OMEGA));
+    c
+}
+
+/// The two-rope state of a start on both ropes (the static start, `statics::start_mech`):
+/// a rigid coupled state as the two free bodies it describes (`dynamics::release_load`),
+/// an elastic hanging state as it is.
+pub fn tandem_of(sys: &System, mech: &crate::state::Mech) -> Result<FreeState> {
+    use crate::state::Mech;
+    match mech {
+        Mech::Coupled(x) => Ok(crate::dynamics::release_load(sys, x)),
+        Mech::Hanging(x) | Mech::Tandem(x) => Ok(*x),
+        Mech::Free(_) => Err(Error::invalid("initial", "is a free state: the load is on no rope")),
+    }
+}
+
+/// The first rope's tension in a two-rope state (elastic: from its element; rigid: the
+/// multiplier of the solve at that instant) and the remaining rope's.
+pub fn tandem_tensions(sys: &System, t: f64, x: &FreeState, extra: &[f64], rates: &mut [f64]) -> Result<[f64; 2]> {
+    if sys.elastic() {
+        let kin = ship_kinematics_free(t, x);
+        let (ship, load) = body_motions(&kin, x);
+        let f = elastic_ropes(sys, &ship, &load)?;
+        return Ok([f[0].tension, f[1].tension]);
+    }
+    Ok(tandem_rates_at(sys, t, x, extra, rates, &mut At::Instant)?.1)
+}
