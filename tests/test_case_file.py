@@ -71,7 +71,7 @@ def test_case_file_runs_the_same_simulation_as_the_api(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("edit, match", [
-    (("[run]", "[run]\nspeed = 3"), r"\[run\]: unknown key 'speed'; known keys: delay, dt, duration, gravity"),
+    (("[run]", "[run]\nspeed = 3"), r"\[run\]: unknown key 'speed'; known keys: delay, dt, duration, first_failure, gravity"),
     (("[output]", "[outputs]"), r"unknown key 'outputs'; known keys: .*output"),
     (("hook_length = 14.89", ""), r"\[cranes\] hook_length is required"),
     (("dt = 0.01", "dt = \"fast\""), r"\[run\] dt must be number, got 'fast'"),

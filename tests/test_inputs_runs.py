@@ -189,3 +189,16 @@ def test_the_attitude_of_a_quaternion_with_a_nan_is_refused_not_nan():
 
     with pytest.raises(InputError, match=r"quaternion 1 has a component NaN"):
         _core.tait_bryan_angles(np.array([[1.0, 0.0, 0.0, 0.0], [1.0, np.nan, 0.0, 0.0]]))
+
+
+@pytest.mark.parametrize("bad", [-1.0, np.nan, np.inf, "soon"])
+def test_a_bad_first_failure_is_an_input_error_naming_it(bad):
+    with pytest.raises(lol.InputError, match="first_failure"):
+        lol.simulate(_lift(), 1.0, 1.0, 0.01, first_failure=bad)
+
+
+def test_a_first_failure_after_a_start_on_the_remaining_rope_names_the_way_out():
+    lift = _lift()
+    start = lift.static_state("remaining")
+    with pytest.raises(lol.InputError, match="first_failure.*already failed.*both ropes"):
+        lol.simulate(lift, 0.2, 1.0, 0.01, initial=start, first_failure=0.5)

@@ -319,9 +319,11 @@ def _check_report(case) -> list[str]:
                    f"{breaking}; axial mode {omega:.3g} rad/s, RK4 needs dt <= {dt_max:.3g} s (dt = {run['dt']:g} s "
                    f"uses {run['dt'] / dt_max:.0%} of it)")
     steps = int(round(run["duration"] / run["dt"]))
-    delay = "never" if run["delay"] is None else f"at t = {run['delay']:g} s"
-    out.append(f"  simulate: first rope fails at t = 0, the second {delay}; {run['duration']:g} s at dt = "
-               f"{run['dt']:g} s ({steps} steps)")
+    t1 = run.get("first_failure", 0.0)
+    delay = "never" if run["delay"] is None else f"at t = {t1 + run['delay']:g} s"
+    both = " (the load on both ropes until then)" if t1 > 0 else ""
+    out.append(f"  simulate: first rope fails at t = {t1:g} s{both}, the second {delay}; {run['duration']:g} s at "
+               f"dt = {run['dt']:g} s ({steps} steps)")
     st = case.study
     if "delays" in st:
         d = np.asarray(st["delays"])
@@ -439,7 +441,7 @@ def _study(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     plot = None
     if args.command == "sweep":
-        sea = {k: run[k] for k in ("waves", "wave_phase") if k in run}
+        sea = {k: run[k] for k in ("waves", "wave_phase", "first_failure") if k in run}
         res = studies.sweep_delay(lift, opt["delays"], duration, dt, **sweep_kw, **sea)
         k = int(np.argmax(res.roll_max.values))
         print(f"{res.sizes['delay']} delays: worst phi_max {np.degrees(res.roll_max[k]):.2f} deg at "

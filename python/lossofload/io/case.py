@@ -76,7 +76,8 @@ linear hydrostatics)::
     # early_stop = true; capsize_angle_deg = 90
 
     [run]
-    delay = 6.6                        # s; omit for "never"
+    delay = 6.6                        # s after the first failure; omit for "never"
+    # first_failure = 0.0              # s; the load rides on both ropes until then (default 0)
     duration = 60.0
     dt = 0.01
     gravity = 9.81
@@ -131,7 +132,7 @@ _SCHEMA: dict[str, dict[str, str]] = {
               "excitation": "string", "format": "string", "body": "string|integer", "reference_point": "vector3",
               "rho": "number"},
     "damping": {"linear": "number", "quadratic": "number"},
-    "run": {"delay": "number", "duration": "number", "dt": "number", "gravity": "number"},
+    "run": {"delay": "number", "duration": "number", "dt": "number", "gravity": "number", "first_failure": "number"},
     "output": {"file": "string", "plot": "string"},
     "study": {"delays": "list", "delay_range": "range", "hook_lengths": "list", "yaws_deg": "list",
               "kgs": "list", "distribution": "string", "distribution_args": "list", "n": "integer",
@@ -388,6 +389,8 @@ def read_case(path: str | Path) -> Case:
         raise CaseError(f"{path}: {exc}") from None
     kwargs = {"delay": _get(run, "run", "delay", "number"), "duration": _get(run, "run", "duration", "number"),
               "dt": _get(run, "run", "dt", "number")}
+    if "first_failure" in run:
+        kwargs["first_failure"] = _get(run, "run", "first_failure", "number")
     waves = None
     if excitation is not None:
         waves, wave_phase = _waves(case["waves"], lift)

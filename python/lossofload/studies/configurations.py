@@ -31,7 +31,9 @@ def compare_configurations(lift: TandemLift, hook_lengths: Sequence[float] | np.
     rope never fails, ``duration`` long) and the delay sweep over ``delays``.
 
     Returns a Dataset on ``configuration`` with ``coupled_roll`` (configuration, time), and
-    ``roll_max``, ``roll_at_delay``, ``capsized`` (configuration, delay)."""
+    ``roll_max``, ``roll_at_delay``, ``capsized`` (configuration, delay). ``sweep_kw`` go
+    to :func:`~.sweep.sweep_delay`; its ``first_failure`` [s] (the load on both ropes until
+    then) holds for the coupled-phase run too."""
     hook_lengths, yaws, delays, duration, dt = _study_inputs(hook_lengths, yaws, delays, duration, dt)
     if hook_lengths.size != yaws.size:
         raise InputError(f"hook_lengths and yaws are pairs: got {hook_lengths.size} lengths and {yaws.size} yaws")
@@ -40,7 +42,7 @@ def compare_configurations(lift: TandemLift, hook_lengths: Sequence[float] | np.
     rolls, sweeps = [], []
     for k, (length, yaw) in enumerate(zip(hook_lengths, yaws)):
         config = lift.replace(crane_tips=configuration_tips(lift, yaw), hook_length=length)
-        coupled = simulate(config, None, duration, dt)
+        coupled = simulate(config, None, duration, dt, first_failure=sweep_kw.get("first_failure", 0.0))
         rolls.append(coupled.ship_attitude.sel(angle="roll").values)
         sweeps.append(sweep_delay(config, delays, duration, dt, **part_results(sweep_kw, f"configuration{k}")))
     labels = [f"l = {h:g} m, e0 = {np.degrees(y):g} deg" for h, y in zip(hook_lengths, yaws)]
@@ -88,7 +90,8 @@ def sweep_configurations(lift: TandemLift, hook_lengths: Sequence[float] | np.nd
     """The crane-configuration map of Section 4.3 (Fig. 4.4): for each suspended length
     [m] and load yaw e0 [rad] (:func:`load_yaw`), the highest phi_max over ``delays``
     (a delay sweep with branching per configuration). Tip height and the load COG's
-    plan position stay those of ``lift``."""
+    plan position stay those of ``lift``. ``sweep_kw`` go to :func:`~.sweep.sweep_delay`
+    (e.g. ``first_failure`` [s]: the load on both ropes until then)."""
     hook_lengths, yaws, delays, duration, dt = _study_inputs(hook_lengths, yaws, delays, duration, dt)
     shape = (hook_lengths.size, yaws.size)
     roll_max, capsized, worst_delay = np.zeros(shape), np.zeros(shape, bool), np.zeros(shape)

@@ -44,7 +44,8 @@ def gm_threshold(make_lift, kgs: Sequence[float] | np.ndarray, delays: Sequence[
     ``tolerance`` [m] in KG: ``gm_cap`` is the GM there. With ``linear`` the same
     loading condition with its linearised hydrostatics (``LinearHydrostatics.from_hull``)
     is swept beside it: it shows no jump. The result is on dimension ``gm``, with
-    ``kg`` as a coordinate beside it.
+    ``kg`` as a coordinate beside it. ``sweep_kw`` go to :func:`~.sweep.sweep_delay`
+    (e.g. ``first_failure`` [s]: the load on both ropes until then, the delays after it).
     """
     kgs = np.sort(finite_values("kgs", kgs))
     tolerance = finite_scalar("tolerance", tolerance, positive=True)

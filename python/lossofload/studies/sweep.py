@@ -18,6 +18,7 @@ from .._validate import as_float, delay_times, whole_number, writable_file
 from ..errors import InputError
 from ..model.lift import TandemLift
 from ..model.sea import run_system
+from ..model.simulation import first_failure_time, second_failure, tandem_start
 from ..model.state import Phase, State
 from ..results import describe
 
@@ -67,13 +68,15 @@ def roll_sign(lift: TandemLift) -> float:
 
 
 def _sweep_chunk(lift: TandemLift, start: State, delays: np.ndarray, duration: float, dt: float, side: float,
-                 capsize_angle: float, stop, sea: tuple = (None, "mean")) -> np.ndarray:
+                 capsize_angle: float, stop, sea: tuple = (None, "mean"), first_failure: float = 0.0) -> np.ndarray:
     """Outcome columns of one chunk of delays: one branched lol-core sweep (its branches
-    in the trunk's sea, ``sea`` = (waves, wave_phase)). A top-level function so that it
-    pickles for Dask workers."""
+    in the trunk's sea, ``sea`` = (waves, wave_phase); the trunk's two-rope phase to
+    ``first_failure``, each second failure ``delay`` after it). A top-level function so
+    that it pickles for Dask workers."""
     run = run_system(lift, *sea)
-    out = run.system.sweep_delays(start.vector, run.extra(start), start.time, [float(d) for d in delays],
-                                  float(duration), float(dt), side, capsize_angle, stop, start.phase.value)
+    out = run.system.sweep_delays(start.vector, run.extra(start), start.time,
+                                  [first_failure + float(d) for d in delays], float(duration), float(dt), side,
+                                  capsize_angle, stop, start.phase.value, first_failure=first_failure)
     return outcome_columns(out)
 
 
@@ -116,7 +119,8 @@ def _digest(obj, h, seen: set | None = None) -> None:
             _digest(list(obj.__reduce_ex__(4)[1:3]), h, seen)
 
 
-def _fingerprint(lift, start, duration, dt, side, capsize_angle, stop, sea=(None, "mean")) -> dict[str, str]:
+def _fingerprint(lift, start, duration, dt, side, capsize_angle, stop, sea=(None, "mean"),
+                 first_failure: float = 0.0) -> dict[str, str]:
     """SHA-256 of everything that determines a sweep's outcomes, part by part (so that a
     mismatch can say what differs): every argument of the lift with all its force models,
     the start state, the run and sweep settings, the sea (waves and wave_phase), the
@@ -127,7 +131,8 @@ def _fingerprint(lift, start, duration, dt, side, capsize_angle, stop, sea=(None
 
     parts = dict(lift._arguments())
     parts.update(start=(start.vector, start.extra, start.time),
-                 settings=dict(duration=duration, dt=dt, side=side, capsize_angle=capsize_angle, stop=stop),
+                 settings=dict(duration=duration, dt=dt, side=side, capsize_angle=capsize_angle, stop=stop,
+                               **({"first_failure": first_failure} if first_failure else {})),
                  waves=dict(waves=sea[0], wave_phase=sea[1]), version=__version__)
     out = {}
     for name, value in parts.items():
@@ -173,7 +178,7 @@ def _load_results(results_file, key: dict[str, str], delays: np.ndarray, chunk_s
 
 
 def _run_chunks(lift, start, delays, duration, dt, side, capsize_angle, stop, *, executor, chunk_size,
-                results_file, progress, sea=(None, "mean")) -> np.ndarray:
+                results_file, progress, sea=(None, "mean"), first_failure: float = 0.0) -> np.ndarray:
     """Chunks of delays, locally or on a Dask client; completed chunks are kept in
     ``results_file`` (an .npz) so that an interrupted sweep resumes where it stopped."""
     n = delays.size
@@ -181,7 +186,7 @@ def _run_chunks(lift, start, delays, duration, dt, side, capsize_angle, stop, *,
     bounds = [(i, min(i + chunk_size, n)) for i in range(0, n, chunk_size)]
     cols = np.full((n, len(OUTCOME_FIELDS)), np.nan)
     done = np.zeros(len(bounds), bool)
-    key = _fingerprint(lift, start, duration, dt, side, capsize_angle, stop, sea)
+    key = _fingerprint(lift, start, duration, dt, side, capsize_angle, stop, sea, first_failure)
     if results_file is not None and Path(results_file).exists():
         cols, done = _load_results(results_file, key, delays, chunk_size)
 
@@ -214,12 +219,14 @@ def _run_chunks(lift, start, delays, duration, dt, side, capsize_angle, stop, *,
         if executor is None:
             for k in todo:
                 i, j = bounds[k]
-                finish(k, _sweep_chunk(lift, start, delays[i:j], duration, dt, side, capsize_angle, stop, sea))
+                finish(k, _sweep_chunk(lift, start, delays[i:j], duration, dt, side, capsize_angle, stop, sea,
+                                       first_failure))
         else:
             from distributed import as_completed
 
             futures = {executor.submit(_sweep_chunk, lift, start, delays[bounds[k][0]:bounds[k][1]], duration, dt,
-                                       side, capsize_angle, stop, sea, pure=False, retries=3): k for k in todo}
+                                       side, capsize_angle, stop, sea, first_failure, pure=False, retries=3): k
+                       for k in todo}
             for future in as_completed(futures):
                 finish(futures[future], future.result())
     finally:
@@ -242,10 +249,13 @@ def part_results(sweep_kw: dict, part: str) -> dict:
 # here and monte_carlo.py): public names so that the studies share them, not exported.
 
 
-def holding_start(lift: TandemLift, initial: State | None) -> State:
-    """The start of a study's runs: ``initial``, or the lift's static start; a state
-    after the second failure (free) is refused."""
-    start = lift.static_state() if initial is None else initial
+def holding_start(lift: TandemLift, initial: State | None, first_failure: float = 0.0) -> State:
+    """The start of a study's runs: ``initial``, or the lift's static start (on both
+    ropes, a ``Phase.TANDEM`` state, where the first rope fails later than the start);
+    a state after the second failure (free) is refused."""
+    if initial is None:
+        return tandem_start(lift) if first_failure > 0 else lift.static_state()
+    start = initial
     if not isinstance(start, State) or start.phase is Phase.FREE:
         raise InputError("initial must be a State before the second failure (coupled, or hanging with elastic "
                          "ropes), or None for the static start")
@@ -304,7 +314,7 @@ def early_stop_lift(lift: TandemLift, early_stop: bool, capsize_angle: float, dt
 
 def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: float, *, delay: float | None = None,
                         initial: State | None = None, capsize_angle: float = np.pi / 2,
-                        early_stop: bool = True) -> xr.Dataset:
+                        early_stop: bool = True, first_failure: float = 0.0) -> xr.Dataset:
     """Outcome of the loss of load for each breaking load [N] of the remaining rope.
 
     Each run fails where the remaining rope's tension first exceeds its breaking load
@@ -313,7 +323,9 @@ def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: f
     load ``None`` (or NaN) never breaks it; one number is one run. The failure time is an outcome
     (``failure_time``), with ``roll_max`` and the rest as in :func:`sweep_delay`. Runs
     are independent, in parallel threads, each the same, bit for bit, as ``simulate``
-    of ``lift.replace(ropes=...)`` with that breaking load.
+    of ``lift.replace(ropes=...)`` with that breaking load. ``first_failure`` [s]: when
+    the first rope fails (as in ``simulate``; the load on both ropes before, the breaking
+    load applies from then on, ``delay`` counts from it); times are from the start.
     """
     if not isinstance(lift, TandemLift):
         raise InputError(f"lift must be a TandemLift, got {type(lift).__name__}")
@@ -328,17 +340,19 @@ def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: f
         delay = as_float("delay", delay)
     duration, dt = as_float("duration", duration), as_float("dt", dt)
     capsize_angle = as_float("capsize_angle", capsize_angle)
-    start = holding_start(lift, initial)
+    t1 = first_failure_time(first_failure)
+    start = holding_start(lift, initial, t1)
     side = roll_sign(lift)
     lift, stop = early_stop_lift(lift, early_stop, capsize_angle, dt)
     out = lift._system.sweep_breaking_loads(start.phase.value, start.vector, start.extra, start.time,
                                             [None if np.isnan(b) else float(b) for b in loads],
-                                            [delay] * loads.size, float(duration), float(dt), side, capsize_angle,
-                                            stop)
+                                            [second_failure(delay, t1)] * loads.size, float(duration), float(dt),
+                                            side, capsize_angle, stop, first_failure=t1)
     ds = xr.Dataset(outcome_variables(outcome_columns(out), "breaking_load", capsize_angle),
                     coords={"breaking_load": ("breaking_load", loads)},
                     attrs={"dt": float(dt), "duration": float(duration), "capsize_angle": capsize_angle,
                            "delay": np.nan if delay is None else delay, "early_stop": int(stop),
+                           "first_failure_time": t1,
                            "roll_sign": side, "conventions": "docs/conventions.md"})
     return describe(ds)
 
@@ -346,7 +360,8 @@ def sweep_breaking_load(lift: TandemLift, breaking_loads, duration: float, dt: f
 def sweep_delay(lift: TandemLift, delays: float | Sequence[float] | np.ndarray, duration: float, dt: float, *,
                 initial: State | None = None, capsize_angle: float = np.pi / 2, early_stop: bool = True,
                 executor=None, chunk_size: int | None = None,
-                results_file=None, progress: bool = False, waves=None, wave_phase: str = "mean") -> xr.Dataset:
+                results_file=None, progress: bool = False, waves=None, wave_phase: str = "mean",
+                first_failure: float = 0.0) -> xr.Dataset:
     """Outcome of the loss of load for each delay time [s].
 
     ``delays``: a sequence of delays, or one number (one delay: the Dataset is then on a
@@ -383,6 +398,12 @@ def sweep_delay(lift: TandemLift, delays: float | Sequence[float] | np.ndarray, 
     trunk's sea: one clock, the first failure at t = 0). The waves do work on the ship
     that the early stop's energy bound does not cover, so with waves the runs go to the
     end (attribute ``early_stop``: "off: waves do work the bound does not cover").
+
+    ``first_failure`` [s]: when the first rope fails (default 0, at the start); before it
+    the load rides on both ropes (as in ``simulate``). The trunk runs the two-rope phase
+    to it, fails the first rope, and every delay branches off ``delay`` after it. Times
+    of the outcomes (``time_of_roll_max``, ``failure_time``, ``end_time``) are from the
+    start; ``roll_max`` is over the whole run, the two-rope phase included.
     """
     if not isinstance(lift, TandemLift):
         raise InputError(f"lift must be a TandemLift, got {type(lift).__name__}")
@@ -393,7 +414,8 @@ def sweep_delay(lift: TandemLift, delays: float | Sequence[float] | np.ndarray, 
         results_file = writable_file("results_file", results_file)
     if chunk_size is not None:
         chunk_size = whole_number("chunk_size", chunk_size, minimum=1)
-    start = holding_start(lift, initial)
+    t1 = first_failure_time(first_failure)
+    start = holding_start(lift, initial, t1)
     side = roll_sign(lift)
     sea = (waves, wave_phase)
     run_system(lift, *sea)  # its inputs checked before any run
@@ -404,11 +426,12 @@ def sweep_delay(lift: TandemLift, delays: float | Sequence[float] | np.ndarray, 
             raise InputError(f"early_stop must be True or False, got {early_stop!r}")
         stop = False
     if executor is None and results_file is None and not progress and chunk_size is None:
-        cols = _sweep_chunk(lift, start, delay_values, duration, dt, side, capsize_angle, stop, sea)
+        cols = _sweep_chunk(lift, start, delay_values, duration, dt, side, capsize_angle, stop, sea, t1)
     else:
         chunk = chunk_size if chunk_size is not None else max(1, min(256, delay_values.size // 16 or 1))
         cols = _run_chunks(lift, start, delay_values, duration, dt, side, capsize_angle, stop, executor=executor,
-                           chunk_size=chunk, results_file=results_file, progress=progress, sea=sea)
+                           chunk_size=chunk, results_file=results_file, progress=progress, sea=sea,
+                           first_failure=t1)
     d = xr.Variable("delay", delay_values)
     ds = xr.Dataset(
         outcome_variables(cols, "delay", capsize_angle),
@@ -416,6 +439,6 @@ def sweep_delay(lift: TandemLift, delays: float | Sequence[float] | np.ndarray, 
         attrs={"dt": dt, "duration": duration, "capsize_angle": capsize_angle,
                "early_stop": int(stop) if waves is None else WAVES_STOP_OFF, "roll_sign": side,
                "waves": "" if waves is None else repr(waves), "wave_phase": "" if waves is None else wave_phase,
-               "conventions": "docs/conventions.md"},
+               "first_failure_time": t1, "conventions": "docs/conventions.md"},
     )
     return describe(ds)
