@@ -315,3 +315,89 @@ pub fn tandem_tensions(sys: &System, t: f64, x: &FreeState, extra: &[f64], rates
     }
     Ok(tandem_rates_at(sys, t, x, extra, rates, &mut At::Instant)?.1)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::statics::start_mech;
+
+    /// A rigid two-rope state in motion: the static start with the ship heaving, rolling
+    /// and yawing and the load swinging, projected onto both constraints.
+    fn moving(sys: &System) -> FreeState {
+        let mut x = tandem_of(sys, &start_mech(sys).unwrap()).unwrap();
+        let v = [
+            (free::SHIP_VEL, [0.1, -0.05, 0.2]),
+            (free::SHIP_OMEGA, [0.02, -0.01, 0.015]),
+            (free::LOAD_VEL, [0.4, 0.3, -0.1]),
+            (free::LOAD_OMEGA, [0.03, 0.05, -0.02]),
+        ];
+        for (at, w) in v {
+            put3(&mut x, at, &Vector3::from(w));
+        }
+        project(sys, &mut x);
+        x
+    }
+
+    fn d_rate(sys: &System, x: &FreeState, i: usize) -> (Vector3<f64>, Vector3<f64>) {
+        let kin = ship_kinematics_free(0.0, x);
+        let (ship, load) = body_motions(&kin, x);
+        let l = rope_line(sys, i, &ship, &load);
+        (l.d, l.d_rate)
+    }
+
+    /// The solved accelerations keep both constraints to second order: with the relative
+    /// acceleration of eye and tip from central differences of their relative velocity
+    /// along the rates, `d . d'' + d' . d'` vanishes (to the differences' error), and the
+    /// projection has put the state on the constraints and their rates.
+    #[test]
+    fn the_rigid_accelerations_hold_both_constraints_to_second_order() {
+        let sys = crate::test_case::dissertation_system(9.81, true);
+        let x = moving(&sys);
+        let (pos, vel) = constraint_errors(&sys, &x);
+        for i in 0..2 {
+            assert!(pos[i].abs() < 1e-12 && vel[i].abs() < 1e-13, "rope {i}: {} m, {} m/s", pos[i], vel[i]);
+        }
+        let (r, tensions) = tandem_rates_at(&sys, 0.0, &x, &[], &mut [], &mut At::Instant).unwrap();
+        assert!(tensions.iter().all(|t| t.is_finite() && *t > 0.0), "tensions {tensions:?}");
+        let h = 1e-5;
+        for i in 0..2 {
+            let (d, dr) = d_rate(&sys, &x, i);
+            let dd = (d_rate(&sys, &(x + r * h), i).1 - d_rate(&sys, &(x - r * h), i).1) / (2.0 * h);
+            let second = d.dot(&dd) + dr.dot(&dr);
+            let scale = d.norm() * dd.norm() + dr.norm_squared();
+            assert!(second.abs() < 1e-7 * scale, "rope {i}: d.d'' + d'.d' = {second:e} of {scale:e}");
+        }
+    }
+
+    /// The load at rest on both vertical ropes below the ship at rest: no body
+    /// accelerates and the tensions are the static ones (the static start is an
+    /// equilibrium of the two-rope phase).
+    #[test]
+    fn the_static_start_is_at_rest_on_both_ropes() {
+        let sys = crate::test_case::dissertation_system(9.81, true);
+        let (_, static_tensions) = crate::statics::static_mech(&sys, crate::statics::Support::BothRopes, None).unwrap();
+        let x = tandem_of(&sys, &start_mech(&sys).unwrap()).unwrap();
+        let (r, tensions) = tandem_rates_at(&sys, 0.0, &x, &[], &mut [], &mut At::Instant).unwrap();
+        let w = sys.load().mass() * sys.gravity();
+        for i in 0..2 {
+            assert!((tensions[i] - static_tensions[i]).abs() < 1e-9 * w, "{tensions:?} vs {static_tensions:?}");
+        }
+        for at in [free::SHIP_VEL, free::SHIP_OMEGA, free::LOAD_VEL, free::LOAD_OMEGA] {
+            assert!(v3(&r, at).norm() < 1e-9, "acceleration {} at {at}", v3(&r, at));
+        }
+    }
+
+    /// The map at the first failure keeps the load's COG velocity (and the ship's state).
+    #[test]
+    fn the_map_to_the_remaining_rope_keeps_the_load_velocity() {
+        let sys = crate::test_case::dissertation_system(9.81, true);
+        let x = moving(&sys);
+        let c = hold_on_remaining(&sys, &x);
+        let back = crate::dynamics::release_load(&sys, &c);
+        for (at, what) in [(free::LOAD_POS, "position"), (free::LOAD_VEL, "velocity")] {
+            let e = (v3(&back, at) - v3(&x, at)).norm();
+            assert!(e < 1e-12 * v3(&x, at).norm().max(1.0), "load {what} changes by {e}");
+        }
+        assert_eq!(back.fixed_rows::<7>(0), x.fixed_rows::<7>(0));
+    }
+}

@@ -324,7 +324,7 @@ fn overflowing_radiation_states_end_the_stepping_with_a_non_finite_error() {
 fn bits_of(s: &SimState) -> Vec<u64> {
     let body = match &s.mech {
         Mech::Coupled(x) => x.as_slice().to_vec(),
-        Mech::Free(x) | Mech::Hanging(x) => x.as_slice().to_vec(),
+        Mech::Free(x) | Mech::Hanging(x) | Mech::Tandem(x) => x.as_slice().to_vec(),
     };
     std::iter::once(s.time).chain(body).chain(s.extra.iter().copied()).map(f64::to_bits).collect()
 }
