@@ -71,7 +71,8 @@ def test_case_file_runs_the_same_simulation_as_the_api(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("edit, match", [
-    (("[run]", "[run]\nspeed = 3"), r"\[run\]: unknown key 'speed'; known keys: delay, dt, duration, first_failure, gravity"),
+    (("[run]", "[run]\nspeed = 3"),
+     r"\[run\]: unknown key 'speed'; known keys: delay, dt, duration, first_failure, gravity"),
     (("[output]", "[outputs]"), r"unknown key 'outputs'; known keys: .*output"),
     (("hook_length = 14.89", ""), r"\[cranes\] hook_length is required"),
     (("dt = 0.01", "dt = \"fast\""), r"\[run\] dt must be number, got 'fast'"),
@@ -410,3 +411,12 @@ def test_check_notes_excitation_data_without_waves(tmp_path, capsys):
     assert "wave excitation exc.nc: headings" in out and "no [waves]: the run is in calm water" in out
     assert main(["check", str(write(tmp_path, CASE))]) == 0
     assert "wave excitation: none in the data; the run is in calm water" in capsys.readouterr().out
+
+
+def test_a_case_files_first_failure_reaches_the_run_and_check_says_it(tmp_path, capsys):
+    path = write(tmp_path, CASE.replace("[run]", "[run]\nfirst_failure = 2.5", 1))
+    _, run, _ = load_case(path)
+    assert run["first_failure"] == 2.5
+    assert main(["check", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "first rope fails at t = 2.5 s (the load on both ropes until then), the second at t = 9.1 s" in out

@@ -159,3 +159,22 @@ def test_a_delay_sweep_with_a_later_first_failure_equals_its_runs():
         assert failure == res.attrs["failure_time"] == pytest.approx(1.5 + d)
         side = 1.0 if lift.load_arm >= 0 else -1.0
         assert roll_max == (side * res.ship_attitude.sel(angle="roll")).max()
+
+
+@pytest.mark.slow
+def test_in_waves_the_rigid_ropes_keep_their_length_over_a_minute():
+    from dataclasses import replace
+
+    from lossofload.io.bem import read_capytaine
+    from lossofload.waves import RegularWave
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        h = read_capytaine("tests/data/cylinder_excitation.nc")
+    lift = lol.demo.demo_lift()
+    lift = lift.replace(excitation=replace(h, reference_point=np.asarray(lift.ship.cog, float)))
+    res = _quiet(lift, None, 60.0, 0.01, waves=RegularWave(3.0, 0.8, heading=np.pi / 2), first_failure=NEVER)
+    assert np.all(res.phase.values == 2)
+    assert np.abs(res.load_velocity.values).max() > 1e-3, "the waves move the load"
+    drift = np.abs(_rope_lengths(lift, res) - lift.hook_length).max()
+    assert drift < 1e-9, f"the ropes' lengths drift by {drift} m"

@@ -189,54 +189,62 @@ pub fn constraint_errors(sys: &System, x: &FreeState) -> ([f64; 2], [f64; 2]) {
 }
 
 /// The bound of the position projection's Newton iterations (one is enough for the
-/// drift of a step; the second confirms it).
+/// drift of a step).
 const PROJECTION_ITERATIONS: usize = 4;
 
-/// The constraint gradients `J_i = [n_i, e_i x n_i]` (load translation, rotation in E;
-/// `e_i` the eye from the load COG, E), the errors `|d_i| - L` (or with `velocity` the
-/// rates `n_i . d_i'`), the load's `J M^-1 J^T`, `R_EL` and the inverse inertia in E.
-#[allow(clippy::type_complexity)]
-fn constraint_rows(
-    sys: &System,
-    x: &FreeState,
-    velocity: bool,
-) -> ([(Vector3<f64>, Vector3<f64>); 2], Vector2<f64>, Matrix2<f64>, Matrix3<f64>, Matrix3<f64>) {
+/// The constraints at a state, for [`project`].
+struct Rows {
+    /// The gradients `J_i = [n_i, e_i x n_i]` (load translation, rotation in E; `e_i` the
+    /// eye from the load COG, E).
+    rows: [(Vector3<f64>, Vector3<f64>); 2],
+    /// The length errors `|d_i| - L` and the rates `n_i . d_i'`.
+    g_pos: Vector2<f64>,
+    g_vel: Vector2<f64>,
+    /// The load's `J M^-1 J^T`, `R_EL` and its inverse inertia in E.
+    k: Matrix2<f64>,
+    r_el: Matrix3<f64>,
+    inv_i: Matrix3<f64>,
+}
+
+fn constraint_rows(sys: &System, x: &FreeState) -> Rows {
     let kin = ship_kinematics_free(0.0, x);
     let (ship, load) = body_motions(&kin, x);
     let lb = sys.load();
     let inv_i = load.rotation * lb.inertia_inv() * load.rotation.transpose();
     let mut rows = [(Vector3::zeros(), Vector3::zeros()); 2];
-    let mut g = Vector2::zeros();
+    let (mut g_pos, mut g_vel) = (Vector2::zeros(), Vector2::zeros());
     for i in 0..2 {
         let l = rope_line(sys, i, &ship, &load);
         let len = l.d.norm();
         let n = l.d / len;
         rows[i] = (n, l.eye.cross(&n));
-        g[i] = if velocity { n.dot(&l.d_rate) } else { len - sys.hook_length() };
+        g_pos[i] = len - sys.hook_length();
+        g_vel[i] = n.dot(&l.d_rate);
     }
     let k = Matrix2::from_fn(|i, j| rows[i].0.dot(&rows[j].0) / lb.mass() + rows[i].1.dot(&(inv_i * rows[j].1)));
-    (rows, g, k, load.rotation, inv_i)
+    Rows { rows, g_pos, g_vel, k, r_el: load.rotation, inv_i }
 }
 
 /// Projects the load's pose, then its velocity, onto both rigid constraints, in the
 /// load's mass metric `M = diag(m I, I_E)` (the ship is not moved): the correction
-/// `delta = M^-1 J^T lambda` with `J M^-1 J^T lambda = -g` ([`constraint_rows`]), by
-/// Newton on the pose (to 1e-14 L) and in one solve for the velocity (linear in it).
+/// `delta = M^-1 J^T lambda` with `J M^-1 J^T lambda = -g` ([`Rows`]), by Newton on the
+/// pose (until the lengths are within 1e-14 L; one step takes a step's drift there) and
+/// in one solve for the velocity (linear in it), at the corrected pose.
 pub fn project(sys: &System, x: &mut FreeState) {
     use free::*;
     let m = sys.load().mass();
-    let correction = |rows: &[(Vector3<f64>, Vector3<f64>); 2], lambda: &Vector2<f64>, inv_i: &Matrix3<f64>| {
-        let dx: Vector3<f64> = (rows[0].0 * lambda.x + rows[1].0 * lambda.y) / m;
-        let dtheta: Vector3<f64> = inv_i * (rows[0].1 * lambda.x + rows[1].1 * lambda.y);
-        (dx, dtheta)
+    let correction = |c: &Rows, g: &Vector2<f64>| {
+        let lambda = c.k.lu().solve(&(-g))?;
+        let dx: Vector3<f64> = (c.rows[0].0 * lambda.x + c.rows[1].0 * lambda.y) / m;
+        let dtheta: Vector3<f64> = c.inv_i * (c.rows[0].1 * lambda.x + c.rows[1].1 * lambda.y);
+        Some((dx, dtheta))
     };
+    let mut c = constraint_rows(sys, x);
     for _ in 0..PROJECTION_ITERATIONS {
-        let (rows, g, k, _, inv_i) = constraint_rows(sys, x, false);
-        if g.amax() <= 1e-14 * sys.hook_length() {
+        if c.g_pos.amax() <= 1e-14 * sys.hook_length() {
             break;
         }
-        let Some(lambda) = k.lu().solve(&(-g)) else { return };
-        let (dx, dtheta) = correction(&rows, &lambda, &inv_i);
+        let Some((dx, dtheta)) = correction(&c, &c.g_pos) else { return };
         put3(x, LOAD_POS, &(v3(x, LOAD_POS) + dx));
         let q = q4(x, LOAD_QUAT);
         // the small rotation dtheta (E axes) before R_EL: [1, dtheta / 2] (x) q
@@ -249,12 +257,11 @@ pub fn project(sys: &System, x: &mut FreeState) {
         ];
         crate::rotations::quat_normalize(&mut qn);
         put4(x, LOAD_QUAT, &qn);
+        c = constraint_rows(sys, x);
     }
-    let (rows, g, k, r_el, inv_i) = constraint_rows(sys, x, true);
-    let Some(lambda) = k.lu().solve(&(-g)) else { return };
-    let (dv, dw) = correction(&rows, &lambda, &inv_i);
+    let Some((dv, dw)) = correction(&c, &c.g_vel) else { return };
     put3(x, LOAD_VEL, &(v3(x, LOAD_VEL) + dv));
-    put3(x, LOAD_OMEGA, &(v3(x, LOAD_OMEGA) + r_el.transpose() * dw));
+    put3(x, LOAD_OMEGA, &(v3(x, LOAD_OMEGA) + c.r_el.transpose() * dw));
 }
 
 /// The rigid two-rope state at the first failure as a coupled state on the remaining
