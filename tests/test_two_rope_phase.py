@@ -178,3 +178,16 @@ def test_in_waves_the_rigid_ropes_keep_their_length_over_a_minute():
     assert np.abs(res.load_velocity.values).max() > 1e-3, "the waves move the load"
     drift = np.abs(_rope_lengths(lift, res) - lift.hook_length).max()
     assert drift < 1e-9, f"the ropes' lengths drift by {drift} m"
+
+
+@pytest.mark.slow
+def test_the_early_stop_after_a_later_first_failure_keeps_the_outcomes():
+    lift = dissertation_lift(damping=lol.RollDamping(2e8))
+    delays = [0.0, 1.0, 3.0]
+    kw = dict(first_failure=4.0)
+    full = lol.sweep_delay(lift, delays, 60.0, 0.02, early_stop=False, **kw)
+    stopped = lol.sweep_delay(lift, delays, 60.0, 0.02, early_stop=True, **kw)
+    assert stopped.attrs["early_stop"] == 1 and np.all(stopped.end_time.values < 60.0)
+    assert np.all(stopped.end_time.values > 4.0 + np.array(delays)), "no run stops before its second failure"
+    for name in ("roll_max", "time_of_roll_max", "capsized", "failure_time", "roll_at_delay"):
+        np.testing.assert_array_equal(stopped[name].values, full[name].values)

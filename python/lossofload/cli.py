@@ -321,8 +321,8 @@ def _check_report(case) -> list[str]:
     steps = int(round(run["duration"] / run["dt"]))
     t1 = run.get("first_failure", 0.0)
     delay = "never" if run["delay"] is None else f"at t = {t1 + run['delay']:g} s"
-    both = " (the load on both ropes until then)" if t1 > 0 else ""
-    out.append(f"  simulate: first rope fails at t = {t1:g} s{both}, the second {delay}; {run['duration']:g} s at "
+    first = f"{t1:g} s (the load on both ropes until then)" if t1 > 0 else "0"
+    out.append(f"  simulate: first rope fails at t = {first}, the second {delay}; {run['duration']:g} s at "
                f"dt = {run['dt']:g} s ({steps} steps)")
     st = case.study
     if "delays" in st:
