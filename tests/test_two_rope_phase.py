@@ -150,6 +150,7 @@ def test_the_rigid_first_failure_keeps_the_load_velocity_and_the_energy():
     assert np.array_equal(a.ship_velocity.values, b.ship_velocity.values)
 
 
+@pytest.mark.slow
 def test_a_delay_sweep_with_a_later_first_failure_equals_its_runs():
     lift = dissertation_lift()
     delays = [0.0, 0.73, 2.0]
@@ -191,3 +192,23 @@ def test_the_early_stop_after_a_later_first_failure_keeps_the_outcomes():
     assert np.all(stopped.end_time.values > 4.0 + np.array(delays)), "no run stops before its second failure"
     for name in ("roll_max", "time_of_roll_max", "capsized", "failure_time", "roll_at_delay"):
         np.testing.assert_array_equal(stopped[name].values, full[name].values)
+
+
+def test_the_simulator_and_a_sampled_configuration_take_the_first_failure_as_simulate_does():
+    lift = dissertation_lift()
+    t1, delay, dt = 1.0, 0.5, 0.02
+    res = _quiet(lift, delay, 3.0, dt, first_failure=t1)
+    sim = lol.Simulator(lift, dt, delay=delay, first_failure=t1)
+    sim.step(150)
+    assert sim.first_failure == (t1, pytest.approx(lift.static_rope_tensions[0], rel=1e-9))
+    assert sim.failure[0] == t1 + delay
+    np.testing.assert_array_equal(sim.state.vector, State.from_result(res).vector)
+    # one sample per first failure (the Monte Carlo's entry): the outcome of a sweep of that lift
+    side = 1.0 if lift.load_arm >= 0 else -1.0
+    out = lift._system.sample_configurations(np.array([lift.crane_tips] * 2), np.array([lift.hook_length] * 2),
+                                             np.array([delay, delay]), 3.0, dt, side, np.pi / 2, False,
+                                             first_failures=np.array([0.0, t1]))
+    for i, first in enumerate([0.0, t1]):
+        sw = lol.sweep_delay(lift, [delay], 3.0, dt, first_failure=first, early_stop=False)
+        assert out["roll_max"][i] == sw.roll_max.values[0]
+        assert out["failure_time"][i] == first + delay
