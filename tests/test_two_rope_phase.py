@@ -212,3 +212,14 @@ def test_the_simulator_and_a_sampled_configuration_take_the_first_failure_as_sim
         sw = lol.sweep_delay(lift, [delay], 3.0, dt, first_failure=first, early_stop=False)
         assert out["roll_max"][i] == sw.roll_max.values[0]
         assert out["failure_time"][i] == first + delay
+
+
+def test_a_run_resumed_before_its_first_failure_is_the_run():
+    lift = dissertation_lift()
+    t1, dt = 1.0, 0.02
+    res = _quiet(lift, 0.5, 2.0, dt, first_failure=t1)
+    mid = State.from_result(res, time=0.6)
+    assert mid.phase is Phase.TANDEM
+    rest = _quiet(lift, 0.5, 1.4, dt, initial=mid, first_failure=t1)
+    np.testing.assert_allclose(rest.ship_attitude.values[-1], res.ship_attitude.values[-1], rtol=0, atol=1e-14)
+    np.testing.assert_array_equal(State.from_result(rest).vector, State.from_result(res).vector)
