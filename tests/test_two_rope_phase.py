@@ -123,13 +123,14 @@ def test_the_rigid_parallelogram_swings_with_the_period_of_a_point_pendulum():
 @pytest.mark.slow
 def test_the_elastic_load_bounces_on_two_springs_in_parallel():
     k_tip = 4e8
-    lift = _fixed_ship_lift(ropes=[ROPE, ROPE], tip_stiffness=[None, np.eye(3) * k_tip])
+    # equal ropes and tips either side of the load COG: the bounce is a pure heave
+    lift = _fixed_ship_lift(ropes=[ROPE, ROPE], tip_stiffness=[np.eye(3) * k_tip] * 2)
     start = _swinging(lift, [0.0, 0.0, 0.01])
     res = _quiet(lift, None, 6.0, 0.001, initial=start, first_failure=NEVER)
     period = _period(res.time.values, res.load_position.sel(axis="z").values)
     k = ROPE.falls * ROPE.ea / lift.hook_length
-    k2 = 1.0 / (1.0 / k + 1.0 / k_tip)  # the rope in series with its tip
-    expected = 2 * np.pi / np.sqrt((k + k2) / LOAD_MASS)
+    k_eff = 1.0 / (1.0 / k + 1.0 / k_tip)  # each rope in series with its tip
+    expected = 2 * np.pi / np.sqrt((k_eff + k_eff) / LOAD_MASS)
     assert period == pytest.approx(expected, rel=0.01)
 
 
