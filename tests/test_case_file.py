@@ -71,7 +71,8 @@ def test_case_file_runs_the_same_simulation_as_the_api(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("edit, match", [
-    (("[run]", "[run]\nspeed = 3"), r"\[run\]: unknown key 'speed'; known keys: delay, dt, duration, gravity"),
+    (("[run]", "[run]\nspeed = 3"),
+     r"\[run\]: unknown key 'speed'; known keys: delay, dt, duration, first_failure, gravity"),
     (("[output]", "[outputs]"), r"unknown key 'outputs'; known keys: .*output"),
     (("hook_length = 14.89", ""), r"\[cranes\] hook_length is required"),
     (("dt = 0.01", "dt = \"fast\""), r"\[run\] dt must be number, got 'fast'"),
@@ -382,6 +383,34 @@ def test_sweep_passes_the_waves(tmp_path, capsys):
         assert "RegularWave(amplitude=1.0" in saved.attrs["waves"]
 
 
+@pytest.mark.slow
+def test_monte_carlo_samples_the_sea_of_the_waves_and_prints_the_exceedance(tmp_path, capsys):
+    import scipy.stats
+
+    text = WAVE_CASE.replace('file = "out.nc"', 'file = "out.nc"\nplot = "mc.png"') + textwrap.dedent("""
+        [study]
+        distribution = "uniform"
+        distribution_args = [0.0, 6.0]
+        n = 6
+        seed = 3
+    """)
+    path = waves_case(tmp_path, 'type = "jonswap"\nhs = 2.0\ntp = 8.0\nheading_deg = 90\nn_components = 40\n'
+                                'omega_range = [0.2, 2.0]\nexcitation = "exc.nc"\n', base=text)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert main(["monte-carlo", str(path)]) == 0
+        case = read_case(path)
+        ref = lol.monte_carlo(case.lift, scipy.stats.uniform(0.0, 6.0), 6, 3, 10.0, 0.01, waves=case.waves)
+    out = capsys.readouterr().out
+    assert "P(phi_max > level) over 6 samples in long-crested JONSWAP Hs 2 m, Tp 8 s" in out
+    assert "level [deg]         P     lower     upper       k       n" in out
+    assert "no dynamic-roll limit: the criteria need the lever-arm curves of a hull" in out
+    assert (tmp_path / "mc.png").stat().st_size > 10_000
+    with xr.open_dataset(tmp_path / "out.nc") as saved:
+        np.testing.assert_array_equal(saved.roll_max.values, ref.roll_max.values)
+        np.testing.assert_array_equal(saved.wave_seed.values, ref.wave_seed.values)
+
+
 def test_check_reports_the_excitation_and_the_energy_outside(tmp_path, capsys):
     # Pierson-Moskowitz hs 2 m, tp 8 s on the barge's data (0.2 .. 2.0 rad/s): its m0
     # below omega is hs^2/16 exp(-5/4 (wp/omega)^4), so the fraction outside the data is
@@ -410,3 +439,52 @@ def test_check_notes_excitation_data_without_waves(tmp_path, capsys):
     assert "wave excitation exc.nc: headings" in out and "no [waves]: the run is in calm water" in out
     assert main(["check", str(write(tmp_path, CASE))]) == 0
     assert "wave excitation: none in the data; the run is in calm water" in capsys.readouterr().out
+
+
+# [wind] and [drag]: the case's wind and the hull's lateral resistance
+WIND_CASE = CASE.replace("inertia = [3.4e9, 3.3e10, 3.3e10]",
+                         "inertia = [3.4e9, 3.3e10, 3.3e10]\ncog = [70.0, 0.0, 11.0]") + """
+[wind]
+speed = 20.0
+direction_deg = -90.0
+area = 3000.0
+centre = [70.0, 0.0, 25.0]
+gust = "npd"
+seed = 4
+
+[drag]
+coefficient = 1.0
+length = 140.0
+draught = 9.0
+"""
+
+
+@pytest.mark.slow
+def test_wind_and_drag_sections_run_the_apis_simulation_and_check_reports_them(tmp_path, capsys):
+    """[wind] and [drag] give the Wind and CrossFlowDrag of the API, bit for bit; check
+    reports the wind's height and mean speed and the drag's draught."""
+    path = write(tmp_path, WIND_CASE)
+    assert main(["simulate", str(path)]) == 0
+    ship = lol.RigidBody(2.21e7, np.diag([3.4e9, 3.3e10, 3.3e10]), cog=(70.0, 0.0, 11.0))
+    lift = lol.TandemLift(ship, lol.RigidBody(1.2e6, 1.2e6 * np.diag(cases.LOAD_RADII_OF_GYRATION) ** 2),
+                          cases.CRANE_TIPS, cases.EYES, cases.HOOK_LENGTH,
+                          hydrostatics=lol.LinearHydrostatics(cases.LINEAR_STIFFNESS, 2.286e8),
+                          damping=lol.RollDamping(2e8), drag=lol.CrossFlowDrag(1.0, length=140.0, draught=9.0))
+    wind = lol.Wind(20.0, np.radians(-90.0), 3000.0, (70.0, 0.0, 25.0), gust="npd", seed=4)
+    ref = lol.simulate(lift, delay=6.6, duration=10.0, dt=0.01, wind=wind)
+    with xr.open_dataset(tmp_path / "out.nc") as saved:
+        np.testing.assert_array_equal(saved.ship_attitude.values, ref.ship_attitude.values)
+        assert float(np.abs(saved.wind_work).max()) > 0.0
+    capsys.readouterr()
+    assert main(["check", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "wind: Wind(speed=20.0" in out and "cross-flow drag: C_D 1, length 140 m, draught 9 m" in out
+
+
+def test_a_case_files_first_failure_reaches_the_run_and_check_says_it(tmp_path, capsys):
+    path = write(tmp_path, CASE.replace("[run]", "[run]\nfirst_failure = 2.5", 1))
+    _, run, _ = load_case(path)
+    assert run["first_failure"] == 2.5
+    assert main(["check", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "first rope fails at t = 2.5 s (the load on both ropes until then), the second at t = 9.1 s" in out

@@ -11,7 +11,7 @@ from ._core import __version__
 from .errors import InputError, LossOfLoadError, PassivityError, SimulationError, TableRangeError
 
 if _typing.TYPE_CHECKING:
-    from . import bem, constants, demo, hulls, waves
+    from . import bem, constants, demo, hulls, waves, wind
     from .demo import ship as demo_ship
     from .hydrostatics import (
         Equilibrium,
@@ -43,6 +43,7 @@ if _typing.TYPE_CHECKING:
         simulate,
         simulate_many,
     )
+    from .model.drag import CrossFlowDrag
     from .model.rope import Rope
     from .radiation import (
         DOF_NAMES,
@@ -64,7 +65,7 @@ if _typing.TYPE_CHECKING:
     from .stability import criteria, ikeda, loading
     from .stability.ikeda import BilgeKeel, demo_bilge_keels, ikeda_roll_damping
     from .studies import compare_configurations, gm_threshold, load_yaw, sweep_configurations, sweep_delay
-    from .studies.monte_carlo import monte_carlo
+    from .studies.monte_carlo import exceedance, monte_carlo, monte_carlo_sample
     from .studies.sweep import sweep_breaking_load
     from .waves import (
         IrregularWave,
@@ -76,6 +77,7 @@ if _typing.TYPE_CHECKING:
         wave_number,
     )
     from .waves.rao import rao
+    from .wind import Wind
 
 if _typing.TYPE_CHECKING:  # the fleet study (docs/fleet.md)
     from . import fleet
@@ -113,6 +115,10 @@ _SOURCES = {
                      "wave_number"], ".waves"),
     "rao": ".waves.rao",
     **_SOURCES_BEM,
+    # the Monte Carlo's exceedance and the rerun of one of its samples
+    **dict.fromkeys(["exceedance", "monte_carlo_sample"], ".studies"),
+    # wind and the hull's lateral resistance
+    "wind": "module:.wind", "Wind": ".wind", "CrossFlowDrag": ".model.drag",
     **_SOURCES_FLEET,
 }
 __getattr__, __dir__ = _lazy.attach(__name__, _SOURCES, shadowed=("hydrostatics",))
@@ -199,6 +205,12 @@ __all__ = [
     # the BEM solves and the parametric hulls
     "bem",
     "hulls",
+    "exceedance",
+    "monte_carlo_sample",
+    # wind and the hull's lateral resistance
+    "wind",
+    "Wind",
+    "CrossFlowDrag",
     # the fleet study
     "fleet",
 ]

@@ -14,7 +14,9 @@ __all__ = ["ConvolutionRadiation", "FloatingTable", "HydrostaticTable", "INTERRU
            "check_mass", "check_rigid_body", "check_rope", "check_table_grid", "clipped_integrals",
            "difference_poses", "difference_steps", "hanging_load", "level_search", "newton", "outcome_columns",
            "point_load_net", "ramp_factor", "rotation_heel_trim", "state_channels", "stiffness_from_differences",
-           "tait_bryan_angles"]
+           "tait_bryan_angles",
+           # wind and the hull's lateral resistance
+           "Wind", "CrossFlowDrag"]
 
 __version__: str
 #: The early stop's least margin (lol_core::sweep::STOP_MARGIN): the energy bound must
@@ -84,12 +86,23 @@ class WaveExcitation:
     @property
     def displaced(self) -> bool: ...
 
+@final
+class Wind:
+    def __new__(cls, mean_speed: float, direction: float, area: float, coefficient: float, rho_air: float,
+                centre: npt.NDArray[np.float64], gust: npt.NDArray[np.float64], gust_dt: float) -> Self: ...
+    def speed(self, t: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
+
+@final
+class CrossFlowDrag:
+    def __new__(cls, rho: float, coefficient: float, draught: float, length: float, strips: int,
+                centre: npt.NDArray[np.float64]) -> Self: ...
+
 _State = tuple[str, npt.NDArray[np.float64], npt.NDArray[np.float64], float]
 _Run = tuple[npt.NDArray[np.float64], npt.NDArray[np.float64] | None, _State]
 #: outcomes by name (lol_core::sweep::Outcome): "delay", "failed", "roll_max", ... (bool flags, float values)
 _Outcomes = dict[str, npt.NDArray[np.float64] | npt.NDArray[np.bool_]]
 _ForceModel = (LinearHydrostatics | HydrostaticTable | StateSpaceRadiation | ConvolutionRadiation | RollDamping
-               | WaveExcitation)
+               | WaveExcitation | Wind | CrossFlowDrag)
 # (ea or None, falls, damping, breaking_load or None, breaking_duration)
 _Rope = tuple[float | None, int, float, float | None, float]
 
@@ -126,20 +139,28 @@ class System:
     def run(self, kind: str, state: npt.NDArray[np.float64], extra: npt.NDArray[np.float64], time: float,
             delay: float | None, duration: float, dt: float, output_every: int = 1,
             record_states: bool = False, capsize_angle: float | None = None,
-            keep_on_error: bool = False) -> tuple[_Run, float | None, str | None]: ...
+            keep_on_error: bool = False, first_failure: float | None = None
+            ) -> tuple[_Run, float | None, str | None, tuple[float, float] | None]: ...
     def sweep_delays(self, state: npt.NDArray[np.float64], extra: npt.NDArray[np.float64], time: float,
                      delays: list[float], duration: float, dt: float, side: float, capsize_angle: float,
-                     early_stop: bool = False, kind: str = "coupled") -> _Outcomes: ...
+                     early_stop: bool = False, kind: str = "coupled",
+                     first_failure: float | None = None) -> _Outcomes: ...
     def sweep_breaking_loads(self, kind: str, state: npt.NDArray[np.float64], extra: npt.NDArray[np.float64],
                              time: float, breaking_loads: list[float | None], delays: list[float | None],
                              duration: float, dt: float, side: float, capsize_angle: float,
-                             early_stop: bool = False) -> _Outcomes: ...
+                             early_stop: bool = False, first_failure: float | None = None) -> _Outcomes: ...
     def sample_configurations(self, crane_tips: npt.NDArray[np.float64], hook_lengths: npt.NDArray[np.float64],
                               delays: npt.NDArray[np.float64], duration: float, dt: float, side: float,
-                              capsize_angle: float, early_stop: bool = False) -> _Outcomes: ...
+                              capsize_angle: float, early_stop: bool = False,
+                              first_failures: npt.NDArray[np.float64] | None = None) -> _Outcomes: ...
+    def sample_forces(self, forces: Sequence[_ForceModel], state: npt.NDArray[np.float64],
+                      extra: npt.NDArray[np.float64], time: float, delays: Sequence[float], duration: float,
+                      dt: float, side: float, capsize_angle: float, early_stop: bool = False,
+                      kind: str = "coupled") -> _Outcomes: ...
     def run_many(self, kind: str, state: npt.NDArray[np.float64], extra: npt.NDArray[np.float64], time: float,
                  delays: Sequence[float | None], duration: float, dt: float, output_every: int = 1,
-                 record_states: bool = False) -> list[_Run]: ...
+                 record_states: bool = False, first_failure: float | None = None) -> list[_Run]: ...
+    def tandem_state(self, kind: str, state: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
 
 def channels() -> list[tuple[str, int]]: ...
 def ramp_factor(t: npt.NDArray[np.float64], duration: float, start: float) -> npt.NDArray[np.float64]: ...
@@ -184,9 +205,12 @@ def tait_bryan_angles(quaternions: npt.NDArray[np.float64]) -> npt.NDArray[np.fl
 @final
 class Simulator:
     def __new__(cls, system: System, kind: str, state: npt.NDArray[np.float64], extra: npt.NDArray[np.float64],
-                time: float, dt: float, delay: float | None = None) -> Simulator: ...
+                time: float, dt: float, delay: float | None = None,
+                first_failure: float | None = None) -> Simulator: ...
     def step(self, n: int = 1) -> None: ...
     @property
     def state(self) -> tuple[str, npt.NDArray[np.float64], npt.NDArray[np.float64], float]: ...
     @property
     def failure(self) -> tuple[float, float] | None: ...
+    @property
+    def first_failure(self) -> tuple[float, float] | None: ...
