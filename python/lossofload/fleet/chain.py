@@ -149,25 +149,12 @@ def prepare(member, settings: FleetSettings) -> Prepared:
             np.linspace(grid[0], grid[-1], settings.bem_frequencies)
         panel = None if settings.bem_panels is None else p.lpp / settings.bem_panels
         t0 = time.perf_counter()
-        hydro = capytaine(_bem_mesh(p, panel), waterline=p.draught, **options)
+        hydro = capytaine(p, panel_size=panel, **options)
         bem_time = time.perf_counter() - t0  # a few ms where capytaine's own cache had it
         table = table_of(p.hull(), p.depth, settings, hydro.rho, hydro.g)
         return Prepared(table, hydro, bem_time)
     raise InputError(f"a fleet member must be a DataMember, CaseMember or ParametricMember, got "
                      f"{type(member).__name__}")
-
-
-def _bem_mesh(particulars, panel_size):
-    """The particulars' BEM mesh with the vertices that lie on the design waterline to
-    round-off (within 1e-9 Lpp; the generator leaves some 1e-10 m off it) put on it:
-    Capytaine's clipping at the waterline refuses a vertex a hair above or below it."""
-    from ..hydrostatics.hull import Hull
-
-    mesh = particulars.bem_hull(panel_size)
-    v = np.array(mesh.vertices, float)
-    near = np.abs(v[:, 2] - particulars.draught) <= 1e-9 * particulars.lpp
-    v[near, 2] = particulars.draught
-    return Hull(v, mesh.faces, mesh.reference_point, name=mesh.name)
 
 
 def table_of(hull, depth: float, settings: FleetSettings, rho: float, g: float):
