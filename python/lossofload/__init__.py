@@ -79,8 +79,14 @@ if _typing.TYPE_CHECKING:
     from .waves.rao import rao
     from .wind import Wind
 
+if _typing.TYPE_CHECKING:  # the fleet study (docs/fleet.md)
+    from . import fleet
+
 # the BEM solves (Capytaine, an optional extra) and the parametric hulls: imported at their first use
 _SOURCES_BEM = {"bem": "module:.bem", "hulls": "module:.hulls"}
+
+# the fleet study (docs/fleet.md): imported at its first use
+_SOURCES_FLEET = {"fleet": "module:.fleet"}
 
 # everything else is imported at its first use (lossofload._lazy): `import lossofload`
 # and `lossofload --help` do not load xarray, SciPy or the fitting code
@@ -113,6 +119,7 @@ _SOURCES = {
     **dict.fromkeys(["exceedance", "monte_carlo_sample"], ".studies"),
     # wind and the hull's lateral resistance
     "wind": "module:.wind", "Wind": ".wind", "CrossFlowDrag": ".model.drag",
+    **_SOURCES_FLEET,
 }
 __getattr__, __dir__ = _lazy.attach(__name__, _SOURCES, shadowed=("hydrostatics",))
 
@@ -204,4 +211,6 @@ __all__ = [
     "wind",
     "Wind",
     "CrossFlowDrag",
+    # the fleet study
+    "fleet",
 ]
