@@ -191,7 +191,7 @@ def capytaine(hull: Hull | HullParticulars, *, waterline: float | None = None, f
     n_jobs, n_threads : int
         Capytaine's parallelism: ``n_jobs`` processes (joblib) over the frequencies, each
         solve on ``n_threads`` OpenMP threads (None: as many as OpenMP takes, all cores
-        unless ``OMP_NUM_THREADS`` says otherwise; setting it needs ``threadpoolctl``).
+        unless ``OMP_NUM_THREADS`` says otherwise; set through ``threadpoolctl``, in the ``[bem]`` extra).
         A fleet of ships run as parallel tasks wants ``n_jobs=1, n_threads=1``.
     cache : bool
         Keep the result in the user's cache (lossofload._cache), keyed by the SHA-256 of
