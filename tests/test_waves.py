@@ -144,6 +144,24 @@ def test_quantile_inverts_the_cumulative_energy():
         np.testing.assert_allclose(spec.cumulative(spec.quantile(e)), e, rtol=1e-12)
 
 
+def test_jonswap_quantile_is_the_root_of_the_cumulative_energy_to_its_rounding():
+    """JONSWAP's inverse (a table, a cubic in the cell, Newton steps) against the
+    bisection to the last bit, over the whole range of energies and peak widths: within
+    1e-12 relative in frequency where the cumulative energy's rounding allows it (its
+    slope S omega above 1e-3 m0), and each frequency a root of C(omega) = E to 1e-15 m0
+    (the frequency one step of the table away is off by 1e-3 of m0)."""
+    from lossofload.waves.spectra import Spectrum
+
+    e_unit = np.concatenate([np.random.default_rng(0).uniform(0.0, 1.0, 500), [1e-200, 1e-9, 1.0 - 1e-9]])
+    for spec in (lol.Jonswap(1.5, 8.0), lol.Jonswap(4.0, 12.0, gamma=1.0), lol.Jonswap(0.5, 3.0, gamma=7.0)):
+        e = e_unit * spec.m0
+        fast, exact = spec.quantile(e), Spectrum.quantile(spec, e)
+        conditioned = spec.spectrum(exact) * exact > 1e-3 * spec.m0
+        assert conditioned.sum() > 300
+        np.testing.assert_allclose(fast[conditioned], exact[conditioned], rtol=1e-12, atol=0.0)
+        np.testing.assert_allclose(spec.cumulative(fast), e, rtol=0.0, atol=1e-15 * spec.m0)
+
+
 # --- dispersion ------------------------------------------------------------------------
 
 def test_deep_water_dispersion():

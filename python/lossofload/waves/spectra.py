@@ -43,6 +43,10 @@ _PANELS, _NODES = 16, 16
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(_NODES)
 _BISECTIONS = 2100  # bisection halvings of a quantile at the most (it stops at the last bit, within 1100)
 _WIDENINGS = 1100  # doublings of a quantile's bracket at the most (from the peak frequency to the largest double)
+# JONSWAP's inverse: a table of the cumulative energy on frequencies in geometric
+# progression over [wp / 4, 32 wp] (its ends hold 1e-139 and 1 - 1.2e-6 of m0), a cubic
+# Hermite of omega(E) in the cell, then Newton's steps with the density as derivative
+_TABLE_RANGE, _TABLE_NODES, _NEWTON_STEPS = (0.25, 32.0), 4097, 2
 
 
 class WaveWarning(UserWarning):
@@ -306,6 +310,39 @@ class Jonswap(Spectrum):
 
     def cumulative(self, omega) -> np.ndarray:
         return self._scale * (_pm_cumulative(self.hs, self.peak_frequency, omega) + self._extra(omega))
+
+    @cached_property
+    def _inverse_table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The frequencies, cumulative energies and densities of the inverse's table."""
+        lo, hi = _TABLE_RANGE
+        w = self.peak_frequency * np.geomspace(lo, hi, _TABLE_NODES)
+        return w, self.cumulative(w), self.spectrum(w)
+
+    def quantile(self, energy) -> np.ndarray:
+        """The frequency [rad/s] below which the spectrum holds ``energy`` [m^2] (0 <= energy
+        <= m0): in the table's cell of the energy, the cubic Hermite of omega(E) (slopes
+        1/S at the nodes), clipped to the cell, then two Newton steps on the cumulative
+        energy with the density as its derivative, kept in the cell: to about 1e-14
+        relative, the rounding of the cumulative energy. Energies beyond the table (within
+        1e-139 of 0 or 1.2e-6 of m0) by the bisection of :meth:`Spectrum.quantile`."""
+        e = _energies(energy, self.m0)
+        w, c, s = self._inverse_table
+        inside = (e > c[0]) & (e < c[-1])
+        out = np.empty_like(e)
+        if not np.all(inside):
+            out[~inside] = Spectrum.quantile(self, e[~inside])
+        ei = e[inside]
+        j = np.clip(np.searchsorted(c, ei, side="right") - 1, 0, c.size - 2)
+        w0, w1, h = w[j], w[j + 1], c[j + 1] - c[j]
+        t = (ei - c[j]) / h
+        t2, t3 = t * t, t * t * t
+        x = ((2 * t3 - 3 * t2 + 1) * w0 + (t3 - 2 * t2 + t) * h / s[j] + (-2 * t3 + 3 * t2) * w1
+             + (t3 - t2) * h / s[j + 1])
+        x = np.clip(x, w0, w1)
+        for _ in range(_NEWTON_STEPS):
+            x = np.clip(x - (self.cumulative(x) - ei) / self.spectrum(x), w0, w1)
+        out[inside] = x
+        return out
 
     def moment(self, n: int) -> float:
         n = _moment_order(n)
