@@ -153,10 +153,13 @@ class System:
                               delays: npt.NDArray[np.float64], duration: float, dt: float, side: float,
                               capsize_angle: float, early_stop: bool = False,
                               first_failures: npt.NDArray[np.float64] | None = None) -> _Outcomes: ...
-    def sample_forces(self, forces: Sequence[_ForceModel], state: npt.NDArray[np.float64],
+    def sample_forces(self, forces: Sequence[Sequence[_ForceModel]], state: npt.NDArray[np.float64],
                       extra: npt.NDArray[np.float64], time: float, delays: Sequence[float], duration: float,
                       dt: float, side: float, capsize_angle: float, early_stop: bool = False,
-                      kind: str = "coupled") -> _Outcomes: ...
+                      kind: str = "coupled", first_failures: Sequence[float] | None = None,
+                      tandem_state: npt.NDArray[np.float64] | None = None,
+                      tandem_extra: npt.NDArray[np.float64] | None = None,
+                      durations: Sequence[float] | None = None) -> _Outcomes: ...
     def run_many(self, kind: str, state: npt.NDArray[np.float64], extra: npt.NDArray[np.float64], time: float,
                  delays: Sequence[float | None], duration: float, dt: float, output_every: int = 1,
                  record_states: bool = False, first_failure: float | None = None) -> list[_Run]: ...

@@ -504,40 +504,67 @@ pub fn sweep_breaking_loads(
         .collect()
 }
 
-// ---------------------------------------------------------------- samples, each with a force of its own
+// ---------------------------------------------------------------- samples, each with forces of its own
 
-/// Outcomes of one run per sample, sample `i` on `base` with `forces[i]` after its
-/// other force models (e.g. the sample's own sea, a `WaveExcitation`) and failing at
-/// `delays[i]`, all from `start` (a state of `base` with the extra force's states
-/// appended), in parallel. Each equals [`sweep_delays`] of `base.with_force(forces[i])`
-/// with its one delay, bit for bit, whatever the threads. The early stop is each run's
-/// own certificate (none where a force's energy cannot be bounded).
+/// One sample of [`sample_forces`]: its own forces after the base system's (e.g. its
+/// realisation of the sea, a `WaveExcitation`, and of the gusts, a `Wind`), when its
+/// first rope fails and the delay of the second after it.
+#[derive(Clone)]
+pub struct ForcedSample {
+    pub forces: Vec<std::sync::Arc<dyn crate::forces::ShipForce>>,
+    /// When the first rope fails [s]: 0 at the start (the run starts from `start`, on the
+    /// remaining rope); later, from the two-rope start (`tandem_start`), the load riding
+    /// on both ropes until then (the two-rope phase, [`crate::tandem`]).
+    pub first_failure: f64,
+    /// Time from the first failure to the second [s].
+    pub delay: f64,
+    /// The run's length from the start [s] (`None`: the spec's).
+    pub duration: Option<f64>,
+}
+
+/// Outcomes of one run per sample, sample `i` on `base` with `samples[i].forces` after
+/// its other force models, its first rope failing at `samples[i].first_failure` and
+/// the second `samples[i].delay` after it: from `start` when the first failure is at
+/// 0, else from `tandem_start` (both states of `base` with the extra forces' states
+/// appended), in parallel. Each equals [`sweep_delays`] of `base` with the sample's
+/// forces from that start with its one delay (and the first failure of the spec), bit
+/// for bit, whatever the threads. The early stop is each run's own certificate (none
+/// where a force's energy cannot be bounded).
 pub fn sample_forces(
     base: &System,
-    forces: &[std::sync::Arc<dyn crate::forces::ShipForce>],
+    samples: &[ForcedSample],
     start: &SimState,
-    delays: &[f64],
+    tandem_start: Option<&SimState>,
     spec: &SweepSpec,
 ) -> Result<Vec<Outcome>> {
-    if delays.len() != forces.len() {
-        return Err(Error::invalid(
-            "delays",
-            format!("has {} values for {} forces: give one a sample", delays.len(), forces.len()),
-        ));
-    }
-    forces
+    samples
         .par_iter()
-        .zip(delays.par_iter())
         .enumerate()
-        .map(|(i, (force, &delay))| {
+        .map(|(i, sample)| {
             let named = |e: Error| match e {
                 Error::InvalidInput { name, reason } => {
                     Error::InvalidInput { name: format!("sample {i}: {name}"), reason }
                 }
                 other => other,
             };
-            let sys = base.with_force(force.clone()).map_err(named)?;
-            let mut out = sweep_delays(&sys, start, &[delay], spec).map_err(named)?;
+            let mut own: Option<System> = None;
+            for force in &sample.forces {
+                own = Some(own.as_ref().unwrap_or(base).with_force(force.clone()).map_err(named)?);
+            }
+            let sys = own.as_ref().unwrap_or(base);
+            let (mut spec, mut delay, mut from) = (*spec, sample.delay, start);
+            spec.duration = sample.duration.unwrap_or(spec.duration);
+            if sample.first_failure != 0.0 {
+                from = tandem_start.ok_or_else(|| {
+                    named(Error::invalid(
+                        "first_failure",
+                        "is after the start but no two-rope start was given: give tandem_start",
+                    ))
+                })?;
+                spec.first_failure = Some(sample.first_failure);
+                delay += sample.first_failure;
+            }
+            let mut out = sweep_delays(sys, from, &[delay], &spec).map_err(named)?;
             out.pop().ok_or_else(|| Error::Numerical("internal: no outcome".into()))
         })
         .collect::<Vec<Result<Outcome>>>()
@@ -620,22 +647,54 @@ mod tests {
         assert!(number("failure_time")[1].is_nan(), "the second delay's rope did not fail");
     }
 
-    /// Each sample with its own force is the sweep of the lift with that force, bit for bit.
+    /// Each sample with its own forces is the sweep of the lift with those forces, bit for
+    /// bit; a sample whose first rope fails later runs from the two-rope start with that
+    /// first failure, as the sweep of its system does.
     #[test]
     fn samples_with_their_own_forces_are_the_sweeps_of_their_systems() {
         let sys = damped();
         let forces: Vec<Arc<dyn ShipForce>> =
             [1e8, 4e8].iter().map(|&d| Arc::new(RollDamping::new(d, 0.0).unwrap()) as Arc<dyn ShipForce>).collect();
-        // the start holds the extra force's states too (the same for both dampings)
-        let s = start(&sys.with_force(forces[0].clone()).unwrap());
-        let spec = SweepSpec { duration: 4.0, dt: 0.02, side: -1.0, capsize_angle: 1.5, early_stop: false };
-        let delays = [1.5, 1.5];
-        let out = sample_forces(&sys, &forces, &s, &delays, &spec).unwrap();
-        for (i, f) in forces.iter().enumerate() {
-            let own = sys.with_force(f.clone()).unwrap();
-            assert_eq!(out[i], sweep_delays(&own, &s, &[delays[i]], &spec).unwrap()[0]);
+        // the starts hold the extra force's states too (the same for both dampings)
+        let with = sys.with_force(forces[0].clone()).unwrap();
+        let s = start(&with);
+        let tandem = crate::tandem::tandem_of(&with, &s.mech).unwrap();
+        let ts =
+            SimState { time: 0.0, mech: Mech::Tandem(tandem), extra: initial_extra(&with, 0.0, &Mech::Tandem(tandem)) };
+        let spec = SweepSpec {
+            first_failure: None,
+            duration: 4.0,
+            dt: 0.02,
+            side: -1.0,
+            capsize_angle: 1.5,
+            early_stop: false,
+        };
+        let samples: Vec<ForcedSample> = [(0, 0.0), (1, 0.0), (0, 0.8), (1, 0.5)]
+            .iter()
+            .map(|&(k, t1)| ForcedSample {
+                forces: vec![forces[k].clone()],
+                first_failure: t1,
+                delay: 1.5,
+                duration: None,
+            })
+            .collect();
+        let out = sample_forces(&sys, &samples, &s, Some(&ts), &spec).unwrap();
+        for (i, sample) in samples.iter().enumerate() {
+            let own = sys.with_force(sample.forces[0].clone()).unwrap();
+            let expected = if sample.first_failure == 0.0 {
+                sweep_delays(&own, &s, &[sample.delay], &spec).unwrap()[0]
+            } else {
+                let spec = SweepSpec { first_failure: Some(sample.first_failure), ..spec };
+                sweep_delays(&own, &ts, &[sample.first_failure + sample.delay], &spec).unwrap()[0]
+            };
+            assert_eq!(out[i], expected);
         }
         assert_ne!(out[0], out[1], "the two dampings give two outcomes");
-        assert!(sample_forces(&sys, &forces, &s, &delays[..1], &spec).is_err());
+        assert_ne!(out[0], out[2], "the first failure moves the outcome");
+        assert_eq!(out[2].delay, 0.8 + 1.5, "the second failure is at the first plus the delay");
+        assert!(
+            sample_forces(&sys, &samples, &s, None, &spec).is_err(),
+            "a later first failure needs the two-rope start"
+        );
     }
 }

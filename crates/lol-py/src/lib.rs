@@ -1095,16 +1095,20 @@ impl System {
         })
     }
 
-    /// One run per sample, sample i with `forces[i]` after this system's force models
-    /// (its own sea) and failing at `delays[i]`, all from one start state (with the extra
-    /// force's states appended), in parallel over threads (GIL released). Outcomes as in
-    /// `sweep_delays`.
-    #[pyo3(signature = (forces, state, extra, time, delays, duration, dt, side, capsize_angle, early_stop=false, kind="coupled"))]
+    /// One run per sample, sample i with the forces `forces[i]` after this system's force
+    /// models (its own sea, its own gusts), its first rope failing at `first_failures[i]`
+    /// (default 0) and the second `delays[i]` after it, running to `durations[i]` from the
+    /// start (default `duration`): from the start state when its
+    /// first failure is 0, else from the two-rope start (`tandem_state`, `tandem_extra`;
+    /// both with the extra forces' states appended), in parallel over threads (GIL
+    /// released). Outcomes as in `sweep_delays`.
+    #[pyo3(signature = (forces, state, extra, time, delays, duration, dt, side, capsize_angle, early_stop=false,
+                        kind="coupled", first_failures=None, tandem_state=None, tandem_extra=None, durations=None))]
     #[allow(clippy::too_many_arguments)]
     fn sample_forces<'py>(
         &self,
         py: Python<'py>,
-        forces: Vec<Bound<'py, PyAny>>,
+        forces: Vec<Vec<Bound<'py, PyAny>>>,
         state: PyReadonlyArray1<f64>,
         extra: PyReadonlyArray1<f64>,
         time: f64,
@@ -1115,14 +1119,53 @@ impl System {
         capsize_angle: f64,
         early_stop: bool,
         kind: &str,
+        first_failures: Option<Vec<f64>>,
+        tandem_state: Option<PyReadonlyArray1<f64>>,
+        tandem_extra: Option<PyReadonlyArray1<f64>>,
+        durations: Option<Vec<f64>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
-            let forces = forces.iter().map(force_model).collect::<PyResult<Vec<_>>>()?;
+            let n = forces.len();
+            let firsts = first_failures.unwrap_or_else(|| vec![0.0; n]);
+            let lengths: Vec<Option<f64>> = match durations {
+                Some(d) => d.into_iter().map(Some).collect(),
+                None => vec![None; n],
+            };
+            if delays.len() != n || firsts.len() != n || lengths.len() != n {
+                return Err(input_error(format!(
+                    "forces, delays, first_failures and durations must have one entry a sample; got {n}, {}, {}, {}",
+                    delays.len(),
+                    firsts.len(),
+                    lengths.len()
+                )));
+            }
+            let samples = forces
+                .iter()
+                .zip(delays.iter().zip(&firsts).zip(&lengths))
+                .map(|(f, ((&delay, &first_failure), &duration))| {
+                    Ok(sweep::ForcedSample {
+                        forces: f.iter().map(force_model).collect::<PyResult<Vec<_>>>()?,
+                        first_failure,
+                        delay,
+                        duration,
+                    })
+                })
+                .collect::<PyResult<Vec<_>>>()?;
             let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
+            let tandem = match (&tandem_state, &tandem_extra) {
+                (Some(x), Some(e)) => Some(state_from("tandem", x.as_slice()?, e.as_slice()?.to_vec(), 0.0)?),
+                (None, None) => None,
+                _ => {
+                    return Err(input_error(
+                        "tandem_state and tandem_extra go together: give both or neither".to_string(),
+                    ))
+                }
+            };
             let spec = sweep_spec(duration, dt, side, capsize_angle, early_stop);
             let sys = self.inner.clone();
-            let out =
-                interruptible(py, || fenced(|| Ok(sweep::sample_forces(&sys, &forces, &start, &delays, &spec)?)))?;
+            let out = interruptible(py, || {
+                fenced(|| Ok(sweep::sample_forces(&sys, &samples, &start, tandem.as_ref(), &spec)?))
+            })?;
             outcomes_to(py, &out)
         })
     }

@@ -203,7 +203,8 @@ class DirectAssessment:
     no dynamic-roll criterion: the probability that phi_max exceeds the dynamic-roll
     limit ``limit`` [rad] (:data:`DYNAMIC_ROLL_CRITERION`) in the stated sea state
     ``sea``, from a Monte Carlo over the delay (``distribution``) and the sea's
-    realisations: ``probability`` with its Clopper-Pearson ``confidence`` bounds
+    realisations (and ``wind``, its gusts', and ``first_failure``, the first failure's
+    distribution, when the study had them): ``probability`` with its Clopper-Pearson ``confidence`` bounds
     (``lower``, ``upper``), ``exceedances`` of ``n`` samples with an outcome
     (``n_no_second_failure`` left out). Made by
     :meth:`lossofload.studies.monte_carlo.Exceedance.report` or
@@ -219,10 +220,14 @@ class DirectAssessment:
     n_no_second_failure: int = 0
     sea: str = ""
     distribution: str = ""
+    wind: str = ""
+    first_failure: str = ""
 
     def __str__(self) -> str:
         out = ["Direct assessment (exposed waters: the dynamic-roll criterion of Table 1.1 is not allowed there)",
                f"  sea state: {self.sea or 'calm water'}",
+               f"  wind: {self.wind or 'none'}",
+               f"  first failure: {self.first_failure}" if self.first_failure else "",
                f"  delay of the second failure: {self.distribution}" if self.distribution else "",
                f"  P(phi_max > {self.limit / _DEG:.2f} deg = {DYNAMIC_ROLL_CRITERION.limit_text().split('<= ')[1]}) "
                f"= {self.probability:.4f}, {self.confidence:.0%} interval [{self.lower:.4f}, {self.upper:.4f}] "

@@ -15,11 +15,13 @@ import xarray as xr
 from .._validate import as_float, finite_scalar, finite_values, whole_number
 from ..errors import InputError
 from ..model.lift import TandemLift
+from ..model.state import State
 from ..results import describe
 from .configurations import configuration_tips
 from .sweep import (
     OUTCOME_FIELDS,
     WAVES_STOP_OFF,
+    WIND_STOP_OFF,
     early_stop_lift,
     holding_start,
     outcome_columns,
@@ -65,9 +67,9 @@ def _sample_breaking_loads(lift, delays, loads, duration, dt, *, initial=None, c
     return xr.Dataset(outcome_variables(outcome_columns(out), "delay", capsize_angle))
 
 
-#: Samples per lol-core call of a Monte Carlo in waves (each chunk's wave forces are
-#: built in Python while lol-core runs the chunk before).
-SEA_CHUNK = 32
+#: Samples per lol-core call of a Monte Carlo in waves, wind or with a later first
+#: failure (each chunk's forces are built in Python, then lol-core runs it over threads).
+SEA_CHUNK = 64
 
 
 def _checked_sea(lift, waves, wave_phase: str, inputs: dict, breaking_load_distribution):
@@ -96,80 +98,138 @@ def _checked_sea(lift, waves, wave_phase: str, inputs: dict, breaking_load_distr
     return waves
 
 
-def _wave_seeds(rng: np.random.Generator, n: int) -> np.ndarray:
-    """One sea seed per sample: the 53 high bits of the next ``n`` raw outputs of the
-    study's PCG64 (fixed by NumPy's stability policy, unlike the Generator's methods),
-    drawn after every other input so that a calm study keeps its draws."""
+def _checked_wind(wind, inputs: dict, breaking_load_distribution):
+    """The wind of a Monte Carlo: a lol.Wind (with gusts each sample its own realisation);
+    not with configurations nor breaking loads."""
+    from ..wind import Wind
+
+    if not isinstance(wind, Wind):
+        raise InputError(f"monte_carlo wind must be a lol.Wind, got {type(wind).__name__}")
+    if inputs or breaking_load_distribution is not None:
+        raise InputError("monte_carlo with wind= samples the delay, the sea and the gusts: leave out inputs= and "
+                         "breaking_load_distribution=")
+    return wind
+
+
+def _seeds(rng: np.random.Generator, n: int) -> np.ndarray:
+    """One seed per sample (of its sea, of its gusts): the 53 high bits of the next ``n``
+    raw outputs of the study's PCG64 (fixed by NumPy's stability policy, unlike the
+    Generator's methods), drawn after every other input so that a calm study keeps its
+    draws."""
     bits = np.asarray(rng.bit_generator.random_raw(n), dtype=np.uint64)
     return (bits >> np.uint64(11)).astype(np.int64)
 
 
-def _sea_forces(lift, waves, wave_phase: str, seeds) -> list:
-    """lol-core's wave force of each seed's realisation of ``waves`` on ``lift``."""
+def _sample_wind(wind, seed):
+    """A sample's wind: the study's, its gusts from ``seed`` (a steady wind: itself)."""
+    from dataclasses import replace
+
+    return wind if wind is None or wind.gust is None else replace(wind, seed=int(seed))
+
+
+def _sample_force_models(lift, waves, wind, wave_phase: str, wave_seeds, gust_seeds) -> list[list]:
+    """lol-core's forces of each sample on ``lift``: the wave force of its realisation
+    of ``waves`` (seed ``wave_seeds[i]``), then the wind force of its gusts (seed
+    ``gust_seeds[i]``; a steady wind's one force model shared by all)."""
     from ..model.sea import wave_force
 
-    return [wave_force(lift, waves.with_seed(int(s)), wave_phase) for s in seeds]
+    n = len(wave_seeds if waves is not None else gust_seeds)
+    steady = None if wind is None or wind.gust is not None else wind.force_model(lift)
+    out = []
+    for i in range(n):
+        forces = [] if waves is None else [wave_force(lift, waves.with_seed(int(wave_seeds[i])), wave_phase)]
+        if wind is not None:
+            forces.append(steady if steady is not None else _sample_wind(wind, gust_seeds[i]).force_model(lift))
+        out.append(forces)
+    return out
 
 
-def _sea_chunk(lift, start, extra, waves, wave_phase, seeds, delays, duration, dt, side, capsize_angle,
-               forces=None) -> np.ndarray:
-    """Outcome columns of one chunk of samples, each in its own sea (``forces``: their wave
-    forces, built here when None): one lol-core call over threads. A top-level function
-    so that it pickles for Dask workers."""
-    forces = _sea_forces(lift, waves, wave_phase, seeds) if forces is None else forces
-    out = lift._system.sample_forces(forces, start.vector, extra, start.time, [float(d) for d in delays],
-                                     float(duration), float(dt), side, float(capsize_angle), False, start.phase.value)
+@dataclass(frozen=True)
+class _ForcedRuns:
+    """What every chunk of a Monte Carlo with forces per sample shares: the lift, its
+    sea and wind, the starts (on the remaining rope; on both ropes, for a later first
+    failure) with the force models' states, the run's settings."""
+
+    lift: TandemLift
+    waves: object
+    wind: object
+    wave_phase: str
+    start: State
+    extra: np.ndarray
+    tandem: State | None
+    tandem_extra: np.ndarray | None
+    duration: float
+    dt: float
+    side: float
+    capsize_angle: float
+
+
+def _forced_chunk(runs: _ForcedRuns, wave_seeds, gust_seeds, first_failures, delays, durations) -> np.ndarray:
+    """Outcome columns of one chunk of samples, each with its own forces (its sea, its
+    gusts), its first failure and delay (``durations``: each run's length from the start,
+    or None for the study's): one lol-core call over threads. A top-level function so
+    that it pickles for Dask workers."""
+    forces = _sample_force_models(runs.lift, runs.waves, runs.wind, runs.wave_phase, wave_seeds, gust_seeds)
+    tandem = {} if runs.tandem is None else {"tandem_state": runs.tandem.vector, "tandem_extra": runs.tandem_extra}
+    out = runs.lift._system.sample_forces(
+        forces, runs.start.vector, runs.extra, runs.start.time, [float(d) for d in delays], runs.duration, runs.dt,
+        runs.side, runs.capsize_angle, False, runs.start.phase.value,
+        first_failures=[float(t) for t in first_failures],
+        durations=None if durations is None else [float(d) for d in durations], **tandem)
     return outcome_columns(out)
 
 
-def _sample_seas(lift, delays, waves, seeds, duration, dt, *, wave_phase: str = "mean", initial=None,
-                 capsize_angle: float = np.pi / 2, early_stop: bool = True, executor=None,
-                 chunk_size: int | None = None, progress: bool = False) -> xr.Dataset:
-    """One run per sample, each with its delay in its own realisation of the sea (the
-    seed ``seeds[i]``), from the one start: chunks of ``chunk_size`` samples, each one
-    lol-core call over threads; locally the next chunk's wave forces are built while
-    lol-core runs the one before; or on a Dask ``executor``. In sample order, the same
-    bits whatever the chunks, threads or executor."""
-    from concurrent.futures import ThreadPoolExecutor
-
+def _sample_forced(lift, delays, waves, wind, wave_seeds, gust_seeds, first_failures, duration, dt, *,
+                   durations=None, wave_phase: str = "mean", initial=None, capsize_angle: float = np.pi / 2,
+                   early_stop: bool = True, executor=None, chunk_size: int | None = None,
+                   progress: bool = False) -> xr.Dataset:
+    """One run per sample, each with its delay, its first failure (from the two-rope
+    start when later than 0) and its own realisation of the sea (``wave_seeds[i]``) and
+    of the gusts (``gust_seeds[i]``): chunks of ``chunk_size`` samples, each built here
+    and then run by one lol-core call over threads, or on a Dask ``executor``. In sample
+    order, the same bits whatever the chunks, threads or executor."""
     from ..model.sea import run_system
+    from ..model.simulation import tandem_start
 
     if not isinstance(early_stop, (bool, np.bool_)):
         raise InputError(f"early_stop must be True or False, got {early_stop!r}")
     capsize_angle = as_float("capsize_angle", capsize_angle)
     chunk = SEA_CHUNK if chunk_size is None else whole_number("chunk_size", chunk_size, minimum=1)
+    later = bool(np.any(first_failures > 0))
+    if later and initial is not None:
+        raise InputError("monte_carlo with a first_failure_distribution starts each sample from the two-rope static "
+                         "start: leave out initial")
     start = holding_start(lift, initial)
-    side = roll_sign(lift)
-    extra = run_system(lift, waves.with_seed(int(seeds[0])), wave_phase).extra(start)  # the inputs checked first
+    # the inputs checked first, on the first sample's sea and gusts
+    run = run_system(lift, None if waves is None else waves.with_seed(int(wave_seeds[0])), wave_phase,
+                     _sample_wind(wind, 0 if gust_seeds is None else gust_seeds[0]))
+    tandem = tandem_start(lift) if later else None
+    runs = _ForcedRuns(lift, waves, wind, wave_phase, start, run.extra(start), tandem,
+                       None if tandem is None else run.extra(tandem), float(duration), float(dt), roll_sign(lift),
+                       capsize_angle)
     n = len(delays)
     bounds = [(i, min(i + chunk, n)) for i in range(0, n, chunk)]
     cols = np.full((n, len(OUTCOME_FIELDS)), np.nan)
-    args = (duration, dt, side, capsize_angle)
+    part = lambda a, i, j: None if a is None else a[i:j]  # noqa: E731
     bar = None
     if progress:
         from tqdm.auto import tqdm
 
-        bar = tqdm(total=n, unit="run", desc="monte carlo in waves")
+        bar = tqdm(total=n, unit="run", desc="monte carlo")
     try:
         if executor is None:
-            # lol-core runs in this thread (Ctrl-C reaches it) with the GIL released, while
-            # a second thread builds the next chunk's wave forces
-            with ThreadPoolExecutor(1) as builder:
-                build = builder.submit(_sea_forces, lift, waves, wave_phase, seeds[:bounds[0][1]])
-                for k, (i, j) in enumerate(bounds):
-                    forces = build.result()
-                    if k + 1 < len(bounds):
-                        a, b = bounds[k + 1]
-                        build = builder.submit(_sea_forces, lift, waves, wave_phase, seeds[a:b])
-                    cols[i:j] = _sea_chunk(lift, start, extra, waves, wave_phase, seeds[i:j], delays[i:j], *args,
-                                           forces=forces)
-                    if bar is not None:
-                        bar.update(j - i)
+            # lol-core runs in this thread (Ctrl-C reaches it) with the GIL released
+            for i, j in bounds:
+                cols[i:j] = _forced_chunk(runs, part(wave_seeds, i, j), part(gust_seeds, i, j), first_failures[i:j],
+                                          delays[i:j], part(durations, i, j))
+                if bar is not None:
+                    bar.update(j - i)
         else:
             from distributed import as_completed
 
-            futures = {executor.submit(_sea_chunk, lift, start, extra, waves, wave_phase, seeds[i:j], delays[i:j],
-                                       *args, pure=False, retries=3): (i, j) for i, j in bounds}
+            futures = {executor.submit(_forced_chunk, runs, part(wave_seeds, i, j), part(gust_seeds, i, j),
+                                       first_failures[i:j], delays[i:j], part(durations, i, j), pure=False,
+                                       retries=3): (i, j) for i, j in bounds}
             for future in as_completed(futures):
                 i, j = futures[future]
                 cols[i:j] = future.result()
@@ -242,9 +302,10 @@ def _binomial_interval(k: np.ndarray, n: int, confidence: float) -> tuple[np.nda
     return lo, hi
 
 
-def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duration: float, dt: float, *,
+def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duration: float | None, dt: float, *,
                 roll_levels=None, confidence: float = 0.95, inputs: dict | None = None,
                 breaking_load_distribution=None, waves=None, wave_phase: str = "mean", criteria=None,
+                wind=None, first_failure_distribution=None, duration_after_failure: float | None = None,
                 **sweep_kw) -> xr.Dataset:
     """Monte Carlo over the timing of the second failure (and other inputs).
 
@@ -299,10 +360,13 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
     level.
     """
     n = whole_number("n", n, minimum=1)
+    duration = _checked_durations(duration, duration_after_failure, first_failure_distribution)
+    if duration_after_failure is not None:
+        duration_after_failure = float(duration_after_failure)
     if seed is None:
         raise InputError("seed must be a whole number, got None: a seed makes the samples reproducible (e.g. 1)")
     seed = whole_number("seed", seed, minimum=0)
-    duration, dt = as_float("duration", duration), as_float("dt", dt)
+    dt = as_float("dt", dt)
     confidence = finite_scalar("confidence", confidence)
     if not 0.0 < confidence < 1.0:
         raise InputError(f"confidence must lie strictly between 0 and 1 (e.g. 0.95), got {confidence}")
@@ -325,6 +389,15 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
                          "not a resumable sweep's hours): leave out results_file")
     if waves is not None:
         waves = _checked_sea(lift, waves, wave_phase, inputs, breaking_load_distribution)
+    if wind is not None:
+        wind = _checked_wind(wind, inputs, breaking_load_distribution)
+    forced = waves is not None or wind is not None or first_failure_distribution is not None
+    if forced and sweep_kw.get("results_file") is not None:
+        raise InputError("monte_carlo with waves=, wind= or a first_failure_distribution keeps no results file (a "
+                         "chunk of its samples takes seconds, not a resumable sweep's hours): leave out results_file")
+    if first_failure_distribution is not None and (inputs or breaking_load_distribution is not None):
+        raise InputError("monte_carlo with a first_failure_distribution samples the delay, the first failure (and "
+                         "the sea and gusts): leave out inputs= and breaking_load_distribution=")
     limit = _criteria_limit(criteria)
     rng = np.random.default_rng(seed)
     delays = np.full(n, np.nan) if delay_distribution is None else _draw("delay_distribution", delay_distribution,
@@ -351,10 +424,28 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
                              f"{', '.join(execution)} apply to the delay-only Monte Carlo; leave them out")
         sw = _sample_breaking_loads(lift, None if delay_distribution is None else delays, loads, duration, dt,
                                     **sweep_kw)
-    elif waves is not None:
-        wave_seeds = _wave_seeds(rng, n)
-        sw = _sample_seas(lift, delays, waves, wave_seeds, duration, dt, wave_phase=wave_phase,
-                          **{k: v for k, v in sweep_kw.items() if k != "results_file"})
+    elif forced:
+        wave_seeds = None if waves is None else _seeds(rng, n)
+        first_failures = np.zeros(n)
+        if first_failure_distribution is not None:
+            first_failures = _draw("first_failure_distribution", first_failure_distribution, n, rng)
+            if np.any(~np.isfinite(first_failures)) or np.any(first_failures < 0):
+                raise InputError("first_failure_distribution gave negative or non-finite times: the first failure "
+                                 "is a time >= 0 [s] after the start; truncate the distribution at 0 (e.g. "
+                                 "scipy.stats.uniform(30, 30))")
+        gust_seeds = _seeds(rng, n) if wind is not None and wind.gust is not None else None
+        durations = None
+        if duration_after_failure is not None:
+            # each run to a whole number of steps, the first at or after first failure + duration_after_failure
+            durations = _run_length(first_failures, duration_after_failure, dt)
+        elif np.any(first_failures >= duration):
+            raise InputError(f"first_failure_distribution gave first failures at or after the end of the run "
+                             f"(duration {duration:g} s, the largest {float(np.max(first_failures)):g} s): give a "
+                             "longer duration, or duration=None and duration_after_failure= (each sample runs that "
+                             "long after its own first failure)")
+        sw = _sample_forced(lift, delays, waves, wind, wave_seeds, gust_seeds, first_failures,
+                            duration if durations is None else float(np.max(durations)), dt, durations=durations,
+                            wave_phase=wave_phase, **{k: v for k, v in sweep_kw.items() if k != "results_file"})
     elif drawn:
         execution = sorted(set(sweep_kw) & {"executor", "chunk_size", "results_file", "progress", "initial"})
         if execution:
@@ -387,6 +478,18 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
         extra["wave_seed"] = ("sample", wave_seeds, {"description": "the seed of the sample's sea: "
                                                                       "waves.with_seed(wave_seed)"})
         sea_attrs = dict(_sea_attrs(waves, wave_phase), early_stop=WAVES_STOP_OFF)
+    if forced:
+        extra["first_failure"] = ("sample", first_failures, {"description": "when the sample's first rope failed "
+                                                                            "[s] (its second: first_failure + delay)"})
+        sea_attrs.update(first_failure_distribution=_first_failure_text(first_failure_distribution),
+                         duration_after_failure=math.nan if duration_after_failure is None
+                         else float(duration_after_failure))
+        sea_attrs.setdefault("early_stop", WIND_STOP_OFF if wind is not None else FORCED_STOP_OFF)
+    if wind is not None:
+        sea_attrs.update(wind=repr(_sample_wind(wind, 0)), wind_text=_wind_text(lift, wind))
+        if gust_seeds is not None:
+            extra["gust_seed"] = ("sample", gust_seeds, {"description": "the seed of the sample's gusts: "
+                                                                          "replace(wind, seed=gust_seed)"})
     ds = xr.Dataset(
         {"delay": ("sample", delays), **extra,
          **{name: ("sample", sw[name].values) for name in sw.data_vars if name not in _RUN_ONLY},
@@ -405,6 +508,51 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
                "dt": dt, "duration": duration,
                "capsize_angle": float(sweep_kw.get("capsize_angle", np.pi / 2)), **sea_attrs, **limit})
     return describe(ds)
+
+
+#: The early stop's attribute of a Monte Carlo whose samples each fail first at their own time.
+FORCED_STOP_OFF = "off: each sample its own first failure (no shared coupled phase to bound)"
+
+
+def _checked_durations(duration, duration_after_failure, first_failure_distribution) -> float:
+    """``duration`` [s] (the whole run from the start), or None with
+    ``duration_after_failure`` [s] (each run that long after its own first failure;
+    returned as NaN)."""
+    if duration_after_failure is None:
+        if duration is None:
+            raise InputError("duration must be a time [s] (the whole run from the start), or None with "
+                             "duration_after_failure= (each run that long after its first failure)")
+        return as_float("duration", duration)
+    if duration is not None:
+        raise InputError("give duration (the whole run from the start) or duration_after_failure (each run that "
+                         "long after its own first failure), not both: duration=None with duration_after_failure")
+    if first_failure_distribution is None:
+        raise InputError("duration_after_failure goes with a first_failure_distribution (without it the first "
+                         "failure is at the start, and duration is the same time)")
+    finite_scalar("duration_after_failure", duration_after_failure, positive=True)
+    return math.nan
+
+
+def _run_length(first_failure, after: float, dt: float):
+    """A run's length from the start [s] that lasts ``after`` past its ``first_failure``:
+    rounded up to a whole number of steps ``dt``."""
+    return np.ceil((np.asarray(first_failure, float) + after) / dt * (1.0 - 1e-12)) * dt
+
+
+def _first_failure_text(distribution) -> str:
+    """The first failure's distribution as the outcomes name it ("at the start": none)."""
+    return "at the start (t = 0)" if distribution is None else _distribution_text(distribution)
+
+
+def _wind_text(lift, wind) -> str:
+    """The wind in words: speed, where it blows to, its mean at the windage centre, the gusts."""
+    from ..wind import mean_speed
+
+    z = wind.height(lift)
+    gusts = f", {wind.gust.upper()} gusts (a realisation per sample)" if wind.gust else ", steady"
+    return (f"{wind.speed:g} m/s (1-hour mean at 10 m) blowing to {math.degrees(wind.direction):g} deg, "
+            f"{float(mean_speed(wind.speed, z, wind.profile)):.3g} m/s at the windage centre {z:.3g} m above the "
+            f"water{gusts}")
 
 
 def _without_outcome(failed, capsized, delays) -> np.ndarray:
@@ -446,9 +594,11 @@ class Exceedance:
     dynamic_roll_limit: float
     sea: str
     distribution: str
+    wind: str = ""
+    first_failure: str = ""
 
     def __str__(self) -> str:
-        what = f"in {self.sea}" if self.sea else "in calm water"
+        what = (f"in {self.sea}" if self.sea else "in calm water") + (f", wind {self.wind}" if self.wind else "")
         out = [f"P(phi_max > level) over {self.n} samples {what} ({self.confidence:.0%} Clopper-Pearson interval)",
                f"  {'level [deg]':>12}{'P':>10}{'lower':>10}{'upper':>10}{'k':>8}{'n':>8}"]
         for lv, p, lo, hi, k in zip(np.atleast_1d(self.level), np.atleast_1d(self.probability),
@@ -478,7 +628,7 @@ class Exceedance:
                                 confidence=self.confidence, n=self.n,
                                 exceedances=int(np.atleast_1d(self.exceedances)[i]),
                                 n_no_second_failure=self.n_no_second_failure, sea=self.sea,
-                                distribution=self.distribution)
+                                distribution=self.distribution, wind=self.wind, first_failure=self.first_failure)
 
 
 def exceedance(outcomes: xr.Dataset, level=None, confidence: float = 0.95) -> Exceedance:
@@ -512,17 +662,24 @@ def exceedance(outcomes: xr.Dataset, level=None, confidence: float = 0.95) -> Ex
     p = k / m if m else np.full(levels.shape, np.nan)
     return Exceedance(level=levels, probability=p, lower=lo, upper=hi, exceedances=k, n=m,
                       n_no_second_failure=int(beyond.sum()), confidence=float(confidence), dynamic_roll_limit=limit,
-                      sea=str(outcomes.attrs.get("sea", "")), distribution=str(outcomes.attrs.get("distribution", "")))
+                      sea=str(outcomes.attrs.get("sea", "")), distribution=str(outcomes.attrs.get("distribution", "")),
+                      wind=str(outcomes.attrs.get("wind_text", "")),
+                      first_failure=str(outcomes.attrs.get("first_failure_distribution", "")))
 
 
-def monte_carlo_sample(lift: TandemLift, outcomes: xr.Dataset, i: int, *, waves=None, initial=None) -> xr.Dataset:
+def monte_carlo_sample(lift: TandemLift, outcomes: xr.Dataset, i: int, *, waves=None, wind=None,
+                       initial=None) -> xr.Dataset:
     """Sample ``i`` of a :func:`monte_carlo` of ``lift`` rerun alone: the ``simulate``
-    result of its delay (and configuration), in its own sea when the study was in waves
-    (``waves``: the study's sea state, checked against the outcomes; the sample's sea is
-    ``waves.with_seed(outcomes.wave_seed[i])``), with the study's duration, dt, capsize
-    angle, wave phase and ``initial``. Its largest roll away from the load is the
-    sample's ``roll_max``, bit for bit. A sample of breaking loads is not rerun here:
-    ``simulate(lift.replace(ropes=...), ...)`` with its ``breaking_load``."""
+    result of its delay (and configuration), with its first failure (``first_failure``
+    on ``sample``), in its own sea when the study was in waves (``waves``: the study's
+    sea state, checked against the outcomes; the sample's sea is
+    ``waves.with_seed(outcomes.wave_seed[i])``) and in its own gusts when the study was
+    in a gusty wind (``wind``: the study's, checked; the sample's is ``replace(wind,
+    seed=outcomes.gust_seed[i])``), with the study's duration (or its first failure plus
+    ``duration_after_failure``), dt, capsize angle, wave phase and ``initial``. Its
+    largest roll away from the load is the sample's ``roll_max``, bit for bit. A sample
+    of breaking loads is not rerun here: ``simulate(lift.replace(ropes=...), ...)`` with
+    its ``breaking_load``."""
     from ..model.simulation import simulate
     from .configurations import configuration_tips
 
@@ -545,11 +702,26 @@ def monte_carlo_sample(lift: TandemLift, outcomes: xr.Dataset, i: int, *, waves=
         sea = waves.with_seed(int(outcomes.wave_seed.values[i]))
     elif waves is not None:
         raise InputError("these outcomes are of a Monte Carlo in calm water: leave out waves=")
+    if "wind" in outcomes.attrs:
+        from ..wind import Wind
+
+        if not isinstance(wind, Wind) or repr(_sample_wind(wind, 0)) != outcomes.attrs["wind"]:
+            raise InputError(f"these outcomes are of a Monte Carlo in wind: give wind= its wind, "
+                             f"{outcomes.attrs['wind']} (any seed), got {wind!r}")
+        if "gust_seed" in outcomes:
+            wind = _sample_wind(wind, outcomes.gust_seed.values[i])
+    elif wind is not None:
+        raise InputError("these outcomes are of a Monte Carlo without wind: leave out wind=")
     if "hook_length" in outcomes or "yaw" in outcomes:
         length = float(outcomes.hook_length.values[i]) if "hook_length" in outcomes else lift.hook_length
         tips = configuration_tips(lift, float(outcomes.yaw.values[i])) if "yaw" in outcomes else lift.crane_tips
         lift = lift.replace(hook_length=length, crane_tips=tips)
-    kw = {} if sea is None else {"waves": sea, "wave_phase": outcomes.attrs["wave_phase"]}
-    return simulate(lift, float(outcomes.delay.values[i]), float(outcomes.attrs["duration"]),
-                    float(outcomes.attrs["dt"]), initial=initial,
-                    capsize_angle=float(outcomes.attrs.get("capsize_angle", np.pi / 2)), **kw)
+    kw: dict = {} if sea is None else {"waves": sea, "wave_phase": outcomes.attrs["wave_phase"]}
+    if wind is not None:
+        kw["wind"] = wind
+    t1 = float(outcomes.first_failure.values[i]) if "first_failure" in outcomes else 0.0
+    after = float(outcomes.attrs.get("duration_after_failure", math.nan))
+    dt = float(outcomes.attrs["dt"])
+    duration = _run_length(t1, after, dt) if math.isfinite(after) else float(outcomes.attrs["duration"])
+    return simulate(lift, float(outcomes.delay.values[i]), duration, dt, initial=initial,
+                    capsize_angle=float(outcomes.attrs.get("capsize_angle", np.pi / 2)), first_failure=t1, **kw)
