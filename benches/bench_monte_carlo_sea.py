@@ -1,24 +1,27 @@
-"""Monte Carlo throughput in waves on the demo ship, beside the calm Monte Carlo:
+"""Monte Carlo throughput in exposed waters on the demo ship, beside the calm Monte Carlo:
 
-- sea: ``lol.monte_carlo(lift, delays, n, ..., waves=sea)``, every sample its own
-  realisation of a beam JONSWAP (Hs 1.5 m, Tp 8 s, 200 components within the demo
-  excitation data's band): per chunk of samples, Python builds their wave forces
-  (``IrregularWave.with_seed`` and ``model/sea.py``'s coefficients) while lol-core runs
-  the chunk before (``System.sample_forces``, over rayon's threads);
-- calm: the same delays in calm water without the early stop (the same simulated time
-  per sample: the fair baseline), and with it (the calm study as it runs by default).
+- sea: ``lol.monte_carlo(lift, delays, n, ..., waves=sea, wind=wind,
+  first_failure_distribution=U(30, 60 s), duration=None, duration_after_failure=60)``:
+  every sample its own realisation of a beam JONSWAP (Hs 1.5 m, Tp 8 s, 200 components
+  within the demo excitation data's band) and of the NPD gusts of a 15 m/s beam wind,
+  the demo's cross-flow drag (``lossofload.demo.demo_drag``), its first failure uniform
+  over 30-60 s (the two-rope phase before it) and 60 s after it (about 105 s simulated
+  per sample): per chunk of samples, Python builds their forces (``IrregularWave.with_seed``,
+  ``model/sea.py``'s coefficients, the gust series), then lol-core runs the chunk
+  (``System.sample_forces``, over rayon's threads);
+- calm: the delays in calm water without the early stop over 105 s (the same simulated
+  time per sample: the fair baseline), and with it (the calm study as it runs by default).
 
-    python benches/bench_monte_carlo_sea.py [--n 256] [--repeat 2] [--duration 105] [--dt 0.01]
+    python benches/bench_monte_carlo_sea.py [--n 256] [--repeat 2] [--after 60] [--dt 0.01]
 
 Each timing runs in a child process under RAYON_NUM_THREADS=1 and =2 (rayon's pool is
 fixed once per process), alternating, ``--repeat`` times; the table shows medians.
 Samples per CPU-second use the child's process CPU time (all threads,
 time.process_time) around the call; wall time is perf_counter. 2-thread efficiency =
-T1 / (2 T2) on wall time. In waves the Python thread that builds the next chunk's
-forces runs beside lol-core's, so even "1 thread" uses up to two cores (cores column).
-The build cost per sample is timed apart (one thread, no run). Targets (task): >= 50
-sea samples per CPU-second, >= 90 % efficiency on 2 threads. Checks: identical
-outcomes on 1 and 2 threads. Not part of the test gate: the machine is shared and noisy.
+T1 / (2 T2) on wall time. The build cost per sample is timed apart (one thread, no
+run). Targets (task): >= 50 sea samples per CPU-second, >= 90 % efficiency on 2
+threads. Checks: identical outcomes on 1 and 2 threads. Not part of the test gate: the
+machine is shared and noisy.
 """
 from __future__ import annotations
 
@@ -40,38 +43,44 @@ import scipy.stats as st
 CASES = ("sea", "calm, no early stop", "calm")
 
 
-def _lift_and_sea():
+def _lift_sea_wind():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         lift = lol.demo.demo_lift()
         data = lol.demo.ship.demo_excitation()
-    lift = lift.replace(excitation=data)
+    lift = lift.replace(excitation=data, drag=lol.demo.demo_drag())
     sea = lol.IrregularWave(lol.Jonswap(1.5, 8.0), heading=-math.pi / 2, omega_range=(data.omega[0], data.omega[-1]),
                             gravity=data.g)
-    return lift, sea
+    return lift, sea, lol.demo.demo_wind(lift, 15.0, gust="npd")
 
 
-def child(n: int, duration: float, dt: float, seed: int) -> dict:
-    from lossofload.studies.monte_carlo import _sea_forces
+def child(n: int, after: float, dt: float, seed: int) -> dict:
+    from lossofload.studies.monte_carlo import _sample_force_models
 
-    lift, sea = _lift_and_sea()
-    delay = st.uniform(0.0, 10.0)
+    lift, sea, wind = _lift_sea_wind()
+    delay, first = st.uniform(0.0, 10.0), st.uniform(30.0, 30.0)
+    calm_duration = 45.0 + after  # the sea samples' mean length
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         # warm-up: first calls (system build, barrier, thread pool start) are not timed
-        lol.monte_carlo(lift, delay, 2, seed, 1.0, dt, waves=sea)
+        lol.monte_carlo(lift, delay, 2, seed, None, dt, waves=sea, wind=wind, first_failure_distribution=first,
+                        duration_after_failure=1.0)
         lol.monte_carlo(lift, delay, 2, seed, 1.0, dt)
         out = {"load": os.getloadavg()[0]}
         c0 = time.process_time()
-        _sea_forces(lift, sea, "mean", np.arange(64))
+        _sample_force_models(lift, sea, wind, "mean", 64, np.arange(64), np.arange(64))
         out["build_ms"] = (time.process_time() - c0) / 64 * 1e3
         for case in CASES:
-            kw = {"waves": sea} if case == "sea" else {"early_stop": case == "calm"}
+            if case == "sea":
+                kw = {"waves": sea, "wind": wind, "first_failure_distribution": first, "duration_after_failure": after}
+                duration = None
+            else:
+                kw, duration = {"early_stop": case == "calm"}, calm_duration
             c0, t0 = time.process_time(), time.perf_counter()
             mc = lol.monte_carlo(lift, delay, n, seed, duration, dt, **kw)
             wall, cpu = time.perf_counter() - t0, time.process_time() - c0
             out[case] = {"wall": wall, "cpu": cpu, "sum": repr(float(mc.roll_max.sum())),
-                         "capsized": int(mc.capsized.sum())}
+                         "capsized": int(mc.capsized.sum()), "load": os.getloadavg()[0]}
     return out
 
 
@@ -79,22 +88,23 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=256, help="samples per case")
     ap.add_argument("--repeat", type=int, default=2)
-    ap.add_argument("--duration", type=float, default=105.0)
+    ap.add_argument("--after", type=float, default=60.0, help="seconds simulated after the first failure")
     ap.add_argument("--dt", type=float, default=0.01)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.child:
-        print(json.dumps(child(args.n, args.duration, args.dt, args.seed)))
+        print(json.dumps(child(args.n, args.after, args.dt, args.seed)))
         return
-    print(f"demo ship; n = {args.n} samples per case, delay ~ U(0, 10) s, the first failure at t = 0, runs of "
-          f"{args.duration:g} s at dt = {args.dt:g} s; sea: beam JONSWAP Hs 1.5 m, Tp 8 s, 200 components; "
+    print(f"demo ship; n = {args.n} samples per case, delay ~ U(0, 10) s; sea: beam JONSWAP Hs 1.5 m, Tp 8 s, 200 "
+          f"components, wind 15 m/s beam with NPD gusts, the demo's cross-flow drag, the first failure ~ U(30, 60) s "
+          f"and {args.after:g} s after it; calm: {45 + args.after:g} s from the start; dt = {args.dt:g} s; "
           f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at start")
     runs: dict[str, list[dict]] = {"1": [], "2": []}
     for _ in range(args.repeat):
         for threads in ("1", "2"):
             env = dict(os.environ, RAYON_NUM_THREADS=threads)
-            cmd = [sys.executable, __file__, "--child", "--n", str(args.n), "--duration", str(args.duration),
+            cmd = [sys.executable, __file__, "--child", "--n", str(args.n), "--after", str(args.after),
                    "--dt", str(args.dt), "--seed", str(args.seed)]
             res = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True)
             runs[threads].append(json.loads(res.stdout.strip().splitlines()[-1]))
@@ -116,7 +126,7 @@ def main() -> None:
         print(f"{'':20s} 2-thread efficiency T1/(2 T2) {eff:.0%} [check: identical outcomes on 1 and 2 threads "
               f"{same}; {runs['1'][0][case]['capsized']}/{args.n} capsized]")
     build = statistics.median(r["build_ms"] for t in runs for r in runs[t])
-    print(f"building one sample's wave force (Python, 200 components): {build:.1f} ms CPU")
+    print(f"building one sample's forces (Python: 200 wave components, the gust series): {build:.2f} ms CPU")
     print("per-run median of the children's load average: "
           + ", ".join(f"{t} thread(s) {statistics.median(r['load'] for r in runs[t]):.2f}" for t in runs))
     eff, rate1, rate2 = summary["sea"]

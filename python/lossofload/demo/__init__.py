@@ -202,3 +202,35 @@ def lift_at_kg(kg: float, order: int = 14):
                            np.array(CRANE_TIPS), np.array(EYES), HOOK_LENGTH, kg=kg, openings=OPENINGS,
                            radiation=base.lift.radiation, damping=base.lift.damping)
     return lc.lift
+
+
+# the demo's exposed waters: the ship's windage (a heavy-lift ship of its size with its
+# cranes and the load up: a lateral area of 5000 m^2 whose centre lies 25 m above the
+# base line at midship) and the cross-flow drag of its underwater hull (C_D 1.0 over the
+# length between perpendiculars, the draught from the hydrostatic table)
+WINDAGE_AREA = 5000.0  # m^2
+WINDAGE_HEIGHT = 25.0  # m above the base line
+DRAG_COEFFICIENT = 1.0
+
+
+def demo_drag():
+    """The demo ship's cross-flow drag (``TandemLift(..., drag=demo_drag())``): C_D
+    ``DRAG_COEFFICIENT`` on the length between perpendiculars, the draught at the lift's
+    level from the hydrostatic table."""
+    from ..model.drag import CrossFlowDrag
+    from . import ship as demo_ship
+
+    return CrossFlowDrag(DRAG_COEFFICIENT, length=demo_ship.LPP)
+
+
+def demo_wind(lift, speed: float, *, direction: float = -math.pi / 2, gust: str | None = "npd", seed: int = 0):
+    """A wind of ``speed`` [m/s] (1-hour mean at 10 m) on the demo ship's windage
+    (``WINDAGE_AREA`` centred ``WINDAGE_HEIGHT`` above the base line at the COG's x),
+    blowing to ``direction`` (default -pi/2: a beam wind towards starboard, from the
+    cranes' side to the side the ship heels to after the loss), with ``gust`` ("npd",
+    "api" or None) and its ``seed``."""
+    from ..wind import Wind
+
+    cog = lift.ship.cog
+    return Wind(speed, direction, WINDAGE_AREA, (float(cog[0]), 0.0, WINDAGE_HEIGHT), gust=gust,
+                seed=seed if gust is not None else None)

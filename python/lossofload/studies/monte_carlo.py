@@ -127,13 +127,12 @@ def _sample_wind(wind, seed):
     return wind if wind is None or wind.gust is None else replace(wind, seed=int(seed))
 
 
-def _sample_force_models(lift, waves, wind, wave_phase: str, wave_seeds, gust_seeds) -> list[list]:
-    """lol-core's forces of each sample on ``lift``: the wave force of its realisation
+def _sample_force_models(lift, waves, wind, wave_phase: str, n: int, wave_seeds, gust_seeds) -> list[list]:
+    """lol-core's forces of each of ``n`` samples on ``lift``: the wave force of its realisation
     of ``waves`` (seed ``wave_seeds[i]``), then the wind force of its gusts (seed
     ``gust_seeds[i]``; a steady wind's one force model shared by all)."""
     from ..model.sea import wave_force
 
-    n = len(wave_seeds if waves is not None else gust_seeds)
     steady = None if wind is None or wind.gust is not None else wind.force_model(lift)
     out = []
     for i in range(n):
@@ -169,7 +168,8 @@ def _forced_chunk(runs: _ForcedRuns, wave_seeds, gust_seeds, first_failures, del
     gusts), its first failure and delay (``durations``: each run's length from the start,
     or None for the study's): one lol-core call over threads. A top-level function so
     that it pickles for Dask workers."""
-    forces = _sample_force_models(runs.lift, runs.waves, runs.wind, runs.wave_phase, wave_seeds, gust_seeds)
+    forces = _sample_force_models(runs.lift, runs.waves, runs.wind, runs.wave_phase, len(delays), wave_seeds,
+                                  gust_seeds)
     tandem = {} if runs.tandem is None else {"tandem_state": runs.tandem.vector, "tandem_extra": runs.tandem_extra}
     out = runs.lift._system.sample_forces(
         forces, runs.start.vector, runs.extra, runs.start.time, [float(d) for d in delays], runs.duration, runs.dt,
