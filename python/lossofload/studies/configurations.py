@@ -43,8 +43,8 @@ def compare_configurations(lift: TandemLift, hook_lengths: Sequence[float] | np.
     for k, (length, yaw) in enumerate(zip(hook_lengths, yaws)):
         config = lift.replace(crane_tips=configuration_tips(lift, yaw), hook_length=length)
         # the coupled phase in the sweeps' sea and wind, with their first failure
-        coupled = simulate(config, None, duration, dt,
-                           **{k: sweep_kw[k] for k in ("first_failure", "waves", "wave_phase", "wind") if k in sweep_kw})
+        run_kw = {k: sweep_kw[k] for k in ("first_failure", "waves", "wave_phase", "wind") if k in sweep_kw}
+        coupled = simulate(config, None, duration, dt, **run_kw)
         rolls.append(coupled.ship_attitude.sel(angle="roll").values)
         sweeps.append(sweep_delay(config, delays, duration, dt, **part_results(sweep_kw, f"configuration{k}")))
     labels = [f"l = {h:g} m, e0 = {np.degrees(y):g} deg" for h, y in zip(hook_lengths, yaws)]
