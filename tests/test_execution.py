@@ -195,3 +195,27 @@ def test_dask_gives_a_monte_carlo_in_waves_the_local_bits(client):
     for name in local.data_vars:
         np.testing.assert_array_equal(remote[name].values, local[name].values)
     assert len(set(local.wave_seed.values.tolist())) == 9
+
+
+@pytest.mark.slow
+def test_dask_gives_a_monte_carlo_in_exposed_waters_the_local_bits(client):
+    """Waves, NPD gusts and the first failure drawn per sample, on Dask workers: the local
+    outcomes, the same seeds and first failures."""
+    import scipy.stats as st
+    from lossofload.waves import IrregularWave, Jonswap
+
+    with pytest.warns(UserWarning):
+        hydro = lol.read_capytaine("tests/data/cylinder_excitation.nc")
+    demo = lol.demo.demo_lift()
+    from dataclasses import replace
+
+    wavy = demo.replace(excitation=replace(hydro, reference_point=np.asarray(demo.ship.cog, float)),
+                        drag=lol.demo.demo_drag())
+    sea = IrregularWave(Jonswap(1.0, 8.0), heading=np.pi / 2, n_components=40, omega_range=(0.3, 3.0))
+    kw = dict(waves=sea, wind=lol.demo.demo_wind(wavy, 15.0), first_failure_distribution=st.uniform(0.5, 2.0),
+              duration_after_failure=3.0)
+    local = lol.monte_carlo(wavy, st.uniform(0, 2), 7, 3, None, 0.01, **kw)
+    remote = lol.monte_carlo(wavy, st.uniform(0, 2), 7, 3, None, 0.01, executor=client, chunk_size=2, **kw)
+    for name in local.data_vars:
+        np.testing.assert_array_equal(remote[name].values, local[name].values)
+    assert len(set(local.gust_seed.values.tolist())) == 7 and np.all(local.first_failure.values > 0.5)

@@ -302,3 +302,40 @@ def test_a_sea_beyond_the_data_is_refused_and_a_sample_is_rerun_only_in_its_stud
                               omega_range=(0.3, 3.0))
     with pytest.raises(InputError, match="give waves= its sea state"):
         lol.monte_carlo_sample(lift, mc, 0, waves=other)
+
+
+def _gusty(lift=None):
+    return lol.Wind(15.0, -np.pi / 2, 5000.0, (70.0, 0.0, 25.0), gust="npd", seed=0)
+
+
+EXPOSED_CASES = {
+    "first failures below 0": (lambda: _sea_mc(_lift(), first_failure_distribution=st.norm(0.0, 1.0)),
+                               r"^first_failure_distribution gave negative or non-finite times"),
+    "first failure not a distribution": (lambda: _sea_mc(_lift(), first_failure_distribution=[1.0, 2.0]),
+                                         r"^first_failure_distribution must be a frozen scipy.stats distribution"),
+    "first failures after the run": (lambda: _sea_mc(_lift(), first_failure_distribution=st.uniform(2.0, 1.0)),
+                                     r"first failures at or after the end of the run .* duration_after_failure"),
+    "both durations": (lambda: _sea_mc(_lift(), first_failure_distribution=st.uniform(0.1, 0.1),
+                                       duration_after_failure=1.0),
+                       r"^give duration .* or duration_after_failure .*, not both"),
+    "duration after a failure at the start": (
+        lambda: lol.monte_carlo(_lift(), st.uniform(0, 1), 2, 1, None, 0.01, duration_after_failure=1.0),
+        r"^duration_after_failure goes with a first_failure_distribution"),
+    "no duration": (lambda: lol.monte_carlo(_lift(), st.uniform(0, 1), 2, 1, None, 0.01),
+                    r"^duration must be a time \[s\] .* or None with duration_after_failure"),
+    "wind not a Wind": (lambda: _sea_mc(_lift(), wind={"speed": 15.0}), r"^monte_carlo wind must be a lol.Wind"),
+    "wind with configurations": (lambda: _sea_mc(_lift(), wind=_gusty(), inputs={"yaw": st.uniform(3, 0.1)}),
+                                 r"with wind= .* leave out inputs= and breaking_load_distribution="),
+    "first failure with configurations": (
+        lambda: _sea_mc(_lift(), first_failure_distribution=st.uniform(0.1, 0.1), inputs={"yaw": st.uniform(3, 0.1)}),
+        r"with a first_failure_distribution .* leave out inputs="),
+    "first failure from an initial state": (
+        lambda: _sea_mc(_lift(), first_failure_distribution=st.uniform(0.1, 0.1), initial=_lift().static_state()),
+        r"starts each sample from the two-rope static start: leave out initial"),
+    "rerun without wind of a study in wind": (
+        lambda: lol.monte_carlo_sample(_lift(), _made_up(seed=1, wind=repr(_gusty())), 0),
+        r"of a Monte Carlo in wind: give wind= its wind"),
+    "rerun with wind of a study without": (lambda: lol.monte_carlo_sample(_lift(), _made_up(seed=1), 0, wind=_gusty()),
+                                           r"without wind: leave out wind="),
+}
+test_bad_monte_carlo_in_exposed_waters_input_is_refused = each_call_refused(EXPOSED_CASES)
