@@ -488,3 +488,35 @@ def test_a_case_files_first_failure_reaches_the_run_and_check_says_it(tmp_path, 
     assert main(["check", str(path)]) == 0
     out = capsys.readouterr().out
     assert "first rope fails at t = 2.5 s (the load on both ropes until then), the second at t = 9.1 s" in out
+
+
+@pytest.mark.slow
+def test_monte_carlo_of_a_case_in_wind_with_its_first_failure_drawn_gives_the_apis_outcomes(tmp_path, capsys):
+    """[wind], [drag] and [study] first_failure_distribution, duration_after_failure: the
+    API's Monte Carlo, bit for bit, with the exceedance table stating the wind."""
+    import scipy.stats
+
+    text = WIND_CASE.replace('file = "out.nc"', 'file = "out.nc"\nplot = "mc.png"') + textwrap.dedent("""
+        [study]
+        distribution = "uniform"
+        distribution_args = [0.0, 2.0]
+        first_failure_distribution = "uniform"
+        first_failure_distribution_args = [0.5, 1.5]
+        duration_after_failure = 4.0
+        n = 4
+        seed = 3
+    """)
+    path = write(tmp_path, text)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert main(["monte-carlo", str(path)]) == 0
+        case = read_case(path)
+        ref = lol.monte_carlo(case.lift, scipy.stats.uniform(0.0, 2.0), 4, 3, None, 0.01, wind=case.wind,
+                              first_failure_distribution=scipy.stats.uniform(0.5, 1.5), duration_after_failure=4.0)
+    out = capsys.readouterr().out
+    assert "each sample runs 4 s after its first failure ([run] duration is not used)" in out
+    assert "P(phi_max > level) over 4 samples in calm water, wind 20 m/s (1-hour mean at 10 m)" in out
+    assert (tmp_path / "mc.png").stat().st_size > 10_000
+    with xr.open_dataset(tmp_path / "out.nc") as saved:
+        for name in ("roll_max", "first_failure", "gust_seed", "failure_time"):
+            np.testing.assert_array_equal(saved[name].values, ref[name].values)

@@ -519,9 +519,9 @@ def _study(args: argparse.Namespace) -> int:
     if case.waves is not None and args.command not in ("sweep", "monte-carlo"):
         raise CaseError(f"lossofload {args.command} runs in calm water only ([waves] is read by simulate, sweep "
                         "and monte-carlo): leave out [waves]")
-    if case.wind is not None and args.command != "sweep":
-        raise CaseError(f"lossofload {args.command} runs without wind ([wind] is read by simulate and sweep): "
-                        "leave out [wind]")
+    if case.wind is not None and args.command not in ("sweep", "monte-carlo"):
+        raise CaseError(f"lossofload {args.command} runs without wind ([wind] is read by simulate, sweep and "
+                        "monte-carlo): leave out [wind]")
     sweep_kw: dict[str, Any] = {k: opt[k] for k in ("early_stop", "capsize_angle") if k in opt}
     if getattr(args, "results", None):
         # completed chunks go to the file as they finish; the same command resumes from it
@@ -601,7 +601,19 @@ def _study(args: argparse.Namespace) -> int:
         if dist is None and breaking is None:
             raise CaseError("[study] needs distribution (of the delay) or breaking_load_distribution for "
                             "lossofload monte-carlo")
-        sea = {k: run[k] for k in ("waves", "wave_phase") if k in run and case.waves is not None}
+        sea = {k: run[k] for k in ("waves", "wave_phase", "wind") if k in run}
+        # exposed waters: the first failure drawn per sample, each run duration_after_failure after it
+        first = frozen("first_failure_distribution")
+        if "first_failure" in run:
+            raise CaseError("lossofload monte-carlo draws the first failure per sample: give [study] "
+                            "first_failure_distribution (e.g. \"uniform\" with first_failure_distribution_args = "
+                            "[30, 30]) instead of [run] first_failure")
+        after = opt.get("duration_after_failure")
+        if first is not None:
+            sea["first_failure_distribution"] = first
+        if after is not None:
+            sea["duration_after_failure"], duration = after, None
+            print(f"  each sample runs {after:g} s after its first failure ([run] duration is not used)")
         res = studies.monte_carlo(lift, dist, n=opt["n"], seed=opt["seed"], duration=duration, dt=dt,
                                   breaking_load_distribution=breaking, criteria=_case_criteria(case), **sweep_kw,
                                   **sea)

@@ -87,6 +87,9 @@ linear hydrostatics)::
     # distribution = "uniform"; distribution_args = [0, 10]; n = 1000; seed = 1   (monte-carlo)
     # breaking_load_distribution = "norm"; breaking_load_distribution_args = [3.2e7, 1.6e6]
     #                                    (monte-carlo: the remaining rope's breaking load [N] drawn too)
+    # first_failure_distribution = "uniform"; first_failure_distribution_args = [30, 30]
+    # duration_after_failure = 60.0    (monte-carlo: the first failure [s] drawn per sample, each run that
+    #                                    long after it; [run] duration then is left out; docs/exposed_waters.md)
     # breaking_loads = [2.5e7, 3.0e7, 3.5e7]   (lossofload breaking-load: one run per load [N])
     # early_stop = true; capsize_angle_deg = 90
 
@@ -160,7 +163,10 @@ _SCHEMA: dict[str, dict[str, str]] = {
               "kgs": "list", "distribution": "string", "distribution_args": "list", "n": "integer",
               "seed": "integer", "early_stop": "boolean", "capsize_angle_deg": "number", "tolerance": "number",
               "breaking_loads": "list", "breaking_load_distribution": "string",
-              "breaking_load_distribution_args": "list"},
+              "breaking_load_distribution_args": "list",
+              # exposed waters (monte-carlo): the first failure's distribution [s], the run after it [s]
+              "first_failure_distribution": "string", "first_failure_distribution_args": "list",
+              "duration_after_failure": "number"},
 }
 _REQUIRED = {"ship": ["mass"], "load": ["mass", "eyes"], "cranes": ["tips", "hook_length"],
              "hydrostatics": ["kind"], "run": ["duration", "dt"]}
@@ -292,14 +298,16 @@ def study_options(case: dict) -> dict[str, Any]:
         out["delays"] = a + step * np.arange(int(count))
     elif "delays" in st:
         out["delays"] = _get(st, "study", "delays", "list")
-    for key in ("hook_lengths", "kgs", "distribution_args", "breaking_loads", "breaking_load_distribution_args"):
+    for key in ("hook_lengths", "kgs", "distribution_args", "breaking_loads", "breaking_load_distribution_args",
+                "first_failure_distribution_args"):
         if key in st:
             out[key] = _get(st, "study", key, "list")
     if "yaws_deg" in st:
         out["yaws"] = np.radians(_get(st, "study", "yaws_deg", "list"))
     for key, kind in (("distribution", "string"), ("breaking_load_distribution", "string"), ("n", "integer"),
                       ("seed", "integer"),
-                      ("early_stop", "boolean"), ("tolerance", "number")):
+                      ("early_stop", "boolean"), ("tolerance", "number"),
+                      ("first_failure_distribution", "string"), ("duration_after_failure", "number")):
         if key in st:
             out[key] = _get(st, "study", key, kind)
     if "capsize_angle_deg" in st:
