@@ -601,7 +601,7 @@ def _study(args: argparse.Namespace) -> int:
         if dist is None and breaking is None:
             raise CaseError("[study] needs distribution (of the delay) or breaking_load_distribution for "
                             "lossofload monte-carlo")
-        sea = {k: run[k] for k in ("waves", "wave_phase", "wind") if k in run}
+        sea: dict[str, Any] = {k: run[k] for k in ("waves", "wave_phase", "wind") if k in run}
         # exposed waters: the first failure drawn per sample, each run duration_after_failure after it
         first = frozen("first_failure_distribution")
         if "first_failure" in run:
