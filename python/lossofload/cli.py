@@ -601,7 +601,7 @@ def _study(args: argparse.Namespace) -> int:
         if dist is None and breaking is None:
             raise CaseError("[study] needs distribution (of the delay) or breaking_load_distribution for "
                             "lossofload monte-carlo")
-        sea: dict[str, Any] = {k: run[k] for k in ("waves", "wave_phase", "wind") if k in run}
+        exposed: dict[str, Any] = {k: run[k] for k in ("waves", "wave_phase", "wind") if k in run}
         # exposed waters: the first failure drawn per sample, each run duration_after_failure after it
         first = frozen("first_failure_distribution")
         if "first_failure" in run:
@@ -610,13 +610,13 @@ def _study(args: argparse.Namespace) -> int:
                             "[30, 30]) instead of [run] first_failure")
         after = opt.get("duration_after_failure")
         if first is not None:
-            sea["first_failure_distribution"] = first
+            exposed["first_failure_distribution"] = first
         if after is not None:
-            sea["duration_after_failure"], duration = after, None
+            exposed["duration_after_failure"], duration = after, None
             print(f"  each sample runs {after:g} s after its first failure ([run] duration is not used)")
         res = studies.monte_carlo(lift, dist, n=opt["n"], seed=opt["seed"], duration=duration, dt=dt,
                                   breaking_load_distribution=breaking, criteria=_case_criteria(case), **sweep_kw,
-                                  **sea)
+                                  **exposed)
         left_out = int(res.n_no_second_failure)
         print(f"{opt['n']} samples: P(capsize) = {float(res.capsize_probability):.4f} "
               f"[{float(res.capsize_probability_lower):.4f}, {float(res.capsize_probability_upper):.4f}]"
