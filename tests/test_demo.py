@@ -222,11 +222,14 @@ def test_lossofload_demo_sea_prints_the_direct_assessment_of_its_monte_carlo(tmp
                           capture_output=True, text=True, check=True)
     out = done.stdout
     assert "beam seas travelling to starboard" in out and "Jonswap(hs=1.5, tp=8.0, gamma=3.3)" in out
-    assert "1000 samples (seed 1): the delay of the second failure uniform over 0-10 s" in out
+    assert ("1000 samples (seed 1): the first rope fails uniformly over 30-60 s (the load on both ropes until "
+            "then), the second a delay uniform over 0-10 s later") in out
+    assert "wind: 15 m/s beam towards starboard with NPD gusts" in out and "60 s after the first failure" in out
     with xr.open_dataset(tmp_path / "demo_sea.nc") as saved:
         ex = lol.exceedance(saved.load())
     limit = lol.demo.demo_condition().report.dynamic_roll_limit
-    assert ex.dynamic_roll_limit == limit and ex.n == 1000
+    assert ex.dynamic_roll_limit == limit and ex.n == 1000 and "NPD gusts" in ex.wind
+    assert "first failure: scipy.stats.uniform(30.0, 30.0)" in out
     assert (f"P(phi_max > {math.degrees(limit):.2f} deg = min(phi_f - 3, phi_v - 7) deg) = "
             f"{float(ex.probability):.4f}, 95% interval [{float(ex.lower):.4f}, {float(ex.upper):.4f}] "
             "(Clopper-Pearson): "

@@ -105,6 +105,10 @@ def _demo(args: argparse.Namespace) -> int:
 #: number of samples, the study's seed and the delay's distribution (uniform over 0-10 s).
 DEMO_SEA_HS, DEMO_SEA_TP, DEMO_SEA_HEADING_DEG = 1.5, 8.0, -90.0
 DEMO_SEA_SAMPLES, DEMO_SEA_SEED, DEMO_SEA_DELAYS = 1000, 1, (0.0, 10.0)
+#: ... its wind (1-hour mean at 10 m [m/s], beam, towards starboard, NPD gusts) and the
+#: window of the first failure [s] (uniform: after the waves' ramp and the start's transient,
+#: over several wave groups; docs/exposed_waters.md)
+DEMO_SEA_WIND, DEMO_SEA_FIRST_FAILURE = 15.0, (30.0, 60.0)
 #: The figure ``lossofload demo --sea --plots`` writes beside demo_sea.nc.
 DEMO_SEA_FIGURE = "exceedance.png"
 
@@ -132,23 +136,30 @@ def _demo_sea(args: argparse.Namespace) -> int:
         warnings.simplefilter("ignore")
         lc = demo.demo_condition()
         data = demo_excitation()
-    lift = lc.lift.replace(excitation=data)
+    lift = lc.lift.replace(excitation=data, drag=demo.demo_drag())
     band = (float(data.omega[0]), float(data.omega[-1]))
     sea = IrregularWave(Jonswap(DEMO_SEA_HS, DEMO_SEA_TP), heading=math.radians(DEMO_SEA_HEADING_DEG),
                         omega_range=band, gravity=data.g)
+    wind = demo.demo_wind(lift, DEMO_SEA_WIND, gust="npd")
     lo, width = DEMO_SEA_DELAYS[0], DEMO_SEA_DELAYS[1] - DEMO_SEA_DELAYS[0]
+    f_lo, f_hi = DEMO_SEA_FIRST_FAILURE
     n, seed = DEMO_SEA_SAMPLES, DEMO_SEA_SEED
     print("lossofload demo --sea: the demo ship's tandem lift (lossofload demo) in exposed waters, where Table 1.1")
     print("allows no dynamic-roll criterion: the probability that the loss of load rolls the ship past the limit.")
     print(f"  sea: {sea.spectrum!r}, beam seas travelling to starboard (heading {DEMO_SEA_HEADING_DEG:g} deg), "
           f"{sea.n_components} components within the excitation data's {band[0]:g}-{band[1]:g} rad/s "
-          f"({sea.energy_outside(*band):.2%} of the spectrum's energy outside); the first rope fails at t = 0")
-    print(f"  {n} samples (seed {seed}): the delay of the second failure uniform over {lo:g}-{lo + width:g} s, "
-          f"each sample its own realisation of the sea; {args.duration:g} s at dt = {args.dt:g} s each")
+          f"({sea.energy_outside(*band):.2%} of the spectrum's energy outside)")
+    print(f"  wind: {DEMO_SEA_WIND:g} m/s beam towards starboard with NPD gusts on {demo.WINDAGE_AREA:g} m^2 of "
+          f"windage {demo.WINDAGE_HEIGHT:g} m above the base line; the hull's cross-flow drag C_D "
+          f"{demo.DRAG_COEFFICIENT:g}")
+    print(f"  {n} samples (seed {seed}): the first rope fails uniformly over {f_lo:g}-{f_hi:g} s (the load on both "
+          f"ropes until then), the second a delay uniform over {lo:g}-{lo + width:g} s later; each sample its own "
+          f"realisation of the sea and the gusts; {args.duration:g} s after the first failure at dt = {args.dt:g} s")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # the early stop is off in waves (said in the result)
-        res = monte_carlo(lift, scipy.stats.uniform(lo, width), n, seed, args.duration, args.dt, waves=sea,
-                          criteria=lc.report)
+        res = monte_carlo(lift, scipy.stats.uniform(lo, width), n, seed, None, args.dt, waves=sea, wind=wind,
+                          first_failure_distribution=scipy.stats.uniform(f_lo, f_hi - f_lo),
+                          duration_after_failure=args.duration, criteria=lc.report)
     print(exceedance(res).report())
     print(f"  phi_max over the samples: median {math.degrees(float(res.roll_max.median())):.2f} deg, largest "
           f"{math.degrees(float(res.roll_max.max())):.2f} deg; capsized in {int(res.capsized.sum())}")
