@@ -1,6 +1,6 @@
 """Monte Carlo throughput in exposed waters on the demo ship, beside the calm Monte Carlo:
 
-- sea: ``lol.monte_carlo(lift, delays, n, ..., waves=sea, wind=wind,
+- exposed: ``lol.monte_carlo(lift, delays, n, ..., waves=sea, wind=wind,
   first_failure_distribution=U(30, 60 s), duration=None, duration_after_failure=60)``:
   every sample its own realisation of a beam JONSWAP (Hs 1.5 m, Tp 8 s, 200 components
   within the demo excitation data's band) and of the NPD gusts of a 15 m/s beam wind,
@@ -9,6 +9,8 @@
   per sample): per chunk of samples, Python builds their forces (``IrregularWave.with_seed``,
   ``model/sea.py``'s coefficients, the gust series), then lol-core runs the chunk
   (``System.sample_forces``, over rayon's threads);
+- sea: the same sea alone, the first failure at t = 0, 105 s per sample (the case
+  benches/monte_carlo_sea.md measured before the exposed-waters Monte Carlo);
 - calm: the delays in calm water without the early stop over 105 s (the same simulated
   time per sample: the fair baseline), and with it (the calm study as it runs by default).
 
@@ -40,7 +42,7 @@ import lossofload.demo.ship
 import numpy as np
 import scipy.stats as st
 
-CASES = ("sea", "calm, no early stop", "calm")
+CASES = ("exposed", "sea", "calm, no early stop", "calm")
 
 
 def _lift_sea_wind():
@@ -71,9 +73,11 @@ def child(n: int, after: float, dt: float, seed: int) -> dict:
         _sample_force_models(lift, sea, wind, "mean", 64, np.arange(64), np.arange(64))
         out["build_ms"] = (time.process_time() - c0) / 64 * 1e3
         for case in CASES:
-            if case == "sea":
+            if case == "exposed":
                 kw = {"waves": sea, "wind": wind, "first_failure_distribution": first, "duration_after_failure": after}
                 duration = None
+            elif case == "sea":
+                kw, duration = {"waves": sea}, calm_duration
             else:
                 kw, duration = {"early_stop": case == "calm"}, calm_duration
             c0, t0 = time.process_time(), time.perf_counter()
@@ -129,10 +133,11 @@ def main() -> None:
     print(f"building one sample's forces (Python: 200 wave components, the gust series): {build:.2f} ms CPU")
     print("per-run median of the children's load average: "
           + ", ".join(f"{t} thread(s) {statistics.median(r['load'] for r in runs[t]):.2f}" for t in runs))
-    eff, rate1, rate2 = summary["sea"]
-    print(f"\ntarget >= 50 sea samples per CPU-second: {rate1:.0f} (1 thread), {rate2:.0f} (2 threads): "
-          f"{'met' if min(rate1, rate2) >= 50 else 'NOT met'}")
-    print(f"target >= 90 % efficiency on 2 threads (sea): {eff:.0%}: {'met' if eff >= 0.9 else 'NOT met'}")
+    for case in ("exposed", "sea"):
+        eff, rate1, rate2 = summary[case]
+        print(f"\n{case}: target >= 50 samples per CPU-second: {rate1:.0f} (1 thread), {rate2:.0f} (2 threads): "
+              f"{'met' if min(rate1, rate2) >= 50 else 'NOT met'}; target >= 90 % efficiency on 2 threads: "
+              f"{eff:.0%}: {'met' if eff >= 0.9 else 'NOT met'}")
 
 
 if __name__ == "__main__":
