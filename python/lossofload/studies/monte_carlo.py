@@ -353,6 +353,21 @@ def monte_carlo(lift: TandemLift, delay_distribution, n: int, seed: int, duratio
     ``SEA_CHUNK``) as in :func:`sweep_delay`, the same outcomes whatever they are.
     :func:`monte_carlo_sample` reruns one sample.
 
+    ``wind``: a :class:`lossofload.Wind`; with gusts each sample draws its own gust seed
+    (``gust_seed`` on ``sample``, after the first failures) and runs in ``replace(wind,
+    seed=gust_seed)``; a steady wind is the same in every sample. Give the lift a
+    ``drag=CrossFlowDrag(...)``: without it nothing resists the wind's sway.
+    ``first_failure_distribution``: the time of the first failure [s] (values >= 0),
+    drawn per sample after the sea's seeds (``first_failure`` on ``sample``; None: at
+    t = 0); a sample whose first failure is after 0 starts from the two-rope static
+    start, and its second failure is at ``first_failure + delay`` (``failure_time``).
+    ``duration`` is then the whole run from t = 0 for every sample; or give
+    ``duration=None`` and ``duration_after_failure`` [s]: each sample runs that long
+    after its own first failure (rounded up to a whole step). With waves, wind or a first
+    failure distribution the runs go to the end (no early stop), in chunks as with
+    ``waves``; not combined with ``inputs``, ``breaking_load_distribution`` nor
+    ``initial`` (with a later first failure). docs/exposed_waters.md.
+
     ``criteria``: the lift's :class:`CriteriaReport` (e.g. ``lift_criteria(lift,
     openings=...)``), whose dynamic-roll limit min(phi_f - 3 deg, phi_v - 7 deg) (the
     Table 1.1 row for linear hydrodynamics) is kept in the attributes (``phi_f``,
