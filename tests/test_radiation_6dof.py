@@ -142,17 +142,17 @@ OFF_CENTRE = np.array([0.0, 0.2, 0.0])  # on the deck of the untilted box, off i
 def test_exact_test_finds_the_band_between_the_check_frequencies_and_enforcement_removes_it():
     """The untilted box (barge_6dof.nc, 3 rad/s dropped: its damping data are not passive
     there) about a point off the centre line, order 14. One round of the enforcement on the
-    4001-point check grid leaves the smallest scaled eigenvalue at +9.7e-6 or more on the
-    grid, but below -9e-6 between 7.841 and 7.854 rad/s, inside one step of the grid
-    (0.022 rad/s there). The exact test finds that band, as the dense scan does;
-    enforce_passivity refines the grid there and proves its result passive."""
+    4001-point check grid from 1e-3 to 80 rad/s leaves the smallest scaled eigenvalue at
+    +9.7e-6 or more on the grid, but below -9e-6 between 7.841 and 7.854 rad/s, inside one
+    step of the grid (0.022 rad/s there). The exact test finds that band, as the dense scan
+    does; enforce_passivity refines the grid there and proves its result passive."""
     from lossofload.radiation.hydrodata import NONPASSIVE_TOL, passive_data
     from lossofload.radiation.passivity import _enforce_on_grid
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", HydroDataWarning)
         hydro = passive_data(read_capytaine(DATA / "barge_6dof.nc").transferred(OFF_CENTRE), "drop", NONPASSIVE_TOL)
-    raw = fit_radiation(hydro, order=14, passivity=False)
+    raw = fit_radiation(hydro, order=14, passivity=False, check_range=(1e-3, 80.0))
     one_round = _enforce_on_grid(raw, max_iter=40, tol=1e-9, margin=1e-6, max_damping_change=0.1, cover=2.0,
                                  clearance=1e-5)
     assert np.min(one_round.min_eigenvalue()) > 9e-6

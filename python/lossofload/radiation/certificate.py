@@ -95,7 +95,7 @@ class PassivityCertificate:
     bands: tuple[PassivityBand, ...]
     crossings: np.ndarray  # the candidate crossings of -eps found by the pencil [rad/s]
     stable: bool
-    asymptotic_margin: float  # smallest eigenvalue of -D S D (`RadiationModel.asymptotic_margin`)
+    asymptotic_margin: float  # smallest eigenvalue of -D S D / w_top^2 (`RadiationModel.asymptotic_margin`)
     symmetric: bool  # the halved pencil was used (H = H^T)
 
     @property
@@ -191,7 +191,7 @@ def _worst_in(model, lo: float, hi: float) -> tuple[float, float]:
     left, right = float(w[max(k - 1, 0)]), float(w[min(k + 1, w.size - 1)])
     if right > left:
         res = minimize_scalar(lambda x: float(model.min_eigenvalue([x])[0]), bounds=(left, right),
-                              method="bounded", options={"xatol": 1e-12 * max(hi, 1.0)})
+                              method="bounded", options={"xatol": 1e-12 * hi})
         if float(res.fun) < best[1]:
             best = (float(res.x), float(res.fun))
     return best
@@ -212,7 +212,7 @@ def certify(model, eps: float = 1e-9, symmetric: bool | None = None) -> Passivit
     # interior test points: the geometric mean of two positive ends, half the first from 0,
     # twice the last for the interval that reaches infinity
     inner = np.where(points[:-1] > 0.0, np.sqrt(points[:-1] * points[1:]), 0.5 * points[1:])
-    inner = np.append(inner, 2.0 * points[-1] if points[-1] > 0.0 else 1.0)
+    inner = np.append(inner, 2.0 * points[-1] if points[-1] > 0.0 else max(model.fastest_pole(), 1e-300))
     # items in frequency order: point 0, interval 0, point 1, interval 1, ... (the last to inf)
     at = np.empty(2 * points.size)
     at[0::2], at[1::2] = points, inner
@@ -223,7 +223,7 @@ def certify(model, eps: float = 1e-9, symmetric: bool | None = None) -> Passivit
         lo = float(points[start // 2])
         hi = float(points[k // 2]) if k % 2 == 0 else float(ends[k // 2 + 1])
         if math.isinf(hi):  # a crossing missed above the last one: find where lambda comes back
-            hi = 2.0 * max(lo, 1.0)
+            hi = 2.0 * lo if lo > 0.0 else max(model.fastest_pole(), 1e-300)  # of the model's own scale
             for _ in range(60):
                 if model.min_eigenvalue([hi])[0] >= -eps:
                     break

@@ -38,8 +38,10 @@ def fit_radiation(hydro: HydroData, order: int | Sequence[Sequence[int]] = 14, *
         40 samples over 5.4 s fit K to 0.6 % of its peak, 300 samples to 1.5 %).
     drop_tol : elements with max |K_ij| below drop_tol * sqrt(max|K_ii| max|K_jj|) are
         dropped (zero).
-    n_check, check_range : the passivity check grid, logarithmic, default from 1e-3
-        rad/s to 10 x the last BEM frequency, n_check points, plus w = 0.
+    n_check, check_range : the passivity check grid, logarithmic, default from 1/3000 to
+        10 x the last BEM frequency (1e-3 to 30 rad/s for the demo ship), n_check points,
+        plus w = 0: relative to the data's frequencies, so that Froude-scaled data are
+        checked on the Froude-scaled grid.
     passivity : enforce passivity (Section 2.5.4). Without it the model is returned as
         fitted and flipped (is_passive() tells).
     max_iter, max_damping_change : limits of the enforcement (`enforce_passivity`).
@@ -95,7 +97,8 @@ def fit_radiation(hydro: HydroData, order: int | Sequence[Sequence[int]] = 14, *
     k_fit = kernel.at(t_fit)
     peak = np.max(np.abs(k_fit), axis=0)
     keep = significant_elements(np.diagonal(peak), peak, drop_tol)
-    lo, hi = check_range if check_range is not None else (1e-3, 10.0 * float(hydro.omega[-1]))
+    w_last = float(hydro.omega[-1])
+    lo, hi = check_range if check_range is not None else (w_last / 3000.0, 10.0 * w_last)
     omega_check = np.concatenate([[0.0], np.geomspace(lo, hi, n_check)])
     b_diag = np.max(np.abs(np.diagonal(hydro.radiation_damping, axis1=1, axis2=2)), axis=0)
     if np.max(b_diag) <= 0:

@@ -35,6 +35,9 @@ from .certificate import PassivityCertificate, certify
 from .realisation import real_state_space
 from .storage import StorageFunction
 
+#: K'(0) = sum Re(a c) of an element within this fraction of sum |Re(a c)| is zero (rounding).
+SLOPE_RTOL = 1e-12
+
 
 def element_transfer(poles, residues, pair, omega):
     iw = 1j * np.asarray(omega, dtype=float)[:, None]
@@ -82,9 +85,16 @@ class ElementFit:
         return element_impulse(self.poles, self.residues, self.pair, t)
 
     def high_frequency_slope(self) -> float:
-        """s = sum Re(a_k c_k) over all poles (eq. 2.112): Re H ~ -s / w^2 as w -> inf."""
+        """s = sum Re(a_k c_k) over all poles (eq. 2.112): Re H ~ -s / w^2 as w -> inf.
+
+        K'(0) = s, and a zero-slope fit makes s zero only to the rounding of its terms,
+        whose sign is then that of the rounding (it flips under a change of units or a
+        1e-14 change of the data): an s within `SLOPE_RTOL` of the sum of the terms'
+        magnitudes is returned as 0, so that no decision is taken on its sign."""
         weight = np.where(self.pair, 2.0, 1.0)
-        return float(np.sum(weight * (self.poles * self.residues).real))
+        terms = weight * (self.poles * self.residues).real
+        s = float(np.sum(terms))
+        return 0.0 if abs(s) <= SLOPE_RTOL * float(np.sum(np.abs(terms))) else s
 
     def with_states(self, poles, residues, pair, origin) -> ElementFit:
         return replace(self, poles=np.concatenate([self.poles, np.asarray(poles, complex)]),
@@ -196,11 +206,15 @@ class RadiationModel:
         return certify(self, eps)
 
     def asymptotic_margin(self) -> float:
-        """Smallest eigenvalue of -D S D, S_ij = sum Re(a c) of element ij: Re H ~ -S/w^2."""
+        """Smallest eigenvalue of -D S D / w_top^2, S_ij = sum Re(a c) of element ij: Re H ~
+        -S / w^2 as w -> inf, so this is the asymptote's D Re H D at the top of the check
+        grid, w_top = omega_check[-1]: a fraction of the damping scales like `min_eigenvalue`
+        (-D S D alone is in 1/s^2, and a tolerance on it would depend on the units of time)."""
         s = np.zeros((self.n_dofs, self.n_dofs))
         for e in self.elements:
             s[e.influenced, e.radiating] = e.high_frequency_slope()
-        return float(_min_eig(-s[None], self.damping_scale)[0])
+        top = float(self.omega_check[-1]) if np.size(self.omega_check) and self.omega_check[-1] > 0 else 1.0
+        return float(_min_eig(-s[None], self.damping_scale)[0]) / top**2
 
     def is_passive(self, tol: float = 1e-9) -> bool:
         """Proven passive to within ``tol`` of the damping scales (`passivity`): all poles

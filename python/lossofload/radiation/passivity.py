@@ -74,7 +74,7 @@ def _diagonal_corrections(fit: ElementFit, omega: np.ndarray, shift: float, marg
         pole_cap = max(3.0 * band_max, float(np.max(np.abs(fit.poles))))
         in_band = omega <= band_max
         b_band = max(float(np.max((b + shift)[in_band])) if np.any(in_band) else 0.0, margin)
-        k0 = max(abs(float(fit.impulse_response(np.zeros(1))[0])), margin)
+        k0 = max(abs(float(fit.impulse_response(np.zeros(1))[0])), margin * band_max)  # K(0) ~ B w
         best: tuple[float, float, float, float, np.ndarray] | None = None
         # The text's pole first; then a small search over centre and width for the pair
         # that covers the violation with the least damping added inside the BEM band
@@ -184,7 +184,7 @@ class _Perturbation:
         cost = np.vstack([cols.real / b_peak, cols.imag / w_data[:, None] / a_peak, high,
                           k_cols * math.sqrt(w_data.size / t.size) / k_peak]) / math.sqrt(w_data.size)
         self.theta0 = pack(fit.residues, fit.pair)
-        s0 = float(slope @ self.theta0)
+        s0 = fit.high_frequency_slope()  # slope @ theta0, 0 where it is rounding
         # a free slope only where the one-DOF stage made it negative, bounded by half that
         self.slope_bound = 0.5 * s0 if (fit.influenced == fit.radiating and s0 < 0) else None
         self.null = np.eye(slope.size) if self.slope_bound is not None else null_space(slope[None, :])
@@ -200,7 +200,9 @@ class _Perturbation:
         self.size = self.r_inv.shape[0]
 
     def at_reference(self) -> bool:
-        return bool(np.allclose(self.z, self.z_ref, rtol=0.0, atol=1e-12 * max(1.0, float(np.max(np.abs(self.z_ref))))))
+        # relative to the residues' own scale (their units are the data's)
+        scale = float(np.max(np.abs(self.theta0), initial=0.0))
+        return bool(np.max(np.abs(self.z - self.z_ref), initial=0.0) <= 1e-12 * scale)
 
     def _base(self, absolute: bool) -> np.ndarray:
         return self.z_ref if absolute else self.z
@@ -498,6 +500,6 @@ def _band_points(certificate: PassivityCertificate) -> np.ndarray:
     band widened by half its width on either side, and its worst point."""
     points: list[np.ndarray] = []
     for band in certificate.bands:
-        half = 0.5 * max(band.hi - band.lo, 1e-6 * max(band.hi, 1.0))
+        half = 0.5 * max(band.hi - band.lo, 1e-6 * band.hi)
         points += [np.linspace(max(band.lo - half, 0.0), band.hi + half, 33), np.array([band.omega_worst])]
     return np.concatenate(points) if points else np.zeros(0)
