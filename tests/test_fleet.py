@@ -84,20 +84,19 @@ def test_the_demo_lift_carried_to_the_demo_ship_is_the_demo_lift():
 @pytest.mark.slow
 def test_froude_similarity_of_the_whole_chain():
     """A small coarse ship and its 1:4 model, each through the whole chain (mesh, BEM
-    solve, radiation fit, table, KG search, sweep; times and the BEM frequencies x 1/2),
-    without viscous damping (Ikeda's friction follows Reynolds, not Froude): the same
-    phi_max within 0.05 deg, the time of phi_max halved to a model step. Without the lid:
-    with it the two BEM results still agree to 4e-14 (Froude-scaled), but the passivity
-    enforcement of this coarse ship's fit takes 4 rounds on one and 5 on the other (damping
-    changed by 4 % and 9 %), and phi_max differs by 0.08 deg: a test of the fit's
-    enforcement, not of similarity."""
+    solve with the lid, radiation fit, table, KG search, sweep; times and the BEM frequencies
+    x 1/2), without viscous damping (Ikeda's friction follows Reynolds, not Froude): the
+    same phi_max within 0.05 deg, the time of phi_max halved to a model step. The two BEM
+    results agree to 4e-14 once scaled, and the fit, its passivity enforcement included,
+    must keep that (a decision of the enforcement on a sign of round-off moved phi_max by
+    0.08 deg)."""
     pytest.importorskip("capytaine")
     from lossofload.hulls import HullParticulars
 
     lam = 0.25
     ship = fleet.ParametricMember("small", HullParticulars(60.0, 12.0, 7.0, 3.6, block_coefficient=0.62))
     settings = fleet.FleetSettings(viscous=False, delay_step=2.0, duration=25.0, dt=0.02, order=6, bem_panels=10,
-                                   bem_frequencies=20, nonpassive="drop", bem_options={"lid": False})
+                                   bem_frequencies=20, nonpassive="drop")
     full = fleet.assess(ship, settings)
     model = fleet.assess(ship.scaled(lam), settings.scaled(lam))
     assert abs(np.degrees(float(model.roll_max) - float(full.roll_max))) < 0.05

@@ -131,3 +131,67 @@ def test_a_passive_model_is_certified_by_both_pencils():
         assert cert.passive and not cert.bands and cert.crossings.size == 0
     assert model.is_passive() and assert_certificate_agrees(model).passive
     assert "proven" in model.passivity().describe()
+
+
+def test_a_zero_slope_to_rounding_is_zero_and_a_real_slope_is_kept():
+    """K'(0) = sum Re(a c): terms that cancel in exact arithmetic (-1.1 x 3 + 3.3 x 1) leave
+    a float sum of -4e-16, whose sign would decide the one-DOF stage's correction; it is
+    0, in any units of time (poles and residues x 2), and a slope of 1e-6 of the terms is not."""
+    cancelling = _element(0, 0, [-1.1, -3.3], [3.0, -1.0], [False, False])
+    assert float(np.sum((cancelling.poles * cancelling.residues).real)) != 0.0
+    assert cancelling.high_frequency_slope() == 0.0
+    faster = _element(0, 0, [-2.2, -6.6], [6.0, -2.0], [False, False])
+    assert faster.high_frequency_slope() == 0.0
+    sloped = _element(0, 0, [-1.1, -3.3], [3.0, -1.0 + 1e-6], [False, False])
+    assert sloped.high_frequency_slope() == pytest.approx(-3.3e-6, rel=1e-6)
+
+
+@pytest.fixture(scope="module")
+def off_centre_box():
+    """The untilted box about a point off its centre line (tests/test_radiation_6dof.py),
+    its non-passive frequency dropped: its order-8 fit needs two rounds of enforcement."""
+    import warnings
+    from pathlib import Path
+
+    from lossofload.io.bem import read_capytaine
+    from lossofload.radiation.fit import fit_radiation
+    from lossofload.radiation.hydrodata import NONPASSIVE_TOL, passive_data
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the box's known data notes (tests/data/README.md)
+        hydro = read_capytaine(Path(__file__).parent / "data" / "barge_6dof.nc").transferred(np.array([0.0, 0.2, 0.0]))
+        hydro = passive_data(hydro, "drop", NONPASSIVE_TOL)
+        return hydro, fit_radiation(hydro, order=8)
+
+
+@pytest.mark.slow
+@pytest.mark.filterwarnings("ignore::lossofload.radiation.retardation.RadiationWarning")  # the box's short BEM range
+@pytest.mark.parametrize("lam", [0.25, 4.0])
+def test_the_fit_of_froude_scaled_data_is_the_froude_scaled_fit(off_centre_box, lam):
+    """BEM data at Froude scale lam (lossofload.fleet.froude_hydrodata: frequencies /
+    sqrt(lam), B_ij x lam^(2.5 + r_i + r_j)) give the fit of the original data scaled:
+    poles / sqrt(lam), residues of K_ij x lam^(2 + r_i + r_j) (r = 1 for a rotation), the
+    same states, enforcement iterations and refined check grid, to 1e-9 of each pole and
+    of the element's largest residue. The enforcement is at work here (corrections on
+    the diagonals, the check grid refined on a band the exact test found): a decision of
+    the fit taken in its units (an absolute tolerance, a sign of rounding) changes the
+    model by 1e-3 to 0.2 of its residues."""
+    import math
+
+    from lossofload.fleet import froude_hydrodata
+    from lossofload.radiation.fit import fit_radiation
+
+    hydro, fit = off_centre_box
+    assert fit.omega_check.size > 4002 and fit.passivity_iterations > 0
+    assert any(set(e.origin) - {"prony", "flipped"} for e in fit.elements)
+    scaled = fit_radiation(froude_hydrodata(hydro, lam), order=8)
+    rotation = np.array([d.lower() in ("roll", "pitch", "yaw") for d in fit.dofs], float)
+    assert scaled.passivity_iterations == fit.passivity_iterations
+    np.testing.assert_allclose(scaled.omega_check * math.sqrt(lam), fit.omega_check, rtol=1e-9)
+    assert [(e.influenced, e.radiating, list(e.origin)) for e in scaled.elements] == \
+        [(e.influenced, e.radiating, list(e.origin)) for e in fit.elements]
+    for a, b in zip(fit.elements, scaled.elements):
+        np.testing.assert_array_equal(a.pair, b.pair)
+        assert np.all(np.abs(b.poles * math.sqrt(lam) - a.poles) <= 1e-9 * np.abs(a.poles))
+        power = 2.0 + rotation[a.influenced] + rotation[a.radiating]
+        assert np.max(np.abs(b.residues / lam**power - a.residues)) <= 1e-9 * np.max(np.abs(a.residues))
