@@ -661,6 +661,9 @@ type PyStability<'py> = (f64, Bound<'py, PyArray2<f64>>, f64, Bound<'py, PyArray
 type PyStatic<'py> = (Bound<'py, PyArray1<f64>>, (f64, f64));
 
 type PyRun<'py> = (Bound<'py, PyArray2<f64>>, Option<Bound<'py, PyArray1<f64>>>, PyState<'py>);
+/// A run's output with its end: the capsize time, why it ended early, and the first
+/// failure's (time, tension).
+type PyRunEnd<'py> = (PyRun<'py>, Option<f64>, Option<String>, Option<(f64, f64)>);
 
 fn output_to<'py>(py: Python<'py>, sys: &CoreSystem, record_states: bool, out: RunOutput) -> PyResult<PyRun<'py>> {
     let width = records::record_width(sys, record_states);
@@ -959,7 +962,7 @@ impl System {
         capsize_angle: Option<f64>,
         keep_on_error: bool,
         first_failure: Option<f64>,
-    ) -> PyResult<(PyRun<'py>, Option<f64>, Option<String>, Option<(f64, f64)>)> {
+    ) -> PyResult<PyRunEnd<'py>> {
         guard(|| {
             let start = state_from(kind, state.as_slice()?, extra.as_slice()?.to_vec(), time)?;
             let spec = RunSpec { first_failure, delay, duration, dt, output_every, record_states };
