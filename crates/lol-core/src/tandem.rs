@@ -14,15 +14,15 @@
 //!   remaining rope, velocity for velocity ([`hold_on_remaining`]).
 
 use crate::dynamics::{
-    body_motions, coupled, free, q4, ship_accelerations, ship_accelerations_linear, ship_kinematics_free,
-    ship_wrench_at, v3, At, CoupledState, FreeState,
+    body_motions, coupled, free, q4, ship_accelerations, ship_kinematics_free, ship_wrench_at, v3, At, CoupledState,
+    FreeState,
 };
 use crate::error::{Error, Result};
 use crate::forces::Wrench;
 use crate::model::{System, FIRST_ROPE, REMAINING_ROPE};
 use crate::rope::{rope_force, BodyMotion, RopeForce};
-use crate::rotations::quat_rate;
-use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
+use crate::rotations::{quat_rate, quat_to_matrix};
+use nalgebra::{Matrix2, Vector2, Vector3, Vector6};
 
 #[inline]
 fn put3(x: &mut FreeState, i: usize, v: &Vector3<f64>) {
@@ -100,11 +100,10 @@ pub struct RigidSolve {
 }
 
 /// The geometry of rope `i` between the two bodies: the vector from tip to eye `d`
-/// (E), its rate, and the eye's offset in E from the load COG.
+/// (E) and its rate.
 struct RopeLine {
     d: Vector3<f64>,
     d_rate: Vector3<f64>,
-    eye: Vector3<f64>,
 }
 
 fn rope_line(sys: &System, i: usize, ship: &BodyMotion, load: &BodyMotion) -> RopeLine {
@@ -113,7 +112,7 @@ fn rope_line(sys: &System, i: usize, ship: &BodyMotion, load: &BodyMotion) -> Ro
     let d = (load.position + eye) - (ship.position + tip);
     let d_rate = (load.velocity + load.rotation * load.omega.cross(&sys.eyes()[i]))
         - (ship.velocity + ship.rotation * ship.omega.cross(&sys.crane_tips()[i]));
-    RopeLine { d, d_rate, eye }
+    RopeLine { d, d_rate }
 }
 
 /// The rigid two-rope phase: with the rope directions `n_i` (tip to eye, E) the rope
@@ -123,52 +122,60 @@ fn rope_line(sys: &System, i: usize, ship: &BodyMotion, load: &BodyMotion) -> Ro
 /// pull. The constraints `C_i = (d_i . d_i - L^2) / 2 = 0` (`d_i` from tip to eye) held
 /// to second order, `d_i . d_i'' + d_i' . d_i' = 0`, are then the linear system
 /// `A T = b` with `A_ij = d_i . d_i''[unit T_j]`, `b_i = -(d_i' . d_i' + d_i . d_i''[T = 0])`.
+///
+/// In body axes: with `d_i` in ship axes `dS_i = R_ES^T d_i` and load axes `dL_i`, the
+/// arms `s_i = c_i x dS_i` (tip `c_i`) and `p_i = r_i x dL_i` (eye `r_i`) and the ship's
+/// generalised direction `g_i = [dS_i, s_i]`, a unit pull of rope j is the ship wrench
+/// `g_j / |d_j|` (force and moment in ship axes) and the load's `-(dL_j, p_j) / |d_j|`,
+/// so `A_ij = -G_ij / |d_j|` with the symmetric
+/// `G_ij = d_i . d_j / m + p_i . I_L^-1 p_j + g_i . M_b^-1 g_j` (`M_b` the ship's mass
+/// matrix with its added mass): the system is `G tau = -b` in `tau_j = T_j / |d_j|`,
+/// solved in closed form.
 pub fn rigid_rates(sys: &System, ship: &BodyMotion, load: &BodyMotion, w: &Wrench, t: f64) -> Result<RigidSolve> {
     let lb = sys.load();
     let (ws, wl) = (ship.omega, load.omega);
     let (as0, wsd0) = ship_accelerations(sys, &ship.rotation, &ship.velocity, &ws, w);
     let al0 = Vector3::new(0.0, 0.0, -sys.gravity());
     let wld0 = lb.inertia_inv() * (-wl.cross(&(lb.inertia() * wl)));
-    let lines = [rope_line(sys, 0, ship, load), rope_line(sys, 1, ship, load)];
-    // accelerations per unit tension of rope j: (ship acc, ship ang acc, load acc, load ang acc)
-    let unit = |j: usize| {
-        let n = lines[j].d / lines[j].d.norm();
-        let on_ship = Wrench { force: n, moment: sys.crane_tips()[j].cross(&(ship.rotation.transpose() * n)) };
-        let (a_s, wd_s) = ship_accelerations_linear(sys, &ship.rotation, &on_ship);
-        let wd_l = lb.inertia_inv() * sys.eyes()[j].cross(&(load.rotation.transpose() * (-n)));
-        (a_s, wd_s, -n / lb.mass(), wd_l)
-    };
-    let units = [unit(0), unit(1)];
-    // the relative acceleration of eye i and tip i for body accelerations (a_s, wd_s, a_l, wd_l)
-    let rel = |i: usize, a_s: &Vector3<f64>, wd_s: &Vector3<f64>, a_l: &Vector3<f64>, wd_l: &Vector3<f64>| {
-        let (c, r) = (sys.crane_tips()[i], sys.eyes()[i]);
-        (a_l + load.rotation * wd_l.cross(&r)) - (a_s + ship.rotation * wd_s.cross(&c))
-    };
-    let mut a = Matrix2::zeros();
-    let mut b = Vector2::zeros();
+    let (r_se, r_le) = (ship.rotation.transpose(), load.rotation.transpose());
+    let mut d = [Vector3::zeros(); 2];
+    let mut p = [Vector3::zeros(); 2];
+    let mut q = [Vector3::zeros(); 2]; // I_L^-1 p_i
+    let mut g = [Vector6::zeros(); 2];
+    let mut u = [Vector6::zeros(); 2]; // M_b^-1 g_i
+    let mut b = [0.0; 2];
     for i in 0..2 {
-        let l = &lines[i];
-        let centripetal = load.rotation * wl.cross(&wl.cross(&sys.eyes()[i]))
-            - ship.rotation * ws.cross(&ws.cross(&sys.crane_tips()[i]));
-        b[i] = -(l.d_rate.dot(&l.d_rate) + l.d.dot(&(rel(i, &as0, &wsd0, &al0, &wld0) + centripetal)));
-        for j in 0..2 {
-            let (a_s, wd_s, a_l, wd_l) = &units[j];
-            a[(i, j)] = l.d.dot(&rel(i, a_s, wd_s, a_l, wd_l));
-        }
+        let l = rope_line(sys, i, ship, load);
+        let (c, r) = (&sys.crane_tips()[i], &sys.eyes()[i]);
+        let (ds, dl) = (r_se * l.d, r_le * l.d);
+        let s = c.cross(&ds);
+        p[i] = r.cross(&dl);
+        q[i] = lb.inertia_inv() * p[i];
+        g[i] = Vector6::new(ds.x, ds.y, ds.z, s.x, s.y, s.z);
+        u[i] = sys.ship_mass_body_inv() * g[i];
+        // d_i . d_i'' of the free accelerations, with the centripetal terms
+        let free = l.d.dot(&(al0 - as0)) + p[i].dot(&wld0) - s.dot(&wsd0) + dl.dot(&wl.cross(&wl.cross(r)))
+            - ds.dot(&ws.cross(&ws.cross(c)));
+        b[i] = -(l.d_rate.dot(&l.d_rate) + free);
+        d[i] = l.d;
     }
-    let tensions = a.lu().solve(&b).ok_or_else(|| {
-        Error::Numerical(format!(
+    let gm = |i: usize, j: usize| d[i].dot(&d[j]) / lb.mass() + p[i].dot(&q[j]) + g[i].dot(&u[j]);
+    let (g00, g01, g11) = (gm(0, 0), gm(0, 1), gm(1, 1));
+    let det = g00 * g11 - g01 * g01;
+    // G is a Gram matrix: singular (to rounding) exactly when the two pulls are dependent
+    if !(det > 4.0 * f64::EPSILON * g00 * g11) {
+        return Err(Error::Numerical(format!(
             "at t = {t:.6} s the two rope constraints are dependent (the ropes and the eye line are aligned)"
-        ))
-    })?;
-    let (t1, t2) = (tensions.x, tensions.y);
-    let (u1, u2) = (&units[0], &units[1]);
+        )));
+    }
+    let tau = [(g01 * b[1] - g11 * b[0]) / det, (g01 * b[0] - g00 * b[1]) / det];
+    let ub = u[0] * tau[0] + u[1] * tau[1];
     Ok(RigidSolve {
-        ship_acc: as0 + u1.0 * t1 + u2.0 * t2,
-        ship_ang_acc: wsd0 + u1.1 * t1 + u2.1 * t2,
-        load_acc: al0 + u1.2 * t1 + u2.2 * t2,
-        load_ang_acc: wld0 + u1.3 * t1 + u2.3 * t2,
-        tensions: [t1, t2],
+        ship_acc: as0 + ship.rotation * Vector3::new(ub[0], ub[1], ub[2]),
+        ship_ang_acc: wsd0 + Vector3::new(ub[3], ub[4], ub[5]),
+        load_acc: al0 - (d[0] * tau[0] + d[1] * tau[1]) / lb.mass(),
+        load_ang_acc: wld0 - (q[0] * tau[0] + q[1] * tau[1]),
+        tensions: [tau[0] * d[0].norm(), tau[1] * d[1].norm()],
     })
 }
 
@@ -192,54 +199,80 @@ pub fn constraint_errors(sys: &System, x: &FreeState) -> ([f64; 2], [f64; 2]) {
 /// drift of a step).
 const PROJECTION_ITERATIONS: usize = 4;
 
+/// The two crane tips in a free state: positions and velocities (E), fixed while the
+/// load is projected.
+struct Tips {
+    position: [Vector3<f64>; 2],
+    velocity: [Vector3<f64>; 2],
+}
+
+fn tips(sys: &System, x: &FreeState) -> Tips {
+    use free::*;
+    let r_es = quat_to_matrix(&q4(x, SHIP_QUAT));
+    let (pos, vel, omega) = (v3(x, SHIP_POS), v3(x, SHIP_VEL), v3(x, SHIP_OMEGA));
+    let c = sys.crane_tips();
+    Tips {
+        position: [pos + r_es * c[0], pos + r_es * c[1]],
+        velocity: [vel + r_es * omega.cross(&c[0]), vel + r_es * omega.cross(&c[1])],
+    }
+}
+
 /// The constraints at a state, for [`project`].
 struct Rows {
-    /// The gradients `J_i = [n_i, e_i x n_i]` (load translation, rotation in E; `e_i` the
-    /// eye from the load COG, E).
+    /// The gradients `J_i = [n_i, rho_i]`: load translation (E) and rotation (load axes,
+    /// `rho_i = r_i x R_EL^T n_i` with the eye `r_i`).
     rows: [(Vector3<f64>, Vector3<f64>); 2],
     /// The length errors `|d_i| - L` and the rates `n_i . d_i'`.
     g_pos: Vector2<f64>,
     g_vel: Vector2<f64>,
-    /// The load's `J M^-1 J^T`, `R_EL` and its inverse inertia in E.
+    /// The load's `J M^-1 J^T` (the inertia in load axes).
     k: Matrix2<f64>,
-    r_el: Matrix3<f64>,
-    inv_i: Matrix3<f64>,
 }
 
-fn constraint_rows(sys: &System, x: &FreeState) -> Rows {
-    let kin = ship_kinematics_free(0.0, x);
-    let (ship, load) = body_motions(&kin, x);
+fn constraint_rows(sys: &System, tips: &Tips, x: &FreeState) -> Rows {
+    use free::*;
     let lb = sys.load();
-    let inv_i = load.rotation * lb.inertia_inv() * load.rotation.transpose();
+    let r_el = quat_to_matrix(&q4(x, LOAD_QUAT));
+    let (pos, vel, omega) = (v3(x, LOAD_POS), v3(x, LOAD_VEL), v3(x, LOAD_OMEGA));
     let mut rows = [(Vector3::zeros(), Vector3::zeros()); 2];
     let (mut g_pos, mut g_vel) = (Vector2::zeros(), Vector2::zeros());
     for i in 0..2 {
-        let l = rope_line(sys, i, &ship, &load);
-        let len = l.d.norm();
-        let n = l.d / len;
-        rows[i] = (n, l.eye.cross(&n));
+        let r = &sys.eyes()[i];
+        let d = pos + r_el * r - tips.position[i];
+        let d_rate = vel + r_el * omega.cross(r) - tips.velocity[i];
+        let len = d.norm();
+        let n = d / len;
+        rows[i] = (n, r.cross(&(r_el.transpose() * n)));
         g_pos[i] = len - sys.hook_length();
-        g_vel[i] = n.dot(&l.d_rate);
+        g_vel[i] = n.dot(&d_rate);
     }
-    let k = Matrix2::from_fn(|i, j| rows[i].0.dot(&rows[j].0) / lb.mass() + rows[i].1.dot(&(inv_i * rows[j].1)));
-    Rows { rows, g_pos, g_vel, k, r_el: load.rotation, inv_i }
+    let k =
+        Matrix2::from_fn(|i, j| rows[i].0.dot(&rows[j].0) / lb.mass() + rows[i].1.dot(&(lb.inertia_inv() * rows[j].1)));
+    Rows { rows, g_pos, g_vel, k }
 }
 
 /// Projects the load's pose, then its velocity, onto both rigid constraints, in the
-/// load's mass metric `M = diag(m I, I_E)` (the ship is not moved): the correction
+/// load's mass metric `M = diag(m I, I_L)` (the ship is not moved): the correction
 /// `delta = M^-1 J^T lambda` with `J M^-1 J^T lambda = -g` ([`Rows`]), by Newton on the
 /// pose (until the lengths are within 1e-14 L; one step takes a step's drift there) and
 /// in one solve for the velocity (linear in it), at the corrected pose.
 pub fn project(sys: &System, x: &mut FreeState) {
     use free::*;
-    let m = sys.load().mass();
+    let lb = sys.load();
     let correction = |c: &Rows, g: &Vector2<f64>| {
-        let lambda = c.k.lu().solve(&(-g))?;
-        let dx: Vector3<f64> = (c.rows[0].0 * lambda.x + c.rows[1].0 * lambda.y) / m;
-        let dtheta: Vector3<f64> = c.inv_i * (c.rows[0].1 * lambda.x + c.rows[1].1 * lambda.y);
+        // J M^-1 J^T is a Gram matrix (positive definite unless the rows are dependent)
+        let (k00, k01, k11) = (c.k[(0, 0)], c.k[(0, 1)], c.k[(1, 1)]);
+        let det = k00 * k11 - k01 * k01;
+        if !(det > 4.0 * f64::EPSILON * k00 * k11) {
+            return None;
+        }
+        let lambda = [(k01 * g[1] - k11 * g[0]) / det, (k01 * g[0] - k00 * g[1]) / det];
+        let dx: Vector3<f64> = (c.rows[0].0 * lambda[0] + c.rows[1].0 * lambda[1]) / lb.mass();
+        let dtheta: Vector3<f64> = lb.inertia_inv() * (c.rows[0].1 * lambda[0] + c.rows[1].1 * lambda[1]);
         Some((dx, dtheta))
     };
-    let mut c = constraint_rows(sys, x);
+    let tips = tips(sys, x);
+    let mut c = constraint_rows(sys, &tips, x);
     for _ in 0..PROJECTION_ITERATIONS {
         if c.g_pos.amax() <= 1e-14 * sys.hook_length() {
             break;
@@ -247,21 +280,21 @@ pub fn project(sys: &System, x: &mut FreeState) {
         let Some((dx, dtheta)) = correction(&c, &c.g_pos) else { return };
         put3(x, LOAD_POS, &(v3(x, LOAD_POS) + dx));
         let q = q4(x, LOAD_QUAT);
-        // the small rotation dtheta (E axes) before R_EL: [1, dtheta / 2] (x) q
+        // the small rotation dtheta (load axes) after R_EL: q (x) [1, dtheta / 2]
         let h = dtheta * 0.5;
         let mut qn = [
-            q[0] - h.x * q[1] - h.y * q[2] - h.z * q[3],
-            q[1] + h.x * q[0] + h.y * q[3] - h.z * q[2],
-            q[2] - h.x * q[3] + h.y * q[0] + h.z * q[1],
-            q[3] + h.x * q[2] - h.y * q[1] + h.z * q[0],
+            q[0] - q[1] * h.x - q[2] * h.y - q[3] * h.z,
+            q[1] + q[0] * h.x + q[2] * h.z - q[3] * h.y,
+            q[2] + q[0] * h.y + q[3] * h.x - q[1] * h.z,
+            q[3] + q[0] * h.z + q[1] * h.y - q[2] * h.x,
         ];
         crate::rotations::quat_normalize(&mut qn);
         put4(x, LOAD_QUAT, &qn);
-        c = constraint_rows(sys, x);
+        c = constraint_rows(sys, &tips, x);
     }
     let Some((dv, dw)) = correction(&c, &c.g_vel) else { return };
     put3(x, LOAD_VEL, &(v3(x, LOAD_VEL) + dv));
-    put3(x, LOAD_OMEGA, &(v3(x, LOAD_OMEGA) + c.r_el.transpose() * dw));
+    put3(x, LOAD_OMEGA, &(v3(x, LOAD_OMEGA) + dw));
 }
 
 /// The rigid two-rope state at the first failure as a coupled state on the remaining
