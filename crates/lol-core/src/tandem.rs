@@ -163,7 +163,7 @@ pub fn rigid_rates(sys: &System, ship: &BodyMotion, load: &BodyMotion, w: &Wrenc
     let (g00, g01, g11) = (gm(0, 0), gm(0, 1), gm(1, 1));
     let det = g00 * g11 - g01 * g01;
     // G is a Gram matrix: singular (to rounding) exactly when the two pulls are dependent
-    if !(det > 4.0 * f64::EPSILON * g00 * g11) {
+    if det.is_nan() || det <= 4.0 * f64::EPSILON * g00 * g11 {
         return Err(Error::Numerical(format!(
             "at t = {t:.6} s the two rope constraints are dependent (the ropes and the eye line are aligned)"
         )));
@@ -263,7 +263,7 @@ pub fn project(sys: &System, x: &mut FreeState) {
         // J M^-1 J^T is a Gram matrix (positive definite unless the rows are dependent)
         let (k00, k01, k11) = (c.k[(0, 0)], c.k[(0, 1)], c.k[(1, 1)]);
         let det = k00 * k11 - k01 * k01;
-        if !(det > 4.0 * f64::EPSILON * k00 * k11) {
+        if det.is_nan() || det <= 4.0 * f64::EPSILON * k00 * k11 {
             return None;
         }
         let lambda = [(k01 * g[1] - k11 * g[0]) / det, (k01 * g[0] - k00 * g[1]) / det];
