@@ -262,10 +262,12 @@ def _finish(ds: xr.Dataset, lift, delay, dt, at_failure, first_tension: float,
         ds.attrs["rope_tension_at_delay"] = float(ch["rope_tension"][0, 0])
         ds.attrs["failure_time"] = float(ch["time"][0, 0])
     # the remaining rope's tension while it holds alone; before the first failure the lesser of both
-    holding = ds["phase"] != 1
-    both = ds["rope_tensions"].min("rope").where(ds["phase"] == TANDEM_FLAG)
-    tension = ds["rope_tension"].where(ds["phase"] == 0).fillna(both)
-    min_tension = float(tension.min()) if bool(holding.any()) else np.nan
+    # on the arrays, not through xarray's where/fillna (a millisecond a run)
+    phase = ds["phase"].values
+    both = ds["rope_tensions"].min("rope").values
+    tension = np.where(phase == 0, ds["rope_tension"].values, np.where(phase == TANDEM_FLAG, both, np.nan))
+    known = ~np.isnan(tension)
+    min_tension = float(tension[known].min()) if bool((phase != 1).any()) and known.any() else np.nan
     ds.attrs["min_rope_tension"] = min_tension
     ds.attrs["rope_slack"] = int(min_tension < 0)
     return ds
