@@ -77,6 +77,7 @@ pub mod records;
 pub mod roots;
 pub mod rope;
 pub mod rotations;
+pub mod samples;
 pub mod simd;
 pub mod stability;
 pub mod state;

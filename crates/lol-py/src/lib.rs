@@ -11,10 +11,11 @@ use lol_core::forces::{CrossFlowDrag as CoreDrag, Wind as CoreWind};
 use lol_core::forces::{LinearHydrostatics as CoreLinear, ShipForce};
 use lol_core::model::{RigidBody, Rope, System as CoreSystem};
 use lol_core::records::{self, CHANNELS};
+use lol_core::samples::{self, Configuration};
 use lol_core::state::{Mech, SimState};
 use lol_core::statics::{self, Support};
 use lol_core::stepper::{self, RunOutput, RunSpec};
-use lol_core::sweep::{self, Column, Configuration, Outcome, SweepSpec};
+use lol_core::sweep::{self, Column, Outcome, SweepSpec};
 use lol_core::{hang, point_loads, roots, stability};
 use nalgebra::{Matrix3, SVector, Vector3};
 use numpy::ndarray::Array2;
@@ -1035,7 +1036,7 @@ impl System {
             let kept = self.barriers.get(&spec);
             let out = interruptible(py, || {
                 fenced(|| {
-                    Ok(sweep::sweep_breaking_loads(&sys, &start, &breaking_loads, &delays, &spec, kept.as_ref())?)
+                    Ok(samples::sweep_breaking_loads(&sys, &start, &breaking_loads, &delays, &spec, kept.as_ref())?)
                 })
             })?;
             outcomes_to(py, &out)
@@ -1092,7 +1093,7 @@ impl System {
             let sys = self.inner.clone();
             let kept = self.barriers.get(&spec);
             let out = interruptible(py, || {
-                fenced(|| Ok(sweep::sample_configurations(&sys, &samples, &spec, kept.as_ref())?))
+                fenced(|| Ok(samples::sample_configurations(&sys, &samples, &spec, kept.as_ref())?))
             })?;
             outcomes_to(py, &out)
         })
@@ -1146,7 +1147,7 @@ impl System {
                 .iter()
                 .zip(delays.iter().zip(&firsts).zip(&lengths))
                 .map(|(f, ((&delay, &first_failure), &duration))| {
-                    Ok(sweep::ForcedSample {
+                    Ok(samples::ForcedSample {
                         forces: f.iter().map(force_model).collect::<PyResult<Vec<_>>>()?,
                         first_failure,
                         delay,
@@ -1167,7 +1168,7 @@ impl System {
             let spec = sweep_spec(duration, dt, side, capsize_angle, early_stop);
             let sys = self.inner.clone();
             let out = interruptible(py, || {
-                fenced(|| Ok(sweep::sample_forces(&sys, &samples, &start, tandem.as_ref(), &spec)?))
+                fenced(|| Ok(samples::sample_forces(&sys, &samples, &start, tandem.as_ref(), &spec)?))
             })?;
             outcomes_to(py, &out)
         })
