@@ -25,14 +25,17 @@ import argparse
 import json
 import os
 import statistics
-import subprocess
 import sys
 import time
 import warnings
+from pathlib import Path
 
 import lossofload as lol
 import numpy as np
 import scipy.stats as st
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _timing import median_of, thread_runs  # noqa: E402
 
 CASES = ("delay", "configuration")
 
@@ -89,17 +92,11 @@ def main() -> None:
     print(f"demo ship; n = {args.n} samples per case, delay ~ U(0, 10) s, runs of {args.duration:g} s at "
           f"dt = {args.dt:g} s; configuration: hook length ~ U(l0 - 3, l0 + 3) m, load yaw ~ U(90, 270) deg; "
           f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at start")
-    runs: dict[str, list[dict]] = {"1": [], "2": []}
-    for _ in range(args.repeat):
-        for threads in ("1", "2"):
-            env = dict(os.environ, RAYON_NUM_THREADS=threads)
-            cmd = [sys.executable, __file__, "--child", "--n", str(args.n), "--duration", str(args.duration),
-                   "--dt", str(args.dt), "--seed", str(args.seed)]
-            res = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True)
-            runs[threads].append(json.loads(res.stdout.strip().splitlines()[-1]))
+    runs = thread_runs(__file__, ["--n", str(args.n), "--duration", str(args.duration), "--dt", str(args.dt),
+                                  "--seed", str(args.seed)], args.repeat)
 
     def med(threads, case, key):
-        return statistics.median(r[case][key] for r in runs[threads])
+        return median_of(runs, threads, case, key)
 
     print(f"\n{'case':14s} {'threads':>7s} {'wall [s]':>9s} {'CPU [s]':>8s} {'samples/CPU-s':>14s} "
           f"{'samples/wall-s':>15s} {'cores':>6s} {'steal':>6s}")

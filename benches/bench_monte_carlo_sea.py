@@ -32,15 +32,18 @@ import json
 import math
 import os
 import statistics
-import subprocess
 import sys
 import time
 import warnings
+from pathlib import Path
 
 import lossofload as lol
 import lossofload.demo.ship
 import numpy as np
 import scipy.stats as st
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _timing import median_of, thread_runs  # noqa: E402
 
 CASES = ("exposed", "sea", "calm, no early stop", "calm")
 
@@ -104,17 +107,11 @@ def main() -> None:
           f"components, wind 15 m/s beam with NPD gusts, the demo's cross-flow drag, the first failure ~ U(30, 60) s "
           f"and {args.after:g} s after it; calm: {45 + args.after:g} s from the start; dt = {args.dt:g} s; "
           f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at start")
-    runs: dict[str, list[dict]] = {"1": [], "2": []}
-    for _ in range(args.repeat):
-        for threads in ("1", "2"):
-            env = dict(os.environ, RAYON_NUM_THREADS=threads)
-            cmd = [sys.executable, __file__, "--child", "--n", str(args.n), "--after", str(args.after),
-                   "--dt", str(args.dt), "--seed", str(args.seed)]
-            res = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True)
-            runs[threads].append(json.loads(res.stdout.strip().splitlines()[-1]))
+    runs = thread_runs(__file__, ["--n", str(args.n), "--after", str(args.after), "--dt", str(args.dt),
+                                  "--seed", str(args.seed)], args.repeat)
 
     def med(threads, case, key):
-        return statistics.median(r[case][key] for r in runs[threads])
+        return median_of(runs, threads, case, key)
 
     print(f"\n{'case':20s} {'threads':>7s} {'wall [s]':>9s} {'CPU [s]':>8s} {'samples/CPU-s':>14s} "
           f"{'samples/wall-s':>15s} {'cores':>6s}")
